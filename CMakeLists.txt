@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(vtpipe VERSION 0.1.0 DESCRIPTION "Visuo-tactile dataflow pipeline" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(VTP_BUILD_TESTS "Build the tests" ON)
+option(VTP_BUILD_BENCH "Build the benchmarks" ON)
+set(VTP_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+
+find_program(VTP_CCACHE ccache)
+if(VTP_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${VTP_CCACHE})
+endif()
+
+include(cmake/VtpTargets.cmake)
+
+find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(pipeline)
+add_subdirectory(schemas)
+add_subdirectory(stages)
+add_subdirectory(pipeline/cli)
+
+if(VTP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(VTP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  find_package(Boost REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/VtpInstall.cmake)

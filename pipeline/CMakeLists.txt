@@ -1,0 +1,15 @@
+# vtp::pipeline: the runtime. It links neither OpenCV nor Fast DDS.
+vtp_add_library(NAME pipeline
+  SOURCES
+    catalog.cpp
+    param_visitors.cpp
+    config_error.cpp
+    event_count.cpp
+    executor.cpp
+    graph.cpp
+    graph_config.cpp
+    metrics.cpp
+    params.cpp
+    stage.cpp
+    stats_report.cpp
+  PUBLIC_LIBS yaml-cpp Threads::Threads)

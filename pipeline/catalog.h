@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// The catalog: stage kind name → factory, with the ports and parameters of each kind.
+///
+/// It is one explicit list (see stages/builtin_catalog.cpp), never filled by static
+/// initialisers. A stage type S registers with Add<S>() when it has
+///   static constexpr std::string_view kKind, kDoc;
+///   using Params = SParams;          // with Visit and Validate (pipeline/params.h)
+///   explicit S(const Params&);       // cheap: files are opened in Start()
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "pipeline/config_error.h"
+#include "pipeline/param_visitors.h"
+#include "pipeline/stage.h"
+
+namespace vtp {
+
+struct ParamInfo {
+  std::string name;
+  std::string type;
+  std::string default_value;  // as YAML would spell it
+  std::string unit;
+  std::string doc;
+  bool required = false;
+};
+
+struct PortInfo {
+  std::string name;
+  std::string type;
+  bool is_input = false;
+  InputMode mode = InputMode::kQueue;
+  bool optional = false;
+};
+
+struct KindInfo {
+  using Factory =
+      std::function<std::unique_ptr<Stage>(const YAML::Node& params, std::vector<ParamProblem>&)>;
+
+  std::string kind;
+  std::string doc;
+  bool is_source = false;
+  std::vector<ParamInfo> params;
+  std::vector<PortInfo> ports;
+  /// Reads and validates the parameters, then constructs; on any problem appends it
+  /// (with its position in the graph file) and returns nullptr.
+  Factory make;
+};
+
+class Catalog {
+ public:
+  template <class S>
+  void Add();
+
+  /// The kind, or nullptr.
+  const KindInfo* Find(std::string_view kind) const;
+  const std::vector<KindInfo>& kinds() const { return kinds_; }
+
+  /// Known kind names closest to `kind`, for "did you mean" hints.
+  std::string Suggest(std::string_view kind) const;
+
+ private:
+  void AddKind(KindInfo info);
+  std::vector<KindInfo> kinds_;
+};
+
+/// Ports of a constructed stage, as the catalog lists them.
+std::vector<PortInfo> DescribePorts(const Stage& stage);
+
+template <class S>
+void Catalog::Add() {
+  using Params = typename S::Params;
+  KindInfo info;
+  info.kind = std::string(S::kKind);
+  info.doc = std::string(S::kDoc);
+  Params defaults;
+  ParamDescriber describer;
+  defaults.Visit(describer);
+  for (ParamDescriber::Entry& e : describer.entries) {
+    info.params.push_back({std::move(e.name), std::move(e.type), std::move(e.default_value),
+                           std::move(e.unit), std::move(e.doc), e.required});
+  }
+  const S prototype(defaults);
+  info.is_source = prototype.is_source();
+  info.ports = DescribePorts(prototype);
+  info.make = [](const YAML::Node& node, std::vector<ParamProblem>& problems)
+      -> std::unique_ptr<Stage> {
+    Params params;
+    YamlParamReader reader(node, problems);
+    const std::size_t before = problems.size();
+    params.Visit(reader);
+    reader.ReportUnknownKeys();
+    if (problems.size() > before) return nullptr;
+    try {
+      params.Validate();
+      return std::make_unique<S>(params);
+    } catch (const ConfigError& e) {
+      problems.push_back({e.field(), e.what(), reader.PositionOf(e.field())});
+      return nullptr;
+    }
+  };
+  AddKind(std::move(info));
+}
+
+}  // namespace vtp

@@ -1,0 +1,152 @@
+#pragma once
+/// @file
+/// An edge of the graph: one SPSC ring between one output port and one input port,
+/// with its overflow policy, wake-ups and counters.
+
+#include <atomic>
+#include <string>
+#include <string_view>
+
+#include "pipeline/check.h"
+#include "pipeline/event_count.h"
+#include "pipeline/message.h"
+#include "pipeline/metrics.h"
+#include "pipeline/ring_buffer.h"
+
+namespace vtp {
+
+/// What a producer does when the edge is full.
+enum class Overflow {
+  kBlock,       ///< wait for room: lossless (replay, benchmarks, recording)
+  kDropOldest,  ///< evict the oldest message: live sensors keep the newest
+  kDropNewest,  ///< discard the new message
+};
+
+std::string_view OverflowName(Overflow overflow);
+
+class Stage;
+
+/// The type-independent part of an edge, as the executor and metrics see it.
+class EdgeBase {
+ public:
+  EdgeBase(std::string name, Overflow overflow) : name_(std::move(name)), overflow_(overflow) {}
+  virtual ~EdgeBase() = default;
+  EdgeBase(const EdgeBase&) = delete;
+  EdgeBase& operator=(const EdgeBase&) = delete;
+
+  const std::string& name() const { return name_; }
+  Overflow overflow() const { return overflow_; }
+  EdgeMetrics& metrics() { return metrics_; }
+  const EdgeMetrics& metrics() const { return metrics_; }
+
+  virtual bool HasData() = 0;
+  /// Whether a push would find room; edges that drop always have room.
+  virtual bool HasRoom() = 0;
+  virtual std::size_t SizeApprox() const = 0;
+  virtual std::size_t capacity() const = 0;
+
+  /// Wiring done by the executor before threads start.
+  void SetWakeups(EventCount* consumer_group, EventCount* producer_group, bool same_group,
+                  const std::atomic<bool>* aborting) {
+    consumer_wake_ = consumer_group;
+    producer_wake_ = producer_group;
+    same_group_ = same_group;
+    aborting_ = aborting;
+  }
+
+  Stage* producer = nullptr;
+  Stage* consumer = nullptr;
+
+ protected:
+  void AfterPush(std::size_t depth) {
+    metrics_.pushed.Add();
+    metrics_.depth_high_water.RaiseTo(depth);
+    if (consumer_wake_) consumer_wake_->NotifyIfWaiting();
+  }
+  void AfterPop() {
+    metrics_.popped.Add();
+    if (overflow_ == Overflow::kBlock && producer_wake_ && !same_group_) {
+      producer_wake_->NotifyIfWaiting();
+    }
+  }
+  /// Waits for room on a full blocking edge; false when the graph is aborting.
+  template <class Ring>
+  bool WaitForRoom(Ring& ring) {
+    // Within one group the executor checks room before running a stage, so a full
+    // blocking edge here means a stage emitted several messages in one Process call.
+    VTP_CHECK(!same_group_ && "stage emitted more than fits on a same-group blocking edge");
+    while (!ring.HasRoom()) {
+      if (aborting_ && aborting_->load(std::memory_order_acquire)) return false;
+      if (producer_wake_ == nullptr) continue;
+      const EventCount::Key key = producer_wake_->PrepareWait();
+      if (ring.HasRoom()) {
+        producer_wake_->CancelWait();
+        break;
+      }
+      producer_wake_->Wait(key, 1'000'000);
+    }
+    return true;
+  }
+
+ private:
+  std::string name_;
+  Overflow overflow_;
+  EdgeMetrics metrics_;
+  EventCount* consumer_wake_ = nullptr;
+  EventCount* producer_wake_ = nullptr;
+  bool same_group_ = true;
+  const std::atomic<bool>* aborting_ = nullptr;
+};
+
+template <class T>
+class Edge final : public EdgeBase {
+ public:
+  Edge(std::string name, std::size_t capacity, Overflow overflow)
+      : EdgeBase(std::move(name), overflow),
+        ring_(capacity,
+              overflow == Overflow::kDropOldest ? Eviction::kAllowed : Eviction::kForbidden) {}
+
+  /// Producer side: applies the overflow policy; every loss is counted.
+  template <class M>
+  void Push(M&& message) {
+    switch (overflow()) {
+      case Overflow::kBlock:
+        while (!ring_.TryPush(std::forward<M>(message))) {
+          if (!WaitForRoom(ring_)) {
+            metrics().dropped_newest.Add();  // only while aborting
+            return;
+          }
+        }
+        break;
+      case Overflow::kDropNewest:
+        if (!ring_.TryPush(std::forward<M>(message))) {
+          metrics().dropped_newest.Add();
+          return;
+        }
+        break;
+      case Overflow::kDropOldest: {
+        Message<T> copy(std::forward<M>(message));
+        if (ring_.PushEvictingOldest(std::move(copy))) metrics().dropped_oldest.Add();
+        break;
+      }
+    }
+    AfterPush(ring_.SizeApprox());
+  }
+
+  /// Consumer side.
+  bool Pop(Message<T>& out) {
+    if (!ring_.TryPop(out)) return false;
+    AfterPop();
+    return true;
+  }
+
+  bool HasData() override { return ring_.HasData(); }
+  bool HasRoom() override { return overflow() != Overflow::kBlock || ring_.HasRoom(); }
+  std::size_t SizeApprox() const override { return ring_.SizeApprox(); }
+  std::size_t capacity() const override { return ring_.capacity(); }
+
+ private:
+  SpscRing<Message<T>> ring_;
+};
+
+}  // namespace vtp

@@ -1,0 +1,31 @@
+#include "pipeline/event_count.h"
+
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <time.h>
+#include <unistd.h>
+
+namespace vtp {
+
+void EventCount::Wait(Key key, std::int64_t timeout_ns) {
+  if (epoch_.load(std::memory_order_acquire) == key) {
+    timespec timeout{};
+    timespec* timeout_ptr = nullptr;
+    if (timeout_ns >= 0) {
+      timeout.tv_sec = static_cast<time_t>(timeout_ns / 1'000'000'000);
+      timeout.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000);
+      timeout_ptr = &timeout;
+    }
+    syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&epoch_), FUTEX_WAIT_PRIVATE, key,
+            timeout_ptr, nullptr, 0);
+  }
+  waiters_.fetch_sub(1, std::memory_order_seq_cst);
+}
+
+void EventCount::NotifyAll() {
+  epoch_.fetch_add(1, std::memory_order_release);
+  syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&epoch_), FUTEX_WAKE_PRIVATE, INT32_MAX,
+          nullptr, nullptr, 0);
+}
+
+}  // namespace vtp

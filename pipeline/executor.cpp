@@ -1,0 +1,401 @@
+#include "pipeline/executor.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <limits>
+
+#include "pipeline/config_error.h"
+
+namespace vtp {
+
+namespace {
+
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+constexpr int kSpinsBeforePark = 4000;           // ~20-100 us of pause instructions
+constexpr std::int64_t kSpinWindowNs = 60'000;   // spin, not park, this close to a deadline
+constexpr std::int64_t kMaxParkNs = 50'000'000;  // re-check at least this often
+
+inline void CpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+std::int64_t SteadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+struct Executor::StageState {
+  Stage* stage = nullptr;
+  GroupState* group = nullptr;
+  bool is_source = false;
+  std::int64_t period_ns = 0;
+  std::vector<InputPortBase*> queue_inputs;
+  std::vector<EdgeBase*> blocking_outputs;
+  std::vector<const StageState*> upstream;  // producers of queue inputs
+  std::vector<GroupState*> downstream_groups;
+  std::atomic<bool> done{false};
+  std::int64_t next_deadline_ns = 0;
+  std::int64_t emitted = 0;
+};
+
+struct Executor::GroupState {
+  StageGroup* group = nullptr;
+  WaitStrategy wait = WaitStrategy::kSpinThenPark;
+  std::vector<StageState*> states;  // topological order
+  EventCount wake;
+};
+
+Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(options) {
+  if (graph.clock_mode() == ClockMode::kSimulated) {
+    auto sim = std::make_unique<SimulatedClock>();
+    sim_clock_ = sim.get();
+    clock_ = std::move(sim);
+  } else {
+    clock_ = std::make_unique<SteadyClock>();
+  }
+  duration_ns_ = static_cast<std::int64_t>(options.duration_s * 1e9);
+  graph.SetClock(clock_.get());
+
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  unsigned spinning = 0;
+  for (StageGroup& g : graph.groups()) {
+    auto state = std::make_unique<GroupState>();
+    state->group = &g;
+    state->wait = g.config.wait;
+    if (state->wait == WaitStrategy::kSpin && ++spinning > cores) {
+      state->wait = WaitStrategy::kSpinThenPark;
+      notes_.push_back("group '" + g.config.name + "': wait spin → spin_then_park (" +
+                       std::to_string(cores) + " cores; never spin more threads than cores)");
+    }
+    groups_.push_back(std::move(state));
+  }
+  for (Stage* stage : graph.stages()) {
+    auto s = std::make_unique<StageState>();
+    s->stage = stage;
+    s->group = groups_[static_cast<std::size_t>(graph.GroupOf(stage))].get();
+    s->is_source = stage->is_source();
+    s->period_ns = std::max<std::int64_t>(stage->period_ns(), 0);
+    for (InputPortBase* in : stage->inputs()) {
+      if (in->connected() && in->mode() == InputMode::kQueue) s->queue_inputs.push_back(in);
+    }
+    s->group->states.push_back(s.get());
+    states_.push_back(std::move(s));
+  }
+  auto state_of = [&](const Stage* stage) {
+    for (auto& s : states_) {
+      if (s->stage == stage) return s.get();
+    }
+    return static_cast<StageState*>(nullptr);
+  };
+  for (auto& s : states_) {
+    for (InputPortBase* in : s->queue_inputs) s->upstream.push_back(state_of(in->edge()->producer));
+    for (OutputPortBase* out : s->stage->outputs()) {
+      for (EdgeBase* e : out->edges()) {
+        StageState* consumer = state_of(e->consumer);
+        const bool same = consumer->group == s->group;
+        e->SetWakeups(&consumer->group->wake, &s->group->wake, same, &aborting_);
+        if (e->overflow() == Overflow::kBlock) s->blocking_outputs.push_back(e);
+        if (std::find(s->downstream_groups.begin(), s->downstream_groups.end(),
+                      consumer->group) == s->downstream_groups.end()) {
+          s->downstream_groups.push_back(consumer->group);
+        }
+      }
+    }
+  }
+}
+
+Executor::~Executor() {
+  if (started_ && !joined_) {
+    RequestStop();
+    Join();
+  }
+}
+
+void Executor::Start() {
+  VTP_CHECK(!started_);
+  for (auto& s : states_) {
+    try {
+      s->stage->Start();
+    } catch (const ConfigError& e) {
+      throw ConfigError(e.field(), "stage '" + s->stage->name() + "': " + e.what());
+    }
+  }
+  started_ = true;
+  start_ns_ = clock_->NowNs();
+  for (auto& s : states_) s->next_deadline_ns = start_ns_;
+  if (sim_clock_ != nullptr) {
+    running_groups_.store(1, std::memory_order_release);
+    threads_.emplace_back([this] { RunSimulated(); });
+    return;
+  }
+  running_groups_.store(static_cast<int>(groups_.size()), std::memory_order_release);
+  for (auto& g : groups_) {
+    threads_.emplace_back([this, group = g.get()] { RunGroup(*group); });
+    const int cpu = g->group->config.cpu;
+    if (cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cpu, &set);
+      if (pthread_setaffinity_np(threads_.back().native_handle(), sizeof set, &set) != 0) {
+        notes_.push_back("group '" + g->group->config.name + "': cannot pin to cpu " +
+                         std::to_string(cpu) + "; running unpinned");
+      }
+    }
+  }
+}
+
+void Executor::RequestStop() {
+  stop_sources_.store(true, std::memory_order_release);
+  for (auto& g : groups_) g->wake.NotifyAll();
+}
+
+bool Executor::WaitFor(std::int64_t timeout_ns) {
+  const std::int64_t until = SteadyNowNs() + timeout_ns;
+  while (!finished()) {
+    if (SteadyNowNs() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+void Executor::Join() {
+  if (joined_) return;
+  for (std::thread& t : threads_) t.join();
+  joined_ = true;
+  for (Stage* stage : graph_.stages()) {
+    try {
+      stage->Stop();
+    } catch (const std::exception& e) {
+      Fail(*stage, std::string("in Stop: ") + e.what());
+    }
+  }
+}
+
+std::optional<StageFailure> Executor::failure() const {
+  std::lock_guard<std::mutex> lock(failure_mutex_);
+  return failure_;
+}
+
+void Executor::Fail(const Stage& stage, const std::string& message) {
+  {
+    std::lock_guard<std::mutex> lock(failure_mutex_);
+    if (!failure_) failure_ = StageFailure{stage.name(), message};
+  }
+  aborting_.store(true, std::memory_order_release);
+  for (auto& g : groups_) g->wake.NotifyAll();
+}
+
+void Executor::Invoke(StageState& s) {
+  Stage& stage = *s.stage;
+  const std::int64_t t0 = SteadyNowNs();
+  try {
+    stage.Process();
+  } catch (const std::exception& e) {
+    Fail(stage, e.what());
+  } catch (...) {
+    Fail(stage, "unknown exception");
+  }
+  const std::int64_t t1 = SteadyNowNs();
+  StageMetrics& m = stage.metrics();
+  m.processed.Add();
+  m.process_ns.Record(t1 - t0);
+  if (stage.outputs().empty() && stage.last_read_origin_ns() >= 0) {
+    m.latency_ns.Record(clock_->NowNs() - stage.last_read_origin_ns());
+  }
+}
+
+void Executor::MarkDone(StageState& s) {
+  s.done.store(true, std::memory_order_release);
+  for (GroupState* g : s.downstream_groups) g->wake.NotifyIfWaiting();
+}
+
+bool Executor::Ready(const StageState& s) const {
+  for (EdgeBase* e : s.blocking_outputs) {
+    if (!e->HasRoom()) return false;
+  }
+  return true;
+}
+
+bool Executor::SourceShouldEnd(const StageState& s, std::int64_t now) const {
+  return stop_sources_.load(std::memory_order_acquire) || s.stage->end_of_stream() ||
+         (options_.max_frames > 0 && s.emitted >= options_.max_frames) ||
+         (duration_ns_ > 0 && now - start_ns_ >= duration_ns_);
+}
+
+bool Executor::StepSource(StageState& s, std::int64_t& next_deadline) {
+  const std::int64_t now = clock_->NowNs();
+  if (SourceShouldEnd(s, now)) {
+    MarkDone(s);
+    return true;
+  }
+  const bool paced = s.period_ns > 0 && !options_.free_run;
+  if (paced && now < s.next_deadline_ns) {
+    next_deadline = std::min(next_deadline, s.next_deadline_ns);
+    return false;
+  }
+  if (!Ready(s)) return false;
+  Invoke(s);
+  ++s.emitted;
+  if (paced) {
+    s.next_deadline_ns += s.period_ns;
+    if (now - s.next_deadline_ns >= s.period_ns) {
+      // More than a whole period behind: count the deadlines missed, keep the phase.
+      const std::int64_t missed = (now - s.next_deadline_ns) / s.period_ns;
+      s.stage->metrics().late_frames.Add(static_cast<std::uint64_t>(missed));
+      s.next_deadline_ns += missed * s.period_ns;
+    }
+    next_deadline = std::min(next_deadline, s.next_deadline_ns);
+  }
+  return true;
+}
+
+bool Executor::StepStage(StageState& s) {
+  int n = 0;
+  auto has_data = [&s] {
+    for (InputPortBase* in : s.queue_inputs) {
+      if (in->HasData()) return true;
+    }
+    return false;
+  };
+  while (n < options_.batch && has_data() && Ready(s)) {
+    Invoke(s);
+    ++n;
+    if (aborting_.load(std::memory_order_relaxed)) return true;
+  }
+  if (n > 0) return true;
+  // Done when every producer is done and nothing is left: read the producers' flags
+  // first, so that what they pushed before finishing is seen by has_data().
+  for (const StageState* up : s.upstream) {
+    if (!up->done.load(std::memory_order_acquire)) return false;
+  }
+  if (has_data()) return false;
+  MarkDone(s);
+  return true;
+}
+
+bool Executor::GroupHasWork(GroupState& group) {
+  if (stop_sources_.load(std::memory_order_acquire) || aborting_.load(std::memory_order_acquire)) {
+    return true;
+  }
+  const std::int64_t now = clock_->NowNs();
+  for (StageState* s : group.states) {
+    if (s->done.load(std::memory_order_relaxed)) continue;
+    if (s->is_source) {
+      const bool due = options_.free_run || s->period_ns == 0 || now >= s->next_deadline_ns;
+      if ((due && Ready(*s)) || SourceShouldEnd(*s, now)) return true;
+      continue;
+    }
+    bool upstream_done = true;
+    for (const StageState* up : s->upstream) {
+      upstream_done = upstream_done && up->done.load(std::memory_order_acquire);
+    }
+    if (upstream_done) return true;
+    for (InputPortBase* in : s->queue_inputs) {
+      if (in->HasData() && Ready(*s)) return true;
+    }
+  }
+  return false;
+}
+
+void Executor::Idle(GroupState& group, std::int64_t next_deadline, int& idle_spins) {
+  const std::int64_t now = clock_->NowNs();
+  const std::int64_t until_deadline = next_deadline == kNever ? kNever : next_deadline - now;
+  if (group.wait == WaitStrategy::kSpin) {
+    CpuRelax();
+    return;
+  }
+  if (group.wait == WaitStrategy::kSpinThenPark &&
+      (++idle_spins < kSpinsBeforePark || until_deadline < kSpinWindowNs)) {
+    CpuRelax();
+    return;
+  }
+  if (until_deadline <= 0) return;
+  const EventCount::Key key = group.wake.PrepareWait();
+  if (GroupHasWork(group)) {
+    group.wake.CancelWait();
+    return;
+  }
+  const std::int64_t timeout =
+      std::min(kMaxParkNs, until_deadline == kNever ? kMaxParkNs
+                                                    : until_deadline - kSpinWindowNs / 2);
+  group.wake.Wait(key, std::max<std::int64_t>(timeout, 1000));
+  idle_spins = 0;
+}
+
+void Executor::RunGroup(GroupState& group) {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // park timeouts need µs precision
+  int idle_spins = 0;
+  while (!aborting_.load(std::memory_order_acquire)) {
+    bool progress = false;
+    bool all_done = true;
+    std::int64_t next_deadline = kNever;
+    for (StageState* s : group.states) {
+      if (s->done.load(std::memory_order_relaxed)) continue;
+      progress |= s->is_source ? StepSource(*s, next_deadline) : StepStage(*s);
+      all_done = all_done && s->done.load(std::memory_order_relaxed);
+    }
+    if (all_done) break;
+    if (progress) {
+      idle_spins = 0;
+      continue;
+    }
+    Idle(group, next_deadline, idle_spins);
+  }
+  running_groups_.fetch_sub(1, std::memory_order_acq_rel);
+}
+
+void Executor::RunSimulated() {
+  // One thread, lockstep: drain everything downstream, then advance simulated time to
+  // the earliest source deadline (ties in topological order) and step that source.
+  std::vector<StageState*> order;
+  for (auto& s : states_) order.push_back(s.get());
+  for (;;) {
+    bool progress = true;
+    while (progress && !aborting_.load(std::memory_order_relaxed)) {
+      progress = false;
+      for (StageState* s : order) {
+        if (!s->is_source && !s->done.load(std::memory_order_relaxed)) progress |= StepStage(*s);
+      }
+    }
+    if (aborting_.load(std::memory_order_relaxed)) break;
+    StageState* next = nullptr;
+    for (StageState* s : order) {
+      if (!s->is_source || s->done.load(std::memory_order_relaxed)) continue;
+      if (next == nullptr || s->next_deadline_ns < next->next_deadline_ns) next = s;
+    }
+    if (next == nullptr) {
+      bool all_done = true;
+      for (StageState* s : order) all_done = all_done && s->done.load(std::memory_order_relaxed);
+      if (all_done) break;
+      continue;  // the drain above marks the rest done
+    }
+    sim_clock_->Set(std::max(sim_clock_->NowNs(), next->next_deadline_ns));
+    if (SourceShouldEnd(*next, sim_clock_->NowNs())) {
+      MarkDone(*next);
+      continue;
+    }
+    if (!Ready(*next)) {
+      Fail(*next->stage, "a blocking edge is full and nothing downstream can run "
+                         "(simulated clock): raise its capacity or use a latest input");
+      break;
+    }
+    Invoke(*next);
+    ++next->emitted;
+    next->next_deadline_ns += std::max<std::int64_t>(next->period_ns, 1);
+  }
+  running_groups_.fetch_sub(1, std::memory_order_acq_rel);
+}
+
+}  // namespace vtp

@@ -1,0 +1,98 @@
+#pragma once
+/// @file
+/// Runs a graph: one thread per group in realtime, or the whole graph in one thread in
+/// lockstep with simulated time (`clock: simulated`), which makes a run reproducible
+/// bit for bit.
+///
+/// Shutdown is graceful: RequestStop() stops the sources, every stage drains what is
+/// queued, then Stop() flushes each stage. A stage that throws stops the graph at once
+/// (no drain); failure() names it.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pipeline/clock.h"
+#include "pipeline/event_count.h"
+#include "pipeline/graph.h"
+
+namespace vtp {
+
+struct RunOptions {
+  double duration_s = 0;        ///< stop the sources after this much graph time; 0: never
+  std::int64_t max_frames = 0;  ///< each source ends after this many frames; 0: no limit
+  bool free_run = false;        ///< sources ignore their period (throughput benchmarks)
+  int batch = 32;               ///< messages a stage handles before the next stage runs
+};
+
+struct StageFailure {
+  std::string stage;
+  std::string message;
+};
+
+class Executor {
+ public:
+  Executor(Graph& graph, RunOptions options);
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  /// Starts every stage (a ConfigError from Start propagates, naming the stage), then
+  /// the threads.
+  void Start();
+  /// Stops the sources; the graph drains and the threads end. Any thread may call it.
+  void RequestStop();
+  /// Waits up to `timeout_ns` for the threads to end; true when they have.
+  bool WaitFor(std::int64_t timeout_ns);
+  /// Waits for the threads, then calls Stop() on every stage. Idempotent.
+  void Join();
+
+  bool finished() const { return running_groups_.load(std::memory_order_acquire) == 0; }
+  std::optional<StageFailure> failure() const;
+  const Clock& clock() const { return *clock_; }
+  /// Graph time since Start.
+  std::int64_t ElapsedNs() const { return clock_->NowNs() - start_ns_; }
+  /// Things the executor changed or could not do (e.g. CPU pinning), for the user.
+  const std::vector<std::string>& notes() const { return notes_; }
+
+ private:
+  struct StageState;
+  struct GroupState;
+
+  void RunGroup(GroupState& group);
+  void RunSimulated();
+  bool StepSource(StageState& s, std::int64_t& next_deadline);
+  bool StepStage(StageState& s);
+  bool Ready(const StageState& s) const;
+  bool GroupHasWork(GroupState& group);
+  void Idle(GroupState& group, std::int64_t next_deadline, int& idle_spins);
+  void Invoke(StageState& s);
+  void MarkDone(StageState& s);
+  void Fail(const Stage& stage, const std::string& message);
+  bool SourceShouldEnd(const StageState& s, std::int64_t now) const;
+
+  Graph& graph_;
+  RunOptions options_;
+  std::unique_ptr<Clock> clock_;
+  SimulatedClock* sim_clock_ = nullptr;
+  std::vector<std::unique_ptr<StageState>> states_;
+  std::vector<std::unique_ptr<GroupState>> groups_;
+  std::vector<std::thread> threads_;
+  std::atomic<bool> stop_sources_{false};
+  std::atomic<bool> aborting_{false};
+  std::atomic<int> running_groups_{0};
+  std::int64_t start_ns_ = 0;
+  std::int64_t duration_ns_ = 0;
+  bool joined_ = false;
+  bool started_ = false;
+  mutable std::mutex failure_mutex_;
+  std::optional<StageFailure> failure_;
+  std::vector<std::string> notes_;
+};
+
+}  // namespace vtp

@@ -1,0 +1,290 @@
+#include "pipeline/graph.h"
+
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace vtp {
+
+namespace {
+
+const PortInfo* FindPort(const KindInfo& kind, std::string_view port) {
+  for (const PortInfo& p : kind.ports) {
+    if (p.name == port) return &p;
+  }
+  return nullptr;
+}
+
+std::string PortList(const KindInfo& kind, bool inputs) {
+  std::string out;
+  for (const PortInfo& p : kind.ports) {
+    if (p.is_input == inputs) out += (out.empty() ? "" : ", ") + p.name;
+  }
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
+std::unique_ptr<Graph> Graph::Load(const std::string& path, const Catalog& catalog,
+                                   const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw GraphError({{path, 0, 0, "", "cannot open the graph file"}});
+  std::stringstream text;
+  text << in.rdbuf();
+  return FromText(text.str(), path, catalog, overrides);
+}
+
+std::unique_ptr<Graph> Graph::FromText(const std::string& text, const std::string& file,
+                                       const Catalog& catalog,
+                                       const std::vector<std::string>& overrides) {
+  std::unique_ptr<Graph> graph(new Graph());
+  std::vector<Diagnostic> diagnostics;
+  graph->config_ = ParseGraphConfig(text, file, diagnostics);
+  ApplyOverrides(graph->config_, overrides, diagnostics);
+  graph->Build(diagnostics, catalog);
+  if (!diagnostics.empty()) throw GraphError(std::move(diagnostics));
+  graph->Connect(diagnostics);
+  graph->Order();
+  return graph;
+}
+
+void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) {
+  const std::string& file = config_.file;
+  std::map<std::string, const KindInfo*> kind_of;
+  for (const StageConfig& s : config_.stages) {
+    const KindInfo* kind = catalog.Find(s.kind);
+    if (kind == nullptr) {
+      if (!s.kind.empty()) {
+        const std::string hint = catalog.Suggest(s.kind);
+        diagnostics.push_back({file, s.kind_position.line, s.kind_position.column, s.name,
+                               "unknown stage kind '" + s.kind + "'" +
+                                   (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                                   "; `vtpipe stages` lists the kinds"});
+      }
+      owned_.push_back(nullptr);
+      continue;
+    }
+    kind_of[s.name] = kind;
+    std::vector<ParamProblem> problems;
+    std::unique_ptr<Stage> stage = kind->make(s.params, problems);
+    for (const ParamProblem& p : problems) {
+      const SourcePosition at = p.position.line ? p.position : s.position;
+      diagnostics.push_back({file, at.line, at.column, s.name, p.message});
+    }
+    if (stage) stage->name_ = s.name;
+    owned_.push_back(std::move(stage));
+  }
+
+  // Connections, checked against the catalog's port lists so that they are checked even
+  // when a stage's parameters were wrong.
+  std::map<std::string, const ConnectionConfig*> input_connected_by;
+  std::set<std::string> latest_inputs;
+  for (ConnectionConfig& c : config_.connections) {
+    bool ok = true;
+    const PortInfo* ports[2] = {nullptr, nullptr};
+    const PortRef* refs[2] = {&c.from, &c.to};
+    for (int side = 0; side < 2; ++side) {
+      const PortRef& ref = *refs[side];
+      const bool want_input = side == 1;
+      auto report = [&](const std::string& message) {
+        diagnostics.push_back({file, ref.position.line, ref.position.column, "", message});
+        ok = false;
+      };
+      if (config_.FindStage(ref.stage) == nullptr) {
+        report("unknown stage '" + ref.stage + "' in '" + ref.ToString() + "'");
+        continue;
+      }
+      auto kind = kind_of.find(ref.stage);
+      if (kind == kind_of.end()) {
+        ok = false;  // unknown kind, reported above
+        continue;
+      }
+      const PortInfo* port = FindPort(*kind->second, ref.port);
+      if (port == nullptr || port->is_input != want_input) {
+        const std::string role = want_input ? "input" : "output";
+        report(std::string(port ? "'" + ref.ToString() + "' is not an " + role
+                                : "unknown port '" + ref.ToString() + "'") +
+               "; " + kind->second->kind + " " + role + "s: " +
+               PortList(*kind->second, want_input));
+        continue;
+      }
+      ports[side] = port;
+    }
+    if (!ok) continue;
+    const PortInfo& from = *ports[0];
+    const PortInfo& to = *ports[1];
+    if (from.type != to.type) {
+      diagnostics.push_back({file, c.position.line, c.position.column, "",
+                             "port types differ: '" + c.from.ToString() + "' emits " +
+                                 from.type + " but '" + c.to.ToString() + "' takes " + to.type});
+      continue;
+    }
+    const std::string key = c.to.ToString();
+    if (auto first = input_connected_by.find(key); first != input_connected_by.end()) {
+      diagnostics.push_back({file, c.position.line, c.position.column, "",
+                             "input '" + key + "' is connected twice (first at line " +
+                                 std::to_string(first->second->position.line) +
+                                 "); fan-in needs one input per producer"});
+      continue;
+    }
+    input_connected_by[key] = &c;
+    if (to.mode == InputMode::kLatest) {
+      latest_inputs.insert(key);
+      if (c.overflow_set && c.overflow == Overflow::kBlock) {
+        diagnostics.push_back({file, c.position.line, c.position.column, "",
+                               "'" + key +
+                                   "' is a latest input, which keeps only the newest "
+                                   "message: overflow must be drop_oldest or drop_newest"});
+      }
+      if (!c.overflow_set) c.overflow = Overflow::kDropOldest;
+    }
+  }
+  for (const StageConfig& s : config_.stages) {
+    auto kind = kind_of.find(s.name);
+    if (kind == kind_of.end()) continue;
+    for (const PortInfo& p : kind->second->ports) {
+      if (p.is_input && !p.optional && !input_connected_by.count(s.name + "." + p.name)) {
+        diagnostics.push_back({file, s.position.line, s.position.column, s.name,
+                               "input '" + p.name + "' (" + p.type +
+                                   ") is not connected, and it is not optional"});
+      }
+    }
+  }
+  CheckCycles(latest_inputs, diagnostics);
+}
+
+void Graph::CheckCycles(const std::set<std::string>& latest_inputs,
+                        std::vector<Diagnostic>& diagnostics) {
+  // Adjacency over queue connections only: a latest input breaks a cycle legally.
+  const std::size_t n = config_.stages.size();
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < n; ++i) index[config_.stages[i].name] = i;
+  std::vector<std::vector<std::size_t>> next(n);
+  for (const ConnectionConfig& c : config_.connections) {
+    auto from = index.find(c.from.stage);
+    auto to = index.find(c.to.stage);
+    if (from == index.end() || to == index.end()) continue;
+    if (!latest_inputs.count(c.to.ToString())) next[from->second].push_back(to->second);
+  }
+  std::vector<int> color(n, 0);  // 0 new, 1 on stack, 2 done
+  std::vector<std::size_t> stack;
+  std::vector<bool> reported(n, false);
+  std::function<void(std::size_t)> visit = [&](std::size_t u) {
+    color[u] = 1;
+    stack.push_back(u);
+    for (std::size_t v : next[u]) {
+      if (color[v] == 1 && !reported[v]) {
+        std::string path;
+        auto start = std::find(stack.begin(), stack.end(), v);
+        for (auto it = start; it != stack.end(); ++it) {
+          path += config_.stages[*it].name + " -> ";
+          reported[*it] = true;
+        }
+        path += config_.stages[v].name;
+        const SourcePosition p = config_.stages[v].position;
+        diagnostics.push_back({config_.file, p.line, p.column, config_.stages[v].name,
+                               "cycle without a latest input: " + path +
+                                   " (a feedback edge must end in a latest input)"});
+      } else if (color[v] == 0) {
+        visit(v);
+      }
+    }
+    stack.pop_back();
+    color[u] = 2;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (color[i] == 0) visit(i);
+  }
+}
+
+void Graph::Connect(std::vector<Diagnostic>&) {
+  for (const ConnectionConfig& c : config_.connections) {
+    Stage* from = FindStage(c.from.stage);
+    Stage* to = FindStage(c.to.stage);
+    OutputPortBase* out = nullptr;
+    InputPortBase* in = nullptr;
+    for (OutputPortBase* o : from->outputs()) {
+      if (o->name() == c.from.port) out = o;
+    }
+    for (InputPortBase* i : to->inputs()) {
+      if (i->name() == c.to.port) in = i;
+    }
+    VTP_CHECK(out != nullptr && in != nullptr && out->type() == in->type());
+    std::unique_ptr<EdgeBase> edge =
+        out->MakeEdge(c.from.ToString() + "->" + c.to.ToString(), c.capacity, c.overflow);
+    edge->producer = from;
+    edge->consumer = to;
+    out->edges_.push_back(edge.get());
+    in->edge_ = edge.get();
+    edges_.push_back(std::move(edge));
+  }
+}
+
+void Graph::Order() {
+  // Kahn's algorithm over queue edges; ties go to file order, so the order (and so a
+  // simulated run) is the same every time.
+  const std::size_t n = owned_.size();
+  std::vector<int> pending(n, 0);
+  auto index_of = [&](const Stage* s) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (owned_[i].get() == s) return i;
+    }
+    VTP_CHECK(false);
+    return n;
+  };
+  for (const auto& s : owned_) {
+    for (const InputPortBase* in : s->inputs()) {
+      if (in->connected() && in->mode() == InputMode::kQueue) ++pending[index_of(s.get())];
+    }
+  }
+  std::vector<bool> placed(n, false);
+  while (order_.size() < n) {
+    std::size_t pick = n;
+    for (std::size_t i = 0; i < n && pick == n; ++i) {
+      if (!placed[i] && pending[i] == 0) pick = i;
+    }
+    VTP_CHECK(pick < n);  // cycles were rejected
+    placed[pick] = true;
+    order_.push_back(owned_[pick].get());
+    for (const OutputPortBase* out : owned_[pick]->outputs()) {
+      for (const EdgeBase* e : out->edges()) {
+        for (const InputPortBase* in : e->consumer->inputs()) {
+          if (in->edge() == e && in->mode() == InputMode::kQueue) --pending[index_of(e->consumer)];
+        }
+      }
+    }
+  }
+  group_of_.assign(n, -1);
+  for (const GroupConfig& g : config_.groups) {
+    StageGroup group{g, {}};
+    for (Stage* s : order_) {
+      if (config_.FindStage(s->name())->group == g.name) group.stages.push_back(s);
+    }
+    if (group.stages.empty()) continue;
+    for (Stage* s : group.stages) group_of_[index_of(s)] = static_cast<int>(groups_.size());
+    groups_.push_back(std::move(group));
+  }
+}
+
+int Graph::GroupOf(const Stage* stage) const {
+  for (std::size_t i = 0; i < owned_.size(); ++i) {
+    if (owned_[i].get() == stage) return group_of_[i];
+  }
+  return -1;
+}
+
+Stage* Graph::FindStage(std::string_view name) const {
+  for (const auto& s : owned_) {
+    if (s && s->name() == name) return s.get();
+  }
+  return nullptr;
+}
+
+void Graph::SetClock(const Clock* clock) {
+  for (const auto& s : owned_) s->clock_ = clock;
+}
+
+}  // namespace vtp

@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// The graph file (DESIGN §4) parsed into a GraphConfig. This layer checks the file's
+/// structure; graph.h checks it against the catalog. Both report every problem at once.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "pipeline/config_error.h"
+#include "pipeline/edge.h"
+#include "pipeline/param_visitors.h"
+
+namespace vtp {
+
+enum class ClockMode { kRealtime, kSimulated };
+enum class WaitStrategy { kSpin, kSpinThenPark, kPark };
+
+std::string_view ClockModeName(ClockMode mode);
+std::string_view WaitStrategyName(WaitStrategy wait);
+
+inline constexpr std::string_view kDefaultGroup = "main";
+
+struct GroupConfig {
+  std::string name;
+  int cpu = -1;  // -1: not pinned
+  WaitStrategy wait = WaitStrategy::kSpinThenPark;
+  SourcePosition position;
+};
+
+struct StageConfig {
+  std::string name;
+  std::string kind;
+  std::string group;  // kDefaultGroup when the file names none
+  YAML::Node params;
+  SourcePosition position;
+  SourcePosition kind_position;
+  SourcePosition group_position;
+};
+
+struct PortRef {
+  std::string stage;
+  std::string port;
+  SourcePosition position;
+  std::string ToString() const { return stage + "." + port; }
+};
+
+struct ConnectionConfig {
+  PortRef from;
+  PortRef to;
+  std::size_t capacity = 64;
+  Overflow overflow = Overflow::kBlock;
+  bool overflow_set = false;  // false: the default for the input's mode applies
+  SourcePosition position;
+};
+
+struct GraphConfig {
+  std::string file;  // as given, for messages
+  std::string name;
+  ClockMode clock = ClockMode::kRealtime;
+  std::vector<GroupConfig> groups;
+  std::vector<StageConfig> stages;
+  std::vector<ConnectionConfig> connections;
+
+  const StageConfig* FindStage(std::string_view name) const;
+  const GroupConfig* FindGroup(std::string_view name) const;
+};
+
+/// Parses graph text; `file` labels messages. Problems are appended to `diagnostics`;
+/// what could be parsed is returned regardless, so later checks still run.
+GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
+                             std::vector<Diagnostic>& diagnostics);
+
+/// Applies `stage.param=value` overrides (the value parsed as YAML) to the parameters.
+void ApplyOverrides(GraphConfig& config, const std::vector<std::string>& overrides,
+                    std::vector<Diagnostic>& diagnostics);
+
+}  // namespace vtp

@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// The visitors that read parameters from YAML and describe them for `vtpipe stages`.
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "pipeline/params.h"
+
+namespace vtp {
+
+/// A position in a graph file, 1-based; line 0 when unknown (a --set override).
+struct SourcePosition {
+  int line = 0;
+  int column = 0;
+};
+
+SourcePosition PositionOf(const YAML::Node& node);
+
+/// A parameter that could not be read or failed validation.
+struct ParamProblem {
+  std::string field;
+  std::string message;
+  SourcePosition position;
+};
+
+/// Formats a value as YAML would spell it.
+template <class T>
+std::string FormatParam(const T& value) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return value ? "true" : "false";
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    return std::string(buffer, result.ptr);
+  } else {
+    return "\"" + value + "\"";
+  }
+}
+
+/// Lists name, type, default, unit and doc of each parameter.
+class ParamDescriber {
+ public:
+  struct Entry {
+    std::string name, type, default_value, unit, doc;
+    bool required = false;
+  };
+  template <class T>
+  void operator()(std::string_view name, T& field, std::string_view doc,
+                  ParamFlag flag = ParamFlag::kOptional) {
+    entries.push_back({std::string(name), std::string(ParamTypeName<T>()), FormatParam(field),
+                       std::string(UnitFromName(name)), std::string(doc),
+                       flag == ParamFlag::kRequired});
+  }
+  std::vector<Entry> entries;
+};
+
+/// Reads parameters from a YAML map, collecting every problem instead of stopping at
+/// the first: missing required values, wrong types, unknown keys.
+class YamlParamReader {
+ public:
+  YamlParamReader(const YAML::Node& node, std::vector<ParamProblem>& problems);
+
+  template <class T>
+  void operator()(std::string_view name, T& field, std::string_view doc,
+                  ParamFlag flag = ParamFlag::kOptional) {
+    known_.emplace_back(name);
+    if (!is_map_) return;
+    const YAML::Node value = node_[std::string(name)];
+    if (!value.IsDefined() || value.IsNull()) {
+      if (flag == ParamFlag::kRequired) {
+        Problem(name, "missing required parameter '" + std::string(name) + "' (" +
+                          std::string(doc) + ")", vtp::PositionOf(node_));
+      }
+      return;
+    }
+    if (!value.IsScalar()) {
+      Problem(name, "parameter '" + std::string(name) + "' expects " + Article<T>() +
+                        ", got a " + (value.IsMap() ? "map" : "sequence"),
+              vtp::PositionOf(value));
+      return;
+    }
+    std::string error;
+    if (!Convert(value.Scalar(), field, error)) {
+      Problem(name, "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got '" +
+                        value.Scalar() + "'" + error,
+              vtp::PositionOf(value));
+    }
+  }
+
+  /// Every key of the map that no parameter claimed is a problem.
+  void ReportUnknownKeys();
+  /// Where `field` is set in the file, or where the map is when it is not.
+  SourcePosition PositionOf(const std::string& field) const;
+
+ private:
+  template <class T>
+  static std::string Article() {
+    if constexpr (std::is_same_v<T, bool>) {
+      return "a bool (true or false)";
+    } else if constexpr (std::is_integral_v<T>) {
+      return "an integer";
+    } else if constexpr (std::is_floating_point_v<T>) {
+      return "a number";
+    } else {
+      return "a string";
+    }
+  }
+
+  static bool Convert(const std::string& text, bool& out, std::string& error);
+  static bool Convert(const std::string& text, std::string& out, std::string& error);
+  static bool Convert(const std::string& text, double& out, std::string& error);
+  template <class T>
+    requires std::is_integral_v<T>
+  static bool Convert(const std::string& text, T& out, std::string& error) {
+    long long v = 0;
+    const char* end = text.data() + text.size();
+    const auto result = std::from_chars(text.data(), end, v);
+    if (result.ec != std::errc() || result.ptr != end) return false;
+    if (v < static_cast<long long>(std::numeric_limits<T>::min()) ||
+        (v > 0 && static_cast<unsigned long long>(v) >
+                      static_cast<unsigned long long>(std::numeric_limits<T>::max()))) {
+      error = " (out of range for this integer)";
+      return false;
+    }
+    out = static_cast<T>(v);
+    return true;
+  }
+
+  void Problem(std::string_view field, std::string message, SourcePosition position);
+
+  YAML::Node node_;
+  bool is_map_ = false;
+  std::vector<ParamProblem>& problems_;
+  std::vector<std::string> known_;
+};
+
+}  // namespace vtp

@@ -1,0 +1,246 @@
+#pragma once
+/// @file
+/// Single-producer/single-consumer lock-free ring, the edge of every graph.
+///
+/// Capacity is a power of two. The producer's index and the consumer's index live on
+/// separate 128-byte blocks (two cache lines: adjacent-line prefetch would otherwise
+/// couple them), and each side keeps a cached copy of the other's index so that the
+/// common case touches no shared line at all. Elements are constructed in place on push
+/// and destroyed on pop, so non-trivially-copyable payloads are fine; nothing allocates
+/// after construction.
+///
+/// Eviction mode (for the `drop_oldest` overflow policy) lets the producer remove the
+/// oldest element when the ring is full. Then both sides may advance the tail, so each
+/// slot carries a claim flag: whoever removes element t first claims slot t and checks
+/// the tail is still t. The plain mode pays nothing for it.
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <new>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "pipeline/check.h"
+
+namespace vtp {
+
+inline constexpr std::size_t kIndexBlockBytes = 128;
+
+/// True for 1, 2, 4, 8, ...
+constexpr bool IsPowerOfTwo(std::size_t n) { return n != 0 && (n & (n - 1)) == 0; }
+
+/// Whether the producer may evict the oldest element of a full ring.
+enum class Eviction { kForbidden, kAllowed };
+
+template <class T>
+class SpscRing {
+ public:
+  /// @throws std::invalid_argument unless `capacity` is a power of two >= 1.
+  explicit SpscRing(std::size_t capacity, Eviction eviction = Eviction::kForbidden)
+      : mask_(CheckedCapacity(capacity) - 1),
+        slots_(new Slot[capacity]),
+        claims_(eviction == Eviction::kAllowed ? new std::atomic<std::uint8_t>[capacity]
+                                               : nullptr) {
+    if (claims_) {
+      for (std::size_t i = 0; i < capacity; ++i) claims_[i].store(0, std::memory_order_relaxed);
+    }
+  }
+  SpscRing(const SpscRing&) = delete;
+  SpscRing& operator=(const SpscRing&) = delete;
+  ~SpscRing() {
+    const std::size_t head = producer_.head.load(std::memory_order_acquire);
+    for (std::size_t t = consumer_.tail.load(std::memory_order_acquire); t != head; ++t) {
+      Destroy(t);
+    }
+  }
+
+  std::size_t capacity() const { return mask_ + 1; }
+
+  /// Elements in the ring as seen from either side; exact only when both are quiet.
+  std::size_t SizeApprox() const {
+    const std::size_t tail = consumer_.tail.load(std::memory_order_acquire);
+    const std::size_t head = producer_.head.load(std::memory_order_acquire);
+    return head - tail;
+  }
+
+  // ---- producer side -----------------------------------------------------------------
+
+  /// Constructs an element in place; false (and nothing constructed) when full.
+  template <class... Args>
+  bool TryEmplace(Args&&... args) {
+    const std::size_t head = producer_.head.load(std::memory_order_relaxed);
+    if (!HasRoomAt(head)) return false;
+    ::new (Address(head)) T(std::forward<Args>(args)...);
+    producer_.head.store(head + 1, std::memory_order_release);
+    return true;
+  }
+  bool TryPush(T&& value) { return TryEmplace(std::move(value)); }
+  bool TryPush(const T& value) { return TryEmplace(value); }
+
+  /// Moves as many of `items` as fit, in order; returns how many were pushed.
+  std::size_t TryPushBatch(std::span<T> items) {
+    const std::size_t head = producer_.head.load(std::memory_order_relaxed);
+    std::size_t room = capacity() - (head - producer_.cached_tail);
+    if (room < items.size()) {
+      producer_.cached_tail = consumer_.tail.load(std::memory_order_acquire);
+      room = capacity() - (head - producer_.cached_tail);
+    }
+    const std::size_t n = room < items.size() ? room : items.size();
+    for (std::size_t i = 0; i < n; ++i) ::new (Address(head + i)) T(std::move(items[i]));
+    if (n) producer_.head.store(head + n, std::memory_order_release);
+    return n;
+  }
+
+  /// Eviction mode only: pushes, first removing the oldest element if the ring is full.
+  /// Returns true when an element was evicted.
+  bool PushEvictingOldest(T&& value) {
+    VTP_CHECK(claims_ != nullptr);
+    const std::size_t head = producer_.head.load(std::memory_order_relaxed);
+    bool evicted = false;
+    while (!HasRoomAt(head)) {
+      if (RemoveOldest(/*out=*/nullptr)) {
+        evicted = true;
+        break;
+      }
+    }
+    ::new (Address(head)) T(std::move(value));
+    producer_.head.store(head + 1, std::memory_order_release);
+    return evicted;
+  }
+
+  // ---- consumer side -----------------------------------------------------------------
+
+  /// Moves the oldest element into `out`; false when empty.
+  bool TryPop(T& out) {
+    if (claims_) return RemoveOldest(&out);
+    const std::size_t tail = consumer_.tail.load(std::memory_order_relaxed);
+    if (!HasDataAt(tail)) return false;
+    out = std::move(*Address(tail));
+    Destroy(tail);
+    consumer_.tail.store(tail + 1, std::memory_order_release);
+    return true;
+  }
+
+  /// Moves up to out.size() elements into `out`, oldest first; returns how many.
+  std::size_t TryPopBatch(std::span<T> out) {
+    if (claims_) {
+      std::size_t n = 0;
+      while (n < out.size() && RemoveOldest(&out[n])) ++n;
+      return n;
+    }
+    const std::size_t tail = consumer_.tail.load(std::memory_order_relaxed);
+    std::size_t available = consumer_.cached_head - tail;
+    if (available < out.size()) {
+      consumer_.cached_head = producer_.head.load(std::memory_order_acquire);
+      available = consumer_.cached_head - tail;
+    }
+    const std::size_t n = available < out.size() ? available : out.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i] = std::move(*Address(tail + i));
+      Destroy(tail + i);
+    }
+    if (n) consumer_.tail.store(tail + n, std::memory_order_release);
+    return n;
+  }
+
+  /// The oldest element without removing it, or nullptr. Plain mode only: in eviction
+  /// mode the producer could remove it under the caller.
+  T* Front() {
+    VTP_CHECK(claims_ == nullptr);
+    const std::size_t tail = consumer_.tail.load(std::memory_order_relaxed);
+    return HasDataAt(tail) ? Address(tail) : nullptr;
+  }
+
+  /// Removes the element Front() returned. Plain mode only.
+  void PopFront() {
+    const std::size_t tail = consumer_.tail.load(std::memory_order_relaxed);
+    VTP_CHECK(HasDataAt(tail));
+    Destroy(tail);
+    consumer_.tail.store(tail + 1, std::memory_order_release);
+  }
+
+  /// True when the consumer would find an element (consumer side).
+  bool HasData() {
+    if (claims_) {
+      return consumer_.tail.load(std::memory_order_acquire) !=
+             producer_.head.load(std::memory_order_acquire);
+    }
+    return HasDataAt(consumer_.tail.load(std::memory_order_relaxed));
+  }
+
+  /// True when the producer could push now (producer side).
+  bool HasRoom() { return HasRoomAt(producer_.head.load(std::memory_order_relaxed)); }
+
+ private:
+  struct Slot {
+    alignas(T) std::byte bytes[sizeof(T)];
+  };
+
+  static std::size_t CheckedCapacity(std::size_t capacity) {
+    if (!IsPowerOfTwo(capacity)) {
+      throw std::invalid_argument("SpscRing capacity must be a power of two, got " +
+                                  std::to_string(capacity));
+    }
+    return capacity;
+  }
+
+  T* Address(std::size_t index) {
+    return std::launder(reinterpret_cast<T*>(slots_[index & mask_].bytes));
+  }
+  void Destroy(std::size_t index) { Address(index)->~T(); }
+
+  bool HasRoomAt(std::size_t head) {
+    if (head - producer_.cached_tail <= mask_) return true;
+    producer_.cached_tail = consumer_.tail.load(std::memory_order_acquire);
+    return head - producer_.cached_tail <= mask_;
+  }
+  bool HasDataAt(std::size_t tail) {
+    if (consumer_.cached_head != tail) return true;
+    consumer_.cached_head = producer_.head.load(std::memory_order_acquire);
+    return consumer_.cached_head != tail;
+  }
+
+  /// Eviction mode: removes the oldest element (moving it to *out when out is set).
+  /// Called by the consumer (to pop) or by the producer (to evict). Returns false when
+  /// the ring was empty, or, for the producer, when the consumer freed room meanwhile.
+  bool RemoveOldest(T* out) {
+    for (;;) {
+      const std::size_t tail = consumer_.tail.load(std::memory_order_acquire);
+      const std::size_t head = producer_.head.load(std::memory_order_acquire);
+      if (tail == head) return false;
+      if (out == nullptr && head - tail <= mask_) return false;  // room appeared
+      std::atomic<std::uint8_t>& claim = claims_[tail & mask_];
+      if (claim.exchange(1, std::memory_order_acquire) != 0) continue;  // other side has it
+      if (consumer_.tail.load(std::memory_order_acquire) != tail) {
+        claim.store(0, std::memory_order_release);
+        continue;
+      }
+      if (out) *out = std::move(*Address(tail));
+      Destroy(tail);
+      consumer_.tail.store(tail + 1, std::memory_order_release);
+      claim.store(0, std::memory_order_release);
+      return true;
+    }
+  }
+
+  struct alignas(kIndexBlockBytes) ProducerBlock {
+    std::atomic<std::size_t> head{0};
+    std::size_t cached_tail = 0;
+  };
+  struct alignas(kIndexBlockBytes) ConsumerBlock {
+    std::atomic<std::size_t> tail{0};
+    std::size_t cached_head = 0;
+  };
+
+  const std::size_t mask_;
+  const std::unique_ptr<Slot[]> slots_;
+  const std::unique_ptr<std::atomic<std::uint8_t>[]> claims_;
+  ProducerBlock producer_;
+  ConsumerBlock consumer_;
+};
+
+}  // namespace vtp

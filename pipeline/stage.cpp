@@ -1,0 +1,29 @@
+#include "pipeline/stage.h"
+
+namespace vtp {
+
+InputPortBase::InputPortBase(Stage& owner, std::string_view name, std::type_index type,
+                             std::string_view type_name, InputMode mode, bool optional)
+    : PortBase(owner, name, type, type_name), mode_(mode), optional_(optional) {
+  owner.inputs_.push_back(this);
+}
+
+OutputPortBase::OutputPortBase(Stage& owner, std::string_view name, std::type_index type,
+                               std::string_view type_name)
+    : PortBase(owner, name, type, type_name) {
+  owner.outputs_.push_back(this);
+}
+
+std::string_view OverflowName(Overflow overflow) {
+  switch (overflow) {
+    case Overflow::kBlock:
+      return "block";
+    case Overflow::kDropOldest:
+      return "drop_oldest";
+    case Overflow::kDropNewest:
+      return "drop_newest";
+  }
+  return "?";
+}
+
+}  // namespace vtp

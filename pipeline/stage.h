@@ -1,0 +1,214 @@
+#pragma once
+/// @file
+/// The stage API: a stage owns typed ports and a Process() that the executor calls.
+///
+/// A stage is triggered when one of its `queue` inputs has a message; in Process it
+/// reads one message from each triggering input (Read), samples its `latest` inputs
+/// (Latest) and emits on its outputs (Emit). A source has no trigger: the executor calls
+/// it at each deadline of its period (or as fast as it can when the period is 0).
+/// Payload types name themselves with `static constexpr std::string_view kTypeName`,
+/// which is how the loader compares port types.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <typeindex>
+#include <vector>
+
+#include "pipeline/check.h"
+#include "pipeline/clock.h"
+#include "pipeline/edge.h"
+#include "pipeline/message.h"
+#include "pipeline/metrics.h"
+
+namespace vtp {
+
+template <class T>
+concept Payload = requires {
+  { T::kTypeName } -> std::convertible_to<std::string_view>;
+};
+
+/// How an input consumes its edge.
+enum class InputMode {
+  kQueue,   ///< every message is processed, in order; a message triggers the stage
+  kLatest,  ///< sample-and-hold: read the newest when another input triggers
+};
+
+class Stage;
+
+class PortBase {
+ public:
+  PortBase(Stage& owner, std::string_view name, std::type_index type, std::string_view type_name)
+      : owner_(owner), name_(name), type_(type), type_name_(type_name) {}
+  virtual ~PortBase() = default;
+  PortBase(const PortBase&) = delete;
+  PortBase& operator=(const PortBase&) = delete;
+
+  Stage& owner() const { return owner_; }
+  const std::string& name() const { return name_; }
+  std::type_index type() const { return type_; }
+  std::string_view type_name() const { return type_name_; }
+
+ private:
+  Stage& owner_;
+  std::string name_;
+  std::type_index type_;
+  std::string_view type_name_;
+};
+
+class InputPortBase : public PortBase {
+ public:
+  InputPortBase(Stage& owner, std::string_view name, std::type_index type,
+                std::string_view type_name, InputMode mode, bool optional);
+  InputMode mode() const { return mode_; }
+  bool optional() const { return optional_; }
+  bool connected() const { return edge_ != nullptr; }
+  EdgeBase* edge() const { return edge_; }
+  /// A queue input with a message waiting.
+  bool HasData() const { return edge_ != nullptr && edge_->HasData(); }
+
+ protected:
+  friend class Graph;
+  EdgeBase* edge_ = nullptr;
+
+ private:
+  InputMode mode_;
+  bool optional_;
+};
+
+class OutputPortBase : public PortBase {
+ public:
+  OutputPortBase(Stage& owner, std::string_view name, std::type_index type,
+                 std::string_view type_name);
+  /// Makes an edge of this port's type; the graph owns it and attaches both ends.
+  virtual std::unique_ptr<EdgeBase> MakeEdge(std::string name, std::size_t capacity,
+                                             Overflow overflow) = 0;
+  const std::vector<EdgeBase*>& edges() const { return edges_; }
+
+ protected:
+  friend class Graph;
+  std::vector<EdgeBase*> edges_;
+};
+
+/// Base of every stage. Not copyable; constructed by the catalog from its parameters.
+class Stage {
+ public:
+  Stage() = default;
+  virtual ~Stage() = default;
+  Stage(const Stage&) = delete;
+  Stage& operator=(const Stage&) = delete;
+
+  /// The catalog name of this stage's type.
+  virtual std::string_view kind() const = 0;
+  /// Before any thread starts: open files, allocate. May throw ConfigError.
+  virtual void Start() {}
+  /// One step: read triggering inputs, emit outputs. Must not allocate once warm.
+  virtual void Process() = 0;
+  /// After the graph has drained: flush sinks, close files.
+  virtual void Stop() {}
+
+  /// Sources: nanoseconds between deadlines, 0 to free-run. Non-sources return -1.
+  virtual std::int64_t period_ns() const { return -1; }
+  bool is_source() const { return period_ns() >= 0; }
+  /// A source that reached the end of its data calls Finish(); the graph then drains.
+  void Finish() { end_of_stream_.store(true, std::memory_order_release); }
+  bool end_of_stream() const { return end_of_stream_.load(std::memory_order_acquire); }
+
+  const std::string& name() const { return name_; }
+  const std::vector<InputPortBase*>& inputs() const { return inputs_; }
+  const std::vector<OutputPortBase*>& outputs() const { return outputs_; }
+  const Clock& clock() const { return *clock_; }
+  std::int64_t NowNs() const { return clock_->NowNs(); }
+  StageMetrics& metrics() { return metrics_; }
+  const StageMetrics& metrics() const { return metrics_; }
+
+  /// Counts malformed runtime data (a NaN taxel, a wrong-size frame) that was skipped.
+  void CountBadInput() { metrics_.bad_inputs.Add(); }
+
+  /// origin_ns of the last message read, for sink latency.
+  std::int64_t last_read_origin_ns() const { return last_read_origin_ns_; }
+
+ private:
+  friend class PortBase;
+  friend class InputPortBase;
+  friend class OutputPortBase;
+  template <Payload T>
+  friend class InputPort;
+  friend class Graph;
+
+  std::string name_;
+  const Clock* clock_ = nullptr;
+  std::vector<InputPortBase*> inputs_;
+  std::vector<OutputPortBase*> outputs_;
+  StageMetrics metrics_;
+  std::atomic<bool> end_of_stream_{false};
+  std::int64_t last_read_origin_ns_ = -1;
+};
+
+/// A typed input. `queue` inputs Read() every message; `latest` inputs give the newest.
+template <Payload T>
+class InputPort final : public InputPortBase {
+ public:
+  InputPort(Stage& owner, std::string_view name, InputMode mode = InputMode::kQueue,
+            bool optional = false)
+      : InputPortBase(owner, name, typeid(T), T::kTypeName, mode, optional) {}
+
+  /// Moves the oldest waiting message into `out`; false when there is none.
+  bool Read(Message<T>& out) {
+    if (edge_ == nullptr || !typed().Pop(out)) return false;
+    const std::int64_t now = owner().NowNs();
+    typed().metrics().latency_ns.Record(now - out.origin_ns);
+    owner().last_read_origin_ns_ = out.origin_ns;
+    return true;
+  }
+
+  /// The newest message received so far (held across calls), or nullptr if none yet.
+  const Message<T>* Latest() {
+    if (edge_ != nullptr) {
+      bool got = false;
+      while (typed().Pop(scratch_)) got = true;
+      if (got) held_ = std::move(scratch_);
+    }
+    return held_ ? &*held_ : nullptr;
+  }
+
+ private:
+  Edge<T>& typed() { return static_cast<Edge<T>&>(*edge_); }
+  Message<T> scratch_;
+  std::optional<Message<T>> held_;
+};
+
+/// A typed output: Emit() sends one message to every connected input.
+template <Payload T>
+class OutputPort final : public OutputPortBase {
+ public:
+  OutputPort(Stage& owner, std::string_view name)
+      : OutputPortBase(owner, name, typeid(T), T::kTypeName) {}
+
+  /// Stamps, numbers and sends `payload`; origin_ns is the sensor time it derives from.
+  void Emit(const T& payload, std::int64_t origin_ns) {
+    Message<T> message{payload, seq_++, owner().NowNs(), origin_ns};
+    Send(std::move(message));
+  }
+  void Emit(T&& payload, std::int64_t origin_ns) {
+    Message<T> message{std::move(payload), seq_++, owner().NowNs(), origin_ns};
+    Send(std::move(message));
+  }
+
+  std::unique_ptr<EdgeBase> MakeEdge(std::string name, std::size_t capacity,
+                                     Overflow overflow) override {
+    return std::make_unique<Edge<T>>(std::move(name), capacity, overflow);
+  }
+
+ private:
+  void Send(Message<T>&& message) {
+    owner().metrics().latency_ns.Record(message.stamp_ns - message.origin_ns);
+    const std::size_t n = edges_.size();
+    for (std::size_t i = 0; i + 1 < n; ++i) static_cast<Edge<T>*>(edges_[i])->Push(message);
+    if (n) static_cast<Edge<T>*>(edges_[n - 1])->Push(std::move(message));
+  }
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace vtp

@@ -1,0 +1,162 @@
+#include "pipeline/stats_report.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace vtp {
+
+namespace {
+
+std::string FormatNs(std::uint64_t ns) {
+  char buffer[32];
+  if (ns < 10'000) {
+    std::snprintf(buffer, sizeof buffer, "%lluns", static_cast<unsigned long long>(ns));
+  } else if (ns < 10'000'000) {
+    std::snprintf(buffer, sizeof buffer, "%.1fus", static_cast<double>(ns) / 1e3);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.1fms", static_cast<double>(ns) / 1e6);
+  }
+  return buffer;
+}
+
+void AppendSummary(std::ostringstream& out, const char* key, const LatencySummary& s) {
+  out << JsonString(key) << ":{\"count\":" << s.count << ",\"mean_ns\":" << s.mean_ns
+      << ",\"p50_ns\":" << s.p50_ns << ",\"p99_ns\":" << s.p99_ns << ",\"p999_ns\":" << s.p999_ns
+      << ",\"max_ns\":" << s.max_ns << "}";
+}
+
+double Rate(std::uint64_t now, std::uint64_t before, std::int64_t interval_ns) {
+  return interval_ns > 0 ? static_cast<double>(now - before) * 1e9 / static_cast<double>(interval_ns)
+                         : 0.0;
+}
+
+}  // namespace
+
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+          out += buffer;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+StatsReporter::StatsReporter(const Graph& graph)
+    : graph_(graph),
+      previous_processed_(graph.stages().size(), 0),
+      previous_popped_(graph.edges().size(), 0) {}
+
+std::string StatsReporter::Table(std::int64_t elapsed_ns) {
+  const std::int64_t interval = elapsed_ns - previous_ns_;
+  previous_ns_ = elapsed_ns;
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-22s %10s %9s %9s %9s %9s %9s %6s %6s\n", "stage", "msgs",
+                "rate_hz", "proc_p50", "proc_p99", "lat_p50", "lat_p99", "late", "bad");
+  out << line;
+  const auto& stages = graph_.stages();
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const StageMetrics& m = stages[i]->metrics();
+    const std::uint64_t n = m.processed.Get();
+    const LatencySummary proc = m.process_ns.Summarize();
+    const LatencySummary lat = m.latency_ns.Summarize();
+    std::snprintf(line, sizeof line, "%-22.22s %10llu %9.1f %9s %9s %9s %9s %6llu %6llu\n",
+                  stages[i]->name().c_str(), static_cast<unsigned long long>(n),
+                  Rate(n, previous_processed_[i], interval), FormatNs(proc.p50_ns).c_str(),
+                  FormatNs(proc.p99_ns).c_str(), FormatNs(lat.p50_ns).c_str(),
+                  FormatNs(lat.p99_ns).c_str(),
+                  static_cast<unsigned long long>(m.late_frames.Get()),
+                  static_cast<unsigned long long>(m.bad_inputs.Get()));
+    out << line;
+    previous_processed_[i] = n;
+  }
+  std::snprintf(line, sizeof line, "%-40s %11s %9s %7s %7s %9s %9s %9s\n", "edge", "overflow",
+                "rate_hz", "depth", "hwm", "dropped", "lat_p50", "lat_p99");
+  out << line;
+  const auto& edges = graph_.edges();
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const EdgeMetrics& m = edges[i]->metrics();
+    const std::uint64_t popped = m.popped.Get();
+    const LatencySummary lat = m.latency_ns.Summarize();
+    std::snprintf(line, sizeof line, "%-40.40s %11s %9.1f %7zu %7llu %9llu %9s %9s\n",
+                  edges[i]->name().c_str(), std::string(OverflowName(edges[i]->overflow())).c_str(),
+                  Rate(popped, previous_popped_[i], interval), edges[i]->SizeApprox(),
+                  static_cast<unsigned long long>(m.depth_high_water.Get()),
+                  static_cast<unsigned long long>(m.dropped_oldest.Get() + m.dropped_newest.Get()),
+                  FormatNs(lat.p50_ns).c_str(), FormatNs(lat.p99_ns).c_str());
+    out << line;
+    previous_popped_[i] = popped;
+  }
+  return out.str();
+}
+
+std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& failure_stage,
+                                const std::string& failure_message) const {
+  std::ostringstream out;
+  const double seconds = static_cast<double>(elapsed_ns) / 1e9;
+  out << "{\"graph\":" << JsonString(graph_.name())
+      << ",\"clock\":" << JsonString(std::string(ClockModeName(graph_.clock_mode())))
+      << ",\"elapsed_s\":" << seconds << ",\"failure\":";
+  if (failure_stage.empty()) {
+    out << "null";
+  } else {
+    out << "{\"stage\":" << JsonString(failure_stage)
+        << ",\"message\":" << JsonString(failure_message) << "}";
+  }
+  out << ",\"stages\":[";
+  bool first = true;
+  for (const Stage* s : graph_.stages()) {
+    const StageMetrics& m = s->metrics();
+    out << (first ? "" : ",") << "{\"name\":" << JsonString(s->name())
+        << ",\"kind\":" << JsonString(std::string(s->kind()))
+        << ",\"processed\":" << m.processed.Get()
+        << ",\"rate_hz\":" << (seconds > 0 ? static_cast<double>(m.processed.Get()) / seconds : 0)
+        << ",\"bad_inputs\":" << m.bad_inputs.Get() << ",\"late_frames\":" << m.late_frames.Get()
+        << ",";
+    AppendSummary(out, "process_ns", m.process_ns.Summarize());
+    out << ",";
+    AppendSummary(out, "latency_ns", m.latency_ns.Summarize());
+    out << "}";
+    first = false;
+  }
+  out << "],\"edges\":[";
+  first = true;
+  for (const auto& e : graph_.edges()) {
+    const EdgeMetrics& m = e->metrics();
+    out << (first ? "" : ",") << "{\"name\":" << JsonString(e->name())
+        << ",\"overflow\":" << JsonString(std::string(OverflowName(e->overflow())))
+        << ",\"capacity\":" << e->capacity() << ",\"pushed\":" << m.pushed.Get()
+        << ",\"popped\":" << m.popped.Get()
+        << ",\"rate_hz\":" << (seconds > 0 ? static_cast<double>(m.popped.Get()) / seconds : 0)
+        << ",\"depth_high_water\":" << m.depth_high_water.Get()
+        << ",\"dropped_oldest\":" << m.dropped_oldest.Get()
+        << ",\"dropped_newest\":" << m.dropped_newest.Get() << ",";
+    AppendSummary(out, "latency_ns", m.latency_ns.Summarize());
+    out << "}";
+    first = false;
+  }
+  out << "]}\n";
+  return out.str();
+}
+
+}  // namespace vtp

@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// The metrics of a running graph as a table (the live view of `vtpipe run`) or as
+/// JSON (`--stats-json`).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pipeline/graph.h"
+
+namespace vtp {
+
+class StatsReporter {
+ public:
+  explicit StatsReporter(const Graph& graph);
+
+  /// A fixed-width table of every stage and edge. Rates are over the time since the
+  /// previous call (the whole run on the first).
+  std::string Table(std::int64_t elapsed_ns);
+
+  /// The whole run's metrics as one JSON document.
+  std::string Json(std::int64_t elapsed_ns, const std::string& failure_stage = "",
+                   const std::string& failure_message = "") const;
+
+ private:
+  const Graph& graph_;
+  std::int64_t previous_ns_ = 0;
+  std::vector<std::uint64_t> previous_processed_;
+  std::vector<std::uint64_t> previous_popped_;
+};
+
+/// A JSON string literal for `text`.
+std::string JsonString(const std::string& text);
+
+}  // namespace vtp
