@@ -1,0 +1,535 @@
+/// @file
+/// vtp::SpscRing against its peers: boost::lockfree::spsc_queue and a mutex +
+/// condition_variable bounded queue. Two-thread throughput (8-byte and 1 KiB items)
+/// and ping-pong round-trip latency; after the runs, a table of ratios.
+///
+/// The lock-free queues busy-wait with a pause instruction (the intended setting is one
+/// core per side). Every wait has a deadline, so a broken queue fails the benchmark
+/// with an error instead of hanging it; after long unsuccessful spins the waiter also
+/// yields, so an oversubscribed machine still makes progress.
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include <benchmark/benchmark.h>
+#include <boost/lockfree/spsc_queue.hpp>
+
+#include "pipeline/ring_buffer.h"
+
+namespace vtp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kQueueCapacity = 1024;
+constexpr std::int64_t kItems8PerIteration = std::int64_t{1} << 20;
+constexpr std::int64_t kItems1KiBPerIteration = std::int64_t{1} << 17;
+constexpr int kRoundTripsPerIteration = 1 << 12;
+constexpr std::size_t kMaxLatencySamples = std::size_t{1} << 20;
+// Generous: an iteration takes milliseconds; only a broken queue gets near this.
+constexpr std::chrono::seconds kWaitDeadline{20};
+
+struct Item8 {
+  std::uint64_t seq = 0;
+};
+static_assert(sizeof(Item8) == 8);
+
+struct Item1KiB {
+  std::uint64_t seq = 0;
+  std::array<std::byte, 1016> payload{};
+};
+static_assert(sizeof(Item1KiB) == 1024);
+
+inline void CpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield" ::: "memory");
+#endif
+}
+
+/// Busy-wait step with a deadline and an abort flag, checked every 1024 spins.
+class Spinner {
+ public:
+  Spinner(Clock::time_point deadline, const std::atomic<bool>& abort)
+      : deadline_(deadline), abort_(abort) {}
+
+  /// Pauses once; false when the wait must give up.
+  bool Spin() {
+    CpuRelax();
+    if ((++spins_ & 1023) != 0) return true;
+    if (abort_.load(std::memory_order_relaxed) || Clock::now() > deadline_) return false;
+    // Past ~1 ms of spinning the other side is probably not running (oversubscribed
+    // machine): from then on give the core away now and then.
+    if (spins_ >= (1 << 14)) std::this_thread::yield();
+    return true;
+  }
+
+ private:
+  const Clock::time_point deadline_;
+  const std::atomic<bool>& abort_;
+  std::uint64_t spins_ = 0;
+};
+
+// ---- the three queues behind one interface ------------------------------------------
+// Push/Pop wait (spin or block) until done; false when the deadline passed or `abort`
+// was raised. Wake() releases a blocked waiter so that it can observe `abort`.
+
+template <class T>
+class VtpQueue {
+ public:
+  static constexpr const char* kName = "vtp";
+
+  bool Push(const T& item, Clock::time_point deadline, const std::atomic<bool>& abort) {
+    if (ring_.TryPush(item)) return true;
+    Spinner spinner(deadline, abort);
+    while (!ring_.TryPush(item)) {
+      if (!spinner.Spin()) return false;
+    }
+    return true;
+  }
+  bool Pop(T& item, Clock::time_point deadline, const std::atomic<bool>& abort) {
+    if (ring_.TryPop(item)) return true;
+    Spinner spinner(deadline, abort);
+    while (!ring_.TryPop(item)) {
+      if (!spinner.Spin()) return false;
+    }
+    return true;
+  }
+  void Wake() {}
+
+ private:
+  SpscRing<T> ring_{kQueueCapacity};
+};
+
+template <class T>
+class BoostQueue {
+ public:
+  static constexpr const char* kName = "boost";
+
+  bool Push(const T& item, Clock::time_point deadline, const std::atomic<bool>& abort) {
+    if (queue_.push(item)) return true;
+    Spinner spinner(deadline, abort);
+    while (!queue_.push(item)) {
+      if (!spinner.Spin()) return false;
+    }
+    return true;
+  }
+  bool Pop(T& item, Clock::time_point deadline, const std::atomic<bool>& abort) {
+    if (queue_.pop(item)) return true;
+    Spinner spinner(deadline, abort);
+    while (!queue_.pop(item)) {
+      if (!spinner.Spin()) return false;
+    }
+    return true;
+  }
+  void Wake() {}
+
+ private:
+  // Compile-time capacity: holds exactly kQueueCapacity elements, like SpscRing.
+  boost::lockfree::spsc_queue<T, boost::lockfree::capacity<kQueueCapacity>> queue_;
+};
+
+/// The textbook bounded blocking queue: a fixed ring under one mutex, one condition
+/// variable per direction, notifying only when the other side is (or may be) asleep.
+template <class T>
+class MutexQueue {
+ public:
+  static constexpr const char* kName = "mutex";
+
+  MutexQueue() : slots_(kQueueCapacity) {}
+
+  bool Push(const T& item, Clock::time_point deadline, const std::atomic<bool>& abort) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (size_ == slots_.size()) {
+      if (!WaitStep(not_full_, lock, deadline, abort, &producers_waiting_)) return false;
+    }
+    slots_[(head_ + size_) % slots_.size()] = item;
+    ++size_;
+    const bool wake = consumers_waiting_ != 0;
+    lock.unlock();
+    if (wake) not_empty_.notify_one();
+    return true;
+  }
+  bool Pop(T& item, Clock::time_point deadline, const std::atomic<bool>& abort) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (size_ == 0) {
+      if (!WaitStep(not_empty_, lock, deadline, abort, &consumers_waiting_)) return false;
+    }
+    item = slots_[head_];
+    head_ = (head_ + 1) % slots_.size();
+    --size_;
+    const bool wake = producers_waiting_ != 0;
+    lock.unlock();
+    if (wake) not_full_.notify_one();
+    return true;
+  }
+  void Wake() {
+    { std::lock_guard<std::mutex> lock(mutex_); }
+    not_empty_.notify_all();
+    not_full_.notify_all();
+  }
+
+ private:
+  // One bounded sleep; false when the caller must give up.
+  static bool WaitStep(std::condition_variable& cv, std::unique_lock<std::mutex>& lock,
+                       Clock::time_point deadline, const std::atomic<bool>& abort,
+                       int* waiting) {
+    if (abort.load(std::memory_order_relaxed) || Clock::now() > deadline) return false;
+    ++*waiting;
+    // Short slices so that `abort` is noticed even without Wake().
+    cv.wait_for(lock, std::chrono::milliseconds(10));
+    --*waiting;
+    return true;
+  }
+
+  std::mutex mutex_;
+  std::condition_variable not_empty_;
+  std::condition_variable not_full_;
+  std::vector<T> slots_;
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
+  int producers_waiting_ = 0;
+  int consumers_waiting_ = 0;
+};
+
+// ---- throughput ----------------------------------------------------------------------
+
+/// What the benchmark thread and its partner thread share, away from either's stack.
+struct alignas(kIndexBlockBytes) SharedState {
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> consumed{0};  // published once per iteration's worth
+  std::atomic<std::uint64_t> out_of_order{0};
+  std::atomic<std::uint64_t> checksum{0};
+};
+
+template <class Item>
+Item MakeItem() {
+  Item item{};
+  if constexpr (sizeof(Item) > sizeof(std::uint64_t)) {
+    for (std::size_t i = 0; i < item.payload.size(); ++i) {
+      item.payload[i] = static_cast<std::byte>(i * 31 + 7);
+    }
+  }
+  return item;
+}
+
+/// The benchmark thread produces `items_per_iteration` items per iteration into the
+/// queue; a consumer thread (started once per run) pops and checks the sequence. An
+/// iteration ends when the consumer has taken its last item.
+template <template <class> class Queue, class Item>
+void BM_Throughput(benchmark::State& state, std::int64_t items_per_iteration) {
+  auto queue = std::make_unique<Queue<Item>>();
+  const auto per_iteration = static_cast<std::uint64_t>(items_per_iteration);
+  // The consumer touches nothing on this thread's stack (the producer writes its item
+  // there for every push): it gets copies and a block of its own.
+  auto shared = std::make_unique<SharedState>();
+  std::thread consumer([queue = queue.get(), shared = shared.get(), per_iteration] {
+    std::atomic<bool>& stop = shared->stop;
+    std::atomic<std::uint64_t>& consumed = shared->consumed;
+    std::atomic<std::uint64_t>& out_of_order = shared->out_of_order;
+    std::atomic<std::uint64_t>& checksum = shared->checksum;
+    Item item{};
+    std::uint64_t count = 0;
+    std::uint64_t bad = 0;
+    std::uint64_t sum = 0;
+    std::uint64_t until_publish = per_iteration;
+    const Clock::time_point never = Clock::time_point::max();
+    while (queue->Pop(item, never, stop)) {
+      if (item.seq != count) ++bad;
+      if constexpr (sizeof(Item) > sizeof(std::uint64_t)) {
+        sum += static_cast<std::uint64_t>(item.payload[count & 511]);
+      }
+      ++count;
+      if (--until_publish == 0) {
+        consumed.store(count, std::memory_order_release);
+        until_publish = per_iteration;
+      }
+    }
+    out_of_order.store(bad, std::memory_order_relaxed);
+    checksum.store(sum, std::memory_order_relaxed);
+  });
+  std::atomic<bool>& stop = shared->stop;
+  std::atomic<std::uint64_t>& consumed = shared->consumed;
+
+  Item item = MakeItem<Item>();
+  std::uint64_t seq = 0;
+  bool failed = false;
+  for (auto _ : state) {
+    const Clock::time_point deadline = Clock::now() + kWaitDeadline;
+    for (std::uint64_t i = 0; i < per_iteration; ++i) {
+      item.seq = seq++;
+      if (!queue->Push(item, deadline, stop)) {
+        failed = true;
+        break;
+      }
+    }
+    Spinner spinner(deadline, stop);
+    while (!failed && consumed.load(std::memory_order_acquire) < seq) {
+      if (!spinner.Spin()) failed = true;
+    }
+    if (failed) {
+      state.SkipWithError("timed out waiting for the queue (broken queue?)");
+      break;
+    }
+  }
+  stop.store(true, std::memory_order_release);
+  queue->Wake();
+  consumer.join();
+  const std::uint64_t sum = shared->checksum.load();
+  benchmark::DoNotOptimize(sum);
+
+  if (!failed && shared->out_of_order.load() != 0) {
+    state.SkipWithError("items arrived out of order");
+  }
+  state.SetItemsProcessed(state.iterations() * items_per_iteration);
+  state.SetBytesProcessed(state.iterations() * items_per_iteration *
+                          static_cast<std::int64_t>(sizeof(Item)));
+}
+
+// ---- round-trip latency --------------------------------------------------------------
+
+/// Ping-pong: the benchmark thread sends a sequence number through one queue, an echo
+/// thread sends it back through another. One steady_clock read per round trip.
+template <template <class> class Queue>
+void BM_RoundTrip(benchmark::State& state) {
+  auto to_echo = std::make_unique<Queue<Item8>>();
+  auto from_echo = std::make_unique<Queue<Item8>>();
+  auto shared = std::make_unique<SharedState>();
+  std::thread echo([to_echo = to_echo.get(), from_echo = from_echo.get(),
+                    &stop = shared->stop] {
+    Item8 item;
+    const Clock::time_point never = Clock::time_point::max();
+    while (to_echo->Pop(item, never, stop)) {
+      if (!from_echo->Push(item, never, stop)) break;
+    }
+  });
+
+  std::atomic<bool>& stop = shared->stop;
+  std::vector<std::int64_t> samples(kMaxLatencySamples);  // preallocated
+  std::size_t sample_count = 0;
+  std::int64_t total_round_trips = 0;
+  std::int64_t total_ns = 0;
+  std::uint64_t seq = 0;
+  bool failed = false;
+  bool mismatch = false;
+  for (auto _ : state) {
+    const Clock::time_point deadline = Clock::now() + kWaitDeadline;
+    Clock::time_point previous = Clock::now();
+    for (int r = 0; r < kRoundTripsPerIteration; ++r) {
+      Item8 ping{seq};
+      Item8 pong;
+      if (!to_echo->Push(ping, deadline, stop) || !from_echo->Pop(pong, deadline, stop)) {
+        failed = true;
+        break;
+      }
+      const Clock::time_point now = Clock::now();
+      const std::int64_t ns =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(now - previous).count();
+      previous = now;
+      if (pong.seq != seq) mismatch = true;
+      ++seq;
+      total_ns += ns;
+      ++total_round_trips;
+      if (sample_count < samples.size()) samples[sample_count++] = ns;
+    }
+    if (failed) {
+      state.SkipWithError("timed out waiting for the echo (broken queue?)");
+      break;
+    }
+  }
+  stop.store(true, std::memory_order_release);
+  to_echo->Wake();
+  from_echo->Wake();
+  echo.join();
+
+  if (!failed && mismatch) state.SkipWithError("echo returned the wrong sequence number");
+  state.SetItemsProcessed(total_round_trips);
+  if (sample_count != 0) {
+    const auto end = samples.begin() + static_cast<std::ptrdiff_t>(sample_count);
+    auto percentile = [&](double p) {
+      const auto k = static_cast<std::ptrdiff_t>(p * static_cast<double>(sample_count - 1));
+      std::nth_element(samples.begin(), samples.begin() + k, end);
+      return static_cast<double>(samples[static_cast<std::size_t>(k)]);
+    };
+    state.counters["rt_ns"] =
+        static_cast<double>(total_ns) / static_cast<double>(total_round_trips);
+    state.counters["p50_ns"] = percentile(0.50);
+    state.counters["p99_ns"] = percentile(0.99);
+  }
+}
+
+// ---- reporting -----------------------------------------------------------------------
+
+/// Console output as usual, plus a copy of every run for the ratio table. With
+/// --benchmark_repetitions the table uses the median, otherwise the single run.
+class CapturingReporter : public benchmark::ConsoleReporter {
+ public:
+  explicit CapturingReporter(OutputOptions options) : ConsoleReporter(options) {}
+
+  void ReportRuns(const std::vector<Run>& reports) override {
+    for (const Run& run : reports) {
+      const std::string& name = run.run_name.function_name;
+      if (run.run_type == Run::RT_Iteration) {
+        runs_[name] = run;
+      } else if (run.aggregate_name == "median") {
+        medians_[name] = run;
+      }
+    }
+    ConsoleReporter::ReportRuns(reports);
+  }
+
+  /// The named counter of the named benchmark; 0 when missing or failed.
+  double Counter(const std::string& name, const std::string& counter) const {
+    const Run* run = nullptr;
+    if (const auto median = medians_.find(name); median != medians_.end()) {
+      run = &median->second;
+    } else if (const auto single = runs_.find(name); single != runs_.end()) {
+      run = &single->second;
+    }
+    if (run == nullptr || run->error_occurred) return 0.0;
+    const auto value = run->counters.find(counter);
+    return value == run->counters.end() ? 0.0 : static_cast<double>(value->second);
+  }
+
+ private:
+  std::map<std::string, Run> runs_;
+  std::map<std::string, Run> medians_;
+};
+
+/// Colour only on a terminal and unless --benchmark_color=false (the library applies
+/// that flag to its own default reporter only).
+benchmark::ConsoleReporter::OutputOptions ConsoleOptions(int argc, char** argv) {
+  bool color = isatty(fileno(stdout)) != 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--benchmark_color=false" || arg == "--benchmark_color=no") color = false;
+  }
+  return color ? benchmark::ConsoleReporter::OO_ColorTabular
+               : benchmark::ConsoleReporter::OO_Tabular;
+}
+
+std::string ThroughputName(const char* size, const char* queue) {
+  return std::string("Throughput/") + size + "/" + queue;
+}
+std::string RoundTripName(const char* queue) { return std::string("RoundTrip/") + queue; }
+
+template <template <class> class Queue, class Item>
+void RegisterThroughput(const char* size, std::int64_t items_per_iteration) {
+  benchmark::RegisterBenchmark(ThroughputName(size, Queue<Item>::kName).c_str(),
+                               &BM_Throughput<Queue, Item>, items_per_iteration)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+}
+
+template <template <class> class Queue>
+void RegisterRoundTrip() {
+  benchmark::RegisterBenchmark(RoundTripName(Queue<Item8>::kName).c_str(),
+                               &BM_RoundTrip<Queue>)
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
+}
+
+/// Registered by metric, so that the peers of each measurement print side by side.
+void RegisterAll() {
+  RegisterThroughput<VtpQueue, Item8>("8B", kItems8PerIteration);
+  RegisterThroughput<BoostQueue, Item8>("8B", kItems8PerIteration);
+  RegisterThroughput<MutexQueue, Item8>("8B", kItems8PerIteration);
+  RegisterThroughput<VtpQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
+  RegisterThroughput<BoostQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
+  RegisterThroughput<MutexQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
+  RegisterRoundTrip<VtpQueue>();
+  RegisterRoundTrip<BoostQueue>();
+  RegisterRoundTrip<MutexQueue>();
+}
+
+double Ratio(double numerator, double denominator) {
+  return denominator > 0.0 ? numerator / denominator : 0.0;
+}
+
+void PrintRatioTable(const CapturingReporter& reporter) {
+  const char* kPeers[] = {"boost", "mutex"};
+  std::printf("\nvtp::SpscRing vs peers (capacity %zu; > 1 means vtp is better)\n",
+              kQueueCapacity);
+  std::printf("%-28s %12s %12s\n", "metric", "vtp/boost", "vtp/mutex");
+  for (const char* size : {"8B", "1KiB"}) {
+    const double vtp = reporter.Counter(ThroughputName(size, "vtp"), "items_per_second");
+    std::printf("%-28s", (std::string("throughput ") + size + " (items/s)").c_str());
+    for (const char* peer : kPeers) {
+      std::printf(" %12.2f",
+                  Ratio(vtp, reporter.Counter(ThroughputName(size, peer), "items_per_second")));
+    }
+    std::printf("\n");
+  }
+  for (const char* counter : {"rt_ns", "p50_ns", "p99_ns"}) {
+    // Latency: peer time over vtp time, so that > 1 still means vtp is better.
+    const double vtp = reporter.Counter(RoundTripName("vtp"), counter);
+    std::printf("%-28s", (std::string("round trip ") + counter + " (peer/vtp)").c_str());
+    for (const char* peer : kPeers) {
+      std::printf(" %12.2f", Ratio(reporter.Counter(RoundTripName(peer), counter), vtp));
+    }
+    std::printf("\n");
+  }
+  std::printf("\n%-28s %12s %12s %12s\n", "absolute", "vtp", "boost", "mutex");
+  for (const char* size : {"8B", "1KiB"}) {
+    std::printf("%-28s", (std::string("throughput ") + size + " (Mitems/s)").c_str());
+    for (const char* queue : {"vtp", "boost", "mutex"}) {
+      std::printf(" %12.2f",
+                  reporter.Counter(ThroughputName(size, queue), "items_per_second") / 1e6);
+    }
+    std::printf("\n");
+  }
+  for (const char* counter : {"rt_ns", "p50_ns", "p99_ns"}) {
+    std::printf("%-28s", (std::string("round trip ") + counter).c_str());
+    for (const char* queue : {"vtp", "boost", "mutex"}) {
+      std::printf(" %12.0f", reporter.Counter(RoundTripName(queue), counter));
+    }
+    std::printf("\n");
+  }
+  std::printf("(0.00 marks a benchmark that was filtered out or failed)\n");
+}
+
+/// Spinning benchmarks need both sides on a core: on a busy machine the lock-free
+/// numbers collapse (a waiter spins while its partner is descheduled). Say so up front.
+void WarnIfBusy() {
+  double load[1] = {0.0};
+  const unsigned cpus = std::thread::hardware_concurrency();
+  if (getloadavg(load, 1) == 1 && cpus != 0 && load[0] > 0.5 * cpus) {
+    std::fprintf(stderr,
+                 "warning: 1-minute load average %.2f on %u CPUs; the two benchmark threads "
+                 "will compete for cores and the spinning queues will look much slower\n",
+                 load[0], cpus);
+  }
+}
+
+}  // namespace
+}  // namespace vtp
+
+int main(int argc, char** argv) {
+  vtp::RegisterAll();
+  // Before Initialize, which removes the flags it recognizes from argv.
+  vtp::CapturingReporter reporter(vtp::ConsoleOptions(argc, argv));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  vtp::WarnIfBusy();
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  vtp::PrintRatioTable(reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -58,10 +58,12 @@ class EdgeBase {
   Stage* consumer = nullptr;
 
  protected:
-  void AfterPush(std::size_t depth) {
+  template <class Ring>
+  void AfterPush(Ring& ring) {
     metrics_.pushed.Add();
-    metrics_.depth_high_water.RaiseTo(depth);
-    if (consumer_wake_) consumer_wake_->NotifyIfWaiting();
+    metrics_.depth_high_water.RaiseTo(ring.SizeIfAbove(metrics_.depth_high_water.Get()));
+    // Within one group the consumer runs on this thread: nobody to wake.
+    if (!same_group_ && consumer_wake_) consumer_wake_->NotifyIfWaiting();
   }
   void AfterPop() {
     metrics_.popped.Add();
@@ -130,7 +132,7 @@ class Edge final : public EdgeBase {
         break;
       }
     }
-    AfterPush(ring_.SizeApprox());
+    AfterPush(ring_);
   }
 
   /// Consumer side.

@@ -16,8 +16,8 @@ namespace vtp {
 namespace {
 
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
-constexpr int kSpinsBeforePark = 4000;           // ~20-100 us of pause instructions
-constexpr std::int64_t kSpinWindowNs = 60'000;   // spin, not park, this close to a deadline
+constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
+constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;  // re-check at least this often
 
 inline void CpuRelax() {
@@ -197,9 +197,11 @@ void Executor::Fail(const Stage& stage, const std::string& message) {
   for (auto& g : groups_) g->wake.NotifyAll();
 }
 
-void Executor::Invoke(StageState& s) {
+void Executor::Invoke(StageState& s, std::int64_t steady_start_ns) {
+  // Three clock reads per message in all: here, after Process, and the stamp in Emit.
   Stage& stage = *s.stage;
-  const std::int64_t t0 = SteadyNowNs();
+  const std::int64_t t0 = steady_start_ns >= 0 ? steady_start_ns : SteadyNowNs();
+  stage.set_process_start_ns(sim_clock_ ? sim_clock_->NowNs() : t0);
   try {
     stage.Process();
   } catch (const std::exception& e) {
@@ -212,7 +214,7 @@ void Executor::Invoke(StageState& s) {
   m.processed.Add();
   m.process_ns.Record(t1 - t0);
   if (stage.outputs().empty() && stage.last_read_origin_ns() >= 0) {
-    m.latency_ns.Record(clock_->NowNs() - stage.last_read_origin_ns());
+    m.latency_ns.Record((sim_clock_ ? sim_clock_->NowNs() : t1) - stage.last_read_origin_ns());
   }
 }
 
@@ -246,7 +248,7 @@ bool Executor::StepSource(StageState& s, std::int64_t& next_deadline) {
     return false;
   }
   if (!Ready(s)) return false;
-  Invoke(s);
+  Invoke(s, sim_clock_ ? -1 : now);
   ++s.emitted;
   if (paced) {
     s.next_deadline_ns += s.period_ns;
@@ -270,7 +272,7 @@ bool Executor::StepStage(StageState& s) {
     return false;
   };
   while (n < options_.batch && has_data() && Ready(s)) {
-    Invoke(s);
+    Invoke(s, -1);
     ++n;
     if (aborting_.load(std::memory_order_relaxed)) return true;
   }
@@ -309,15 +311,16 @@ bool Executor::GroupHasWork(GroupState& group) {
   return false;
 }
 
-void Executor::Idle(GroupState& group, std::int64_t next_deadline, int& idle_spins) {
-  const std::int64_t now = clock_->NowNs();
-  const std::int64_t until_deadline = next_deadline == kNever ? kNever : next_deadline - now;
+void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t& idle_since_ns) {
   if (group.wait == WaitStrategy::kSpin) {
     CpuRelax();
     return;
   }
+  const std::int64_t now = clock_->NowNs();
+  if (idle_since_ns < 0) idle_since_ns = now;
+  const std::int64_t until_deadline = next_deadline == kNever ? kNever : next_deadline - now;
   if (group.wait == WaitStrategy::kSpinThenPark &&
-      (++idle_spins < kSpinsBeforePark || until_deadline < kSpinWindowNs)) {
+      (now - idle_since_ns < kSpinBeforeParkNs || until_deadline < kSpinWindowNs)) {
     CpuRelax();
     return;
   }
@@ -331,12 +334,12 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, int& idle_spi
       std::min(kMaxParkNs, until_deadline == kNever ? kMaxParkNs
                                                     : until_deadline - kSpinWindowNs / 2);
   group.wake.Wait(key, std::max<std::int64_t>(timeout, 1000));
-  idle_spins = 0;
+  idle_since_ns = -1;
 }
 
 void Executor::RunGroup(GroupState& group) {
   prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // park timeouts need µs precision
-  int idle_spins = 0;
+  std::int64_t idle_since_ns = -1;
   while (!aborting_.load(std::memory_order_acquire)) {
     bool progress = false;
     bool all_done = true;
@@ -348,10 +351,10 @@ void Executor::RunGroup(GroupState& group) {
     }
     if (all_done) break;
     if (progress) {
-      idle_spins = 0;
+      idle_since_ns = -1;
       continue;
     }
-    Idle(group, next_deadline, idle_spins);
+    Idle(group, next_deadline, idle_since_ns);
   }
   running_groups_.fetch_sub(1, std::memory_order_acq_rel);
 }
@@ -391,7 +394,7 @@ void Executor::RunSimulated() {
                          "(simulated clock): raise its capacity or use a latest input");
       break;
     }
-    Invoke(*next);
+    Invoke(*next, -1);
     ++next->emitted;
     next->next_deadline_ns += std::max<std::int64_t>(next->period_ns, 1);
   }

@@ -70,8 +70,9 @@ class Executor {
   bool StepStage(StageState& s);
   bool Ready(const StageState& s) const;
   bool GroupHasWork(GroupState& group);
-  void Idle(GroupState& group, std::int64_t next_deadline, int& idle_spins);
-  void Invoke(StageState& s);
+  void Idle(GroupState& group, std::int64_t next_deadline, std::int64_t& idle_since_ns);
+  /// Runs one Process call, timed; `steady_start_ns` is a clock reading just taken, or -1.
+  void Invoke(StageState& s, std::int64_t steady_start_ns);
   void MarkDone(StageState& s);
   void Fail(const Stage& stage, const std::string& message);
   bool SourceShouldEnd(const StageState& s, std::int64_t now) const;

@@ -71,10 +71,19 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
     std::vector<ParamProblem> problems;
     std::unique_ptr<Stage> stage = kind->make(s.params, problems);
     for (const ParamProblem& p : problems) {
+      // A problem with a value set by --set is reported against that argument.
+      const std::string* override_arg = nullptr;
+      for (const std::string& o : s.overrides) {
+        if (!p.field.empty() && o.starts_with(s.name + "." + p.field + "=")) override_arg = &o;
+      }
+      if (override_arg) {
+        diagnostics.push_back({"--set " + *override_arg, 0, 0, s.name, p.message});
+        continue;
+      }
       const SourcePosition at = p.position.line ? p.position : s.position;
       diagnostics.push_back({file, at.line, at.column, s.name, p.message});
     }
-    if (stage) stage->name_ = s.name;
+    if (stage) stage->set_name(s.name);
     owned_.push_back(std::move(stage));
   }
 
@@ -90,7 +99,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       const PortRef& ref = *refs[side];
       const bool want_input = side == 1;
       auto report = [&](const std::string& message) {
-        diagnostics.push_back({file, ref.position.line, ref.position.column, "", message});
+        diagnostics.push_back({file, ref.position.line, ref.position.column, ref.stage, message});
         ok = false;
       };
       if (config_.FindStage(ref.stage) == nullptr) {
@@ -113,18 +122,24 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       }
       ports[side] = port;
     }
-    if (!ok) continue;
+    const std::string key = c.to.ToString();
+    // A connection already reported as wrong still counts as connecting its input, so
+    // the input is not also reported as unconnected.
+    if (!ok) {
+      if (ports[1] != nullptr) input_connected_by.emplace(key, &c);
+      continue;
+    }
     const PortInfo& from = *ports[0];
     const PortInfo& to = *ports[1];
     if (from.type != to.type) {
-      diagnostics.push_back({file, c.position.line, c.position.column, "",
+      input_connected_by.emplace(key, &c);
+      diagnostics.push_back({file, c.position.line, c.position.column, c.to.stage,
                              "port types differ: '" + c.from.ToString() + "' emits " +
                                  from.type + " but '" + c.to.ToString() + "' takes " + to.type});
       continue;
     }
-    const std::string key = c.to.ToString();
     if (auto first = input_connected_by.find(key); first != input_connected_by.end()) {
-      diagnostics.push_back({file, c.position.line, c.position.column, "",
+      diagnostics.push_back({file, c.position.line, c.position.column, c.to.stage,
                              "input '" + key + "' is connected twice (first at line " +
                                  std::to_string(first->second->position.line) +
                                  "); fan-in needs one input per producer"});
@@ -134,7 +149,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
     if (to.mode == InputMode::kLatest) {
       latest_inputs.insert(key);
       if (c.overflow_set && c.overflow == Overflow::kBlock) {
-        diagnostics.push_back({file, c.position.line, c.position.column, "",
+        diagnostics.push_back({file, c.position.line, c.position.column, c.to.stage,
                                "'" + key +
                                    "' is a latest input, which keeps only the newest "
                                    "message: overflow must be drop_oldest or drop_newest"});
@@ -212,14 +227,8 @@ void Graph::Connect(std::vector<Diagnostic>&) {
     for (InputPortBase* i : to->inputs()) {
       if (i->name() == c.to.port) in = i;
     }
-    VTP_CHECK(out != nullptr && in != nullptr && out->type() == in->type());
-    std::unique_ptr<EdgeBase> edge =
-        out->MakeEdge(c.from.ToString() + "->" + c.to.ToString(), c.capacity, c.overflow);
-    edge->producer = from;
-    edge->consumer = to;
-    out->edges_.push_back(edge.get());
-    in->edge_ = edge.get();
-    edges_.push_back(std::move(edge));
+    VTP_CHECK(out != nullptr && in != nullptr);
+    edges_.push_back(ConnectPorts(*out, *in, c.capacity, c.overflow));
   }
 }
 
@@ -284,7 +293,7 @@ Stage* Graph::FindStage(std::string_view name) const {
 }
 
 void Graph::SetClock(const Clock* clock) {
-  for (const auto& s : owned_) s->clock_ = clock;
+  for (const auto& s : owned_) s->set_clock(clock);
 }
 
 }  // namespace vtp

@@ -211,7 +211,6 @@ void ParseConnections(const YAML::Node& node, GraphConfig& config, Reporter& rep
           !IsPowerOfTwo(static_cast<std::size_t>(v))) {
         report.At(cap, "capacity must be a power of two from 2 to 16777216, got '" +
                            (cap.IsScalar() ? cap.Scalar() : std::string("?")) + "'");
-        ok = false;
       } else {
         c.capacity = static_cast<std::size_t>(v);
       }
@@ -229,7 +228,7 @@ void ParseConnections(const YAML::Node& node, GraphConfig& config, Reporter& rep
       } else {
         report.At(overflow, "unknown overflow policy '" + o +
                                 "' (allowed: block, drop_oldest, drop_newest)");
-        ok = false;
+        c.overflow_set = false;
       }
     }
     if (ok) config.connections.push_back(std::move(c));
@@ -318,12 +317,17 @@ void ApplyOverrides(GraphConfig& config, const std::vector<std::string>& overrid
       fail("value is not YAML: " + e.msg);
       continue;
     }
+    if (!value.IsDefined() || value.IsNull()) {
+      fail("missing value: expected --set stage.param=value");
+      continue;
+    }
     if (!it->params.IsDefined() || it->params.IsNull()) it->params = YAML::Node(YAML::NodeType::Map);
     if (!it->params.IsMap()) {
       fail("stage '" + stage + "' params are not a map");
       continue;
     }
     it->params[param] = value;
+    it->overrides.push_back(o);
   }
 }
 

@@ -36,6 +36,7 @@ struct StageConfig {
   std::string kind;
   std::string group;  // kDefaultGroup when the file names none
   YAML::Node params;
+  std::vector<std::string> overrides;  // the --set arguments that changed params, in order
   SourcePosition position;
   SourcePosition kind_position;
   SourcePosition group_position;

@@ -71,12 +71,16 @@ struct StageMetrics {
 };
 
 /// What the runtime counts for each edge.
+/// The producer's counters and the consumer's sit on separate cache lines, so the two
+/// threads of a cross-group edge do not contend for them.
 struct EdgeMetrics {
-  Counter pushed;
-  Counter popped;
+  // Written by the producer.
+  alignas(128) Counter pushed;
   Counter dropped_oldest;
   Counter dropped_newest;
   Counter depth_high_water;
+  // Written by the consumer.
+  alignas(128) Counter popped;
   LatencyHistogram latency_ns;  // origin_ns → popped by the consumer
 };
 

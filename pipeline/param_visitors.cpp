@@ -13,7 +13,10 @@ SourcePosition PositionOf(const YAML::Node& node) {
 
 YamlParamReader::YamlParamReader(const YAML::Node& node, std::vector<ParamProblem>& problems)
     : node_(node), problems_(problems) {
-  if (!node.IsDefined() || node.IsNull()) return;
+  if (!node.IsDefined() || node.IsNull()) {
+    absent_ = true;
+    return;
+  }
   if (node.IsMap()) {
     is_map_ = true;
   } else {

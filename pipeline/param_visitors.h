@@ -72,13 +72,18 @@ class YamlParamReader {
   void operator()(std::string_view name, T& field, std::string_view doc,
                   ParamFlag flag = ParamFlag::kOptional) {
     known_.emplace_back(name);
-    if (!is_map_) return;
-    const YAML::Node value = node_[std::string(name)];
-    if (!value.IsDefined() || value.IsNull()) {
-      if (flag == ParamFlag::kRequired) {
+    const bool present = is_map_ && node_[std::string(name)].IsDefined();
+    if (!present) {
+      if (flag == ParamFlag::kRequired && (is_map_ || absent_)) {
         Problem(name, "missing required parameter '" + std::string(name) + "' (" +
                           std::string(doc) + ")", vtp::PositionOf(node_));
       }
+      return;
+    }
+    const YAML::Node value = node_[std::string(name)];
+    if (value.IsNull()) {
+      Problem(name, "parameter '" + std::string(name) + "' has no value (expects " +
+                        Article<T>() + ")", vtp::PositionOf(value));
       return;
     }
     if (!value.IsScalar()) {
@@ -121,8 +126,10 @@ class YamlParamReader {
     requires std::is_integral_v<T>
   static bool Convert(const std::string& text, T& out, std::string& error) {
     long long v = 0;
+    const char* begin = text.data();
     const char* end = text.data() + text.size();
-    const auto result = std::from_chars(text.data(), end, v);
+    if (begin != end && *begin == '+') ++begin;
+    const auto result = std::from_chars(begin, end, v);
     if (result.ec != std::errc() || result.ptr != end) return false;
     if (v < static_cast<long long>(std::numeric_limits<T>::min()) ||
         (v > 0 && static_cast<unsigned long long>(v) >
@@ -138,6 +145,7 @@ class YamlParamReader {
 
   YAML::Node node_;
   bool is_map_ = false;
+  bool absent_ = false;  // no params at all (missing, or `params:` with nothing)
   std::vector<ParamProblem>& problems_;
   std::vector<std::string> known_;
 };

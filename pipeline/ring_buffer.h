@@ -69,6 +69,16 @@ class SpscRing {
 
   // ---- producer side -----------------------------------------------------------------
 
+  /// Producer side: the exact size when it may exceed `floor`, else some value <= floor.
+  /// The consumer's index is read only when the cached one cannot rule that out, so
+  /// tracking a high-water mark costs a shared read about once per `floor` pushes.
+  std::size_t SizeIfAbove(std::size_t floor) {
+    const std::size_t head = producer_.head.load(std::memory_order_relaxed);
+    if (head - producer_.cached_tail <= floor) return head - producer_.cached_tail;
+    producer_.cached_tail = consumer_.tail.load(std::memory_order_acquire);
+    return head - producer_.cached_tail;
+  }
+
   /// Constructs an element in place; false (and nothing constructed) when full.
   template <class... Args>
   bool TryEmplace(Args&&... args) {

@@ -10,6 +10,7 @@
 /// which is how the loader compares port types.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -36,6 +37,14 @@ enum class InputMode {
 };
 
 class Stage;
+class InputPortBase;
+class OutputPortBase;
+
+/// Makes the edge "stage.out->stage.in" between two ports of the same type and attaches
+/// both ends; the caller owns it. Checks (abort) that the types match and that the
+/// input is free: the graph loader has reported those cases as errors already.
+std::unique_ptr<EdgeBase> ConnectPorts(OutputPortBase& out, InputPortBase& in,
+                                       std::size_t capacity, Overflow overflow);
 
 class PortBase {
  public:
@@ -69,7 +78,8 @@ class InputPortBase : public PortBase {
   bool HasData() const { return edge_ != nullptr && edge_->HasData(); }
 
  protected:
-  friend class Graph;
+  friend std::unique_ptr<EdgeBase> ConnectPorts(OutputPortBase&, InputPortBase&, std::size_t,
+                                                Overflow);
   EdgeBase* edge_ = nullptr;
 
  private:
@@ -87,7 +97,8 @@ class OutputPortBase : public PortBase {
   const std::vector<EdgeBase*>& edges() const { return edges_; }
 
  protected:
-  friend class Graph;
+  friend std::unique_ptr<EdgeBase> ConnectPorts(OutputPortBase&, InputPortBase&, std::size_t,
+                                                Overflow);
   std::vector<EdgeBase*> edges_;
 };
 
@@ -129,13 +140,21 @@ class Stage {
   /// origin_ns of the last message read, for sink latency.
   std::int64_t last_read_origin_ns() const { return last_read_origin_ns_; }
 
+  /// Graph time at which the executor began the current Process call, or -1 outside
+  /// the executor (a test harness). Inputs use it to time arrivals without a clock read.
+  std::int64_t process_start_ns() const { return process_start_ns_; }
+  void set_process_start_ns(std::int64_t t) { process_start_ns_ = t; }
+
+  /// Set by the graph (or a test harness) before Start.
+  void set_name(std::string name) { name_ = std::move(name); }
+  void set_clock(const Clock* clock) { clock_ = clock; }
+
  private:
   friend class PortBase;
   friend class InputPortBase;
   friend class OutputPortBase;
   template <Payload T>
   friend class InputPort;
-  friend class Graph;
 
   std::string name_;
   const Clock* clock_ = nullptr;
@@ -144,6 +163,7 @@ class Stage {
   StageMetrics metrics_;
   std::atomic<bool> end_of_stream_{false};
   std::int64_t last_read_origin_ns_ = -1;
+  std::int64_t process_start_ns_ = -1;
 };
 
 /// A typed input. `queue` inputs Read() every message; `latest` inputs give the newest.
@@ -157,7 +177,8 @@ class InputPort final : public InputPortBase {
   /// Moves the oldest waiting message into `out`; false when there is none.
   bool Read(Message<T>& out) {
     if (edge_ == nullptr || !typed().Pop(out)) return false;
-    const std::int64_t now = owner().NowNs();
+    const std::int64_t started = owner().process_start_ns();
+    const std::int64_t now = started >= 0 ? started : owner().NowNs();
     typed().metrics().latency_ns.Record(now - out.origin_ns);
     owner().last_read_origin_ns_ = out.origin_ns;
     return true;

@@ -62,7 +62,7 @@ std::string JsonString(const std::string& text) {
 }
 
 StatsReporter::StatsReporter(const Graph& graph)
-    : graph_(graph),
+    : graph_(&graph),
       previous_processed_(graph.stages().size(), 0),
       previous_popped_(graph.edges().size(), 0) {}
 
@@ -74,7 +74,7 @@ std::string StatsReporter::Table(std::int64_t elapsed_ns) {
   std::snprintf(line, sizeof line, "%-22s %10s %9s %9s %9s %9s %9s %6s %6s\n", "stage", "msgs",
                 "rate_hz", "proc_p50", "proc_p99", "lat_p50", "lat_p99", "late", "bad");
   out << line;
-  const auto& stages = graph_.stages();
+  const auto& stages = graph_->stages();
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const StageMetrics& m = stages[i]->metrics();
     const std::uint64_t n = m.processed.Get();
@@ -93,7 +93,7 @@ std::string StatsReporter::Table(std::int64_t elapsed_ns) {
   std::snprintf(line, sizeof line, "%-40s %11s %9s %7s %7s %9s %9s %9s\n", "edge", "overflow",
                 "rate_hz", "depth", "hwm", "dropped", "lat_p50", "lat_p99");
   out << line;
-  const auto& edges = graph_.edges();
+  const auto& edges = graph_->edges();
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const EdgeMetrics& m = edges[i]->metrics();
     const std::uint64_t popped = m.popped.Get();
@@ -114,8 +114,8 @@ std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& fail
                                 const std::string& failure_message) const {
   std::ostringstream out;
   const double seconds = static_cast<double>(elapsed_ns) / 1e9;
-  out << "{\"graph\":" << JsonString(graph_.name())
-      << ",\"clock\":" << JsonString(std::string(ClockModeName(graph_.clock_mode())))
+  out << "{\"graph\":" << JsonString(graph_->name())
+      << ",\"clock\":" << JsonString(std::string(ClockModeName(graph_->clock_mode())))
       << ",\"elapsed_s\":" << seconds << ",\"failure\":";
   if (failure_stage.empty()) {
     out << "null";
@@ -125,7 +125,7 @@ std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& fail
   }
   out << ",\"stages\":[";
   bool first = true;
-  for (const Stage* s : graph_.stages()) {
+  for (const Stage* s : graph_->stages()) {
     const StageMetrics& m = s->metrics();
     out << (first ? "" : ",") << "{\"name\":" << JsonString(s->name())
         << ",\"kind\":" << JsonString(std::string(s->kind()))
@@ -141,7 +141,7 @@ std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& fail
   }
   out << "],\"edges\":[";
   first = true;
-  for (const auto& e : graph_.edges()) {
+  for (const auto& e : graph_->edges()) {
     const EdgeMetrics& m = e->metrics();
     out << (first ? "" : ",") << "{\"name\":" << JsonString(e->name())
         << ",\"overflow\":" << JsonString(std::string(OverflowName(e->overflow())))

@@ -24,7 +24,7 @@ class StatsReporter {
                    const std::string& failure_message = "") const;
 
  private:
-  const Graph& graph_;
+  const Graph* graph_;
   std::int64_t previous_ns_ = 0;
   std::vector<std::uint64_t> previous_processed_;
   std::vector<std::uint64_t> previous_popped_;

@@ -1,2 +1,12 @@
 add_subdirectory(pipeline)
 add_subdirectory(stages)
+add_subdirectory(schemas)
+
+# The installed package works for another application (not under sanitizers: the
+# example is built without them).
+if(NOT VTP_SANITIZE)
+  add_test(NAME install_find_package
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_find_package PROPERTIES LABELS install TIMEOUT 300)
+endif()

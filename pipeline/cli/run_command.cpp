@@ -96,6 +96,7 @@ int Run(const RunArgs& args) {
   }
   executor.Join();
   const std::int64_t elapsed = executor.ElapsedNs();
+  reporter = StatsReporter(*graph);  // the final table: rates over the whole run
   show(elapsed);
   const std::optional<StageFailure> failure = executor.failure();
   if (!args.stats_json.empty()) {

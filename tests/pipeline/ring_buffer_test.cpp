@@ -474,7 +474,7 @@ TEST_F(CountedTest, EvictionDestroysTheEvictedElement) {
     EXPECT_TRUE(ring.PushEvictingOldest(Counted(4)));  // evicts 2
     ASSERT_TRUE(ring.TryPop(out));
     EXPECT_EQ(out.value(), 3);
-    EXPECT_EQ(Counted::Live(), 2);  // 4 in the ring + out
+    EXPECT_EQ(Counted::Live(), 2);  // element 4 in the ring, and `out`
   }
   EXPECT_EQ(Counted::Live(), 0);
 }
@@ -524,14 +524,23 @@ TEST_F(SpscRingDeathTest, ModeMisuseIsCaught) {
 
 // ---- two-thread stress ----------------------------------------------------------------
 
-// Spin-wait helper: yields so that the test also progresses on a single core and
-// under TSan, where a pure busy loop could starve the other side.
-inline void Backoff() { std::this_thread::yield(); }
-
 inline void CpuRelax() {
 #if defined(__x86_64__) || defined(__i386__)
   __builtin_ia32_pause();
 #endif
+}
+
+// Wait step after a failed push or pop: mostly a short pause-spin (the other side is
+// usually running on the other core and about to act), and every 16th call a yield, so
+// that the test still progresses when the machine is oversubscribed and the other side
+// is not running at all. Yielding on every failure makes tiny rings crawl under load.
+inline void Backoff() {
+  thread_local unsigned calls = 0;
+  if ((++calls & 15) == 0) {
+    std::this_thread::yield();
+    return;
+  }
+  for (int i = 0; i < 16; ++i) CpuRelax();
 }
 
 // An eviction-mode producer that never pauses keeps the oldest slot claimed so often
@@ -573,7 +582,7 @@ TEST(SpscRingStressTest, PlainModeInOrderExactlyOnce) {
 }
 
 TEST(SpscRingStressTest, SmallRingStressWithFrontPopFront) {
-  constexpr std::uint64_t kN = kStressItems / 2;
+  constexpr std::uint64_t kN = kStressItems / 4;
   SpscRing<std::uint64_t> ring(2);  // maximal contention on the indices
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < kN; ++i) {

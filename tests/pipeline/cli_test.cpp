@@ -1,0 +1,500 @@
+// The `vtpipe` command as a user runs it: a child process, its exit status, stdout and
+// stderr (DESIGN §4-§5). Exit codes: 0 ok (also after SIGINT/SIGTERM), 1 a stage failed,
+// 2 a bad graph, parameter or command line.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifndef VTPIPE_BINARY
+#error "VTPIPE_BINARY must name the vtpipe executable"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  ASSERT_TRUE(out.good()) << "cannot write " << path;
+}
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+/// graphs/demo.yaml: relative to the working directory (ctest runs in the source tree), or
+/// found from this file's path.
+std::string DemoGraph() {
+  if (fs::exists("graphs/demo.yaml")) return "graphs/demo.yaml";
+  const fs::path from_source = fs::path(__FILE__).parent_path() / "../../graphs/demo.yaml";
+  return fs::weakly_canonical(from_source).string();
+}
+
+/// A running `vtpipe`, its stdout and stderr going to files.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const fs::path& out, const fs::path& err)
+      : out_(out), err_(err) {
+    std::vector<std::string> argv_strings{VTPIPE_BINARY};
+    argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : argv_strings) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int rc = posix_spawn(&pid_, VTPIPE_BINARY, &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) {
+      ADD_FAILURE() << "cannot start " << VTPIPE_BINARY << ": " << std::strerror(rc);
+      pid_ = -1;
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !status_) {
+      kill(pid_, SIGKILL);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  pid_t pid() const { return pid_; }
+
+  /// Waits up to `timeout` for the child to end; its wait status, or nullopt (the child is
+  /// then killed with SIGKILL).
+  std::optional<int> Wait(std::chrono::duration<double> timeout) {
+    if (pid_ <= 0) return std::nullopt;
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+    for (;;) {
+      int status = 0;
+      const pid_t r = waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        status_ = status;
+        return status_;
+      }
+      if (Clock::now() >= until) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+        status_ = status;
+        return std::nullopt;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+
+  std::string out() const { return ReadFile(out_); }
+  std::string err() const { return ReadFile(err_); }
+
+ private:
+  fs::path out_;
+  fs::path err_;
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+struct Outcome {
+  bool ended = false;  // false: killed after the timeout
+  int exit_code = -1;  // -1 unless it exited normally
+  int signal = 0;      // the signal that ended it, if one did
+  std::string out;
+  std::string err;
+};
+
+std::ostream& operator<<(std::ostream& os, const Outcome& o) {
+  return os << "ended " << o.ended << ", exit " << o.exit_code << ", signal " << o.signal
+            << "\n--- stdout:\n"
+            << o.out << "\n--- stderr:\n"
+            << o.err;
+}
+
+class VtpipeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::path(::testing::TempDir()) / "vtpipe_cli_XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr) << "mkdtemp " << pattern;
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+
+  fs::path Path(const std::string& name) const { return dir_ / name; }
+
+  std::string Graph(const std::string& name, const std::string& text) {
+    const fs::path path = Path(name);
+    WriteFile(path, text);
+    return path.string();
+  }
+
+  /// Runs `vtpipe args...` to the end (or kills it after `timeout`).
+  Outcome Run(const std::vector<std::string>& args,
+              std::chrono::duration<double> timeout = std::chrono::seconds(30)) {
+    const std::string id = std::to_string(runs_++);
+    Child child(args, Path("out" + id), Path("err" + id));
+    Outcome o;
+    const std::optional<int> status = child.Wait(timeout);
+    o.ended = status.has_value();
+    if (status && WIFEXITED(*status)) o.exit_code = WEXITSTATUS(*status);
+    if (status && WIFSIGNALED(*status)) o.signal = WTERMSIG(*status);
+    o.out = child.out();
+    o.err = child.err();
+    return o;
+  }
+
+  fs::path dir_;
+  int runs_ = 0;
+};
+
+// A graph with four problems, at known places.
+constexpr const char* kBadGraph =
+    "name: bad\n"                                              // 1
+    "clock: realtime\n"                                        // 2
+    "stages:\n"                                                // 3
+    "  src:\n"                                                 // 4
+    "    kind: TactileSimm\n"                                  // 5: unknown kind, col 11
+    "  sink:\n"                                                // 6: input not connected
+    "    kind: FrameSink\n"                                    // 7
+    "    params: {print_every: -1}\n"                          // 8: out of range, col 27
+    "connections:\n"                                           // 9
+    "  - {from: src.frames, to: sink.frames, capacity: 3}\n";  // 10: capacity, col 51
+
+// Runs until stopped: two threads, a lossless edge.
+constexpr const char* kEndlessGraph =
+    "name: endless\n"
+    "clock: realtime\n"
+    "groups: {sensors: {wait: spin_then_park}, sinks: {wait: park}}\n"
+    "stages:\n"
+    "  array:\n"
+    "    kind: TactileSim\n"
+    "    group: sensors\n"
+    "    params: {rows: 8, cols: 8, rate_hz: 500}\n"
+    "  sink:\n"
+    "    kind: FrameSink\n"
+    "    group: sinks\n"
+    "connections:\n"
+    "  - {from: array.frames, to: sink.frames, capacity: 16, overflow: block}\n";
+
+/// Every line of `err` but the summary has the form "file:line:col: ...".
+void ExpectPositionedLines(const std::string& err, const std::string& file) {
+  std::istringstream lines(err);
+  std::string line;
+  int positioned = 0;
+  const std::regex located(
+      "^" + std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+      R"(:[0-9]+:[0-9]+: .+)");
+  while (std::getline(lines, line)) {
+    if (line.empty() || Contains(line, "problem")) continue;
+    EXPECT_TRUE(std::regex_match(line, located)) << "not file:line:col: " << line;
+    ++positioned;
+  }
+  EXPECT_GT(positioned, 0) << err;
+}
+
+// ---- validate --------------------------------------------------------------------------
+
+TEST_F(VtpipeTest, ValidateBadGraphExits2WithEveryProblemAndItsPosition) {
+  const std::string g = Graph("bad.yaml", kBadGraph);
+  const Outcome o = Run({"validate", g});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+  EXPECT_TRUE(Contains(o.err, g + ":5:11: stage 'src': unknown stage kind 'TactileSimm'")) << o;
+  EXPECT_TRUE(Contains(o.err, "did you mean 'TactileSim'")) << o;
+  EXPECT_TRUE(Contains(o.err, g + ":8:27: stage 'sink': print_every = -1")) << o;
+  EXPECT_TRUE(Contains(o.err, g + ":10:51: capacity must be a power of two")) << o;
+  EXPECT_TRUE(Contains(o.err, g + ":6:3: stage 'sink': input 'frames'")) << o;
+  EXPECT_TRUE(Contains(o.err, "4 problems")) << o;
+  ExpectPositionedLines(o.err, g);
+}
+
+TEST_F(VtpipeTest, ValidateDemoGraphExits0) {
+  const Outcome o = Run({"validate", DemoGraph()});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 0) << o;
+  EXPECT_TRUE(Contains(o.out, "ok")) << o;
+  EXPECT_TRUE(o.err.empty()) << o;
+}
+
+TEST_F(VtpipeTest, ValidateMissingFileExits2) {
+  const Outcome o = Run({"validate", Path("nope.yaml").string()});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+  EXPECT_TRUE(Contains(o.err, "nope.yaml")) << o;
+}
+
+TEST_F(VtpipeTest, ValidateSetOutOfRangeExits2NamingTheField) {
+  const Outcome o = Run({"validate", DemoGraph(), "--set", "left_array.rate_hz=-5"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+  EXPECT_TRUE(Contains(o.err, "left_array")) << o;
+  EXPECT_TRUE(Contains(o.err, "rate_hz = -5")) << o;
+}
+
+TEST_F(VtpipeTest, ValidateSetUnknownStageExits2) {
+  const Outcome o = Run({"validate", DemoGraph(), "--set", "no_such_stage.rate_hz=5"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+  EXPECT_TRUE(Contains(o.err, "no_such_stage")) << o;
+}
+
+// ---- stages ----------------------------------------------------------------------------
+
+TEST_F(VtpipeTest, StagesListsEveryKindWithParams) {
+  const Outcome o = Run({"stages"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 0) << o;
+  EXPECT_TRUE(Contains(o.out, "TactileSim (source)")) << o;
+  EXPECT_TRUE(Contains(o.out, "rate_hz: double = 1000 [Hz]")) << o;
+  EXPECT_TRUE(Contains(o.out, "pitch_m: double = 0.005 [m]")) << o;
+  EXPECT_TRUE(Contains(o.out, "frames: TactileFrame (out)")) << o;
+  EXPECT_TRUE(Contains(o.out, "FrameSink")) << o;
+  EXPECT_TRUE(Contains(o.out, "frames: TactileFrame (in, queue)")) << o;
+}
+
+TEST_F(VtpipeTest, StagesJsonListsEveryKindWithParams) {
+  const Outcome o = Run({"stages", "--json"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 0) << o;
+  EXPECT_TRUE(Contains(o.out, "\"kind\":\"TactileSim\"")) << o;
+  EXPECT_TRUE(Contains(o.out, "\"kind\":\"FrameSink\"")) << o;
+  EXPECT_TRUE(Contains(o.out,
+                       "{\"name\":\"rate_hz\",\"type\":\"double\",\"default\":\"1000\","
+                       "\"unit\":\"Hz\""))
+      << o;
+  EXPECT_TRUE(Contains(o.out,
+                       "{\"name\":\"pitch_m\",\"type\":\"double\",\"default\":\"0.005\","
+                       "\"unit\":\"m\""))
+      << o;
+  // Well-formed enough: one array, balanced brackets and braces outside strings.
+  int square = 0, curly = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : o.out) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') in_string = true;
+    square += (c == '[') - (c == ']');
+    curly += (c == '{') - (c == '}');
+    ASSERT_GE(square, 0);
+    ASSERT_GE(curly, 0);
+  }
+  EXPECT_EQ(square, 0);
+  EXPECT_EQ(curly, 0);
+  EXPECT_FALSE(in_string);
+  EXPECT_EQ(o.out.find_first_not_of(" \n"), o.out.find('['));
+}
+
+// ---- run -------------------------------------------------------------------------------
+
+TEST_F(VtpipeTest, RunDemoForHalfASecondWritesStatsJson) {
+  const fs::path stats = Path("stats.json");
+  const Outcome o = Run({"run", DemoGraph(), "--duration", "0.5", "--stats-json", stats.string()});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 0) << o;
+  ASSERT_TRUE(fs::exists(stats)) << o;
+  const std::string json = ReadFile(stats);
+  EXPECT_TRUE(Contains(json, "\"stages\":[")) << json;
+  EXPECT_TRUE(Contains(json, "\"name\":\"left_array\"")) << json;
+  EXPECT_TRUE(Contains(json, "\"name\":\"left_sink\"")) << json;
+  EXPECT_TRUE(Contains(json, "\"edges\":[")) << json;
+  EXPECT_TRUE(Contains(json, "\"failure\":null")) << json;
+  EXPECT_TRUE(Contains(o.out, "left_array")) << o;  // the final table
+}
+
+TEST_F(VtpipeTest, RunFramesBoundsTheRun) {
+  const std::string g = Graph("endless.yaml", kEndlessGraph);
+  const fs::path stats = Path("stats.json");
+  const Outcome o = Run({"run", g, "--frames", "100", "--stats-json", stats.string()});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 0) << o;
+  const std::string json = ReadFile(stats);
+  // The edge blocks, so the sink saw every one of the 100 frames.
+  EXPECT_TRUE(std::regex_search(json, std::regex(R"("name":"array"[^}]*"processed":100,)")))
+      << json;
+  EXPECT_TRUE(std::regex_search(json, std::regex(R"("name":"sink"[^}]*"processed":100,)"))) << json;
+}
+
+TEST_F(VtpipeTest, RunSimulatedDurationIsExact) {
+  const std::string g =
+      Graph("sim.yaml", std::regex_replace(std::string(kEndlessGraph),
+                                           std::regex("clock: realtime"), "clock: simulated"));
+  const fs::path stats = Path("stats.json");
+  const Outcome o = Run({"run", g, "--duration", "1", "--stats-json", stats.string()});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 0) << o;
+  const std::string json = ReadFile(stats);
+  // 500 Hz for 1 s of simulated time, first frame at t = 0: 500 frames.
+  EXPECT_TRUE(std::regex_search(json, std::regex(R"("name":"sink"[^}]*"processed":500,)"))) << json;
+}
+
+TEST_F(VtpipeTest, RunBadGraphExits2) {
+  const std::string g = Graph("bad.yaml", kBadGraph);
+  const Outcome o = Run({"run", g, "--duration", "0.1"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+  EXPECT_TRUE(Contains(o.err, g + ":5:11:")) << o;
+  ExpectPositionedLines(o.err, g);
+}
+
+TEST_F(VtpipeTest, RunMissingGraphExits2) {
+  const Outcome o = Run({"run", Path("nope.yaml").string(), "--duration", "0.1"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+}
+
+TEST_F(VtpipeTest, RunSetOutOfRangeExits2NamingTheField) {
+  const Outcome o =
+      Run({"run", DemoGraph(), "--duration", "0.1", "--set", "left_array.rate_hz=-5"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+  EXPECT_TRUE(Contains(o.err, "left_array")) << o;
+  EXPECT_TRUE(Contains(o.err, "rate_hz = -5")) << o;
+  EXPECT_TRUE(Contains(o.err, "must be")) << o;  // the rule broken
+}
+
+TEST_F(VtpipeTest, SetErrorPointsAtTheOverrideNotTheGraphFile) {
+  // The bad value comes from the command line, so the message should say so; it must not
+  // blame line 1, column 1 of the graph file (a comment in demo.yaml).
+  const std::string demo = DemoGraph();
+  const Outcome o = Run({"validate", demo, "--set", "left_array.rate_hz=-5"});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 2) << o;
+  EXPECT_FALSE(Contains(o.err, demo + ":1:1:")) << o;
+  EXPECT_TRUE(Contains(o.err, "left_array.rate_hz=-5")) << o;
+}
+
+TEST_F(VtpipeTest, RunGoodSetOverrideIsApplied) {
+  const std::string g =
+      Graph("endless.yaml", std::regex_replace(std::string(kEndlessGraph),
+                                               std::regex("clock: realtime"), "clock: simulated"));
+  const fs::path stats = Path("stats.json");
+  const Outcome o = Run(
+      {"run", g, "--duration", "1", "--set", "array.rate_hz=250", "--stats-json", stats.string()});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 0) << o;
+  EXPECT_TRUE(
+      std::regex_search(ReadFile(stats), std::regex(R"("name":"sink"[^}]*"processed":250,)")))
+      << ReadFile(stats);
+}
+
+TEST_F(VtpipeTest, StageFailureAtRunTimeExits1) {
+  // Neither built-in kind (TactileSim, FrameSink) can throw at run time: FrameSink counts
+  // malformed frames, TactileSim's parameters are validated at load. The executor's
+  // failure path is covered by executor_test (StageFailure.*).
+  GTEST_SKIP() << "no built-in stage can be made to throw at run time";
+}
+
+// ---- the command line ------------------------------------------------------------------
+
+TEST_F(VtpipeTest, HelpExits0) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--help"},
+                                               {"run", "--help"},
+                                               {"validate", "--help"},
+                                               {"stages", "--help"}}) {
+    const Outcome o = Run(args);
+    ASSERT_TRUE(o.ended) << o;
+    EXPECT_EQ(o.exit_code, 0) << args.front() << " " << args.back() << "\n" << o;
+    EXPECT_FALSE(o.out.empty()) << o;
+  }
+  EXPECT_TRUE(Contains(Run({"run", "--help"}).out, "--stats-json"));
+}
+
+TEST_F(VtpipeTest, UsageErrorsExit2) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{},
+                                               {"bogus"},
+                                               {"run"},
+                                               {"validate"},
+                                               {"run", DemoGraph(), "--duration", "-1"},
+                                               {"run", DemoGraph(), "--no-such-flag"}}) {
+    const Outcome o = Run(args);
+    ASSERT_TRUE(o.ended) << o;
+    EXPECT_EQ(o.exit_code, 2) << (args.empty() ? "(no args)" : args.front()) << "\n" << o;
+  }
+}
+
+// ---- signals ---------------------------------------------------------------------------
+
+class SignalTest : public VtpipeTest, public ::testing::WithParamInterface<int> {};
+
+TEST_P(SignalTest, StopsDrainsAndExits0) {
+  const int signal = GetParam();
+  const std::string g = Graph("endless.yaml", kEndlessGraph);
+  const fs::path stats = Path("stats.json");
+  Child child({"run", g, "--refresh", "0.05", "--stats-json", stats.string()}, Path("out"),
+              Path("err"));
+  ASSERT_GT(child.pid(), 0);
+  // The first stats table means the graph runs and the handlers are installed.
+  auto shown = [&] {
+    std::error_code ec;
+    const auto size = fs::file_size(Path("out"), ec);
+    return !ec && size > 0;
+  };
+  const auto started_by = Clock::now() + std::chrono::seconds(10);
+  while (!shown() && Clock::now() < started_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(shown()) << "vtpipe showed nothing in 10 s\n" << child.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto sent = Clock::now();
+  ASSERT_EQ(kill(child.pid(), signal), 0);
+  const std::optional<int> status = child.Wait(std::chrono::seconds(5));
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+  std::printf("[   INFO   ] %s: exited %.1f ms after the signal\n", strsignal(signal), ms);
+  ASSERT_TRUE(status) << "still running 5 s after " << strsignal(signal) << "; killed\n"
+                      << child.err();
+  ASSERT_TRUE(WIFEXITED(*status)) << "ended by signal " << WTERMSIG(*status) << "\n" << child.err();
+  EXPECT_EQ(WEXITSTATUS(*status), 0) << child.err();
+  EXPECT_TRUE(Contains(child.err(), "stopped by signal " + std::to_string(signal))) << child.err();
+  // It flushed its stats: no failure, and the lossless edge was drained.
+  const std::string json = ReadFile(stats);
+  EXPECT_TRUE(Contains(json, "\"failure\":null")) << json;
+  std::smatch pushed, popped;
+  ASSERT_TRUE(std::regex_search(json, pushed, std::regex(R"("pushed":([0-9]+))"))) << json;
+  ASSERT_TRUE(std::regex_search(json, popped, std::regex(R"("popped":([0-9]+))"))) << json;
+  EXPECT_EQ(pushed[1], popped[1]) << json;
+  EXPECT_GT(std::stoll(pushed[1]), 0) << json;
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, SignalTest, ::testing::Values(SIGINT, SIGTERM),
+                         [](const auto& info) {
+                           return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM");
+                         });
+
+}  // namespace
