@@ -1,7 +1,14 @@
 /// @file
 /// vtp::SpscRing against its peers: boost::lockfree::spsc_queue and a mutex +
 /// condition_variable bounded queue. Two-thread throughput (8-byte and 1 KiB items)
-/// and ping-pong round-trip latency; after the runs, a table of ratios.
+/// and ping-pong round-trip latency, each item by item and (throughput) in batches of
+/// kBatchSize; after the runs, a table of ratios.
+///
+/// With two or more usable CPUs, every benchmark pins its partner thread (consumer or
+/// echo) to one CPU and the benchmark thread to another (the first two CPUs of the
+/// process's affinity mask, normally CPU 0 for the benchmark thread and CPU 1 for the
+/// partner), restoring the benchmark thread's mask afterwards, so that all three queues
+/// are measured the same way. The table header says whether pinning was applied.
 ///
 /// The lock-free queues busy-wait with a pause instruction (the intended setting is one
 /// core per side). Every wait has a deadline, so a broken queue fails the benchmark
@@ -21,10 +28,13 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <benchmark/benchmark.h>
@@ -41,6 +51,11 @@ constexpr std::size_t kQueueCapacity = 1024;
 constexpr std::int64_t kItems8PerIteration = std::int64_t{1} << 20;
 constexpr std::int64_t kItems1KiBPerIteration = std::int64_t{1} << 17;
 constexpr int kRoundTripsPerIteration = 1 << 12;
+// Batch benchmarks: the producer pushes kBatchSize items at a time, the consumer pops
+// up to kBatchSize at a time.
+constexpr std::size_t kBatchSize = 32;
+static_assert(kItems8PerIteration % kBatchSize == 0);
+static_assert(kItems1KiBPerIteration % kBatchSize == 0);
 constexpr std::size_t kMaxLatencySamples = std::size_t{1} << 20;
 // Generous: an iteration takes milliseconds; only a broken queue gets near this.
 constexpr std::chrono::seconds kWaitDeadline{20};
@@ -87,9 +102,94 @@ class Spinner {
   std::uint64_t spins_ = 0;
 };
 
+// ---- CPU pinning ---------------------------------------------------------------------
+
+/// The two CPUs the threads of a benchmark run on, chosen once from the process's
+/// affinity mask at startup: the benchmark thread on `bench_cpu`, its partner on
+/// `partner_cpu`. Disabled with fewer than two usable CPUs.
+struct PinningPlan {
+  bool enabled = false;
+  int bench_cpu = -1;
+  int partner_cpu = -1;
+  int usable_cpus = 0;
+};
+
+PinningPlan& Plan() {
+  static PinningPlan plan;
+  return plan;
+}
+
+/// Pinning calls that failed (the benchmark then ran with that thread unpinned).
+std::atomic<int> g_pin_failures{0};
+
+void InitPinningPlan() {
+  PinningPlan& plan = Plan();
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (pthread_getaffinity_np(pthread_self(), sizeof(mask), &mask) != 0) return;
+  plan.usable_cpus = CPU_COUNT(&mask);
+  if (plan.usable_cpus < 2) return;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (!CPU_ISSET(cpu, &mask)) continue;
+    if (plan.bench_cpu < 0) {
+      plan.bench_cpu = cpu;
+    } else {
+      plan.partner_cpu = cpu;
+      break;
+    }
+  }
+  plan.enabled = plan.partner_cpu >= 0;
+}
+
+bool PinCurrentThreadTo(int cpu) {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  CPU_SET(cpu, &mask);
+  if (pthread_setaffinity_np(pthread_self(), sizeof(mask), &mask) == 0) return true;
+  g_pin_failures.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+/// First thing the consumer/echo thread does: move to the partner CPU.
+void PinPartnerThread() {
+  if (Plan().enabled) PinCurrentThreadTo(Plan().partner_cpu);
+}
+
+/// For the lifetime of a benchmark run: the benchmark thread on the benchmark CPU,
+/// then back to its original mask. Construct it before starting the partner thread
+/// (which then starts on the benchmark CPU, never on the partner's, and moves itself)
+/// and let it outlive the join.
+class ScopedBenchThreadPin {
+ public:
+  ScopedBenchThreadPin() {
+    if (!Plan().enabled) return;
+    CPU_ZERO(&original_);
+    if (pthread_getaffinity_np(pthread_self(), sizeof(original_), &original_) != 0) {
+      g_pin_failures.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    saved_ = true;
+    PinCurrentThreadTo(Plan().bench_cpu);
+  }
+  ~ScopedBenchThreadPin() {
+    if (saved_ && pthread_setaffinity_np(pthread_self(), sizeof(original_), &original_) != 0) {
+      g_pin_failures.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  ScopedBenchThreadPin(const ScopedBenchThreadPin&) = delete;
+  ScopedBenchThreadPin& operator=(const ScopedBenchThreadPin&) = delete;
+
+ private:
+  cpu_set_t original_;
+  bool saved_ = false;
+};
+
 // ---- the three queues behind one interface ------------------------------------------
 // Push/Pop wait (spin or block) until done; false when the deadline passed or `abort`
-// was raised. Wake() releases a blocked waiter so that it can observe `abort`.
+// was raised. PushBatch waits until all `count` items are in (pushing whatever fits at
+// each attempt); PopBatch waits until at least one item is there and takes up to `max`,
+// returning how many (0: deadline or abort). Wake() releases a blocked waiter so that
+// it can observe `abort`.
 
 template <class T>
 class VtpQueue {
@@ -111,6 +211,29 @@ class VtpQueue {
       if (!spinner.Spin()) return false;
     }
     return true;
+  }
+  // TryPushBatch moves from the items; the benchmark's items are trivially copyable,
+  // so they are left intact, as with boost's copying push.
+  bool PushBatch(T* items, std::size_t count, Clock::time_point deadline,
+                 const std::atomic<bool>& abort) {
+    std::size_t done = ring_.TryPushBatch(std::span<T>(items, count));
+    if (done == count) return true;
+    Spinner spinner(deadline, abort);
+    for (;;) {
+      done += ring_.TryPushBatch(std::span<T>(items + done, count - done));
+      if (done == count) return true;
+      if (!spinner.Spin()) return false;
+    }
+  }
+  std::size_t PopBatch(T* out, std::size_t max, Clock::time_point deadline,
+                       const std::atomic<bool>& abort) {
+    std::size_t n = ring_.TryPopBatch(std::span<T>(out, max));
+    if (n != 0) return n;
+    Spinner spinner(deadline, abort);
+    while ((n = ring_.TryPopBatch(std::span<T>(out, max))) == 0) {
+      if (!spinner.Spin()) return 0;
+    }
+    return n;
   }
   void Wake() {}
 
@@ -138,6 +261,27 @@ class BoostQueue {
       if (!spinner.Spin()) return false;
     }
     return true;
+  }
+  bool PushBatch(const T* items, std::size_t count, Clock::time_point deadline,
+                 const std::atomic<bool>& abort) {
+    std::size_t done = queue_.push(items, count);
+    if (done == count) return true;
+    Spinner spinner(deadline, abort);
+    for (;;) {
+      done += queue_.push(items + done, count - done);
+      if (done == count) return true;
+      if (!spinner.Spin()) return false;
+    }
+  }
+  std::size_t PopBatch(T* out, std::size_t max, Clock::time_point deadline,
+                       const std::atomic<bool>& abort) {
+    std::size_t n = queue_.pop(out, max);
+    if (n != 0) return n;
+    Spinner spinner(deadline, abort);
+    while ((n = queue_.pop(out, max)) == 0) {
+      if (!spinner.Spin()) return 0;
+    }
+    return n;
   }
   void Wake() {}
 
@@ -179,6 +323,50 @@ class MutexQueue {
     lock.unlock();
     if (wake) not_full_.notify_one();
     return true;
+  }
+  /// One lock acquisition for the whole batch, unless it does not fit: then the part
+  /// that fits goes in, the consumer is woken if asleep, and the wait for room releases
+  /// the lock as usual.
+  bool PushBatch(const T* items, std::size_t count, Clock::time_point deadline,
+                 const std::atomic<bool>& abort) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    std::size_t done = 0;
+    for (;;) {
+      const std::size_t room = slots_.size() - size_;
+      const std::size_t n = std::min(room, count - done);
+      for (std::size_t i = 0; i < n; ++i) {
+        slots_[(head_ + size_ + i) % slots_.size()] = items[done + i];
+      }
+      size_ += n;
+      done += n;
+      if (done == count) break;
+      if (n != 0 && consumers_waiting_ != 0) not_empty_.notify_one();
+      while (size_ == slots_.size()) {
+        if (!WaitStep(not_full_, lock, deadline, abort, &producers_waiting_)) return false;
+      }
+    }
+    const bool wake = consumers_waiting_ != 0;
+    lock.unlock();
+    if (wake) not_empty_.notify_one();
+    return true;
+  }
+  /// Takes everything there is, up to `max`, under one lock acquisition.
+  std::size_t PopBatch(T* out, std::size_t max, Clock::time_point deadline,
+                       const std::atomic<bool>& abort) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (size_ == 0) {
+      if (!WaitStep(not_empty_, lock, deadline, abort, &consumers_waiting_)) return 0;
+    }
+    const std::size_t n = std::min(size_, max);
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i] = slots_[(head_ + i) % slots_.size()];
+    }
+    head_ = (head_ + n) % slots_.size();
+    size_ -= n;
+    const bool wake = producers_waiting_ != 0;
+    lock.unlock();
+    if (wake) not_full_.notify_one();
+    return n;
   }
   void Wake() {
     { std::lock_guard<std::mutex> lock(mutex_); }
@@ -232,15 +420,19 @@ Item MakeItem() {
 
 /// The benchmark thread produces `items_per_iteration` items per iteration into the
 /// queue; a consumer thread (started once per run) pops and checks the sequence. An
-/// iteration ends when the consumer has taken its last item.
-template <template <class> class Queue, class Item>
+/// iteration ends when the consumer has taken its last item. With kBatch > 1 the
+/// producer pushes kBatch items per call and the consumer pops up to kBatch per call.
+template <template <class> class Queue, class Item, std::size_t kBatch = 1>
 void BM_Throughput(benchmark::State& state, std::int64_t items_per_iteration) {
+  static_assert(kBatch >= 1);
+  const ScopedBenchThreadPin pin;  // outlives the consumer thread
   auto queue = std::make_unique<Queue<Item>>();
   const auto per_iteration = static_cast<std::uint64_t>(items_per_iteration);
   // The consumer touches nothing on this thread's stack (the producer writes its item
   // there for every push): it gets copies and a block of its own.
   auto shared = std::make_unique<SharedState>();
   std::thread consumer([queue = queue.get(), shared = shared.get(), per_iteration] {
+    PinPartnerThread();
     std::atomic<bool>& stop = shared->stop;
     std::atomic<std::uint64_t>& consumed = shared->consumed;
     std::atomic<std::uint64_t>& out_of_order = shared->out_of_order;
@@ -251,15 +443,26 @@ void BM_Throughput(benchmark::State& state, std::int64_t items_per_iteration) {
     std::uint64_t sum = 0;
     std::uint64_t until_publish = per_iteration;
     const Clock::time_point never = Clock::time_point::max();
-    while (queue->Pop(item, never, stop)) {
-      if (item.seq != count) ++bad;
+    auto take = [&](const Item& taken) {
+      if (taken.seq != count) ++bad;
       if constexpr (sizeof(Item) > sizeof(std::uint64_t)) {
-        sum += static_cast<std::uint64_t>(item.payload[count & 511]);
+        sum += static_cast<std::uint64_t>(taken.payload[count & 511]);
       }
       ++count;
       if (--until_publish == 0) {
         consumed.store(count, std::memory_order_release);
         until_publish = per_iteration;
+      }
+    };
+    if constexpr (kBatch == 1) {
+      while (queue->Pop(item, never, stop)) take(item);
+    } else {
+      // Heap, not stack: 32 KiB of 1 KiB items.
+      auto batch = std::make_unique<std::array<Item, kBatch>>();
+      for (;;) {
+        const std::size_t n = queue->PopBatch(batch->data(), kBatch, never, stop);
+        if (n == 0) break;
+        for (std::size_t i = 0; i < n; ++i) take((*batch)[i]);
       }
     }
     out_of_order.store(bad, std::memory_order_relaxed);
@@ -269,15 +472,30 @@ void BM_Throughput(benchmark::State& state, std::int64_t items_per_iteration) {
   std::atomic<std::uint64_t>& consumed = shared->consumed;
 
   Item item = MakeItem<Item>();
+  std::unique_ptr<std::array<Item, kBatch>> batch;
+  if constexpr (kBatch > 1) {
+    batch = std::make_unique<std::array<Item, kBatch>>();
+    batch->fill(item);
+  }
   std::uint64_t seq = 0;
   bool failed = false;
   for (auto _ : state) {
     const Clock::time_point deadline = Clock::now() + kWaitDeadline;
-    for (std::uint64_t i = 0; i < per_iteration; ++i) {
-      item.seq = seq++;
-      if (!queue->Push(item, deadline, stop)) {
-        failed = true;
-        break;
+    if constexpr (kBatch == 1) {
+      for (std::uint64_t i = 0; i < per_iteration; ++i) {
+        item.seq = seq++;
+        if (!queue->Push(item, deadline, stop)) {
+          failed = true;
+          break;
+        }
+      }
+    } else {
+      for (std::uint64_t i = 0; i < per_iteration; i += kBatch) {
+        for (Item& element : *batch) element.seq = seq++;
+        if (!queue->PushBatch(batch->data(), kBatch, deadline, stop)) {
+          failed = true;
+          break;
+        }
       }
     }
     Spinner spinner(deadline, stop);
@@ -309,11 +527,13 @@ void BM_Throughput(benchmark::State& state, std::int64_t items_per_iteration) {
 /// thread sends it back through another. One steady_clock read per round trip.
 template <template <class> class Queue>
 void BM_RoundTrip(benchmark::State& state) {
+  const ScopedBenchThreadPin pin;  // outlives the echo thread
   auto to_echo = std::make_unique<Queue<Item8>>();
   auto from_echo = std::make_unique<Queue<Item8>>();
   auto shared = std::make_unique<SharedState>();
   std::thread echo([to_echo = to_echo.get(), from_echo = from_echo.get(),
                     &stop = shared->stop] {
+    PinPartnerThread();
     Item8 item;
     const Clock::time_point never = Clock::time_point::max();
     while (to_echo->Pop(item, never, stop)) {
@@ -428,12 +648,23 @@ benchmark::ConsoleReporter::OutputOptions ConsoleOptions(int argc, char** argv) 
 std::string ThroughputName(const char* size, const char* queue) {
   return std::string("Throughput/") + size + "/" + queue;
 }
+std::string ThroughputBatchName(const char* size, const char* queue) {
+  return std::string("ThroughputBatch/") + size + "/" + queue;
+}
 std::string RoundTripName(const char* queue) { return std::string("RoundTrip/") + queue; }
 
 template <template <class> class Queue, class Item>
 void RegisterThroughput(const char* size, std::int64_t items_per_iteration) {
   benchmark::RegisterBenchmark(ThroughputName(size, Queue<Item>::kName).c_str(),
                                &BM_Throughput<Queue, Item>, items_per_iteration)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+}
+
+template <template <class> class Queue, class Item>
+void RegisterThroughputBatch(const char* size, std::int64_t items_per_iteration) {
+  benchmark::RegisterBenchmark(ThroughputBatchName(size, Queue<Item>::kName).c_str(),
+                               &BM_Throughput<Queue, Item, kBatchSize>, items_per_iteration)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
 }
@@ -454,6 +685,12 @@ void RegisterAll() {
   RegisterThroughput<VtpQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
   RegisterThroughput<BoostQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
   RegisterThroughput<MutexQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
+  RegisterThroughputBatch<VtpQueue, Item8>("8B", kItems8PerIteration);
+  RegisterThroughputBatch<BoostQueue, Item8>("8B", kItems8PerIteration);
+  RegisterThroughputBatch<MutexQueue, Item8>("8B", kItems8PerIteration);
+  RegisterThroughputBatch<VtpQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
+  RegisterThroughputBatch<BoostQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
+  RegisterThroughputBatch<MutexQueue, Item1KiB>("1KiB", kItems1KiBPerIteration);
   RegisterRoundTrip<VtpQueue>();
   RegisterRoundTrip<BoostQueue>();
   RegisterRoundTrip<MutexQueue>();

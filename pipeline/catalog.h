@@ -89,8 +89,8 @@ void Catalog::Add() {
   const S prototype(defaults);
   info.is_source = prototype.is_source();
   info.ports = DescribePorts(prototype);
-  info.make = [](const YAML::Node& node, std::vector<ParamProblem>& problems)
-      -> std::unique_ptr<Stage> {
+  info.make = [](const YAML::Node& node,
+                 std::vector<ParamProblem>& problems) -> std::unique_ptr<Stage> {
     Params params;
     YamlParamReader reader(node, problems);
     const std::size_t before = problems.size();

@@ -13,7 +13,7 @@ namespace vtp::internal {
 }  // namespace vtp::internal
 
 /// Aborts with the condition, file and line when `condition` is false.
-#define VTP_CHECK(condition)                                                   \
-  do {                                                                         \
+#define VTP_CHECK(condition)                                                        \
+  do {                                                                              \
     if (!(condition)) ::vtp::internal::CheckFailed(#condition, __FILE__, __LINE__); \
   } while (false)

@@ -16,8 +16,8 @@ namespace {
 std::string Summary(const std::vector<Diagnostic>& diagnostics) {
   std::string out;
   for (const Diagnostic& d : diagnostics) out += d.ToString() + "\n";
-  out += std::to_string(diagnostics.size()) +
-         (diagnostics.size() == 1 ? " problem" : " problems") + " in the graph";
+  out += std::to_string(diagnostics.size()) + (diagnostics.size() == 1 ? " problem" : " problems") +
+         " in the graph";
   return out;
 }
 }  // namespace

@@ -33,8 +33,8 @@ void Require(bool ok, const std::string& field, const V& value, const std::strin
 /// One problem found in a graph file, with where it is.
 struct Diagnostic {
   std::string file;
-  int line = 0;    // 1-based; 0 when unknown
-  int column = 0;  // 1-based; 0 when unknown
+  int line = 0;       // 1-based; 0 when unknown
+  int column = 0;     // 1-based; 0 when unknown
   std::string stage;  // the stage it concerns, or empty
   std::string message;
 

@@ -20,7 +20,7 @@ class EventCount {
 
   Key PrepareWait() {
     waiters_.fetch_add(1, std::memory_order_seq_cst);
-    std::atomic_thread_fence(std::memory_order_seq_cst);
+    StoreLoadBarrier();
     return epoch_.load(std::memory_order_acquire);
   }
   void CancelWait() { waiters_.fetch_sub(1, std::memory_order_seq_cst); }
@@ -30,12 +30,24 @@ class EventCount {
   void Wait(Key key, std::int64_t timeout_ns);
 
   void NotifyIfWaiting() {
-    std::atomic_thread_fence(std::memory_order_seq_cst);
+#if defined(__SANITIZE_THREAD__)
+    // ThreadSanitizer does not model fences; a seq_cst read-modify-write orders the
+    // same way and is what it understands.
+    if (waiters_.fetch_add(0, std::memory_order_seq_cst) != 0) NotifyAll();
+#else
+    StoreLoadBarrier();
     if (waiters_.load(std::memory_order_relaxed) != 0) NotifyAll();
+#endif
   }
   void NotifyAll();
 
  private:
+  static void StoreLoadBarrier() {
+#if !defined(__SANITIZE_THREAD__)
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+#endif
+  }
+
   std::atomic<std::uint32_t> epoch_{0};
   std::atomic<std::uint32_t> waiters_{0};
 };

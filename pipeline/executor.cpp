@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "pipeline/config_error.h"
+#include "pipeline/cpu_pause.h"
 
 namespace vtp {
 
@@ -18,15 +19,7 @@ namespace {
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
-constexpr std::int64_t kMaxParkNs = 50'000'000;  // re-check at least this often
-
-inline void CpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#else
-  std::this_thread::yield();
-#endif
-}
+constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
 
 std::int64_t SteadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -107,8 +100,8 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
         const bool same = consumer->group == s->group;
         e->SetWakeups(&consumer->group->wake, &s->group->wake, same, &aborting_);
         if (e->overflow() == Overflow::kBlock) s->blocking_outputs.push_back(e);
-        if (std::find(s->downstream_groups.begin(), s->downstream_groups.end(),
-                      consumer->group) == s->downstream_groups.end()) {
+        if (std::find(s->downstream_groups.begin(), s->downstream_groups.end(), consumer->group) ==
+            s->downstream_groups.end()) {
           s->downstream_groups.push_back(consumer->group);
         }
       }
@@ -313,7 +306,7 @@ bool Executor::GroupHasWork(GroupState& group) {
 
 void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t& idle_since_ns) {
   if (group.wait == WaitStrategy::kSpin) {
-    CpuRelax();
+    CpuPause();
     return;
   }
   const std::int64_t now = clock_->NowNs();
@@ -321,7 +314,7 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
   const std::int64_t until_deadline = next_deadline == kNever ? kNever : next_deadline - now;
   if (group.wait == WaitStrategy::kSpinThenPark &&
       (now - idle_since_ns < kSpinBeforeParkNs || until_deadline < kSpinWindowNs)) {
-    CpuRelax();
+    CpuPause();
     return;
   }
   if (until_deadline <= 0) return;
@@ -330,9 +323,8 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
     group.wake.CancelWait();
     return;
   }
-  const std::int64_t timeout =
-      std::min(kMaxParkNs, until_deadline == kNever ? kMaxParkNs
-                                                    : until_deadline - kSpinWindowNs / 2);
+  const std::int64_t timeout = std::min(
+      kMaxParkNs, until_deadline == kNever ? kMaxParkNs : until_deadline - kSpinWindowNs / 2);
   group.wake.Wait(key, std::max<std::int64_t>(timeout, 1000));
   idle_since_ns = -1;
 }
@@ -390,8 +382,9 @@ void Executor::RunSimulated() {
       continue;
     }
     if (!Ready(*next)) {
-      Fail(*next->stage, "a blocking edge is full and nothing downstream can run "
-                         "(simulated clock): raise its capacity or use a latest input");
+      Fail(*next->stage,
+           "a blocking edge is full and nothing downstream can run "
+           "(simulated clock): raise its capacity or use a latest input");
       break;
     }
     Invoke(*next, -1);

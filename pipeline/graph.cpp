@@ -116,8 +116,8 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
         const std::string role = want_input ? "input" : "output";
         report(std::string(port ? "'" + ref.ToString() + "' is not an " + role
                                 : "unknown port '" + ref.ToString() + "'") +
-               "; " + kind->second->kind + " " + role + "s: " +
-               PortList(*kind->second, want_input));
+               "; " + kind->second->kind + " " + role +
+               "s: " + PortList(*kind->second, want_input));
         continue;
       }
       ports[side] = port;
@@ -134,8 +134,8 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
     if (from.type != to.type) {
       input_connected_by.emplace(key, &c);
       diagnostics.push_back({file, c.position.line, c.position.column, c.to.stage,
-                             "port types differ: '" + c.from.ToString() + "' emits " +
-                                 from.type + " but '" + c.to.ToString() + "' takes " + to.type});
+                             "port types differ: '" + c.from.ToString() + "' emits " + from.type +
+                                 " but '" + c.to.ToString() + "' takes " + to.type});
       continue;
     }
     if (auto first = input_connected_by.find(key); first != input_connected_by.end()) {
@@ -162,9 +162,9 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
     if (kind == kind_of.end()) continue;
     for (const PortInfo& p : kind->second->ports) {
       if (p.is_input && !p.optional && !input_connected_by.count(s.name + "." + p.name)) {
-        diagnostics.push_back({file, s.position.line, s.position.column, s.name,
-                               "input '" + p.name + "' (" + p.type +
-                                   ") is not connected, and it is not optional"});
+        diagnostics.push_back(
+            {file, s.position.line, s.position.column, s.name,
+             "input '" + p.name + "' (" + p.type + ") is not connected, and it is not optional"});
       }
     }
   }

@@ -63,8 +63,8 @@ void CheckKeys(const YAML::Node& map, std::initializer_list<std::string_view> al
   for (const auto& entry : map) {
     const std::string key = entry.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      report.At(entry.first, "unknown key '" + key + "' in " + std::string(where) +
-                                 " (allowed: " + list + ")",
+      report.At(entry.first,
+                "unknown key '" + key + "' in " + std::string(where) + " (allowed: " + list + ")",
                 stage);
     }
   }
@@ -226,8 +226,8 @@ void ParseConnections(const YAML::Node& node, GraphConfig& config, Reporter& rep
       } else if (o == "drop_newest") {
         c.overflow = Overflow::kDropNewest;
       } else {
-        report.At(overflow, "unknown overflow policy '" + o +
-                                "' (allowed: block, drop_oldest, drop_newest)");
+        report.At(overflow,
+                  "unknown overflow policy '" + o + "' (allowed: block, drop_oldest, drop_newest)");
         c.overflow_set = false;
       }
     }
@@ -321,7 +321,8 @@ void ApplyOverrides(GraphConfig& config, const std::vector<std::string>& overrid
       fail("missing value: expected --set stage.param=value");
       continue;
     }
-    if (!it->params.IsDefined() || it->params.IsNull()) it->params = YAML::Node(YAML::NodeType::Map);
+    if (!it->params.IsDefined() || it->params.IsNull())
+      it->params = YAML::Node(YAML::NodeType::Map);
     if (!it->params.IsMap()) {
       fail("stage '" + stage + "' params are not a map");
       continue;

@@ -39,7 +39,8 @@ LatencySummary LatencyHistogram::Summarize() const {
   s.count = total;
   s.max_ns = max_ns_.Get();
   if (total == 0) return s;
-  s.mean_ns = static_cast<double>(sum_ns_.Get()) / static_cast<double>(total_.Get() ? total_.Get() : 1);
+  s.mean_ns =
+      static_cast<double>(sum_ns_.Get()) / static_cast<double>(total_.Get() ? total_.Get() : 1);
   auto percentile = [&](double q) {
     const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(total - 1)) + 1;
     std::uint64_t seen = 0;

@@ -63,9 +63,9 @@ class LatencyHistogram {
 
 /// What the runtime counts for each stage.
 struct StageMetrics {
-  Counter processed;      // Process() calls
-  Counter bad_inputs;     // malformed runtime data counted and skipped
-  Counter late_frames;    // sources: deadlines missed by more than a period
+  Counter processed;            // Process() calls
+  Counter bad_inputs;           // malformed runtime data counted and skipped
+  Counter late_frames;          // sources: deadlines missed by more than a period
   LatencyHistogram process_ns;  // time inside Process()
   LatencyHistogram latency_ns;  // origin_ns → emit (or, for sinks, → end of Process)
 };

@@ -75,27 +75,31 @@ class YamlParamReader {
     const bool present = is_map_ && node_[std::string(name)].IsDefined();
     if (!present) {
       if (flag == ParamFlag::kRequired && (is_map_ || absent_)) {
-        Problem(name, "missing required parameter '" + std::string(name) + "' (" +
-                          std::string(doc) + ")", vtp::PositionOf(node_));
+        Problem(name,
+                "missing required parameter '" + std::string(name) + "' (" + std::string(doc) + ")",
+                vtp::PositionOf(node_));
       }
       return;
     }
     const YAML::Node value = node_[std::string(name)];
     if (value.IsNull()) {
-      Problem(name, "parameter '" + std::string(name) + "' has no value (expects " +
-                        Article<T>() + ")", vtp::PositionOf(value));
+      Problem(name,
+              "parameter '" + std::string(name) + "' has no value (expects " + Article<T>() + ")",
+              vtp::PositionOf(value));
       return;
     }
     if (!value.IsScalar()) {
-      Problem(name, "parameter '" + std::string(name) + "' expects " + Article<T>() +
-                        ", got a " + (value.IsMap() ? "map" : "sequence"),
+      Problem(name,
+              "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got a " +
+                  (value.IsMap() ? "map" : "sequence"),
               vtp::PositionOf(value));
       return;
     }
     std::string error;
     if (!Convert(value.Scalar(), field, error)) {
-      Problem(name, "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got '" +
-                        value.Scalar() + "'" + error,
+      Problem(name,
+              "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got '" +
+                  value.Scalar() + "'" + error,
               vtp::PositionOf(value));
     }
   }
@@ -123,7 +127,7 @@ class YamlParamReader {
   static bool Convert(const std::string& text, std::string& out, std::string& error);
   static bool Convert(const std::string& text, double& out, std::string& error);
   template <class T>
-    requires std::is_integral_v<T>
+  requires std::is_integral_v<T>
   static bool Convert(const std::string& text, T& out, std::string& error) {
     long long v = 0;
     const char* begin = text.data();

@@ -8,9 +8,23 @@ namespace vtp {
 std::string_view UnitFromName(std::string_view name) {
   // Longest suffixes first, so "_ns" is not read as "_s".
   static constexpr std::array<std::pair<std::string_view, std::string_view>, 17> kSuffixes{{
-      {"_per_n", "1/N"}, {"_rad_s", "rad/s"}, {"_m_s", "m/s"}, {"_n_m", "N/m"}, {"_ns", "ns"}, {"_us", "us"},
-      {"_ms", "ms"}, {"_hz", "Hz"}, {"_mm", "mm"}, {"_px", "px"}, {"_rad", "rad"},
-      {"_deg", "deg"}, {"_pa", "Pa"}, {"_m", "m"}, {"_n", "N"}, {"_s", "s"}, {"_m2", "m^2"},
+      {"_per_n", "1/N"},
+      {"_rad_s", "rad/s"},
+      {"_m_s", "m/s"},
+      {"_n_m", "N/m"},
+      {"_ns", "ns"},
+      {"_us", "us"},
+      {"_ms", "ms"},
+      {"_hz", "Hz"},
+      {"_mm", "mm"},
+      {"_px", "px"},
+      {"_rad", "rad"},
+      {"_deg", "deg"},
+      {"_pa", "Pa"},
+      {"_m", "m"},
+      {"_n", "N"},
+      {"_s", "s"},
+      {"_m2", "m^2"},
   }};
   for (const auto& [suffix, unit] : kSuffixes) {
     if (name.size() > suffix.size() && name.ends_with(suffix)) return unit;

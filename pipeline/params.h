@@ -31,7 +31,8 @@ constexpr std::string_view ParamTypeName() {
   } else if constexpr (std::is_floating_point_v<T>) {
     return "double";
   } else {
-    static_assert(std::is_same_v<T, std::string>, "parameters are bool, integers, doubles or strings");
+    static_assert(std::is_same_v<T, std::string>,
+                  "parameters are bool, integers, doubles or strings");
     return "string";
   }
 }

@@ -25,6 +25,7 @@
 #include <utility>
 
 #include "pipeline/check.h"
+#include "pipeline/cpu_pause.h"
 
 namespace vtp {
 
@@ -167,6 +168,7 @@ class SpscRing {
 
   /// Removes the element Front() returned. Plain mode only.
   void PopFront() {
+    VTP_CHECK(claims_ == nullptr);
     const std::size_t tail = consumer_.tail.load(std::memory_order_relaxed);
     VTP_CHECK(HasDataAt(tail));
     Destroy(tail);
@@ -224,7 +226,10 @@ class SpscRing {
       if (tail == head) return false;
       if (out == nullptr && head - tail <= mask_) return false;  // room appeared
       std::atomic<std::uint8_t>& claim = claims_[tail & mask_];
-      if (claim.exchange(1, std::memory_order_acquire) != 0) continue;  // other side has it
+      if (claim.exchange(1, std::memory_order_acquire) != 0) {  // the other side has it
+        CpuPause();
+        continue;
+      }
       if (consumer_.tail.load(std::memory_order_acquire) != tail) {
         claim.store(0, std::memory_order_release);
         continue;

@@ -14,13 +14,13 @@ OutputPortBase::OutputPortBase(Stage& owner, std::string_view name, std::type_in
   owner.outputs_.push_back(this);
 }
 
-std::unique_ptr<EdgeBase> ConnectPorts(OutputPortBase& out, InputPortBase& in,
-                                       std::size_t capacity, Overflow overflow) {
+std::unique_ptr<EdgeBase> ConnectPorts(OutputPortBase& out, InputPortBase& in, std::size_t capacity,
+                                       Overflow overflow) {
   VTP_CHECK(out.type() == in.type());
   VTP_CHECK(in.edge_ == nullptr);
   std::unique_ptr<EdgeBase> edge = out.MakeEdge(
-      out.owner().name() + "." + out.name() + "->" + in.owner().name() + "." + in.name(),
-      capacity, overflow);
+      out.owner().name() + "." + out.name() + "->" + in.owner().name() + "." + in.name(), capacity,
+      overflow);
   edge->producer = &out.owner();
   edge->consumer = &in.owner();
   out.edges_.push_back(edge.get());

@@ -43,8 +43,8 @@ class OutputPortBase;
 /// Makes the edge "stage.out->stage.in" between two ports of the same type and attaches
 /// both ends; the caller owns it. Checks (abort) that the types match and that the
 /// input is free: the graph loader has reported those cases as errors already.
-std::unique_ptr<EdgeBase> ConnectPorts(OutputPortBase& out, InputPortBase& in,
-                                       std::size_t capacity, Overflow overflow);
+std::unique_ptr<EdgeBase> ConnectPorts(OutputPortBase& out, InputPortBase& in, std::size_t capacity,
+                                       Overflow overflow);
 
 class PortBase {
  public:

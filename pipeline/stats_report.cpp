@@ -26,8 +26,9 @@ void AppendSummary(std::ostringstream& out, const char* key, const LatencySummar
 }
 
 double Rate(std::uint64_t now, std::uint64_t before, std::int64_t interval_ns) {
-  return interval_ns > 0 ? static_cast<double>(now - before) * 1e9 / static_cast<double>(interval_ns)
-                         : 0.0;
+  return interval_ns > 0
+             ? static_cast<double>(now - before) * 1e9 / static_cast<double>(interval_ns)
+             : 0.0;
 }
 
 }  // namespace

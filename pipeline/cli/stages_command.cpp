@@ -54,7 +54,8 @@ void PrintJson(const Catalog& catalog) {
     first = true;
     for (const ParamInfo& p : k.params) {
       std::cout << (first ? "" : ",") << "{\"name\":" << JsonString(p.name)
-                << ",\"type\":" << JsonString(p.type) << ",\"default\":" << JsonString(p.default_value)
+                << ",\"type\":" << JsonString(p.type)
+                << ",\"default\":" << JsonString(p.default_value)
                 << ",\"unit\":" << JsonString(p.unit) << ",\"doc\":" << JsonString(p.doc)
                 << ",\"required\":" << (p.required ? "true" : "false") << "}";
       first = false;

@@ -176,14 +176,14 @@ class VtpipeTest : public ::testing::Test {
   int runs_ = 0;
 };
 
-// A graph with four problems, at known places.
+// A graph with three problems, at known places.
 constexpr const char* kBadGraph =
     "name: bad\n"                                              // 1
     "clock: realtime\n"                                        // 2
     "stages:\n"                                                // 3
     "  src:\n"                                                 // 4
     "    kind: TactileSimm\n"                                  // 5: unknown kind, col 11
-    "  sink:\n"                                                // 6: input not connected
+    "  sink:\n"                                                // 6
     "    kind: FrameSink\n"                                    // 7
     "    params: {print_every: -1}\n"                          // 8: out of range, col 27
     "connections:\n"                                           // 9
@@ -205,8 +205,8 @@ constexpr const char* kEndlessGraph =
     "connections:\n"
     "  - {from: array.frames, to: sink.frames, capacity: 16, overflow: block}\n";
 
-/// Every line of `err` but the summary has the form "file:line:col: ...".
-void ExpectPositionedLines(const std::string& err, const std::string& file) {
+/// Every line of `err` but the summary has the form "file:line:col: ..."; returns how many.
+int ExpectPositionedLines(const std::string& err, const std::string& file) {
   std::istringstream lines(err);
   std::string line;
   int positioned = 0;
@@ -219,6 +219,7 @@ void ExpectPositionedLines(const std::string& err, const std::string& file) {
     ++positioned;
   }
   EXPECT_GT(positioned, 0) << err;
+  return positioned;
 }
 
 // ---- validate --------------------------------------------------------------------------
@@ -232,9 +233,10 @@ TEST_F(VtpipeTest, ValidateBadGraphExits2WithEveryProblemAndItsPosition) {
   EXPECT_TRUE(Contains(o.err, "did you mean 'TactileSim'")) << o;
   EXPECT_TRUE(Contains(o.err, g + ":8:27: stage 'sink': print_every = -1")) << o;
   EXPECT_TRUE(Contains(o.err, g + ":10:51: capacity must be a power of two")) << o;
-  EXPECT_TRUE(Contains(o.err, g + ":6:3: stage 'sink': input 'frames'")) << o;
-  EXPECT_TRUE(Contains(o.err, "4 problems")) << o;
-  ExpectPositionedLines(o.err, g);
+  // sink.frames has a (wrong) connection: it is not reported a second time as unconnected.
+  EXPECT_FALSE(Contains(o.err, "is not connected")) << o;
+  EXPECT_EQ(ExpectPositionedLines(o.err, g), 3) << o;
+  EXPECT_TRUE(Contains(o.err, "3 problems in " + g)) << o;
 }
 
 TEST_F(VtpipeTest, ValidateDemoGraphExits0) {
@@ -397,7 +399,7 @@ TEST_F(VtpipeTest, SetErrorPointsAtTheOverrideNotTheGraphFile) {
   ASSERT_TRUE(o.ended) << o;
   EXPECT_EQ(o.exit_code, 2) << o;
   EXPECT_FALSE(Contains(o.err, demo + ":1:1:")) << o;
-  EXPECT_TRUE(Contains(o.err, "left_array.rate_hz=-5")) << o;
+  EXPECT_TRUE(Contains(o.err, "--set left_array.rate_hz=-5")) << o;
 }
 
 TEST_F(VtpipeTest, RunGoodSetOverrideIsApplied) {

@@ -47,8 +47,8 @@ constexpr std::uint64_t kRingItems = 200'000;
 constexpr std::int64_t kLostWakeupTimeoutNs = 2'000'000'000;  // 2 s
 
 struct WaitStats {
-  int parks = 0;        // times Wait() was called (the waiter really parked)
-  int slow_wakes = 0;   // Wait() returned only after kLostWakeupTimeoutNs
+  int parks = 0;       // times Wait() was called (the waiter really parked)
+  int slow_wakes = 0;  // Wait() returned only after kLostWakeupTimeoutNs
 };
 
 // After this many slow wakes in one WaitUntil the condition is taken to be never
@@ -134,9 +134,9 @@ TEST(EventCountTest, CancelWaitWithdrawsTheWaiter) {
 
 TEST(EventCountTest, WaitTimesOutWhenNobodyNotifies) {
   EventCount event_count;
-  for (const std::int64_t timeout_ns : {std::int64_t{0}, std::int64_t{1'000'000},
-                                        std::int64_t{30'000'000}, std::int64_t{120'000'000},
-                                        std::int64_t{1'100'000'000}}) {
+  for (const std::int64_t timeout_ns :
+       {std::int64_t{0}, std::int64_t{1'000'000}, std::int64_t{30'000'000},
+        std::int64_t{120'000'000}, std::int64_t{1'100'000'000}}) {
     SCOPED_TRACE(::testing::Message() << "timeout " << timeout_ns << " ns");
     const EventCount::Key key = event_count.PrepareWait();
     const Clock::time_point start = Clock::now();
@@ -153,8 +153,8 @@ TEST(EventCountTest, ParkedWaiterIsWokenByNotifyIfWaiting) {
   WaitStats stats;
   bool woken = false;
   std::thread waiter([&] {
-    woken =
-        WaitUntil(event_count, [&] { return flag.load(std::memory_order_acquire); }, stats);
+    woken = WaitUntil(
+        event_count, [&] { return flag.load(std::memory_order_acquire); }, stats);
   });
   // Wait until the waiter has announced itself. HasWaiters' own notify wakes it once
   // (a spurious wake it must survive); then give it time to park again.
@@ -232,8 +232,7 @@ TEST(EventCountTest, NotifyWakesEveryWaiter) {
     waiters.emplace_back([&, w] {
       for (int g = 1; g <= kRounds; ++g) {
         if (!WaitUntil(
-                event_count,
-                [&] { return generation.load(std::memory_order_acquire) >= g; },
+                event_count, [&] { return generation.load(std::memory_order_acquire) >= g; },
                 stats[w])) {
           return;
         }
@@ -272,7 +271,9 @@ TEST(EventCountTest, ConsumerParksOnEmptyRing) {
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < kRingItems; ++i) {
       if (!ring.TryPush(i)) {
-        if (!WaitUntil(room_event, [&] { return ring.HasRoom(); }, producer_stats)) return;
+        if (!WaitUntil(
+                room_event, [&] { return ring.HasRoom(); }, producer_stats))
+          return;
         ASSERT_TRUE(ring.TryPush(i));
       }
       data_event.NotifyIfWaiting();
@@ -285,7 +286,8 @@ TEST(EventCountTest, ConsumerParksOnEmptyRing) {
   for (std::uint64_t i = 0; i < kRingItems; ++i) {
     std::uint64_t v = 0;
     if (!ring.TryPop(v)) {
-      if (!WaitUntil(data_event, [&] { return ring.HasData(); }, consumer_stats)) {
+      if (!WaitUntil(
+              data_event, [&] { return ring.HasData(); }, consumer_stats)) {
         ADD_FAILURE() << "item " << i << " never arrived";
         break;
       }

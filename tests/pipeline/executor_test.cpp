@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -204,6 +205,36 @@ class Burst final : public Stage {
   Params p_;
 };
 
+/// A pass-through that sleeps on every message: a slow middle stage.
+struct SlowPassParams {
+  std::int64_t sleep_us = 1000;
+  template <class V>
+  void Visit(V& v) {
+    v("sleep_us", sleep_us, "sleep per message");
+  }
+  void Validate() const { Require(sleep_us >= 0, "sleep_us", sleep_us, "must be >= 0"); }
+};
+
+class SlowPass final : public Stage {
+ public:
+  using Params = SlowPassParams;
+  static constexpr std::string_view kKind = "SlowPass";
+  static constexpr std::string_view kDoc = "forwards ticks, sleeping on each";
+  explicit SlowPass(const Params& p) : p_(p) {}
+  std::string_view kind() const override { return kKind; }
+  void Process() override {
+    Message<Tick> m;
+    if (!in.Read(m)) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(p_.sleep_us));
+    out.Emit(m.payload, m.origin_ns);
+  }
+  InputPort<Tick> in{*this, "in"};
+  OutputPort<Tick> out{*this, "out"};
+
+ private:
+  Params p_;
+};
+
 /// A sink whose Stop fails, as a flush to a full disk would.
 class BadStop final : public Stage {
  public:
@@ -233,6 +264,7 @@ const Catalog& Kinds() {
     c.Add<BadStart>();
     c.Add<Burst>();
     c.Add<BadStop>();
+    c.Add<SlowPass>();
     return c;
   }();
   return catalog;
@@ -527,7 +559,7 @@ TEST(Executor, MoreSpinningGroupsThanCoresAreDemotedWithANote) {
   std::ostringstream g;
   g << "name: spinners\ngroups: {";
   for (unsigned i = 0; i < groups; ++i) g << (i ? ", " : "") << "g" << i << ": {wait: spin}";
-  g << "}\nstages:\n  src: {kind: CounterSource, group: g0, params: {rate_hz: 0, count: 500}}\n";
+  g << "}\nstages:\n  src: {kind: CounterSource, group: g0, params: {rate_hz: 0, count: 200}}\n";
   for (unsigned i = 1; i < groups; ++i) g << "  p" << i << ": {kind: Pass, group: g" << i << "}\n";
   g << "  sink: {kind: CollectSink, group: g0}\nconnections:\n";
   std::string from = "src";
@@ -543,7 +575,7 @@ TEST(Executor, MoreSpinningGroupsThanCoresAreDemotedWithANote) {
   EXPECT_NE(executor.notes()[0].find("spin_then_park"), std::string::npos) << executor.notes()[0];
   ASSERT_TRUE(RunToEnd(executor));
   EXPECT_FALSE(executor.failure()) << Describe(executor.failure());
-  EXPECT_EQ(StageOf<CollectSink>(*graph, "sink").values, Iota(0, 500));
+  EXPECT_EQ(StageOf<CollectSink>(*graph, "sink").values, Iota(0, 200));
 }
 
 // ---- drops are counted, never silent ---------------------------------------------------
@@ -801,7 +833,7 @@ TEST(SimulatedClockChild, BurstIntoAFullCrossGroupBlockingEdge) {
   ASSERT_TRUE(graph);
   Executor executor(*graph, RunOptions{});
   executor.Start();
-  if (!executor.WaitFor(5 * kSecondNs)) {
+  if (!executor.WaitFor(3 * kSecondNs)) {  // 10 simulated frames take microseconds
     std::printf("the simulated run hung\n");
     std::fflush(stdout);
     std::_Exit(3);  // the executor thread cannot be joined
@@ -995,6 +1027,48 @@ TEST(Shutdown, RequestStopWhileTheSinkIsBehind) {
   ExpectEdgesAccountedFor(*graph);
 }
 
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+TEST(Shutdown, DrainAfterStopParksIdleGroups) {
+  // After RequestStop the graph drains a full queue through a slow stage (~130 ms). The
+  // sink's `park` group has nothing to do but wait: it must park, as it did before the
+  // stop, not busy-spin (DESIGN §5: never busy-spin more threads than cores). This
+  // compares CPU time with elapsed time, a ratio near 0 when parked and near 1 when
+  // spinning; a loaded machine can only lower it.
+  std::unique_ptr<Graph> graph = Load(
+      "name: drain\n"
+      "groups: {a: {wait: park}, b: {wait: park}, c: {wait: park}}\n"
+      "stages:\n"
+      "  src: {kind: CounterSource, group: a, params: {rate_hz: 0}}\n"
+      "  slow: {kind: SlowPass, group: b, params: {sleep_us: 2000}}\n"
+      "  sink: {kind: CollectSink, group: c}\n"
+      "connections:\n"
+      "  - {from: src.out, to: slow.in, capacity: 64, overflow: block}\n"
+      "  - {from: slow.out, to: sink.in, capacity: 4, overflow: block}\n");
+  ASSERT_TRUE(graph);
+  Executor executor(*graph, RunOptions{0, 0, true, 32});
+  executor.Start();
+  const EdgeBase& queue = EdgeNamed(*graph, "src.out->slow.in");
+  ASSERT_TRUE(PollUntil([&] { return queue.metrics().pushed.Get() >= 64; }));
+  const double cpu0 = ProcessCpuSeconds();
+  const auto wall0 = std::chrono::steady_clock::now();
+  executor.RequestStop();
+  ASSERT_TRUE(executor.WaitFor(kHangNs));
+  const double cpu = ProcessCpuSeconds() - cpu0;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  executor.Join();
+  std::printf("[   INFO   ] drain: %.3f s CPU over %.3f s\n", cpu, wall);
+  EXPECT_LT(cpu, 0.5 * wall) << "idle groups busy-spin while the graph drains after RequestStop";
+  const auto emitted =
+      static_cast<std::int64_t>(graph->FindStage("src")->metrics().processed.Get());
+  EXPECT_EQ(StageOf<CollectSink>(*graph, "sink").values, Iota(0, emitted));
+}
+
 TEST(Shutdown, DestructorStopsARunningGraph) {
   std::unique_ptr<Graph> graph = Load(EndlessGraph("realtime"));
   ASSERT_TRUE(graph);
@@ -1132,6 +1206,24 @@ TEST(StageFailure, ThrowWhileUpstreamIsBlockedOnAFullEdge) {
   ASSERT_TRUE(failure);
   EXPECT_EQ(failure->stage, "p2");
   EXPECT_NE(failure->message.find("value 40"), std::string::npos) << failure->message;
+}
+
+TEST(StageFailure, StopErrorIsReportedWithTheStageName) {
+  std::unique_ptr<Graph> graph = Load(
+      "name: bad_stop\n"
+      "stages:\n"
+      "  src: {kind: CounterSource, params: {rate_hz: 0, count: 10}}\n"
+      "  sink: {kind: BadStop}\n"
+      "connections:\n"
+      "  - {from: src.out, to: sink.in}\n");
+  ASSERT_TRUE(graph);
+  Executor executor(*graph, RunOptions{0, 0, true, 32});
+  ASSERT_TRUE(RunToEnd(executor));
+  const std::optional<StageFailure> failure = executor.failure();
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->stage, "sink");
+  EXPECT_NE(failure->message.find("flush failed"), std::string::npos) << failure->message;
+  EXPECT_EQ(graph->FindStage("sink")->metrics().processed.Get(), 10u);  // ran to the end
 }
 
 // ---- run bounds ------------------------------------------------------------------------

@@ -516,9 +516,8 @@ connections:
   EXPECT_EQ(order, (std::vector<std::string>{"src", "hold", "p"}));
   // A latest input defaults to keeping the newest message.
   const auto& edges = graph->edges();
-  const auto feedback = std::find_if(edges.begin(), edges.end(), [](const auto& e) {
-    return e->name() == "p.out->hold.slow";
-  });
+  const auto feedback = std::find_if(edges.begin(), edges.end(),
+                                     [](const auto& e) { return e->name() == "p.out->hold.slow"; });
   ASSERT_NE(feedback, edges.end());
   EXPECT_EQ((*feedback)->overflow(), Overflow::kDropOldest);
 }
@@ -531,7 +530,8 @@ stages:
   src: {kind: CounterSource}
   sink: {kind: CollectSink}
 connections:
-  - {from: src.out, to: sink.in, capacity: )yaml" + capacity + "}\n");
+  - {from: src.out, to: sink.in, capacity: )yaml" +
+                                      capacity + "}\n");
     const Diagnostic* d = Find(diagnostics, "capacity must be a power of two from 2 to 16777216");
     ASSERT_NE(d, nullptr) << Dump(diagnostics);
     EXPECT_THAT(d->message, HasSubstr("got '" + capacity + "'"));
@@ -548,7 +548,8 @@ stages:
   src: {kind: CounterSource}
   sink: {kind: CollectSink}
 connections:
-  - {from: src.out, to: sink.in, capacity: )yaml" + capacity + "}\n");
+  - {from: src.out, to: sink.in, capacity: )yaml" +
+                                      capacity + "}\n");
     const Diagnostic* d = Find(diagnostics, "capacity must be a power of two");
     ASSERT_NE(d, nullptr) << Dump(diagnostics);
     EXPECT_EQ(d->line, 6);
@@ -580,7 +581,8 @@ stages:
   src: {kind: CounterSource}
   sink: {kind: CollectSink}
 connections:
-  - {from: src.out, to: sink.in, )yaml" + setting + "}\n");
+  - {from: src.out, to: sink.in, )yaml" +
+                                      setting + "}\n");
     EXPECT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
     EXPECT_EQ(Count(diagnostics, "is not connected"), 0) << Dump(diagnostics);
   }

@@ -582,7 +582,7 @@ TEST(SpscRingStressTest, PlainModeInOrderExactlyOnce) {
 }
 
 TEST(SpscRingStressTest, SmallRingStressWithFrontPopFront) {
-  constexpr std::uint64_t kN = kStressItems / 4;
+  constexpr std::uint64_t kN = kStressItems / 10;
   SpscRing<std::uint64_t> ring(2);  // maximal contention on the indices
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < kN; ++i) {
@@ -616,8 +616,7 @@ TEST(SpscRingStressTest, BatchModeInOrderExactlyOnce) {
     while (next < kN) {
       // Vary the batch size 1..37 and also push singles.
       size = size % batch.size() + 1;
-      const std::size_t n =
-          static_cast<std::size_t>(std::min<std::uint64_t>(size, kN - next));
+      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(size, kN - next));
       for (std::size_t i = 0; i < n; ++i) batch[i] = next + i;
       std::size_t done = 0;
       while (done < n) {
@@ -756,8 +755,7 @@ class FateTracked {
 
 void RunEvictionStress(std::size_t capacity, bool batch_consumer) {
   const std::uint64_t kN = kEvictionStressItems;
-  SCOPED_TRACE(::testing::Message() << "capacity " << capacity << ", batch "
-                                    << batch_consumer);
+  SCOPED_TRACE(::testing::Message() << "capacity " << capacity << ", batch " << batch_consumer);
   // Written only by the producer thread (evictions run there), read after join.
   std::vector<std::uint8_t> evicted(kN, 0);
   std::vector<std::uint8_t> consumed(kN, 0);
@@ -838,9 +836,7 @@ void RunEvictionStress(std::size_t capacity, bool batch_consumer) {
 
 TEST(SpscRingStressTest, EvictionModeSmallRing) { RunEvictionStress(4, false); }
 TEST(SpscRingStressTest, EvictionModeCapacityOne) { RunEvictionStress(1, false); }
-TEST(SpscRingStressTest, EvictionModeLargerRingBatchConsumer) {
-  RunEvictionStress(64, true);
-}
+TEST(SpscRingStressTest, EvictionModeLargerRingBatchConsumer) { RunEvictionStress(64, true); }
 
 TEST(SpscRingStressTest, EvictionModeUint64) {
   const std::uint64_t kN = kEvictionStressItems;

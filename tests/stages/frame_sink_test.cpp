@@ -24,7 +24,7 @@ TEST(FrameSink, CountsFramesAndSkipsMalformedOnes) {
   FrameSink sink(FrameSinkParams{});
   testing::StageHarness h(sink);
   h.Feed("frames", Frame(4, 4, 1));
-  h.Feed("frames", Frame(0, 4, 1));  // no rows: malformed
+  h.Feed("frames", Frame(0, 4, 1));    // no rows: malformed
   h.Feed("frames", Frame(64, 64, 1));  // more taxels than a frame holds
   h.Feed("frames", Frame(4, 4, 2));
   h.ProcessAll();

@@ -86,7 +86,8 @@ TEST(TactileSimModel, CountsSaturateAt12Bits) {
   ContactTruth truth;
   model.Render(0.75, frame, truth);
   float peak = 0;
-  for (int i = 0; i < frame.size(); ++i) peak = std::max(peak, frame.values[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < frame.size(); ++i)
+    peak = std::max(peak, frame.values[static_cast<std::size_t>(i)]);
   EXPECT_EQ(peak, 4095);
 }
 

@@ -22,7 +22,8 @@ namespace vtp::testing {
 
 class StageHarness {
  public:
-  explicit StageHarness(Stage& stage, std::size_t capacity = 1024) : stage_(stage), capacity_(capacity) {
+  explicit StageHarness(Stage& stage, std::size_t capacity = 1024)
+      : stage_(stage), capacity_(capacity) {
     if (stage_.name().empty()) stage_.set_name("under_test");
     stage_.set_clock(&clock_);
   }

@@ -26,7 +26,7 @@ struct Other {
 };
 
 struct CounterSourceParams {
-  double rate_hz = 1000;  // 0: free-run
+  double rate_hz = 1000;   // 0: free-run
   std::int64_t count = 0;  // ends after this many; 0: never
   std::int64_t start = 0;
 
@@ -49,7 +49,8 @@ class CounterSource final : public Stage {
   static constexpr std::string_view kKind = "CounterSource";
   static constexpr std::string_view kDoc = "emits consecutive integers";
   explicit CounterSource(const Params& p)
-      : p_(p), period_ns_(p.rate_hz > 0 ? static_cast<std::int64_t>(1e9 / p.rate_hz) : 0),
+      : p_(p),
+        period_ns_(p.rate_hz > 0 ? static_cast<std::int64_t>(1e9 / p.rate_hz) : 0),
         next_(p.start) {}
   std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
