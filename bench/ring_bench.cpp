@@ -377,8 +377,7 @@ class MutexQueue {
  private:
   // One bounded sleep; false when the caller must give up.
   static bool WaitStep(std::condition_variable& cv, std::unique_lock<std::mutex>& lock,
-                       Clock::time_point deadline, const std::atomic<bool>& abort,
-                       int* waiting) {
+                       Clock::time_point deadline, const std::atomic<bool>& abort, int* waiting) {
     if (abort.load(std::memory_order_relaxed) || Clock::now() > deadline) return false;
     ++*waiting;
     // Short slices so that `abort` is noticed even without Wake().
@@ -437,7 +436,6 @@ void BM_Throughput(benchmark::State& state, std::int64_t items_per_iteration) {
     std::atomic<std::uint64_t>& consumed = shared->consumed;
     std::atomic<std::uint64_t>& out_of_order = shared->out_of_order;
     std::atomic<std::uint64_t>& checksum = shared->checksum;
-    Item item{};
     std::uint64_t count = 0;
     std::uint64_t bad = 0;
     std::uint64_t sum = 0;
@@ -455,9 +453,10 @@ void BM_Throughput(benchmark::State& state, std::int64_t items_per_iteration) {
       }
     };
     if constexpr (kBatch == 1) {
+      Item item{};
       while (queue->Pop(item, never, stop)) take(item);
     } else {
-      // Heap, not stack: 32 KiB of 1 KiB items.
+      // Off the stack: 32 KiB with 1 KiB items.
       auto batch = std::make_unique<std::array<Item, kBatch>>();
       for (;;) {
         const std::size_t n = queue->PopBatch(batch->data(), kBatch, never, stop);
@@ -531,8 +530,7 @@ void BM_RoundTrip(benchmark::State& state) {
   auto to_echo = std::make_unique<Queue<Item8>>();
   auto from_echo = std::make_unique<Queue<Item8>>();
   auto shared = std::make_unique<SharedState>();
-  std::thread echo([to_echo = to_echo.get(), from_echo = from_echo.get(),
-                    &stop = shared->stop] {
+  std::thread echo([to_echo = to_echo.get(), from_echo = from_echo.get(), &stop = shared->stop] {
     PinPartnerThread();
     Item8 item;
     const Clock::time_point never = Clock::time_point::max();
@@ -671,8 +669,7 @@ void RegisterThroughputBatch(const char* size, std::int64_t items_per_iteration)
 
 template <template <class> class Queue>
 void RegisterRoundTrip() {
-  benchmark::RegisterBenchmark(RoundTripName(Queue<Item8>::kName).c_str(),
-                               &BM_RoundTrip<Queue>)
+  benchmark::RegisterBenchmark(RoundTripName(Queue<Item8>::kName).c_str(), &BM_RoundTrip<Queue>)
       ->UseRealTime()
       ->Unit(benchmark::kMicrosecond);
 }
@@ -700,19 +697,45 @@ double Ratio(double numerator, double denominator) {
   return denominator > 0.0 ? numerator / denominator : 0.0;
 }
 
+/// One line of the pinning state for the table header.
+std::string PinningSummary() {
+  const PinningPlan& plan = Plan();
+  if (!plan.enabled) {
+    return "threads not pinned (" + std::to_string(plan.usable_cpus) + " usable CPU" +
+           (plan.usable_cpus == 1 ? "" : "s") + ")";
+  }
+  const int failures = g_pin_failures.load();
+  std::string text = "threads pinned: benchmark thread on CPU " + std::to_string(plan.bench_cpu) +
+                     ", consumer/echo thread on CPU " + std::to_string(plan.partner_cpu);
+  if (failures != 0) {
+    text += " (WARNING: " + std::to_string(failures) +
+            " pinning call(s) failed; those runs were not pinned)";
+  }
+  return text;
+}
+
 void PrintRatioTable(const CapturingReporter& reporter) {
   const char* kPeers[] = {"boost", "mutex"};
-  std::printf("\nvtp::SpscRing vs peers (capacity %zu; > 1 means vtp is better)\n",
-              kQueueCapacity);
+  struct ThroughputMetric {
+    std::string (*name)(const char* size, const char* queue);
+    const char* label;
+  };
+  const ThroughputMetric kThroughput[] = {{&ThroughputName, "throughput "},
+                                          {&ThroughputBatchName, "batch32 "}};
+  std::printf("\nvtp::SpscRing vs peers (capacity %zu, batch %zu; > 1 means vtp is better)\n",
+              kQueueCapacity, kBatchSize);
+  std::printf("%s\n", PinningSummary().c_str());
   std::printf("%-28s %12s %12s\n", "metric", "vtp/boost", "vtp/mutex");
-  for (const char* size : {"8B", "1KiB"}) {
-    const double vtp = reporter.Counter(ThroughputName(size, "vtp"), "items_per_second");
-    std::printf("%-28s", (std::string("throughput ") + size + " (items/s)").c_str());
-    for (const char* peer : kPeers) {
-      std::printf(" %12.2f",
-                  Ratio(vtp, reporter.Counter(ThroughputName(size, peer), "items_per_second")));
+  for (const ThroughputMetric& metric : kThroughput) {
+    for (const char* size : {"8B", "1KiB"}) {
+      const double vtp = reporter.Counter(metric.name(size, "vtp"), "items_per_second");
+      std::printf("%-28s", (std::string(metric.label) + size + " (items/s)").c_str());
+      for (const char* peer : kPeers) {
+        std::printf(" %12.2f",
+                    Ratio(vtp, reporter.Counter(metric.name(size, peer), "items_per_second")));
+      }
+      std::printf("\n");
     }
-    std::printf("\n");
   }
   for (const char* counter : {"rt_ns", "p50_ns", "p99_ns"}) {
     // Latency: peer time over vtp time, so that > 1 still means vtp is better.
@@ -724,13 +747,15 @@ void PrintRatioTable(const CapturingReporter& reporter) {
     std::printf("\n");
   }
   std::printf("\n%-28s %12s %12s %12s\n", "absolute", "vtp", "boost", "mutex");
-  for (const char* size : {"8B", "1KiB"}) {
-    std::printf("%-28s", (std::string("throughput ") + size + " (Mitems/s)").c_str());
-    for (const char* queue : {"vtp", "boost", "mutex"}) {
-      std::printf(" %12.2f",
-                  reporter.Counter(ThroughputName(size, queue), "items_per_second") / 1e6);
+  for (const ThroughputMetric& metric : kThroughput) {
+    for (const char* size : {"8B", "1KiB"}) {
+      std::printf("%-28s", (std::string(metric.label) + size + " (Mitems/s)").c_str());
+      for (const char* queue : {"vtp", "boost", "mutex"}) {
+        std::printf(" %12.2f",
+                    reporter.Counter(metric.name(size, queue), "items_per_second") / 1e6);
+      }
+      std::printf("\n");
     }
-    std::printf("\n");
   }
   for (const char* counter : {"rt_ns", "p50_ns", "p99_ns"}) {
     std::printf("%-28s", (std::string("round trip ") + counter).c_str());
@@ -765,6 +790,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   vtp::WarnIfBusy();
+  vtp::InitPinningPlan();
   benchmark::RunSpecifiedBenchmarks(&reporter);
   vtp::PrintRatioTable(reporter);
   benchmark::Shutdown();

@@ -4,6 +4,7 @@
 /// with its overflow policy, wake-ups and counters.
 
 #include <atomic>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -74,9 +75,15 @@ class EdgeBase {
   /// Waits for room on a full blocking edge; false when the graph is aborting.
   template <class Ring>
   bool WaitForRoom(Ring& ring) {
-    // Within one group the executor checks room before running a stage, so a full
-    // blocking edge here means a stage emitted several messages in one Process call.
-    VTP_CHECK(!same_group_ && "stage emitted more than fits on a same-group blocking edge");
+    // Within one thread the executor checks room before running a stage, so a full
+    // blocking edge here means a stage emitted more in one Process call than the edge
+    // holds, and waiting would never end. The executor reports it as the stage failing.
+    if (same_group_) {
+      throw std::runtime_error("edge " + name_ +
+                               " is full: the stage emitted more messages in "
+                               "one Process call than its capacity (" +
+                               std::to_string(ring.capacity()) + ")");
+    }
     while (!ring.HasRoom()) {
       if (aborting_ && aborting_->load(std::memory_order_acquire)) return false;
       if (producer_wake_ == nullptr) continue;

@@ -97,7 +97,8 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
     for (OutputPortBase* out : s->stage->outputs()) {
       for (EdgeBase* e : out->edges()) {
         StageState* consumer = state_of(e->consumer);
-        const bool same = consumer->group == s->group;
+        // Under the simulated clock every stage runs on one thread.
+        const bool same = sim_clock_ != nullptr || consumer->group == s->group;
         e->SetWakeups(&consumer->group->wake, &s->group->wake, same, &aborting_);
         if (e->overflow() == Overflow::kBlock) s->blocking_outputs.push_back(e);
         if (std::find(s->downstream_groups.begin(), s->downstream_groups.end(), consumer->group) ==
@@ -118,11 +119,20 @@ Executor::~Executor() {
 
 void Executor::Start() {
   VTP_CHECK(!started_);
-  for (auto& s : states_) {
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    Stage& stage = *states_[i]->stage;
     try {
-      s->stage->Start();
-    } catch (const ConfigError& e) {
-      throw ConfigError(e.field(), "stage '" + s->stage->name() + "': " + e.what());
+      stage.Start();
+    } catch (const std::exception& e) {
+      // Give the stages already started their Stop, then report this one.
+      for (std::size_t j = i; j-- > 0;) {
+        try {
+          states_[j]->stage->Stop();
+        } catch (const std::exception&) {
+        }
+      }
+      const auto* config = dynamic_cast<const ConfigError*>(&e);
+      throw ConfigError(config ? config->field() : "", "stage '" + stage.name() + "': " + e.what());
     }
   }
   started_ = true;
@@ -281,13 +291,13 @@ bool Executor::StepStage(StageState& s) {
 }
 
 bool Executor::GroupHasWork(GroupState& group) {
-  if (stop_sources_.load(std::memory_order_acquire) || aborting_.load(std::memory_order_acquire)) {
-    return true;
-  }
+  if (aborting_.load(std::memory_order_acquire)) return true;
+  const bool stopping = stop_sources_.load(std::memory_order_acquire);
   const std::int64_t now = clock_->NowNs();
   for (StageState* s : group.states) {
     if (s->done.load(std::memory_order_relaxed)) continue;
     if (s->is_source) {
+      if (stopping) return true;  // it has to mark itself done
       const bool due = options_.free_run || s->period_ns == 0 || now >= s->next_deadline_ns;
       if ((due && Ready(*s)) || SourceShouldEnd(*s, now)) return true;
       continue;

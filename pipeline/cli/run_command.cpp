@@ -50,6 +50,8 @@ int Validate(const std::string& graph, const std::vector<std::string>& overrides
 }
 
 int Run(const RunArgs& args) {
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
   std::unique_ptr<Graph> graph = LoadOrReport(args.graph, args.overrides);
   if (!graph) return kExitBadConfig;
   RunOptions options;
@@ -64,8 +66,6 @@ int Run(const RunArgs& args) {
     return kExitBadConfig;
   }
   for (const std::string& note : executor.notes()) std::cerr << "vtpipe: note: " << note << "\n";
-  std::signal(SIGINT, OnStopSignal);
-  std::signal(SIGTERM, OnStopSignal);
 
   const bool tty = isatty(STDOUT_FILENO) != 0;
   StatsReporter reporter(*graph);
@@ -99,17 +99,20 @@ int Run(const RunArgs& args) {
   reporter = StatsReporter(*graph);  // the final table: rates over the whole run
   show(elapsed);
   const std::optional<StageFailure> failure = executor.failure();
+  bool stats_written = true;
   if (!args.stats_json.empty()) {
     std::ofstream out(args.stats_json);
     out << reporter.Json(elapsed, failure ? failure->stage : "", failure ? failure->message : "");
-    if (!out) std::cerr << "vtpipe: cannot write " << args.stats_json << "\n";
+    stats_written = static_cast<bool>(out);
+    if (!stats_written)
+      std::cerr << "vtpipe: cannot write --stats-json " << args.stats_json << "\n";
   }
   if (failure) {
     std::cerr << "vtpipe: stage '" << failure->stage << "' failed: " << failure->message << "\n";
     return kExitStageFailed;
   }
   if (g_stop_signal != 0) std::cerr << "vtpipe: stopped by signal " << g_stop_signal << "\n";
-  return kExitOk;
+  return stats_written ? kExitOk : kExitBadConfig;
 }
 
 }  // namespace vtp::cli
