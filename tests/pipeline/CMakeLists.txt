@@ -10,3 +10,6 @@ vtp_add_test(NAME metrics_test SOURCES metrics_test.cpp LIBS vtp::pipeline)
 vtp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS vtp::stages)
 target_compile_definitions(cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(cli_test vtpipe)
+# libstdc++ 12's <regex> trips -Wmaybe-uninitialized inside std::function under
+# -fsanitize=address at -O2 (a false positive in the library header, not in this test).
+target_compile_options(cli_test PRIVATE -Wno-maybe-uninitialized)
