@@ -28,6 +28,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(pipeline)
 add_subdirectory(schemas)
+add_subdirectory(pipeline/dds)
 add_subdirectory(stages)
 add_subdirectory(pipeline/cli)
 

@@ -1,11 +1,40 @@
 #include "pipeline/event_count.h"
 
+#include "pipeline/check.h"
+
 #include <linux/futex.h>
+#include <linux/membarrier.h>
 #include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
 
 namespace vtp {
+
+namespace internal {
+
+bool AsymmetricBarrierAvailable() {
+#if defined(__SANITIZE_THREAD__)
+  return false;
+#else
+  static const bool available = [] {
+    const long commands = syscall(SYS_membarrier, MEMBARRIER_CMD_QUERY, 0, 0);
+    if (commands < 0 || (commands & MEMBARRIER_CMD_PRIVATE_EXPEDITED) == 0) return false;
+    return syscall(SYS_membarrier, MEMBARRIER_CMD_REGISTER_PRIVATE_EXPEDITED, 0, 0) == 0;
+  }();
+  return available;
+#endif
+}
+
+void HeavyBarrier() {
+  if (AsymmetricBarrierAvailable()) {
+    // Notifiers rely on it; after registration it cannot fail.
+    VTP_CHECK(syscall(SYS_membarrier, MEMBARRIER_CMD_PRIVATE_EXPEDITED, 0, 0) == 0);
+  } else {
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+  }
+}
+
+}  // namespace internal
 
 void EventCount::Wait(Key key, std::int64_t timeout_ns) {
   if (epoch_.load(std::memory_order_acquire) == key) {

@@ -5,14 +5,24 @@
 ///
 /// The waiter announces itself (PrepareWait), re-checks its condition, then parks
 /// (Wait) or withdraws (CancelWait). The notifier publishes its data, then calls
-/// NotifyIfWaiting, which is one load when no thread is parked. Sequentially
-/// consistent fences on both sides make "waiter missed the data" and "notifier missed
-/// the waiter" impossible at once (the Dekker pattern).
+/// NotifyIfWaiting. Correctness needs store→load ordering on both sides (the Dekker
+/// pattern): either the waiter sees the data or the notifier sees the waiter. The
+/// barrier is asymmetric: the waiter, already on its slow path, issues a process-wide
+/// barrier (Linux membarrier), so the notifier needs only a compiler barrier and one
+/// plain load — nothing a CPU has to wait for. Where membarrier is unavailable both
+/// sides fall back to a full fence.
 
 #include <atomic>
 #include <cstdint>
 
 namespace vtp {
+
+namespace internal {
+/// True once this process has registered for expedited membarrier.
+bool AsymmetricBarrierAvailable();
+/// The waiter's side: a full barrier on every CPU running this process's threads.
+void HeavyBarrier();
+}  // namespace internal
 
 class EventCount {
  public:
@@ -20,7 +30,7 @@ class EventCount {
 
   Key PrepareWait() {
     waiters_.fetch_add(1, std::memory_order_seq_cst);
-    StoreLoadBarrier();
+    internal::HeavyBarrier();
     return epoch_.load(std::memory_order_acquire);
   }
   void CancelWait() { waiters_.fetch_sub(1, std::memory_order_seq_cst); }
@@ -31,22 +41,22 @@ class EventCount {
 
   void NotifyIfWaiting() {
 #if defined(__SANITIZE_THREAD__)
-    // ThreadSanitizer does not model fences; a seq_cst read-modify-write orders the
-    // same way and is what it understands.
+    // ThreadSanitizer models neither fences nor membarrier; a seq_cst read-modify-write
+    // orders the same way and is what it understands.
     if (waiters_.fetch_add(0, std::memory_order_seq_cst) != 0) NotifyAll();
 #else
-    StoreLoadBarrier();
+    if (kAsymmetric) {
+      std::atomic_signal_fence(std::memory_order_seq_cst);
+    } else {
+      std::atomic_thread_fence(std::memory_order_seq_cst);
+    }
     if (waiters_.load(std::memory_order_relaxed) != 0) NotifyAll();
 #endif
   }
   void NotifyAll();
 
  private:
-  static void StoreLoadBarrier() {
-#if !defined(__SANITIZE_THREAD__)
-    std::atomic_thread_fence(std::memory_order_seq_cst);
-#endif
-  }
+  inline static const bool kAsymmetric = internal::AsymmetricBarrierAvailable();
 
   std::atomic<std::uint32_t> epoch_{0};
   std::atomic<std::uint32_t> waiters_{0};

@@ -1,0 +1,13 @@
+# vtp::dds: the Fast DDS bridge. It is the only target that links Fast DDS; vtp::pipeline
+# stays free of it (DESIGN §2, §6).
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+
+vtp_add_library(NAME dds
+  SOURCES
+    bytes_reader.cpp
+    bytes_writer.cpp
+    octet_topic_type.cpp
+    participant.cpp
+    qos_profile.cpp
+  PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)

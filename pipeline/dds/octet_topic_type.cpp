@@ -1,0 +1,109 @@
+#include "pipeline/dds/octet_topic_type.h"
+
+#include <algorithm>
+#include <limits>
+#include <string>
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastcdr/exceptions/Exception.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "pipeline/config_error.h"
+
+namespace vtp::dds {
+namespace {
+
+using eprosima::fastcdr::Cdr;
+using eprosima::fastcdr::FastBuffer;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+
+// Encapsulation identifiers (RTPS 2.3 §10.2): byte 0 is always 0, byte 1 the kind.
+constexpr std::uint8_t kCdrBigEndian = 0x00;
+constexpr std::uint8_t kCdrLittleEndian = 0x01;
+
+}  // namespace
+
+OctetTopicType::OctetTopicType(const std::string& type_name, std::uint32_t max_payload_bytes)
+    : max_payload_bytes_(max_payload_bytes) {
+  Require(!type_name.empty(), "type_name", "''", "a DDS type name is required");
+  Require(max_payload_bytes >= 1 && max_payload_bytes <= kMaxPayloadLimit, "max_payload_bytes",
+          max_payload_bytes, "must be in 1.." + std::to_string(kMaxPayloadLimit));
+  setName(type_name.c_str());
+  m_typeSize = kOverheadBytes + max_payload_bytes_;
+  m_isGetKeyDefined = false;
+  // No XTypes type object: peers match on the type name alone.
+  auto_fill_type_object(false);
+  auto_fill_type_information(false);
+}
+
+bool OctetTopicType::serialize(void* data, SerializedPayload_t* payload) {
+  const auto& sample = *static_cast<const OctetSample*>(data);
+  if (sample.bytes.size() > max_payload_bytes_) return false;
+  const std::uint32_t size = kOverheadBytes + static_cast<std::uint32_t>(sample.bytes.size());
+  if (payload == nullptr || payload->data == nullptr || payload->max_size < size) return false;
+
+  FastBuffer buffer(reinterpret_cast<char*>(payload->data), payload->max_size);
+  Cdr cdr(buffer, Cdr::LITTLE_ENDIANNESS, Cdr::DDS_CDR);
+  try {
+    cdr.serialize_encapsulation();
+    cdr << static_cast<std::uint32_t>(sample.bytes.size());  // sequence length
+    if (!sample.bytes.empty()) cdr.serializeArray(sample.bytes.data(), sample.bytes.size());
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  }
+  payload->encapsulation = CDR_LE;
+  payload->length = static_cast<std::uint32_t>(cdr.getSerializedDataLength());
+  return true;
+}
+
+bool OctetTopicType::deserialize(SerializedPayload_t* payload, void* data) {
+  auto& sample = *static_cast<OctetSample*>(data);
+  sample.bytes.clear();
+  sample.valid = false;
+  if (payload == nullptr || payload->data == nullptr) return false;
+  const std::uint32_t length = payload->length;
+  if (length < kOverheadBytes || length > payload->max_size) return false;
+  // Only plain CDR: a parameter list or XCDR2 encapsulation is not this type.
+  const std::uint8_t* raw = payload->data;
+  if (raw[0] != 0 || (raw[1] != kCdrBigEndian && raw[1] != kCdrLittleEndian)) return false;
+
+  FastBuffer buffer(reinterpret_cast<char*>(payload->data), length);
+  Cdr cdr(buffer, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR);
+  try {
+    cdr.read_encapsulation();  // sets the byte order from the header
+    std::uint32_t count = 0;
+    cdr >> count;
+    // Checked before resizing: a forged length must not allocate.
+    const std::size_t remaining = length - cdr.getSerializedDataLength();
+    if (count > remaining || count > max_payload_bytes_) return false;
+    sample.bytes.resize(count);
+    if (count > 0) cdr.deserializeArray(sample.bytes.data(), count);
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    sample.bytes.clear();
+    return false;
+  }
+  payload->encapsulation = raw[1] == kCdrLittleEndian ? CDR_LE : CDR_BE;
+  sample.valid = true;
+  return true;
+}
+
+std::function<std::uint32_t()> OctetTopicType::getSerializedSizeProvider(void* data) {
+  const std::size_t payload_bytes = static_cast<const OctetSample*>(data)->bytes.size();
+  // Clamped: an oversized sample asks for no more than the maximum, then fails to
+  // serialize, instead of making Fast DDS allocate its full size first.
+  const auto size =
+      static_cast<std::uint32_t>(std::min<std::size_t>(kOverheadBytes + payload_bytes, m_typeSize));
+  return [size]() { return size; };
+}
+
+void* OctetTopicType::createData() { return new OctetSample(); }
+
+void OctetTopicType::deleteData(void* data) { delete static_cast<OctetSample*>(data); }
+
+bool OctetTopicType::getKey(void* /*data*/, eprosima::fastrtps::rtps::InstanceHandle_t* /*handle*/,
+                            bool /*force_md5*/) {
+  return false;
+}
+
+}  // namespace vtp::dds
