@@ -30,7 +30,9 @@ void HeavyBarrier() {
     // Notifiers rely on it; after registration it cannot fail.
     VTP_CHECK(syscall(SYS_membarrier, MEMBARRIER_CMD_PRIVATE_EXPEDITED, 0, 0) == 0);
   } else {
+#if !defined(__SANITIZE_THREAD__)  // under TSan the seq_cst read-modify-writes order it
     std::atomic_thread_fence(std::memory_order_seq_cst);
+#endif
   }
 }
 
