@@ -77,19 +77,19 @@ struct ContactSet {
   static constexpr std::string_view kTypeName = "ContactSet";
   static constexpr int kMaxContacts = 8;
   struct Contact {
-    std::int32_t id = 0;          ///< stable across frames while tracked
-    double x_m = 0;               ///< pressure-weighted centroid (frame of ContactTruth)
+    std::int32_t id = 0;  ///< stable across frames while tracked
+    double x_m = 0;       ///< pressure-weighted centroid (frame of ContactTruth)
     double y_m = 0;
-    double force_n = 0;           ///< total normal force
-    double orientation_rad = 0;   ///< major axis from +x, in (−π/2, π/2]
-    double eccentricity = 0;      ///< 0 round … 1 line
+    double force_n = 0;          ///< total normal force
+    double orientation_rad = 0;  ///< major axis from +x, in (−π/2, π/2]
+    double eccentricity = 0;     ///< 0 round … 1 line
     double area_m2 = 0;
     double peak_pressure_pa = 0;
-    double phi_rad = 0;           ///< object angle on a cylindrical sensor, else 0
-    std::int32_t taxels = 0;      ///< taxels in the segment
-    double shear_x_m = 0;         ///< centroid displacement since contact was made
+    double phi_rad = 0;       ///< object angle on a cylindrical sensor, else 0
+    std::int32_t taxels = 0;  ///< taxels in the segment
+    double shear_x_m = 0;     ///< centroid displacement since contact was made
     double shear_y_m = 0;
-    double velocity_x_m_s = 0;    ///< centroid velocity
+    double velocity_x_m_s = 0;  ///< centroid velocity
     double velocity_y_m_s = 0;
   };
   std::uint32_t sensor_id = 0;
