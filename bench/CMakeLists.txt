@@ -1,5 +1,7 @@
 vtp_add_bench(NAME ring_bench SOURCES ring_bench.cpp LIBS vtp::pipeline Boost::headers)
 vtp_add_bench(NAME runtime_bench SOURCES runtime_bench.cpp LIBS vtp::pipeline)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+vtp_add_bench(NAME tactile_bench SOURCES tactile_bench.cpp LIBS vtp::stages ${OpenCV_LIBS})
 
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)

@@ -1,7 +1,13 @@
 #include "stages/builtin_catalog.h"
 
 #include "stages/io/frame_sink.h"
+#include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
+#include "stages/tactile/contact_features.h"
+#include "stages/tactile/optical_forces_sink.h"
+#include "stages/tactile/optical_three_axis.h"
+#include "stages/tactile/shear_slip.h"
+#include "stages/tactile/taxel_calibration.h"
 
 namespace vtp {
 
@@ -10,6 +16,12 @@ const Catalog& BuiltinCatalog() {
     Catalog c;
     c.Add<TactileSim>();
     c.Add<FrameSink>();
+    c.Add<ContactFeatures>();
+    c.Add<ShearSlip>();
+    c.Add<TaxelCalibration>();
+    c.Add<OpticalThreeAxis>();
+    c.Add<OpticalSim>();
+    c.Add<OpticalForcesSink>();
     return c;
   }();
   return catalog;

@@ -22,7 +22,32 @@ struct RunArgs {
   double refresh_s = 1.0;
 };
 
+/// `vtpipe calibrate`: fit a taxel calibration from known loads (calibrate_command.cpp).
+struct CalibrateArgs {
+  bool sim = false;                    ///< record the session from TactileSim
+  std::vector<std::string> overrides;  ///< TactileSim parameters, name=value
+  std::string csv;                     ///< or read it from this CSV
+  std::string pressure_csv;            ///< companion per-taxel pressures of `field` frames
+  int rows = 0;
+  int cols = 0;
+  long long sensor_id = 0;
+  bool wrap_columns = false;
+  bool inverted = false;
+  std::string out;  ///< calibration file to write
+  bool json = false;
+  bool no_coupling = false;
+  bool no_saturation = false;
+  bool no_drift = false;
+  std::string write_csv;       ///< --sim: also write the recording as CSV here
+  std::string write_pressure;  ///<   and its pressure fields here
+  int levels = 8;
+  double max_pa = 40e3;
+  int frames_per_level = 20;
+  int press_frames = 400;
+};
+
 int Run(const RunArgs& args);
+int Calibrate(const CalibrateArgs& args);
 int Validate(const std::string& graph, const std::vector<std::string>& overrides);
 int Stages(bool json);
 

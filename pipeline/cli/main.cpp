@@ -34,6 +34,46 @@ int main(int argc, char** argv) {
       app.add_subcommand("stages", "list every stage kind with its ports and parameters");
   stages_cmd->add_flag("--json", stages_json, "print JSON");
 
+  vtp::cli::CalibrateArgs calib;
+  CLI::App* calibrate_cmd = app.add_subcommand(
+      "calibrate",
+      "fit per-taxel gain, offset, drift, crosstalk ratio and saturation from known loads\n"
+      "(sparse Gauss-Newton, SPQR; see stages/tactile/calibration_fit.h). Input: --sim, or\n"
+      "--csv FILE: one frame a line, load_id,t_s,known_kind,known_value,taxel_0..taxel_{N-1}\n"
+      "(raw counts, row-major); known_kind uniform (known_value Pa on every taxel) or field\n"
+      "(known_value x the companion --pressure row load_id,p_0..p_{N-1} in Pa). Lines with\n"
+      "'#' and a header starting load_id are skipped. Exit 2 on bad input (file:line).");
+  calibrate_cmd->add_flag("--sim", calib.sim,
+                          "record the session from TactileSim: uniform steps, then presses");
+  calibrate_cmd->add_option("--set", calib.overrides, "--sim: TactileSim parameter name=value");
+  calibrate_cmd->add_option("--csv", calib.csv, "recording CSV (layout above)");
+  calibrate_cmd->add_option("--pressure", calib.pressure_csv,
+                            "companion CSV of known per-taxel pressure fields");
+  calibrate_cmd->add_option("--rows", calib.rows, "--csv: taxel rows");
+  calibrate_cmd->add_option("--cols", calib.cols, "--csv: taxel columns");
+  calibrate_cmd->add_option("--sensor-id", calib.sensor_id, "--csv: sensor id for the file");
+  calibrate_cmd->add_flag("--wrap-columns", calib.wrap_columns,
+                          "--csv: cylinder, first and last columns are neighbours");
+  calibrate_cmd->add_flag("--inverted", calib.inverted, "--csv: counts fall with pressure");
+  calibrate_cmd->add_option("--out", calib.out, "write the calibration file (YAML) here");
+  calibrate_cmd->add_flag("--json", calib.json, "print the fit as JSON");
+  calibrate_cmd->add_flag("--no-coupling", calib.no_coupling, "do not fit crosstalk");
+  calibrate_cmd->add_flag("--no-saturation", calib.no_saturation, "fit a linear response");
+  calibrate_cmd->add_flag("--no-drift", calib.no_drift, "do not fit per-taxel drift");
+  calibrate_cmd->add_option("--write-csv", calib.write_csv, "--sim: also save the recording");
+  calibrate_cmd->add_option("--write-pressure", calib.write_pressure,
+                            "--sim: and its pressure fields");
+  calibrate_cmd->add_option("--levels", calib.levels, "--sim: uniform steps above zero")
+      ->check(CLI::NonNegativeNumber);
+  calibrate_cmd->add_option("--max-pa", calib.max_pa, "--sim: highest uniform pressure")
+      ->check(CLI::PositiveNumber);
+  calibrate_cmd
+      ->add_option("--frames-per-level", calib.frames_per_level,
+                   "--sim: frames at each uniform level")
+      ->check(CLI::PositiveNumber);
+  calibrate_cmd->add_option("--press-frames", calib.press_frames, "--sim: indenter frames")
+      ->check(CLI::NonNegativeNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,5 +83,6 @@ int main(int argc, char** argv) {
   if (*run_cmd) return vtp::cli::Run(run);
   if (*validate_cmd) return vtp::cli::Validate(validate_graph, validate_overrides);
   if (*stages_cmd) return vtp::cli::Stages(stages_json);
+  if (*calibrate_cmd) return vtp::cli::Calibrate(calib);
   return vtp::cli::kExitBadConfig;
 }

@@ -9,8 +9,25 @@ vtp_add_library(NAME tactile
   SOURCES
     tactile_types.cpp
     # taxel calibration (add sources here)
+    calibration_fit.cpp
+    calibration_fit_csv.cpp
+    piecewise_linear.cpp
+    crosstalk.cpp
+    calibration_file.cpp
+    calibration_core.cpp
+    taxel_calibration.cpp
     # contact features and shear/slip (add sources here)
+    contact_blob.cpp
+    contact_segmenter.cpp
+    contact_noise.cpp
+    contact_window.cpp
+    contact_features.cpp
+    slip_velocity.cpp
+    shear_slip.cpp
     # optical three-axis sensor (add sources here)
+    optical_sensor.cpp
+    optical_three_axis.cpp
+    optical_forces_sink.cpp
   PUBLIC_LIBS vtp::pipeline Eigen3::Eigen
   PRIVATE_LIBS ${VTP_SPQR} ${VTP_CHOLMOD} ${VTP_SUITESPARSECONFIG})
 target_include_directories(vtp_tactile SYSTEM PRIVATE ${VTP_SUITESPARSE_INCLUDE})

@@ -67,6 +67,11 @@ struct ContactTruth {
     double orientation_rad = 0;  ///< major axis from +x, in (−π/2, π/2]
     double area_m2 = 0;
     bool slipping = false;
+    std::int32_t id = 0;   ///< which indenter of the simulator (0 = the primary one)
+    double shear_x_n = 0;  ///< tangential load on the sensor
+    double shear_y_n = 0;
+    double velocity_x_m_s = 0;  ///< centre velocity on the surface
+    double velocity_y_m_s = 0;
   };
   std::int32_t count = 0;
   std::array<Contact, kMaxContacts> contacts{};

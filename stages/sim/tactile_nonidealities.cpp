@@ -1,0 +1,133 @@
+#include "stages/sim/tactile_nonidealities.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "pipeline/check.h"
+
+namespace vtp {
+
+double TactileSimCalibration::Response(double pressure_pa) const {
+  if (saturation_pressure_pa <= 0) return pressure_pa;
+  return saturation_pressure_pa * -std::expm1(-pressure_pa / saturation_pressure_pa);
+}
+
+double TactileSimCalibration::Counts(int taxel, double coupled_pressure_pa, double t_s) const {
+  const auto i = static_cast<std::size_t>(taxel);
+  const double response = coupled_pressure_pa != 0 ? Response(coupled_pressure_pa) : 0;
+  return offset_counts[i] + drift_counts_per_s[i] * t_s +
+         gain[i] * counts_per_n * pitch_m * pitch_m * response;
+}
+
+namespace {
+
+float ToRaw(double counts, bool inverted) {
+  const double clipped = std::clamp(std::round(counts), 0.0, kAdcMaxCounts);
+  return static_cast<float>(inverted ? kAdcMaxCounts - clipped : clipped);
+}
+
+}  // namespace
+
+float TactileSimCalibration::NoiselessRaw(int taxel, double coupled_pressure_pa, double t_s) const {
+  const auto i = static_cast<std::size_t>(taxel);
+  if (fault[i] != TaxelFault::kNone) return fault_counts[i];
+  return ToRaw(Counts(taxel, coupled_pressure_pa, t_s), inverted);
+}
+
+void TactileSimCalibration::Couple(std::span<const double> pressure_pa,
+                                   std::span<double> coupled_pa) const {
+  VTP_CHECK(pressure_pa.size() >= static_cast<std::size_t>(size()));
+  VTP_CHECK(coupled_pa.size() >= static_cast<std::size_t>(size()));
+  const auto at = [&](int r, int c) { return pressure_pa[static_cast<std::size_t>(r * cols + c)]; };
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      double neighbours = 0;
+      if (r > 0) neighbours += at(r - 1, c);
+      if (r + 1 < rows) neighbours += at(r + 1, c);
+      if (c > 0) {
+        neighbours += at(r, c - 1);
+      } else if (wraps_columns && cols > 2) {
+        neighbours += at(r, cols - 1);
+      }
+      if (c + 1 < cols) {
+        neighbours += at(r, c + 1);
+      } else if (wraps_columns && cols > 2) {
+        neighbours += at(r, 0);
+      }
+      coupled_pa[static_cast<std::size_t>(r * cols + c)] = at(r, c) + coupling_ratio * neighbours;
+    }
+  }
+}
+
+TactileSimCalibration DrawCalibration(const TactileSimParams& p, bool wraps_columns) {
+  TactileSimCalibration cal;
+  cal.rows = p.rows;
+  cal.cols = p.cols;
+  cal.pitch_m = p.pitch_m;
+  cal.wraps_columns = wraps_columns;
+  cal.counts_per_n = p.counts_per_n;
+  cal.saturation_pressure_pa = p.saturation_pressure_pa;
+  cal.coupling_ratio = p.coupling_ratio;
+  cal.noise_counts = p.noise_counts;
+  cal.inverted = p.inverted;
+  const int n = cal.size();
+  VTP_CHECK(n >= 1 && n <= kMaxTaxels);
+
+  // One stream, always drawn in the same order and amount.
+  Random random(static_cast<std::uint64_t>(p.seed));
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    // A gain cannot reach zero or below: the rare draw past −0.95 is held there.
+    cal.gain[k] = std::max(0.05, 1 + p.gain_spread * random.Gaussian());
+    cal.offset_counts[k] = p.baseline_counts + p.offset_spread_counts * random.Gaussian();
+    cal.drift_counts_per_s[k] = (random.Uniform() < 0.5 ? -1 : 1) * p.drift_counts_per_s;
+  }
+  // Faulty taxels: the first dead_taxels + stuck_taxels of a seeded permutation.
+  std::array<std::int32_t, kMaxTaxels> order{};
+  std::iota(order.begin(), order.begin() + n, 0);
+  for (int i = n - 1; i > 0; --i) {
+    const auto j = static_cast<std::size_t>(random.NextU64() % static_cast<std::uint64_t>(i + 1));
+    std::swap(order[static_cast<std::size_t>(i)], order[j]);
+  }
+  for (int k = 0; k < p.dead_taxels + p.stuck_taxels; ++k) {
+    const std::int32_t taxel = order[static_cast<std::size_t>(k)];
+    const auto i = static_cast<std::size_t>(taxel);
+    if (k < p.dead_taxels) {
+      cal.fault[i] = TaxelFault::kDead;
+      cal.fault_counts[i] = p.dead_reads_offset ? ToRaw(cal.offset_counts[i], p.inverted) : 0.0f;
+      cal.dead_taxels[static_cast<std::size_t>(cal.dead_count++)] = taxel;
+    } else {
+      cal.fault[i] = TaxelFault::kStuck;
+      cal.fault_counts[i] = static_cast<float>(std::round(p.stuck_counts));
+      cal.stuck_taxels[static_cast<std::size_t>(cal.stuck_count++)] = taxel;
+    }
+  }
+  std::sort(cal.dead_taxels.begin(), cal.dead_taxels.begin() + cal.dead_count);
+  std::sort(cal.stuck_taxels.begin(), cal.stuck_taxels.begin() + cal.stuck_count);
+  return cal;
+}
+
+void RenderRawCounts(const TactileSimCalibration& cal, std::span<const double> pressure_pa,
+                     double t_s, Random& noise, std::span<double> coupled_pa,
+                     std::span<float> raw) {
+  const int n = cal.size();
+  VTP_CHECK(raw.size() >= static_cast<std::size_t>(n));
+  std::span<const double> field = pressure_pa;
+  if (cal.coupling_ratio > 0) {
+    cal.Couple(pressure_pa, coupled_pa);
+    field = coupled_pa;
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    // Drawn for every taxel, faulty or not, so faults do not shift the noise stream.
+    const double noise_counts = cal.noise_counts > 0 ? cal.noise_counts * noise.Gaussian() : 0;
+    if (cal.fault[k] != TaxelFault::kNone) {
+      raw[k] = cal.fault_counts[k];
+      continue;
+    }
+    raw[k] = ToRaw(cal.Counts(i, field[k], t_s) + noise_counts, cal.inverted);
+  }
+}
+
+}  // namespace vtp

@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// How TactileSim turns pressure into raw counts, with the true value of every
+/// calibration parameter, so that tests (and `vtpipe calibrate`'s) can check what a
+/// calibration recovers. TactileSimModel::TrueCalibration() returns it.
+///
+/// For P_i, the pressure on taxel i averaged over its square (Pa), the raw reading is
+///   P'_i  = P_i + coupling_ratio · Σ_{4-neighbours j} P_j                  crosstalk
+///   R(P') = p_sat · (1 − exp(−P'/p_sat))       (R = P' when p_sat = 0)     nonlinearity
+///   c_i   = offset_i + drift_i · t + gain_i · counts_per_n · pitch² · R(P'_i)
+///   raw_i = clip(round(c_i + noise_counts · N(0, 1)), 0, 4095)             12-bit ADC
+///   raw_i = 4095 − raw_i                        when inverted (Myrmex-style)
+/// and a dead or stuck taxel reads fault_counts[i] whatever the load. Neighbours are the
+/// taxels up, down, left and right; on a cylinder whose columns go all the way round,
+/// the first and last columns are neighbours. counts_per_n is counts per newton on one
+/// taxel at low load: pitch² · P_i is the taxel's force.
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "stages/sim/random.h"
+#include "stages/sim/tactile_sim_params.h"
+
+namespace vtp {
+
+enum class TaxelFault : std::uint8_t {
+  kNone,
+  kDead,   ///< does not respond: reads 0, or its offset with dead_reads_offset
+  kStuck,  ///< reads stuck_counts
+};
+
+/// Largest raw reading of the 12-bit ADC.
+inline constexpr double kAdcMaxCounts = 4095;
+
+/// The true calibration of a simulated array. Arrays are indexed row-major
+/// (r · cols + c); entries past rows × cols are unused.
+struct TactileSimCalibration {
+  int rows = 0;
+  int cols = 0;
+  double pitch_m = 0;
+  bool wraps_columns = false;  ///< crosstalk couples the first and last columns
+  double counts_per_n = 0;
+  double saturation_pressure_pa = 0;  ///< p_sat; 0 = linear
+  double coupling_ratio = 0;
+  double noise_counts = 0;
+  bool inverted = false;
+  std::array<double, kMaxTaxels> gain{};           ///< relative, mean 1
+  std::array<double, kMaxTaxels> offset_counts{};  ///< unloaded reading at t = 0
+  std::array<double, kMaxTaxels> drift_counts_per_s{};
+  std::array<TaxelFault, kMaxTaxels> fault{};
+  std::array<float, kMaxTaxels> fault_counts{};  ///< raw reading of a faulty taxel
+  int dead_count = 0;
+  std::array<std::int32_t, kMaxTaxels> dead_taxels{};  ///< first dead_count entries
+  int stuck_count = 0;
+  std::array<std::int32_t, kMaxTaxels> stuck_taxels{};  ///< first stuck_count entries
+
+  int size() const { return rows * cols; }
+  /// R(P): the nonlinearity, in Pa.
+  double Response(double pressure_pa) const;
+  /// c_i for a coupled pressure P'_i (before noise, rounding, clipping, inversion).
+  double Counts(int taxel, double coupled_pressure_pa, double t_s) const;
+  /// The noiseless raw reading for a coupled pressure P'_i, faults included.
+  float NoiselessRaw(int taxel, double coupled_pressure_pa, double t_s) const;
+  /// Applies the coupling matrix: coupled[i] = P_i + ratio · Σ neighbours.
+  void Couple(std::span<const double> pressure_pa, std::span<double> coupled_pa) const;
+};
+
+/// Draws a calibration from `p` (its seed; gains, offsets, drift signs and faults),
+/// for the grid `rows × cols`. The draws do not depend on the spreads' values, so
+/// changing one spread changes nothing else.
+TactileSimCalibration DrawCalibration(const TactileSimParams& p, bool wraps_columns);
+
+/// Fills raw[i] for each taxel from its mean pressure, as the file comment says;
+/// `coupled_pa` is scratch of at least rows × cols. Allocates nothing.
+void RenderRawCounts(const TactileSimCalibration& cal, std::span<const double> pressure_pa,
+                     double t_s, Random& noise, std::span<double> coupled_pa, std::span<float> raw);
+
+}  // namespace vtp

@@ -1,0 +1,188 @@
+#pragma once
+/// @file
+/// Parameters of TactileSim (stages/sim/tactile_sim.h) and the names its string
+/// parameters accept. One struct, so the YAML reader, `vtpipe stages` and the model
+/// all read the same names, defaults and docs.
+
+#include <array>
+#include <cstdint>
+#include <iterator>
+#include <string>
+#include <string_view>
+
+#include "stages/tactile/tactile_frame.h"
+
+namespace vtp {
+
+/// The shape of an indenter, and so of its pressure distribution.
+enum class IndenterShape : std::uint8_t {
+  kNone,    ///< no contact
+  kSphere,  ///< Hertz: p0·sqrt(1 − r²/a²), a ∝ F^(1/3)
+  kLine,    ///< cylinder or edge: Hertzian across (b ∝ F^(1/2)), uniform along a length
+  kPunch,   ///< flat punch: uniform pressure over a disc of fixed radius
+};
+
+/// What the primary indenter does over time.
+enum class MotionKind : std::uint8_t {
+  kNone,              ///< no contact at all (baseline capture)
+  kPressHoldRelease,  ///< periodic ramp up, hold, ramp down, rest; optionally on a circle
+  kSlide,             ///< press, then slide tangentially at a speed for a distance
+  kRoll,              ///< press, then the contact rolls: it moves, but does not slip
+  kRotate,            ///< press, then the orientation turns at an angular speed
+  kStickSlip,         ///< press; tangential load builds while stuck; slides from onset
+  kLoadSteps,         ///< force steps up to the peak at known times
+};
+
+/// Allowed values of the string parameters, as the error messages list them.
+inline constexpr std::string_view kLayoutNames = "flat, cylinder";
+inline constexpr std::string_view kIndenterNames = "sphere, line, punch";
+inline constexpr std::string_view kExtraIndenterNames = "none, sphere, line, punch";
+inline constexpr std::string_view kMotionNames =
+    "press_hold_release, slide, roll, rotate, stick_slip, load_steps, none";
+
+/// Parses a name; false when it is not one of the allowed values.
+bool ParseLayout(std::string_view name, TactileLayout& out);
+bool ParseIndenter(std::string_view name, IndenterShape& out);  // accepts "none" too
+bool ParseMotion(std::string_view name, MotionKind& out);
+
+/// Every contact after the first follows the first one's motion at a fixed offset (a
+/// rigid object touching the array at several points); it is off when `indenter` is none.
+struct ExtraContactParams {
+  std::string indenter = "none";
+  double offset_x_m = 0.02;  ///< from the primary contact's centre, along x
+  double offset_y_m = 0;
+  double force_ratio = 1;  ///< its force as a fraction of the primary contact's
+};
+
+struct TactileSimParams {
+  // ---- geometry ----
+  int rows = 16;
+  int cols = 16;
+  double pitch_m = 0.005;
+  std::string layout = "flat";
+  double radius_m = 0;
+  int subsamples = 8;
+  double rate_hz = 1000;
+  std::int64_t seed = 1;
+  std::int64_t sensor_id = 0;
+  // ---- indenters ----
+  std::string indenter = "sphere";
+  double peak_force_n = 2.0;
+  double contact_radius_m = 0.008;  // sphere, at peak force
+  double line_length_m = 0.02;
+  double line_half_width_m = 0.002;  // at peak force
+  double punch_radius_m = 0.006;
+  double orientation_rad = 0;
+  std::array<ExtraContactParams, ContactTruth::kMaxContacts - 1> extra{};
+  // ---- motion ----
+  std::string motion = "press_hold_release";
+  double start_x_m = 0;
+  double start_y_m = 0;
+  double press_period_s = 2.0;
+  double path_radius_m = 0.02;
+  double path_period_s = 5.0;
+  double ramp_s = 0.1;
+  double onset_s = 0.5;
+  double speed_m_s = 0.01;
+  double direction_rad = 0;
+  double distance_m = 0.02;
+  double angular_speed_rad_s = 1.0;
+  double friction_coefficient = 0.5;
+  int step_count = 4;
+  double step_period_s = 0.5;
+  // ---- response and non-idealities ----
+  double baseline_counts = 100;
+  double counts_per_n = 4000;
+  double saturation_pressure_pa = 50e3;
+  bool inverted = false;
+  double gain_spread = 0.05;
+  double offset_spread_counts = 10;
+  double coupling_ratio = 0.03;
+  double noise_counts = 2.0;
+  double drift_counts_per_s = 0.5;
+  int dead_taxels = 1;
+  bool dead_reads_offset = false;
+  int stuck_taxels = 0;
+  double stuck_counts = 4095;
+  bool ideal = false;
+
+  template <class V>
+  void Visit(V& v) {
+    v("rows", rows, "taxel rows (along y, the cylinder's axis)");
+    v("cols", cols, "taxel columns (along x; around the circumference on a cylinder)");
+    v("pitch_m", pitch_m, "centre-to-centre taxel spacing; each taxel is a pitch × pitch square");
+    v("layout", layout, "sensor surface: flat | cylinder (x is arc length, columns wrap)");
+    v("radius_m", radius_m,
+      "cylinder radius; 0 wraps the columns exactly once round (cols × pitch = 2π·radius)");
+    v("subsamples", subsamples,
+      "taxel integration: exact along one axis, n midpoint lines per taxel along the other");
+    v("rate_hz", rate_hz, "frame rate");
+    v("seed", seed, "random seed: the same seed gives the same frames");
+    v("sensor_id", sensor_id, "TactileFrame.sensor_id of the frames");
+    v("indenter", indenter, "primary indenter: sphere | line | punch");
+    v("peak_force_n", peak_force_n, "primary indenter's normal force while holding");
+    v("contact_radius_m", contact_radius_m, "sphere: Hertz contact radius at peak force");
+    v("line_length_m", line_length_m, "line: contact length along its axis (elliptical along)");
+    v("line_half_width_m", line_half_width_m, "line: Hertz half-width across, at peak force");
+    v("punch_radius_m", punch_radius_m, "punch: radius of the flat face");
+    v("orientation_rad", orientation_rad, "line: axis angle from +x at the start");
+    VisitExtra(v);
+    v("motion", motion,
+      "press_hold_release | slide | roll | rotate | stick_slip | load_steps | none");
+    v("start_x_m", start_x_m, "primary contact's start, from the array centre, along x");
+    v("start_y_m", start_y_m, "primary contact's start, from the array centre, along y");
+    v("press_period_s", press_period_s,
+      "press_hold_release: one ramp-up, hold, ramp-down, rest cycle (quarters)");
+    v("path_radius_m", path_radius_m, "press_hold_release: radius of the circular path");
+    v("path_period_s", path_period_s, "press_hold_release: time for one turn of the path");
+    v("ramp_s", ramp_s, "slide, roll, rotate, stick_slip: time to ramp the force up from t = 0");
+    v("onset_s", onset_s,
+      "when sliding, rolling, rotating, slipping (stick_slip) or the first load step begins");
+    v("speed_m_s", speed_m_s, "slide, roll, stick_slip: tangential speed after onset");
+    v("direction_rad", direction_rad, "slide, roll, stick_slip: direction of motion from +x");
+    v("distance_m", distance_m, "slide, roll, stick_slip: distance travelled, then stop");
+    v("angular_speed_rad_s", angular_speed_rad_s, "rotate: rate of turn after onset");
+    v("friction_coefficient", friction_coefficient,
+      "tangential load / normal force when slipping (truth shear)");
+    v("step_count", step_count, "load_steps: steps of peak_force_n / step_count");
+    v("step_period_s", step_period_s, "load_steps: time between steps");
+    v("baseline_counts", baseline_counts, "mean reading of an unloaded taxel, in ADC counts");
+    v("counts_per_n", counts_per_n, "ADC counts per newton on one taxel, at low load");
+    v("saturation_pressure_pa", saturation_pressure_pa,
+      "response p_sat·(1 − exp(−p/p_sat)); 0 = linear");
+    v("inverted", inverted, "counts fall with pressure (raw = 4095 − counts), as on the Myrmex");
+    v("gain_spread", gain_spread, "relative standard deviation of the per-taxel gain");
+    v("offset_spread_counts", offset_spread_counts, "standard deviation of per-taxel offsets");
+    v("coupling_ratio", coupling_ratio,
+      "crosstalk: each taxel receives this × its 4 neighbours' pressure");
+    v("noise_counts", noise_counts, "standard deviation of additive noise, in ADC counts");
+    v("drift_counts_per_s", drift_counts_per_s,
+      "baseline drift in counts per second, random sign per taxel");
+    v("dead_taxels", dead_taxels, "taxels that do not respond (chosen by seed)");
+    v("dead_reads_offset", dead_reads_offset, "dead taxels read their offset, else 0");
+    v("stuck_taxels", stuck_taxels, "taxels stuck at stuck_counts (chosen by seed)");
+    v("stuck_counts", stuck_counts, "raw reading of a stuck taxel");
+    v("ideal", ideal,
+      "switch every non-ideality off (spread, nonlinearity, crosstalk, noise, drift, faults)");
+  }
+  void Validate() const;
+
+ private:
+  template <class V>
+  void VisitExtra(V& v) {
+    static constexpr std::string_view kNames[][4] = {
+        {"indenter_2", "offset_x_2_m", "offset_y_2_m", "force_ratio_2"},
+        {"indenter_3", "offset_x_3_m", "offset_y_3_m", "force_ratio_3"},
+        {"indenter_4", "offset_x_4_m", "offset_y_4_m", "force_ratio_4"},
+    };
+    static_assert(std::size(kNames) == std::tuple_size_v<decltype(extra)>);
+    for (std::size_t k = 0; k < extra.size(); ++k) {
+      v(kNames[k][0], extra[k].indenter, "another contact point: none | sphere | line | punch");
+      v(kNames[k][1], extra[k].offset_x_m, "its offset from the primary contact, along x");
+      v(kNames[k][2], extra[k].offset_y_m, "its offset from the primary contact, along y");
+      v(kNames[k][3], extra[k].force_ratio, "its force / the primary contact's force");
+    }
+  }
+};
+
+}  // namespace vtp

@@ -1,0 +1,541 @@
+#include "stages/tactile/calibration_fit.h"
+
+#include <SuiteSparseQR.hpp>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace vtp {
+
+namespace {
+
+/// R, dR/dq and dR/dκ at (q, κ), by the series near κ·q = 0.
+struct Response {
+  double value = 0;
+  double d_pressure = 0;
+  double d_kappa = 0;
+};
+
+Response EvaluateResponse(double q, double kappa) {
+  const double x = kappa * q;
+  Response r;
+  if (std::abs(x) < 1e-4) {
+    r.value = q * (1 - x / 2 + x * x / 6);
+    r.d_pressure = 1 - x + x * x / 2;
+    r.d_kappa = q * q * (-0.5 + x / 3);
+  } else {
+    r.value = -std::expm1(-x) / kappa;
+    r.d_pressure = std::exp(-x);
+    r.d_kappa = (q * r.d_pressure - r.value) / kappa;
+  }
+  return r;
+}
+
+std::string TaxelName(int i, int cols) {
+  return "taxel " + std::to_string(i) + " (row " + std::to_string(i / cols) + ", col " +
+         std::to_string(i % cols) + ")";
+}
+
+/// Sum of the 4-neighbours' values of every taxel (columns wrapping when asked).
+void NeighbourSums(const std::vector<double>& p, int rows, int cols, bool wraps,
+                   std::vector<double>& out) {
+  out.assign(p.size(), 0.0);
+  const bool wrap = wraps && cols > 2;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      double s = 0;
+      if (r > 0) s += p[static_cast<std::size_t>((r - 1) * cols + c)];
+      if (r + 1 < rows) s += p[static_cast<std::size_t>((r + 1) * cols + c)];
+      if (c > 0) {
+        s += p[static_cast<std::size_t>(r * cols + c - 1)];
+      } else if (wrap) {
+        s += p[static_cast<std::size_t>(r * cols + cols - 1)];
+      }
+      if (c + 1 < cols) {
+        s += p[static_cast<std::size_t>(r * cols + c + 1)];
+      } else if (wrap) {
+        s += p[static_cast<std::size_t>(r * cols)];
+      }
+      out[static_cast<std::size_t>(r * cols + c)] = s;
+    }
+  }
+}
+
+/// One usable reading, scaled: counts, own and neighbour pressure / P, time / T.
+struct Reading {
+  int taxel = 0;
+  double counts = 0;
+  double pressure = 0;
+  double neighbours = 0;
+  double time = 0;
+};
+
+/// The scaled unknowns: per active taxel (offset, drift·T, gain·P), then ratio and κ·P.
+struct Params {
+  std::vector<double> offset, drift, gain;
+  double ratio = 0;
+  double kappa = 0;
+};
+
+/// Owns a cholmod_common for the SPQR solves.
+class SparseLeastSquares {
+ public:
+  SparseLeastSquares() {
+    cholmod_l_start(&common_);
+    common_.print = 0;
+  }
+  ~SparseLeastSquares() { cholmod_l_finish(&common_); }
+  SparseLeastSquares(const SparseLeastSquares&) = delete;
+  SparseLeastSquares& operator=(const SparseLeastSquares&) = delete;
+
+  /// min ‖A·x − b‖ for A (rows × cols) given as triplets.
+  std::vector<double> Solve(long rows, long cols, const std::vector<long>& ti,
+                            const std::vector<long>& tj, const std::vector<double>& tx,
+                            const std::vector<double>& b) {
+    cholmod_triplet* t =
+        cholmod_l_allocate_triplet(static_cast<std::size_t>(rows), static_cast<std::size_t>(cols),
+                                   tx.size(), 0, CHOLMOD_REAL, &common_);
+    if (t == nullptr) throw std::runtime_error("calibration fit: out of memory");
+    auto* ii = static_cast<SuiteSparse_long*>(t->i);
+    auto* jj = static_cast<SuiteSparse_long*>(t->j);
+    auto* xx = static_cast<double*>(t->x);
+    for (std::size_t k = 0; k < tx.size(); ++k) {
+      ii[k] = ti[k];
+      jj[k] = tj[k];
+      xx[k] = tx[k];
+    }
+    t->nnz = tx.size();
+    cholmod_sparse* a = cholmod_l_triplet_to_sparse(t, tx.size(), &common_);
+    cholmod_l_free_triplet(&t, &common_);
+    cholmod_dense* rhs = cholmod_l_allocate_dense(
+        static_cast<std::size_t>(rows), 1, static_cast<std::size_t>(rows), CHOLMOD_REAL, &common_);
+    std::copy(b.begin(), b.end(), static_cast<double*>(rhs->x));
+    cholmod_dense* x =
+        SuiteSparseQR<double>(SPQR_ORDERING_DEFAULT, SPQR_DEFAULT_TOL, a, rhs, &common_);
+    std::vector<double> out;
+    if (x != nullptr) {
+      const auto* xv = static_cast<const double*>(x->x);
+      out.assign(xv, xv + cols);
+    }
+    cholmod_l_free_dense(&x, &common_);
+    cholmod_l_free_dense(&rhs, &common_);
+    cholmod_l_free_sparse(&a, &common_);
+    if (out.empty()) throw std::runtime_error("calibration fit: SPQR failed");
+    return out;
+  }
+
+ private:
+  cholmod_common common_{};
+};
+
+class Fitter {
+ public:
+  Fitter(std::vector<Reading> readings, std::vector<int> active, int taxels, bool fit_drift,
+         bool fit_ratio, bool fit_kappa)
+      : readings_(std::move(readings)),
+        active_(std::move(active)),
+        slot_(static_cast<std::size_t>(taxels), -1),
+        fit_drift_(fit_drift),
+        fit_ratio_(fit_ratio),
+        fit_kappa_(fit_kappa) {
+    for (std::size_t a = 0; a < active_.size(); ++a) {
+      slot_[static_cast<std::size_t>(active_[a])] = static_cast<int>(a);
+    }
+    const std::size_t n = active_.size();
+    params_.offset.assign(n, 0);
+    params_.drift.assign(n, 0);
+    params_.gain.assign(n, 0);
+  }
+
+  /// Runs Gauss–Newton; returns the iterations taken.
+  int Run(int max_iterations, bool& converged) {
+    converged = false;
+    Step(/*linear_only=*/true);
+    double cost = Cost(params_);
+    if (!fit_ratio_ && !fit_kappa_) {
+      converged = true;
+      return 1;
+    }
+    int it = 1;
+    for (; it < max_iterations; ++it) {
+      const Params before = params_;
+      const std::vector<double> delta = Delta(/*linear_only=*/false);
+      double step = 1;
+      double new_cost = cost;
+      for (int halvings = 0; halvings < 20; ++halvings, step /= 2) {
+        params_ = Apply(before, delta, step);
+        new_cost = Cost(params_);
+        if (new_cost <= cost) break;
+      }
+      if (new_cost > cost) {
+        params_ = before;
+        converged = true;  // no descent left: at the minimum to rounding
+        break;
+      }
+      const double decrease = cost - new_cost;
+      cost = new_cost;
+      if (decrease <= 1e-12 * std::max(cost, 1e-300)) {
+        converged = true;
+        ++it;
+        break;
+      }
+    }
+    return it;
+  }
+
+  const Params& params() const { return params_; }
+  const std::vector<Reading>& readings() const { return readings_; }
+  int Slot(int taxel) const { return slot_[static_cast<std::size_t>(taxel)]; }
+
+  double Predict(const Params& p, const Reading& r) const {
+    const auto a = static_cast<std::size_t>(Slot(r.taxel));
+    const Response resp = EvaluateResponse(r.pressure + p.ratio * r.neighbours, p.kappa);
+    return p.offset[a] + p.drift[a] * r.time + p.gain[a] * resp.value;
+  }
+
+ private:
+  int Columns(bool linear_only) const {
+    int n = static_cast<int>(active_.size()) * 3;
+    if (!linear_only) n += (fit_ratio_ ? 1 : 0) + (fit_kappa_ ? 1 : 0);
+    return n;
+  }
+
+  void Step(bool linear_only) { params_ = Apply(params_, Delta(linear_only), 1); }
+
+  std::vector<double> Delta(bool linear_only) {
+    const long m = static_cast<long>(readings_.size());
+    const int n_cols = Columns(linear_only);
+    const long ratio_col = static_cast<long>(active_.size()) * 3;
+    const long kappa_col = ratio_col + (fit_ratio_ ? 1 : 0);
+    std::vector<long> ti, tj;
+    std::vector<double> tx, b(static_cast<std::size_t>(m));
+    ti.reserve(static_cast<std::size_t>(m) * 5);
+    tj.reserve(ti.capacity());
+    tx.reserve(ti.capacity());
+    auto add = [&](long row, long col, double v) {
+      ti.push_back(row);
+      tj.push_back(col);
+      tx.push_back(v);
+    };
+    for (long k = 0; k < m; ++k) {
+      const Reading& r = readings_[static_cast<std::size_t>(k)];
+      const auto a = static_cast<std::size_t>(Slot(r.taxel));
+      const long base = static_cast<long>(a) * 3;
+      const Response resp =
+          EvaluateResponse(r.pressure + params_.ratio * r.neighbours, params_.kappa);
+      b[static_cast<std::size_t>(k)] = r.counts - Predict(params_, r);
+      add(k, base, 1.0);
+      // Without drift the column is kept (zero) so the layout does not change.
+      if (fit_drift_) add(k, base + 1, r.time);
+      add(k, base + 2, resp.value);
+      if (!linear_only) {
+        if (fit_ratio_) add(k, ratio_col, params_.gain[a] * resp.d_pressure * r.neighbours);
+        if (fit_kappa_) add(k, kappa_col, params_.gain[a] * resp.d_kappa);
+      }
+    }
+    std::vector<double> delta = solver_.Solve(m, n_cols, ti, tj, tx, b);
+    delta.resize(static_cast<std::size_t>(ratio_col) + 2, 0.0);
+    if (!linear_only && fit_kappa_ && !fit_ratio_) {
+      delta[static_cast<std::size_t>(ratio_col) + 1] = delta[static_cast<std::size_t>(ratio_col)];
+      delta[static_cast<std::size_t>(ratio_col)] = 0;
+    }
+    if (linear_only) {
+      delta[static_cast<std::size_t>(ratio_col)] = 0;
+      delta[static_cast<std::size_t>(ratio_col) + 1] = 0;
+    }
+    return delta;
+  }
+
+  Params Apply(const Params& p, const std::vector<double>& delta, double step) const {
+    Params out = p;
+    for (std::size_t a = 0; a < active_.size(); ++a) {
+      out.offset[a] += step * delta[3 * a];
+      out.drift[a] += step * delta[3 * a + 1];
+      out.gain[a] += step * delta[3 * a + 2];
+    }
+    out.ratio += step * delta[3 * active_.size()];
+    out.kappa += step * delta[3 * active_.size() + 1];
+    return out;
+  }
+
+  double Cost(const Params& p) const {
+    double sum = 0;
+    for (const Reading& r : readings_) {
+      const double e = r.counts - Predict(p, r);
+      sum += e * e;
+    }
+    return sum;
+  }
+
+  std::vector<Reading> readings_;
+  std::vector<int> active_;
+  std::vector<int> slot_;
+  bool fit_drift_, fit_ratio_, fit_kappa_;
+  Params params_;
+  SparseLeastSquares solver_;
+};
+
+void CheckRecording(const CalibrationRecording& rec) {
+  if (rec.rows <= 0 || rec.cols <= 0) {
+    throw std::invalid_argument("calibration recording: rows and cols must be positive");
+  }
+  const auto n = static_cast<std::size_t>(rec.taxels());
+  for (std::size_t f = 0; f < rec.samples.size(); ++f) {
+    const CalibrationSample& s = rec.samples[f];
+    if (s.pressure_pa.size() != n || s.raw_counts.size() != n) {
+      throw std::invalid_argument("calibration recording: frame " + std::to_string(f) + " has " +
+                                  std::to_string(s.raw_counts.size()) + " readings and " +
+                                  std::to_string(s.pressure_pa.size()) + " pressures, not " +
+                                  std::to_string(n));
+    }
+    if (!std::isfinite(s.t_s)) {
+      throw std::invalid_argument("calibration recording: frame " + std::to_string(f) +
+                                  ": time is not finite");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(s.pressure_pa[i]) || !std::isfinite(s.raw_counts[i])) {
+        throw std::invalid_argument("calibration recording: frame " + std::to_string(f) + ", " +
+                                    TaxelName(static_cast<int>(i), rec.cols) +
+                                    ": value is not finite");
+      }
+    }
+  }
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+double SaturationResponse(double pressure_pa, double saturation_pressure_pa) {
+  if (saturation_pressure_pa <= 0) return pressure_pa;
+  return EvaluateResponse(pressure_pa, 1 / saturation_pressure_pa).value;
+}
+
+CalibrationFit FitCalibration(const CalibrationRecording& rec,
+                              const CalibrationFitOptions& options) {
+  CheckRecording(rec);
+  const int n = rec.taxels();
+  const auto nz = static_cast<std::size_t>(n);
+  {
+    std::set<int> loads;
+    for (const CalibrationSample& s : rec.samples) loads.insert(s.load_id);
+    if (loads.size() < 3) {
+      throw std::invalid_argument("calibration recording: " + std::to_string(loads.size()) +
+                                  " distinct loads; at least 3 are needed");
+    }
+  }
+
+  // Scales: largest |pressure| and |time|.
+  double p_scale = 0, t_scale = 0;
+  for (const CalibrationSample& s : rec.samples) {
+    for (double p : s.pressure_pa) p_scale = std::max(p_scale, std::abs(p));
+    t_scale = std::max(t_scale, std::abs(s.t_s));
+  }
+  if (!(p_scale > 0)) throw std::invalid_argument("calibration recording: no load is nonzero");
+  double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
+  for (const CalibrationSample& s : rec.samples) {
+    t_min = std::min(t_min, s.t_s);
+    t_max = std::max(t_max, s.t_s);
+  }
+  const bool fit_drift = options.fit_drift && t_max - t_min > 0;
+  if (!(t_scale > 0)) t_scale = 1;
+
+  // Taxels whose reading never changes are dead.
+  std::vector<char> dead(nz, 1);
+  for (std::size_t i = 0; i < nz; ++i) {
+    const float first = rec.samples.front().raw_counts[i];
+    for (const CalibrationSample& s : rec.samples) {
+      if (s.raw_counts[i] != first) {
+        dead[i] = 0;
+        break;
+      }
+    }
+  }
+
+  // Every usable reading, scaled.
+  std::vector<Reading> all;
+  all.reserve(rec.samples.size() * nz);
+  double max_q = 0;
+  std::vector<double> sums;
+  for (const CalibrationSample& s : rec.samples) {
+    NeighbourSums(s.pressure_pa, rec.rows, rec.cols, rec.wraps_columns, sums);
+    for (std::size_t i = 0; i < nz; ++i) {
+      const double raw = s.raw_counts[i];
+      if (raw <= 0 || raw >= options.adc_max_counts) continue;  // at a rail: clipped
+      Reading r;
+      r.taxel = static_cast<int>(i);
+      r.counts = rec.inverted ? options.adc_max_counts - raw : raw;
+      r.pressure = s.pressure_pa[i] / p_scale;
+      r.neighbours = sums[i] / p_scale;
+      r.time = s.t_s / t_scale;
+      all.push_back(r);
+    }
+  }
+
+  CalibrationFit fit;
+  for (int pass = 0; pass < 4; ++pass) {
+    // Active taxels: not dead, and with readings that determine their unknowns.
+    std::vector<int> count(nz, 0);
+    std::vector<double> p_min(nz, std::numeric_limits<double>::infinity());
+    std::vector<double> p_max(nz, -std::numeric_limits<double>::infinity());
+    std::vector<Reading> used;
+    used.reserve(all.size());
+    for (const Reading& r : all) {
+      const auto i = static_cast<std::size_t>(r.taxel);
+      if (dead[i]) continue;
+      used.push_back(r);
+      ++count[i];
+      p_min[i] = std::min(p_min[i], r.pressure);
+      p_max[i] = std::max(p_max[i], r.pressure);
+    }
+    std::vector<int> active;
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (dead[k]) continue;
+      if (count[k] < 3 || !(p_max[k] - p_min[k] > 1e-9)) {
+        throw std::invalid_argument("calibration recording: " + TaxelName(i, rec.cols) + " has " +
+                                    std::to_string(count[k]) +
+                                    " unclipped readings and no two distinct loads: its gain "
+                                    "and offset are undetermined");
+      }
+      active.push_back(i);
+    }
+    if (active.empty()) throw std::invalid_argument("calibration recording: every taxel is dead");
+
+    Fitter fitter(std::move(used), active, n, fit_drift, options.fit_coupling,
+                  options.fit_saturation);
+    fit.iterations = fitter.Run(options.max_iterations, fit.converged);
+    const Params& p = fitter.params();
+
+    // Taxels with a gain far below the median do not respond: dead; fit again without them.
+    std::vector<double> gains(p.gain.begin(), p.gain.end());
+    const double median_gain = Median(gains);
+    bool new_dead = false;
+    for (std::size_t a = 0; a < active.size(); ++a) {
+      if (p.gain[a] < options.dead_gain_ratio * median_gain) {
+        dead[static_cast<std::size_t>(active[a])] = 1;
+        new_dead = true;
+      }
+    }
+    if (new_dead && pass < 3) continue;
+
+    fit.sensor_id = rec.sensor_id;
+    fit.rows = rec.rows;
+    fit.cols = rec.cols;
+    fit.wraps_columns = rec.wraps_columns;
+    fit.inverted = rec.inverted;
+    fit.gain_counts_per_pa.assign(nz, 0);
+    fit.offset_counts.assign(nz, 0);
+    fit.drift_counts_per_s.assign(nz, 0);
+    fit.rms_counts.assign(nz, 0);
+    fit.readings.assign(nz, 0);
+    fit.dead.clear();
+    for (int i = 0; i < n; ++i) {
+      const int a = fitter.Slot(i);
+      if (a < 0 || dead[static_cast<std::size_t>(i)]) {
+        fit.dead.push_back(i);
+        continue;
+      }
+      const auto k = static_cast<std::size_t>(i), ak = static_cast<std::size_t>(a);
+      fit.gain_counts_per_pa[k] = p.gain[ak] / p_scale;
+      fit.offset_counts[k] = p.offset[ak];
+      fit.drift_counts_per_s[k] = p.drift[ak] / t_scale;
+    }
+    fit.coupling_ratio = p.ratio;
+    const double kappa = p.kappa / p_scale;
+    fit.saturation_pressure_pa = kappa > 1e-12 / p_scale ? 1 / kappa : 0;
+    double sum_sq = 0, max_abs = 0;
+    std::vector<double> taxel_sq(nz, 0);
+    for (const Reading& r : fitter.readings()) {
+      const double e = r.counts - fitter.Predict(p, r);
+      const auto k = static_cast<std::size_t>(r.taxel);
+      taxel_sq[k] += e * e;
+      ++fit.readings[k];
+      sum_sq += e * e;
+      max_abs = std::max(max_abs, std::abs(e));
+      max_q = std::max(max_q, (r.pressure + p.ratio * r.neighbours) * p_scale);
+    }
+    for (std::size_t k = 0; k < nz; ++k) {
+      if (fit.readings[k] > 0) fit.rms_counts[k] = std::sqrt(taxel_sq[k] / fit.readings[k]);
+    }
+    fit.rms_counts_all = fitter.readings().empty()
+                             ? 0
+                             : std::sqrt(sum_sq / static_cast<double>(fitter.readings().size()));
+    fit.max_abs_residual_counts = max_abs;
+    fit.max_coupled_pressure_pa = max_q;
+    // A p_sat beyond 10⁴ × the largest load bends the response by under 0.005 %: linear.
+    if (fit.saturation_pressure_pa > 1e4 * max_q) fit.saturation_pressure_pa = 0;
+    break;
+  }
+  return fit;
+}
+
+CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFitOptions& options) {
+  CalibrationData data;
+  data.sensor_id = fit.sensor_id;
+  data.rows = fit.rows;
+  data.cols = fit.cols;
+  const int n = fit.taxels();
+  const auto nz = static_cast<std::size_t>(n);
+  std::vector<double> live_gain, live_offset;
+  for (std::size_t i = 0; i < nz; ++i) {
+    if (fit.gain_counts_per_pa[i] > 0) {
+      live_gain.push_back(fit.gain_counts_per_pa[i]);
+      live_offset.push_back(fit.offset_counts[i]);
+    }
+  }
+  const double median_gain = Median(live_gain), median_offset = Median(live_offset);
+  const double sign = fit.inverted ? -1 : 1;
+  data.gain_pa_per_count.resize(nz);
+  data.offset_counts.resize(nz);
+  for (std::size_t i = 0; i < nz; ++i) {
+    const bool live = fit.gain_counts_per_pa[i] > 0;
+    const double g = live ? fit.gain_counts_per_pa[i] : median_gain;
+    const double o = live ? fit.offset_counts[i] : median_offset;
+    data.gain_pa_per_count[i] = sign / g;
+    data.offset_counts[i] = fit.inverted ? options.adc_max_counts - o : o;
+  }
+  data.dead = fit.dead;
+  if (fit.coupling_ratio != 0) {
+    if (fit.wraps_columns && fit.cols > 2) {
+      for (int r = 0; r < fit.rows; ++r) {
+        for (int c = 0; c < fit.cols; ++c) {
+          const int i = r * fit.cols + c;
+          const int right = r * fit.cols + (c + 1) % fit.cols;  // wraps at the last column
+          data.crosstalk_triplets.push_back(
+              {std::min(i, right), std::max(i, right), fit.coupling_ratio});
+          if (r + 1 < fit.rows)
+            data.crosstalk_triplets.push_back({i, i + fit.cols, fit.coupling_ratio});
+        }
+      }
+    } else {
+      data.crosstalk_ratio = fit.coupling_ratio;
+    }
+  }
+  if (fit.saturation_pressure_pa > 0) {
+    const double p_sat = fit.saturation_pressure_pa;
+    const double q_max = options.pwl_range * std::max(fit.max_coupled_pressure_pa, 1.0);
+    const double q_min = -0.05 * std::max(fit.max_coupled_pressure_pa, 1.0);
+    const int points = std::max(options.pwl_points, 2);
+    std::vector<float> xs, ys;
+    for (int k = 0; k < points; ++k) {
+      const double q = q_min + (q_max - q_min) * k / (points - 1);
+      const auto x = static_cast<float>(SaturationResponse(q, p_sat));
+      if (!xs.empty() && !(x > xs.back())) continue;  // float resolution near saturation
+      xs.push_back(x);
+      ys.push_back(static_cast<float>(q));
+    }
+    data.pwl.emplace_back(PiecewiseLinear(std::move(xs), std::move(ys)));
+  }
+  return data;
+}
+
+}  // namespace vtp

@@ -1,0 +1,108 @@
+#pragma once
+/// @file
+/// Fits a taxel array's calibration from a recording of known loads (`vtpipe calibrate`).
+///
+/// A recording is a list of frames, each with the raw counts of every taxel and the known
+/// true pressure on every taxel: uniform-pressure steps over the whole array (how the
+/// grasping paper calibrated its arrays) and indenter presses with a known pressure field.
+///
+/// Model, for taxel i, frame f at time t_f (p the known pressure, s_f,i = Σ of the
+/// 4-neighbours' p, columns wrapping on a cylinder):
+///   q_f,i = p_f,i + ratio · s_f,i                          crosstalk, C = I + ratio·adjacency
+///   R(q)  = (1 − exp(−κ·q)) / κ,  κ = 1 / p_sat           saturation (R = q when κ = 0)
+///   c_f,i = offset_i + drift_i · t_f + gain_i · R(q_f,i)     counts (4095 − raw if inverted)
+/// This is TactileSim's forward model (stages/sim/tactile_nonidealities.h) with
+/// gain_i = gain · counts_per_n · pitch² in counts per Pa.
+///
+/// Method: Gauss–Newton on all unknowns at once — offset, drift, gain per taxel (3 per
+/// taxel) plus the global ratio and κ — started from ratio = κ = 0. Each step solves one
+/// sparse least-squares problem over every taxel and frame, J·δ = residual, with SPQR
+/// (SuiteSparseQR): one row per (frame, taxel) reading, nonzeros in that taxel's three
+/// columns and the two global columns. Pressures, times and gains are scaled to order 1
+/// first. A step that does not lower the cost is halved (up to 20 times); the iteration
+/// stops when the cost falls by less than 1e-12 relatively. With ratio and κ fixed the
+/// problem is linear and the first step is its exact solution. Readings at the ADC rails
+/// (0 or 4095) are left out; taxels that never change, or whose gain comes out below
+/// `dead_gain_ratio` of the median, are dead and left out (their known pressure still
+/// couples into their neighbours).
+
+#include <cstdint>
+#include <vector>
+
+#include "stages/tactile/calibration_file.h"
+
+namespace vtp {
+
+/// One frame of a calibration recording.
+struct CalibrationSample {
+  int load_id = 0;                  ///< which known load (frames of one load share it)
+  double t_s = 0;                   ///< time since the start of the recording
+  std::vector<double> pressure_pa;  ///< known true pressure per taxel, row-major
+  std::vector<float> raw_counts;    ///< the sensor's reading per taxel, row-major
+};
+
+/// A calibration session: frames of known loads on one sensor.
+struct CalibrationRecording {
+  std::uint32_t sensor_id = 0;
+  int rows = 0;
+  int cols = 0;
+  bool wraps_columns = false;  ///< a cylinder: the first and last columns are neighbours
+  bool inverted = false;       ///< counts fall with pressure: counts = 4095 − raw
+  std::vector<CalibrationSample> samples;
+
+  int taxels() const { return rows * cols; }
+};
+
+struct CalibrationFitOptions {
+  bool fit_coupling = true;    ///< fit the crosstalk ratio (else 0)
+  bool fit_saturation = true;  ///< fit κ = 1/p_sat (else linear)
+  bool fit_drift = true;       ///< fit a per-taxel drift (else 0)
+  int max_iterations = 30;
+  double adc_max_counts = 4095;  ///< readings at 0 or here are clipped: left out
+  double dead_gain_ratio = 0.2;  ///< gain below this × the median gain: dead
+  int pwl_points = 41;           ///< breakpoints of the inverse-saturation curve
+  double pwl_range = 2.0;        ///< the curve covers this × the largest coupled load
+};
+
+/// The fitted calibration and how well it fits.
+struct CalibrationFit {
+  std::uint32_t sensor_id = 0;
+  int rows = 0;
+  int cols = 0;
+  bool wraps_columns = false;
+  bool inverted = false;
+  std::vector<double> gain_counts_per_pa;  ///< slope at zero load, per taxel (0 if dead)
+  std::vector<double> offset_counts;       ///< unloaded counts at t = 0 (not inverted)
+  std::vector<double> drift_counts_per_s;
+  double coupling_ratio = 0;
+  /// p_sat = 1/κ; 0 = linear (also when κ ≤ 0, or p_sat > 10⁴ × the largest load, where
+  /// the curve bends by under 0.005 %).
+  double saturation_pressure_pa = 0;
+  std::vector<int> dead;           ///< taxel indices, ascending
+  std::vector<double> rms_counts;  ///< residual RMS per taxel (0 if dead)
+  std::vector<int> readings;       ///< readings used per taxel
+  double rms_counts_all = 0;       ///< over every reading used
+  double max_abs_residual_counts = 0;
+  double max_coupled_pressure_pa = 0;  ///< largest q in the recording
+  int iterations = 0;
+  bool converged = false;
+  int taxels() const { return rows * cols; }
+};
+
+/// Fits the model above. Throws std::invalid_argument when the recording is inconsistent
+/// (sizes, non-finite values) or too poor to fit (fewer than 3 distinct loads, or a
+/// taxel's readings do not determine its gain, offset and drift).
+CalibrationFit FitCalibration(const CalibrationRecording& recording,
+                              const CalibrationFitOptions& options = {});
+
+/// R(q) for a saturation pressure p_sat (0 = linear).
+double SaturationResponse(double pressure_pa, double saturation_pressure_pa);
+
+/// The calibration file for a fit: gain_pa_per_count = ±1/gain (negative when inverted),
+/// offset in raw counts, dead taxels, the crosstalk ratio (triplets on a cylinder) and,
+/// when saturating, one shared PWL curve R⁻¹ over [−5 %, pwl_range] × the largest coupled
+/// load in the recording.
+CalibrationData ToCalibrationData(const CalibrationFit& fit,
+                                  const CalibrationFitOptions& options = {});
+
+}  // namespace vtp

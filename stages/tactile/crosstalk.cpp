@@ -1,0 +1,311 @@
+#include "stages/tactile/crosstalk.h"
+
+#include <cholmod.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "pipeline/check.h"
+
+namespace vtp {
+
+CouplingMatrix CouplingMatrix::FromDense(int n,
+                                         std::vector<std::vector<std::pair<int, double>>> rows) {
+  CouplingMatrix m;
+  m.n_ = n;
+  m.row_start_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int r = 0; r < n; ++r) {
+    auto& row = rows[static_cast<std::size_t>(r)];
+    std::sort(row.begin(), row.end());
+    for (const auto& [col, value] : row) {
+      m.columns_.push_back(col);
+      m.values_.push_back(value);
+    }
+    m.row_start_[static_cast<std::size_t>(r) + 1] = static_cast<int>(m.columns_.size());
+  }
+  return m;
+}
+
+CouplingMatrix CouplingMatrix::Neighbour(int rows, int cols, double ratio) {
+  VTP_CHECK(rows >= 1 && cols >= 1);
+  const int n = rows * cols;
+  std::vector<std::vector<std::pair<int, double>>> entries(static_cast<std::size_t>(n));
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      auto& row = entries[static_cast<std::size_t>(r * cols + c)];
+      row.emplace_back(r * cols + c, 1.0);
+      if (ratio == 0) continue;
+      if (r > 0) row.emplace_back((r - 1) * cols + c, ratio);
+      if (r + 1 < rows) row.emplace_back((r + 1) * cols + c, ratio);
+      if (c > 0) row.emplace_back(r * cols + c - 1, ratio);
+      if (c + 1 < cols) row.emplace_back(r * cols + c + 1, ratio);
+    }
+  }
+  return FromDense(n, std::move(entries));
+}
+
+CouplingMatrix CouplingMatrix::FromEntries(int taxels, std::span<const CouplingEntry> entries) {
+  VTP_CHECK(taxels >= 1);
+  std::vector<std::vector<std::pair<int, double>>> rows(static_cast<std::size_t>(taxels));
+  std::vector<bool> diagonal_set(static_cast<std::size_t>(taxels), false);
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const CouplingEntry& e = entries[k];
+    const std::string where = "crosstalk entry " + std::to_string(k) + " (" + std::to_string(e.i) +
+                              ", " + std::to_string(e.j) + ")";
+    if (e.i < 0 || e.i >= taxels || e.j < 0 || e.j >= taxels) {
+      throw std::invalid_argument(where + ": taxel index outside 0.." + std::to_string(taxels - 1));
+    }
+    if (!std::isfinite(e.value)) throw std::invalid_argument(where + ": value is not finite");
+    auto& row = rows[static_cast<std::size_t>(e.i)];
+    const bool duplicate = std::any_of(
+        row.begin(), row.end(), [&](const std::pair<int, double>& p) { return p.first == e.j; });
+    if (duplicate)
+      throw std::invalid_argument(where + ": given twice (or as both (i, j) and (j, i))");
+    row.emplace_back(e.j, e.value);
+    if (e.i == e.j) {
+      diagonal_set[static_cast<std::size_t>(e.i)] = true;
+    } else {
+      rows[static_cast<std::size_t>(e.j)].emplace_back(e.i, e.value);
+    }
+  }
+  for (int i = 0; i < taxels; ++i) {
+    if (!diagonal_set[static_cast<std::size_t>(i)])
+      rows[static_cast<std::size_t>(i)].emplace_back(i, 1.0);
+  }
+  return FromDense(taxels, std::move(rows));
+}
+
+void CouplingMatrix::Multiply(std::span<const float> x, std::span<float> y) const {
+  VTP_CHECK(static_cast<int>(x.size()) == n_ && static_cast<int>(y.size()) == n_);
+  for (int r = 0; r < n_; ++r) {
+    double sum = 0;
+    for (int k = row_start_[static_cast<std::size_t>(r)];
+         k < row_start_[static_cast<std::size_t>(r) + 1]; ++k) {
+      sum += values_[static_cast<std::size_t>(k)] *
+             x[static_cast<std::size_t>(columns_[static_cast<std::size_t>(k)])];
+    }
+    y[static_cast<std::size_t>(r)] = static_cast<float>(sum);
+  }
+}
+
+struct CrosstalkSolver::Impl {
+  int n = 0;
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  cholmod_dense* rhs = nullptr;
+  cholmod_dense* solution = nullptr;
+  cholmod_dense* workspace_y = nullptr;
+  cholmod_dense* workspace_e = nullptr;
+  // The factor, copied out once: L·Lᵀ = P·C·Pᵀ, as the two substitutions read it. Each
+  // row of L (forward) and of Lᵀ (back) is a dot product over earlier unknowns, stored
+  // divided by the row's diagonal, with the coupling to the unknown just before (when
+  // there is one) apart in `*_link`, and the rest padded with zeros to an even length
+  // (index n reads y[n] = 0), so that the loop over a row has no remainder.
+  std::vector<int> perm;
+  std::vector<double> inv_diagonal;
+  std::vector<int> forward_start, forward_index;
+  std::vector<double> forward_value, forward_link;
+  std::vector<int> back_start, back_index;
+  std::vector<double> back_value, back_link;
+  std::vector<double> y;  // n + 1: y[n] stays 0
+  long nonzeros = 0;
+
+  Impl() {
+    cholmod_start(&common);
+    common.print = 0;  // failures become exceptions, not text on stdout
+    // Simplicial: for arrays of up to a few thousand taxels the factor is small, and the
+    // supernodal path would call (possibly multithreaded) BLAS on every solve.
+    common.supernodal = CHOLMOD_SIMPLICIAL;
+    common.final_ll = 1;
+  }
+  ~Impl() {
+    cholmod_free_dense(&workspace_e, &common);
+    cholmod_free_dense(&workspace_y, &common);
+    cholmod_free_dense(&solution, &common);
+    cholmod_free_dense(&rhs, &common);
+    cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  void SolveInPlace() {
+    // solve2 keeps X, Y and E between calls, but reuses one only when its shape is what it
+    // asks for, and the simplicial solve leaves Y reshaped (1 × n, as a transposed column).
+    // Y is asked for as 4 × n with leading dimension 4 (CHOLMOD 3.0, SuiteSparse 5.12: up
+    // to 4 right-hand sides at a time), so restore that shape; its buffer is big enough.
+    // Were a CHOLMOD version to ask for another shape it would reallocate: still correct,
+    // and taxel_calibration_test's allocation count would say so.
+    if (workspace_y != nullptr && workspace_y->nzmax >= 4 * static_cast<std::size_t>(n)) {
+      workspace_y->nrow = 4;
+      workspace_y->ncol = static_cast<std::size_t>(n);
+      workspace_y->d = 4;
+    }
+    const int ok = cholmod_solve2(CHOLMOD_A, factor, rhs, nullptr, &solution, nullptr, &workspace_y,
+                                  &workspace_e, &common);
+    VTP_CHECK(ok && solution != nullptr);
+  }
+};
+
+CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.n = c.size();
+  const auto n = static_cast<std::size_t>(s.n);
+  // CHOLMOD reads the upper triangle (stype 1) in compressed columns; C is symmetric, so
+  // column j of the upper triangle is row j's entries with column <= j.
+  std::size_t upper = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    for (int k = c.row_start()[r]; k < c.row_start()[r + 1]; ++k) {
+      if (static_cast<std::size_t>(c.columns()[static_cast<std::size_t>(k)]) <= r) ++upper;
+    }
+  }
+  cholmod_sparse* a = cholmod_allocate_sparse(n, n, upper, 1, 1, 1, CHOLMOD_REAL, &s.common);
+  VTP_CHECK(a != nullptr);
+  auto* ap = static_cast<int*>(a->p);
+  auto* ai = static_cast<int*>(a->i);
+  auto* ax = static_cast<double*>(a->x);
+  std::size_t p = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    ap[j] = static_cast<int>(p);
+    for (int k = c.row_start()[j]; k < c.row_start()[j + 1]; ++k) {
+      const int row = c.columns()[static_cast<std::size_t>(k)];
+      if (static_cast<std::size_t>(row) > j) continue;
+      ai[p] = row;
+      ax[p] = c.values()[static_cast<std::size_t>(k)];
+      ++p;
+    }
+  }
+  ap[n] = static_cast<int>(p);
+
+  s.factor = cholmod_analyze(a, &s.common);
+  const bool analysed = s.factor != nullptr;
+  const bool factorized =
+      analysed && cholmod_factorize(a, s.factor, &s.common) && s.common.status == CHOLMOD_OK;
+  const int minor = analysed ? static_cast<int>(s.factor->minor) : 0;
+  cholmod_free_sparse(&a, &s.common);
+  if (!factorized) {
+    throw std::invalid_argument(
+        "the crosstalk matrix is not symmetric positive definite (the Cholesky factorization "
+        "fails at taxel " +
+        std::to_string(minor) + ")");
+  }
+  s.rhs = cholmod_zeros(n, 1, CHOLMOD_REAL, &s.common);
+  VTP_CHECK(s.rhs != nullptr);
+  s.SolveInPlace();  // allocates X, Y and E now, so that SolveCholmod does not
+
+  // Simplicial LLᵀ: column j holds nz[j] entries from p[j], the diagonal first.
+  const cholmod_factor* l = s.factor;
+  VTP_CHECK(!l->is_super && l->is_ll && l->xtype == CHOLMOD_REAL);
+  const auto* lp = static_cast<const int*>(l->p);
+  const auto* li = static_cast<const int*>(l->i);
+  const auto* lx = static_cast<const double*>(l->x);
+  const auto* lnz = static_cast<const int*>(l->nz);
+  const auto* lperm = static_cast<const int*>(l->Perm);
+  s.perm.assign(lperm, lperm + n);
+  s.inv_diagonal.resize(n);
+  std::vector<std::vector<std::pair<int, double>>> forward(n), back(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const int first = lp[j];
+    VTP_CHECK(lnz[j] >= 1 && static_cast<std::size_t>(li[first]) == j);
+    s.inv_diagonal[j] = 1.0 / lx[first];
+    for (int k = first + 1; k < first + lnz[j]; ++k) {
+      forward[static_cast<std::size_t>(li[k])].emplace_back(static_cast<int>(j), lx[k]);
+      back[j].emplace_back(li[k], lx[k]);
+    }
+  }
+  const auto pack = [&](const std::vector<std::vector<std::pair<int, double>>>& rows,
+                        bool forward_rows, std::vector<int>& start, std::vector<int>& index,
+                        std::vector<double>& value, std::vector<double>& link) {
+    start.assign(1, 0);
+    link.assign(n, 0.0);
+    for (std::size_t r = 0; r < n; ++r) {
+      for (const auto& [other, v] : rows[r]) {
+        const bool adjacent = forward_rows ? static_cast<std::size_t>(other) + 1 == r
+                                           : static_cast<std::size_t>(other) == r + 1;
+        if (adjacent) {
+          link[r] = v * s.inv_diagonal[r];
+          continue;
+        }
+        index.push_back(other);
+        value.push_back(v * s.inv_diagonal[r]);
+      }
+      while (index.size() % 2 != 0) {
+        index.push_back(static_cast<int>(n));
+        value.push_back(0.0);
+      }
+      start.push_back(static_cast<int>(index.size()));
+    }
+  };
+  pack(forward, true, s.forward_start, s.forward_index, s.forward_value, s.forward_link);
+  pack(back, false, s.back_start, s.back_index, s.back_value, s.back_link);
+  s.y.assign(n + 1, 0.0);
+  s.nonzeros = static_cast<long>(n);
+  for (std::size_t j = 0; j < n; ++j) s.nonzeros += lnz[j] - 1;
+}
+
+CrosstalkSolver::~CrosstalkSolver() = default;
+CrosstalkSolver::CrosstalkSolver(CrosstalkSolver&&) noexcept = default;
+CrosstalkSolver& CrosstalkSolver::operator=(CrosstalkSolver&&) noexcept = default;
+
+int CrosstalkSolver::size() const { return impl_->n; }
+
+long CrosstalkSolver::factor_nonzeros() const { return impl_->nonzeros; }
+
+namespace {
+/// Σ value[k]·y[index[k]] over [begin, end), an even range, in two independent sums.
+double Dot2(int begin, int end, const int* __restrict index, const double* __restrict value,
+            const double* __restrict y) {
+  double s0 = 0, s1 = 0;
+  for (int k = begin; k < end; k += 2) {
+    s0 += value[k] * y[index[k]];
+    s1 += value[k + 1] * y[index[k + 1]];
+  }
+  return s0 + s1;
+}
+}  // namespace
+
+void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> p_true) {
+  Impl& s = *impl_;
+  const auto n = static_cast<std::size_t>(s.n);
+  VTP_CHECK(p_measured.size() == n && p_true.size() == n);
+  double* y = s.y.data();
+  const int* perm = s.perm.data();
+  const double* inv_diagonal = s.inv_diagonal.data();
+  for (std::size_t k = 0; k < n; ++k) {
+    y[k] = p_measured[static_cast<std::size_t>(perm[k])] * inv_diagonal[k];
+  }
+  // Bound by latency more than arithmetic: unknown i often needs unknown i − 1 (the
+  // elimination tree is postordered), so that one comes from a register, last.
+  double previous = 0;
+  const int* fs = s.forward_start.data();
+  for (std::size_t i = 0; i < n; ++i) {  // L·z = P·b
+    const double rest = Dot2(fs[i], fs[i + 1], s.forward_index.data(), s.forward_value.data(), y);
+    previous = (y[i] - rest) - s.forward_link[i] * previous;
+    y[i] = previous;
+  }
+  previous = 0;
+  const int* bs = s.back_start.data();
+  for (std::size_t j = n; j-- > 0;) {  // Lᵀ·w = z
+    const double rest = Dot2(bs[j], bs[j + 1], s.back_index.data(), s.back_value.data(), y);
+    previous = (y[j] * inv_diagonal[j] - rest) - s.back_link[j] * previous;
+    y[j] = previous;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    p_true[static_cast<std::size_t>(perm[k])] = static_cast<float>(y[k]);
+  }
+}
+
+void CrosstalkSolver::SolveCholmod(std::span<const float> p_measured, std::span<float> p_true) {
+  Impl& s = *impl_;
+  const auto n = static_cast<std::size_t>(s.n);
+  VTP_CHECK(p_measured.size() == n && p_true.size() == n);
+  auto* b = static_cast<double*>(s.rhs->x);
+  for (std::size_t i = 0; i < n; ++i) b[i] = p_measured[i];
+  s.SolveInPlace();
+  const auto* x = static_cast<const double*>(s.solution->x);
+  for (std::size_t i = 0; i < n; ++i) p_true[i] = static_cast<float>(x[i]);
+}
+
+}  // namespace vtp

@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// Crosstalk between taxels: a reading is the taxel's own pressure plus a fraction of its
+/// neighbours', p_measured = C·p_true, with C sparse, symmetric and positive definite.
+/// CrosstalkSolver has CHOLMOD order (AMD) and factorize C = Pᵀ·L·Lᵀ·P once (simplicial);
+/// per frame it recovers p_true with one forward and one back substitution on a copy of
+/// that factor, into preallocated buffers: no dense inverse, no allocation.
+///
+/// Why not cholmod_solve2 per frame: it allocates nothing once its workspace is warm (see
+/// SolveCholmod), but on a 16 × 16 array it takes about 3.7 µs against about 2.2 µs for the
+/// two substitutions here on the same factor (nnz(L) = 2118, AMD; measured on the 2-vCPU
+/// development VM). SolveCholmod stays as the reference the tests compare with.
+///
+/// CHOLMOD stays out of this header (it is a private dependency of vtp::tactile).
+
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace vtp {
+
+/// One entry of C: taxel indices (row·cols + col) and the coupling. An off-diagonal
+/// entry (i, j) stands for (j, i) too; a diagonal entry replaces the default 1.
+struct CouplingEntry {
+  int i = 0;
+  int j = 0;
+  double value = 0;
+  bool operator==(const CouplingEntry&) const = default;
+};
+
+/// C in compressed rows, both triangles stored; used to apply coupling (tests, simulation)
+/// and as the input of CrosstalkSolver.
+class CouplingMatrix {
+ public:
+  /// C = I + ratio·(4-neighbour adjacency) on a rows × cols grid. Positive definite for
+  /// |ratio| < 0.25 (diagonal dominance).
+  static CouplingMatrix Neighbour(int rows, int cols, double ratio);
+  /// C = I with `entries` set; throws std::invalid_argument naming the entry when an index
+  /// is out of range, a value is not finite, or (i, j) and (j, i) are both given.
+  static CouplingMatrix FromEntries(int taxels, std::span<const CouplingEntry> entries);
+
+  int size() const { return n_; }
+  int nonzeros() const { return static_cast<int>(values_.size()); }
+  /// y = C·x (x and y of size(), distinct).
+  void Multiply(std::span<const float> x, std::span<float> y) const;
+
+  /// Compressed rows: row r holds columns cols()[row_start()[r] .. row_start()[r+1]).
+  const std::vector<int>& row_start() const { return row_start_; }
+  const std::vector<int>& columns() const { return columns_; }
+  const std::vector<double>& values() const { return values_; }
+
+ private:
+  CouplingMatrix() = default;
+  static CouplingMatrix FromDense(int n, std::vector<std::vector<std::pair<int, double>>> rows);
+  int n_ = 0;
+  std::vector<int> row_start_;
+  std::vector<int> columns_;
+  std::vector<double> values_;
+};
+
+/// Solves C·p_true = p_measured for a fixed C.
+class CrosstalkSolver {
+ public:
+  /// Analyses and factorizes C (allocates). Throws std::invalid_argument when C is not
+  /// symmetric positive definite.
+  explicit CrosstalkSolver(const CouplingMatrix& c);
+  ~CrosstalkSolver();
+  CrosstalkSolver(CrosstalkSolver&&) noexcept;
+  CrosstalkSolver& operator=(CrosstalkSolver&&) noexcept;
+
+  int size() const;
+  /// Nonzeros of the Cholesky factor L (a measure of the per-frame cost).
+  long factor_nonzeros() const;
+  /// p_true = C⁻¹·p_measured. The spans have size() elements and may be the same.
+  /// Does not allocate.
+  void Solve(std::span<const float> p_measured, std::span<float> p_true);
+  /// The same through cholmod_solve2 with its workspace kept between calls (no allocation
+  /// either, but slower): the reference for Solve.
+  void SolveCholmod(std::span<const float> p_measured, std::span<float> p_true);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vtp

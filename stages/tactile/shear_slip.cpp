@@ -1,0 +1,249 @@
+#include "stages/tactile/shear_slip.h"
+
+#include <cmath>
+
+#include "pipeline/config_error.h"
+
+namespace vtp {
+
+void ShearSlipParams::Validate() const {
+  Require(gate_m > 0 && std::isfinite(gate_m), "gate_m", gate_m, "must be finite and > 0 m");
+  Require(velocity_frames >= 2 && velocity_frames <= SlipVelocityEstimator::kMaxFrames,
+          "velocity_frames", velocity_frames, "must be 2..64");
+  Require(slip_dr_m > 0 && std::isfinite(slip_dr_m), "slip_dr_m", slip_dr_m,
+          "must be finite and > 0 m");
+  Require(slip_step_s >= 0 && std::isfinite(slip_step_s), "slip_step_s", slip_step_s,
+          "must be finite and >= 0 s (0: one frame interval)");
+  Require(slip_end_ratio > 0 && slip_end_ratio <= 1, "slip_end_ratio", slip_end_ratio,
+          "must be in (0, 1]");
+  Require(slip_confirm_s >= 0 && std::isfinite(slip_confirm_s), "slip_confirm_s", slip_confirm_s,
+          "must be finite and >= 0 s");
+  Require(slip_min_duration_s >= 0 && std::isfinite(slip_min_duration_s), "slip_min_duration_s",
+          slip_min_duration_s, "must be finite and >= 0 s");
+  Require(touch_force_n >= 0 && std::isfinite(touch_force_n), "touch_force_n", touch_force_n,
+          "must be finite and >= 0 N");
+  Require(over_force_n > touch_force_n && std::isfinite(over_force_n), "over_force_n", over_force_n,
+          "must be finite and > touch_force_n");
+  Require(force_hysteresis_n >= 0 && force_hysteresis_n < over_force_n - touch_force_n,
+          "force_hysteresis_n", force_hysteresis_n,
+          "must be >= 0 N and below over_force_n - touch_force_n");
+  Require(stiffness_dt_s > 0 && std::isfinite(stiffness_dt_s), "stiffness_dt_s", stiffness_dt_s,
+          "must be finite and > 0 s");
+  Require(soft_df_n >= 0 && std::isfinite(soft_df_n), "soft_df_n", soft_df_n,
+          "must be finite and >= 0 N");
+}
+
+ShearSlipTracker::ShearSlipTracker(const ShearSlipParams& p) : p_(p) {
+  p_.Validate();
+  for (Track& t : tracks_) t.velocity = SlipVelocityEstimator(p_.velocity_frames);
+}
+
+void ShearSlipTracker::Reset() {
+  for (Track& t : tracks_) t.active = false;
+  started_ = false;
+  flags_ = kFlagSearch;
+}
+
+StiffnessClass ShearSlipTracker::stiffness(std::int32_t id) const {
+  for (const Track& t : tracks_) {
+    if (t.active && t.id == id) return t.stiffness;
+  }
+  return StiffnessClass::kUnknown;
+}
+
+void ShearSlipTracker::Associate(const ContactSet& in, std::int64_t t_ns) {
+  const double gate2 = p_.gate_m * p_.gate_m;
+  std::array<std::array<double, kMax>, kMax> d2;  // [track][contact], < 0: not a candidate
+  for (int i = 0; i < kMax; ++i) {
+    const Track& t = tracks_[static_cast<std::size_t>(i)];
+    const double dt_s = static_cast<double>(t_ns - t.t_ns) * 1e-9;
+    const double px = t.x_m + t.vx_m_s * dt_s;
+    const double py = t.y_m + t.vy_m_s * dt_s;
+    for (int j = 0; j < in.count; ++j) {
+      const ContactSet::Contact& c = in.contacts[static_cast<std::size_t>(j)];
+      const double dx = c.x_m - px;
+      const double dy = c.y_m - py;
+      const double d = dx * dx + dy * dy;
+      d2[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
+          t.active && d <= gate2 ? d : -1.0;
+    }
+  }
+  match_.fill(-1);
+  std::array<bool, kMax> taken{};
+  // Greedy, nearest pair first: at most kMax rounds over kMax × kMax pairs.
+  for (;;) {
+    int best_i = -1, best_j = -1;
+    double best = 0;
+    for (int i = 0; i < kMax; ++i) {
+      if (taken[static_cast<std::size_t>(i)]) continue;
+      for (int j = 0; j < in.count; ++j) {
+        const double d = d2[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        if (d < 0 || match_[static_cast<std::size_t>(j)] >= 0) continue;
+        if (best_i < 0 || d < best) {
+          best = d;
+          best_i = i;
+          best_j = j;
+        }
+      }
+    }
+    if (best_i < 0) break;
+    taken[static_cast<std::size_t>(best_i)] = true;
+    match_[static_cast<std::size_t>(best_j)] = best_i;
+  }
+}
+
+void ShearSlipTracker::StartTrack(Track& t, const ContactSet::Contact& c) {
+  t.active = true;
+  t.id = next_id_++;
+  t.anchor_x_m = c.x_m;
+  t.anchor_y_m = c.y_m;
+  t.vx_m_s = 0;
+  t.vy_m_s = 0;
+  t.flags = 0;
+  t.condition_since_ns = -1;
+  t.stiffness = StiffnessClass::kUnknown;
+  t.velocity.Reset();
+}
+
+void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, ShearSlipEventBuffer& events) {
+  const bool slipping = (t.flags & kFlagSlip) != 0;
+  if ((t.flags & kFlagTouch) == 0 || !t.velocity.full()) {
+    t.condition_since_ns = -1;
+    if (slipping) {
+      t.flags &= ~static_cast<std::uint32_t>(kFlagSlip);
+      events.Add({0, TactileEvent::Kind::kSlipEnded, t.id, 0, t.force_n});
+    }
+    return;
+  }
+  const double step_s = p_.slip_step_s > 0 ? p_.slip_step_s : t.velocity.mean_interval_s();
+  const double step_m = std::hypot(t.vx_m_s, t.vy_m_s) * step_s;
+  const bool condition =
+      slipping ? step_m < p_.slip_end_ratio * p_.slip_dr_m : step_m > p_.slip_dr_m;
+  if (!condition) {
+    t.condition_since_ns = -1;
+    return;
+  }
+  if (t.condition_since_ns < 0) t.condition_since_ns = t_ns;
+  const double held_s = static_cast<double>(t_ns - t.condition_since_ns) * 1e-9;
+  if (held_s < p_.slip_confirm_s) return;
+  if (!slipping) {
+    t.flags |= kFlagSlip;
+    t.slip_since_ns = t_ns;
+    t.condition_since_ns = -1;
+    events.Add({0, TactileEvent::Kind::kSlipStarted, t.id, 0, t.force_n});
+  } else if (static_cast<double>(t_ns - t.slip_since_ns) * 1e-9 >= p_.slip_min_duration_s) {
+    t.flags &= ~static_cast<std::uint32_t>(kFlagSlip);
+    t.condition_since_ns = -1;
+    events.Add({0, TactileEvent::Kind::kSlipEnded, t.id, 0, t.force_n});
+  }
+}
+
+void ShearSlipTracker::Step(Track& t, const ContactSet::Contact& c, std::int64_t t_ns,
+                            ShearSlipEventBuffer& events) {
+  t.x_m = c.x_m;
+  t.y_m = c.y_m;
+  t.force_n = c.force_n;
+  t.t_ns = t_ns;
+  t.velocity.Add(t_ns, c.x_m, c.y_m);
+  t.velocity.Velocity(t.vx_m_s, t.vy_m_s);
+
+  const double f = c.force_n;
+  if ((t.flags & kFlagTouch) == 0) {
+    if (f > p_.touch_force_n) {
+      t.flags |= kFlagTouch;
+      t.touch_since_ns = t_ns;
+      t.touch_force_n = f;
+      t.stiffness = StiffnessClass::kUnknown;
+    }
+  } else if (f < p_.touch_force_n - p_.force_hysteresis_n) {
+    t.flags &= ~static_cast<std::uint32_t>(kFlagTouch);
+  }
+  if ((t.flags & kFlagTouch) != 0 && t.stiffness == StiffnessClass::kUnknown &&
+      static_cast<double>(t_ns - t.touch_since_ns) * 1e-9 >= p_.stiffness_dt_s) {
+    t.stiffness =
+        f - t.touch_force_n < p_.soft_df_n ? StiffnessClass::kSoft : StiffnessClass::kHard;
+  }
+  if ((t.flags & kFlagOver) == 0) {
+    if (f > p_.over_force_n) {
+      t.flags |= kFlagOver;
+      events.Add({0, TactileEvent::Kind::kOver, t.id, 0, f});
+    }
+  } else if (f < p_.over_force_n - p_.force_hysteresis_n) {
+    t.flags &= ~static_cast<std::uint32_t>(kFlagOver);
+  }
+  UpdateSlip(t, t_ns, events);
+}
+
+ShearSlipTracker::Result ShearSlipTracker::Update(const ContactSet& in, std::int64_t t_ns,
+                                                  ContactSet& out, ShearSlipEventBuffer& events) {
+  if (started_ && t_ns <= last_t_ns_) return Result::kStaleTime;
+  if (in.count < 0 || in.count > kMax) return Result::kBadContact;
+  for (int j = 0; j < in.count; ++j) {
+    const ContactSet::Contact& c = in.contacts[static_cast<std::size_t>(j)];
+    if (!std::isfinite(c.x_m) || !std::isfinite(c.y_m) || !std::isfinite(c.force_n)) {
+      return Result::kBadContact;
+    }
+  }
+  started_ = true;
+  last_t_ns_ = t_ns;
+  events.Clear();
+  Associate(in, t_ns);
+
+  // Tracks nobody matched end; a slip in progress ends with them.
+  std::array<bool, kMax> kept{};
+  for (int j = 0; j < in.count; ++j) {
+    if (match_[static_cast<std::size_t>(j)] >= 0) kept[static_cast<std::size_t>(match_[j])] = true;
+  }
+  for (int i = 0; i < kMax; ++i) {
+    Track& t = tracks_[static_cast<std::size_t>(i)];
+    if (!t.active || kept[static_cast<std::size_t>(i)]) continue;
+    if ((t.flags & kFlagSlip) != 0) {
+      events.Add({0, TactileEvent::Kind::kSlipEnded, t.id, 0, t.force_n});
+    }
+    t.active = false;
+  }
+  // New contacts take free slots.
+  for (int j = 0; j < in.count; ++j) {
+    if (match_[static_cast<std::size_t>(j)] >= 0) continue;
+    for (int i = 0; i < kMax; ++i) {
+      if (tracks_[static_cast<std::size_t>(i)].active) continue;
+      StartTrack(tracks_[static_cast<std::size_t>(i)], in.contacts[static_cast<std::size_t>(j)]);
+      match_[static_cast<std::size_t>(j)] = i;
+      break;
+    }
+  }
+
+  out = in;
+  std::uint32_t flags = 0;
+  for (int j = 0; j < in.count; ++j) {
+    Track& t = tracks_[static_cast<std::size_t>(match_[static_cast<std::size_t>(j)])];
+    const ContactSet::Contact& c = in.contacts[static_cast<std::size_t>(j)];
+    Step(t, c, t_ns, events);
+    ContactSet::Contact& o = out.contacts[static_cast<std::size_t>(j)];
+    o.id = t.id;
+    o.shear_x_m = c.x_m - t.anchor_x_m;
+    o.shear_y_m = c.y_m - t.anchor_y_m;
+    o.velocity_x_m_s = t.vx_m_s;
+    o.velocity_y_m_s = t.vy_m_s;
+    flags |= t.flags;
+  }
+  flags_ = (flags & kFlagTouch) != 0 ? flags : kFlagSearch;
+  for (TactileEvent& e : events.mutable_view()) e.flags = flags_;
+  return Result::kOk;
+}
+
+void ShearSlip::Process() {
+  if (!features.Read(message_)) return;
+  const auto result = tracker_.Update(message_.payload, message_.origin_ns, out_, events_);
+  if (result != ShearSlipTracker::Result::kOk) {
+    CountBadInput();
+    return;
+  }
+  contacts.Emit(out_, message_.origin_ns);
+  for (TactileEvent e : events_.view()) {
+    e.sensor_id = message_.payload.sensor_id;
+    events.Emit(e, message_.origin_ns);
+  }
+}
+
+}  // namespace vtp

@@ -1,0 +1,117 @@
+#include "stages/tactile/crosstalk.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace vtp {
+namespace {
+
+/// A smooth bump plus noise-free texture: a "true" pressure field.
+std::vector<float> TruePressure(int rows, int cols) {
+  std::vector<float> p(static_cast<std::size_t>(rows * cols));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> texture(0, 500);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const double dx = c - 0.4 * cols, dy = r - 0.6 * rows;
+      p[static_cast<std::size_t>(r * cols + c)] =
+          static_cast<float>(2e4 * std::exp(-(dx * dx + dy * dy) / 8.0)) + texture(rng);
+    }
+  }
+  return p;
+}
+
+void ExpectRecovered(const CouplingMatrix& c, const std::vector<float>& truth) {
+  std::vector<float> measured(truth.size()), recovered(truth.size());
+  c.Multiply(truth, measured);
+  CrosstalkSolver solver(c);
+  solver.Solve(measured, recovered);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_NEAR(recovered[i], truth[i], 1e-4 * std::abs(truth[i]) + 1e-6) << "taxel " << i;
+  }
+}
+
+TEST(CouplingMatrix, NeighbourStructure) {
+  const CouplingMatrix c = CouplingMatrix::Neighbour(3, 4, 0.1);
+  EXPECT_EQ(c.size(), 12);
+  // 12 diagonal + 2·(3·3 horizontal + 2·4 vertical) neighbour pairs.
+  EXPECT_EQ(c.nonzeros(), 12 + 2 * (9 + 8));
+  std::vector<float> x(12, 0), y(12);
+  x[5] = 1;  // row 1, col 1: four neighbours
+  c.Multiply(x, y);
+  EXPECT_FLOAT_EQ(y[5], 1);
+  EXPECT_FLOAT_EQ(y[1], 0.1f);
+  EXPECT_FLOAT_EQ(y[4], 0.1f);
+  EXPECT_FLOAT_EQ(y[6], 0.1f);
+  EXPECT_FLOAT_EQ(y[9], 0.1f);
+  EXPECT_FLOAT_EQ(y[0], 0);
+}
+
+TEST(CrosstalkSolver, RecoversTruePressureNeighbourCoupling) {
+  for (const auto& [rows, cols] : {std::pair{16, 16}, std::pair{32, 32}, std::pair{5, 9}}) {
+    ExpectRecovered(CouplingMatrix::Neighbour(rows, cols, 0.2), TruePressure(rows, cols));
+  }
+}
+
+TEST(CrosstalkSolver, RecoversTruePressureGeneralCoupling) {
+  const int rows = 8, cols = 8, n = rows * cols;
+  std::vector<CouplingEntry> entries;
+  for (int i = 0; i < n; ++i) {
+    entries.push_back({i, i, 1.0 + 0.01 * (i % 5)});
+    if (i + 1 < n) entries.push_back({i, i + 1, 0.08});
+    if (i + 9 < n) entries.push_back({i + 9, i, 0.05});  // diagonal neighbour, either order
+    if (i + 17 < n) entries.push_back({i, i + 17, 0.02});
+  }
+  ExpectRecovered(CouplingMatrix::FromEntries(n, entries), TruePressure(rows, cols));
+}
+
+TEST(CrosstalkSolver, SolvesInPlaceAndRepeatedly) {
+  const CouplingMatrix c = CouplingMatrix::Neighbour(16, 16, 0.1);
+  CrosstalkSolver solver(c);
+  const std::vector<float> truth = TruePressure(16, 16);
+  std::vector<float> p(truth.size());
+  for (int k = 0; k < 3; ++k) {
+    c.Multiply(truth, p);
+    solver.Solve(p, p);
+    for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p[i], truth[i], 1e-4 * truth[i]);
+  }
+  EXPECT_EQ(solver.size(), 256);
+  EXPECT_GT(solver.factor_nonzeros(), 256);
+}
+
+TEST(CrosstalkSolver, AgreesWithCholmodSolve) {
+  const CouplingMatrix c = CouplingMatrix::Neighbour(12, 20, 0.2);
+  CrosstalkSolver solver(c);
+  const std::vector<float> truth = TruePressure(12, 20);
+  std::vector<float> measured(truth.size()), ours(truth.size()), cholmod(truth.size());
+  c.Multiply(truth, measured);
+  for (int k = 0; k < 3; ++k) {  // repeatedly: cholmod_solve2 reuses its workspace
+    solver.Solve(measured, ours);
+    solver.SolveCholmod(measured, cholmod);
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      EXPECT_NEAR(ours[i], cholmod[i], 1e-6 * std::abs(cholmod[i]));
+    }
+  }
+}
+
+TEST(CrosstalkSolver, RejectsIndefiniteMatrices) {
+  EXPECT_THROW(CrosstalkSolver(CouplingMatrix::Neighbour(4, 4, 0.5)), std::invalid_argument);
+  const std::vector<CouplingEntry> bad = {{0, 1, 1.5}};
+  EXPECT_THROW(CrosstalkSolver(CouplingMatrix::FromEntries(2, bad)), std::invalid_argument);
+}
+
+TEST(CouplingMatrix, RejectsBadEntries) {
+  const std::vector<CouplingEntry> out_of_range = {{0, 4, 0.1}};
+  EXPECT_THROW(CouplingMatrix::FromEntries(4, out_of_range), std::invalid_argument);
+  const std::vector<CouplingEntry> twice = {{0, 1, 0.1}, {1, 0, 0.1}};
+  EXPECT_THROW(CouplingMatrix::FromEntries(4, twice), std::invalid_argument);
+  const std::vector<CouplingEntry> nan = {{0, 1, std::nan("")}};
+  EXPECT_THROW(CouplingMatrix::FromEntries(4, nan), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vtp
