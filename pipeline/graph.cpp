@@ -11,11 +11,16 @@ namespace vtp {
 
 namespace {
 
-const PortInfo* FindPort(const KindInfo& kind, std::string_view port) {
+/// The port named `port` on the wanted side, else one of that name on the other side (so
+/// the error can say "not an input"), else nullptr. An input and an output may share a name.
+const PortInfo* FindPort(const KindInfo& kind, std::string_view port, bool want_input) {
+  const PortInfo* other_side = nullptr;
   for (const PortInfo& p : kind.ports) {
-    if (p.name == port) return &p;
+    if (p.name != port) continue;
+    if (p.is_input == want_input) return &p;
+    other_side = &p;
   }
-  return nullptr;
+  return other_side;
 }
 
 std::string PortList(const KindInfo& kind, bool inputs) {
@@ -111,7 +116,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
         ok = false;  // unknown kind, reported above
         continue;
       }
-      const PortInfo* port = FindPort(*kind->second, ref.port);
+      const PortInfo* port = FindPort(*kind->second, ref.port, want_input);
       if (port == nullptr || port->is_input != want_input) {
         const std::string role = want_input ? "input" : "output";
         report(std::string(port ? "'" + ref.ToString() + "' is not an " + role

@@ -1,5 +1,6 @@
 #include "stages/builtin_catalog.h"
 
+#include "stages/io/contact_sink.h"
 #include "stages/io/frame_sink.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
@@ -16,6 +17,7 @@ const Catalog& BuiltinCatalog() {
     Catalog c;
     c.Add<TactileSim>();
     c.Add<FrameSink>();
+    c.Add<ContactSink>();
     c.Add<ContactFeatures>();
     c.Add<ShearSlip>();
     c.Add<TaxelCalibration>();

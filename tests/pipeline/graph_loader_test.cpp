@@ -60,10 +60,24 @@ class PathSource final : public Stage {
   std::string path_;
 };
 
+/// An input and an output that share a name, as a tracking stage's `contacts` in and out.
+class Relay final : public Stage {
+ public:
+  using Params = NoParams;
+  static constexpr std::string_view kKind = "Relay";
+  static constexpr std::string_view kDoc = "forwards ticks; in and out are both named 'ticks'";
+  explicit Relay(const Params&) {}
+  std::string_view kind() const override { return kKind; }
+  void Process() override {}
+  InputPort<Tick> in{*this, "ticks"};
+  OutputPort<Tick> out{*this, "ticks"};
+};
+
 const Catalog& PathCatalog() {
   static const Catalog catalog = [] {
     Catalog c;
     c.Add<PathSource>();
+    c.Add<Relay>();
     c.Add<testing::CollectSink>();
     return c;
   }();
@@ -956,6 +970,22 @@ TEST(GraphLoaderTest, MissingFileIsReported) {
     EXPECT_EQ(e.diagnostics()[0].file, "graphs/does_not_exist.yaml");
     EXPECT_THAT(e.diagnostics()[0].message, HasSubstr("cannot open"));
   }
+}
+
+TEST(GraphLoaderTest, InputAndOutputMayShareAName) {
+  const auto graph = Graph::FromText(R"yaml(name: t
+stages:
+  src: {kind: PathSource, params: {path: x}}
+  relay: {kind: Relay}
+  sink: {kind: CollectSink}
+connections:
+  - {from: src.out, to: relay.ticks}
+  - {from: relay.ticks, to: sink.in}
+)yaml",
+                                     "test.yaml", PathCatalog());
+  ASSERT_EQ(graph->edges().size(), 2u);
+  EXPECT_EQ(graph->edges()[0]->name(), "src.out->relay.ticks");
+  EXPECT_EQ(graph->edges()[1]->name(), "relay.ticks->sink.in");
 }
 
 }  // namespace
