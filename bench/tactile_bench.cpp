@@ -1,5 +1,6 @@
 /// @file
-/// ContactFeatures and ShearSlip per frame at 8×8, 16×16, 32×32 and 64×64 taxels, and
+/// TaxelCalibration (with and without the crosstalk solve), ContactFeatures and ShearSlip
+/// per frame at 8×8, 16×16, 32×32 and 64×64 taxels, and
 /// side by side the same contact features computed the way an OpenCV user would:
 /// cv::threshold → cv::connectedComponentsWithStats → per component, a mask
 /// (cv::compare on the label ROI), the pressures under it (copyTo) and cv::moments, with
@@ -31,6 +32,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "stages/tactile/calibration_core.h"
+#include "stages/tactile/calibration_file.h"
 #include "stages/tactile/contact_blob.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/shear_slip.h"
@@ -244,6 +247,66 @@ void BM_ShearSlip(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// ---- calibration ----------------------------------------------------------------------
+// Raw frames are the scene's pressures turned into counts through a known gain and offset
+// (`counts = offset + p / gain`); the calibrator turns them back. No tare (the offsets
+// are the baseline), drift tracking on, and with or without a 4-neighbour crosstalk
+// solve (CHOLMOD factor made once, solved per frame).
+
+constexpr double kGainPaPerCount = 10;
+constexpr double kOffsetCounts = 100;
+constexpr double kCouplingRatio = 0.03;
+
+std::vector<std::vector<float>> RawFrames(const Scene& scene) {
+  std::vector<std::vector<float>> raw;
+  for (const std::vector<float>& f : scene.frames) {
+    std::vector<float> counts(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      counts[i] = static_cast<float>(kOffsetCounts + f[i] / kGainPaPerCount);
+    }
+    raw.push_back(std::move(counts));
+  }
+  return raw;
+}
+
+TaxelCalibrator MakeCalibrator(int n, bool crosstalk) {
+  CalibrationData data = IdentityCalibration(n, n);
+  data.gain_pa_per_count.assign(static_cast<std::size_t>(n * n), kGainPaPerCount);
+  data.offset_counts.assign(static_cast<std::size_t>(n * n), kOffsetCounts);
+  if (crosstalk) data.crosstalk_ratio = kCouplingRatio;
+  TaxelCalibratorOptions options;
+  options.tare_frames = 0;
+  options.detect_stuck = false;
+  return TaxelCalibrator(data, options);
+}
+
+/// range(0): side; range(1): 1 with crosstalk; range(2): 1 to run ContactFeatures too.
+void BM_Calibration(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Scene& scene = SceneOf(n);
+  const std::vector<std::vector<float>> raw = RawFrames(scene);
+  TaxelCalibrator calibrator = MakeCalibrator(n, state.range(1) != 0);
+  const bool features = state.range(2) != 0;
+  ContactFeatureExtractor extractor(BenchParams(), n * n);
+  std::vector<float> pressure(static_cast<std::size_t>(n * n));
+  ContactSet set;
+  ContactEventBuffer events;
+  int k = 0;
+  for (auto _ : state) {
+    const CalibrationStatus status =
+        calibrator.Calibrate(raw[static_cast<std::size_t>(k)], 1.0 / kRateHz, pressure);
+    if (status != CalibrationStatus::kCalibrated) {
+      state.SkipWithError("calibrator did not calibrate");
+      break;
+    }
+    if (features) extractor.Update({n, n, kPitch, pressure}, 0, set, events);
+    benchmark::DoNotOptimize(pressure.data());
+    benchmark::DoNotOptimize(set);
+    k = k + 1 == kFrames ? 0 : k + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 /// Console output as usual, plus each run's time per frame for the table.
 class CapturingReporter : public benchmark::ConsoleReporter {
  public:
@@ -282,6 +345,18 @@ void PrintTable(const CapturingReporter& reporter) {
     std::printf("%2dx%-5d %14.1f %14.1f %14.2f %12.1f\n", n, n, vtp, cv, vtp > 0 ? cv / vtp : 0,
                 reporter.Ns("ShearSlip" + arg));
   }
+  std::printf(
+      "\nCPU ns per frame: calibration, and calibration + features (goal for 16x16: "
+      "1000 without crosstalk, 3000 with)\n");
+  std::printf("%-8s %12s %12s %14s %14s\n", "size", "calib", "calib+xtalk", "calib+feat",
+              "calib+xt+feat");
+  for (const int n : kSizes) {
+    const std::string arg = "/" + std::to_string(n);
+    std::printf(
+        "%2dx%-5d %12.1f %12.1f %14.1f %14.1f\n", n, n, reporter.Ns("Calibration" + arg + "/0/0"),
+        reporter.Ns("Calibration" + arg + "/1/0"), reporter.Ns("Calibration" + arg + "/0/1"),
+        reporter.Ns("Calibration" + arg + "/1/1"));
+  }
 }
 
 }  // namespace
@@ -297,6 +372,14 @@ int main(int argc, char** argv) {
   }
   for (const int n : vtp::kSizes) {
     benchmark::RegisterBenchmark("ShearSlip", &vtp::BM_ShearSlip)->Arg(n);
+  }
+  for (const int n : vtp::kSizes) {
+    for (const int crosstalk : {0, 1}) {
+      for (const int features : {0, 1}) {
+        benchmark::RegisterBenchmark("Calibration", &vtp::BM_Calibration)
+            ->Args({n, crosstalk, features});
+      }
+    }
   }
   const bool color = isatty(fileno(stdout)) != 0;
   vtp::CapturingReporter reporter(color ? benchmark::ConsoleReporter::OO_ColorTabular
