@@ -76,9 +76,9 @@ void ContactSink::OnContacts(const Message<ContactSet>& m) {
   Add(&s.count, sizeof s.count);
   for (int k = 0; k < s.count; ++k) {
     const ContactSet::Contact& c = s.contacts[static_cast<std::size_t>(k)];
-    const double fields[] = {c.x_m,          c.y_m,       c.force_n,        c.orientation_rad,
+    const double fields[] = {c.x_m,          c.y_m,       c.force_n,          c.orientation_rad,
                              c.eccentricity, c.area_m2,   c.peak_pressure_pa, c.phi_rad,
-                             c.shear_x_m,    c.shear_y_m, c.velocity_x_m_s, c.velocity_y_m_s};
+                             c.shear_x_m,    c.shear_y_m, c.velocity_x_m_s,   c.velocity_y_m_s};
     Add(&c.id, sizeof c.id);
     Add(&c.taxels, sizeof c.taxels);
     Add(fields, sizeof fields);
