@@ -195,25 +195,32 @@ void TaxelCalibrator::FinishTare() {
 }
 
 void TaxelCalibrator::Dilate() {
-  // 3 × 3 dilation of contact_ into frozen_, separably: along rows, then along columns.
-  for (int r = 0; r < rows_; ++r) {
-    const std::uint8_t* c = contact_.data() + At(r * cols_);
-    std::uint8_t* d = row_dilated_.data() + At(r * cols_);
-    if (cols_ == 1) {
-      d[0] = c[0];
-      continue;
-    }
+  // 3 × 3 dilation of contact_ into frozen_, separably: along rows, then along columns,
+  // each as one pass over the whole array (it vectorizes for any width) with the
+  // wrapped-around ends fixed afterwards.
+  const auto n = At(n_);
+  const auto cols = At(cols_);
+  const std::uint8_t* __restrict c = contact_.data();
+  std::uint8_t* __restrict d = row_dilated_.data();
+  if (cols == 1) {
+    std::copy(c, c + n, d);
+  } else {
     d[0] = c[0] | c[1];
-    for (int k = 1; k + 1 < cols_; ++k) d[k] = c[k - 1] | c[k] | c[k + 1];
-    d[cols_ - 1] = c[cols_ - 2] | c[cols_ - 1];
+    for (std::size_t i = 1; i + 1 < n; ++i) d[i] = c[i - 1] | c[i] | c[i + 1];
+    d[n - 1] = c[n - 2] | c[n - 1];
+    for (std::size_t r = 0; r < At(rows_); ++r) {  // a row's ends see only their row
+      d[r * cols] = c[r * cols] | c[r * cols + 1];
+      d[r * cols + cols - 1] = c[r * cols + cols - 2] | c[r * cols + cols - 1];
+    }
   }
-  for (int r = 0; r < rows_; ++r) {
-    const std::uint8_t* up = row_dilated_.data() + At(std::max(r - 1, 0) * cols_);
-    const std::uint8_t* mid = row_dilated_.data() + At(r * cols_);
-    const std::uint8_t* down = row_dilated_.data() + At(std::min(r + 1, rows_ - 1) * cols_);
-    std::uint8_t* f = frozen_.data() + At(r * cols_);
-    for (int k = 0; k < cols_; ++k) f[k] = up[k] | mid[k] | down[k];
+  std::uint8_t* __restrict f = frozen_.data();
+  if (rows_ == 1) {
+    std::copy(d, d + n, f);
+    return;
   }
+  for (std::size_t k = 0; k < cols; ++k) f[k] = d[k] | d[k + cols];
+  for (std::size_t i = cols; i + cols < n; ++i) f[i] = d[i - cols] | d[i] | d[i + cols];
+  for (std::size_t i = n - cols; i < n; ++i) f[i] = d[i - cols] | d[i];
 }
 
 float TaxelCalibrator::NeighbourMean(std::span<const float> p, int i) const {
