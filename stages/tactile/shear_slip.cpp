@@ -31,11 +31,17 @@ void ShearSlipParams::Validate() const {
           "must be finite and > 0 s");
   Require(soft_df_n >= 0 && std::isfinite(soft_df_n), "soft_df_n", soft_df_n,
           "must be finite and >= 0 N");
+  Require(slip_max_load_rate_per_s >= 0 && std::isfinite(slip_max_load_rate_per_s),
+          "slip_max_load_rate_per_s", slip_max_load_rate_per_s,
+          "must be finite and >= 0 /s (0: no limit)");
 }
 
 ShearSlipTracker::ShearSlipTracker(const ShearSlipParams& p) : p_(p) {
   p_.Validate();
-  for (Track& t : tracks_) t.velocity = SlipVelocityEstimator(p_.velocity_frames);
+  for (Track& t : tracks_) {
+    t.velocity = SlipVelocityEstimator(p_.velocity_frames);
+    t.load = SlipVelocityEstimator(p_.velocity_frames);
+  }
 }
 
 void ShearSlipTracker::Reset() {
@@ -102,7 +108,10 @@ void ShearSlipTracker::StartTrack(Track& t, const ContactSet::Contact& c) {
   t.flags = 0;
   t.condition_since_ns = -1;
   t.stiffness = StiffnessClass::kUnknown;
+  t.touch_frames = 0;
+  t.load_rate_per_s = 0;
   t.velocity.Reset();
+  t.load.Reset();
 }
 
 void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, ShearSlipEventBuffer& events) {
@@ -117,8 +126,11 @@ void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, ShearSlipEventBuf
   }
   const double step_s = p_.slip_step_s > 0 ? p_.slip_step_s : t.velocity.mean_interval_s();
   const double step_m = std::hypot(t.vx_m_s, t.vy_m_s) * step_s;
+  const bool settled = t.touch_frames >= p_.velocity_frames &&
+                       (p_.slip_max_load_rate_per_s == 0 ||
+                        std::fabs(t.load_rate_per_s) <= p_.slip_max_load_rate_per_s);
   const bool condition =
-      slipping ? step_m < p_.slip_end_ratio * p_.slip_dr_m : step_m > p_.slip_dr_m;
+      slipping ? step_m < p_.slip_end_ratio * p_.slip_dr_m : settled && step_m > p_.slip_dr_m;
   if (!condition) {
     t.condition_since_ns = -1;
     return;
@@ -146,6 +158,10 @@ void ShearSlipTracker::Step(Track& t, const ContactSet::Contact& c, std::int64_t
   t.t_ns = t_ns;
   t.velocity.Add(t_ns, c.x_m, c.y_m);
   t.velocity.Velocity(t.vx_m_s, t.vy_m_s);
+  t.load.Add(t_ns, c.force_n, c.taxels);
+  double df_dt = 0, dtaxels_dt = 0;
+  t.load.Velocity(df_dt, dtaxels_dt);
+  t.load_rate_per_s = c.force_n > 0 ? df_dt / c.force_n : 0;
 
   const double f = c.force_n;
   if ((t.flags & kFlagTouch) == 0) {
@@ -154,10 +170,12 @@ void ShearSlipTracker::Step(Track& t, const ContactSet::Contact& c, std::int64_t
       t.touch_since_ns = t_ns;
       t.touch_force_n = f;
       t.stiffness = StiffnessClass::kUnknown;
+      t.touch_frames = 0;
     }
   } else if (f < p_.touch_force_n - p_.force_hysteresis_n) {
     t.flags &= ~static_cast<std::uint32_t>(kFlagTouch);
   }
+  if ((t.flags & kFlagTouch) != 0 && t.touch_frames < p_.velocity_frames) ++t.touch_frames;
   if ((t.flags & kFlagTouch) != 0 && t.stiffness == StiffnessClass::kUnknown &&
       static_cast<double>(t_ns - t.touch_since_ns) * 1e-9 >= p_.stiffness_dt_s) {
     t.stiffness =

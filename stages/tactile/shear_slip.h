@@ -22,11 +22,16 @@
 ///    velocity window from the stamps — the literal frame-to-frame reading, which at
 ///    1.9 kHz is a speed threshold of dr·1900 = 7.6 mm/s. Set slip_step_s for a threshold
 ///    that does not depend on the frame rate (speed = slip_dr_m / slip_step_s).
-///    Only a touching track with a full velocity window is tested. SLIP starts when
-///    d > slip_dr_m has held for slip_confirm_s, and ends when d < slip_end_ratio·slip_dr_m
-///    has held for slip_confirm_s and SLIP has lasted slip_min_duration_s.
-///    The window length trades delay for noise. A 16 × 16, 5 mm array with TactileSim's
-///    taxel noise holding 1.2 N has 8.5 µm of centroid noise per frame, twice dr: a
+///    Only a touching track with a full velocity window is tested, and a SLIP starts only
+///    when that whole window lies within TOUCH and the normal load is steady,
+///    |dF/dt| / F ≤ slip_max_load_rate_per_s (least-squares slope over the same window):
+///    while a press ramps up, taxels join the contact's rim one after another and its
+///    centroid jumps by a fraction of a pitch, which the velocity reads as slip (9 of 10
+///    ramps did before this gate; a press at 12 N/s on 1.2 N is 10–24 /s, the noise of a
+///    1.2 N hold 0.2 /s). SLIP starts when d > slip_dr_m has held for slip_confirm_s, and ends when
+///    d < slip_end_ratio·slip_dr_m has held for slip_confirm_s and SLIP has lasted
+///    slip_min_duration_s. The window length trades delay for noise. A 16 × 16, 5 mm array with
+///    TactileSim's taxel noise holding 1.2 N has 8.5 µm of centroid noise per frame, twice dr: a
 ///    16-frame slope brings the per-step noise to 0.46 µm (the largest of 60 s at
 ///    1.9 kHz: 2.3 µm, no false slip), and still flags a 20 mm/s slip within 4.2 ms of
 ///    onset (7–8 frames, worst of 100 trials), inside the 5 ms the controller allows.
@@ -77,6 +82,7 @@ struct ShearSlipParams {
   double force_hysteresis_n = 0.05;
   double stiffness_dt_s = 0.1;
   double soft_df_n = 0.08;
+  double slip_max_load_rate_per_s = 1.0;
 
   template <class V>
   void Visit(V& v) {
@@ -92,6 +98,8 @@ struct ShearSlipParams {
     v("force_hysteresis_n", force_hysteresis_n, "TOUCH and OVER clear this far below");
     v("stiffness_dt_s", stiffness_dt_s, "Δt after TOUCH at which ΔF classifies stiffness");
     v("soft_df_n", soft_df_n, "soft if the force rose less than this within Δt");
+    v("slip_max_load_rate_per_s", slip_max_load_rate_per_s,
+      "no slip starts while |dF/dt| / F exceeds this (the contact is growing); 0: no limit");
   }
   void Validate() const;
 };
@@ -145,7 +153,10 @@ class ShearSlipTracker {
     std::int64_t touch_since_ns = 0;
     double touch_force_n = 0;
     StiffnessClass stiffness = StiffnessClass::kUnknown;
+    int touch_frames = 0;        // frames since TOUCH set (saturates at velocity_frames)
+    double load_rate_per_s = 0;  // least-squares dF/dt / F over the velocity window
     SlipVelocityEstimator velocity;
+    SlipVelocityEstimator load;  // (force, taxels) over the same window
   };
 
   /// Matches input contacts to active tracks; match_[j] is the track slot or -1.

@@ -6,12 +6,13 @@
 #include <string>
 
 #include "pipeline/config_error.h"
+#include "tests/testing/temp_path.h"
 
 namespace vtp {
 namespace {
 
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = vtp::testing::TempPath(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -155,7 +156,7 @@ TEST(CalibrationFile, WriteThenReadGivesItBack) {
   d.pwl[11] = PiecewiseLinear({-1, 1}, {-2, 2});
   d.dead = {2, 7};
   d.crosstalk_triplets = {{0, 1, 0.03}, {5, 6, 1.0 / 7.0}, {3, 3, 1.5}};
-  const std::string path = ::testing::TempDir() + "round_trip.yaml";
+  const std::string path = vtp::testing::TempPath("round_trip.yaml");
   WriteCalibrationFile(path, d);
   EXPECT_EQ(ReadCalibrationFile(path), d);
 
@@ -169,7 +170,7 @@ TEST(CalibrationFile, WriteThenReadGivesItBack) {
 TEST(CalibrationFile, WriterRejectsInconsistentData) {
   CalibrationData d = IdentityCalibration(2, 2);
   d.gain_pa_per_count.pop_back();
-  EXPECT_THROW(WriteCalibrationFile(::testing::TempDir() + "x.yaml", d), ConfigError);
+  EXPECT_THROW(WriteCalibrationFile(vtp::testing::TempPath("x.yaml"), d), ConfigError);
   EXPECT_THROW(WriteCalibrationFile("/nonexistent/dir/x.yaml", IdentityCalibration(1, 1)),
                ConfigError);
 }

@@ -13,6 +13,7 @@
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/calibration_fit_csv.h"
 #include "stages/tactile/calibration_fit_sim.h"
+#include "tests/testing/temp_path.h"
 
 namespace vtp {
 namespace {
@@ -74,7 +75,7 @@ TEST(CalibrationFit, WrittenFileReproducesTheTruePressureOnNewFrames) {
   TactileSimModel model(params);
   const CalibrationFit fit = FitCalibration(RecordSimCalibration(model, SimCalibrationSession{}));
   const CalibrationData data = ToCalibrationData(fit);
-  const std::string path = ::testing::TempDir() + "calibration_fit.yaml";
+  const std::string path = vtp::testing::TempPath("calibration_fit.yaml");
   WriteCalibrationFile(path, data);
   const CalibrationData read = ReadCalibrationFile(path);
   EXPECT_EQ(read, data);
@@ -164,8 +165,8 @@ TEST(CalibrationFit, CsvRoundTripGivesTheSameFit) {
   SimCalibrationSession session;
   session.press_frames = 80;
   const CalibrationRecording rec = RecordSimCalibration(model, session);
-  const std::string csv = ::testing::TempDir() + "calibration_fit.csv";
-  const std::string fields = ::testing::TempDir() + "calibration_fit_pressure.csv";
+  const std::string csv = vtp::testing::TempPath("calibration_fit.csv");
+  const std::string fields = vtp::testing::TempPath("calibration_fit_pressure.csv");
   WriteCalibrationCsv(csv, fields, rec);
   const CalibrationRecording read = ReadCalibrationCsv(csv, fields, 8, 8);
   ASSERT_EQ(read.samples.size(), rec.samples.size());
@@ -184,7 +185,7 @@ TEST(CalibrationFit, CsvRoundTripGivesTheSameFit) {
 }
 
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = vtp::testing::TempPath(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -217,7 +218,7 @@ TEST(CalibrationCsv, ErrorsNameFileAndLine) {
   ExpectCsvError(header + "3,0,field,1,100,101\n", "bad_pressure.csv:2: 2 columns; expected 3",
                  "load_id,p_0,p_1\n4,10\n");
   try {
-    ReadCalibrationCsv(::testing::TempDir() + "missing.csv", "", 1, 2);
+    ReadCalibrationCsv(vtp::testing::TempPath("missing.csv"), "", 1, 2);
     ADD_FAILURE();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("missing.csv:0: cannot open"), std::string::npos);

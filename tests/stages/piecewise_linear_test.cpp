@@ -12,6 +12,7 @@
 
 #include "pipeline/config_error.h"
 #include "stages/tactile/calibration_file.h"
+#include "tests/testing/temp_path.h"
 
 namespace vtp {
 namespace {
@@ -107,7 +108,7 @@ TEST(PiecewiseLinear, RejectsNonMonotonicAndNonFinite) {
 }
 
 TEST(PiecewiseLinear, TactileFiltersFileErrorsNameTheLine) {
-  const std::string path = ::testing::TempDir() + "pwl_unsorted.yaml";
+  const std::string path = vtp::testing::TempPath("pwl_unsorted.yaml");
   std::ofstream(path) << "0: 0\n2: 1\n1: 1\n";
   try {
     ReadTactileFiltersPwl(path);

@@ -285,6 +285,39 @@ TEST(ShearSlipTracker, TouchAndSearchFlagsAndNoSlipWithoutTouch) {
   EXPECT_EQ(tracker.flags(), kFlagTouch | kFlagSlip);
 }
 
+TEST(ShearSlipTracker, NoSlipWhileAPressRampsUpAndTheCentroidJumps) {
+  // A press ramping to 1.2 N in 0.1 s (12 N/s, as TactileSim's ramp) while taxels join
+  // the rim: every 10th frame the centroid jumps 60 µm, 1.5 dr per frame on average. Slip
+  // starts wait for the load to settle; the same jumps on a steady load are a slip.
+  ShearSlipTracker tracker({});
+  int slips = 0, k = 0;
+  for (; k < 190; ++k) {
+    const double f = 1.2 * (k + 1) / 190.0;
+    const double x = 0.02 + 60e-6 * (k / 10);
+    slips += Count(Track(tracker, Set({At(x, 0.02, f)}), StampNs(k)).events,
+                   TactileEvent::Kind::kSlipStarted);
+  }
+  EXPECT_EQ(slips, 0);
+  EXPECT_NE(tracker.flags() & kFlagTouch, 0u);
+  for (; k < 400; ++k) {
+    const double x = 0.02 + 60e-6 * (k / 10);
+    slips += Count(Track(tracker, Set({At(x, 0.02, 1.2)}), StampNs(k)).events,
+                   TactileEvent::Kind::kSlipStarted);
+  }
+  EXPECT_EQ(slips, 1);
+
+  ShearSlipParams no_gate;
+  no_gate.slip_max_load_rate_per_s = 0;
+  ShearSlipTracker ungated(no_gate);
+  slips = 0;
+  for (k = 0; k < 190; ++k) {
+    const double x = 0.02 + 60e-6 * (k / 10);
+    slips += Count(Track(ungated, Set({At(x, 0.02, 1.2 * (k + 1) / 190.0)}), StampNs(k)).events,
+                   TactileEvent::Kind::kSlipStarted);
+  }
+  EXPECT_GE(slips, 1);
+}
+
 TEST(ShearSlipTracker, AJumpBeyondTheGateStartsANewTrackAndEndsTheSlip) {
   ShearSlipTracker tracker({});
   int k = 0;

@@ -399,9 +399,9 @@ TEST(TactileAccuracy, SlipDetectedWithin5msOfOnset) {
     Chain fresh(p);  // the probes above advanced the noise stream
     fresh.Prime();
     int starts = 0;
-    // GAP: while the press ramps up (and the contact grows over the taxels) the centroid
-    // jumps, and ShearSlip reports a false SLIP in some trials as soon as TOUCH sets;
-    // those are counted (ramp_false_slips) and left out of the onset delay.
+    // While the press ramps up the contact grows over the taxels and its centroid jumps;
+    // before ShearSlip held slip starts back until TOUCH and the load settle, 9 of 10
+    // trials reported a false SLIP there. Ramp slips are counted apart (must be none).
     const double first =
         FirstSlip(fresh, p.rate_hz, p.onset_s + 0.05, starts, p.ramp_s + 0.05, &ramp_false);
     ASSERT_FALSE(std::isnan(first)) << "no slip reported, trial " << trial;
@@ -416,6 +416,7 @@ TEST(TactileAccuracy, SlipDetectedWithin5msOfOnset) {
   Report("e_ramp_false_slips", ramp_false);
   Report("e_onset_seconds", Seconds(t0));
   EXPECT_LE(worst, 0.005);
+  EXPECT_EQ(ramp_false, 0);
 }
 
 TEST(TactileAccuracy, NoFalseSlipOverStaticHold) {

@@ -14,6 +14,7 @@
 #include "stages/builtin_catalog.h"
 #include "stages/tactile/calibration_core.h"
 #include "tests/testing/stage_harness.h"
+#include "tests/testing/temp_path.h"
 
 // Counts every malloc/calloc/realloc of the process (CHOLMOD's included) so that a test can
 // check that calibrating a frame allocates nothing. Not under sanitizers, which own malloc.
@@ -414,7 +415,7 @@ TEST(TaxelCalibrationStage, MalformedFramesCountedNotFatal) {
 }
 
 TEST(TaxelCalibrationStage, UsesTheCalibrationFile) {
-  const std::string path = ::testing::TempDir() + "stage_calibration.yaml";
+  const std::string path = vtp::testing::TempPath("stage_calibration.yaml");
   CalibrationData data = IdentityCalibration(2, 2, 4);
   data.gain_pa_per_count = {1, 2, 3, 4};
   data.offset_counts.assign(4, 100);
@@ -438,7 +439,7 @@ TEST(TaxelCalibrationStage, UsesTheCalibrationFile) {
 }
 
 TEST(TaxelCalibrationStage, ConflictingConfigurationIsAConfigError) {
-  const std::string path = ::testing::TempDir() + "stage_conflict.yaml";
+  const std::string path = vtp::testing::TempPath("stage_conflict.yaml");
   CalibrationData data = IdentityCalibration(2, 2);
   data.crosstalk_ratio = 0.1;
   WriteCalibrationFile(path, data);
