@@ -40,6 +40,7 @@
 #include <benchmark/benchmark.h>
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include "pipeline/cpu_pause.h"
 #include "pipeline/ring_buffer.h"
 
 namespace vtp {
@@ -71,14 +72,6 @@ struct Item1KiB {
 };
 static_assert(sizeof(Item1KiB) == 1024);
 
-inline void CpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  asm volatile("yield" ::: "memory");
-#endif
-}
-
 /// Busy-wait step with a deadline and an abort flag, checked every 1024 spins.
 class Spinner {
  public:
@@ -87,7 +80,7 @@ class Spinner {
 
   /// Pauses once; false when the wait must give up.
   bool Spin() {
-    CpuRelax();
+    CpuPause();
     if ((++spins_ & 1023) != 0) return true;
     if (abort_.load(std::memory_order_relaxed) || Clock::now() > deadline_) return false;
     // Past ~1 ms of spinning the other side is probably not running (oversubscribed

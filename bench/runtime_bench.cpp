@@ -56,6 +56,7 @@
 
 #include "pipeline/catalog.h"
 #include "pipeline/config_error.h"
+#include "pipeline/cpu_pause.h"
 #include "pipeline/event_count.h"
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
@@ -112,14 +113,6 @@ class Stopwatch {
   std::int64_t wall0_;
   std::int64_t cpu0_;
 };
-
-inline void CpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  asm volatile("yield" ::: "memory");
-#endif
-}
 
 // ---- the work: one payload, one pass-through function ------------------------------
 
@@ -403,7 +396,7 @@ class Spinner {
   /// One pause; false when the wait must give up.
   bool Spin() {
     if (++spins_ < kSpinsBeforePark) {
-      CpuRelax();
+      CpuPause();
       return true;
     }
     std::this_thread::yield();
@@ -623,7 +616,7 @@ void BM_HandWrittenLatency(benchmark::State& state, double rate_hz) {
             std::this_thread::sleep_for(
                 std::chrono::nanoseconds(next_ns - now - kSpinWindowNs / 2));
           } else {
-            CpuRelax();
+            CpuPause();
           }
           now = SteadyNowNs();
         }
@@ -671,7 +664,7 @@ void BM_HandWrittenLatency(benchmark::State& state, double rate_hz) {
           break;
         }
         if (++idle_spins < kSpinsBeforePark) {
-          CpuRelax();
+          CpuPause();
           continue;
         }
         const EventCount::Key key = consumer_wake.PrepareWait();

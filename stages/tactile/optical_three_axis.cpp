@@ -90,7 +90,7 @@ void OpticalThreeAxisEstimator::ResetBaseline() {
   state_ = {};
   has_previous_t_ = false;
   touching_ = false;
-  stiffness_ = OpticalStiffness::kUnknown;
+  stiffness_ = StiffnessClass::kUnknown;
 }
 
 void OpticalThreeAxisEstimator::AccumulateBaseline(const GreyImage& image) {
@@ -121,7 +121,7 @@ bool OpticalThreeAxisEstimator::Update(const GreyImage& image, std::int64_t t_ns
     out.max_force_element = -1;
     out.repush_direction_S.setZero();
     out.total_normal_n = 0;
-    out.stiffness = OpticalStiffness::kUnknown;
+    out.stiffness = StiffnessClass::kUnknown;
     for (int i = 0; i < layout_.count(); ++i) {
       OpticalForces::Element& e = out.elements[static_cast<std::size_t>(i)];
       e = OpticalForces::Element{};
@@ -253,16 +253,16 @@ void OpticalThreeAxisEstimator::UpdateArray(std::int64_t t_ns, OpticalForces& ou
   // Stiffness class: how much the force grew within Δt of touching.
   if ((flags & kFlagTouch) == 0) {
     touching_ = false;
-    stiffness_ = OpticalStiffness::kUnknown;
+    stiffness_ = StiffnessClass::kUnknown;
   } else if (!touching_) {
     touching_ = true;
     touch_t_ns_ = t_ns;
     touch_force_n_ = best_n;
-    stiffness_ = OpticalStiffness::kUnknown;
-  } else if (stiffness_ == OpticalStiffness::kUnknown &&
+    stiffness_ = StiffnessClass::kUnknown;
+  } else if (stiffness_ == StiffnessClass::kUnknown &&
              t_ns - touch_t_ns_ >= std::llround(p_.progress_time_s * 1e9)) {
-    stiffness_ = best_n - touch_force_n_ < p_.soft_delta_n ? OpticalStiffness::kSoft
-                                                           : OpticalStiffness::kHard;
+    stiffness_ =
+        best_n - touch_force_n_ < p_.soft_delta_n ? StiffnessClass::kSoft : StiffnessClass::kHard;
   }
   out.stiffness = stiffness_;
 }

@@ -50,9 +50,6 @@
 
 namespace vtp {
 
-/// The object's stiffness class from the force increment after touching.
-enum class OpticalStiffness : std::uint8_t { kUnknown, kSoft, kHard };
-
 /// Per-element forces and flags of one image.
 struct OpticalForces {
   static constexpr std::string_view kTypeName = "OpticalForces";
@@ -85,7 +82,7 @@ struct OpticalForces {
   /// outward normal, into the object (zero when there is no contact).
   Eigen::Vector3d repush_direction_S = Eigen::Vector3d::Zero();
   double total_normal_n = 0;
-  OpticalStiffness stiffness = OpticalStiffness::kUnknown;
+  StiffnessClass stiffness = StiffnessClass::kUnknown;
   std::array<Element, kMaxOpticalElements> elements{};
 };
 
@@ -185,7 +182,7 @@ class OpticalThreeAxisEstimator {
   bool touching_ = false;
   std::int64_t touch_t_ns_ = 0;
   double touch_force_n_ = 0;
-  OpticalStiffness stiffness_ = OpticalStiffness::kUnknown;
+  StiffnessClass stiffness_ = StiffnessClass::kUnknown;
 };
 
 class OpticalThreeAxis final : public Stage {

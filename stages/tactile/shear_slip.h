@@ -104,8 +104,6 @@ struct ShearSlipParams {
   void Validate() const;
 };
 
-enum class StiffnessClass : std::uint8_t { kUnknown, kSoft, kHard };
-
 /// Events of one ShearSlip frame (worst case: every track ends slipping, every contact
 /// is new and over the limit, or each track starts or ends a slip and goes over).
 using ShearSlipEventBuffer = TactileEventBuffer<3 * ContactSet::kMaxContacts>;

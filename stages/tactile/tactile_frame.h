@@ -102,6 +102,10 @@ struct ContactSet {
   std::array<Contact, kMaxContacts> contacts{};
 };
 
+/// The object's stiffness class from the force increment ΔF within Δt after touching
+/// (optical paper: soft when ΔF < 0.08 N in 0.1 s).
+enum class StiffnessClass : std::uint8_t { kUnknown, kSoft, kHard };
+
 /// Flags of the tactile state machine (optical paper): SEARCH, MOVE, TOUCH, SLIP, OVER.
 enum TactileFlag : std::uint32_t {
   kFlagSearch = 1u << 0,  ///< no contact yet

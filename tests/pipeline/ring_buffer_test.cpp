@@ -1,4 +1,5 @@
 #include "pipeline/ring_buffer.h"
+#include "pipeline/cpu_pause.h"
 
 #include <algorithm>
 #include <array>
@@ -524,12 +525,6 @@ TEST_F(SpscRingDeathTest, ModeMisuseIsCaught) {
 
 // ---- two-thread stress ----------------------------------------------------------------
 
-inline void CpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#endif
-}
-
 // Wait step after a failed push or pop: mostly a short pause-spin (the other side is
 // usually running on the other core and about to act), and every 16th call a yield, so
 // that the test still progresses when the machine is oversubscribed and the other side
@@ -540,7 +535,7 @@ inline void Backoff() {
     std::this_thread::yield();
     return;
   }
-  for (int i = 0; i < 16; ++i) CpuRelax();
+  for (int i = 0; i < 16; ++i) CpuPause();
 }
 
 // An eviction-mode producer that never pauses keeps the oldest slot claimed so often
@@ -550,7 +545,7 @@ inline void Backoff() {
 inline void PaceEvictingProducer(std::uint64_t i) {
   if (i % 64 != 0) return;
   const std::uint64_t spins = ((i / 64) % 8) * 64;
-  for (std::uint64_t k = 0; k < spins; ++k) CpuRelax();
+  for (std::uint64_t k = 0; k < spins; ++k) CpuPause();
   if (i % 4096 == 0) std::this_thread::yield();
 }
 

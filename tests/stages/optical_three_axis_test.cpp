@@ -313,14 +313,14 @@ TEST(OpticalThreeAxisEstimator, StiffnessClassFromTheForceIncrementAfterTouching
     for (int k = 0; k < 15; ++k) {
       rig.Step(Uniform(rig.count(), 0.55 + rise_n_per_frame * k));
       if (k < 10) {
-        EXPECT_EQ(rig.forces.stiffness, OpticalStiffness::kUnknown) << k;
+        EXPECT_EQ(rig.forces.stiffness, StiffnessClass::kUnknown) << k;
       }
     }
     // 10 frames at 100 Hz = Δt: ΔF = 0.04 N (soft) or 0.3 N (hard).
     EXPECT_EQ(rig.forces.stiffness,
-              rise_n_per_frame < 0.008 ? OpticalStiffness::kSoft : OpticalStiffness::kHard);
+              rise_n_per_frame < 0.008 ? StiffnessClass::kSoft : StiffnessClass::kHard);
     rig.Step(OpticalLoad{});
-    EXPECT_EQ(rig.forces.stiffness, OpticalStiffness::kUnknown);
+    EXPECT_EQ(rig.forces.stiffness, StiffnessClass::kUnknown);
   }
 }
 

@@ -53,6 +53,17 @@ class StageHarness {
     } while (AnyInputHasData());
   }
 
+  /// Connects a collector to output `port`; call before Process for each output read.
+  template <Payload T>
+  void Watch(std::string_view port) {
+    OutputPortBase* out = FindPort(stage_.outputs(), port);
+    auto collector = std::make_unique<Collector<T>>();
+    collector->set_name("collect_" + std::string(port));
+    collector->set_clock(&clock_);
+    edges_.push_back(ConnectPorts(*out, collector->in, capacity_, Overflow::kDropNewest));
+    collectors_.emplace_back(std::string(port), std::move(collector));
+  }
+
   /// Every message emitted on output `port` since the last Drain.
   template <Payload T>
   std::vector<Message<T>> Drain(std::string_view port) {
@@ -110,19 +121,6 @@ class StageHarness {
                                 "\") before the stage runs");
   }
 
- public:
-  /// Connects a collector to output `port`; call before Process for each output read.
-  template <Payload T>
-  void Watch(std::string_view port) {
-    OutputPortBase* out = FindPort(stage_.outputs(), port);
-    auto collector = std::make_unique<Collector<T>>();
-    collector->set_name("collect_" + std::string(port));
-    collector->set_clock(&clock_);
-    edges_.push_back(ConnectPorts(*out, collector->in, capacity_, Overflow::kDropNewest));
-    collectors_.emplace_back(std::string(port), std::move(collector));
-  }
-
- private:
   bool AnyInputHasData() const {
     for (const InputPortBase* in : stage_.inputs()) {
       if (in->mode() == InputMode::kQueue && in->HasData()) return true;
