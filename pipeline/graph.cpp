@@ -51,7 +51,7 @@ std::unique_ptr<Graph> Graph::FromText(const std::string& text, const std::strin
   ApplyOverrides(graph->config_, overrides, diagnostics);
   graph->Build(diagnostics, catalog);
   if (!diagnostics.empty()) throw GraphError(std::move(diagnostics));
-  graph->Connect(diagnostics);
+  graph->Connect();
   graph->Order();
   return graph;
 }
@@ -220,7 +220,7 @@ void Graph::CheckCycles(const std::set<std::string>& latest_inputs,
   }
 }
 
-void Graph::Connect(std::vector<Diagnostic>&) {
+void Graph::Connect() {
   for (const ConnectionConfig& c : config_.connections) {
     Stage* from = FindStage(c.from.stage);
     Stage* to = FindStage(c.to.stage);

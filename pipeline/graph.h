@@ -50,7 +50,7 @@ class Graph {
  private:
   Graph() = default;
   void Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog);
-  void Connect(std::vector<Diagnostic>& diagnostics);
+  void Connect();
   void CheckCycles(const std::set<std::string>& latest_inputs,
                    std::vector<Diagnostic>& diagnostics);
   void Order();
