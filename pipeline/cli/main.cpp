@@ -1,6 +1,7 @@
 // The `vtpipe` command: run, validate and list stage kinds.
 #include <CLI/CLI.hpp>
 
+#include "pipeline/cli/command_list.h"
 #include "pipeline/cli/commands.h"
 
 int main(int argc, char** argv) {
@@ -74,6 +75,9 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_option("--press-frames", calib.press_frames, "--sim: indenter frames")
       ->check(CLI::NonNegativeNumber);
 
+  // Subcommands in files of their own (command_list.h), one line each.
+  vtp::cli::CommandList commands;
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,5 +88,8 @@ int main(int argc, char** argv) {
   if (*validate_cmd) return vtp::cli::Validate(validate_graph, validate_overrides);
   if (*stages_cmd) return vtp::cli::Stages(stages_json);
   if (*calibrate_cmd) return vtp::cli::Calibrate(calib);
+  for (const auto& [command, action] : commands) {
+    if (*command) return action();
+  }
   return vtp::cli::kExitBadConfig;
 }
