@@ -55,6 +55,10 @@ class WireType {
                               std::string_view frame_id, std::string& bytes,
                               WireEnvelope& envelope) const = 0;
 
+  /// Reads and drops the oldest message waiting on `input` (rate decimation). False
+  /// when nothing waits.
+  virtual bool Discard(InputPortBase& input) const = 0;
+
   /// Parses `bytes` as this type and emits the payload on `output` (a port made by
   /// MakeOutput) with the recorded origin_ns (envelope gets the header's fields). False,
   /// emitting nothing, when the bytes are not a valid message of this type.
