@@ -7,6 +7,7 @@
 ///   static constexpr std::string_view kKind, kDoc;
 ///   using Params = SParams;          // with Visit and Validate (pipeline/params.h)
 ///   explicit S(const Params&);       // cheap: files are opened in Start()
+/// and, when its ports depend on its parameters, static constexpr bool kDynamicPorts = true.
 
 #include <functional>
 #include <memory>
@@ -46,6 +47,10 @@ struct KindInfo {
   std::string kind;
   std::string doc;
   bool is_source = false;
+  /// The stage makes its ports from its parameters (S::kDynamicPorts): `ports` are
+  /// those of the default parameters, so connections to a misconfigured instance are
+  /// not checked against them.
+  bool dynamic_ports = false;
   std::vector<ParamInfo> params;
   std::vector<PortInfo> ports;
   /// Reads and validates the parameters, then constructs; on any problem appends it
@@ -88,6 +93,7 @@ void Catalog::Add() {
   }
   const S prototype(defaults);
   info.is_source = prototype.is_source();
+  if constexpr (requires { S::kDynamicPorts; }) info.dynamic_ports = S::kDynamicPorts;
   info.ports = DescribePorts(prototype);
   info.make = [](const YAML::Node& node,
                  std::vector<ParamProblem>& problems) -> std::unique_ptr<Stage> {

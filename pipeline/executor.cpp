@@ -51,7 +51,7 @@ struct Executor::GroupState {
 };
 
 Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(options) {
-  if (graph.clock_mode() == ClockMode::kSimulated) {
+  if (graph.clock_mode() != ClockMode::kRealtime) {  // simulated or replay: lockstep
     auto sim = std::make_unique<SimulatedClock>();
     sim_clock_ = sim.get();
     clock_ = std::move(sim);

@@ -30,7 +30,9 @@ class FixedString {
   const char* c_str() const { return chars_.data(); }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
-  friend bool operator==(const FixedString& a, const FixedString& b) { return a.view() == b.view(); }
+  friend bool operator==(const FixedString& a, const FixedString& b) {
+    return a.view() == b.view();
+  }
 
  private:
   static_assert(N >= 2 && N <= 256);

@@ -13,9 +13,10 @@ namespace {
 
 /// The port named `port` on the wanted side, else one of that name on the other side (so
 /// the error can say "not an input"), else nullptr. An input and an output may share a name.
-const PortInfo* FindPort(const KindInfo& kind, std::string_view port, bool want_input) {
+const PortInfo* FindPort(const std::vector<PortInfo>& ports, std::string_view port,
+                         bool want_input) {
   const PortInfo* other_side = nullptr;
-  for (const PortInfo& p : kind.ports) {
+  for (const PortInfo& p : ports) {
     if (p.name != port) continue;
     if (p.is_input == want_input) return &p;
     other_side = &p;
@@ -23,9 +24,9 @@ const PortInfo* FindPort(const KindInfo& kind, std::string_view port, bool want_
   return other_side;
 }
 
-std::string PortList(const KindInfo& kind, bool inputs) {
+std::string PortList(const std::vector<PortInfo>& ports, bool inputs) {
   std::string out;
-  for (const PortInfo& p : kind.ports) {
+  for (const PortInfo& p : ports) {
     if (p.is_input == inputs) out += (out.empty() ? "" : ", ") + p.name;
   }
   return out.empty() ? "none" : out;
@@ -59,6 +60,7 @@ std::unique_ptr<Graph> Graph::FromText(const std::string& text, const std::strin
 void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) {
   const std::string& file = config_.file;
   std::map<std::string, const KindInfo*> kind_of;
+  std::map<std::string, std::vector<PortInfo>> ports_of;
   for (const StageConfig& s : config_.stages) {
     const KindInfo* kind = catalog.Find(s.kind);
     if (kind == nullptr) {
@@ -72,9 +74,14 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       owned_.push_back(nullptr);
       continue;
     }
+    YAML::Node params = s.params;
+    if (!s.type_sources.empty() && !InferPortTypes(s, params)) {
+      owned_.push_back(nullptr);  // a source port is wrong: its connection reports it
+      continue;
+    }
     kind_of[s.name] = kind;
     std::vector<ParamProblem> problems;
-    std::unique_ptr<Stage> stage = kind->make(s.params, problems);
+    std::unique_ptr<Stage> stage = kind->make(params, problems);
     for (const ParamProblem& p : problems) {
       // A problem with a value set by --set is reported against that argument.
       const std::string* override_arg = nullptr;
@@ -88,7 +95,12 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       const SourcePosition at = p.position.line ? p.position : s.position;
       diagnostics.push_back({file, at.line, at.column, s.name, p.message});
     }
-    if (stage) stage->set_name(s.name);
+    if (stage) {
+      stage->set_name(s.name);
+      ports_of[s.name] = DescribePorts(*stage);  // a stage's ports may depend on its params
+    } else if (!kind->dynamic_ports) {
+      ports_of[s.name] = kind->ports;  // still check the connections of a misconfigured stage
+    }
     owned_.push_back(std::move(stage));
   }
 
@@ -112,17 +124,18 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
         continue;
       }
       auto kind = kind_of.find(ref.stage);
-      if (kind == kind_of.end()) {
-        ok = false;  // unknown kind, reported above
+      auto stage_ports = ports_of.find(ref.stage);
+      if (kind == kind_of.end() || stage_ports == ports_of.end()) {
+        ok = false;  // unknown kind or misconfigured stage, reported above
         continue;
       }
-      const PortInfo* port = FindPort(*kind->second, ref.port, want_input);
+      const PortInfo* port = FindPort(stage_ports->second, ref.port, want_input);
       if (port == nullptr || port->is_input != want_input) {
         const std::string role = want_input ? "input" : "output";
         report(std::string(port ? "'" + ref.ToString() + "' is not an " + role
                                 : "unknown port '" + ref.ToString() + "'") +
                "; " + kind->second->kind + " " + role +
-               "s: " + PortList(*kind->second, want_input));
+               "s: " + PortList(stage_ports->second, want_input));
         continue;
       }
       ports[side] = port;
@@ -163,9 +176,9 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
     }
   }
   for (const StageConfig& s : config_.stages) {
-    auto kind = kind_of.find(s.name);
-    if (kind == kind_of.end()) continue;
-    for (const PortInfo& p : kind->second->ports) {
+    auto stage_ports = ports_of.find(s.name);
+    if (stage_ports == ports_of.end()) continue;
+    for (const PortInfo& p : stage_ports->second) {
       if (p.is_input && !p.optional && !input_connected_by.count(s.name + "." + p.name)) {
         diagnostics.push_back(
             {file, s.position.line, s.position.column, s.name,
@@ -174,6 +187,25 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
     }
   }
   CheckCycles(latest_inputs, diagnostics);
+}
+
+bool Graph::InferPortTypes(const StageConfig& s, YAML::Node& params) const {
+  YAML::Node types(YAML::NodeType::Sequence);
+  for (const PortRef& ref : s.type_sources) {
+    const Stage* source = FindStage(ref.stage);
+    const OutputPortBase* port = nullptr;
+    if (source != nullptr) {
+      for (const OutputPortBase* o : source->outputs()) {
+        if (o->name() == ref.port) port = o;
+      }
+    }
+    if (port == nullptr) return false;
+    types.push_back(std::string(port->type_name()));
+  }
+  // The params of a publish or record stage are a map the parser made for it, so it is
+  // filled in place (its values keep their positions in the file).
+  params[s.type_param] = s.type_param_is_list ? types : types[0];
+  return true;
 }
 
 void Graph::CheckCycles(const std::set<std::string>& latest_inputs,

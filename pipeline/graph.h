@@ -51,6 +51,9 @@ class Graph {
   Graph() = default;
   void Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog);
   void Connect();
+  /// Fills `params[s.type_param]` with the types of the ports `s` reads (publish and
+  /// record entries). False when one of them does not exist (yet).
+  bool InferPortTypes(const StageConfig& s, YAML::Node& params) const;
   void CheckCycles(const std::set<std::string>& latest_inputs,
                    std::vector<Diagnostic>& diagnostics);
   void Order();

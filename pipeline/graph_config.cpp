@@ -8,7 +8,15 @@
 namespace vtp {
 
 std::string_view ClockModeName(ClockMode mode) {
-  return mode == ClockMode::kRealtime ? "realtime" : "simulated";
+  switch (mode) {
+    case ClockMode::kRealtime:
+      return "realtime";
+    case ClockMode::kSimulated:
+      return "simulated";
+    case ClockMode::kReplay:
+      return "replay";
+  }
+  return "?";
 }
 
 std::string_view WaitStrategyName(WaitStrategy wait) {
@@ -182,6 +190,36 @@ bool ParsePortRef(const YAML::Node& node, PortRef& out, std::string_view key, Re
   return true;
 }
 
+/// The `capacity` and `overflow` keys of a connection (or publish/record entry).
+void ParseEdgeOptions(const YAML::Node& entry, ConnectionConfig& c, Reporter& report) {
+  if (const YAML::Node cap = entry["capacity"]) {
+    long long v = 0;
+    if (!cap.IsScalar() || !ParseInt(cap.Scalar(), v) || v < 2 || v > (1LL << 24) ||
+        !IsPowerOfTwo(static_cast<std::size_t>(v))) {
+      report.At(cap, "capacity must be a power of two from 2 to 16777216, got '" +
+                         (cap.IsScalar() ? cap.Scalar() : std::string("?")) + "'");
+    } else {
+      c.capacity = static_cast<std::size_t>(v);
+    }
+  }
+  if (const YAML::Node overflow = entry["overflow"]) {
+    std::string o;
+    ScalarOf(overflow, o);
+    c.overflow_set = true;
+    if (o == "block") {
+      c.overflow = Overflow::kBlock;
+    } else if (o == "drop_oldest") {
+      c.overflow = Overflow::kDropOldest;
+    } else if (o == "drop_newest") {
+      c.overflow = Overflow::kDropNewest;
+    } else {
+      report.At(overflow,
+                "unknown overflow policy '" + o + "' (allowed: block, drop_oldest, drop_newest)");
+      c.overflow_set = false;
+    }
+  }
+}
+
 void ParseConnections(const YAML::Node& node, GraphConfig& config, Reporter& report) {
   if (!node.IsSequence()) {
     report.At(node, "'connections' must be a list of {from, to, capacity, overflow}");
@@ -205,34 +243,125 @@ void ParseConnections(const YAML::Node& node, GraphConfig& config, Reporter& rep
         ok = ParsePortRef(ref, key[0] == 'f' ? c.from : c.to, key, report) && ok;
       }
     }
-    if (const YAML::Node cap = entry["capacity"]) {
-      long long v = 0;
-      if (!cap.IsScalar() || !ParseInt(cap.Scalar(), v) || v < 2 || v > (1LL << 24) ||
-          !IsPowerOfTwo(static_cast<std::size_t>(v))) {
-        report.At(cap, "capacity must be a power of two from 2 to 16777216, got '" +
-                           (cap.IsScalar() ? cap.Scalar() : std::string("?")) + "'");
-      } else {
-        c.capacity = static_cast<std::size_t>(v);
-      }
-    }
-    if (const YAML::Node overflow = entry["overflow"]) {
-      std::string o;
-      ScalarOf(overflow, o);
-      c.overflow_set = true;
-      if (o == "block") {
-        c.overflow = Overflow::kBlock;
-      } else if (o == "drop_oldest") {
-        c.overflow = Overflow::kDropOldest;
-      } else if (o == "drop_newest") {
-        c.overflow = Overflow::kDropNewest;
-      } else {
-        report.At(overflow,
-                  "unknown overflow policy '" + o + "' (allowed: block, drop_oldest, drop_newest)");
-        c.overflow_set = false;
-      }
-    }
+    ParseEdgeOptions(entry, c, report);
     if (ok) config.connections.push_back(std::move(c));
   }
+}
+
+/// The group a publish or record stage runs in: the entry's `group`, else `fallback`,
+/// made (parked, unpinned) when the file does not define it.
+std::string OutputGroup(const YAML::Node& entry, std::string_view fallback, GraphConfig& config,
+                        Reporter& report, SourcePosition& position) {
+  std::string group(fallback);
+  position = PositionOf(entry);
+  if (const YAML::Node g = entry["group"]) {
+    if (!ScalarOf(g, group)) report.At(g, "'group' must be a group name");
+    position = PositionOf(g);
+    return group;
+  }
+  if (!config.FindGroup(group)) config.groups.push_back({group, -1, WaitStrategy::kPark, {}});
+  return group;
+}
+
+/// The entry's keys other than `consumed`, as the synthesized stage's params (the nodes
+/// keep their positions, so a bad value is reported where it is written). `domain` is
+/// accepted for DdsPublish's `domain_id`.
+YAML::Node PassThroughParams(const YAML::Node& entry,
+                             std::initializer_list<std::string_view> consumed) {
+  YAML::Node params(YAML::NodeType::Map);
+  for (const auto& kv : entry) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(consumed.begin(), consumed.end(), key) != consumed.end()) continue;
+    params[key == "domain" ? std::string("domain_id") : key] = kv.second;
+  }
+  return params;
+}
+
+/// `publish:` — each entry becomes a DdsPublish stage "publish:<topic>" reading the
+/// port named by `from`; its other keys are DdsPublish's parameters.
+void ParsePublish(const YAML::Node& node, GraphConfig& config, Reporter& report) {
+  if (!node.IsSequence()) {
+    report.At(node, "'publish' must be a list of {from, topic, qos, ...}");
+    return;
+  }
+  for (const YAML::Node& entry : node) {
+    if (!entry.IsMap()) {
+      report.At(entry, "a publish entry must be a map {from, topic, qos, ...}");
+      continue;
+    }
+    std::string topic;
+    const YAML::Node topic_node = entry["topic"];
+    if (!topic_node || !ScalarOf(topic_node, topic) || topic.empty()) {
+      report.At(topic_node ? topic_node : entry, "a publish entry needs a 'topic'");
+      continue;
+    }
+    ConnectionConfig c;
+    c.position = PositionOf(entry);
+    c.overflow = Overflow::kDropOldest;  // a slow network never stalls the sensor path
+    c.overflow_set = true;
+    const YAML::Node from = entry["from"];
+    if (!from) {
+      report.At(entry, "publish entry '" + topic + "' is missing 'from' (stage.port)");
+      continue;
+    }
+    if (!ParsePortRef(from, c.from, "from", report)) continue;
+    ParseEdgeOptions(entry, c, report);
+    StageConfig s;
+    s.name = "publish:" + topic;
+    if (config.FindStage(s.name)) {
+      report.At(topic_node, "topic '" + topic + "' is published twice", s.name);
+      continue;
+    }
+    s.kind = "DdsPublish";
+    s.position = s.kind_position = PositionOf(entry);
+    s.group = OutputGroup(entry, "dds", config, report, s.group_position);
+    s.params = PassThroughParams(entry, {"from", "group", "capacity", "overflow"});
+    s.type_sources = {c.from};
+    s.type_param = "type";
+    c.to = {s.name, "in", c.position};
+    config.stages.push_back(std::move(s));
+    config.connections.push_back(std::move(c));
+  }
+}
+
+/// `record:` — one Record stage "record" with an input per stream, named like the
+/// stream ("stage.port"); lossless (`block`) unless the section says otherwise.
+void ParseRecord(const YAML::Node& node, GraphConfig& config, Reporter& report) {
+  if (!node.IsMap()) {
+    report.At(node, "'record' must be a map {path, streams, ...}");
+    return;
+  }
+  const YAML::Node streams = node["streams"];
+  if (!streams || !streams.IsSequence() || streams.size() == 0) {
+    report.At(streams ? streams : node, "'record' needs 'streams', a list of stage.port");
+    return;
+  }
+  StageConfig s;
+  s.name = "record";
+  if (config.FindStage(s.name)) {
+    report.At(node, "the record section makes a stage 'record', which the file also defines");
+    return;
+  }
+  ConnectionConfig edge;
+  edge.capacity = 1024;
+  edge.overflow = Overflow::kBlock;
+  edge.overflow_set = true;
+  ParseEdgeOptions(node, edge, report);
+  s.kind = "Record";
+  s.position = s.kind_position = PositionOf(node);
+  s.group = OutputGroup(node, "record", config, report, s.group_position);
+  s.params = PassThroughParams(node, {"group", "capacity", "overflow"});
+  s.type_param = "types";
+  s.type_param_is_list = true;
+  for (const YAML::Node& stream : streams) {
+    ConnectionConfig c = edge;
+    c.position = PositionOf(stream);
+    if (!ParsePortRef(stream, c.from, "record stream", report)) continue;
+    c.to = {s.name, c.from.ToString(), c.position};
+    s.type_sources.push_back(c.from);
+    config.connections.push_back(std::move(c));
+  }
+  config.stages.push_back(std::move(s));
 }
 
 }  // namespace
@@ -253,7 +382,8 @@ GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
     report.At(root, "a graph file must be a map with name, clock, groups, stages, connections");
     return config;
   }
-  CheckKeys(root, {"name", "clock", "groups", "stages", "connections"}, "the graph", report);
+  CheckKeys(root, {"name", "clock", "groups", "stages", "connections", "publish", "record"},
+            "the graph", report);
   if (const YAML::Node name = root["name"]) ScalarOf(name, config.name);
   if (const YAML::Node clock = root["clock"]) {
     std::string c;
@@ -262,8 +392,10 @@ GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
       config.clock = ClockMode::kRealtime;
     } else if (c == "simulated") {
       config.clock = ClockMode::kSimulated;
+    } else if (c == "replay") {
+      config.clock = ClockMode::kReplay;
     } else {
-      report.At(clock, "unknown clock '" + c + "' (allowed: realtime, simulated)");
+      report.At(clock, "unknown clock '" + c + "' (allowed: realtime, simulated, replay)");
     }
   }
   if (const YAML::Node groups = root["groups"]) ParseGroups(groups, config, report);
@@ -278,6 +410,9 @@ GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
   if (const YAML::Node connections = root["connections"]) {
     ParseConnections(connections, config, report);
   }
+  // After the stages, so that the loader has built every port they read.
+  if (const YAML::Node publish = root["publish"]) ParsePublish(publish, config, report);
+  if (const YAML::Node record = root["record"]) ParseRecord(record, config, report);
   for (const StageConfig& s : config.stages) {
     if (!config.FindGroup(s.group)) {
       std::string names;

@@ -16,7 +16,9 @@
 
 namespace vtp {
 
-enum class ClockMode { kRealtime, kSimulated };
+/// realtime: the steady clock; simulated: deterministic lockstep in one thread; replay:
+/// lockstep too, with time taken from a recording (the Replay source).
+enum class ClockMode { kRealtime, kSimulated, kReplay };
 enum class WaitStrategy { kSpin, kSpinThenPark, kPark };
 
 std::string_view ClockModeName(ClockMode mode);
@@ -31,6 +33,13 @@ struct GroupConfig {
   SourcePosition position;
 };
 
+struct PortRef {
+  std::string stage;
+  std::string port;
+  SourcePosition position;
+  std::string ToString() const { return stage + "." + port; }
+};
+
 struct StageConfig {
   std::string name;
   std::string kind;
@@ -40,13 +49,12 @@ struct StageConfig {
   SourcePosition position;
   SourcePosition kind_position;
   SourcePosition group_position;
-};
-
-struct PortRef {
-  std::string stage;
-  std::string port;
-  SourcePosition position;
-  std::string ToString() const { return stage + "." + port; }
+  /// Stages made from the `publish:` and `record:` sections read ports whose types the
+  /// loader fills in: param `type_param` becomes the in-process type name of the one
+  /// port (a scalar) or of each port (a list, `type_param_is_list`).
+  std::vector<PortRef> type_sources;
+  std::string type_param;
+  bool type_param_is_list = false;
 };
 
 struct ConnectionConfig {

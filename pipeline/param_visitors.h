@@ -33,8 +33,20 @@ struct ParamProblem {
 
 /// Formats a value as YAML would spell it.
 template <class T>
+std::string FormatParam(const T& value);
+
+template <class T>
+struct IsParamList : std::false_type {};
+template <class E>
+struct IsParamList<std::vector<E>> : std::true_type {};
+
+template <class T>
 std::string FormatParam(const T& value) {
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (IsParamList<T>::value) {
+    std::string out = "[";
+    for (const auto& e : value) out += (out.size() > 1 ? ", " : "") + FormatParam(e);
+    return out + "]";
+  } else if constexpr (std::is_same_v<T, bool>) {
     return value ? "true" : "false";
   } else if constexpr (std::is_arithmetic_v<T>) {
     char buffer[64];
@@ -88,19 +100,23 @@ class YamlParamReader {
               vtp::PositionOf(value));
       return;
     }
-    if (!value.IsScalar()) {
-      Problem(name,
-              "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got a " +
-                  (value.IsMap() ? "map" : "sequence"),
-              vtp::PositionOf(value));
-      return;
-    }
-    std::string error;
-    if (!Convert(value.Scalar(), field, error)) {
-      Problem(name,
-              "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got '" +
-                  value.Scalar() + "'" + error,
-              vtp::PositionOf(value));
+    if constexpr (IsParamList<T>::value) {
+      ReadList(name, value, field);
+    } else {
+      if (!value.IsScalar()) {
+        Problem(name,
+                "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got a " +
+                    (value.IsMap() ? "map" : "sequence"),
+                vtp::PositionOf(value));
+        return;
+      }
+      std::string error;
+      if (!Convert(value.Scalar(), field, error)) {
+        Problem(name,
+                "parameter '" + std::string(name) + "' expects " + Article<T>() + ", got '" +
+                    value.Scalar() + "'" + error,
+                vtp::PositionOf(value));
+      }
     }
   }
 
@@ -121,6 +137,38 @@ class YamlParamReader {
     } else {
       return "a string";
     }
+  }
+
+  /// A YAML sequence of scalars (a lone scalar reads as a list of one).
+  template <class E>
+  void ReadList(std::string_view name, const YAML::Node& value, std::vector<E>& field) {
+    if (value.IsMap()) {
+      Problem(name, "parameter '" + std::string(name) + "' expects a list of " + Article<E>(),
+              vtp::PositionOf(value));
+      return;
+    }
+    std::vector<E> items;
+    const auto read_one = [&](const YAML::Node& item) {
+      E e{};
+      std::string error;
+      if (!item.IsScalar() || !Convert(item.Scalar(), e, error)) {
+        Problem(name,
+                "parameter '" + std::string(name) + "': each item must be " + Article<E>() +
+                    (item.IsScalar() ? ", got '" + item.Scalar() + "'" : std::string()) + error,
+                vtp::PositionOf(item));
+        return false;
+      }
+      items.push_back(std::move(e));
+      return true;
+    };
+    if (value.IsScalar()) {
+      if (!read_one(value)) return;
+    } else {
+      for (const YAML::Node& item : value) {
+        if (!read_one(item)) return;
+      }
+    }
+    field = std::move(items);
   }
 
   static bool Convert(const std::string& text, bool& out, std::string& error);
