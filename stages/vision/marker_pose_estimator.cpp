@@ -166,7 +166,7 @@ bool MarkerPoseEstimator::Estimate(const std::vector<DetectedMarker>& detections
     for (const DetectedMarker& d : detections) {
       if (lowest == nullptr || d.id < lowest->id) lowest = &d;
     }
-    if (lowest != nullptr) used_.push_back({lowest, {lowest->id, default_size_m_, {}}});
+    if (lowest != nullptr) used_.push_back({lowest, {lowest->id, default_size_m_, Eigen::Isometry3d::Identity()}});
   } else {
     for (const ObjectMarker& m : markers_) {
       for (const DetectedMarker& d : detections) {
