@@ -2,6 +2,7 @@
 
 #include "stages/io/contact_sink.h"
 #include "stages/io/frame_sink.h"
+#include "stages/sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/tactile/contact_features.h"
@@ -24,6 +25,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalThreeAxis>();
     c.Add<OpticalSim>();
     c.Add<OpticalForcesSink>();
+    c.Add<CameraSim>();
     return c;
   }();
   return catalog;

@@ -1,0 +1,11 @@
+# vtp::vision: camera sources, camera model, pooled images (and the vision stages:
+# marker pose, SSD tracking, image servo — add their sources here).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs aruco)
+
+vtp_add_library(NAME vision
+  SOURCES
+    # camera sources (add sources here)
+    image_pool.cpp
+    camera_model.cpp
+    aruco_dictionary.cpp
+  PUBLIC_LIBS vtp::pipeline Eigen3::Eigen ${OpenCV_LIBS})

@@ -1,0 +1,5 @@
+vtp_add_test(NAME image_pool_test SOURCES image_pool_test.cpp LIBS vtp::vision)
+vtp_add_test(NAME image_pool_concurrency_test SOURCES image_pool_concurrency_test.cpp LIBS vtp::vision
+             LABELS concurrency)
+vtp_add_test(NAME camera_model_test SOURCES camera_model_test.cpp LIBS vtp::vision)
+vtp_add_test(NAME camera_sim_test SOURCES camera_sim_test.cpp LIBS vtp::stages)
