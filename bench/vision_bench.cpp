@@ -118,9 +118,7 @@ Eigen::Isometry3d FromRvecTvec(const cv::Vec3d& rvec, const cv::Vec3d& tvec) {
   return X;
 }
 
-void SetFrameCounters(benchmark::State& state) {
-  state.SetItemsProcessed(state.iterations());
-}
+void SetFrameCounters(benchmark::State& state) { state.SetItemsProcessed(state.iterations()); }
 
 void BM_OpenCv(benchmark::State& state) {
   const Sequence& s = Frames(static_cast<int>(state.range(0)));
@@ -171,8 +169,8 @@ void BM_AprilTag(benchmark::State& state) {
     if (zarray_size(detections) == 1) {
       apriltag_detection_t* det = nullptr;
       zarray_get(detections, 0, &det);
-      apriltag_detection_info_t info{det, 0.04, s.camera.fx, s.camera.fy, s.camera.cx + 0.5,
-                                     s.camera.cy + 0.5};
+      apriltag_detection_info_t info{
+          det, 0.04, s.camera.fx, s.camera.fy, s.camera.cx + 0.5, s.camera.cy + 0.5};
       apriltag_pose_t pose;
       estimate_tag_pose(&info, &pose);
       for (int r = 0; r < 3; ++r) {

@@ -60,7 +60,8 @@ int Markers(const MarkersArgs& args) {
   try {
     camera = LoadCameraModel(args.camera);
     MarkerDetectorOptions options;
-    options.backend = args.detector == "apriltag" ? MarkerBackend::kAprilTag : MarkerBackend::kAruco;
+    options.backend =
+        args.detector == "apriltag" ? MarkerBackend::kAprilTag : MarkerBackend::kAruco;
     options.dictionary = args.dictionary;
     options.refinement.method = args.refinement == "none"     ? CornerRefinement::kNone
                                 : args.refinement == "subpix" ? CornerRefinement::kSubpix
@@ -77,7 +78,8 @@ int Markers(const MarkersArgs& args) {
     return kExitBadConfig;
   }
   if (!camera.valid()) {
-    std::cerr << "vtpipe markers: " << args.camera << ": camera_matrix has no positive focal length\n";
+    std::cerr << "vtpipe markers: " << args.camera
+              << ": camera_matrix has no positive focal length\n";
     return kExitBadConfig;
   }
   int status = kExitOk;
@@ -91,12 +93,14 @@ int Markers(const MarkersArgs& args) {
     }
     found.clear();
     detector->Detect(gray, cv::Rect(), found);
-    if (!args.json) std::printf("%s: %zu marker%s\n", path.c_str(), found.size(), found.size() == 1 ? "" : "s");
+    if (!args.json)
+      std::printf("%s: %zu marker%s\n", path.c_str(), found.size(), found.size() == 1 ? "" : "s");
     for (const DetectedMarker& m : found) {
       MarkerPoseEstimatorOptions options;
       options.max_reprojection_error_px = 1e9;  // report the error, reject nothing
-      MarkerPoseEstimator estimator(camera.CameraMatrix(), camera.DistortionCoefficients(),
-                                    {ObjectMarker{m.id, args.size_m, Eigen::Isometry3d::Identity()}}, args.size_m, options);
+      MarkerPoseEstimator estimator(
+          camera.CameraMatrix(), camera.DistortionCoefficients(),
+          {ObjectMarker{m.id, args.size_m, Eigen::Isometry3d::Identity()}}, args.size_m, options);
       MarkerPose pose;
       const bool ok = estimator.Estimate({m}, pose);
       const Eigen::Quaterniond& q = pose.X_CO.rotation;
@@ -104,22 +108,24 @@ int Markers(const MarkersArgs& args) {
       if (args.json) {
         std::cout << "{\"image\":" << JsonString(path) << ",\"id\":" << m.id << ",\"corners_px\":[";
         for (std::size_t k = 0; k < 4; ++k) {
-          std::cout << (k ? "," : "") << "[" << Num(m.corners[k].x) << "," << Num(m.corners[k].y) << "]";
+          std::cout << (k ? "," : "") << "[" << Num(m.corners[k].x) << "," << Num(m.corners[k].y)
+                    << "]";
         }
         std::cout << "],\"pose_valid\":" << (ok ? "true" : "false");
         if (ok) {
-          std::cout << ",\"quaternion_wxyz\":[" << Num(q.w()) << "," << Num(q.x()) << "," << Num(q.y())
-                    << "," << Num(q.z()) << "],\"translation_m\":[" << Num(t.x()) << "," << Num(t.y())
-                    << "," << Num(t.z()) << "],\"reprojection_error_px\":"
-                    << Num(pose.reprojection_error_px);
+          std::cout << ",\"quaternion_wxyz\":[" << Num(q.w()) << "," << Num(q.x()) << ","
+                    << Num(q.y()) << "," << Num(q.z()) << "],\"translation_m\":[" << Num(t.x())
+                    << "," << Num(t.y()) << "," << Num(t.z())
+                    << "],\"reprojection_error_px\":" << Num(pose.reprojection_error_px);
         }
         std::cout << "}\n";
       } else {
         std::printf("  id %d  corners", m.id);
         for (const cv::Point2f& c : m.corners) std::printf(" (%.2f, %.2f)", c.x, c.y);
         if (ok) {
-          std::printf("\n    q (w %.5f, x %.5f, y %.5f, z %.5f)  t (%.4f, %.4f, %.4f) m  reproj %.3f px\n",
-                      q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z(), pose.reprojection_error_px);
+          std::printf(
+              "\n    q (w %.5f, x %.5f, y %.5f, z %.5f)  t (%.4f, %.4f, %.4f) m  reproj %.3f px\n",
+              q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z(), pose.reprojection_error_px);
         } else {
           std::printf("\n    no pose (degenerate corners)\n");
         }

@@ -12,7 +12,9 @@ vtp_add_library(NAME marker
     vision/marker_detector.cpp
     vision/marker_pose_estimator.cpp
     vision/marker_tracker.cpp
-  PUBLIC_LIBS vtp::pipeline Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d opencv_aruco
+    vision/marker_pose.cpp
+    vision/marker_pose_sink.cpp
+  PUBLIC_LIBS vtp::vision vtp::pipeline Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d opencv_aruco
   PRIVATE_LIBS ${VTP_APRILTAG})
 target_include_directories(vtp_marker SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS}
                            PRIVATE ${VTP_APRILTAG_INCLUDE})

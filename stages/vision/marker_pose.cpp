@@ -94,7 +94,8 @@ std::vector<ObjectMarker> ObjectMarkersFromParams(const MarkerPoseParams& p) {
     for (const ObjectMarker& other : markers) {
       Require(other.id != m.id, "marker_ids", p.marker_ids, "lists an id twice");
     }
-    m.size_m = sizes.empty() ? p.marker_size_m : ParseNumber(sizes[i], "marker_sizes_m", p.marker_sizes_m);
+    m.size_m =
+        sizes.empty() ? p.marker_size_m : ParseNumber(sizes[i], "marker_sizes_m", p.marker_sizes_m);
     Require(m.size_m > 0, "marker_sizes_m", p.marker_sizes_m, "sizes must be > 0");
     if (!offsets.empty()) m.X_OM = ParsePoseParam(offsets[i], "marker_offsets");
     markers.push_back(m);
@@ -113,8 +114,7 @@ void MarkerPoseParams::Validate() const {
   Require(marker_size_m > 0, "marker_size_m", marker_size_m, "must be > 0");
   ObjectMarkersFromParams(*this);
   if (!X_WC.empty()) ParsePoseParam(X_WC, "X_WC");
-  Require(tracking_margin_sides > 0, "tracking_margin_sides", tracking_margin_sides,
-          "must be > 0");
+  Require(tracking_margin_sides > 0, "tracking_margin_sides", tracking_margin_sides, "must be > 0");
   Require(full_frame_every >= 0, "full_frame_every", full_frame_every, "must be >= 0");
   Require(max_reprojection_error_px > 0, "max_reprojection_error_px", max_reprojection_error_px,
           "must be > 0");

@@ -39,12 +39,13 @@ void MarkerPoseSink::Process() {
   Add(fields, sizeof fields);
   if (p_.print_every <= 0 || received_ % static_cast<std::uint64_t>(p_.print_every) != 0) return;
   const Eigen::Vector3d t = p.X_CO.translation_m * 1e3;
-  std::printf("%s: pose %llu %s%s  t (%.2f, %.2f, %.2f) mm  q (%.4f, %.4f, %.4f, %.4f)  %d marker%s"
-              "  reproj %.3f px\n",
-              name().c_str(), static_cast<unsigned long long>(last_.seq),
-              p.valid ? "valid" : "none", p.tracking ? " tracked" : "", t.x(), t.y(), t.z(),
-              p.X_CO.rotation.w(), p.X_CO.rotation.x(), p.X_CO.rotation.y(), p.X_CO.rotation.z(),
-              p.marker_count, p.marker_count == 1 ? "" : "s", p.reprojection_error_px);
+  std::printf(
+      "%s: pose %llu %s%s  t (%.2f, %.2f, %.2f) mm  q (%.4f, %.4f, %.4f, %.4f)  %d marker%s"
+      "  reproj %.3f px\n",
+      name().c_str(), static_cast<unsigned long long>(last_.seq), p.valid ? "valid" : "none",
+      p.tracking ? " tracked" : "", t.x(), t.y(), t.z(), p.X_CO.rotation.w(), p.X_CO.rotation.x(),
+      p.X_CO.rotation.y(), p.X_CO.rotation.z(), p.marker_count, p.marker_count == 1 ? "" : "s",
+      p.reprojection_error_px);
 }
 
 }  // namespace vtp

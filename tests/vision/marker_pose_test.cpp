@@ -75,8 +75,8 @@ struct PoseRun {
 };
 
 PoseRun Estimate(const std::vector<Frame>& frames, const CameraModel& camera, bool tracking,
-             MarkerBackend backend = MarkerBackend::kAruco,
-             CornerRefinement refinement = CornerRefinement::kEdges) {
+                 MarkerBackend backend = MarkerBackend::kAruco,
+                 CornerRefinement refinement = CornerRefinement::kEdges) {
   MarkerDetectorOptions options;
   options.backend = backend;
   options.refinement.method = refinement;
@@ -123,9 +123,10 @@ Accuracy Measure(const std::vector<Frame>& frames, const PoseRun& run) {
     r.push_back(RotationAngleRad(X.linear(), T.linear()));
     a.max_r_rad = std::max(a.max_r_rad, r.back());
     if (previous != nullptr) {
-      const double step = RotationAngleRad(previous->markers[0].X_CM.ToIsometry().linear(), X.linear());
-      const double true_step = RotationAngleRad(
-          previous_truth->markers[0].X_CM.ToIsometry().linear(), T.linear());
+      const double step =
+          RotationAngleRad(previous->markers[0].X_CM.ToIsometry().linear(), X.linear());
+      const double true_step =
+          RotationAngleRad(previous_truth->markers[0].X_CM.ToIsometry().linear(), T.linear());
       if (step > true_step + 5 * kDeg) ++a.flips;
     }
     previous = &p;
