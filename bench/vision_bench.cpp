@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
@@ -21,6 +22,8 @@
 #include <apriltag/apriltag.h>
 #include <apriltag/apriltag_pose.h>
 #include <apriltag/tag36h11.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/aruco.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -156,10 +159,10 @@ void BM_AprilTag(benchmark::State& state) {
   detector->nthreads = 1;
   Errors errors;
   std::size_t k = 0;
-  // libapriltag's tag frame: x right, y down, z into the tag; OpenCV's marker frame is
-  // it turned by pi about x. Its pixel centres are at +0.5.
+  // libapriltag 3.3's estimate_tag_pose frame is OpenCV's marker frame turned by pi
+  // about y (measured against the truth). Its pixel centres are at +0.5.
   Eigen::Isometry3d flip = Eigen::Isometry3d::Identity();
-  flip.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  flip.linear() = Eigen::Vector3d(-1, 1, -1).asDiagonal();
   for (auto _ : state) {
     cv::Mat image = s.images[k];
     image_u8_t im{image.cols, image.rows, static_cast<std::int32_t>(image.step[0]), image.data};
@@ -178,8 +181,9 @@ void BM_AprilTag(benchmark::State& state) {
         X.translation()(r) = MATD_EL(pose.t, r, 0);
       }
       X = X * flip;
-      matd_destroy(pose.R);
-      matd_destroy(pose.t);
+      // Debian's libapriltag does not export matd_destroy; a matd_t is one malloc.
+      std::free(pose.R);
+      std::free(pose.t);
       found = true;
     }
     apriltag_detections_destroy(detections);
