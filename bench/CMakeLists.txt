@@ -2,6 +2,8 @@ vtp_add_bench(NAME ring_bench SOURCES ring_bench.cpp LIBS vtp::pipeline Boost::h
 vtp_add_bench(NAME runtime_bench SOURCES runtime_bench.cpp LIBS vtp::pipeline)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 vtp_add_bench(NAME tactile_bench SOURCES tactile_bench.cpp LIBS vtp::stages ${OpenCV_LIBS})
+find_library(VTP_APRILTAG_BENCH apriltag REQUIRED)
+vtp_add_bench(NAME vision_bench SOURCES vision_bench.cpp LIBS vtp::stages ${VTP_APRILTAG_BENCH})
 
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)

@@ -2,6 +2,7 @@
 
 #include "stages/io/contact_sink.h"
 #include "stages/io/frame_sink.h"
+#include "stages/sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/tactile/contact_features.h"
@@ -9,6 +10,8 @@
 #include "stages/tactile/optical_three_axis.h"
 #include "stages/tactile/shear_slip.h"
 #include "stages/tactile/taxel_calibration.h"
+#include "stages/vision/marker_pose.h"
+#include "stages/vision/marker_pose_sink.h"
 
 namespace vtp {
 
@@ -24,6 +27,9 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalThreeAxis>();
     c.Add<OpticalSim>();
     c.Add<OpticalForcesSink>();
+    c.Add<CameraSim>();
+    c.Add<MarkerPoseStage>();
+    c.Add<MarkerPoseSink>();
     return c;
   }();
   return catalog;
