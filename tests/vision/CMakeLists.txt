@@ -1,1 +1,7 @@
+vtp_add_test(NAME image_pool_test SOURCES image_pool_test.cpp LIBS vtp::vision)
+vtp_add_test(NAME image_pool_concurrency_test SOURCES image_pool_concurrency_test.cpp LIBS vtp::vision
+             LABELS concurrency)
+vtp_add_test(NAME camera_model_test SOURCES camera_model_test.cpp LIBS vtp::vision)
+vtp_add_test(NAME camera_sim_test SOURCES camera_sim_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME image_servo_law_test SOURCES image_servo_law_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME image_servo_test SOURCES image_servo_test.cpp LIBS vtp::stages)
