@@ -113,9 +113,9 @@ ImageServo::ImageServo(const Params& p)
                        ParsePixel(p.target2_px, "target2_px")},
       law_(p.law, {}),
       monitor_(p.converge_speed_m_s, p.converge_hold_s) {
-  twist_.body = p_.body_frame;
-  twist_.base = p_.world_frame;
-  twist_.expressed_in = p_.world_frame;
+  twist_.body.assign(p_.body_frame);
+  twist_.base.assign(p_.world_frame);
+  twist_.expressed_in.assign(p_.world_frame);
 }
 
 void ImageServo::Start() {

@@ -55,7 +55,7 @@ TrackedPatches Patches(std::uint32_t camera_id, const CameraModel& model,
   out.camera_id = camera_id;
   for (const auto& [name, p_W] : points) {
     TrackedPatches::Patch& patch = out.patches[static_cast<std::size_t>(out.count++)];
-    patch.name = name;
+    patch.name.assign(name);
     patch.center_px = model.Project(X_WC.inverse() * p_W);
     patch.converged = true;
   }
@@ -174,7 +174,7 @@ TEST(ImageServo, UndistortsWithTheCameraFilesModel) {
   StageHarness h(servo);
   h.Watch<ServoStatus>("status");
   h.Watch<Twist>("twist");
-  const Eigen::Vector3d robot_W(0.06, -0.05, 0.05);
+  const Eigen::Vector3d robot_W(0.10, -0.12, 0.08);  // off-centre: 2-4 px of distortion
   const Eigen::Vector3d finger(0, 0.012, 0);
   for (int i = 0; i < 2; ++i) {
     h.Feed(i == 0 ? "patches1" : "patches2",
@@ -191,7 +191,8 @@ TEST(ImageServo, UndistortsWithTheCameraFilesModel) {
   EXPECT_TRUE(status[0].payload.triangulated);
   // The midpoint of the fingertips' images is not quite the image of their midpoint;
   // at 12 mm and 0.6 m that is well under a millimetre.
-  EXPECT_LT((status[0].payload.robot_W_m - robot_W).norm(), 1e-3);
+  EXPECT_LT((status[0].payload.robot_W_m - robot_W).norm(), 0.3e-3)
+      << status[0].payload.robot_W_m.transpose();
   // And the velocity points from the robot point toward the target.
   const auto twist = h.Drain<Twist>("twist");
   ASSERT_EQ(twist.size(), 1u);
