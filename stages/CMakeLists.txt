@@ -1,5 +1,6 @@
 # One library per stage area, then vtp::stages: the built-in catalog over all of them.
 add_subdirectory(tactile)
+add_subdirectory(vision/ssd)
 
 vtp_add_library(NAME sim SOURCES sim/tactile_sim.cpp sim/tactile_sim_model.cpp sim/tactile_sim_params.cpp sim/tactile_contact_model.cpp sim/tactile_motion.cpp sim/tactile_nonidealities.cpp sim/optical_sim.cpp PUBLIC_LIBS vtp::pipeline vtp::tactile)
 vtp_add_library(NAME io SOURCES io/frame_sink.cpp io/contact_sink.cpp PUBLIC_LIBS vtp::pipeline vtp::tactile)

@@ -1,5 +1,6 @@
 add_subdirectory(pipeline)
 add_subdirectory(stages)
+add_subdirectory(vision)
 add_subdirectory(schemas)
 add_subdirectory(dds)
 

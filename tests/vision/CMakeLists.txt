@@ -1,0 +1,1 @@
+vtp_add_test(NAME ssd_photo_test SOURCES ssd_photo_test.cpp LIBS vtp::ssd)
