@@ -5,3 +5,5 @@ vtp_add_test(NAME camera_model_test SOURCES camera_model_test.cpp LIBS vtp::visi
 vtp_add_test(NAME camera_sim_test SOURCES camera_sim_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME image_servo_law_test SOURCES image_servo_law_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME image_servo_test SOURCES image_servo_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME ssd_photo_test SOURCES ssd_photo_test.cpp LIBS vtp::ssd)
+vtp_add_test(NAME ssd_convergence_test SOURCES ssd_convergence_test.cpp LIBS vtp::ssd)
