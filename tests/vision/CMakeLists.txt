@@ -7,3 +7,4 @@ vtp_add_test(NAME image_servo_law_test SOURCES image_servo_law_test.cpp LIBS vtp
 vtp_add_test(NAME image_servo_test SOURCES image_servo_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME ssd_photo_test SOURCES ssd_photo_test.cpp LIBS vtp::ssd)
 vtp_add_test(NAME ssd_convergence_test SOURCES ssd_convergence_test.cpp LIBS vtp::ssd)
+vtp_add_test(NAME image_servo_scene_test SOURCES image_servo_scene_test.cpp LIBS vtp::stages vtp::ssd)
