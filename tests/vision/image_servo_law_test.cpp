@@ -170,7 +170,7 @@ TEST(ImageServoLaw, ClosedLoopConvergesWithCalibrationErrors) {
         Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d(1, 1 - 2 * i, 0.5).normalized()));
     model[i].X_WC.pretranslate(Eigen::Vector3d(0.02, -0.02, 0.01));
   }
-  for (double depth_m : {0.0, 0.65}) {
+  for (double depth_m : {0.0, 0.8}) {  // the true depth is about 0.62 m
     ImageServoLawParams p;
     p.depth_m = depth_m;
     const testing::LoopResult r = RunPointLoop(truth, model, p, Eigen::Vector3d(-0.05, 0.05, 0.06),
