@@ -12,6 +12,7 @@
 #include "stages/tactile/taxel_calibration.h"
 #include "stages/vision/marker_pose.h"
 #include "stages/vision/marker_pose_sink.h"
+#include "stages/vision/image_servo.h"
 
 namespace vtp {
 
@@ -30,6 +31,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<CameraSim>();
     c.Add<MarkerPoseStage>();
     c.Add<MarkerPoseSink>();
+    c.Add<ImageServo>();
     return c;
   }();
   return catalog;

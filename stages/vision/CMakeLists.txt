@@ -8,4 +8,7 @@ vtp_add_library(NAME vision
     image_pool.cpp
     camera_model.cpp
     aruco_dictionary.cpp
+    # image servo (add sources here)
+    image_servo_law.cpp
+    image_servo.cpp
   PUBLIC_LIBS vtp::pipeline Eigen3::Eigen ${OpenCV_LIBS})

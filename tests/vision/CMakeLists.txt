@@ -9,3 +9,8 @@ vtp_add_test(NAME marker_cli_test SOURCES marker_cli_test.cpp LIBS vtp::stages)
 target_compile_definitions(marker_cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>"
                            VTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(marker_cli_test vtpipe)
+vtp_add_test(NAME image_servo_law_test SOURCES image_servo_law_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME image_servo_test SOURCES image_servo_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME ssd_photo_test SOURCES ssd_photo_test.cpp LIBS vtp::ssd)
+vtp_add_test(NAME ssd_convergence_test SOURCES ssd_convergence_test.cpp LIBS vtp::ssd)
+vtp_add_test(NAME image_servo_scene_test SOURCES image_servo_scene_test.cpp LIBS vtp::stages vtp::ssd)
