@@ -10,6 +10,7 @@
 #include "stages/tactile/optical_three_axis.h"
 #include "stages/tactile/shear_slip.h"
 #include "stages/tactile/taxel_calibration.h"
+#include "stages/vision/video_source.h"
 
 namespace vtp {
 
@@ -26,6 +27,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalSim>();
     c.Add<OpticalForcesSink>();
     c.Add<CameraSim>();
+    c.Add<VideoSource>();
     return c;
   }();
   return catalog;

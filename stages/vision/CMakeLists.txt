@@ -8,4 +8,5 @@ vtp_add_library(NAME vision
     image_pool.cpp
     camera_model.cpp
     aruco_dictionary.cpp
+    video_source.cpp
   PUBLIC_LIBS vtp::pipeline Eigen3::Eigen ${OpenCV_LIBS})

@@ -1,0 +1,194 @@
+#include "stages/vision/video_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/check.h"
+#include "pipeline/config_error.h"
+
+namespace vtp {
+
+namespace {
+
+constexpr double kSequenceStampHz = 30;
+
+bool IsImageFile(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  static constexpr std::string_view kExtensions[] = {".jpg",  ".jpeg", ".png", ".bmp", ".tif",
+                                                     ".tiff", ".pgm",  ".ppm", ".pbm", ".webp"};
+  return std::find(std::begin(kExtensions), std::end(kExtensions), ext) != std::end(kExtensions);
+}
+
+bool IsGlob(const std::string& path) { return path.find_first_of("*?[") != std::string::npos; }
+
+}  // namespace
+
+void VideoSourceParams::Validate() const {
+  Require(path.empty() || !path.starts_with(' '), "path", path, "must not start with a space");
+  Require(device >= 0 && device < 64, "device", device, "must be 0..63");
+  Require(std::isfinite(rate_hz) && rate_hz >= 0 && rate_hz <= 10000, "rate_hz", rate_hz,
+          "must be 0 (from the stream) or in (0, 10000] Hz");
+  Require(camera_name.size() <= 31, "camera_name", camera_name, "must be at most 31 characters");
+  Require(camera_id >= 0 && camera_id < 1'000'000, "camera_id", camera_id, "must be 0..999999");
+  Require(pool_slots >= 2 && pool_slots <= 1024, "pool_slots", pool_slots, "must be 2..1024");
+  Require(width_px >= 0 && width_px <= 8192, "width_px", width_px, "must be 0..8192");
+  Require(height_px >= 0 && height_px <= 8192, "height_px", height_px, "must be 0..8192");
+}
+
+std::vector<std::string> ListImageSequence(const std::string& folder_or_glob) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (std::filesystem::is_directory(folder_or_glob, ec)) {
+    for (const auto& entry : std::filesystem::directory_iterator(folder_or_glob, ec)) {
+      if (entry.is_regular_file(ec) && IsImageFile(entry.path()))
+        files.push_back(entry.path().string());
+    }
+  } else if (IsGlob(folder_or_glob)) {
+    std::vector<cv::String> matches;
+    try {
+      cv::glob(folder_or_glob, matches, /*recursive=*/false);
+    } catch (const cv::Exception&) {
+      matches.clear();  // cv::glob throws when the folder does not exist
+    }
+    for (const cv::String& m : matches) {
+      if (IsImageFile(m)) files.push_back(m);
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+VideoSource::VideoSource(const Params& p)
+    : params_(p),
+      period_ns_(p.rate_hz > 0 ? static_cast<std::int64_t>(std::llround(1e9 / p.rate_hz)) : 0) {}
+
+std::string VideoSource::InputName() const {
+  return params_.path.empty() ? "camera device " + std::to_string(params_.device)
+                              : "'" + params_.path + "'";
+}
+
+void VideoSource::Start() {
+  if (!params_.camera_file.empty()) {
+    intrinsics_ = LoadCameraModel(params_.camera_file, params_.camera_name);
+  } else {
+    intrinsics_.name.assign(params_.camera_name);
+  }
+  const std::string field = params_.path.empty() ? "device" : "path";
+  std::error_code ec;
+  if (params_.path.empty()) {
+    mode_ = Mode::kDevice;
+    if (!capture_.open(params_.device)) {
+      throw ConfigError(field, "VideoSource: cannot open " + InputName());
+    }
+    if (params_.width_px > 0) capture_.set(cv::CAP_PROP_FRAME_WIDTH, params_.width_px);
+    if (params_.height_px > 0) capture_.set(cv::CAP_PROP_FRAME_HEIGHT, params_.height_px);
+  } else if (std::filesystem::is_directory(params_.path, ec) || IsGlob(params_.path)) {
+    mode_ = Mode::kSequence;
+    files_ = ListImageSequence(params_.path);
+    if (files_.empty()) {
+      throw ConfigError(
+          field, "VideoSource: path " + InputName() + ": no image files (" +
+                     (IsGlob(params_.path) ? "the glob matches none" : "folder has none") + ")");
+    }
+  } else {
+    mode_ = Mode::kVideo;
+    if (!std::filesystem::is_regular_file(params_.path, ec)) {
+      throw ConfigError(field, "VideoSource: path " + InputName() + ": no such file or folder");
+    }
+    bool opened = false;
+    try {
+      opened = capture_.open(params_.path);
+    } catch (const cv::Exception&) {
+      opened = false;
+    }
+    if (!opened) {
+      throw ConfigError(field, "VideoSource: path " + InputName() +
+                                   ": cannot be opened as a video by cv::VideoCapture");
+    }
+  }
+  // The first frame fixes the format of the pool.
+  if (!ReadNext(&pending_stream_ns_)) {
+    throw ConfigError(field, "VideoSource: " + InputName() + ": no readable frame");
+  }
+  have_pending_ = true;
+  const int channels = params_.grey ? 1 : 3;
+  pool_ = ImagePool::Create({raw_.cols, raw_.rows, channels}, params_.pool_slots);
+  if (intrinsics_.width == 0) intrinsics_.width = raw_.cols;
+  if (intrinsics_.height == 0) intrinsics_.height = raw_.rows;
+}
+
+bool VideoSource::ReadNext(std::int64_t* stream_ns) {
+  const std::int64_t next_index = index_ + (have_pending_ ? 1 : 0);
+  if (mode_ == Mode::kSequence) {
+    bool got = false;
+    while (!got && next_file_ < files_.size()) {
+      raw_ =
+          cv::imread(files_[next_file_++], params_.grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+      got = !raw_.empty();
+      if (!got) CountBadInput();  // an unreadable image file: skipped
+    }
+    if (!got) return false;
+    const double hz = params_.rate_hz > 0 ? params_.rate_hz : kSequenceStampHz;
+    *stream_ns =
+        static_cast<std::int64_t>(std::llround(static_cast<double>(next_index) * 1e9 / hz));
+    return true;
+  }
+  if (!capture_.read(raw_) || raw_.empty()) return false;
+  if (params_.rate_hz > 0) {
+    *stream_ns = next_index * period_ns_;
+  } else if (mode_ == Mode::kVideo) {
+    *stream_ns = static_cast<std::int64_t>(std::llround(capture_.get(cv::CAP_PROP_POS_MSEC) * 1e6));
+  } else {
+    *stream_ns = -1;  // device: the read time
+  }
+  return true;
+}
+
+void VideoSource::Process() {
+  std::int64_t stream_ns = pending_stream_ns_;
+  if (!have_pending_ && !ReadNext(&stream_ns)) {
+    Finish();
+    return;
+  }
+  have_pending_ = false;
+  const std::int64_t now = NowNs();
+  if (start_ns_ < 0) start_ns_ = now;
+  const std::int64_t index = index_++;
+
+  const ImageFormat& format = pool_->format();
+  if (raw_.cols != format.width || raw_.rows != format.height) {
+    CountBadInput();  // a frame of another size than the first
+    return;
+  }
+  CameraFrame frame;
+  frame.image = pool_->Acquire();
+  if (frame.image.empty()) {
+    dropped_frames_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  cv::Mat view = frame.image.MutableView();
+  if (raw_.channels() == format.channels) {
+    raw_.copyTo(view);
+  } else if (format.channels == 1) {
+    cv::cvtColor(raw_, view, raw_.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  } else {
+    cv::cvtColor(raw_, view, raw_.channels() == 4 ? cv::COLOR_BGRA2BGR : cv::COLOR_GRAY2BGR);
+  }
+  VTP_CHECK(view.data == frame.image.data());  // copied in place, not reallocated
+  frame.camera_id = static_cast<std::uint32_t>(params_.camera_id);
+  frame.capture_ns = stream_ns >= 0 ? start_ns_ + stream_ns : now;
+  frame.index = index;
+  frame.intrinsics = intrinsics_;
+  frames.Emit(std::move(frame), now);
+}
+
+void VideoSource::Stop() { capture_.release(); }
+
+}  // namespace vtp

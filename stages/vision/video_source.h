@@ -1,0 +1,121 @@
+#pragma once
+/// @file
+/// VideoSource: frames from a camera device, a video file or an image sequence (a folder
+/// of images or a glob such as `shots/*.png`, sorted by name) through cv::VideoCapture
+/// and cv::imread, copied into pooled images (no allocation per frame once started).
+///
+/// Timestamps (CameraFrame::capture_ns, on the graph clock from the first frame):
+/// with rate_hz > 0, index / rate_hz; with rate_hz 0, the container's presentation
+/// time for a video file, the read time for a device and index / 30 Hz for an image
+/// sequence. The source is paced at rate_hz (0: as fast as frames come, which for a
+/// device is the camera's own rate). At the end of a file or sequence it calls Finish(),
+/// so the graph drains and stops. An input that cannot be opened is a ConfigError at
+/// Start naming the path; a frame of another size than the first, or an unreadable
+/// image in a sequence, is counted (bad_inputs) and skipped; a full pool drops the
+/// frame and counts it (dropped_frames()).
+///
+/// Ports: out `frames` (CameraFrame).
+///
+///   video:
+///     kind: VideoSource
+///     params: {path: ../shared/data/aruco-tutorial, rate_hz: 10,
+///              camera_file: ../shared/data/aruco-tutorial/tutorial_camera_params.yml}
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "pipeline/stage.h"
+#include "stages/vision/camera_frame.h"
+#include "stages/vision/image_pool.h"
+
+namespace vtp {
+
+struct VideoSourceParams {
+  std::string path;  ///< video file, folder or glob; empty: `device`
+  int device = 0;
+  double rate_hz = 0;
+  bool grey = false;
+  std::string camera_file;
+  std::string camera_name = "video";
+  int camera_id = 0;
+  int pool_slots = 16;
+  int width_px = 0;  ///< device only: requested size (0: the device's default)
+  int height_px = 0;
+
+  template <class V>
+  void Visit(V& v) {
+    v("path", path,
+      "video file, folder of images or glob (e.g. shots/*.png), sorted by name; "
+      "empty: open camera `device`");
+    v("device", device, "camera device index for cv::VideoCapture when path is empty");
+    v("rate_hz", rate_hz,
+      "pacing and timestamps index / rate; 0: container time (video), read time (device), "
+      "30 Hz stamps for image sequences, free-running");
+    v("grey", grey, "convert frames to 8-bit grey (else BGR as read)");
+    v("camera_file", camera_file, "OpenCV calibration YAML for CameraFrame.intrinsics (optional)");
+    v("camera_name", camera_name, "intrinsics name when there is no camera_file");
+    v("camera_id", camera_id, "CameraFrame.camera_id");
+    v("pool_slots", pool_slots, "pooled images: must cover every frame held downstream");
+    v("width_px", width_px, "device only: requested frame width; 0: the device's default");
+    v("height_px", height_px, "device only: requested frame height; 0: the device's default");
+  }
+  void Validate() const;
+};
+
+/// The sorted image files of a folder or a glob pattern (extensions jpg, jpeg, png, bmp,
+/// tif, tiff, pgm, ppm, pbm, webp; case-insensitive). Empty when none match.
+std::vector<std::string> ListImageSequence(const std::string& folder_or_glob);
+
+class VideoSource final : public Stage {
+ public:
+  using Params = VideoSourceParams;
+  static constexpr std::string_view kKind = "VideoSource";
+  static constexpr std::string_view kDoc =
+      "camera frames from a device, a video file or an image sequence (folder or glob), "
+      "pooled; finishes at the end of the stream";
+
+  explicit VideoSource(const Params& p);
+  std::string_view kind() const override { return kKind; }
+  std::int64_t period_ns() const override { return period_ns_; }
+  /// Opens the input and reads its first frame. @throws ConfigError naming the path.
+  void Start() override;
+  void Process() override;
+  void Stop() override;
+
+  std::uint64_t dropped_frames() const { return dropped_frames_.load(std::memory_order_relaxed); }
+  std::int64_t frames_read() const { return index_; }
+  /// The pool (after Start).
+  const ImagePool& pool() const { return *pool_; }
+
+  OutputPort<CameraFrame> frames{*this, "frames"};
+
+ private:
+  enum class Mode { kDevice, kVideo, kSequence };
+  /// Reads the next frame into raw_ (and its stream time); false at the end.
+  bool ReadNext(std::int64_t* stream_ns);
+  std::string InputName() const;
+
+  Params params_;
+  std::int64_t period_ns_;
+  Mode mode_ = Mode::kDevice;
+  cv::VideoCapture capture_;
+  std::vector<std::string> files_;
+  std::size_t next_file_ = 0;
+  CameraModel intrinsics_;
+  std::shared_ptr<ImagePool> pool_;
+  cv::Mat raw_, converted_;
+  bool have_pending_ = false;  ///< raw_ holds the first frame, read at Start
+  std::int64_t pending_stream_ns_ = 0;
+  std::int64_t start_ns_ = -1;
+  std::int64_t index_ = 0;
+  std::atomic<std::uint64_t> dropped_frames_{0};
+};
+
+}  // namespace vtp
