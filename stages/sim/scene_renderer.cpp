@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "pipeline/check.h"
@@ -20,6 +21,41 @@ SceneRenderer::SceneRenderer(const CameraModel& camera, int supersample, float b
       distorted_(camera.has_distortion()) {
   VTP_CHECK(supersample >= 1);
   VTP_CHECK(camera.width > 0 && camera.height > 0 && camera.valid());
+  // Multi-jittered sample positions (Chiu, Shirley and Wang; shuffled as Kensler does):
+  // one sample in each cell of the S × S grid, each on its own row and column of the
+  // S² × S² grid, and the fine offsets shuffled (fixed seed) so that no edge direction
+  // lines the samples up (the canonical pattern aliases edges of slope 1/S to S levels).
+  const int s = supersample;
+  std::vector<int> fine_x(static_cast<std::size_t>(s * s)), fine_y(fine_x.size());
+  for (int j = 0; j < s; ++j) {
+    for (int i = 0; i < s; ++i) {
+      fine_x[static_cast<std::size_t>(j * s + i)] = j;
+      fine_y[static_cast<std::size_t>(j * s + i)] = i;
+    }
+  }
+  std::mt19937 rng(12345);
+  for (int i = 0; i < s; ++i) {  // shuffle fine x among the cells of column i
+    for (int j = s - 1; j > 0; --j) {
+      const int k = std::uniform_int_distribution<int>(0, j)(rng);
+      std::swap(fine_x[static_cast<std::size_t>(j * s + i)],
+                fine_x[static_cast<std::size_t>(k * s + i)]);
+    }
+  }
+  for (int j = 0; j < s; ++j) {  // shuffle fine y among the cells of row j
+    for (int i = s - 1; i > 0; --i) {
+      const int k = std::uniform_int_distribution<int>(0, i)(rng);
+      std::swap(fine_y[static_cast<std::size_t>(j * s + i)],
+                fine_y[static_cast<std::size_t>(j * s + k)]);
+    }
+  }
+  const double n = s * s;
+  for (int j = 0; j < s; ++j) {
+    for (int i = 0; i < s; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j * s + i);
+      sample_dx_.push_back((i * s + fine_x[c] + 0.5) / n - 0.5);
+      sample_dy_.push_back((j * s + fine_y[c] + 0.5) / n - 0.5);
+    }
+  }
   if (distorted_) {
     corner_rays_.create(camera.height + 1, camera.width + 1, CV_64FC2);
     for (int r = 0; r <= camera.height; ++r) {
@@ -124,7 +160,6 @@ void SceneRenderer::RenderPlane(const ScenePlane& plane, const Eigen::Isometry3d
   }
   // The third row of G⁻¹ gives 1/depth (> 0 in front). to_texel keeps that row.
   const int s = supersample_;
-  const double step = 1.0 / s;
   const double inv_count = 1.0 / (s * s);
   const float* tex = plane.texture.ptr<float>(0);
   const std::size_t tex_step = plane.texture.step1();
@@ -135,10 +170,10 @@ void SceneRenderer::RenderPlane(const ScenePlane& plane, const Eigen::Isometry3d
     for (int u = box.x; u < box.x + box.width; ++u) {
       double sum = 0;
       int hits = 0;
-      for (int sj = 0; sj < s; ++sj) {
-        const double vs = v - 0.5 + (sj + 0.5) * step;
-        for (int si = 0; si < s; ++si) {
-          const double us = u - 0.5 + (si + 0.5) * step;
+      for (std::size_t k = 0; k < sample_dx_.size(); ++k) {
+        {
+          const double us = u + sample_dx_[k];
+          const double vs = v + sample_dy_[k];
           double px, py;
           if (distorted_) {
             const Eigen::Vector2d n = Normalized(us, vs);

@@ -3,13 +3,15 @@
 /// The pure renderer of CameraSim: textured planes seen by a pinhole camera with
 /// distortion, rendered by inverse mapping with area integration.
 ///
-/// Each pixel is split into S × S subsamples. Each subsample's ray (its undistorted
-/// normalized coordinates) is mapped into each plane by the exact plane-induced
+/// Each pixel is sampled at S × S points in a multi-jittered pattern: one in each cell
+/// of an S × S grid, each on its own row and column of an S² × S² grid, fine offsets
+/// shuffled with a fixed seed (the same pattern in every pixel and every run). Each subsample's ray
+/// (its undistorted normalized coordinates) is mapped into each plane by the exact plane-induced
 /// homography, and the texel it lands on is looked up (nearest texel for hard-edged
 /// textures such as markers, bilinear for smooth ones). The pixel's value is the mean
 /// over its subsamples, background where no plane is hit: an area integral whose error
-/// is a 1/S² quantization of the edge position inside a pixel, so the edges and corners
-/// of the image sit where the projected geometry says, to a small fraction of a pixel.
+/// is a quantization of the edge position in steps of 1/S² px along either axis, so the edges and
+/// corners of the image sit where the projected geometry says, to a small fraction of a pixel.
 /// Planes are drawn far to near (painter's order) with their coverage as alpha.
 ///
 /// Pixel convention (OpenCV's): the centre of pixel (u, v) is at (u, v), so pixel u
@@ -62,6 +64,7 @@ class SceneRenderer {
 
   CameraModel camera_;
   int supersample_;
+  std::vector<double> sample_dx_, sample_dy_;  ///< subsample offsets from the pixel centre
   float background_;
   bool distorted_;
   /// With distortion: undistorted normalized (x, y) at pixel corners (u − 0.5, v − 0.5),
