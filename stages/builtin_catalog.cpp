@@ -13,6 +13,7 @@
 #include "stages/vision/marker_pose.h"
 #include "stages/vision/marker_pose_sink.h"
 #include "stages/vision/image_servo.h"
+#include "stages/vision/video_source.h"
 
 namespace vtp {
 
@@ -32,6 +33,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<MarkerPoseStage>();
     c.Add<MarkerPoseSink>();
     c.Add<ImageServo>();
+    c.Add<VideoSource>();
     return c;
   }();
   return catalog;

@@ -11,4 +11,5 @@ vtp_add_library(NAME vision
     # image servo (add sources here)
     image_servo_law.cpp
     image_servo.cpp
+    video_source.cpp
   PUBLIC_LIBS vtp::pipeline Eigen3::Eigen ${OpenCV_LIBS})
