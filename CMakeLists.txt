@@ -27,6 +27,7 @@ find_package(Protobuf REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(pipeline)
+add_subdirectory(pipeline/record)
 add_subdirectory(schemas)
 add_subdirectory(pipeline/dds)
 add_subdirectory(stages)
