@@ -41,6 +41,7 @@ struct Executor::StageState {
   std::atomic<bool> done{false};
   std::int64_t next_deadline_ns = 0;
   std::int64_t emitted = 0;
+  bool data_paced = false;  // NextDeadlineNs() >= 0 after Start (Replay)
 };
 
 struct Executor::GroupState {
@@ -136,8 +137,19 @@ void Executor::Start() {
     }
   }
   started_ = true;
+  for (auto& s : states_) s->data_paced = s->is_source && s->stage->NextDeadlineNs() >= 0;
+  if (sim_clock_ != nullptr && sim_clock_->replay()) {
+    // `clock: replay`: time starts at the earliest recorded timestamp.
+    std::int64_t first = kNever;
+    for (auto& s : states_) {
+      if (s->data_paced) first = std::min(first, s->stage->NextDeadlineNs());
+    }
+    if (first != kNever) sim_clock_->Set(first);
+  }
   start_ns_ = clock_->NowNs();
-  for (auto& s : states_) s->next_deadline_ns = start_ns_;
+  for (auto& s : states_) {
+    s->next_deadline_ns = s->data_paced ? s->stage->NextDeadlineNs() : start_ns_;
+  }
   if (sim_clock_ != nullptr) {
     running_groups_.store(1, std::memory_order_release);
     threads_.emplace_back([this] { RunSimulated(); });
@@ -245,7 +257,7 @@ bool Executor::StepSource(StageState& s, std::int64_t& next_deadline) {
     MarkDone(s);
     return true;
   }
-  const bool paced = s.period_ns > 0 && !options_.free_run;
+  const bool paced = (s.period_ns > 0 || s.data_paced) && !options_.free_run;
   if (paced && now < s.next_deadline_ns) {
     next_deadline = std::min(next_deadline, s.next_deadline_ns);
     return false;
@@ -253,7 +265,10 @@ bool Executor::StepSource(StageState& s, std::int64_t& next_deadline) {
   if (!Ready(s)) return false;
   Invoke(s, sim_clock_ ? -1 : now);
   ++s.emitted;
-  if (paced) {
+  if (paced && s.data_paced) {
+    s.next_deadline_ns = std::max(s.stage->NextDeadlineNs(), s.next_deadline_ns);
+    next_deadline = std::min(next_deadline, s.next_deadline_ns);
+  } else if (paced) {
     s.next_deadline_ns += s.period_ns;
     if (now - s.next_deadline_ns >= s.period_ns) {
       // More than a whole period behind: count the deadlines missed, keep the phase.
@@ -298,7 +313,8 @@ bool Executor::GroupHasWork(GroupState& group) {
     if (s->done.load(std::memory_order_relaxed)) continue;
     if (s->is_source) {
       if (stopping) return true;  // it has to mark itself done
-      const bool due = options_.free_run || s->period_ns == 0 || now >= s->next_deadline_ns;
+      const bool due =
+          options_.free_run || (s->period_ns == 0 && !s->data_paced) || now >= s->next_deadline_ns;
       if ((due && Ready(*s)) || SourceShouldEnd(*s, now)) return true;
       continue;
     }
@@ -399,7 +415,11 @@ void Executor::RunSimulated() {
     }
     Invoke(*next, -1);
     ++next->emitted;
-    next->next_deadline_ns += std::max<std::int64_t>(next->period_ns, 1);
+    if (next->data_paced) {
+      next->next_deadline_ns = std::max(next->stage->NextDeadlineNs(), next->next_deadline_ns);
+    } else {
+      next->next_deadline_ns += std::max<std::int64_t>(next->period_ns, 1);
+    }
   }
   running_groups_.fetch_sub(1, std::memory_order_acq_rel);
 }

@@ -57,6 +57,40 @@ SourcePosition YamlParamReader::PositionOf(const std::string& field) const {
   return vtp::PositionOf(node_);
 }
 
+void YamlParamReader::operator()(std::string_view name, std::vector<std::string>& field,
+                                 std::string_view doc, ParamFlag flag) {
+  known_.emplace_back(name);
+  const bool present = is_map_ && node_[std::string(name)].IsDefined();
+  if (!present) {
+    if (flag == ParamFlag::kRequired && (is_map_ || absent_)) {
+      Problem(name,
+              "missing required parameter '" + std::string(name) + "' (" + std::string(doc) + ")",
+              vtp::PositionOf(node_));
+    }
+    return;
+  }
+  const YAML::Node value = node_[std::string(name)];
+  if (!value.IsSequence()) {
+    Problem(name, "parameter '" + std::string(name) + "' expects a list of strings, e.g. [a, b]",
+            vtp::PositionOf(value));
+    return;
+  }
+  std::vector<std::string> out;
+  for (const YAML::Node& item : value) {
+    if (!item.IsScalar()) {
+      Problem(name,
+              "parameter '" + std::string(name) + "' expects a list of strings; an item is a " +
+                  (item.IsMap()        ? "map"
+                   : item.IsSequence() ? "sequence"
+                                       : "null"),
+              vtp::PositionOf(item));
+      return;
+    }
+    out.push_back(item.Scalar());
+  }
+  field = std::move(out);
+}
+
 bool YamlParamReader::Convert(const std::string& text, bool& out, std::string&) {
   if (text == "true" || text == "True" || text == "TRUE") {
     out = true;

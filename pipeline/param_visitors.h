@@ -40,6 +40,10 @@ std::string FormatParam(const T& value) {
     char buffer[64];
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
     return std::string(buffer, result.ptr);
+  } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+    std::string out = "[";
+    for (const std::string& v : value) out += (out.size() > 1 ? ", \"" : "\"") + v + "\"";
+    return out + "]";
   } else {
     return "\"" + value + "\"";
   }
@@ -103,6 +107,10 @@ class YamlParamReader {
               vtp::PositionOf(value));
     }
   }
+
+  /// A list of strings: a YAML sequence of scalars.
+  void operator()(std::string_view name, std::vector<std::string>& field, std::string_view doc,
+                  ParamFlag flag = ParamFlag::kOptional);
 
   /// Every key of the map that no parameter claimed is a problem.
   void ReportUnknownKeys();

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 namespace vtp {
 
@@ -30,9 +31,11 @@ constexpr std::string_view ParamTypeName() {
     return "int";
   } else if constexpr (std::is_floating_point_v<T>) {
     return "double";
+  } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+    return "list of strings";
   } else {
     static_assert(std::is_same_v<T, std::string>,
-                  "parameters are bool, integers, doubles or strings");
+                  "parameters are bool, integers, doubles, strings or lists of strings");
     return "string";
   }
 }

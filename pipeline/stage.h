@@ -121,6 +121,18 @@ class Stage {
 
   /// Sources: nanoseconds between deadlines, 0 to free-run. Non-sources return -1.
   virtual std::int64_t period_ns() const { return -1; }
+  /// Sources paced by their data (Replay): the graph time at which the next Process is
+  /// due, or -1 to be paced by period_ns(). Read after Start and after each Process.
+  virtual std::int64_t NextDeadlineNs() const { return -1; }
+
+  /// A counter particular to one kind of stage (a Record stage's bytes and stalls).
+  struct NamedCount {
+    std::string_view name;
+    std::uint64_t value = 0;
+  };
+  /// Those counters, for the stats table and JSON; called from any thread, so they
+  /// must be relaxed snapshots (Counter::Get).
+  virtual std::vector<NamedCount> ExtraCounters() const { return {}; }
   bool is_source() const { return period_ns() >= 0; }
   /// A source that reached the end of its data calls Finish(); the graph then drains.
   void Finish() { end_of_stream_.store(true, std::memory_order_release); }

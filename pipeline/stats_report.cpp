@@ -90,6 +90,12 @@ std::string StatsReporter::Table(std::int64_t elapsed_ns) {
                   static_cast<unsigned long long>(m.bad_inputs.Get()));
     out << line;
     previous_processed_[i] = n;
+    const std::vector<Stage::NamedCount> extra = stages[i]->ExtraCounters();
+    if (!extra.empty()) {
+      out << "  " << stages[i]->name() << ":";
+      for (const Stage::NamedCount& c : extra) out << " " << c.name << " " << c.value;
+      out << "\n";
+    }
   }
   std::snprintf(line, sizeof line, "%-40s %11s %9s %7s %7s %9s %9s %9s\n", "edge", "overflow",
                 "rate_hz", "depth", "hwm", "dropped", "lat_p50", "lat_p99");
@@ -134,6 +140,14 @@ std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& fail
         << ",\"rate_hz\":" << (seconds > 0 ? static_cast<double>(m.processed.Get()) / seconds : 0)
         << ",\"bad_inputs\":" << m.bad_inputs.Get() << ",\"late_frames\":" << m.late_frames.Get()
         << ",";
+    const std::vector<Stage::NamedCount> extra = s->ExtraCounters();
+    if (!extra.empty()) {
+      out << "\"counters\":{";
+      for (std::size_t k = 0; k < extra.size(); ++k) {
+        out << (k ? "," : "") << JsonString(std::string(extra[k].name)) << ":" << extra[k].value;
+      }
+      out << "},";
+    }
     AppendSummary(out, "process_ns", m.process_ns.Summarize());
     out << ",";
     AppendSummary(out, "latency_ns", m.latency_ns.Summarize());
