@@ -64,6 +64,11 @@ class WireType {
   /// emitting nothing, when the bytes are not a valid message of this type.
   virtual bool EmitParsed(OutputPortBase& output, std::string_view bytes,
                           WireEnvelope& envelope) const = 0;
+
+  /// Whether `bytes` are a valid message of this type (parses and passes FromProto's
+  /// checks), emitting nothing; on false, `why` (when given) says what is wrong. For
+  /// callers that report bad samples or records with a reason.
+  virtual bool Validate(std::string_view bytes, std::string* why = nullptr) const = 0;
 };
 
 /// By in-process type name ("ContactSet"), or nullptr.

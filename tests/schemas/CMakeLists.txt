@@ -1,1 +1,5 @@
 vtp_add_test(NAME header_convert_test SOURCES header_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME tactile_convert_test SOURCES tactile_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME vision_convert_test SOURCES vision_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME fusion_convert_test SOURCES fusion_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME stats_convert_test SOURCES stats_convert_test.cpp LIBS vtp::schemas)

@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// ProtoWireType<T, Proto>: the WireType of an in-process payload T whose protobuf
+/// message is Proto, through the converters `void ToProto(const T&, Proto*)` and
+/// `bool FromProto(const Proto&, T*, std::string*)` of schemas/*_convert.h.
+///
+/// Wire types are shared singletons used from any executor thread at once, so they hold
+/// no mutable state: the scratch Message<T>, payload and Proto each call needs are
+/// thread_local (one set per thread and type). Reusing them means that, once warm, a
+/// call allocates nothing for fixed-size messages: protobuf keeps the capacity of
+/// cleared strings and repeated fields, and SerializeToString reuses `bytes`.
+
+#include <climits>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <typeinfo>
+
+#include "pipeline/check.h"
+#include "pipeline/stage.h"
+#include "stages/io/wire_type.h"
+#include "vtp/header.pb.h"
+
+namespace vtp::io {
+
+template <Payload T, class Proto>
+class ProtoWireType final : public WireType {
+ public:
+  std::string_view type_name() const override { return T::kTypeName; }
+  const google::protobuf::Descriptor& descriptor() const override { return *Proto::descriptor(); }
+
+  std::unique_ptr<InputPortBase> MakeInput(Stage& owner, std::string_view name,
+                                           InputMode mode) const override {
+    return std::make_unique<InputPort<T>>(owner, name, mode);
+  }
+  std::unique_ptr<OutputPortBase> MakeOutput(Stage& owner, std::string_view name) const override {
+    return std::make_unique<OutputPort<T>>(owner, name);
+  }
+
+  bool ReadSerialized(InputPortBase& input, std::string_view source, std::string_view frame_id,
+                      std::string& bytes, WireEnvelope& envelope) const override {
+    VTP_CHECK(input.type() == typeid(T));
+    static thread_local Message<T> message;
+    static thread_local Proto proto;
+    if (!static_cast<InputPort<T>&>(input).Read(message)) return false;
+    ToProto(message.payload, &proto);
+    v1::Header* header = proto.mutable_header();
+    header->set_seq(message.seq);
+    header->set_stamp_ns(message.stamp_ns);
+    header->set_origin_ns(message.origin_ns);
+    header->set_frame_id(frame_id.data(), frame_id.size());
+    header->set_source(source.data(), source.size());
+    envelope = {message.seq, message.stamp_ns, message.origin_ns};
+    // Cannot fail for these messages (no required fields, far below 2 GiB).
+    VTP_CHECK(proto.SerializeToString(&bytes));
+    return true;
+  }
+
+  bool Discard(InputPortBase& input) const override {
+    VTP_CHECK(input.type() == typeid(T));
+    static thread_local Message<T> message;
+    return static_cast<InputPort<T>&>(input).Read(message);
+  }
+
+  bool EmitParsed(OutputPortBase& output, std::string_view bytes,
+                  WireEnvelope& envelope) const override {
+    VTP_CHECK(output.type() == typeid(T));
+    static thread_local Proto proto;
+    static thread_local T payload;
+    if (!Parse(bytes, proto, payload, nullptr)) return false;
+    const v1::Header& header = proto.header();
+    envelope = {header.seq(), header.stamp_ns(), header.origin_ns()};
+    static_cast<OutputPort<T>&>(output).Emit(payload, header.origin_ns());
+    return true;
+  }
+
+  bool Validate(std::string_view bytes, std::string* why) const override {
+    static thread_local Proto proto;
+    static thread_local T payload;
+    return Parse(bytes, proto, payload, why);
+  }
+
+ private:
+  static bool Parse(std::string_view bytes, Proto& proto, T& payload, std::string* why) {
+    if (bytes.size() > static_cast<std::size_t>(INT_MAX) ||
+        !proto.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+      if (why != nullptr) {
+        *why = std::to_string(bytes.size()) + " bytes are not a valid " +
+               Proto::descriptor()->full_name();
+      }
+      return false;
+    }
+    return FromProto(proto, &payload, why);
+  }
+};
+
+}  // namespace vtp::io

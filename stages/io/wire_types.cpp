@@ -1,0 +1,27 @@
+// The registered wire types: one per in-process payload that has a vtp.v1 message.
+// Adding a type: write its ToProto/FromProto in schemas/, then add one line below.
+
+#include "schemas/fusion_convert.h"
+#include "schemas/tactile_convert.h"
+#include "schemas/vision_convert.h"
+#include "stages/io/proto_wire_type.h"
+
+namespace vtp::io {
+
+const std::vector<const WireType*>& AllWireTypes() {
+  static const ProtoWireType<TactileFrame, v1::TactileFrame> tactile_frame;
+  static const ProtoWireType<ContactSet, v1::ContactSet> contact_set;
+  static const ProtoWireType<ContactTruth, v1::ContactTruth> contact_truth;
+  static const ProtoWireType<TactileEvent, v1::TactileEvent> tactile_event;
+  static const ProtoWireType<MarkerPose, v1::MarkerPose> marker_pose;
+  static const ProtoWireType<TrackedPatches, v1::TrackedPatches> tracked_patches;
+  static const ProtoWireType<Twist, v1::Twist> twist;
+  static const ProtoWireType<FusionState, v1::FusionState> fusion_state;
+  static const ProtoWireType<PointCloud, v1::PointCloud> point_cloud;
+  static const std::vector<const WireType*> all = {&tactile_frame, &contact_set,  &contact_truth,
+                                                   &tactile_event, &marker_pose,  &tracked_patches,
+                                                   &twist,         &fusion_state, &point_cloud};
+  return all;
+}
+
+}  // namespace vtp::io
