@@ -2,6 +2,7 @@ add_subdirectory(pipeline)
 add_subdirectory(stages)
 add_subdirectory(schemas)
 add_subdirectory(dds)
+add_subdirectory(io)
 
 # The installed package works for another application (not under sanitizers: the
 # example is built without them).

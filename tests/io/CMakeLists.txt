@@ -1,0 +1,1 @@
+vtp_add_test(NAME wire_type_test SOURCES wire_type_test.cpp LIBS vtp::wire)
