@@ -6,9 +6,10 @@
 ///
 /// Wire types are shared singletons used from any executor thread at once, so they hold
 /// no mutable state: the scratch Message<T>, payload and Proto each call needs are
-/// thread_local (one set per thread and type). Reusing them means that, once warm, a
-/// call allocates nothing for fixed-size messages: protobuf keeps the capacity of
-/// cleared strings and repeated fields, and SerializeToString reuses `bytes`.
+/// thread_local (one set per thread and type), and parsing happens on an arena in a
+/// per-thread block. Once warm, a call allocates nothing: ToProto overwrites every
+/// field of the reused proto (strings and repeated fields keep their capacity),
+/// SerializeToString reuses `bytes`, and a parse fits the 256 KiB arena block.
 
 #include <climits>
 #include <memory>
@@ -21,7 +22,27 @@
 #include "stages/io/wire_type.h"
 #include "vtp/header.pb.h"
 
+#include <google/protobuf/arena.h>
+
 namespace vtp::io {
+
+namespace internal {
+/// This thread's scratch block for parse arenas (256 KiB, made on first use), or a null
+/// block when this thread already holds it (a nested parse then uses the heap).
+class ArenaBlockLease {
+ public:
+  ArenaBlockLease();
+  ~ArenaBlockLease();
+  ArenaBlockLease(const ArenaBlockLease&) = delete;
+  ArenaBlockLease& operator=(const ArenaBlockLease&) = delete;
+  char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+}  // namespace internal
 
 template <Payload T, class Proto>
 class ProtoWireType final : public WireType {
@@ -65,32 +86,42 @@ class ProtoWireType final : public WireType {
   bool EmitParsed(OutputPortBase& output, std::string_view bytes,
                   WireEnvelope& envelope) const override {
     VTP_CHECK(output.type() == typeid(T));
-    static thread_local Proto proto;
     static thread_local T payload;
-    if (!Parse(bytes, proto, payload, nullptr)) return false;
-    const v1::Header& header = proto.header();
-    envelope = {header.seq(), header.stamp_ns(), header.origin_ns()};
-    static_cast<OutputPort<T>&>(output).Emit(payload, header.origin_ns());
+    if (!Parse(bytes, payload, &envelope, nullptr)) return false;
+    static_cast<OutputPort<T>&>(output).Emit(payload, envelope.origin_ns);
     return true;
   }
 
   bool Validate(std::string_view bytes, std::string* why) const override {
-    static thread_local Proto proto;
     static thread_local T payload;
-    return Parse(bytes, proto, payload, why);
+    return Parse(bytes, payload, nullptr, why);
   }
 
  private:
-  static bool Parse(std::string_view bytes, Proto& proto, T& payload, std::string* why) {
+  // Parses into a message on an arena whose first block is this thread's scratch block:
+  // protobuf's Clear() (called by every Parse) frees sub-messages off an arena, so a
+  // reused heap message would allocate its header on every call.
+  static bool Parse(std::string_view bytes, T& payload, WireEnvelope* envelope, std::string* why) {
+    internal::ArenaBlockLease block;
+    google::protobuf::ArenaOptions options;
+    options.initial_block = block.data();
+    options.initial_block_size = block.size();
+    google::protobuf::Arena arena(options);
+    Proto* proto = google::protobuf::Arena::CreateMessage<Proto>(&arena);
     if (bytes.size() > static_cast<std::size_t>(INT_MAX) ||
-        !proto.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+        !proto->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
       if (why != nullptr) {
         *why = std::to_string(bytes.size()) + " bytes are not a valid " +
                Proto::descriptor()->full_name();
       }
       return false;
     }
-    return FromProto(proto, &payload, why);
+    if (!FromProto(*proto, &payload, why)) return false;
+    if (envelope != nullptr) {
+      const v1::Header& header = proto->header();
+      *envelope = {header.seq(), header.stamp_ns(), header.origin_ns()};
+    }
+    return true;
   }
 };
 
