@@ -59,6 +59,9 @@ std::unique_ptr<Graph> Graph::FromText(const std::string& text, const std::strin
 void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) {
   const std::string& file = config_.file;
   std::map<std::string, const KindInfo*> kind_of;
+  // A stage whose ports depend on its parameters (Record, Replay) is checked against
+  // the ports it was constructed with, not the catalog's default prototype.
+  std::map<std::string, KindInfo> constructed_kind;
   for (const StageConfig& s : config_.stages) {
     const KindInfo* kind = catalog.Find(s.kind);
     if (kind == nullptr) {
@@ -88,7 +91,13 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       const SourcePosition at = p.position.line ? p.position : s.position;
       diagnostics.push_back({file, at.line, at.column, s.name, p.message});
     }
-    if (stage) stage->set_name(s.name);
+    if (stage) {
+      stage->set_name(s.name);
+      KindInfo& built = constructed_kind[s.name];
+      built.kind = kind->kind;
+      built.ports = DescribePorts(*stage);
+      kind_of[s.name] = &built;
+    }
     owned_.push_back(std::move(stage));
   }
 

@@ -6,3 +6,6 @@ vtp_add_library(NAME io SOURCES io/frame_sink.cpp io/contact_sink.cpp PUBLIC_LIB
 # vtp::wire: the wire-type registry (in-process payloads <-> protobuf bytes).
 vtp_add_library(NAME wire SOURCES io/wire_type.cpp io/wire_types.cpp PUBLIC_LIBS vtp::pipeline vtp::schemas)
 vtp_add_library(NAME stages SOURCES builtin_catalog.cpp PUBLIC_LIBS vtp::sim vtp::io)
+# vtp::record_stages: Record and Replay (.vtlog files through the wire-type registry).
+vtp_add_library(NAME record_stages SOURCES io/record.cpp io/replay.cpp PUBLIC_LIBS vtp::wire vtp::record)
+target_link_libraries(vtp_stages PUBLIC vtp::record_stages)

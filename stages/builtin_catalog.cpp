@@ -2,6 +2,8 @@
 
 #include "stages/io/contact_sink.h"
 #include "stages/io/frame_sink.h"
+#include "stages/io/record.h"
+#include "stages/io/replay.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/tactile/contact_features.h"
@@ -24,6 +26,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalThreeAxis>();
     c.Add<OpticalSim>();
     c.Add<OpticalForcesSink>();
+    c.Add<Record>();
+    c.Add<Replay>();
     return c;
   }();
   return catalog;

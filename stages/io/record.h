@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "pipeline/metrics.h"
+#include "pipeline/params.h"
 #include "pipeline/record/byte_ring.h"
 #include "pipeline/record/log_writer.h"
 #include "pipeline/stage.h"

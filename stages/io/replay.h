@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "pipeline/metrics.h"
+#include "pipeline/params.h"
 #include "pipeline/record/log_reader.h"
 #include "pipeline/stage.h"
 #include "stages/io/wire_type.h"
