@@ -52,8 +52,8 @@ struct Executor::GroupState {
 };
 
 Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(options) {
-  if (graph.clock_mode() == ClockMode::kSimulated) {
-    auto sim = std::make_unique<SimulatedClock>();
+  if (graph.clock_mode() != ClockMode::kRealtime) {  // simulated or replay: lockstep
+    auto sim = std::make_unique<SimulatedClock>(graph.clock_mode() == ClockMode::kReplay);
     sim_clock_ = sim.get();
     clock_ = std::move(sim);
   } else {

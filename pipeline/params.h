@@ -32,10 +32,12 @@ constexpr std::string_view ParamTypeName() {
   } else if constexpr (std::is_floating_point_v<T>) {
     return "double";
   } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
-    return "list of strings";
+    return "list of string";
+  } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+    return "list of double";
   } else {
     static_assert(std::is_same_v<T, std::string>,
-                  "parameters are bool, integers, doubles, strings or lists of strings");
+                  "parameters are bool, integers, doubles, strings or lists of strings or doubles");
     return "string";
   }
 }

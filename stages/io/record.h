@@ -67,6 +67,7 @@ class Record final : public Stage {
  public:
   using Params = RecordParams;
   static constexpr std::string_view kKind = "Record";
+  static constexpr bool kDynamicPorts = true;
   static constexpr std::string_view kDoc =
       "writes streams to a .vtlog file on its own writer thread; block (lossless, stalls "
       "counted) or drop when the disk falls behind";

@@ -56,6 +56,7 @@ class Replay final : public Stage {
  public:
   using Params = ReplayParams;
   static constexpr std::string_view kKind = "Replay";
+  static constexpr bool kDynamicPorts = true;
   static constexpr std::string_view kDoc =
       "plays streams back from a .vtlog file, paced by the recorded timestamps (speed "
       "factor) or as fast as possible";
