@@ -315,50 +315,45 @@ const std::string kChainStages =
     "    kind: ContactFeatures\n"
     "    params: {threshold_pa: 150}\n";
 
-// The bit-for-bit test: record a simulated run's raw frames and contacts, replay the raw
-// frames through the same downstream stages, compare the contacts byte for byte.
-TEST(Replay, ReplayingRawFramesReproducesTheRecordedContactsBitForBit) {
-  const std::string original = testing::TempPath("original.vtlog");
-  const std::string replayed = testing::TempPath("replayed.vtlog");
-  auto a = Load(
-      "name: record_run\nclock: simulated\nstages:\n"
-      "  left_array:\n"
-      "    kind: TactileSim\n"
-      "    params: {rows: 16, cols: 16, pitch_m: 0.005, rate_hz: 1000, seed: 7,\n"
-      "             peak_force_n: 1.2, motion: stick_slip, ramp_s: 0.1, onset_s: 0.05,\n"
-      "             speed_m_s: 0.02, distance_m: 0.02}\n" +
-      kChainStages + "  rec:\n    kind: Record\n    params: {path: \"" + original +
-      "\", streams: [left_array.frames, left_contacts.contacts], "
-      "types: [TactileFrame, ContactSet]}\n"
-      "connections:\n"
-      "  - {from: left_array.frames, to: left_calib.raw, capacity: 64, overflow: block}\n"
-      "  - {from: left_calib.frames, to: left_contacts.frames}\n"
-      "  - {from: left_array.frames, to: rec.left_array.frames}\n"
-      "  - {from: left_contacts.contacts, to: rec.left_contacts.contacts}\n");
-  ASSERT_NE(a, nullptr);
-  RunToEnd(*a, 400);
+/// A simulated run recording its raw frames and contacts through the graph file's
+/// `record:` section.
+std::string RecordingGraph(const std::string& path) {
+  return "name: record_run\nclock: simulated\nstages:\n"
+         "  left_array:\n"
+         "    kind: TactileSim\n"
+         "    params: {rows: 16, cols: 16, pitch_m: 0.005, rate_hz: 1000, seed: 7,\n"
+         "             peak_force_n: 1.2, motion: stick_slip, ramp_s: 0.1, onset_s: 0.05,\n"
+         "             speed_m_s: 0.02, distance_m: 0.02}\n" +
+         kChainStages +
+         "connections:\n"
+         "  - {from: left_array.frames, to: left_calib.raw, capacity: 64, overflow: block}\n"
+         "  - {from: left_calib.frames, to: left_contacts.frames}\n"
+         "record:\n  path: \"" +
+         path + "\"\n  streams: [left_array.frames, left_contacts.contacts]\n";
+}
 
-  auto b = Load(
-      "name: replay_run\nclock: simulated\nstages:\n"
-      "  left_array:\n    kind: Replay\n    params: {path: \"" +
-      original + "\", streams: [left_array.frames], types: [TactileFrame]}\n" + kChainStages +
-      "  rec:\n    kind: Record\n    params: {path: \"" + replayed +
-      "\", streams: [left_contacts.contacts], types: [ContactSet]}\n"
-      "connections:\n"
-      "  - {from: left_array.left_array.frames, to: left_calib.raw, capacity: 64, overflow: "
-      "block}\n"
-      "  - {from: left_calib.frames, to: left_contacts.frames}\n"
-      "  - {from: left_contacts.contacts, to: rec.left_contacts.contacts}\n");
-  ASSERT_NE(b, nullptr);
-  RunToEnd(*b, 0);
+/// The same downstream stages fed by a Replay of the raw frames, recording the contacts.
+std::string ReplayGraph(const std::string& in, const std::string& out, const std::string& clock) {
+  return "name: replay_run\nclock: " + clock +
+         "\nstages:\n"
+         "  left_array:\n    kind: Replay\n    params: {path: \"" +
+         in + "\", streams: [left_array.frames], types: [TactileFrame]}\n" + kChainStages +
+         "connections:\n"
+         "  - {from: left_array.left_array.frames, to: left_calib.raw, capacity: 64, overflow: "
+         "block}\n"
+         "  - {from: left_calib.frames, to: left_contacts.frames}\n"
+         "record: {path: \"" +
+         out + "\", streams: [left_contacts.contacts]}\n";
+}
 
+void ExpectSameContacts(const std::string& original, const std::string& replayed) {
   const auto first = ReadLog(original);
   const auto second = ReadLog(replayed);
+  ASSERT_EQ(first.at("left_array.frames").size(), 400u);
   const auto& want = first.at("left_contacts.contacts");
   const auto& got = second.at("left_contacts.contacts");
-  ASSERT_EQ(first.at("left_array.frames").size(), 400u);
-  ASSERT_EQ(got.size(), want.size());
   ASSERT_EQ(want.size(), 400u - 10u);  // TaxelCalibration emits nothing while it tares
+  ASSERT_EQ(got.size(), want.size());
   std::size_t with_contact = 0;
   for (std::size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(got[i].stamp_ns, want[i].stamp_ns) << "contact set " << i;
@@ -369,6 +364,48 @@ TEST(Replay, ReplayingRawFramesReproducesTheRecordedContactsBitForBit) {
   }
   // The comparison means something only if the run had contacts in it.
   EXPECT_GT(with_contact, 100u);
+}
+
+// The bit-for-bit test: record a simulated run's raw frames and contacts, replay the raw
+// frames through the same downstream stages, compare the contacts byte for byte (header
+// seq, stamps, origins and source included).
+TEST(Replay, ReplayingRawFramesReproducesTheRecordedContactsBitForBit) {
+  const std::string original = testing::TempPath("original.vtlog");
+  auto a = Load(RecordingGraph(original));
+  ASSERT_NE(a, nullptr);
+  RunToEnd(*a, 400);
+  for (const std::string clock : {"simulated", "replay"}) {
+    SCOPED_TRACE("clock: " + clock);
+    const std::string replayed = testing::TempPath("replayed_" + clock + ".vtlog");
+    auto b = Load(ReplayGraph(original, replayed, clock));
+    ASSERT_NE(b, nullptr);
+    RunToEnd(*b, 0);
+    ExpectSameContacts(original, replayed);
+  }
+}
+
+// Under `clock: replay` the graph clock is the recording's: it starts at the first
+// recorded stamp (not 0) and emits each record at its own stamp; speed is ignored.
+TEST(Replay, ReplayClockStartsAtTheFirstRecordedStamp) {
+  const std::string in = MakeIrregularLog();
+  const std::string out = testing::TempPath("again.vtlog");
+  auto graph = Load(
+      "name: replay_clock\nclock: replay\nstages:\n"
+      "  play:\n    kind: Replay\n    params: {path: \"" +
+      in +
+      "\", streams: [sim.frames, feat.contacts], types: [TactileFrame, ContactSet], "
+      "speed: 3}\n"
+      "connections: []\n"
+      "record: {path: \"" +
+      out + "\", streams: [play.sim.frames, play.feat.contacts]}\n");
+  ASSERT_NE(graph, nullptr);
+  RunToEnd(*graph, 0);
+  const auto log = ReadLog(out);
+  std::vector<std::int64_t> frames, contacts;
+  for (const Rec& r : log.at("play.sim.frames")) frames.push_back(r.stamp_ns);
+  for (const Rec& r : log.at("play.feat.contacts")) contacts.push_back(r.stamp_ns);
+  EXPECT_EQ(frames, (std::vector<std::int64_t>{5'000, 9'000, 9'001}));
+  EXPECT_EQ(contacts, (std::vector<std::int64_t>{5'500, 9'000, 20'000}));
 }
 
 }  // namespace
