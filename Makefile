@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_ARGS ?=
 SOURCES = $(shell git ls-files '*.h' '*.cpp' 2>/dev/null)
 
-.PHONY: all setup configure build demo test bench format format-check tsan asan install clean
+.PHONY: all setup configure build demo test bench format format-check tsan asan fuzz install clean
 
 all: build
 
@@ -41,6 +41,17 @@ asan: setup
 	@cmake --build build-asan -j $(JOBS)
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j $(JOBS)
 
+# The .vtlog reader under libFuzzer (clang), ~60 s from a seed corpus the seeds tool writes.
+FUZZ_SECONDS ?= 60
+fuzz: setup
+	@cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DVTP_BUILD_BENCH=OFF > /dev/null
+	@cmake --build build-fuzz -j $(JOBS) --target vtlog_reader_fuzz vtlog_fuzz_seeds
+	@mkdir -p build-fuzz/corpus/vtlog
+	build-fuzz/tests/fuzz/vtlog_fuzz_seeds build-fuzz/corpus/vtlog
+	build-fuzz/tests/fuzz/vtlog_reader_fuzz -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=1024 \
+	  -max_len=65536 build-fuzz/corpus/vtlog
+
 format:
 	clang-format -i $(SOURCES)
 
@@ -51,4 +62,4 @@ install: build
 	cmake --install $(BUILD) --prefix $(or $(PREFIX),/usr/local)
 
 clean:
-	rm -rf $(BUILD) build-tsan build-asan
+	rm -rf $(BUILD) build-tsan build-asan build-fuzz
