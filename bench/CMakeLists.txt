@@ -11,3 +11,4 @@ foreach(b IN LISTS vtp_benchmarks)
 endforeach()
 add_custom_target(run_benchmarks ${vtp_bench_commands} DEPENDS ${vtp_benchmarks}
                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL)
+vtp_add_bench(NAME record_bench SOURCES record_bench.cpp LIBS vtp::stages)
