@@ -64,6 +64,7 @@ Record::~Record() {
 }
 
 void Record::Start() {
+  if (p_.path.empty()) throw ConfigError("path", "path: Record needs the file to write");
   std::vector<record::ChannelInfo> channels;
   std::vector<const google::protobuf::Descriptor*> descriptors;
   for (std::size_t i = 0; i < streams_.size(); ++i) {

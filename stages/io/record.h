@@ -50,7 +50,7 @@ struct RecordParams {
 
   template <class V>
   void Visit(V& v) {
-    v("path", path, "the .vtlog file to write (created or truncated)", kRequired);
+    v("path", path, "the .vtlog file to write (created or truncated); must be set");
     v("streams", streams, "what to record, each \"stage.port\"; each is an input port");
     v("types", types, "the in-process type of each stream (e.g. ContactSet), same order");
     v("policy", policy, "ring full: block (lossless; waits are counted as stalls) or drop");

@@ -34,6 +34,7 @@ Replay::Replay(const Params& p) : p_(p) {
 }
 
 void Replay::Start() {
+  if (p_.path.empty()) throw ConfigError("path", "path: Replay needs the file to play");
   try {
     reader_ = record::LogReader::Open(p_.path);
   } catch (const record::LogError& e) {

@@ -44,7 +44,7 @@ struct ReplayParams {
 
   template <class V>
   void Visit(V& v) {
-    v("path", path, "the .vtlog file to play", kRequired);
+    v("path", path, "the .vtlog file to play; must be set");
     v("streams", streams, "streams to play, each \"stage.port\" as recorded; each is an output");
     v("types", types, "the in-process type of each stream (e.g. TactileFrame), same order");
     v("speed", speed, "playback rate relative to the recording; 0: as fast as possible");
