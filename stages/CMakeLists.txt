@@ -11,3 +11,8 @@ vtp_add_library(NAME vision_sim SOURCES sim/camera_sim.cpp sim/camera_sim_model.
 vtp_add_library(NAME stages SOURCES builtin_catalog.cpp PUBLIC_LIBS vtp::sim vtp::io)
 target_link_libraries(vtp_stages PUBLIC vtp::vision vtp::vision_sim)
 target_link_libraries(vtp_stages PUBLIC vtp::marker)
+# vtp::wire: the wire-type registry (in-process payloads <-> protobuf bytes).
+vtp_add_library(NAME wire SOURCES io/wire_type.cpp io/wire_types.cpp PUBLIC_LIBS vtp::pipeline vtp::schemas)
+# vtp::record_stages: Record and Replay (.vtlog files through the wire-type registry).
+vtp_add_library(NAME record_stages SOURCES io/record.cpp io/replay.cpp PUBLIC_LIBS vtp::wire vtp::record)
+target_link_libraries(vtp_stages PUBLIC vtp::record_stages)

@@ -3,6 +3,8 @@
 #include "stages/io/contact_sink.h"
 #include "stages/io/frame_sink.h"
 #include "stages/sim/camera_sim.h"
+#include "stages/io/record.h"
+#include "stages/io/replay.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/tactile/contact_features.h"
@@ -34,6 +36,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<MarkerPoseSink>();
     c.Add<ImageServo>();
     c.Add<VideoSource>();
+    c.Add<Record>();
+    c.Add<Replay>();
     return c;
   }();
   return catalog;

@@ -2,6 +2,7 @@ add_subdirectory(pipeline)
 add_subdirectory(stages)
 add_subdirectory(schemas)
 add_subdirectory(dds)
+add_subdirectory(io)
 
 # The installed package works for another application (not under sanitizers: the
 # example is built without them).
@@ -12,3 +13,7 @@ if(NOT VTP_SANITIZE)
   set_tests_properties(install_find_package PROPERTIES LABELS install TIMEOUT 300)
 endif()
 add_subdirectory(vision)
+add_subdirectory(record)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(fuzz)
+endif()

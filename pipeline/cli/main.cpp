@@ -4,6 +4,7 @@
 #include "pipeline/cli/command_list.h"
 #include "pipeline/cli/commands.h"
 #include "pipeline/cli/markers_command.h"
+#include "pipeline/cli/log_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
   // Subcommands in files of their own (command_list.h), one line each.
   vtp::cli::CommandList commands;
   vtp::cli::RegisterMarkersCommand(app, commands);
+  vtp::cli::RegisterLogCommand(app, commands);
 
   try {
     app.parse(argc, argv);
