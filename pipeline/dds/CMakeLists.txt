@@ -11,3 +11,4 @@ vtp_add_library(NAME dds
     participant.cpp
     qos_profile.cpp
   PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)
+add_subdirectory(ros2)

@@ -33,8 +33,7 @@ class Ros2Publisher {
 /// `participant` must outlive it.
 std::unique_ptr<Ros2Publisher> MakeRos2Publisher(std::string_view type_name,
                                                  dds::Participant& participant,
-                                                 std::string_view topic,
-                                                 const dds::QosProfile& qos,
+                                                 std::string_view topic, const dds::QosProfile& qos,
                                                  std::string_view frame_id);
 
 /// "ContactSet, MarkerPose, Twist", for error messages.
