@@ -7,6 +7,7 @@ vtp_add_library(NAME dds
   SOURCES
     bytes_reader.cpp
     bytes_writer.cpp
+    initial_peers.cpp
     octet_topic_type.cpp
     participant.cpp
     qos_profile.cpp

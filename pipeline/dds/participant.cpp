@@ -15,6 +15,7 @@
 
 #include "pipeline/check.h"
 #include "pipeline/config_error.h"
+#include "pipeline/dds/initial_peers.h"
 #include "pipeline/dds/octet_topic_type.h"
 
 namespace vtp::dds {
@@ -80,6 +81,7 @@ fdds::DomainParticipantQos MakeParticipantQos(const ParticipantOptions& options)
   }
   if (options.transport != Transport::kShm) {
     qos.transport().user_transports.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+    AddInitialPeers(ResolveInitialPeers(options.initial_peers), qos);
   }
   return qos;
 }

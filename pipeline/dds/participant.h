@@ -27,6 +27,7 @@
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -59,6 +60,8 @@ struct ParticipantOptions {
   int domain_id = -1;  ///< -1: from $VTP_DDS_DOMAIN (default 0)
   Transport transport = Transport::kBoth;
   std::string name = "vtpipe";  ///< participant name seen by DDS tools
+  /// Unicast discovery peers "10.0.0.2[:port]" (initial_peers.h); empty: $VTP_DDS_PEERS.
+  std::vector<std::string> initial_peers;
 };
 
 /// The participant QoS for `options`: builtin transports off, exactly the chosen
