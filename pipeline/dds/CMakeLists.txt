@@ -9,5 +9,6 @@ vtp_add_library(NAME dds
     bytes_writer.cpp
     octet_topic_type.cpp
     participant.cpp
+    participant_cache.cpp
     qos_profile.cpp
   PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)
