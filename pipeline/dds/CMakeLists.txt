@@ -12,3 +12,4 @@ vtp_add_library(NAME dds
     participant_cache.cpp
     qos_profile.cpp
   PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)
+add_subdirectory(ros2)
