@@ -5,3 +5,4 @@ vtp_add_library(NAME sim SOURCES sim/tactile_sim.cpp sim/tactile_sim_model.cpp s
 vtp_add_library(NAME io SOURCES io/frame_sink.cpp io/contact_sink.cpp PUBLIC_LIBS vtp::pipeline vtp::tactile)
 vtp_add_library(NAME stages SOURCES builtin_catalog.cpp PUBLIC_LIBS vtp::sim vtp::io)
 vtp_add_library(NAME ros2_out SOURCES io/ros2_mapping.cpp io/ros2_publisher.cpp PUBLIC_LIBS vtp::dds_ros2 vtp::pipeline Eigen3::Eigen)
+vtp_add_library(NAME dds_stages SOURCES io/dds_endpoint.cpp io/dds_publish.cpp io/dds_subscribe.cpp PUBLIC_LIBS vtp::pipeline vtp::dds vtp::ros2_out)
