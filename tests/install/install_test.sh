@@ -15,3 +15,25 @@ echo "$out"
 # The source sends every frame; the sink gets all but the calibration tare.
 grep -q "left_array processed 200" <<< "$out"
 grep -qE "left_sink processed [1-9][0-9]+" <<< "$out"
+
+# examples/subscriber (the subscriber API, vtp::dds::Subscriber) against a running
+# `vtpipe run` of the installed binary that publishes contact sets, on a domain of its own.
+cmake -S "$source_dir/examples/subscriber" -B "$scratch/subscriber" -G Ninja \
+  -DCMAKE_PREFIX_PATH="$scratch/prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$scratch/subscriber" > /dev/null
+export VTP_DDS_DOMAIN=$(( 20 + $$ % 200 ))
+topic="vtp_install_test/$$/contacts"
+"$scratch/prefix/bin/vtpipe" run "$source_dir/tests/install/publish_contacts.yaml" \
+  --duration 60 --set "contacts_out.topic=$topic" > "$scratch/graph.log" 2>&1 &
+graph_pid=$!
+trap 'kill "$graph_pid" 2> /dev/null; rm -rf "$scratch"' EXIT
+sub_out=$("$scratch/subscriber/contact_subscriber" "$topic" 200 40) || {
+  echo "contact_subscriber got too few samples:"; echo "$sub_out"; cat "$scratch/graph.log"; exit 1; }
+kill -INT "$graph_pid"
+wait "$graph_pid"
+echo "$sub_out" | tail -n 3
+# 200 samples, each from the graph's contact stage; the sphere presses within the first
+# half second, so some of them hold a contact with a positive force.
+[ "$(grep -c '^contact set seq [0-9]* from left_contacts.contacts: sensor' <<< "$sub_out")" -eq 200 ]
+touching=$(grep -E ', [1-9] contacts, force ' <<< "$sub_out")
+grep -qvE 'force 0\.000 N' <<< "$touching"
