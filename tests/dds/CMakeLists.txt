@@ -8,3 +8,4 @@ add_test(NAME DdsNetns.TwoNamespacesOverUdp
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(DdsNetns.TwoNamespacesOverUdp PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60
                      RUN_SERIAL TRUE)
+vtp_add_test(NAME dds_subscriber_test SOURCES dds_subscriber_test.cpp LIBS vtp::dds vtp::schemas)
