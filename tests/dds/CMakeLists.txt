@@ -2,9 +2,12 @@ vtp_add_test(NAME dds_bytes_test SOURCES dds_bytes_test.cpp LIBS vtp::dds)
 vtp_add_test(NAME dds_ros2_test SOURCES ros2_test.cpp idl_cdr.cpp LIBS vtp::ros2_out)
 vtp_add_test(NAME dds_initial_peers_test SOURCES initial_peers_test.cpp LIBS vtp::dds)
 add_executable(netns_peer netns_peer.cpp)
-target_link_libraries(netns_peer PRIVATE vtp_build_flags vtp::dds)
+target_link_libraries(netns_peer PRIVATE vtp_build_flags vtp::dds vtp::schemas)
+add_executable(netns_graph netns_graph.cpp)
+target_link_libraries(netns_graph PRIVATE vtp_build_flags vtp::stages vtp::dds_stages vtp::wire)
 add_test(NAME DdsNetns.TwoNamespacesOverUdp
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:netns_peer>
+                 $<TARGET_FILE:netns_graph>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(DdsNetns.TwoNamespacesOverUdp PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60
                      RUN_SERIAL TRUE)

@@ -5,6 +5,10 @@
 //   netns_peer pub TOPIC COUNT [DOMAIN]   waits for a reader, writes COUNT samples
 //                                         (reliable), waits for their acknowledgment
 //   netns_peer sub TOPIC COUNT [DOMAIN]   exits 0 once COUNT distinct samples arrived
+//   netns_peer contacts TOPIC COUNT [DOMAIN]
+//                                         exits 0 once COUNT vtp.v1.ContactSet samples
+//                                         (a graph's DdsPublish) parsed, at least one
+//                                         with a contact pressing (force_n > 0)
 // Both give up after 15 s with exit code 1 and say why.
 
 #include <algorithm>
@@ -25,6 +29,7 @@
 #include "pipeline/dds/bytes_writer.h"
 #include "pipeline/dds/participant.h"
 #include "pipeline/dds/qos_profile.h"
+#include "vtp/tactile.pb.h"
 
 namespace {
 
@@ -89,11 +94,42 @@ int Subscribe(vtp::dds::Participant& participant, const std::string& topic, int 
   return static_cast<int>(seen.size()) >= count && corrupt.load() == 0 ? 0 : 1;
 }
 
+int SubscribeContacts(vtp::dds::Participant& participant, const std::string& topic, int count) {
+  std::atomic<int> parsed{0};
+  std::atomic<int> pressing{0};
+  std::atomic<int> unparsable{0};
+  vtp::dds::BytesReader reader(
+      participant, topic, "vtp::ContactSet", vtp::dds::QosProfileByName("sensor", 64),
+      [&](std::span<const std::uint8_t> bytes, const vtp::dds::SampleMeta&) {
+        vtp::v1::ContactSet set;
+        if (!set.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+          unparsable.fetch_add(1);
+          return;
+        }
+        parsed.fetch_add(1);
+        for (const auto& c : set.contacts()) {
+          if (c.force_n() > 0) {
+            pressing.fetch_add(1);
+            break;
+          }
+        }
+      });
+  const auto deadline = std::chrono::steady_clock::now() + kTimeout;
+  while (std::chrono::steady_clock::now() < deadline && (parsed < count || pressing == 0)) {
+    std::this_thread::sleep_for(5ms);
+  }
+  std::printf(
+      "netns_peer contacts: %d ContactSet samples parsed on %s, %d with a pressing contact, "
+      "%d unparsable\n",
+      parsed.load(), topic.c_str(), pressing.load(), unparsable.load());
+  return parsed >= count && pressing > 0 && unparsable == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: netns_peer pub|sub TOPIC COUNT [DOMAIN]\n");
+    std::fprintf(stderr, "usage: netns_peer pub|sub|contacts TOPIC COUNT [DOMAIN]\n");
     return 2;
   }
   try {
@@ -107,7 +143,8 @@ int main(int argc, char** argv) {
     vtp::dds::Participant participant(options);
     if (mode == "pub") return Publish(participant, topic, count);
     if (mode == "sub") return Subscribe(participant, topic, count);
-    std::fprintf(stderr, "netns_peer: unknown mode '%s' (pub or sub)\n", mode.c_str());
+    if (mode == "contacts") return SubscribeContacts(participant, topic, count);
+    std::fprintf(stderr, "netns_peer: unknown mode '%s' (pub, sub or contacts)\n", mode.c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "netns_peer: %s\n", e.what());

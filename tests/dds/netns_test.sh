@@ -6,13 +6,18 @@
 # then on two subnets joined by a router namespace, where multicast cannot cross and
 # discovery goes through unicast initial peers ($VTP_DDS_PEERS, pipeline/dds/README.md).
 #
-#   netns_test.sh NETNS_PEER [GRAPH_CMD...]
+#   netns_test.sh NETNS_PEER [NETNS_GRAPH]
+#
+# With NETNS_GRAPH (tests/dds/netns_graph.cpp) a middle run has the sensor half of a
+# graph (TactileSim -> TaxelCalibration -> ContactFeatures -> DdsPublish, UDP) in A and
+# a vtp.v1.ContactSet subscriber in B.
 #
 # Exit 77 (ctest SKIP_RETURN_CODE) when not root, without `ip`, or when namespaces or
 # veth pairs cannot be made (e.g. a container without CAP_NET_ADMIN / CAP_SYS_ADMIN).
 # Everything made is removed by the EXIT trap, whatever happens.
 set -u
-PEER=${1:?usage: netns_test.sh NETNS_PEER}
+PEER=${1:?usage: netns_test.sh NETNS_PEER [NETNS_GRAPH]}
+GRAPH_RUNNER=${2:-}
 
 skip() { echo "SKIP: $*"; exit 77; }
 [ "$(id -u)" = 0 ] || skip "needs root to create network namespaces"
@@ -61,12 +66,12 @@ echo "namespaces $NS_A ($ADDR_A) and $NS_B ($ADDR_B), veth $VETH_A-$VETH_B, doma
 
 rx_packets() { ip netns exec "$NS_B" cat "/sys/class/net/$VETH_B/statistics/rx_packets"; }
 
-# run_pair LABEL PUB_CMD... : subscriber (netns_peer sub) in B, publisher command in A.
+# run_pair LABEL SUB_MODE TOPIC COUNT PUB_CMD... : netns_peer SUB_MODE in B, PUB_CMD in A.
 run_pair() {
-  label=$1
-  shift
+  label=$1 sub_mode=$2 topic=$3 count=$4
+  shift 4
   before=$(rx_packets)
-  ip netns exec "$NS_B" env $PEER_ENV_B "$PEER" sub "vtp/netns/$label" 50 "$DOMAIN" \
+  ip netns exec "$NS_B" env $PEER_ENV_B "$PEER" "$sub_mode" "$topic" "$count" "$DOMAIN" \
     >"$WORK/sub.out" 2>&1 &
   SUB_PID=$!
   ip netns exec "$NS_A" env $PEER_ENV_A "$@" >"$WORK/pub.out" 2>&1
@@ -81,8 +86,8 @@ run_pair() {
     echo "FAIL ($label): publisher exit $pub_rc, subscriber exit $sub_rc"
     exit 1
   fi
-  # 50 samples of 1000 bytes, plus discovery: far more than 50 packets must have crossed.
-  if [ $((after - before)) -lt 50 ]; then
+  # COUNT samples, plus discovery: at least COUNT packets must have crossed.
+  if [ $((after - before)) -lt "$count" ]; then
     echo "FAIL ($label): the samples did not cross the veth pair"
     exit 1
   fi
@@ -93,7 +98,35 @@ run_pair() {
 ip -n "$NS_A" route add 224.0.0.0/4 dev "$VETH_A" || exit 1
 ip -n "$NS_B" route add 224.0.0.0/4 dev "$VETH_B" || exit 1
 PEER_ENV_A="VTP_DDS_PEERS=" PEER_ENV_B="VTP_DDS_PEERS="
-run_pair multicast "$PEER" pub "vtp/netns/multicast" 50 "$DOMAIN"
+run_pair multicast sub vtp/netns/multicast 50 "$PEER" pub vtp/netns/multicast 50 "$DOMAIN"
+
+# 1b. The sensor half of a graph publishing ContactSet with DdsPublish over UDP.
+if [ -n "$GRAPH_RUNNER" ]; then
+  cat >"$WORK/sensor_half.yaml" <<YAML
+name: netns_sensor_half
+clock: realtime
+stages:
+  left_array:
+    kind: TactileSim
+    params: {rows: 16, cols: 16, pitch_m: 0.005, rate_hz: 500, seed: 1,
+             indenter: sphere, peak_force_n: 1.2, motion: stick_slip, ramp_s: 0.2, onset_s: 5}
+  left_calib:
+    kind: TaxelCalibration
+    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 30}
+  left_contacts:
+    kind: ContactFeatures
+    params: {threshold_pa: 150, noise_frames: 20}
+  contacts_out:
+    kind: DdsPublish
+    params: {topic: vtp/netns/contacts, type: ContactSet, qos: sensor, depth: 16,
+             transport: udp, domain_id: $DOMAIN}
+connections:
+  - {from: left_array.frames, to: left_calib.raw, capacity: 64, overflow: drop_oldest}
+  - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}
+  - {from: left_contacts.contacts, to: contacts_out.in, capacity: 64, overflow: block}
+YAML
+  run_pair graph contacts vtp/netns/contacts 200 "$GRAPH_RUNNER" "$WORK/sensor_half.yaml" 3
+fi
 
 # 2. Different subnets behind a router namespace R (no multicast routing), the direct
 #    link removed: multicast discovery cannot cross, so the peers find each other only
@@ -114,5 +147,5 @@ ip -n "$NS_A" addr add "$NET.65/30" dev "$VETH_AR" && ip -n "$NS_A" link set "$V
   ip -n "$NS_B" route add "$NET.64/30" via "$NET.69" || exit 1
 VETH_B=$VETH_BR  # count packets on B's link to the router
 PEER_ENV_A="VTP_DDS_PEERS=$NET.70" PEER_ENV_B="VTP_DDS_PEERS=$NET.65"
-run_pair unicast "$PEER" pub "vtp/netns/unicast" 50 "$DOMAIN"
+run_pair unicast sub vtp/netns/unicast 50 "$PEER" pub vtp/netns/unicast 50 "$DOMAIN"
 echo "PASS: samples crossed between network namespaces over UDP DDS"
