@@ -2,6 +2,7 @@ vtp_add_bench(NAME ring_bench SOURCES ring_bench.cpp LIBS vtp::pipeline Boost::h
 vtp_add_bench(NAME runtime_bench SOURCES runtime_bench.cpp LIBS vtp::pipeline)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 vtp_add_bench(NAME tactile_bench SOURCES tactile_bench.cpp LIBS vtp::stages ${OpenCV_LIBS})
+vtp_add_bench(NAME dds_bench SOURCES dds_bench.cpp LIBS vtp::dds vtp::schemas)
 
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)

@@ -61,7 +61,7 @@ struct ParticipantOptions {
   Transport transport = Transport::kBoth;
   std::string name = "vtpipe";  ///< participant name seen by DDS tools
   /// Unicast discovery peers "10.0.0.2[:port]" (initial_peers.h); empty: $VTP_DDS_PEERS.
-  std::vector<std::string> initial_peers;
+  std::vector<std::string> initial_peers = {};
 };
 
 /// The participant QoS for `options`: builtin transports off, exactly the chosen
