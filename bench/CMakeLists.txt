@@ -4,6 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 vtp_add_bench(NAME tactile_bench SOURCES tactile_bench.cpp LIBS vtp::stages ${OpenCV_LIBS})
 find_library(VTP_APRILTAG_BENCH apriltag REQUIRED)
 vtp_add_bench(NAME vision_bench SOURCES vision_bench.cpp LIBS vtp::stages ${VTP_APRILTAG_BENCH})
+vtp_add_bench(NAME dds_bench SOURCES dds_bench.cpp LIBS vtp::dds vtp::schemas)
 
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)

@@ -7,7 +7,11 @@ vtp_add_library(NAME dds
   SOURCES
     bytes_reader.cpp
     bytes_writer.cpp
+    initial_peers.cpp
     octet_topic_type.cpp
     participant.cpp
+    participant_cache.cpp
+    topic_discovery.cpp
     qos_profile.cpp
   PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)
+add_subdirectory(ros2)
