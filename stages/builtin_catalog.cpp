@@ -1,6 +1,8 @@
 #include "stages/builtin_catalog.h"
 
 #include "stages/io/contact_sink.h"
+#include "stages/io/dds_publish.h"
+#include "stages/io/dds_subscribe.h"
 #include "stages/io/frame_sink.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
@@ -24,6 +26,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalThreeAxis>();
     c.Add<OpticalSim>();
     c.Add<OpticalForcesSink>();
+    c.Add<io::DdsPublish>();
+    c.Add<io::DdsSubscribe>();
     return c;
   }();
   return catalog;

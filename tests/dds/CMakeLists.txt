@@ -1,2 +1,3 @@
 vtp_add_test(NAME dds_bytes_test SOURCES dds_bytes_test.cpp LIBS vtp::dds)
 vtp_add_test(NAME dds_subscriber_test SOURCES dds_subscriber_test.cpp LIBS vtp::dds vtp::schemas)
+vtp_add_test(NAME dds_stages_test SOURCES dds_stages_test.cpp LIBS vtp::stages vtp::dds_stages)

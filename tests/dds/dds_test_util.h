@@ -23,7 +23,8 @@ namespace vtp::dds::testing {
 inline constexpr std::chrono::milliseconds kDiscoveryTimeout{15000};
 
 /// A DDS domain of this test process's own, so parallel test processes never meet.
-inline int TestDomain() { return 1 + static_cast<int>(::getpid() % 230); }
+/// (A forked child passes its parent's pid to meet it.)
+inline int TestDomain(int pid = ::getpid()) { return 1 + pid % 230; }
 
 inline std::string UniqueTopic(const std::string& name) {
   return "vtp_test/" + std::to_string(::getpid()) + "/" + name;
