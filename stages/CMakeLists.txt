@@ -17,4 +17,5 @@ vtp_add_library(NAME wire SOURCES io/wire_type.cpp io/wire_types.cpp PUBLIC_LIBS
 vtp_add_library(NAME record_stages SOURCES io/record.cpp io/replay.cpp PUBLIC_LIBS vtp::wire vtp::record)
 target_link_libraries(vtp_stages PUBLIC vtp::record_stages)
 vtp_add_library(NAME ros2_out SOURCES io/ros2_mapping.cpp io/ros2_publisher.cpp PUBLIC_LIBS vtp::dds_ros2 vtp::pipeline Eigen3::Eigen)
-vtp_add_library(NAME dds_stages SOURCES io/dds_endpoint.cpp io/dds_publish.cpp io/dds_subscribe.cpp PUBLIC_LIBS vtp::pipeline vtp::dds vtp::ros2_out)
+vtp_add_library(NAME dds_stages SOURCES io/dds_endpoint.cpp io/dds_publish.cpp io/dds_subscribe.cpp PUBLIC_LIBS vtp::pipeline vtp::dds vtp::wire vtp::ros2_out)
+target_link_libraries(vtp_stages PUBLIC vtp::dds_stages)

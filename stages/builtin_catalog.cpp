@@ -1,10 +1,12 @@
 #include "stages/builtin_catalog.h"
 
 #include "stages/io/contact_sink.h"
+#include "stages/io/dds_publish.h"
+#include "stages/io/dds_subscribe.h"
 #include "stages/io/frame_sink.h"
-#include "stages/sim/camera_sim.h"
 #include "stages/io/record.h"
 #include "stages/io/replay.h"
+#include "stages/sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/tactile/contact_features.h"
@@ -12,9 +14,9 @@
 #include "stages/tactile/optical_three_axis.h"
 #include "stages/tactile/shear_slip.h"
 #include "stages/tactile/taxel_calibration.h"
+#include "stages/vision/image_servo.h"
 #include "stages/vision/marker_pose.h"
 #include "stages/vision/marker_pose_sink.h"
-#include "stages/vision/image_servo.h"
 #include "stages/vision/video_source.h"
 
 namespace vtp {
@@ -38,6 +40,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<VideoSource>();
     c.Add<Record>();
     c.Add<Replay>();
+    c.Add<io::DdsPublish>();
+    c.Add<io::DdsSubscribe>();
     return c;
   }();
   return catalog;

@@ -3,8 +3,9 @@
 
 #include "pipeline/cli/command_list.h"
 #include "pipeline/cli/commands.h"
-#include "pipeline/cli/markers_command.h"
+#include "pipeline/cli/dds_commands.h"
 #include "pipeline/cli/log_command.h"
+#include "pipeline/cli/markers_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
   vtp::cli::CommandList commands;
   vtp::cli::RegisterMarkersCommand(app, commands);
   vtp::cli::RegisterLogCommand(app, commands);
+  vtp::cli::RegisterDdsCommands(app, commands);
 
   try {
     app.parse(argc, argv);

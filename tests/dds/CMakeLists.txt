@@ -12,3 +12,4 @@ add_test(NAME DdsNetns.TwoNamespacesOverUdp
 set_tests_properties(DdsNetns.TwoNamespacesOverUdp PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60
                      RUN_SERIAL TRUE)
 vtp_add_test(NAME dds_subscriber_test SOURCES dds_subscriber_test.cpp LIBS vtp::dds vtp::schemas)
+vtp_add_test(NAME dds_stages_test SOURCES dds_stages_test.cpp LIBS vtp::stages vtp::dds_stages)
