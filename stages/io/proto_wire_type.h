@@ -17,12 +17,12 @@
 #include <string_view>
 #include <typeinfo>
 
+#include <google/protobuf/arena.h>
+
 #include "pipeline/check.h"
 #include "pipeline/stage.h"
 #include "stages/io/wire_type.h"
 #include "vtp/header.pb.h"
-
-#include <google/protobuf/arena.h>
 
 namespace vtp::io {
 
@@ -51,7 +51,7 @@ class ProtoWireType final : public WireType {
   const google::protobuf::Descriptor& descriptor() const override { return *Proto::descriptor(); }
 
   std::unique_ptr<InputPortBase> MakeInput(Stage& owner, std::string_view name,
-                                           InputMode mode) const override {
+                                           InputMode mode = InputMode::kQueue) const override {
     return std::make_unique<InputPort<T>>(owner, name, mode);
   }
   std::unique_ptr<OutputPortBase> MakeOutput(Stage& owner, std::string_view name) const override {
