@@ -35,7 +35,7 @@ extern "C" void OnEchoStop(int) { g_echo_stop = 1; }
 struct DdsArgs {
   int domain_id = -1;
   std::string transport = "both";
-  double wait_s = 5.0;
+  double wait_s = 10.0;
 };
 
 struct EchoArgs {
@@ -205,7 +205,7 @@ void RegisterDdsCommands(CLI::App& app, CommandList& commands) {
   commands.emplace_back(echo, [echo_args, echo_dds] { return Echo(*echo_args, *echo_dds); });
 
   auto topics_dds = std::make_shared<DdsArgs>();
-  topics_dds->wait_s = 2.0;
+  topics_dds->wait_s = 4.0;  // covers one periodic announcement (3 s) if a first one is missed
   CLI::App* topics =
       app.add_subcommand("topics", "list the DDS topics, types, writers and readers discovered");
   AddDdsOptions(topics, *topics_dds, "seconds to listen to discovery");

@@ -26,14 +26,15 @@ topic="vtp_install_test/$$/contacts"
 "$scratch/prefix/bin/vtpipe" run "$source_dir/tests/install/publish_contacts.yaml" \
   --duration 60 --set "contacts_out.topic=$topic" > "$scratch/graph.log" 2>&1 &
 graph_pid=$!
-trap 'kill "$graph_pid" 2> /dev/null; rm -rf "$scratch"' EXIT
+trap 'kill "$graph_pid" 2> /dev/null || true; rm -rf "$scratch"' EXIT
 sub_out=$("$scratch/subscriber/contact_subscriber" "$topic" 200 40) || {
   echo "contact_subscriber got too few samples:"; echo "$sub_out"; cat "$scratch/graph.log"; exit 1; }
 kill -INT "$graph_pid"
-wait "$graph_pid"
+wait "$graph_pid" || { echo "vtpipe run exited $?:"; cat "$scratch/graph.log"; exit 1; }
 echo "$sub_out" | tail -n 3
 # 200 samples, each from the graph's contact stage; the sphere presses within the first
 # half second, so some of them hold a contact with a positive force.
-[ "$(grep -c '^contact set seq [0-9]* from left_contacts.contacts: sensor' <<< "$sub_out")" -eq 200 ]
-touching=$(grep -E ', [1-9] contacts, force ' <<< "$sub_out")
-grep -qvE 'force 0\.000 N' <<< "$touching"
+lines=$(grep -c '^contact set seq [0-9]* from left_contacts.contacts: sensor' <<< "$sub_out" || true)
+touching=$(grep -E ', [1-9] contacts, force ' <<< "$sub_out" | grep -vcE 'force 0\.000 N' || true)
+echo "contact_subscriber: $lines samples from left_contacts.contacts, $touching with force"
+[ "$lines" -eq 200 ] && [ "$touching" -gt 0 ]
