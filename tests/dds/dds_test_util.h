@@ -13,8 +13,11 @@
 
 #if defined(__SANITIZE_ADDRESS__)
 // Fast DDS 2.9 deletes its statistics writer through the wrong type (a library bug, seen
-// in ~RTPSWriter); without this every DDS test aborts under VTP_SANITIZE=address.
-extern "C" inline const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+// in ~RTPSWriter); without this every DDS test aborts under VTP_SANITIZE=address. Not
+// inline, so that it is emitted: include this header from one file per test binary.
+extern "C" __attribute__((used)) const char* __asan_default_options() {
+  return "new_delete_type_mismatch=0";
+}
 #endif
 
 namespace vtp::dds::testing {
