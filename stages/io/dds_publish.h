@@ -35,7 +35,7 @@
 namespace vtp::io {
 
 struct DdsPublishParams {
-  std::string topic;
+  std::string topic = "vtp/contacts";
   std::string type = "ContactSet";
   std::string qos = "sensor";
   int depth = 4;
@@ -47,7 +47,7 @@ struct DdsPublishParams {
 
   template <class V>
   void Visit(V& v) {
-    v("topic", topic, "DDS topic, e.g. vtp/left/contacts (rt/ is prefixed for ros2)", kRequired);
+    v("topic", topic, "DDS topic, e.g. vtp/left/contacts (rt/ is prefixed for ros2)");
     v("type", type, "in-process type of the input (ContactSet, Twist, ...)");
     v("qos", qos,
       "QoS profile: sensor (best effort, volatile) or state (reliable, transient local)");

@@ -40,7 +40,7 @@
 namespace vtp::io {
 
 struct DdsSubscribeParams {
-  std::string topic;
+  std::string topic = "vtp/contacts";
   std::string type = "ContactSet";
   std::string qos = "sensor";
   int depth = 16;
@@ -51,7 +51,7 @@ struct DdsSubscribeParams {
 
   template <class V>
   void Visit(V& v) {
-    v("topic", topic, "DDS topic to read, e.g. vtp/left/raw", kRequired);
+    v("topic", topic, "DDS topic to read, e.g. vtp/left/raw");
     v("type", type, "in-process type of the output (the topic's DDS type is vtp::<Message>)");
     v("qos", qos,
       "QoS profile: sensor (best effort, volatile) or state (reliable, transient local)");

@@ -476,7 +476,7 @@ TEST(DdsStagesConfig, SubscribeErrorsNameTheFieldAndTheRule) {
   EXPECT_EQ(field, "qos");
 }
 
-TEST(DdsStagesConfig, CatalogKnowsBothKindsWithTypedPortsAndRequiresATopic) {
+TEST(DdsStagesConfig, CatalogKnowsBothKindsWithTypedPortsAndRejectsAnEmptyTopic) {
   const Catalog& catalog = BuiltinCatalog();
   const KindInfo* publish = catalog.Find("DdsPublish");
   const KindInfo* subscribe = catalog.Find("DdsSubscribe");
@@ -491,7 +491,7 @@ TEST(DdsStagesConfig, CatalogKnowsBothKindsWithTypedPortsAndRequiresATopic) {
   EXPECT_EQ(subscribe->ports[0].name, "out");
 
   std::vector<ParamProblem> problems;
-  EXPECT_EQ(publish->make(YAML::Load("{type: Twist}"), problems), nullptr);
+  EXPECT_EQ(publish->make(YAML::Load("{topic: '', type: Twist}"), problems), nullptr);
   ASSERT_FALSE(problems.empty());
   EXPECT_THAT(problems.front().message, HasSubstr("topic"));
   problems.clear();
