@@ -3,6 +3,19 @@ vtp_add_bench(NAME runtime_bench SOURCES runtime_bench.cpp LIBS vtp::pipeline)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 vtp_add_bench(NAME tactile_bench SOURCES tactile_bench.cpp LIBS vtp::stages ${OpenCV_LIBS})
 
+# SSD tracking beside OpenCV's ECC and, only when found, ViSP (optional: benchmark only;
+# Debian libvisp-dev, `scripts/setup --bench`).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video)
+vtp_add_bench(NAME ssd_bench SOURCES ssd_bench.cpp LIBS vtp::ssd ${OpenCV_LIBS})
+find_package(VISP QUIET)
+if(VISP_FOUND)
+  # ViSP 3.5's headers are not valid C++20: its wrapper is compiled as C++17.
+  target_sources(ssd_bench PRIVATE ssd_bench_visp.cpp)
+  set_source_files_properties(ssd_bench_visp.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+  target_compile_definitions(ssd_bench PRIVATE VTP_HAVE_VISP=1)
+  target_link_libraries(ssd_bench PRIVATE ${VISP_LIBRARIES})
+endif()
+
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
 set(vtp_bench_commands)

@@ -17,6 +17,19 @@ constexpr int kMinLevelSide = 6;  // smallest template side at the coarsest leve
 constexpr int kMinTemplateSide = 8;
 constexpr int kMinFullWarpSide = 12;
 
+// Σ x·y with independent partial sums, which the compiler vectorizes (a plain float
+// reduction it may not reorder).
+float Dot(const float* x, const float* y, int n) {
+  float acc[8] = {};
+  int k = 0;
+  for (; k + 8 <= n; k += 8) {
+    for (int j = 0; j < 8; ++j) acc[j] += x[k + j] * y[k + j];
+  }
+  float sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+  for (; k < n; ++k) sum += x[k] * y[k];
+  return sum;
+}
+
 Eigen::Matrix3d Scale(double s) { return Eigen::Vector3d(s, s, 1).asDiagonal(); }
 
 Eigen::Vector2d Center(const Eigen::Matrix3d& H_c) {
@@ -213,16 +226,14 @@ SsdPatchTracker::LevelOutcome SsdPatchTracker::IterateLevel(int level, Eigen::Ma
       offset = static_cast<float>(mean);
       gain = static_cast<float>(t.stddev / std::sqrt(var));
     }
-    float b[kNp] = {};
-    double sse = 0;
+    // Residuals in place (0 where the sample fell outside), then Σ e² and Σ SD_a · e.
     for (int k = 0; k < n; ++k) {
       const float v = warped[k];
-      if (v < 0) continue;
-      const float e = (v - offset) * gain - values[k];
-      sse += double(e) * e;
-      const float* row = sd + static_cast<std::ptrdiff_t>(k) * kNp;
-      for (int a = 0; a < kNp; ++a) b[a] += row[a] * e;
+      warped[k] = v < 0 ? 0.0f : (v - offset) * gain - values[k];
     }
+    const double sse = Dot(warped, warped, n);
+    float b[kNp];
+    for (int a = 0; a < kNp; ++a) b[a] = Dot(sd + static_cast<std::ptrdiff_t>(a) * n, warped, n);
     out.residual = std::sqrt(sse / valid);
     Eigen::Matrix<double, kNp, 1> bv;
     for (int a = 0; a < kNp; ++a) bv[a] = b[a];

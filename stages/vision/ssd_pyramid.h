@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// The image side of SSD tracking: a Gaussian pyramid of one region of interest (never
-/// the whole frame) in preallocated buffers, and the bilinear sampler that reads a warped
-/// template grid out of one of its levels.
+/// The image side of SSD tracking: a Gaussian pyramid (cv::pyrDown's kernel) of one region of
+/// interest (never the whole frame) in preallocated buffers, and the bilinear sampler that reads a
+/// warped template grid out of one of its levels.
 ///
 /// Pixel convention: level l of a pyramid whose region starts at image pixel o (level 0)
 /// holds at its pixel q the (filtered) image at o + 2^l · q, cv::pyrDown's convention.
 
 #include <array>
+#include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -18,6 +19,12 @@ namespace vtp::ssd {
 /// `buffer` (grown only when too small) holding the conversion of a BGR/BGRA region.
 /// `rect` must lie inside the frame.
 cv::Mat GreyRegion(const cv::Mat& frame, const cv::Rect& rect, cv::Mat& buffer);
+
+/// cv::pyrDown's 5 × 5 Gaussian ([1 4 6 4 1] / 16 each way, reflect-101 border, rounded)
+/// and decimation, into `dst` of ((cols + 1) / 2, (rows + 1) / 2) — single-threaded:
+/// for regions this small, cv::pyrDown's thread-pool dispatch cost more than the filter.
+/// `row` is scratch (grown to cols + 4).
+void PyrDown(const cv::Mat& src, cv::Mat& dst, std::vector<int>& row);
 
 class RoiPyramid {
  public:
@@ -36,6 +43,7 @@ class RoiPyramid {
   std::array<cv::Mat, kMaxLevels> buffers_;
   std::array<cv::Mat, kMaxLevels> views_;
   cv::Mat grey_;
+  std::vector<int> row_;
   cv::Point origin_;
   int levels_ = 0;
 };

@@ -50,7 +50,7 @@ bool BuildTemplateLevel(WarpKind kind, const float* bordered, int width, int hei
       out.values[k] = static_cast<float>(normalize ? *c - out.mean : *c);
       for (int a = 0; a < np; ++a) {
         sd[a] = gx * jx[a] + gy * jy[a];
-        out.steepest_descent[static_cast<std::size_t>(k) * np + a] = static_cast<float>(sd[a]);
+        out.steepest_descent[static_cast<std::size_t>(a) * n + k] = static_cast<float>(sd[a]);
       }
       for (int a = 0; a < np; ++a) {
         for (int b = 0; b < np; ++b) hessian(a, b) += sd[a] * sd[b];

@@ -18,7 +18,7 @@ struct SsdTemplateLevel {
   WarpKind kind = WarpKind::kTranslation;  ///< the warp estimated at this level
   int parameter_count = 0;
   std::vector<float> values;  ///< width × height; the mean removed when normalizing
-  /// width × height rows of parameter_count steepest-descent values, pixel-major.
+  /// parameter_count steepest-descent images of width × height, one after the other.
   std::vector<float> steepest_descent;
   /// The inverse Hessian (the leading parameter_count block is used).
   Eigen::Matrix<double, 8, 8> hessian_inverse = Eigen::Matrix<double, 8, 8>::Zero();

@@ -94,7 +94,8 @@ TEST(SsdConvergence, OnePyramidLevelHasASmallerBasin) {
       const double angle = d * M_PI / 4;
       tracker.SetWarp(TranslationMatrix(box.x + 8 * std::cos(angle), box.y + 8 * std::sin(angle)));
       const SsdPatchResult& r = tracker.Track(photo);
-      ok += r.converged && (r.center_px - Eigen::Vector2d(box.x + 15.5, box.y + 15.5)).norm() < 0.25;
+      ok +=
+          r.converged && (r.center_px - Eigen::Vector2d(box.x + 15.5, box.y + 15.5)).norm() < 0.25;
     }
   }
   EXPECT_LT(ok, 0.95 * 48);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "stages/vision/ssd_patch_tracker.h"
+#include "stages/vision/ssd_pyramid.h"
 #include "stages/vision/ssd_warp.h"
 #include "tests/vision/ssd_test_images.h"
 
@@ -142,6 +143,26 @@ TEST(PhotoWarp, BadBoxesAreClearErrors) {
     ADD_FAILURE() << "a flat patch was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("too little texture"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vtp::ssd
+
+namespace vtp::ssd {
+namespace {
+
+TEST(SsdPyramid, PyrDownMatchesOpenCv) {
+  const cv::Mat photo = testing::LoadPhoto();
+  std::vector<int> row;
+  for (const cv::Rect& r : {cv::Rect(0, 0, 640, 480), cv::Rect(101, 57, 87, 93),
+                            cv::Rect(5, 5, 3, 2), cv::Rect(300, 200, 1, 1)}) {
+    const cv::Mat src = photo(r);
+    cv::Mat expected;
+    cv::pyrDown(src, expected);
+    cv::Mat got(expected.size(), CV_8UC1);
+    PyrDown(src, got, row);
+    EXPECT_EQ(cv::norm(got, expected, cv::NORM_INF), 0) << r;
   }
 }
 
