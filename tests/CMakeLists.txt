@@ -1,6 +1,5 @@
 add_subdirectory(pipeline)
 add_subdirectory(stages)
-add_subdirectory(vision)
 add_subdirectory(schemas)
 add_subdirectory(dds)
 
@@ -12,3 +11,4 @@ if(NOT VTP_SANITIZE)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_find_package PROPERTIES LABELS install TIMEOUT 300)
 endif()
+add_subdirectory(vision)
