@@ -3,6 +3,7 @@
 
 #include "pipeline/cli/command_list.h"
 #include "pipeline/cli/commands.h"
+#include "pipeline/cli/track_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
 
   // Subcommands in files of their own (command_list.h), one line each.
   vtp::cli::CommandList commands;
+  vtp::cli::RegisterTrackCommand(app, commands);
 
   try {
     app.parse(argc, argv);

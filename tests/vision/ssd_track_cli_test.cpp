@@ -1,0 +1,144 @@
+// `vtpipe track` as a user runs it: image files of a known motion in, one JSON line per
+// image and patch out; clear errors and exit code 2 for bad --init and bad images.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "stages/vision/ssd_warp.h"
+#include "tests/testing/temp_path.h"
+#include "tests/vision/ssd_test_images.h"
+
+#ifndef VTPIPE_BINARY
+#error "VTPIPE_BINARY must name the vtpipe executable"
+#endif
+
+namespace vtp {
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result RunVtpipe(const std::string& args) {
+  Result r;
+  const std::string command = std::string(VTPIPE_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    lines.push_back(text.substr(start, end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return lines;
+}
+
+class TrackCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const cv::Mat photo = ssd::testing::LoadPhoto();
+    ASSERT_FALSE(photo.empty());
+    // Five frames: the photograph moved by (1.5 k, −0.75 k) px and rotated by 0.01 k rad
+    // about (400, 300).
+    for (int k = 0; k < 5; ++k) {
+      const Eigen::Matrix3d A =
+          ssd::testing::AffineAbout(400, 300, 0.01 * k, 1, 0, 1.5 * k, -0.75 * k);
+      motions_.push_back(A);
+      const std::string path = testing::TempPath("frame" + std::to_string(k) + ".png");
+      ASSERT_TRUE(cv::imwrite(path, ssd::testing::WarpImage(photo, A)));
+      paths_.push_back(path);
+      list_ += " " + path;
+    }
+  }
+  void TearDown() override {
+    for (const std::string& p : paths_) std::remove(p.c_str());
+  }
+  std::vector<Eigen::Matrix3d> motions_;
+  std::vector<std::string> paths_;
+  std::string list_;
+};
+
+TEST_F(TrackCli, JsonLinesPerImageAndPatchFollowTheMotion) {
+  const Result r =
+      RunVtpipe("track" + list_ + " --init 'a:368,314,32,32;436,256,32,32' --warp affine --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> lines = Lines(r.output);
+  ASSERT_EQ(lines.size(), 10u) << r.output;
+  const std::regex line_re(
+      R"re(\{"frame":(\d+),"image":"[^"]+","patch":"([a-z_0-9]+)","warp":"affine",)re"
+      R"re("parameters":\[[^\]]+\],"center_px":\[([-0-9.]+),([-0-9.]+)\],"residual":[0-9.]+,)re"
+      R"re("converged":(true|false),"reacquired":(true|false),"iterations":\d+\})re");
+  const Eigen::Vector2d start[2] = {{383.5, 329.5}, {451.5, 271.5}};
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(lines[i], m, line_re)) << lines[i];
+    const int frame = std::stoi(m[1]);
+    const int patch = static_cast<int>(i % 2);
+    EXPECT_EQ(frame, static_cast<int>(i / 2));
+    EXPECT_EQ(m[2].str(), patch == 0 ? "a" : "patch_1");
+    EXPECT_EQ(m[5].str(), "true") << lines[i];
+    const Eigen::Vector2d centre(std::stod(m[3]), std::stod(m[4]));
+    const Eigen::Vector2d truth =
+        ssd::ApplyWarp(motions_[static_cast<std::size_t>(frame)], start[patch]);
+    EXPECT_LT((centre - truth).norm(), 0.15) << lines[i];
+  }
+}
+
+TEST_F(TrackCli, TextOutputNamesEachPatch) {
+  const Result r = RunVtpipe("track" + list_ + " --init 'tip:368,314,32,32' --warp translation");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> lines = Lines(r.output);
+  ASSERT_EQ(lines.size(), 5u) << r.output;
+  EXPECT_NE(lines[4].find(" tip center "), std::string::npos) << lines[4];
+  EXPECT_NE(lines[4].find("converged yes"), std::string::npos) << lines[4];
+}
+
+TEST_F(TrackCli, BadInputIsAClearErrorWithExitCode2) {
+  Result r = RunVtpipe("track" + list_ + " --init '368,314,32'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--init: entry 1 '368,314,32'"), std::string::npos) << r.output;
+
+  r = RunVtpipe("track" + list_ + " --init 'edge:630,10,32,32'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("patch 'edge'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("not inside"), std::string::npos) << r.output;
+
+  r = RunVtpipe("track " + paths_[0] + " /nonexistent/frame.png --init '368,314,32,32'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no such file '/nonexistent/frame.png' (image 2)"), std::string::npos)
+      << r.output;
+
+  const std::string junk = testing::TempPath("junk.png");
+  FILE* f = std::fopen(junk.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs("not an image", f);
+  std::fclose(f);
+  r = RunVtpipe("track " + paths_[0] + " " + junk + " --init '368,314,32,32'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("cannot decode the image"), std::string::npos) << r.output;
+  std::remove(junk.c_str());
+
+  r = RunVtpipe("track" + list_ + " --init '368,314,32,32' --warp projective");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--warp projective"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace vtp
