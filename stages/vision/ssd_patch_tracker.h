@@ -42,7 +42,7 @@ struct SsdOptions {
   WarpKind warp = WarpKind::kAffine;
   int pyramid_levels = 3;   ///< used down to a coarsest template side of 6 px
   int max_iterations = 30;  ///< per pyramid level
-  double epsilon_px = 0.01;
+  double epsilon_px = 0.03;
   double reacquire_residual = 25;  ///< RMS grey levels (0..255)
   int search_radius_px = 32;       ///< 0: no re-acquisition
   int margin_px = 16;              ///< added around the predicted box for the pyramid

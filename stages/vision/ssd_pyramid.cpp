@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include <opencv2/imgproc.hpp>
 
@@ -106,6 +111,38 @@ inline float Bilinear(const std::uint8_t* data, std::size_t step, float px, floa
   return top + fy * (bottom - top);
 }
 
+#ifdef __SSE2__
+// Four bilinear samples at (px, py) (inside the image), SSE2. Offsets are formed in float,
+// exact below 2^24 (regions are far smaller), since SSE2 has no 32-bit multiply.
+inline __m128 Bilinear4(const std::uint8_t* data, std::size_t step, __m128 px, __m128 py) {
+  const __m128i ix = _mm_cvttps_epi32(px);
+  const __m128i iy = _mm_cvttps_epi32(py);
+  const __m128 fx = _mm_sub_ps(px, _mm_cvtepi32_ps(ix));
+  const __m128 fy = _mm_sub_ps(py, _mm_cvtepi32_ps(iy));
+  const __m128 offset_f = _mm_add_ps(
+      _mm_mul_ps(_mm_cvtepi32_ps(iy), _mm_set1_ps(static_cast<float>(step))), _mm_cvtepi32_ps(ix));
+  alignas(16) std::int32_t o[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(o), _mm_cvtps_epi32(offset_f));
+  // Each pixel's two horizontal neighbours as one 16-bit load, for the row and the next.
+  const auto pair = [&](std::size_t at) {
+    std::uint16_t v;
+    std::memcpy(&v, data + at, sizeof v);
+    return static_cast<int>(v);
+  };
+  const __m128i top = _mm_setr_epi32(pair(o[0]), pair(o[1]), pair(o[2]), pair(o[3]));
+  const __m128i bottom =
+      _mm_setr_epi32(pair(o[0] + step), pair(o[1] + step), pair(o[2] + step), pair(o[3] + step));
+  const __m128i low = _mm_set1_epi32(0xff);
+  const __m128 p00 = _mm_cvtepi32_ps(_mm_and_si128(top, low));
+  const __m128 p01 = _mm_cvtepi32_ps(_mm_srli_epi32(top, 8));
+  const __m128 p10 = _mm_cvtepi32_ps(_mm_and_si128(bottom, low));
+  const __m128 p11 = _mm_cvtepi32_ps(_mm_srli_epi32(bottom, 8));
+  const __m128 t = _mm_add_ps(p00, _mm_mul_ps(fx, _mm_sub_ps(p01, p00)));
+  const __m128 b = _mm_add_ps(p10, _mm_mul_ps(fx, _mm_sub_ps(p11, p10)));
+  return _mm_add_ps(t, _mm_mul_ps(fy, _mm_sub_ps(b, t)));
+}
+#endif
+
 }  // namespace
 
 int SampleWarpedGrid(const cv::Mat& img, const Eigen::Matrix3d& G, bool projective, int w, int h,
@@ -126,7 +163,17 @@ int SampleWarpedGrid(const cv::Mat& img, const Eigen::Matrix3d& G, bool projecti
       const float duy = static_cast<float>(G(1, 0));
       float* row_out = out + static_cast<std::ptrdiff_t>(j) * w;
       if (!projective) {
-        for (int i = 0; i < w; ++i) {
+        int i = 0;
+#ifdef __SSE2__
+        const __m128 lane = _mm_setr_ps(0, 1, 2, 3);
+        for (; i + 4 <= w; i += 4) {
+          const __m128 fi = _mm_add_ps(_mm_set1_ps(static_cast<float>(i)), lane);
+          const __m128 px = _mm_add_ps(_mm_set1_ps(ux), _mm_mul_ps(fi, _mm_set1_ps(dux)));
+          const __m128 py = _mm_add_ps(_mm_set1_ps(uy), _mm_mul_ps(fi, _mm_set1_ps(duy)));
+          _mm_storeu_ps(row_out + i, Bilinear4(data, step, px, py));
+        }
+#endif
+        for (; i < w; ++i) {
           const float fi = static_cast<float>(i);
           row_out[i] = Bilinear(data, step, ux + fi * dux, uy + fi * duy);
         }

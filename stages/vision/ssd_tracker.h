@@ -39,7 +39,7 @@ struct SsdTrackerParams {
   std::string warp = "affine";
   int pyramid_levels = 3;
   int max_iterations = 30;
-  double epsilon_px = 0.01;
+  double epsilon_px = 0.03;
   double reacquire_residual = 25;
   int search_radius_px = 32;
   int margin_px = 16;

@@ -168,3 +168,49 @@ TEST(SsdPyramid, PyrDownMatchesOpenCv) {
 
 }  // namespace
 }  // namespace vtp::ssd
+
+namespace vtp::ssd {
+namespace {
+
+// The sampler's fast paths (affine: SSE2, four pixels at a time; homography) and its
+// checked path agree with plain double-precision bilinear interpolation.
+TEST(SsdPyramid, WarpedGridSamplesAreBilinear) {
+  const cv::Mat photo = testing::LoadPhoto();
+  const auto reference = [&](double x, double y) {
+    const int ix = static_cast<int>(std::floor(x));
+    const int iy = static_cast<int>(std::floor(y));
+    if (ix < 0 || iy < 0 || ix >= photo.cols - 1 || iy >= photo.rows - 1) return -1.0;
+    const double fx = x - ix;
+    const double fy = y - iy;
+    const auto p = [&](int r, int c) { return double(photo.at<std::uint8_t>(r, c)); };
+    return (1 - fy) * ((1 - fx) * p(iy, ix) + fx * p(iy, ix + 1)) +
+           fy * ((1 - fx) * p(iy + 1, ix) + fx * p(iy + 1, ix + 1));
+  };
+  Eigen::Matrix3d affine;
+  affine << 0.98, -0.21, 320.3, 0.19, 1.03, 240.7, 0, 0, 1;
+  Eigen::Matrix3d projective = affine;
+  projective(2, 0) = 3e-4;
+  projective(2, 1) = -2e-4;
+  Eigen::Matrix3d off_edge = affine;
+  off_edge(0, 2) = 5.2;  // partly outside: the checked path
+  for (const auto& [G, proj] :
+       {std::pair{affine, false}, std::pair{projective, true}, std::pair{off_edge, false}}) {
+    const int w = 37;
+    const int h = 23;
+    std::vector<float> out(w * h);
+    const int outside = SampleWarpedGrid(photo, G, proj, w, h, out.data());
+    int expected_outside = 0;
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) {
+        const Eigen::Vector3d u = G * Eigen::Vector3d(i - 18.0, j - 11.0, 1);
+        const double want = reference(u.x() / u.z(), u.y() / u.z());
+        expected_outside += want < 0;
+        EXPECT_NEAR(out[j * w + i], want, 0.02) << i << "," << j;
+      }
+    }
+    EXPECT_EQ(outside, expected_outside);
+  }
+}
+
+}  // namespace
+}  // namespace vtp::ssd
