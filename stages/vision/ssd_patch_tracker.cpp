@@ -378,7 +378,9 @@ const SsdPatchResult& SsdPatchTracker::Track(const cv::Mat& frame) {
 
 void SsdPatchTracker::Publish(const Attempt& a, bool reacquired, bool accepted) {
   if (accepted) {
-    velocity_px_ = Center(a.H_c) - Center(H_c_);
+    // A re-acquisition's jump is not a velocity to keep predicting with.
+    velocity_px_ =
+        reacquired ? Eigen::Vector2d::Zero() : Eigen::Vector2d(Center(a.H_c) - Center(H_c_));
     H_c_ = a.H_c;
   } else {
     velocity_px_.setZero();

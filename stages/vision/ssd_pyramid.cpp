@@ -166,7 +166,9 @@ int SampleWarpedGrid(const cv::Mat& img, const Eigen::Matrix3d& G, bool projecti
         int i = 0;
 #ifdef __SSE2__
         const __m128 lane = _mm_setr_ps(0, 1, 2, 3);
-        for (; i + 4 <= w; i += 4) {
+        // Offsets in float are exact only below 2^24.
+        const bool exact = static_cast<double>(img.rows) * static_cast<double>(step) < 16777216.0;
+        for (; exact && i + 4 <= w; i += 4) {
           const __m128 fi = _mm_add_ps(_mm_set1_ps(static_cast<float>(i)), lane);
           const __m128 px = _mm_add_ps(_mm_set1_ps(ux), _mm_mul_ps(fi, _mm_set1_ps(dux)));
           const __m128 py = _mm_add_ps(_mm_set1_ps(uy), _mm_mul_ps(fi, _mm_set1_ps(duy)));
