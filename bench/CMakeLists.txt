@@ -6,6 +6,19 @@ find_library(VTP_APRILTAG_BENCH apriltag REQUIRED)
 vtp_add_bench(NAME vision_bench SOURCES vision_bench.cpp LIBS vtp::stages ${VTP_APRILTAG_BENCH})
 vtp_add_bench(NAME dds_bench SOURCES dds_bench.cpp LIBS vtp::dds vtp::schemas)
 
+# SSD tracking beside OpenCV's ECC and, only when found, ViSP (optional: benchmark only;
+# Debian libvisp-dev, `scripts/setup --bench`).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video)
+vtp_add_bench(NAME ssd_bench SOURCES ssd_bench.cpp LIBS vtp::ssd ${OpenCV_LIBS})
+find_package(VISP QUIET)
+if(VISP_FOUND)
+  # ViSP 3.5's headers are not valid C++20: its wrapper is compiled as C++17.
+  target_sources(ssd_bench PRIVATE ssd_bench_visp.cpp)
+  set_source_files_properties(ssd_bench_visp.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+  target_compile_definitions(ssd_bench PRIVATE VTP_HAVE_VISP=1)
+  target_link_libraries(ssd_bench PRIVATE ${VISP_LIBRARIES})
+endif()
+
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
 set(vtp_bench_commands)

@@ -17,6 +17,7 @@
 #include "stages/vision/image_servo.h"
 #include "stages/vision/marker_pose.h"
 #include "stages/vision/marker_pose_sink.h"
+#include "stages/vision/ssd_tracker.h"
 #include "stages/vision/video_source.h"
 
 namespace vtp {
@@ -42,6 +43,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<Replay>();
     c.Add<io::DdsPublish>();
     c.Add<io::DdsSubscribe>();
+    c.Add<SsdTracker>();
     return c;
   }();
   return catalog;

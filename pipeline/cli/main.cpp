@@ -6,6 +6,7 @@
 #include "pipeline/cli/dds_commands.h"
 #include "pipeline/cli/log_command.h"
 #include "pipeline/cli/markers_command.h"
+#include "pipeline/cli/track_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -83,6 +84,7 @@ int main(int argc, char** argv) {
   vtp::cli::RegisterMarkersCommand(app, commands);
   vtp::cli::RegisterLogCommand(app, commands);
   vtp::cli::RegisterDdsCommands(app, commands);
+  vtp::cli::RegisterTrackCommand(app, commands);
 
   try {
     app.parse(argc, argv);
