@@ -5,19 +5,25 @@ vtp_add_bench(NAME tactile_bench SOURCES tactile_bench.cpp LIBS vtp::stages ${Op
 find_library(VTP_APRILTAG_BENCH apriltag REQUIRED)
 vtp_add_bench(NAME vision_bench SOURCES vision_bench.cpp LIBS vtp::stages ${VTP_APRILTAG_BENCH})
 vtp_add_bench(NAME dds_bench SOURCES dds_bench.cpp LIBS vtp::dds vtp::schemas)
+vtp_add_bench(NAME record_bench SOURCES record_bench.cpp LIBS vtp::stages)
 
 # SSD tracking beside OpenCV's ECC and, only when found, ViSP (optional: benchmark only;
 # Debian libvisp-dev, `scripts/setup --bench`).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video)
 vtp_add_bench(NAME ssd_bench SOURCES ssd_bench.cpp LIBS vtp::ssd ${OpenCV_LIBS})
-find_package(VISP QUIET)
-if(VISP_FOUND)
-  # ViSP 3.5's headers are not valid C++20: its wrapper is compiled as C++17.
-  target_sources(ssd_bench PRIVATE ssd_bench_visp.cpp)
-  set_source_files_properties(ssd_bench_visp.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
-  target_compile_definitions(ssd_bench PRIVATE VTP_HAVE_VISP=1)
-  target_link_libraries(ssd_bench PRIVATE ${VISP_LIBRARIES})
-endif()
+# In a function: VISPConfig.cmake sets C++17 and OpenMP flags, which must not leak into
+# the other targets of this directory.
+function(vtp_add_visp_to_ssd_bench)
+  find_package(VISP QUIET)
+  if(VISP_FOUND)
+    # ViSP 3.5's headers are not valid C++20: its wrapper is compiled as C++17.
+    target_sources(ssd_bench PRIVATE ssd_bench_visp.cpp)
+    set_source_files_properties(ssd_bench_visp.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+    target_compile_definitions(ssd_bench PRIVATE VTP_HAVE_VISP=1)
+    target_link_libraries(ssd_bench PRIVATE ${VISP_LIBRARIES})
+  endif()
+endfunction()
+vtp_add_visp_to_ssd_bench()
 
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
@@ -27,4 +33,3 @@ foreach(b IN LISTS vtp_benchmarks)
 endforeach()
 add_custom_target(run_benchmarks ${vtp_bench_commands} DEPENDS ${vtp_benchmarks}
                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL)
-vtp_add_bench(NAME record_bench SOURCES record_bench.cpp LIBS vtp::stages)

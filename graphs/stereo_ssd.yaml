@@ -11,12 +11,9 @@
 # the plant would be told: up and away from the cameras, its vertical part following the
 # swing. `servo.status` carries |e|, the depth and σ_min of J each frame.
 #
-# PENDING: written against the SsdTracker interface announced for issue 4 (kind
-# SsdTracker, in `frames` CameraFrame, out `patches` TrackedPatches, initial boxes as
-# "name x y w h; ..."); move to graphs/ and adjust the tracker's parameter names once the
-# ssd branch's stage lands. Boxes are 20 px squares about each patch's first-frame centre
-# (left: object_end 391.5 239.5, finger_left 364.2 303.3, finger_right 428.0 303.3; right:
-# 392.0 239.5, 357.1 302.9, 421.3 304.2).
+# Boxes are 20 px squares about each patch's first-frame centre (left: object_end
+# 391.5 239.5, finger_left 364.2 303.3, finger_right 428.0 303.3; right: 392.0 239.5,
+# 357.1 302.9, 421.3 304.2).
 name: stereo_ssd
 clock: simulated
 groups:
@@ -57,14 +54,14 @@ stages:
     params:
       warp: affine
       pyramid_levels: 3
-      patches: "object_end 382 230 20 20; finger_left 354 293 20 20; finger_right 418 293 20 20"
+      patches: "object_end:382,230,20,20; finger_left:354,293,20,20; finger_right:418,293,20,20"
   track_right:
     kind: SsdTracker
     group: vision
     params:
       warp: affine
       pyramid_levels: 3
-      patches: "object_end 382 230 20 20; finger_left 347 293 20 20; finger_right 411 294 20 20"
+      patches: "object_end:382,230,20,20; finger_left:347,293,20,20; finger_right:411,294,20,20"
   servo:
     kind: ImageServo
     group: vision
