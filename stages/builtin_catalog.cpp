@@ -1,5 +1,6 @@
 #include "stages/builtin_catalog.h"
 
+#include "stages/fusion/grasp_supervisor.h"
 #include "stages/io/contact_sink.h"
 #include "stages/io/dds_publish.h"
 #include "stages/io/dds_subscribe.h"
@@ -42,6 +43,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<Replay>();
     c.Add<io::DdsPublish>();
     c.Add<io::DdsSubscribe>();
+    c.Add<GraspSupervisor>();
     return c;
   }();
   return catalog;
