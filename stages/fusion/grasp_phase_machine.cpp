@@ -391,9 +391,17 @@ void GraspPhaseMachine::Command(GripperCommand& command) const {
           std::clamp(-p_.roll_gain_per_s * phi, -p_.max_roll_rad_s, p_.max_roll_rad_s);
       break;
     }
-    case FusionPhase::kTwoFingerContact:
+    case FusionPhase::kTwoFingerContact: {
       TwoFingerLaw(f1, f2, command);
+      // A finger not yet touching closes at least at the guarded-move speed: K_i·F_c
+      // alone would take seconds to cross the gap.
+      std::array<double, 2> c = command.finger_closing_m_s;
+      for (std::size_t i = 0; i < 2; ++i) {
+        if (!fingers_[i].in_contact) c[i] = std::max(c[i], Clamp(p_.approach_speed_m_s));
+      }
+      Compose(c[0], c[1], command);
       break;
+    }
     case FusionPhase::kGraspForce:
     case FusionPhase::kMaintain:
     case FusionPhase::kManipulate:

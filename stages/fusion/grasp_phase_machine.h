@@ -15,7 +15,8 @@
 ///    ContactSet::phi_rad of the finger in contact), until |φ| < phi_threshold_rad.
 ///  - two-finger contact: c_i = K_i (F_c − F_i) per finger (see grasp_types.h for the
 ///    v_tool / v_gripper composition and signs), F_c = two_finger_force_n, a light contact
-///    force, until both fingers are in contact with |F_i − F_c| ≤ force_tolerance·F_c.
+///    force (a finger not yet touching closes at least at approach_speed_m_s), until
+///    both fingers are in contact with |F_i − F_c| ≤ force_tolerance·F_c.
 ///    Balancing at F_c first is what lets the grasp-force law, which moves both fingers
 ///    alike, end with each finger (not just the average) near F_des.
 ///  - grasp force: v_tool = 0, closing K (F_des − F_avg) until |F_avg − F_des| ≤
