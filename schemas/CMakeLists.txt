@@ -6,6 +6,9 @@ set(vtp_protos ${CMAKE_CURRENT_SOURCE_DIR}/vtp/header.proto
 # In-process type <-> protobuf conversions (compiled with the project's warnings).
 set(vtp_schema_converters convert_checks.cpp tactile_convert.cpp vision_convert.cpp
   fusion_convert.cpp stats_convert.cpp)
+# The grasp supervisor's GripperCommand and PhaseEvent.
+list(APPEND vtp_protos ${CMAKE_CURRENT_SOURCE_DIR}/vtp/grasp.proto)
+list(APPEND vtp_schema_converters grasp_convert.cpp)
 add_library(vtp_schemas ${vtp_protos} ${vtp_schema_converters})
 add_library(vtp::schemas ALIAS vtp_schemas)
 set_target_properties(vtp_schemas PROPERTIES EXPORT_NAME schemas)
@@ -18,6 +21,7 @@ target_link_libraries(vtp_schemas PUBLIC protobuf::libprotobuf vtp::pipeline Eig
                       PRIVATE $<BUILD_INTERFACE:vtp_build_flags>)
 install(FILES header_convert.h convert_checks.h tactile_convert.h vision_convert.h
         fusion_convert.h stats_convert.h DESTINATION include/vtpipe/schemas)
+install(FILES grasp_convert.h DESTINATION include/vtpipe/schemas)
 set_property(GLOBAL APPEND PROPERTY VTP_EXPORTED_TARGETS vtp_schemas)
 install(DIRECTORY ${PROJECT_BINARY_DIR}/schemas/vtp DESTINATION include/vtpipe/schemas
         FILES_MATCHING PATTERN "*.pb.h")

@@ -2,6 +2,7 @@
 // Adding a type: write its ToProto/FromProto in schemas/, then add one line below.
 
 #include "schemas/fusion_convert.h"
+#include "schemas/grasp_convert.h"
 #include "schemas/tactile_convert.h"
 #include "schemas/vision_convert.h"
 #include "stages/io/proto_wire_type.h"
@@ -18,9 +19,12 @@ const std::vector<const WireType*>& AllWireTypes() {
   static const ProtoWireType<Twist, v1::Twist> twist;
   static const ProtoWireType<FusionState, v1::FusionState> fusion_state;
   static const ProtoWireType<PointCloud, v1::PointCloud> point_cloud;
-  static const std::vector<const WireType*> all = {&tactile_frame, &contact_set,  &contact_truth,
-                                                   &tactile_event, &marker_pose,  &tracked_patches,
-                                                   &twist,         &fusion_state, &point_cloud};
+  static const ProtoWireType<GripperCommand, v1::GripperCommand> gripper_command;
+  static const ProtoWireType<PhaseEvent, v1::PhaseEvent> phase_event;
+  static const std::vector<const WireType*> all = {
+      &tactile_frame, &contact_set,     &contact_truth, &tactile_event,
+      &marker_pose,   &tracked_patches, &twist,         &fusion_state,
+      &point_cloud,   &gripper_command, &phase_event};
   return all;
 }
 

@@ -137,6 +137,11 @@ inline std::string ExplicitSampleText(std::string_view type_name) {
       {"PointCloud",
        "frame: 'object' points_m: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6] primitive: PRIMITIVE_PLANE "
        "primitive_parameters: [0, 0, 1, 0.05, 0, 0, 0] surface_rms_error_m: 0.001"},
+      {"GripperCommand",
+       "phase: FUSION_PHASE_MAINTAIN v_tool_m_s: -0.001 v_gripper_m_s: 0.002 "
+       "finger_closing_m_s: [0.001, -0.003] roll_rad_s: 0.1 repush_finger: 1 "
+       "repush_m_s { x: 0.0005 z: 0.002 } flags: 12 finger_force_n: [1.0, 0.9] "
+       "desired_force_n: 1.1"},
       {"FusionState",
        "phase: 1 phase_entered_ns: 5 p_tact_diagonal: [1, 1, 0, 0, 0, 1] "
        "p_vis_diagonal: [0, 0, 1, 1, 1, 0] tactile_priority: true visual_error_norm: 2.5"},

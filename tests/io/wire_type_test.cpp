@@ -274,9 +274,10 @@ TEST(WireType, ValidBytesBeyondTheInProcessLimitsAreRejected) {
 }
 
 TEST(WireType, LookupByEveryName) {
-  const std::vector<std::string> names = {"TactileFrame", "ContactSet",  "ContactTruth",
-                                          "TactileEvent", "MarkerPose",  "TrackedPatches",
-                                          "Twist",        "FusionState", "PointCloud"};
+  const std::vector<std::string> names = {"TactileFrame",   "ContactSet",  "ContactTruth",
+                                          "TactileEvent",   "MarkerPose",  "TrackedPatches",
+                                          "Twist",          "FusionState", "PointCloud",
+                                          "GripperCommand", "PhaseEvent"};
   ASSERT_EQ(AllWireTypes().size(), names.size());
   for (std::size_t i = 0; i < names.size(); ++i) {
     const WireType* type = FindWireType(names[i]);
