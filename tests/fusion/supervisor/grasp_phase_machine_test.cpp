@@ -472,6 +472,60 @@ TEST(GraspPhaseMachineOptical, SoftObjectsGetAGentlerRepush) {
   EXPECT_NEAR(d.command.repush_m_s.norm(), p.repush_speed_m_s * p.soft_repush_scale, 1e-12);
 }
 
+/// The optical paper's cup, in one dimension: a soft cup (200 N/m) held by friction
+/// (μ = 0.8) between the two springs of SpringPlant; water is poured in at 2 s, 3.5 s
+/// and 5 s (60, 80 and 20 mL). The cup slips while its weight exceeds μ(F1 + F2); the
+/// slip is reported as ShearSlip would (SlipStarted/SlipEnded on both arrays).
+TEST(GraspPhaseMachineOptical, ClosedLoopCupSlipsAreStoppedByRepushWithoutCrushing) {
+  GraspSupervisorParams p = Optical();
+  p.repush_speed_m_s = 0.01;
+  Driver d(p);
+  SpringPlant plant;
+  plant.k_n_m = 200;
+  const double mu = 0.8;
+  const double dt_s = kStepNs * 1e-9;
+  bool slipping = false;
+  int episodes = 0;
+  double slip_started_s = 0;
+  double longest_slip_s = 0;
+  double peak_n = 0;
+  double weight_n = 0;
+  for (int k = 0; k < 250 * 7; ++k) {
+    const double t_s = k * dt_s;
+    weight_n = 0.04 + (t_s >= 2 ? 0.59 : 0) + (t_s >= 3.5 ? 0.78 : 0) + (t_s >= 5 ? 0.2 : 0);
+    const bool held = d.machine.phase() == FusionPhase::kMaintain;
+    const bool slip_now = held && weight_n > mu * (plant.F1() + plant.F2());
+    if (slip_now != slipping) {
+      const auto kind =
+          slip_now ? TactileEvent::Kind::kSlipStarted : TactileEvent::Kind::kSlipEnded;
+      const std::uint32_t flags = kFlagTouch | (slip_now ? std::uint32_t{kFlagSlip} : 0u);
+      d.machine.OnTactileEvent(0, Event(kind, flags));
+      d.machine.OnTactileEvent(1, Event(kind, flags));
+      if (slip_now) {
+        ++episodes;
+        slip_started_s = t_s;
+      } else {
+        longest_slip_s = std::max(longest_slip_s, t_s - slip_started_s);
+      }
+      slipping = slip_now;
+    }
+    d.Contacts(plant.F1(), plant.F2());
+    d.Step();
+    plant.Apply(d.command, dt_s);
+    peak_n = std::max({peak_n, plant.F1(), plant.F2()});
+  }
+  EXPECT_EQ(d.machine.stiffness(), StiffnessClass::kSoft);
+  EXPECT_EQ(episodes, 2);  // the 80 mL and the 20 mL pours; 60 mL is held by F_L
+  EXPECT_FALSE(slipping);  // never dropped
+  // The soft cup's re-push (10 mm/s × 0.5 into 200 N/m: 1 N/s of grip) closes the 80 mL
+  // pour's deficit, 1.41 N / μ − 1.08 N = 0.68 N, in about 0.68 s.
+  EXPECT_LT(longest_slip_s, 0.8);
+  EXPECT_LT(peak_n, p.over_force_n);  // never crushed
+  EXPECT_GE(mu * (plant.F1() + plant.F2()), weight_n);
+  std::printf("optical cup: %d slips, longest %.3f s, peak %.3f N, final F1 %.3f N F2 %.3f N\n",
+              episodes, longest_slip_s, peak_n, plant.F1(), plant.F2());
+}
+
 TEST(GraspSupervisorParams, ErrorsNameTheField) {
   const auto field_of = [](GraspSupervisorParams p) -> std::string {
     try {
