@@ -26,6 +26,24 @@ constexpr std::array<double, 6> kMaintainVis{1, 1, 0, 0, 0, 0};
 constexpr std::array<double, 6> kGuardedTact{0, 0, 1, 0, 0, 0};
 constexpr std::array<double, 6> kGuardedVis{1, 1, 0, 1, 1, 1};
 
+/// "timeout in <phase>" without building a string at run time.
+std::string_view TimeoutReason(FusionPhase phase) {
+  switch (phase) {
+    case FusionPhase::kApproach:
+      return "timeout in approach";
+    case FusionPhase::kMakeContact:
+      return "timeout in make_contact";
+    case FusionPhase::kReorient:
+      return "timeout in reorient";
+    case FusionPhase::kTwoFingerContact:
+      return "timeout in two_finger_contact";
+    case FusionPhase::kGraspForce:
+      return "timeout in grasp_force";
+    default:
+      return "timeout";
+  }
+}
+
 std::int64_t SecondsToNs(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 }  // namespace
@@ -298,8 +316,7 @@ std::optional<PhaseEvent> GraspPhaseMachine::Transition(std::int64_t t_ns) {
       phase_ == FusionPhase::kGraspForce;
   if (p_.phase_timeout_s > 0 && elapsed_ns > SecondsToNs(p_.phase_timeout_s)) {
     if (before_hold) {
-      const std::string reason = "timeout in " + std::string(FusionPhaseName(phase_));
-      return Enter(FusionPhase::kRelease, reason, t_ns);
+      return Enter(FusionPhase::kRelease, TimeoutReason(phase_), t_ns);
     }
     if (phase_ == FusionPhase::kRelease)
       return Enter(FusionPhase::kDone, "timeout in release", t_ns);
@@ -432,8 +449,7 @@ std::optional<PhaseEvent> GraspPhaseMachine::OpticalTransition(std::int64_t t_ns
       fingers_[0].force_n >= p_.touch_force_n && fingers_[1].force_n >= p_.touch_force_n;
   if (p_.phase_timeout_s > 0 && elapsed_ns > SecondsToNs(p_.phase_timeout_s)) {
     if (phase_ == FusionPhase::kMakeContact || phase_ == FusionPhase::kTwoFingerContact) {
-      const std::string reason = "timeout in " + std::string(FusionPhaseName(phase_));
-      return Enter(FusionPhase::kRelease, reason, t_ns);
+      return Enter(FusionPhase::kRelease, TimeoutReason(phase_), t_ns);
     }
     if (phase_ == FusionPhase::kRelease)
       return Enter(FusionPhase::kDone, "timeout in release", t_ns);

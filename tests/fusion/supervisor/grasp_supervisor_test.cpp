@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -103,6 +104,29 @@ TEST(GraspSupervisorStage, WalksThePhasesFromServoAndContactMessages) {
   EXPECT_EQ(r.states.size(), 66u);
   EXPECT_EQ(r.commands.back().phase, FusionPhase::kDone);
   EXPECT_EQ(r.stage.metrics().bad_inputs.Get(), 0u);
+}
+
+TEST(GraspSupervisorStage, ClosedLoopThroughItsPortsReachesTheDesiredForce) {
+  // Two 1-D spring fingertips (500 N/m) against a mounted object, stepped with the
+  // stage's own gripper output; the approach direction is +a in this plant.
+  GraspSupervisorStageParams p;
+  p.desired_force_n = 1.5;
+  Rig r(p);
+  double s1 = -0.008, s2 = 0.009;
+  const double o1 = -0.005, o2 = 0.005, k = 500;
+  const auto f1 = [&] { return k * std::max(0.0, s1 - o1); };
+  const auto f2 = [&] { return k * std::max(0.0, o2 - s2); };
+  for (int i = 0; i < 250 * 8; ++i) {
+    r.Step(f1(), f2());
+    const GripperCommand& c = r.commands.back();
+    const double tool = c.v_tool_m_s + c.approach_speed_m_s;
+    s1 += (tool - c.v_gripper_m_s) * kStepNs * 1e-9;
+    s2 += (tool + c.v_gripper_m_s) * kStepNs * 1e-9;
+  }
+  EXPECT_EQ(r.states.back().phase, FusionPhase::kMaintain);
+  EXPECT_NEAR(f1(), p.desired_force_n, 0.05 * p.desired_force_n);
+  EXPECT_NEAR(f2(), p.desired_force_n, 0.05 * p.desired_force_n);
+  EXPECT_EQ(r.phases.size(), 5u);  // make contact … maintain, once each
 }
 
 TEST(GraspSupervisorStage, EventsAloneDriveAStepAndMapToFingersBySensorId) {
