@@ -19,6 +19,7 @@ TEST(GraspSupervisorStage, CatalogConstructsItAndParamErrorsNameTheField) {
   EXPECT_EQ(kind->ports.size(), 8u);
   std::vector<ParamProblem> problems;
   EXPECT_NE(kind->make(YAML::Node(), problems), nullptr);
+  EXPECT_NE(kind->make(YAML::Node(YAML::NodeType::Map), problems), nullptr);
   EXPECT_TRUE(problems.empty());
   const auto field_of = [&](const char* yaml) {
     problems.clear();
