@@ -20,3 +20,4 @@ vtp_add_library(NAME ros2_out SOURCES io/ros2_mapping.cpp io/ros2_publisher.cpp 
 vtp_add_library(NAME dds_stages SOURCES io/dds_endpoint.cpp io/dds_publish.cpp io/dds_subscribe.cpp PUBLIC_LIBS vtp::pipeline vtp::dds vtp::wire vtp::ros2_out)
 target_link_libraries(vtp_stages PUBLIC vtp::dds_stages)
 target_link_libraries(vtp_stages PUBLIC vtp::ssd)
+include(${CMAKE_CURRENT_LIST_DIR}/fusion/supervisor.cmake)

@@ -1,5 +1,6 @@
 #include "stages/builtin_catalog.h"
 
+#include "stages/fusion/grasp_supervisor.h"
 #include "stages/io/contact_sink.h"
 #include "stages/io/dds_publish.h"
 #include "stages/io/dds_subscribe.h"
@@ -44,6 +45,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<io::DdsPublish>();
     c.Add<io::DdsSubscribe>();
     c.Add<SsdTracker>();
+    c.Add<GraspSupervisor>();
     return c;
   }();
   return catalog;
