@@ -8,6 +8,7 @@
 #include "stages/io/replay.h"
 #include "stages/sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
+#include "stages/sim/plant_sim.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/optical_forces_sink.h"
@@ -34,6 +35,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalSim>();
     c.Add<OpticalForcesSink>();
     c.Add<CameraSim>();
+    c.Add<PlantSim>();
     c.Add<MarkerPoseStage>();
     c.Add<MarkerPoseSink>();
     c.Add<ImageServo>();

@@ -124,6 +124,48 @@ void TactileSimModel::Render(double t_s, TactileFrame& frame, ContactTruth& trut
     c.shear_y_n = primary.shear_y_n * share;
   }
 
+  FinishFrame(t_s, frame);
+}
+
+void TactileSimModel::RenderContacts(double t_s, std::span<const IndenterContact> contacts,
+                                     TactileFrame& frame, ContactTruth& truth) {
+  const int n = geometry_.rows * geometry_.cols;
+  std::fill(force_n_.begin(), force_n_.begin() + n, 0.0);
+  truth.count = 0;
+  const std::size_t used = std::min<std::size_t>(contacts.size(), ContactTruth::kMaxContacts);
+  for (std::size_t k = 0; k < used; ++k) {
+    const IndenterContact& in = contacts[k];
+    if (in.shape == IndenterShape::kNone || !(in.force_n > 0)) continue;
+    PressurePatch patch = PatchFor(in.shape, in.force_n, in.orientation_rad);
+    if (in.shape == IndenterShape::kLine && in.line_length_m > 0) {
+      patch = MakeLinePatch(in.force_n, patch.half_width_m, in.line_length_m, in.orientation_rad);
+    }
+    AddTaxelForces(patch, in.x_m, in.y_m, geometry_, force_n_);
+    const PatchMoments on = IntegrateOnSensor(patch, in.x_m, in.y_m, geometry_);
+    if (!(on.force_n > 1e-12 * in.force_n)) continue;  // wholly off the sensor
+    ContactTruth::Contact& c = truth.contacts[static_cast<std::size_t>(truth.count++)];
+    c.x_m = in.x_m + on.first_moment_x_n_m / on.force_n;
+    c.y_m = in.y_m + on.first_moment_y_n_m / on.force_n;
+    if (geometry_.circumference_m > 0) {  // arc length in [−pitch/2, C − pitch/2)
+      const double half = 0.5 * geometry_.pitch_m, turn = geometry_.circumference_m;
+      c.x_m = c.x_m + half - turn * std::floor((c.x_m + half) / turn) - half;
+    }
+    c.force_n = on.force_n;
+    c.orientation_rad = in.shape == IndenterShape::kLine ? FoldAxis(in.orientation_rad) : 0;
+    c.area_m2 = on.area_m2;
+    c.slipping = in.slipping;
+    c.id = static_cast<std::int32_t>(k);
+    c.velocity_x_m_s = in.velocity_x_m_s;
+    c.velocity_y_m_s = in.velocity_y_m_s;
+    const double share = on.force_n / in.force_n;
+    c.shear_x_n = in.shear_x_n * share;
+    c.shear_y_n = in.shear_y_n * share;
+  }
+  FinishFrame(t_s, frame);
+}
+
+void TactileSimModel::FinishFrame(double t_s, TactileFrame& frame) {
+  const int n = geometry_.rows * geometry_.cols;
   const double inv_area = 1 / (geometry_.pitch_m * geometry_.pitch_m);
   for (int i = 0; i < n; ++i) {
     pressure_pa_[static_cast<std::size_t>(i)] = force_n_[static_cast<std::size_t>(i)] * inv_area;

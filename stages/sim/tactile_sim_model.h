@@ -25,6 +25,24 @@
 
 namespace vtp {
 
+/// One contact given by the caller rather than by the motion script (RenderContacts):
+/// a closed-loop plant places its contacts from its own geometry. Positions are on the
+/// sensor surface (x along columns, arc length on a cylinder; y along rows), metres from
+/// the centre of taxel (0, 0).
+struct IndenterContact {
+  IndenterShape shape = IndenterShape::kLine;
+  double x_m = 0;
+  double y_m = 0;
+  double force_n = 0;          ///< normal force of the whole contact
+  double orientation_rad = 0;  ///< line: axis from +x
+  double line_length_m = 0;    ///< line: contact length; 0 takes the parameter line_length_m
+  double velocity_x_m_s = 0;
+  double velocity_y_m_s = 0;
+  double shear_x_n = 0;  ///< tangential load the contact applies
+  double shear_y_n = 0;
+  bool slipping = false;
+};
+
 class TactileSimModel {
  public:
   /// Validates `p` (throws ConfigError) and draws the sensor's calibration from its seed.
@@ -32,6 +50,13 @@ class TactileSimModel {
 
   /// Fills `frame` (raw counts) and `truth` for time `t_s` since the start.
   void Render(double t_s, TactileFrame& frame, ContactTruth& truth);
+
+  /// Fills `frame` and `truth` at time `t_s` from the given contacts instead of the
+  /// scripted motion (at most ContactTruth::kMaxContacts are used; the rest are
+  /// ignored). Contact size follows the same Hertz laws as Render; the non-idealities
+  /// are the same. Allocates nothing.
+  void RenderContacts(double t_s, std::span<const IndenterContact> contacts, TactileFrame& frame,
+                      ContactTruth& truth);
 
   /// The calibration the frames are made with (see tactile_nonidealities.h).
   const TactileSimCalibration& TrueCalibration() const { return calibration_; }
@@ -53,6 +78,8 @@ class TactileSimModel {
 
  private:
   PressurePatch PatchFor(IndenterShape shape, double force_n, double orientation_rad) const;
+  /// Turns force_n_ into the raw frame (shared by Render and RenderContacts).
+  void FinishFrame(double t_s, TactileFrame& frame);
 
   TactileSimParams p_;
   TactileLayout layout_ = TactileLayout::kFlat;

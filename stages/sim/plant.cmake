@@ -1,0 +1,6 @@
+# vtp::plant_sim: the closed-loop plant (PlantModel, PlantSim) over the tactile simulator.
+vtp_add_library(NAME plant_sim
+                SOURCES ${CMAKE_CURRENT_LIST_DIR}/plant_params.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/plant_model.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/plant_sim.cpp
+                PUBLIC_LIBS vtp::sim vtp::pipeline vtp::tactile Eigen3::Eigen)

@@ -1,0 +1,78 @@
+#include "stages/sim/plant_params.h"
+
+#include <cmath>
+#include <string>
+
+#include "pipeline/config_error.h"
+#include "stages/tactile/tactile_frame.h"
+
+namespace vtp {
+
+bool ParsePlantObject(std::string_view name, PlantObjectShape& out) {
+  if (name == "cylinder") {
+    out = PlantObjectShape::kCylinder;
+  } else if (name == "tube") {
+    out = PlantObjectShape::kTube;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool ParseFingertip(std::string_view name, FingertipShape& out) {
+  if (name == "flat") {
+    out = FingertipShape::kFlat;
+  } else if (name == "cylinder") {
+    out = FingertipShape::kCylinder;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void PlantParams::Validate() const {
+  const std::string positive = "must be a finite number > 0";
+  const std::string non_negative = "must be a finite number >= 0";
+  auto pos = [&](double x) { return std::isfinite(x) && x > 0; };
+  auto nonneg = [&](double x) { return std::isfinite(x) && x >= 0; };
+  Require(pos(control_rate_hz), "control_rate_hz", control_rate_hz, positive);
+  Require(tactile_every >= 1, "tactile_every", tactile_every, "must be >= 1");
+  PlantObjectShape shape{};
+  Require(ParsePlantObject(object, shape), "object", object,
+          "must be one of: " + std::string(kPlantObjectNames));
+  Require(pos(object_radius_m), "object_radius_m", object_radius_m, positive);
+  Require(pos(object_height_m), "object_height_m", object_height_m, positive);
+  Require(pos(tube_wall_m) && tube_wall_m <= object_radius_m, "tube_wall_m", tube_wall_m,
+          "must be > 0 and at most object_radius_m");
+  Require(pos(object_density_kg_m3), "object_density_kg_m3", object_density_kg_m3, positive);
+  Require(nonneg(added_mass_kg), "added_mass_kg", added_mass_kg, non_negative);
+  for (const auto& [name, value] : {std::pair{"mount_x_m", mount_x_m},
+                                    {"mount_y_m", mount_y_m},
+                                    {"tool_x_m", tool_x_m},
+                                    {"tool_y_m", tool_y_m},
+                                    {"tool_z_m", tool_z_m},
+                                    {"tool_roll_rad", tool_roll_rad},
+                                    {"tool_pitch_rad", tool_pitch_rad},
+                                    {"tool_yaw_rad", tool_yaw_rad}}) {
+    Require(std::isfinite(value), name, value, "must be finite");
+  }
+  Require(pos(max_opening_m), "max_opening_m", max_opening_m, positive);
+  Require(nonneg(opening_m) && opening_m <= max_opening_m, "opening_m", opening_m,
+          "must be in [0, max_opening_m]");
+  FingertipShape tip{};
+  Require(ParseFingertip(fingertip, tip), "fingertip", fingertip,
+          "must be one of: " + std::string(kFingertipNames));
+  Require(nonneg(fingertip_radius_m), "fingertip_radius_m", fingertip_radius_m, non_negative);
+  Require(pos(contact_stiffness_n_m), "contact_stiffness_n_m", contact_stiffness_n_m, positive);
+  Require(pos(tangential_stiffness_n_m), "tangential_stiffness_n_m", tangential_stiffness_n_m,
+          positive);
+  Require(nonneg(friction_coefficient), "friction_coefficient", friction_coefficient, non_negative);
+  Require(nonneg(gravity_m_s2), "gravity_m_s2", gravity_m_s2, non_negative);
+  Require(rows >= 1 && cols >= 1 && rows * cols <= kMaxTaxels, "rows", rows,
+          "rows × cols must be in [1, " + std::to_string(kMaxTaxels) + "]");
+  Require(pos(pitch_m), "pitch_m", pitch_m, positive);
+  Require(pos(line_half_width_m), "line_half_width_m", line_half_width_m, positive);
+  Require(pos(reference_force_n), "reference_force_n", reference_force_n, positive);
+}
+
+}  // namespace vtp

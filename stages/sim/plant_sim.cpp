@@ -1,0 +1,111 @@
+#include "stages/sim/plant_sim.h"
+
+#include <cmath>
+
+namespace vtp {
+namespace {
+
+bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+}  // namespace
+
+TactileSimParams PlantTactileParams(const PlantParams& p, int finger) {
+  p.Validate();
+  TactileSimParams t;
+  t.rows = p.rows;
+  t.cols = p.cols;
+  t.pitch_m = p.pitch_m;
+  t.layout = p.fingertip == "cylinder" ? "cylinder" : "flat";
+  t.radius_m = p.fingertip == "cylinder" ? p.fingertip_radius_m : 0;
+  t.rate_hz = p.control_rate_hz / p.tactile_every;
+  t.seed = p.seed + finger;
+  t.sensor_id = finger;
+  t.indenter = "line";
+  t.motion = "none";
+  t.peak_force_n = p.reference_force_n;
+  t.line_half_width_m = p.line_half_width_m;
+  t.line_length_m = p.rows * p.pitch_m;
+  t.ideal = p.ideal;
+  return t;
+}
+
+PlantSim::PlantSim(const Params& p)
+    : model_(p),
+      tactile_{TactileSimModel(PlantTactileParams(p, PlantModel::kLeft)),
+               TactileSimModel(PlantTactileParams(p, PlantModel::kRight))},
+      period_ns_(static_cast<std::int64_t>(std::llround(1e9 / p.control_rate_hz))) {}
+
+void PlantSim::RenderTactile(int finger, double t_s) {
+  const PlantContactTruth& c = model_.truth().contacts[finger];
+  IndenterContact contact;
+  int count = 0;
+  if (c.in_contact) {
+    contact.shape = IndenterShape::kLine;
+    contact.x_m = c.x_m;
+    contact.y_m = c.y_m;
+    contact.force_n = c.normal_force_n;
+    contact.orientation_rad = c.orientation_rad;
+    contact.line_length_m = std::max(c.line_length_m, 1e-6);
+    const Eigen::Vector2d v = model_.SensorVelocityMS(finger);
+    const Eigen::Vector2d shear = model_.SensorShearN(finger);
+    contact.velocity_x_m_s = v.x();
+    contact.velocity_y_m_s = v.y();
+    contact.shear_x_n = shear.x();
+    contact.shear_y_n = shear.y();
+    contact.slipping = c.slipping;
+    count = 1;
+  }
+  tactile_[finger].RenderContacts(t_s, std::span<const IndenterContact>(&contact, count),
+                                  frames_[finger], contact_truth_[finger]);
+}
+
+void PlantSim::Process() {
+  const std::int64_t now = NowNs();
+  if (steps_ >= 0) {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+    if (const Message<Twist>* m = twist.Latest()) {
+      if (Finite(m->payload.linear_m_s) && Finite(m->payload.angular_rad_s)) {
+        v = m->payload.linear_m_s;
+        w = m->payload.angular_rad_s;
+      } else {
+        CountBadInput();
+      }
+    }
+    double v_gripper_m_s = 0;
+    if (const Message<PlantCommand>* m = gripper.Latest()) {
+      if (std::isfinite(m->payload.v_gripper_m_s)) {
+        v_gripper_m_s = m->payload.v_gripper_m_s;
+      } else {
+        CountBadInput();
+      }
+    }
+    model_.Step(v, w, v_gripper_m_s);
+  }
+  ++steps_;
+  const double t_s = model_.truth().time_s;
+  truth_ = model_.truth();
+  const bool render = steps_ % model_.params().tactile_every == 0;
+  for (int f = 0; f < 2; ++f) {
+    if (render) RenderTactile(f, t_s);
+    double area_m2 = 0;
+    for (int k = 0; k < contact_truth_[f].count; ++k)
+      area_m2 += contact_truth_[f].contacts[k].area_m2;
+    truth_.contacts[f].area_m2 = truth_.contacts[f].in_contact ? area_m2 : 0;
+  }
+  if (render) {
+    tactile_left.Emit(frames_[PlantModel::kLeft], now);
+    tactile_right.Emit(frames_[PlantModel::kRight], now);
+    contact_truth_left.Emit(contact_truth_[PlantModel::kLeft], now);
+    contact_truth_right.Emit(contact_truth_[PlantModel::kRight], now);
+  }
+  truth.Emit(truth_, now);
+  for (int f = 0; f < 2; ++f) {
+    SensorPose pose;
+    pose.frame.assign(f == PlantModel::kLeft ? "sensor_left" : "sensor_right");
+    pose.base.assign("world");
+    pose.X_WS = Pose3::FromIsometry(model_.X_WS(f));
+    (f == PlantModel::kLeft ? sensor_pose_left : sensor_pose_right).Emit(pose, now);
+  }
+}
+
+}  // namespace vtp

@@ -1,0 +1,156 @@
+// The PlantSim stage through the harness: commands in, tactile frames, contact truth,
+// plant truth and sensor poses out; the rendered frames agree with the plant's contact
+// geometry, exactly in the tactile model's truth and through ContactFeatures' real
+// segmentation and centroid.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "stages/sim/plant_sim.h"
+#include "stages/tactile/contact_features.h"
+#include "tests/testing/stage_harness.h"
+
+namespace vtp {
+namespace {
+
+constexpr std::int64_t kPeriodNs = 4'000'000;  // 250 Hz
+
+PlantParams IdealParams() {
+  PlantParams p;
+  p.ideal = true;
+  return p;
+}
+
+struct PlantRun {
+  explicit PlantRun(const PlantParams& p) : sim(p), h(sim) {
+    h.Watch<TactileFrame>("tactile_left");
+    h.Watch<TactileFrame>("tactile_right");
+    h.Watch<ContactTruth>("contact_truth_left");
+    h.Watch<ContactTruth>("contact_truth_right");
+    h.Watch<PlantTruth>("truth");
+    h.Watch<SensorPose>("sensor_pose_left");
+    h.Watch<SensorPose>("sensor_pose_right");
+  }
+  void Steps(int n) {
+    for (int i = 0; i < n; ++i) {
+      h.SetTimeNs(t_ns);
+      h.Process();
+      t_ns += kPeriodNs;
+    }
+  }
+  PlantSim sim;
+  testing::StageHarness h;
+  std::int64_t t_ns = 0;
+};
+
+TEST(PlantSim, PublishesEveryOutputEachStepFromTheInitialState) {
+  PlantRun r(IdealParams());
+  r.Steps(3);
+  const auto truth = r.h.Drain<PlantTruth>("truth");
+  ASSERT_EQ(truth.size(), 3u);
+  EXPECT_EQ(truth[0].payload.time_s, 0.0);
+  EXPECT_NEAR(truth[2].payload.time_s, 0.008, 1e-15);
+  EXPECT_EQ(truth[2].origin_ns, 2 * kPeriodNs);
+  EXPECT_EQ(r.h.Drain<TactileFrame>("tactile_left").size(), 3u);
+  EXPECT_EQ(r.h.Drain<TactileFrame>("tactile_right").size(), 3u);
+  const auto pose = r.h.Drain<SensorPose>("sensor_pose_left");
+  ASSERT_EQ(pose.size(), 3u);
+  EXPECT_EQ(pose[0].payload.frame.view(), "sensor_left");
+  EXPECT_LT((pose[0].payload.X_WS.translation_m - Eigen::Vector3d(0, 0.03, 0.05)).norm(), 1e-15);
+  const auto frame = r.h.Drain<TactileFrame>("tactile_left");
+  EXPECT_TRUE(frame.empty());  // drained above
+}
+
+TEST(PlantSim, FollowsTheLatestTwistAndGripperCommand) {
+  PlantRun r(IdealParams());
+  r.Steps(1);
+  Twist twist;
+  twist.linear_m_s = Eigen::Vector3d(0.02, 0, 0);
+  r.h.Feed("twist", twist);
+  PlantCommand close;
+  close.v_gripper_m_s = -0.01;
+  r.h.Feed("gripper", close);
+  r.Steps(100);  // 0.4 s
+  const auto truth = r.h.Drain<PlantTruth>("truth");
+  EXPECT_NEAR(truth.back().payload.X_WT.translation_m.x(), 0.02 * 0.4, 1e-12);
+  EXPECT_NEAR(truth.back().payload.opening_m, 0.06 - 0.01 * 0.4, 1e-12);
+}
+
+TEST(PlantSim, NonFiniteTwistIsCountedAndIgnored) {
+  PlantRun r(IdealParams());
+  Twist bad;
+  bad.linear_m_s = Eigen::Vector3d(NAN, 0, 0);
+  r.h.Feed("twist", bad);
+  r.Steps(3);
+  EXPECT_EQ(r.sim.metrics().bad_inputs.Get(), 2u);  // read on each step after the first
+  const auto truth = r.h.Drain<PlantTruth>("truth");
+  EXPECT_TRUE(truth.back().payload.X_WT.translation_m.allFinite());
+}
+
+TEST(PlantSim, TactileFramesRenderThePlantsContact) {
+  PlantParams p = IdealParams();
+  p.tool_x_m = 0.007;           // the line sits off the array's centre, between columns
+  p.tool_z_m = 0.08;            // and the pad overhangs the object's top: the clip shows in y
+  p.line_half_width_m = 0.006;  // wider than the 5 mm pitch, so the centroid interpolates
+  PlantRun r(p);
+  PlantCommand close;
+  close.v_gripper_m_s = -0.01;
+  r.h.Feed("gripper", close);
+  r.Steps(601);  // 2.4 s: 2 mm penetration, 2 N per finger
+  const PlantTruth plant = r.h.Drain<PlantTruth>("truth").back().payload;
+  const auto frames = r.h.Drain<TactileFrame>("tactile_left");
+  const auto truths = r.h.Drain<ContactTruth>("contact_truth_left");
+  const PlantContactTruth& c = plant.contacts[0];
+  ASSERT_TRUE(c.in_contact);
+  EXPECT_NEAR(c.normal_force_n, 2.0, 1e-9);
+  EXPECT_NEAR(c.x_m, 0.0375 - 0.007, 1e-12);
+  // The pad spans z ∈ [40, 120] mm, the object [0, 100] mm: the line is the 60 mm
+  // overlap, centred 10 mm below the tool (left sensor: y_S = z_T).
+  EXPECT_NEAR(c.line_length_m, 0.06, 1e-12);
+  EXPECT_NEAR(c.y_m, 0.0375 - 0.01, 1e-12);
+
+  // The tactile model's exact truth is the plant's contact.
+  const ContactTruth& tt = truths.back().payload;
+  ASSERT_EQ(tt.count, 1);
+  EXPECT_NEAR(tt.contacts[0].force_n, c.normal_force_n, 1e-6 * c.normal_force_n);
+  EXPECT_NEAR(tt.contacts[0].x_m, c.x_m, 1e-9);
+  EXPECT_NEAR(tt.contacts[0].y_m, c.y_m, 1e-9);
+  EXPECT_GT(plant.contacts[0].area_m2, 0);
+
+  // Through the real segmentation: calibrated pressure from the raw counts of the ideal
+  // array (baseline 100 counts, 4000 counts/N on a 5 mm taxel = 10 Pa per count).
+  const TactileFrame& raw = frames.back().payload;
+  TactileFrame pressure = raw;
+  pressure.unit = TactileUnit::kPressurePa;
+  for (int i = 0; i < raw.size(); ++i) {
+    pressure.values[static_cast<std::size_t>(i)] =
+        (raw.values[static_cast<std::size_t>(i)] - 100) * 10;
+  }
+  ContactFeaturesParams fp;
+  fp.threshold_pa = 150;
+  fp.noise_frames = 0;
+  ContactFeatureExtractor extractor(fp, kMaxTaxels);
+  ContactSet set;
+  ContactEventBuffer events;
+  ASSERT_EQ(extractor.Update(TaxelGrid::Of(pressure), 0, set, events),
+            ContactFeatureExtractor::Result::kOk);
+  ASSERT_EQ(set.count, 1);
+  EXPECT_NEAR(set.contacts[0].force_n, c.normal_force_n, 0.03 * c.normal_force_n);
+  EXPECT_NEAR(set.contacts[0].x_m, c.x_m, 0.3e-3);
+  EXPECT_NEAR(set.contacts[0].y_m, c.y_m, 0.3e-3);
+  EXPECT_NEAR(std::abs(set.contacts[0].orientation_rad), M_PI / 2, 0.05);
+}
+
+TEST(PlantSim, TactileEveryRendersEveryNthStep) {
+  PlantParams p = IdealParams();
+  p.tactile_every = 5;
+  PlantRun r(p);
+  r.Steps(10);
+  EXPECT_EQ(r.h.Drain<TactileFrame>("tactile_left").size(), 2u);
+  EXPECT_EQ(r.h.Drain<PlantTruth>("truth").size(), 10u);
+}
+
+}  // namespace
+}  // namespace vtp
