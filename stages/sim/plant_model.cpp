@@ -14,16 +14,22 @@ PlantParams Validated(const PlantParams& p) {
   return p;
 }
 
-double MassKg(const PlantParams& p) {
+/// Mass at time `t_s`: the object's, the fixed added mass and the schedule's steps so far.
+double MassKg(const PlantParams& p, double t_s) {
   PlantObjectShape shape{};
   VTP_CHECK(ParsePlantObject(p.object, shape));
+  double added_kg = p.added_mass_kg;
+  for (std::size_t i = 0; i + 1 < p.added_mass_schedule.size(); i += 2) {
+    if (t_s >= p.added_mass_schedule[i]) added_kg += p.added_mass_schedule[i + 1];
+  }
+  if (shape == PlantObjectShape::kCup) return p.cup_mass_kg + added_kg;
   const double r = p.object_radius_m;
   double area_m2 = M_PI * r * r;
   if (shape == PlantObjectShape::kTube) {
     const double inner = r - p.tube_wall_m;
     area_m2 -= M_PI * inner * inner;
   }
-  return p.object_density_kg_m3 * area_m2 * p.object_height_m + p.added_mass_kg;
+  return p.object_density_kg_m3 * area_m2 * p.object_height_m + added_kg;
 }
 
 /// Axis angle folded into (−π/2, π/2].
@@ -70,10 +76,17 @@ double LowestZ(const Eigen::Isometry3d& X_WO, double radius_m, double height_m) 
 PlantModel::PlantModel(const PlantParams& p)
     : p_(Validated(p)),
       dt_s_(1 / p_.control_rate_hz),
-      mass_kg_(MassKg(p_)),
+      mass_kg_(MassKg(p_, 0)),
       p_WT_(p_.tool_x_m, p_.tool_y_m, p_.tool_z_m),
       opening_m_(p_.opening_m) {
   VTP_CHECK(ParseFingertip(p_.fingertip, fingertip_));
+  VTP_CHECK(ParsePlantObject(p_.object, object_));
+  normal_stiffness_n_m_ = p_.contact_stiffness_n_m;
+  if (object_ == PlantObjectShape::kCup) {  // pad and wall in series
+    normal_stiffness_n_m_ = p_.contact_stiffness_n_m * p_.cup_wall_stiffness_n_m /
+                            (p_.contact_stiffness_n_m + p_.cup_wall_stiffness_n_m);
+  }
+  rest_mass_kg_ = mass_kg_;
   if (fingertip_ == FingertipShape::kCylinder) {
     fingertip_radius_m_ =
         p_.fingertip_radius_m > 0 ? p_.fingertip_radius_m : p_.cols * p_.pitch_m / (2 * M_PI);
@@ -111,6 +124,7 @@ Eigen::Isometry3d PlantModel::X_WS(int finger) const {
 void PlantModel::Step(const Eigen::Vector3d& v_WT_W_m_s, const Eigen::Vector3d& w_WT_W_rad_s,
                       double v_gripper_m_s) {
   time_s_ += dt_s_;
+  mass_kg_ = MassKg(p_, time_s_);
   p_WT_ += v_WT_W_m_s * dt_s_;
   const double angle_rad = w_WT_W_rad_s.norm() * dt_s_;
   if (angle_rad > 0) {
@@ -192,7 +206,11 @@ void PlantModel::UpdateContact(int finger) {
   }
   c.in_contact = true;
   c.penetration_m = penetration_m;
-  c.normal_force_n = p_.contact_stiffness_n_m * penetration_m;
+  c.normal_force_n = normal_stiffness_n_m_ * penetration_m;
+  if (object_ == PlantObjectShape::kCup) {
+    c.wall_deflection_m = c.normal_force_n / p_.cup_wall_stiffness_n_m;
+    crushed_ = crushed_ || c.wall_deflection_m > p_.cup_crush_deflection_m;
+  }
   c.position_W = X_WS_now * point_S;
   c.normal_W = X_WS_now.linear() * normal_S;
   tangent_x_W_[finger] = X_WS_now.linear() * tx_S;
@@ -281,7 +299,7 @@ void PlantModel::UpdateFriction(double tool_v_z_m_s) {
 void PlantModel::UpdateWrench() {
   const Eigen::Vector3d p_WM(p_.mount_x_m, p_.mount_y_m, 0);
   const Eigen::Vector3d com_rest_W(p_.mount_x_m, p_.mount_y_m, 0.5 * p_.object_height_m);
-  const double rest_mass_kg = MassKg(p_);
+  const double rest_mass_kg = rest_mass_kg_;
   const Eigen::Vector3d g_W(0, 0, -p_.gravity_m_s2);
   // Wrench of the object on the mount, about M.
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero(), torque_n_m = Eigen::Vector3d::Zero();
@@ -306,6 +324,7 @@ void PlantModel::Publish() {
   truth_.opening_m = opening_m_;
   truth_.object_state = state_;
   truth_.object_mass_kg = mass_kg_;
+  truth_.crushed = crushed_;
   truth_.contacts = contacts_;
   truth_.ft_force_n = ft_force_n_;
   truth_.ft_torque_n_m = ft_torque_n_m_;

@@ -28,6 +28,11 @@
 /// μ·(F_left + F_right) ≥ m·g; it is then held rigidly by the tool, each finger carrying
 /// the weight in proportion to its normal force. If the cone cannot carry it, the object
 /// slides down in the grasp (kinetic friction μ·ΣF_n) until it sticks again or lands.
+///
+/// A cup is the cylinder's geometry with a compliant wall: its stiffness is in series
+/// with the pad's, so F = k_c·k_w/(k_c + k_w)·penetration and the wall gives F/k_w; a
+/// deflection beyond cup_crush_deflection_m latches `crushed`. Its mass is the empty
+/// cup's plus added_mass_kg plus the added_mass_schedule's steps (water poured in).
 
 #include <array>
 
@@ -66,6 +71,7 @@ class PlantModel {
   Eigen::Vector2d SensorVelocityMS(int finger) const { return sensor_velocity_m_s_[finger]; }
 
   double dt_s() const { return dt_s_; }
+  /// The object's mass now (with the scheduled added mass).
   double mass_kg() const { return mass_kg_; }
   /// Cylindrical fingertip radius (0 resolved), or 0 for a flat pad.
   double fingertip_radius_m() const { return fingertip_radius_m_; }
@@ -87,7 +93,11 @@ class PlantModel {
   double CapacityN() const;
 
   PlantParams p_;
+  PlantObjectShape object_ = PlantObjectShape::kCylinder;
   FingertipShape fingertip_ = FingertipShape::kFlat;
+  double normal_stiffness_n_m_;
+  double rest_mass_kg_;  ///< the mass the F/T sensor was tared with
+  bool crushed_ = false;
   double dt_s_;
   double mass_kg_;
   double fingertip_radius_m_ = 0;

@@ -13,6 +13,8 @@ bool ParsePlantObject(std::string_view name, PlantObjectShape& out) {
     out = PlantObjectShape::kCylinder;
   } else if (name == "tube") {
     out = PlantObjectShape::kTube;
+  } else if (name == "cup") {
+    out = PlantObjectShape::kCup;
   } else {
     return false;
   }
@@ -46,6 +48,20 @@ void PlantParams::Validate() const {
           "must be > 0 and at most object_radius_m");
   Require(pos(object_density_kg_m3), "object_density_kg_m3", object_density_kg_m3, positive);
   Require(nonneg(added_mass_kg), "added_mass_kg", added_mass_kg, non_negative);
+  Require(added_mass_schedule.size() % 2 == 0, "added_mass_schedule", added_mass_schedule.size(),
+          "must hold pairs time_s, kg (an even count of numbers)");
+  for (std::size_t i = 0; i + 1 < added_mass_schedule.size(); i += 2) {
+    const std::string at = "added_mass_schedule[" + std::to_string(i) + "]";
+    Require(nonneg(added_mass_schedule[i]) &&
+                (i == 0 || added_mass_schedule[i] >= added_mass_schedule[i - 2]),
+            at, added_mass_schedule[i], "times must be >= 0 and non-decreasing");
+    Require(nonneg(added_mass_schedule[i + 1]),
+            "added_mass_schedule[" + std::to_string(i + 1) + "]", added_mass_schedule[i + 1],
+            non_negative);
+  }
+  Require(pos(cup_mass_kg), "cup_mass_kg", cup_mass_kg, positive);
+  Require(pos(cup_wall_stiffness_n_m), "cup_wall_stiffness_n_m", cup_wall_stiffness_n_m, positive);
+  Require(pos(cup_crush_deflection_m), "cup_crush_deflection_m", cup_crush_deflection_m, positive);
   for (const auto& [name, value] : {std::pair{"mount_x_m", mount_x_m},
                                     {"mount_y_m", mount_y_m},
                                     {"tool_x_m", tool_x_m},

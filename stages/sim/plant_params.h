@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace vtp {
 
@@ -13,6 +14,7 @@ namespace vtp {
 enum class PlantObjectShape : std::uint8_t {
   kCylinder,  ///< solid cylinder
   kTube,      ///< thin-walled tube: the cylinder's geometry, a shell's mass
+  kCup,       ///< paper cup: a compliant wall in series with the pad, a light shell
 };
 
 /// The fingertip carrying each tactile array.
@@ -21,7 +23,7 @@ enum class FingertipShape : std::uint8_t {
   kCylinder,  ///< cylindrical fingertip, axis along the array's rows (the grasping paper)
 };
 
-inline constexpr std::string_view kPlantObjectNames = "cylinder, tube";
+inline constexpr std::string_view kPlantObjectNames = "cylinder, tube, cup";
 inline constexpr std::string_view kFingertipNames = "flat, cylinder";
 bool ParsePlantObject(std::string_view name, PlantObjectShape& out);
 bool ParseFingertip(std::string_view name, FingertipShape& out);
@@ -37,6 +39,10 @@ struct PlantParams {
   double tube_wall_m = 0.001;
   double object_density_kg_m3 = 700;
   double added_mass_kg = 0;
+  std::vector<double> added_mass_schedule;
+  double cup_mass_kg = 0.004;
+  double cup_wall_stiffness_n_m = 300;
+  double cup_crush_deflection_m = 0.004;
   double mount_x_m = 0;
   double mount_y_m = 0;
   // ---- arm and gripper ----
@@ -68,12 +74,20 @@ struct PlantParams {
   void Visit(V& v) {
     v("control_rate_hz", control_rate_hz, "plant step rate (the control rate)");
     v("tactile_every", tactile_every, "render the tactile frames every n-th step");
-    v("object", object, "grasped object: cylinder | tube (cylinder geometry, shell mass)");
+    v("object", object,
+      "grasped object: cylinder | tube (shell mass) | cup (compliant wall, light)");
     v("object_radius_m", object_radius_m, "object's outer radius");
     v("object_height_m", object_height_m, "object's height (its axis is its z)");
     v("tube_wall_m", tube_wall_m, "tube: wall thickness");
     v("object_density_kg_m3", object_density_kg_m3, "density of the object's material");
     v("added_mass_kg", added_mass_kg, "mass added to the object (payload, water)");
+    v("added_mass_schedule", added_mass_schedule,
+      "pairs time_s, kg: from time_s on that much more mass (water poured in), cumulative");
+    v("cup_mass_kg", cup_mass_kg, "cup: the empty cup's mass (its density is not used)");
+    v("cup_wall_stiffness_n_m", cup_wall_stiffness_n_m,
+      "cup: wall stiffness, in series with contact_stiffness_n_m");
+    v("cup_crush_deflection_m", cup_crush_deflection_m,
+      "cup: wall deflection beyond which the cup is crushed (latched in the truth)");
     v("mount_x_m", mount_x_m, "mount (F/T sensor origin, object base centre) x in W");
     v("mount_y_m", mount_y_m, "mount y in W (the mount's top is at z = 0)");
     v("tool_x_m", tool_x_m, "initial tool frame T origin x in W");

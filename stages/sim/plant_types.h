@@ -49,6 +49,7 @@ struct PlantContactTruth {
   double line_length_m = 0;    ///< length of the line contact on the pad
   double area_m2 = 0;          ///< on-sensor area, from the tactile model's truth
   bool slipping = false;
+  double wall_deflection_m = 0;  ///< cup: how far its wall gives under this finger
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();  ///< contact centre in W
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();    ///< unit, from the pad into the object
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero();     ///< finger on object: normal + friction
@@ -62,7 +63,8 @@ struct PlantTruth {
   Pose3 X_WO;  ///< object frame: on the axis, at mid-height
   double opening_m = 0;
   PlantObjectState object_state = PlantObjectState::kOnMount;
-  double object_mass_kg = 0;                    ///< including added mass
+  double object_mass_kg = 0;  ///< including added mass
+  bool crushed = false;       ///< cup: a wall deflected beyond cup_crush_deflection_m (latched)
   std::array<PlantContactTruth, 2> contacts{};  ///< [0] left finger, [1] right finger
   /// Tared reading of the 6-axis F/T sensor under the mount, in the world-aligned mount
   /// frame M: the wrench the object puts on the mount less the object's resting weight.

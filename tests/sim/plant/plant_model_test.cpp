@@ -195,6 +195,55 @@ TEST(PlantModel, CylindricalFingertipPlacesTheContactAtArcLengthRhoAlpha) {
   EXPECT_NEAR(c.normal_W.x(), std::sin(std::atan2(u, w)), 1e-12);
 }
 
+TEST(PlantModel, CupWallGivesInSeriesWithThePadAndCrushesBeyondItsLimit) {
+  PlantParams p = Defaults();
+  p.object = "cup";
+  p.object_radius_m = 0.035;
+  p.opening_m = 0.074;
+  p.cup_wall_stiffness_n_m = 250;  // in series with 1000 N/m: 200 N/m
+  p.cup_crush_deflection_m = 0.006;
+  PlantModel m(p);
+  EXPECT_NEAR(m.mass_kg(), 0.004, 1e-15);
+  for (int i = 0; i < 200; ++i) m.Step(kZero, kZero, -0.01);  // 8 mm closed: 2 mm each
+  const PlantContactTruth& c = m.truth().contacts[0];
+  EXPECT_NEAR(c.penetration_m, 0.002, 1e-12);
+  EXPECT_NEAR(c.normal_force_n, 200 * 0.002, 1e-9);
+  EXPECT_NEAR(c.wall_deflection_m, 0.4 / 250, 1e-12);
+  EXPECT_FALSE(m.truth().crushed);
+  // 1.5 N would bend the wall 6 mm: squeeze past it, then release; crushed stays latched.
+  for (int i = 0; i < 400; ++i) m.Step(kZero, kZero, -0.01);
+  EXPECT_TRUE(m.truth().crushed);
+  for (int i = 0; i < 700; ++i) m.Step(kZero, kZero, 0.02);
+  EXPECT_FALSE(m.truth().contacts[0].in_contact);
+  EXPECT_TRUE(m.truth().crushed);
+}
+
+TEST(PlantModel, PouringWaterIntoAHeldCupMakesItSlipWhenTheConeIsExceeded) {
+  PlantParams p = Defaults();
+  p.object = "cup";
+  p.object_radius_m = 0.035;
+  p.opening_m = 0.074;
+  p.added_mass_schedule = {2.0, 0.060, 2.5, 0.080};  // 60 mL at 2 s, 80 mL more at 2.5 s
+  PlantModel m(p);
+  // 12.8 mm closed: 4.4 mm penetration at 231 N/m (pad and wall), ≈ 1.0 N each.
+  for (int i = 0; i < 320; ++i) m.Step(kZero, kZero, -0.01);
+  while (m.truth().time_s < 1.9) m.Step(Eigen::Vector3d(0, 0, 0.01), kZero, 0);
+  ASSERT_EQ(m.truth().object_state, PlantObjectState::kHeld);
+  const double capacity_n =
+      0.5 * (m.truth().contacts[0].normal_force_n + m.truth().contacts[1].normal_force_n);
+  // 64 g need 0.63 N ≤ capacity; 144 g need 1.41 N > capacity.
+  EXPECT_GT(capacity_n, 0.064 * 9.81);
+  EXPECT_LT(capacity_n, 0.144 * 9.81);
+  while (m.truth().time_s < 2.2) m.Step(kZero, kZero, 0);
+  EXPECT_NEAR(m.mass_kg(), 0.064, 1e-15);
+  EXPECT_EQ(m.truth().object_state, PlantObjectState::kHeld);
+  while (m.truth().time_s < 2.52) m.Step(kZero, kZero, 0);
+  EXPECT_NEAR(m.truth().object_mass_kg, 0.144, 1e-15);
+  EXPECT_EQ(m.truth().object_state, PlantObjectState::kSliding);
+  EXPECT_TRUE(m.truth().contacts[0].slipping);
+  EXPECT_FALSE(m.truth().crushed);
+}
+
 TEST(PlantModel, BadParametersNameTheField) {
   PlantParams p = Defaults();
   p.object = "teapot";
@@ -209,6 +258,11 @@ TEST(PlantModel, BadParametersNameTheField) {
   EXPECT_THROW(PlantModel{p}, ConfigError);
   p = Defaults();
   p.contact_stiffness_n_m = -1;
+  EXPECT_THROW(PlantModel{p}, ConfigError);
+  p = Defaults();
+  p.added_mass_schedule = {1.0};
+  EXPECT_THROW(PlantModel{p}, ConfigError);
+  p.added_mass_schedule = {2.0, 0.1, 1.0, 0.1};
   EXPECT_THROW(PlantModel{p}, ConfigError);
 }
 
