@@ -9,6 +9,9 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "pipeline/config_error.h"
 #include "pipeline/executor.h"
@@ -170,6 +173,28 @@ TEST(PlantGraph, ClosedLoopThroughLatestEdgesMovesAndGrasps) {
   }
   // The real tactile chain saw the contact.
   EXPECT_GT(o.sets_with_contact, 100u);
+}
+
+TEST(PlantGraph, CatalogBuildsPlantSimFromDefaultsAndYamlLists) {
+  const KindInfo* kind = BuiltinCatalog().Find("PlantSim");
+  ASSERT_NE(kind, nullptr);
+  EXPECT_TRUE(kind->is_source);
+  std::vector<ParamProblem> problems;
+  std::unique_ptr<Stage> stage = kind->make(YAML::Node(), problems);
+  EXPECT_TRUE(problems.empty());
+  ASSERT_NE(stage, nullptr);
+  EXPECT_EQ(stage->period_ns(), 4'000'000);
+  problems.clear();
+  stage =
+      kind->make(YAML::Load("{object: cup, added_mass_schedule: [40, 0.06, 55, 0.08]}"), problems);
+  EXPECT_TRUE(problems.empty());
+  ASSERT_NE(stage, nullptr);
+  EXPECT_EQ(static_cast<PlantSim&>(*stage).model().params().added_mass_schedule.size(), 4u);
+  problems.clear();
+  stage = kind->make(YAML::Load("{object: teapot}"), problems);
+  EXPECT_EQ(stage, nullptr);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_EQ(problems[0].field, "object");
 }
 
 TEST(PlantGraph, TwoRunsAreBitIdentical) {

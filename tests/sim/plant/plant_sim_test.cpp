@@ -143,6 +143,25 @@ TEST(PlantSim, TactileFramesRenderThePlantsContact) {
   EXPECT_NEAR(std::abs(set.contacts[0].orientation_rad), M_PI / 2, 0.05);
 }
 
+TEST(PlantSim, CylindricalFingertipRendersTheContactAtItsArcLength) {
+  PlantParams p = IdealParams();
+  p.fingertip = "cylinder";  // radius 0: 16 columns × 5 mm once round, ρ ≈ 12.7 mm
+  p.tool_x_m = 0.003;
+  p.opening_m = 0.038;
+  PlantRun r(p);
+  r.Steps(1);
+  const PlantContactTruth c = r.h.Drain<PlantTruth>("truth").back().payload.contacts[0];
+  const auto frames = r.h.Drain<TactileFrame>("tactile_left");
+  const ContactTruth tt = r.h.Drain<ContactTruth>("contact_truth_left").back().payload;
+  ASSERT_TRUE(c.in_contact);
+  EXPECT_EQ(frames.back().payload.layout, TactileLayout::kCylinder);
+  EXPECT_NEAR(frames.back().payload.radius_m, r.sim.model().fingertip_radius_m(), 1e-15);
+  EXPECT_LT(c.x_m, 0.0375);  // the object sits behind the crest: α < 0
+  ASSERT_EQ(tt.count, 1);
+  EXPECT_NEAR(tt.contacts[0].x_m, c.x_m, 1e-9);
+  EXPECT_NEAR(tt.contacts[0].force_n, c.normal_force_n, 1e-6 * c.normal_force_n);
+}
+
 TEST(PlantSim, TactileEveryRendersEveryNthStep) {
   PlantParams p = IdealParams();
   p.tactile_every = 5;
