@@ -39,6 +39,7 @@ void PlantParams::Validate() const {
   auto nonneg = [&](double x) { return std::isfinite(x) && x >= 0; };
   Require(pos(control_rate_hz), "control_rate_hz", control_rate_hz, positive);
   Require(tactile_every >= 1, "tactile_every", tactile_every, "must be >= 1");
+  Require(object_pose_every >= 1, "object_pose_every", object_pose_every, "must be >= 1");
   PlantObjectShape shape{};
   Require(ParsePlantObject(object, shape), "object", object,
           "must be one of: " + std::string(kPlantObjectNames));

@@ -32,6 +32,7 @@ struct PlantParams {
   // ---- timing ----
   double control_rate_hz = 250;
   int tactile_every = 1;
+  int object_pose_every = 8;
   // ---- object on its mount ----
   std::string object = "cylinder";
   double object_radius_m = 0.02;
@@ -74,6 +75,8 @@ struct PlantParams {
   void Visit(V& v) {
     v("control_rate_hz", control_rate_hz, "plant step rate (the control rate)");
     v("tactile_every", tactile_every, "render the tactile frames every n-th step");
+    v("object_pose_every", object_pose_every,
+      "publish the exact object pose (object_pose) every n-th step (8: ≈ a 30 Hz camera)");
     v("object", object,
       "grasped object: cylinder | tube (shell mass) | cup (compliant wall, light)");
     v("object_radius_m", object_radius_m, "object's outer radius");

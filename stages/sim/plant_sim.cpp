@@ -106,6 +106,14 @@ void PlantSim::Process() {
     pose.X_WS = Pose3::FromIsometry(model_.X_WS(f));
     (f == PlantModel::kLeft ? sensor_pose_left : sensor_pose_right).Emit(pose, now);
   }
+  if (steps_ % model_.params().object_pose_every == 0) {
+    object_pose_.object.assign("object");
+    object_pose_.valid = true;
+    object_pose_.X_CO = truth_.X_WO;  // the "camera" is the world frame
+    object_pose_.has_world = true;
+    object_pose_.X_WO = truth_.X_WO;
+    object_pose.Emit(object_pose_, now);
+  }
 }
 
 }  // namespace vtp

@@ -20,7 +20,9 @@
 /// optional); out `tactile_left`, `tactile_right` (TactileFrame, raw counts; every
 /// tactile_every-th step), `contact_truth_left`, `contact_truth_right` (ContactTruth of
 /// the tactile model, with the frames), `truth` (PlantTruth), `sensor_pose_left`,
-/// `sensor_pose_right` (SensorPose X_WS).
+/// `sensor_pose_right` (SensorPose X_WS), `object_pose` (MarkerPose with the exact X_WO,
+/// every object_pose_every-th step: a perfect marker tracker, camera C = W, for loops
+/// that run without the camera).
 ///
 ///   plant:
 ///     kind: PlantSim
@@ -72,6 +74,7 @@ class PlantSim final : public Stage {
   OutputPort<PlantTruth> truth{*this, "truth"};
   OutputPort<SensorPose> sensor_pose_left{*this, "sensor_pose_left"};
   OutputPort<SensorPose> sensor_pose_right{*this, "sensor_pose_right"};
+  OutputPort<MarkerPose> object_pose{*this, "object_pose"};
 
  private:
   void RenderTactile(int finger, double t_s);
@@ -83,6 +86,7 @@ class PlantSim final : public Stage {
   std::array<TactileFrame, 2> frames_{};
   std::array<ContactTruth, 2> contact_truth_{};
   PlantTruth truth_;
+  MarkerPose object_pose_;
 };
 
 }  // namespace vtp

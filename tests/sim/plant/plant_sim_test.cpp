@@ -32,6 +32,7 @@ struct PlantRun {
     h.Watch<PlantTruth>("truth");
     h.Watch<SensorPose>("sensor_pose_left");
     h.Watch<SensorPose>("sensor_pose_right");
+    h.Watch<MarkerPose>("object_pose");
   }
   void Steps(int n) {
     for (int i = 0; i < n; ++i) {
@@ -162,13 +163,18 @@ TEST(PlantSim, CylindricalFingertipRendersTheContactAtItsArcLength) {
   EXPECT_NEAR(tt.contacts[0].force_n, c.normal_force_n, 1e-6 * c.normal_force_n);
 }
 
-TEST(PlantSim, TactileEveryRendersEveryNthStep) {
+TEST(PlantSim, TactileAndObjectPoseEveryNthStep) {
   PlantParams p = IdealParams();
   p.tactile_every = 5;
   PlantRun r(p);
   r.Steps(10);
   EXPECT_EQ(r.h.Drain<TactileFrame>("tactile_left").size(), 2u);
   EXPECT_EQ(r.h.Drain<PlantTruth>("truth").size(), 10u);
+  const auto poses = r.h.Drain<MarkerPose>("object_pose");  // every 8th: steps 0 and 8
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_EQ(poses[1].origin_ns, 8 * kPeriodNs);
+  EXPECT_TRUE(poses[1].payload.valid && poses[1].payload.has_world);
+  EXPECT_NEAR(poses[1].payload.X_WO.translation_m.z(), 0.05, 1e-15);
 }
 
 }  // namespace
