@@ -45,8 +45,10 @@ void PlantParams::Validate() const {
           "must be one of: " + std::string(kPlantObjectNames));
   Require(pos(object_radius_m), "object_radius_m", object_radius_m, positive);
   Require(pos(object_height_m), "object_height_m", object_height_m, positive);
-  Require(pos(tube_wall_m) && tube_wall_m <= object_radius_m, "tube_wall_m", tube_wall_m,
-          "must be > 0 and at most object_radius_m");
+  if (shape == PlantObjectShape::kTube) {
+    Require(pos(tube_wall_m) && tube_wall_m <= object_radius_m, "tube_wall_m", tube_wall_m,
+            "must be > 0 and at most object_radius_m");
+  }
   Require(pos(object_density_kg_m3), "object_density_kg_m3", object_density_kg_m3, positive);
   Require(nonneg(added_mass_kg), "added_mass_kg", added_mass_kg, non_negative);
   Require(added_mass_schedule.size() % 2 == 0, "added_mass_schedule", added_mass_schedule.size(),
@@ -79,7 +81,14 @@ void PlantParams::Validate() const {
   FingertipShape tip{};
   Require(ParseFingertip(fingertip, tip), "fingertip", fingertip,
           "must be one of: " + std::string(kFingertipNames));
-  Require(nonneg(fingertip_radius_m), "fingertip_radius_m", fingertip_radius_m, non_negative);
+  Require(nonneg(fingertip_radius_m) && fingertip_radius_m < 1, "fingertip_radius_m",
+          fingertip_radius_m, "must be in [0, 1) m");
+  if (tip == FingertipShape::kCylinder && fingertip_radius_m > 0) {
+    Require(cols * pitch_m <= 2 * M_PI * fingertip_radius_m * (1 + 1e-9), "fingertip_radius_m",
+            fingertip_radius_m,
+            "the columns (cols × pitch_m) must fit on the circumference 2π·radius; 0 wraps "
+            "them exactly once");
+  }
   Require(pos(contact_stiffness_n_m), "contact_stiffness_n_m", contact_stiffness_n_m, positive);
   Require(pos(tangential_stiffness_n_m), "tangential_stiffness_n_m", tangential_stiffness_n_m,
           positive);
@@ -87,9 +96,12 @@ void PlantParams::Validate() const {
   Require(nonneg(gravity_m_s2), "gravity_m_s2", gravity_m_s2, non_negative);
   Require(rows >= 1 && cols >= 1 && rows * cols <= kMaxTaxels, "rows", rows,
           "rows × cols must be in [1, " + std::to_string(kMaxTaxels) + "]");
-  Require(pos(pitch_m), "pitch_m", pitch_m, positive);
-  Require(pos(line_half_width_m), "line_half_width_m", line_half_width_m, positive);
-  Require(pos(reference_force_n), "reference_force_n", reference_force_n, positive);
+  Require(pos(pitch_m) && rows * pitch_m < 1 && cols * pitch_m < 1, "pitch_m", pitch_m,
+          "must be > 0, with the array under 1 m a side");
+  Require(pos(line_half_width_m) && line_half_width_m < 1, "line_half_width_m", line_half_width_m,
+          "must be in (0, 1) m");
+  Require(pos(reference_force_n) && reference_force_n < 1e4, "reference_force_n", reference_force_n,
+          "must be in (0, 1e4) N");
 }
 
 }  // namespace vtp

@@ -47,7 +47,7 @@ struct PlantContactTruth {
   double y_m = 0;
   double orientation_rad = 0;  ///< line contact's axis from +x, folded into (−π/2, π/2]
   double line_length_m = 0;    ///< length of the line contact on the pad
-  double area_m2 = 0;          ///< on-sensor area, from the tactile model's truth
+  double area_m2 = 0;          ///< on-sensor area, tactile truth of the last rendered frame
   bool slipping = false;
   double wall_deflection_m = 0;  ///< cup: how far its wall gives under this finger
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();  ///< contact centre in W

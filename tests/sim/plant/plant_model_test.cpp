@@ -182,7 +182,10 @@ TEST(PlantModel, TurningTheToolTurnsTheContactLineOnThePad) {
 
 TEST(PlantModel, CylindricalFingertipPlacesTheContactAtArcLengthRhoAlpha) {
   PlantParams p = Defaults();
-  p.fingertip = "cylinder";
+  p.fingertip = "cylinder";  // the grasping paper's 8 × 8 array at 2 mm pitch
+  p.rows = 8;
+  p.cols = 8;
+  p.pitch_m = 0.002;
   p.fingertip_radius_m = 0.01;
   p.tool_x_m = 0.002;  // the object axis sits 2 mm behind the fingertips' crest
   p.opening_m = 0.036;
@@ -264,6 +267,18 @@ TEST(PlantModel, BadParametersNameTheField) {
   EXPECT_THROW(PlantModel{p}, ConfigError);
   p.added_mass_schedule = {2.0, 0.1, 1.0, 0.1};
   EXPECT_THROW(PlantModel{p}, ConfigError);
+  p = Defaults();
+  p.fingertip = "cylinder";
+  p.fingertip_radius_m = 0.005;  // 16 × 5 mm do not fit round 31 mm
+  try {
+    PlantModel m(p);
+    FAIL() << "accepted a fingertip too small for its columns";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "fingertip_radius_m");
+  }
+  p = Defaults();
+  p.object_radius_m = 0.0005;  // a thin rod: tube_wall_m does not apply to a cylinder
+  EXPECT_NO_THROW(PlantModel{p});
 }
 
 }  // namespace
