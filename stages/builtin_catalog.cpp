@@ -1,5 +1,7 @@
 #include "stages/builtin_catalog.h"
 
+#include "stages/fusion/tactile_servo.h"
+#include "stages/fusion/twist_fusion_stage.h"
 #include "stages/io/contact_sink.h"
 #include "stages/io/dds_publish.h"
 #include "stages/io/dds_subscribe.h"
@@ -42,6 +44,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<Replay>();
     c.Add<io::DdsPublish>();
     c.Add<io::DdsSubscribe>();
+    c.Add<TactileServo>();
+    c.Add<TwistFusion>();
     return c;
   }();
   return catalog;
