@@ -17,8 +17,8 @@
 ///   world_twist: sensor_origin  →  V_WS_W = blkdiag(R, R)·V_s (velocity of S's origin)
 ///   world_twist: spatial        →  Ad_X_WS·V_s (the paper's adjoint; linear part is the
 ///                                  velocity of the body point at W's origin)
-/// The projectors (and the priority, with priority_from_state) come from the newest
-/// `state` when one is connected and has arrived, else from the parameters.
+/// The projectors (and, with priority_from_state, the priority unless it is none) come
+/// from the newest `state` when one is connected and has arrived, else from the parameters.
 ///
 /// Ports: in `tactile` (Twist, queue), `visual` (Twist, latest, optional), `state`
 /// (FusionState, latest, optional), `pose` (FramePose X_WS, latest, optional); out `twist`
