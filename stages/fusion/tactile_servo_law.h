@@ -90,6 +90,8 @@ class TactileServoLaw {
 
   const TactileServoLawParams& params() const { return p_; }
   const FeaturePid& pid() const { return pid_; }
+  /// The last step that produced a twist.
+  const TactileServoStep& last() const { return last_; }
 
  private:
   /// Index of the contact to servo on, or −1.

@@ -90,6 +90,8 @@ class TwistFusion final : public Stage {
 
   /// Visual twists used / treated as zero because they were older than the timeout.
   std::uint64_t stale_visual() const { return stale_visual_; }
+  /// The last twist emitted (for tests and tools; not synchronized with Process).
+  const Twist& last_twist() const { return out_; }
 
   InputPort<Twist> tactile{*this, "tactile"};
   InputPort<Twist> visual{*this, "visual", InputMode::kLatest, /*optional=*/true};

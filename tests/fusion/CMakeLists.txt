@@ -3,3 +3,4 @@ vtp_add_test(NAME tactile_servo_law_test SOURCES tactile_servo_law_test.cpp LIBS
 vtp_add_test(NAME twist_fusion_test SOURCES twist_fusion_test.cpp LIBS vtp::fusion)
 vtp_add_test(NAME fusion_stages_test SOURCES fusion_stages_test.cpp LIBS vtp::fusion)
 vtp_add_test(NAME tactile_closed_loop_test SOURCES tactile_closed_loop_test.cpp LIBS vtp::fusion)
+vtp_add_test(NAME fusion_graph_test SOURCES fusion_graph_test.cpp LIBS vtp::stages)

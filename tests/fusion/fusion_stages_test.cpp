@@ -278,7 +278,12 @@ TEST(FusionCatalog, KindsListPortsAndBuildFromYaml) {
   ASSERT_NE(servo, nullptr);
   ASSERT_NE(fusion, nullptr);
   EXPECT_EQ(fusion->ports.size(), 6u);
+  EXPECT_EQ(servo->ports.size(), 3u);
   std::vector<ParamProblem> problems;
+  for (const KindInfo* kind : {servo, fusion}) {
+    EXPECT_NE(kind->make(YAML::Node(YAML::NodeType::Map), problems), nullptr) << kind->kind;
+  }
+  EXPECT_TRUE(problems.empty());
   auto ok = servo->make(YAML::Load("{kp: [1, 1, 0.01, 1], set_force_n: 2}"), problems);
   EXPECT_NE(ok, nullptr);
   EXPECT_TRUE(problems.empty());
