@@ -27,10 +27,15 @@ struct PadPlant {
   Eigen::Vector3d pad_center_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();  ///< out of the pad, toward the sensor
   Eigen::Vector3d axis_W = Eigen::Vector3d::UnitX();    ///< the pad's long axis
+  /// > 0: the object is instead a sphere of this radius centred at pad_center_W; the
+  /// contact is the foot of the perpendicular from its centre onto the sensor plane.
+  double sphere_radius_m = 0;
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
 
   double Force() const {
-    const double penetration = normal_W.dot(pad_center_W - X_WS.translation());
+    const double penetration = sphere_radius_m > 0
+                                   ? sphere_radius_m + (X_WS.inverse() * pad_center_W).z()
+                                   : normal_W.dot(pad_center_W - X_WS.translation());
     return penetration > 0 ? stiffness_n_m * penetration : 0.0;
   }
   ContactSet Contacts() const {
@@ -46,7 +51,7 @@ struct PadPlant {
     c.y_m = center_S.y();
     c.force_n = f;
     c.orientation_rad = WrapHalfOpen(std::atan2(axis_S.y(), axis_S.x()), std::numbers::pi);
-    c.eccentricity = 0.8;
+    c.eccentricity = sphere_radius_m > 0 ? 0.0 : 0.8;  // a sphere makes a round blob
     return s;
   }
   void Move(const Twist& V_WS_W, double dt) {
@@ -175,6 +180,34 @@ TEST(TactileClosedLoop, ConvergesWithTheSensorFacingUpUnderAPad) {
   EXPECT_NEAR(r.centroid_m.x(), 0.002, 1e-6);
   EXPECT_NEAR(r.centroid_m.y(), -0.001, 1e-6);
   EXPECT_NEAR(r.orientation_rad, 0.1, 1e-5);
+}
+
+// Rolling (the ωx ← Δy, ωy ← −Δx rows) on a sphere of radius ρ = 20 mm, the paper's
+// maintain-phase projector P_tact = diag(0,0,1,1,1,0): no sliding, so the contact point
+// can only reach its set point by rolling the sensor over the sphere. With the rows'
+// scale 1/ρ, rolling moves the contact at exactly the PID's commanded rate.
+TEST(TactileClosedLoop, RollingOnASphereBringsTheContactToItsSetPoint) {
+  Loop loop = DefaultLoop();
+  const double rho = 0.02;
+  loop.plant.sphere_radius_m = rho;
+  loop.servo_params.jacobian_scale = {1, 1, 1, 1 / rho, 1 / rho, 1};
+  loop.fusion_params.p_tact_diagonal = {0, 0, 1, 1, 1, 0};
+  loop.plant.X_WS = Eigen::Isometry3d::Identity();
+  loop.plant.X_WS.translation() = Eigen::Vector3d(0.004, -0.003, rho + 0.001);
+  const Loop::Result r = loop.Run(8.0);
+  EXPECT_NEAR(r.contact_step * kDt, 0.2, 0.02);
+  EXPECT_NEAR(r.force_n, 1.0, 1e-4);
+  EXPECT_NEAR(r.centroid_m.x(), 0.002, 1e-6);
+  EXPECT_NEAR(r.centroid_m.y(), -0.001, 1e-6);
+  EXPECT_LT(r.settle_s, 5.0);
+  // Rolled, not slid: the contact moved 7.2 mm on the sensor, so the sensor tilted by
+  // about 7.2 mm / ρ = 0.36 rad, and its origin stayed near the sphere's surface.
+  const Eigen::Vector3d z_S = loop.plant.X_WS.linear().col(2);
+  EXPECT_NEAR(std::acos(z_S.z()), std::hypot(0.006, 0.004) / rho, 0.03);
+  EXPECT_NEAR(loop.plant.X_WS.translation().norm(), rho + 0.0005, 0.002);
+  std::printf("rolling: settled at %.3f s, tilt %.3f rad, final centroid error %.2e m\n",
+              r.settle_s, std::acos(z_S.z()),
+              std::hypot(r.centroid_m.x() - 0.002, r.centroid_m.y() + 0.001));
 }
 
 // The force loop's gain scales with the contact stiffness; with ±30 % stiffness (a
