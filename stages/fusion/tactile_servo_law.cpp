@@ -74,6 +74,7 @@ TactileServoStep TactileServoLaw::Update(const ContactSet& contacts, std::int64_
     step.pid_reset = true;
     pid_.Reset();
     tracked_id_ = c.id;
+    held_orientation_rad_ = c.orientation_rad;
   }
   step.in_contact = true;
   step.contact_id = c.id;
@@ -81,9 +82,14 @@ TactileServoStep TactileServoLaw::Update(const ContactSet& contacts, std::int64_
   step.error = step.measurement - p_.set_point;
   step.error[3] =
       c.eccentricity >= p_.min_eccentricity ? WrapHalfOpen(step.error[3], std::numbers::pi) : 0.0;
+  // Without an axis, hold the last real orientation, so the derivative sees neither the
+  // noise of a round blob nor a jump when an axis appears again.
   Eigen::Vector4d measurement = step.measurement;
-  // Without an axis, hold the derivative's memory still rather than feed it noise.
-  if (c.eccentricity < p_.min_eccentricity) measurement[3] = p_.set_point[3];
+  if (c.eccentricity < p_.min_eccentricity) {
+    measurement[3] = held_orientation_rad_;
+  } else {
+    held_orientation_rad_ = c.orientation_rad;
+  }
   step.command = pid_.Update(step.error, measurement, stamp_ns);
   if (pid_.stale_sample()) {
     TactileServoStep held = last_;

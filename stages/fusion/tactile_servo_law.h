@@ -101,6 +101,7 @@ class TactileServoLaw {
   Eigen::Matrix<double, 6, 4> jacobian_;
   FeaturePid pid_;
   std::int32_t tracked_id_ = -1;
+  double held_orientation_rad_ = 0;  ///< last orientation of a blob with an axis
   TactileServoStep last_;
 };
 

@@ -100,6 +100,18 @@ TEST(TactileServoLaw, OrientationErrorIsWrappedForASignFreeAxis) {
   EXPECT_EQ(round.Update(OneContact(0, 0, 1.0, 1.0, 0.05), 0).twist[5], 0.0);
 }
 
+TEST(TactileServoLaw, RoundBlobHoldsTheOrientationDerivative) {
+  TactileServoLawParams p = UnitLaw();
+  p.pid.kp.setZero();
+  p.pid.kd = Eigen::Vector4d(0, 0, 0, 1.0);
+  TactileServoLaw law(p);
+  law.Update(OneContact(0, 0, 1.0, 0.3), 0);
+  law.Update(OneContact(0, 0, 1.0, -1.2, 0.05), 4'000'000);  // round: axis meaningless
+  EXPECT_EQ(law.pid().derivative()[3], 0.0);
+  law.Update(OneContact(0, 0, 1.0, 0.3), 8'000'000);  // the axis is back where it was
+  EXPECT_EQ(law.pid().derivative()[3], 0.0);
+}
+
 TEST(TactileServoLaw, ContactLossResetsAndApproachSeeks) {
   TactileServoLawParams p = UnitLaw();
   p.pid.ki = Eigen::Vector4d::Ones();
