@@ -3,6 +3,7 @@ add_subdirectory(tactile)
 add_subdirectory(vision)
 include(${CMAKE_CURRENT_LIST_DIR}/vision/marker.cmake)
 add_subdirectory(vision/ssd)
+add_subdirectory(fusion)
 
 vtp_add_library(NAME sim SOURCES sim/tactile_sim.cpp sim/tactile_sim_model.cpp sim/tactile_sim_params.cpp sim/tactile_contact_model.cpp sim/tactile_motion.cpp sim/tactile_nonidealities.cpp sim/optical_sim.cpp PUBLIC_LIBS vtp::pipeline vtp::tactile)
 include(${CMAKE_CURRENT_LIST_DIR}/sim/plant.cmake)
@@ -23,3 +24,4 @@ vtp_add_library(NAME dds_stages SOURCES io/dds_endpoint.cpp io/dds_publish.cpp i
 target_link_libraries(vtp_stages PUBLIC vtp::dds_stages)
 target_link_libraries(vtp_stages PUBLIC vtp::ssd)
 include(${CMAKE_CURRENT_LIST_DIR}/fusion/supervisor.cmake)
+target_link_libraries(vtp_stages PUBLIC vtp::fusion)

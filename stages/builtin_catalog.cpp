@@ -1,6 +1,8 @@
 #include "stages/builtin_catalog.h"
 
 #include "stages/fusion/grasp_supervisor.h"
+#include "stages/fusion/tactile_servo.h"
+#include "stages/fusion/twist_fusion_stage.h"
 #include "stages/io/contact_sink.h"
 #include "stages/io/dds_publish.h"
 #include "stages/io/dds_subscribe.h"
@@ -48,6 +50,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<io::DdsSubscribe>();
     c.Add<SsdTracker>();
     c.Add<GraspSupervisor>();
+    c.Add<TactileServo>();
+    c.Add<TwistFusion>();
     return c;
   }();
   return catalog;
