@@ -38,6 +38,13 @@ function(vtp_add_test)
   include(GoogleTest)
   gtest_discover_tests(${ARG_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  # `make tsan` builds only these (target concurrency_tests), not the whole tree.
+  if("concurrency" IN_LIST ARG_LABELS)
+    if(NOT TARGET concurrency_tests)
+      add_custom_target(concurrency_tests)
+    endif()
+    add_dependencies(concurrency_tests ${ARG_NAME})
+  endif()
 endfunction()
 
 # vtp_add_bench(NAME name SOURCES ... LIBS ...)
