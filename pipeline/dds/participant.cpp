@@ -6,9 +6,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <fastdds/rtps/transport/TransportInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -68,6 +70,52 @@ int ResolveDomainId(int domain_id) {
   return value;
 }
 
+namespace {
+
+/// Fast DDS 2.9 announces and listens for participant discovery on UDP multicast only
+/// when UDP is one of the transports (it leaves out shared memory's multicast locator
+/// "when another transport provides one"), so a `both` participant and a same-host `shm`
+/// participant would never discover each other. A `both` participant therefore listens
+/// and announces on both multicast locators of its domain, and offers both kinds of
+/// unicast discovery locator.
+void ListenForDiscoveryOnBoth(const ParticipantOptions& options, fdds::DomainParticipantQos& qos) {
+  namespace rtps = eprosima::fastdds::rtps;
+  using eprosima::fastrtps::rtps::IPLocator;
+  using eprosima::fastrtps::rtps::Locator_t;
+  using eprosima::fastrtps::rtps::LocatorList_t;
+  const std::uint32_t port = qos.wire_protocol().port.getMulticastPort(
+      static_cast<std::uint32_t>(ResolveDomainId(options.domain_id)));
+  LocatorList_t multicast;
+  Locator_t udp;
+  udp.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(udp, 239, 255, 0, 1);  // the RTPS default discovery group
+  udp.port = port;
+  multicast.push_back(udp);
+  // Shared memory's multicast locator as its transport makes it (no segment is opened).
+  const std::unique_ptr<rtps::TransportInterface> shm(
+      rtps::SharedMemTransportDescriptor().create_transport());
+  VTP_CHECK(shm != nullptr);
+  shm->getDefaultMetatrafficMulticastLocators(multicast, port);
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficMulticastLocatorList = multicast;
+  // Likewise for the unicast discovery locators (a shm peer drops the UDP ones): both
+  // transports' defaults, port 0 for Fast DDS to fill with this participant's port.
+  const std::unique_ptr<rtps::TransportInterface> udp_transport(
+      rtps::UDPv4TransportDescriptor().create_transport());
+  VTP_CHECK(udp_transport != nullptr);
+  LocatorList_t unicast;
+  udp_transport->getDefaultMetatrafficUnicastLocators(unicast, 0);
+  shm->getDefaultMetatrafficUnicastLocators(unicast, 0);
+  builtin.metatrafficUnicastLocatorList = unicast;
+  // With no initial peers Fast DDS announces to the multicast locators above; with peers
+  // it announces to the peers only, so the multicast locators join them.
+  if (!builtin.initialPeersList.empty()) {
+    for (const Locator_t& locator : multicast) builtin.initialPeersList.push_back(locator);
+  }
+}
+
+}  // namespace
+
 fdds::DomainParticipantQos MakeParticipantQos(const ParticipantOptions& options) {
   namespace rtps = eprosima::fastdds::rtps;
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
@@ -83,6 +131,7 @@ fdds::DomainParticipantQos MakeParticipantQos(const ParticipantOptions& options)
     qos.transport().user_transports.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
     AddInitialPeers(ResolveInitialPeers(options.initial_peers), qos);
   }
+  if (options.transport == Transport::kBoth) ListenForDiscoveryOnBoth(options, qos);
   return qos;
 }
 

@@ -372,6 +372,44 @@ INSTANTIATE_TEST_SUITE_P(Transports, DdsRoundTrip,
                            return std::string(TransportName(info.param));
                          });
 
+// A same-host `shm` participant and a `both` participant discover each other, either way
+// round (Fast DDS 2.9 alone would not: with UDP present it announces and listens for
+// discovery on UDP multicast only), and samples cross exactly once.
+class DdsMixedTransports : public ::testing::TestWithParam<std::pair<Transport, Transport>> {
+ protected:
+  void SetUp() override { SetIntraprocessDelivery(false); }
+};
+
+TEST_P(DdsMixedTransports, ShmAndBothTalk) {
+  const auto [writer_transport, reader_transport] = GetParam();
+  Participant writer_side(Options(writer_transport, "writer"));
+  Participant reader_side(Options(reader_transport, "reader"));
+  const std::string topic =
+      UniqueTopic(std::string("mixed_") + std::string(TransportName(writer_transport)) + "_" +
+                  std::string(TransportName(reader_transport)));
+  const QosProfile qos = QosProfileByName("state", 16);
+  Collector collector;
+  BytesReader reader(reader_side, topic, kType, qos, collector.Callback());
+  BytesWriter writer(writer_side, topic, kType, qos);
+  ASSERT_TRUE(writer.WaitForReaders(1, kTimeout));
+  ASSERT_TRUE(reader.WaitForWriters(1, kTimeout));
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(writer.Write(Pattern(100 + i)));
+  ASSERT_TRUE(WaitUntil([&] { return collector.size() >= 5; })) << collector.size();
+  EXPECT_TRUE(writer.WaitForAcknowledgments(kTimeout));
+  std::this_thread::sleep_for(100ms);  // room for a duplicate to show up
+  const std::vector<Collector::Sample> samples = collector.samples();
+  ASSERT_EQ(samples.size(), 5u);
+  for (std::size_t i = 0; i < samples.size(); ++i) EXPECT_EQ(samples[i].bytes, Pattern(100 + i));
+}
+
+INSTANTIATE_TEST_SUITE_P(Pairs, DdsMixedTransports,
+                         ::testing::Values(std::pair{Transport::kShm, Transport::kBoth},
+                                           std::pair{Transport::kBoth, Transport::kShm}),
+                         [](const ::testing::TestParamInfo<std::pair<Transport, Transport>>& info) {
+                           return std::string(TransportName(info.param.first)) + "_to_" +
+                                  std::string(TransportName(info.param.second));
+                         });
+
 TEST(DdsBytesReader, LateJoinerGetsTransientLocalHistory) {
   Participant writer_side(Options(Transport::kBoth, "writer"));
   Participant reader_side(Options(Transport::kBoth, "reader"));

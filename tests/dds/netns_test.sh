@@ -125,7 +125,8 @@ connections:
   - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}
   - {from: left_contacts.contacts, to: contacts_out.in, capacity: 64, overflow: block}
 YAML
-  run_pair graph contacts vtp/netns/contacts 200 "$GRAPH_RUNNER" "$WORK/sensor_half.yaml" 3
+  # 8 s: a participant announcement lost under load is repeated only after 3 s.
+  run_pair graph contacts vtp/netns/contacts 200 "$GRAPH_RUNNER" "$WORK/sensor_half.yaml" 8
 fi
 
 # 2. Different subnets behind a router namespace R (no multicast routing), the direct
