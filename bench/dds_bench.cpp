@@ -11,7 +11,8 @@
 // last of each window; samples/s over kWindows windows. Both reliable, keep last 64,
 // data sharing off, so every sample crosses the chosen transport. Payloads: a ContactSet
 // with 8 contacts (~1 KB serialized) and a Twist. Ratios vtpipe / raw (goals: latency
-// ≤ 1.2×, throughput ≥ 0.9×). Each configuration runs about a second.
+// ≤ 1.2×, throughput ≥ 0.9×). Each configuration runs about a second, five times,
+// alternating raw and vtpipe; the table gives medians.
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -467,6 +468,24 @@ Result Run(const Config& c, int domain) {
   return r;
 }
 
+constexpr int kRepetitions = 5;
+
+/// Field-wise medians of `runs` (ok only if every run was).
+Result Median(std::vector<Result> runs) {
+  Result m = runs.front();
+  const auto median_of = [&runs](auto field) {
+    std::vector<double> v;
+    for (const Result& r : runs) v.push_back(r.*field);
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  m.p50_us = median_of(&Result::p50_us);
+  m.p99_us = median_of(&Result::p99_us);
+  m.samples_per_s = median_of(&Result::samples_per_s);
+  for (const Result& r : runs) m.ok = m.ok && r.ok;
+  return m;
+}
+
 }  // namespace
 
 int main() {
@@ -478,8 +497,15 @@ int main() {
   bool all_ok = true;
   for (Payload payload : {Payload::kContactSet, Payload::kTwist}) {
     for (vtp::dds::Transport transport : {vtp::dds::Transport::kShm, vtp::dds::Transport::kUdp}) {
-      const Result raw = Run({false, transport, payload}, domain++);
-      const Result vtp = Run({true, transport, payload}, domain++);
+      // Interleaved repetitions, medians: on a shared machine one run of either side can
+      // swing several times; alternating puts both under the same conditions.
+      std::vector<Result> raws, vtps;
+      for (int rep = 0; rep < kRepetitions; ++rep) {
+        raws.push_back(Run({false, transport, payload}, domain++));
+        vtps.push_back(Run({true, transport, payload}, domain++));
+      }
+      const Result raw = Median(raws);
+      const Result vtp = Median(vtps);
       all_ok = all_ok && raw.ok && vtp.ok;
       std::printf(
           "%-10s %-4s %6zu | %8.1fus %8.1fus %10.0f | %8.1fus %8.1fus %10.0f | %6.2f %6.2f "
