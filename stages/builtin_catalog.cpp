@@ -1,5 +1,7 @@
 #include "stages/builtin_catalog.h"
 
+#include "stages/fusion/point_cloud.h"
+#include "stages/fusion/visual_servo.h"
 #include "stages/io/contact_sink.h"
 #include "stages/io/dds_publish.h"
 #include "stages/io/dds_subscribe.h"
@@ -42,6 +44,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<Replay>();
     c.Add<io::DdsPublish>();
     c.Add<io::DdsSubscribe>();
+    c.Add<VisualServo>();
+    c.Add<PointCloudStage>();
     return c;
   }();
   return catalog;

@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// Parsing of vector-valued parameters of VisualServo and PointCloud ("x y z" strings,
+/// "w x y z" quaternions), each error a ConfigError naming the field.
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "stages/tactile/tactile_frame.h"
+
+namespace vtp::visual {
+
+/// Three finite numbers separated by spaces or commas. @throws ConfigError.
+Eigen::Vector3d ParseVector3(const std::string& text, const std::string& field);
+/// As ParseVector3, then normalised; zero is refused unless `allow_zero`.
+Eigen::Vector3d ParseDirection(const std::string& text, const std::string& field,
+                               bool allow_zero = false);
+/// X from "x y z" and a unit quaternion "w x y z" (norm within 1e-3 of 1). @throws ConfigError.
+Eigen::Isometry3d ParsePose(const std::string& xyz, const std::string& quat_wxyz,
+                            const std::string& xyz_field, const std::string& quat_field);
+/// A frame name that fits FixedString<32>. @throws ConfigError.
+void RequireFrameName(const std::string& name, const std::string& field);
+
+/// The force-weighted centroid p_c^s = (x, y, 0) of the contacts of a set on a flat
+/// sensor; false when there is none with positive force or a value is not finite.
+bool ContactCentroid(const ContactSet& set, Eigen::Vector3d& p_c_S_m);
+
+}  // namespace vtp::visual

@@ -1,0 +1,139 @@
+#include "stages/fusion/visual_servo.h"
+
+#include <cmath>
+
+#include "pipeline/config_error.h"
+#include "stages/fusion/point_cloud_fit.h"
+#include "stages/fusion/visual_params.h"
+
+namespace vtp {
+
+namespace {
+
+bool Finite(const Pose3& p) {
+  return p.rotation.coeffs().allFinite() && p.translation_m.allFinite() && p.rotation.norm() > 0.5;
+}
+
+}  // namespace
+
+VisualServoMode VisualServoParams::ParsedMode() const {
+  if (mode == "approach") return VisualServoMode::kApproach;
+  if (mode == "maintain_adjust") return VisualServoMode::kMaintainAdjust;
+  if (mode == "in_hand") return VisualServoMode::kInHand;
+  if (mode == "explore") return VisualServoMode::kExplore;
+  throw ConfigError("mode",
+                    "mode = " + mode + ": must be approach, maintain_adjust, in_hand or explore");
+}
+
+void VisualServoParams::Validate() const {
+  ParsedMode();
+  gains.Validate();
+  visual::ParseVector3(approach_point_o_m, "approach_point_o_m");
+  visual::ParseDirection(approach_direction_o, "approach_direction_o", /*allow_zero=*/true);
+  Require(std::isfinite(standoff_m) && standoff_m >= 0, "standoff_m", standoff_m,
+          "must be finite and >= 0 m");
+  visual::ParseVector3(contact_target_o_m, "contact_target_o_m");
+  if (!grasp_contact_o_m.empty()) visual::ParseVector3(grasp_contact_o_m, "grasp_contact_o_m");
+  Require(object_target_xyz_m.empty() == object_target_quat_wxyz.empty(), "object_target_xyz_m",
+          '"' + object_target_xyz_m + '"',
+          "set together with object_target_quat_wxyz (or leave both empty)");
+  if (!object_target_xyz_m.empty()) {
+    visual::ParsePose(object_target_xyz_m, object_target_quat_wxyz, "object_target_xyz_m",
+                      "object_target_quat_wxyz");
+  }
+  try {
+    explore.Validate();
+  } catch (const ConfigError& e) {  // the YAML names differ from the struct's for speed
+    if (e.field() == "speed_m_s") {
+      throw ConfigError("explore_speed_m_s", std::string("explore_") + e.what());
+    }
+    throw;
+  }
+  const Eigen::Vector3d u = visual::ParseDirection(explore_u_o, "explore_u_o");
+  const Eigen::Vector3d w = visual::ParseDirection(explore_w_o, "explore_w_o");
+  Require(std::abs(u.dot(w)) < 1e-6, "explore_w_o", '"' + explore_w_o + '"',
+          "must be orthogonal to explore_u_o");
+  visual::RequireFrameName(body_frame, "body_frame");
+  visual::RequireFrameName(world_frame, "world_frame");
+}
+
+VisualServo::VisualServo(const Params& p) : p_((p.Validate(), p)), mode_(p.ParsedMode()) {
+  approach_.p_target_O_m = visual::ParseVector3(p_.approach_point_o_m, "approach_point_o_m");
+  approach_.direction_O =
+      visual::ParseDirection(p_.approach_direction_o, "approach_direction_o", true);
+  approach_.standoff_m = p_.standoff_m;
+  contact_target_O_ = visual::ParseVector3(p_.contact_target_o_m, "contact_target_o_m");
+  path_.profile = p_.explore;
+  path_.start_O_m = contact_target_O_;
+  path_.u_O = visual::ParseDirection(p_.explore_u_o, "explore_u_o");
+  path_.w_O = visual::ParseDirection(p_.explore_w_o, "explore_w_o");
+  twist_.body.assign(p_.body_frame);
+  twist_.base.assign(p_.world_frame);
+  twist_.expressed_in.assign(p_.world_frame);
+}
+
+void VisualServo::Start() {
+  grasp_contact_O_.reset();
+  if (!p_.grasp_contact_o_m.empty()) {
+    grasp_contact_O_ = visual::ParseVector3(p_.grasp_contact_o_m, "grasp_contact_o_m");
+  }
+  X_WO_target_.reset();
+  if (!p_.object_target_xyz_m.empty()) {
+    X_WO_target_ = visual::ParsePose(p_.object_target_xyz_m, p_.object_target_quat_wxyz,
+                                     "object_target_xyz_m", "object_target_quat_wxyz");
+  }
+  explore_start_ns_ = -1;
+}
+
+void VisualServo::Emit(const VisualServoCommand& c, std::int64_t origin_ns) {
+  last_ = c;
+  twist_.linear_m_s = c.v_W_m_s;
+  twist_.angular_rad_s = c.w_W_rad_s;
+  twist.Emit(twist_, origin_ns);
+}
+
+void VisualServo::Tick(const Message<ContactSet>& m) {
+  const Message<MarkerPose>* o = object.Latest();
+  const Message<SensorPose>* s = sensor_pose.Latest();
+  bool ok =
+      o != nullptr && s != nullptr && o->payload.valid && o->payload.has_world && s->payload.valid;
+  if (ok && (!Finite(o->payload.X_WO) || !Finite(s->payload.X_WS))) {
+    CountBadInput();
+    ok = false;
+  }
+  Eigen::Vector3d p_c_S = Eigen::Vector3d::Zero();
+  if (ok && mode_ != VisualServoMode::kApproach) ok = visual::ContactCentroid(m.payload, p_c_S);
+  if (!ok) {
+    ++invalid_ticks_;
+    Emit(VisualServoCommand{}, m.origin_ns);
+    return;
+  }
+  const Eigen::Isometry3d X_WO = o->payload.X_WO.ToIsometry();
+  const Eigen::Isometry3d X_WS = s->payload.X_WS.ToIsometry();
+  VisualServoCommand c;
+  switch (mode_) {
+    case VisualServoMode::kApproach:
+      c = ApproachTwist(X_WO, X_WS, approach_, p_.gains);
+      break;
+    case VisualServoMode::kMaintainAdjust:
+      c = MaintainAdjustTwist(X_WO, X_WS, p_c_S, contact_target_O_, p_.gains);
+      break;
+    case VisualServoMode::kInHand:
+      if (!grasp_contact_O_) grasp_contact_O_ = RegisterContact(X_WO, X_WS, p_c_S);
+      if (!X_WO_target_) X_WO_target_ = X_WO;
+      c = InHandTwist(X_WO, X_WS, p_c_S, *grasp_contact_O_, *X_WO_target_, p_.gains);
+      break;
+    case VisualServoMode::kExplore:
+      if (explore_start_ns_ < 0) explore_start_ns_ = NowNs();
+      c = ExploreTwist(X_WO, X_WS, p_c_S, path_,
+                       1e-9 * static_cast<double>(NowNs() - explore_start_ns_), p_.gains);
+      break;
+  }
+  Emit(c, m.origin_ns);
+}
+
+void VisualServo::Process() {
+  while (contacts.Read(scratch_)) Tick(scratch_);
+}
+
+}  // namespace vtp
