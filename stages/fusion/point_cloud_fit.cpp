@@ -102,7 +102,9 @@ CylinderFit FitFrom(std::span<const Eigen::Vector3d> points, const Eigen::Vector
   double cost = frame.Cost(points, x);
   double lambda = 1e-3;
   int it = 0;
-  for (; it < max_iterations; ++it) {
+  bool converged = false;
+  while (it < max_iterations && !converged) {
+    ++it;
     // Central-difference Jacobian, accumulated into the normal equations (no n×5 matrix).
     Eigen::Matrix<double, 5, 5> JtJ = Eigen::Matrix<double, 5, 5>::Zero();
     Eigen::Matrix<double, 5, 1> Jtr = Eigen::Matrix<double, 5, 1>::Zero();
@@ -144,8 +146,7 @@ CylinderFit FitFrom(std::span<const Eigen::Vector3d> points, const Eigen::Vector
         cost = c;
         lambda = std::max(lambda / 10, 1e-12);
         improved = true;
-        if (drop <= 1e-14 * std::max(cost, 1e-30) || step.norm() < 1e-12 * scale)
-          it = max_iterations;
+        converged = drop <= 1e-14 * std::max(cost, 1e-30) || step.norm() < 1e-12 * scale;
       } else {
         lambda *= 10;
       }
@@ -160,7 +161,7 @@ CylinderFit FitFrom(std::span<const Eigen::Vector3d> points, const Eigen::Vector
   fit.axis_direction = direction;
   fit.axis_point_m = point + (centroid - point).dot(direction) * direction;
   fit.rms_m = std::sqrt(cost / static_cast<double>(points.size()));
-  fit.iterations = std::min(it, max_iterations);
+  fit.iterations = it;
   return fit;
 }
 
