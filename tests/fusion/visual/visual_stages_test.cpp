@@ -399,5 +399,26 @@ TEST(PointCloudStage, InTheCatalogAndParameterErrorsNameTheField) {
   EXPECT_EQ(FirstProblemField("PointCloud", "{frame: \"\"}"), "frame");
 }
 
+TEST(VisualStages, ConstructFromDefaultsWithTheCatalogsPorts) {
+  // The executor test's every-kind loop stops at an earlier kind that needs a parameter
+  // (DdsPublish's topic), so both kinds are checked here the same way.
+  for (std::string_view name : {"VisualServo", "PointCloud"}) {
+    SCOPED_TRACE(name);
+    const KindInfo* kind = BuiltinCatalog().Find(name);
+    ASSERT_NE(kind, nullptr);
+    for (const YAML::Node& params : {YAML::Node(), YAML::Node(YAML::NodeType::Map)}) {
+      std::vector<ParamProblem> problems;
+      std::unique_ptr<Stage> stage = kind->make(params, problems);
+      EXPECT_TRUE(problems.empty());
+      ASSERT_NE(stage, nullptr);
+      EXPECT_EQ(stage->kind(), name);
+      EXPECT_FALSE(stage->is_source());
+      const std::vector<PortInfo> ports = DescribePorts(*stage);
+      ASSERT_EQ(ports.size(), kind->ports.size());
+      for (std::size_t i = 0; i < ports.size(); ++i) EXPECT_EQ(ports[i].type, kind->ports[i].type);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vtp
