@@ -65,20 +65,22 @@ void RequireFrameName(const std::string& name, const std::string& field) {
           "must be 1 to 31 characters");
 }
 
-bool ContactCentroid(const ContactSet& set, Eigen::Vector3d& p_c_S_m) {
+CentroidResult ContactCentroid(const ContactSet& set, Eigen::Vector3d& p_c_S_m) {
   const int n = std::clamp(set.count, 0, ContactSet::kMaxContacts);
   double total = 0;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int k = 0; k < n; ++k) {
     const ContactSet::Contact& c = set.contacts[static_cast<std::size_t>(k)];
-    if (!std::isfinite(c.x_m) || !std::isfinite(c.y_m) || !std::isfinite(c.force_n)) return false;
+    if (!std::isfinite(c.x_m) || !std::isfinite(c.y_m) || !std::isfinite(c.force_n)) {
+      return CentroidResult::kNotFinite;
+    }
     if (c.force_n <= 0) continue;
     sum += c.force_n * Eigen::Vector3d(c.x_m, c.y_m, 0);
     total += c.force_n;
   }
-  if (total <= 0) return false;
+  if (total <= 0) return CentroidResult::kNoContact;
   p_c_S_m = sum / total;
-  return true;
+  return CentroidResult::kOk;
 }
 
 }  // namespace vtp::visual

@@ -23,8 +23,9 @@ Eigen::Isometry3d ParsePose(const std::string& xyz, const std::string& quat_wxyz
 /// A frame name that fits FixedString<32>. @throws ConfigError.
 void RequireFrameName(const std::string& name, const std::string& field);
 
+enum class CentroidResult { kOk, kNoContact, kNotFinite };
 /// The force-weighted centroid p_c^s = (x, y, 0) of the contacts of a set on a flat
-/// sensor; false when there is none with positive force or a value is not finite.
-bool ContactCentroid(const ContactSet& set, Eigen::Vector3d& p_c_S_m);
+/// sensor; kNoContact when none has positive force, kNotFinite when a value is not finite.
+CentroidResult ContactCentroid(const ContactSet& set, Eigen::Vector3d& p_c_S_m);
 
 }  // namespace vtp::visual

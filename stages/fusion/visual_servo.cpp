@@ -102,7 +102,11 @@ void VisualServo::Tick(const Message<ContactSet>& m) {
     ok = false;
   }
   Eigen::Vector3d p_c_S = Eigen::Vector3d::Zero();
-  if (ok && mode_ != VisualServoMode::kApproach) ok = visual::ContactCentroid(m.payload, p_c_S);
+  if (ok && mode_ != VisualServoMode::kApproach) {
+    const visual::CentroidResult r = visual::ContactCentroid(m.payload, p_c_S);
+    if (r == visual::CentroidResult::kNotFinite) CountBadInput();
+    ok = r == visual::CentroidResult::kOk;
+  }
   if (!ok) {
     ++invalid_ticks_;
     Emit(VisualServoCommand{}, m.origin_ns);
