@@ -38,10 +38,12 @@ PointCloudStage::PointCloudStage(const Params& p)
 void PointCloudStage::Start() {
   points_.Clear();
   since_publish_ = 0;
+  warm_ = CylinderFit{};
+  points_at_full_fit_ = 0;
 }
 
 void PointCloudStage::Fill(std::span<const Eigen::Vector3d> points, PointCloud::Primitive primitive,
-                           PointCloud& out) {
+                           PointCloud& out, CylinderFit* warm) {
   const int n = std::min<int>(static_cast<int>(points.size()), PointCloud::kMaxPoints);
   out.count = n;
   for (int i = 0; i < n; ++i) {
@@ -58,7 +60,9 @@ void PointCloudStage::Fill(std::span<const Eigen::Vector3d> points, PointCloud::
       out.surface_rms_error_m = f.rms_m;
     }
   } else if (primitive == PointCloud::Primitive::kCylinder) {
-    const CylinderFit f = FitCylinder(points);
+    const CylinderFit f =
+        warm != nullptr && warm->ok ? RefineCylinder(points, *warm) : FitCylinder(points);
+    if (warm != nullptr) *warm = f;
     if (f.ok) {
       out.primitive = primitive;
       out.primitive_parameters = {
@@ -105,7 +109,11 @@ void PointCloudStage::Register(const Message<ContactSet>& m) {
 }
 
 void PointCloudStage::Publish(std::int64_t origin_ns) {
-  Fill(points_.points(), primitive_, *out_);
+  if (points_.size() * 4 >= points_at_full_fit_ * 5 + 4) {  // grew by a quarter (or first)
+    warm_ = CylinderFit{};
+    points_at_full_fit_ = points_.size();
+  }
+  Fill(points_.points(), primitive_, *out_, &warm_);
   cloud.Emit(*out_, origin_ns);
 }
 

@@ -4,7 +4,9 @@
 /// frame, p_c^o = X_OW·X_WS·p_c^s (framework paper), keeps them at least min_spacing_m
 /// apart in a cloud of at most max_points (≤ PointCloud::kMaxPoints), and every
 /// publish_every contact messages publishes the cloud with a fitted primitive (plane or
-/// cylinder, point_cloud_fit.h) and its RMS surface error.
+/// cylinder, point_cloud_fit.h) and its RMS surface error. A cylinder is refined from the
+/// previous fit (one LM run) and fitted afresh from three starts whenever the cloud has
+/// grown by a quarter since the last fresh fit.
 ///
 /// Contacts are the centroids of a ContactSet (one point per contact with force above
 /// min_force_n), on a flat sensor: p_c^s = (x_m, y_m, 0) in the sensor frame of
@@ -18,7 +20,7 @@
 ///
 ///   cloud:
 ///     kind: PointCloud
-///     params: {primitive: cylinder, min_spacing_m: 0.0005, publish_every: 25}
+///     params: {primitive: cylinder, min_spacing_m: 0.0005, publish_every: 250}
 
 #include <cstdint>
 #include <memory>
@@ -37,7 +39,7 @@ namespace vtp {
 struct PointCloudParams {
   std::string primitive = "cylinder";
   double min_spacing_m = 0.0005;
-  int publish_every = 25;
+  int publish_every = 250;
   int max_points = PointCloud::kMaxPoints;
   double min_force_n = 0;
   std::string frame = "object";
@@ -86,9 +88,11 @@ class PointCloudStage final : public Stage {
   InputPort<MarkerPose> object{*this, "object", InputMode::kLatest};
   OutputPort<PointCloud> cloud{*this, "cloud"};
 
-  /// Fills `out` from `points` with the primitive fitted (or kNone). Public for tests.
+  /// Fills `out` from `points` with the primitive fitted (or kNone). A cylinder is
+  /// refined from `*warm` (RefineCylinder) when given and ok, else fitted afresh; `*warm`
+  /// is then updated. Public for tests.
   static void Fill(std::span<const Eigen::Vector3d> points, PointCloud::Primitive primitive,
-                   PointCloud& out);
+                   PointCloud& out, CylinderFit* warm = nullptr);
 
  private:
   void Register(const Message<ContactSet>& m);
@@ -100,6 +104,8 @@ class PointCloudStage final : public Stage {
   std::unique_ptr<PointCloud> out_;  // 24 KB: off the stack
   Message<ContactSet> scratch_;
   int since_publish_ = 0;
+  CylinderFit warm_;            // the last cylinder, the start of the next fit
+  int points_at_full_fit_ = 0;  // a fresh three-start fit when the cloud grew 25 % since
   std::uint64_t skipped_ = 0;
   std::uint64_t too_close_ = 0;
   std::uint64_t full_ = 0;

@@ -87,18 +87,21 @@ bool CircleStart(std::span<const Eigen::Vector3d> points, const LocalCylinder& f
   return true;
 }
 
-CylinderFit FitFrom(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d& centroid,
-                    const Eigen::Vector3d& axis, int max_iterations) {
-  CylinderFit fit;
+LocalCylinder FrameAlong(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis) {
   LocalCylinder frame;
-  frame.c0 = centroid;
+  frame.c0 = origin;
   const Eigen::Vector3d e1 = axis.unitOrthogonal();
   frame.R0.col(0) = e1;
   frame.R0.col(1) = axis.cross(e1);
   frame.R0.col(2) = axis;
-  Eigen::Matrix<double, 5, 1> x;
-  if (!CircleStart(points, frame, x)) return fit;
+  return frame;
+}
 
+/// Levenberg–Marquardt from x in `frame`; the axis point reported is the foot of `centroid`.
+CylinderFit RunLm(std::span<const Eigen::Vector3d> points, const LocalCylinder& frame,
+                  Eigen::Matrix<double, 5, 1> x, const Eigen::Vector3d& centroid,
+                  int max_iterations) {
+  CylinderFit fit;
   double cost = frame.Cost(points, x);
   double lambda = 1e-3;
   int it = 0;
@@ -165,6 +168,20 @@ CylinderFit FitFrom(std::span<const Eigen::Vector3d> points, const Eigen::Vector
   return fit;
 }
 
+CylinderFit FitFrom(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d& centroid,
+                    const Eigen::Vector3d& axis, int max_iterations) {
+  const LocalCylinder frame = FrameAlong(centroid, axis);
+  Eigen::Matrix<double, 5, 1> x;
+  if (!CircleStart(points, frame, x)) return CylinderFit{};
+  return RunLm(points, frame, x, centroid, max_iterations);
+}
+
+void CanonicalDirection(CylinderFit& fit) {
+  Eigen::Index k = 0;
+  fit.axis_direction.cwiseAbs().maxCoeff(&k);
+  if (fit.axis_direction[k] < 0) fit.axis_direction = -fit.axis_direction;
+}
+
 }  // namespace
 
 Eigen::Vector3d RegisterContact(const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_WS,
@@ -219,12 +236,23 @@ CylinderFit FitCylinder(std::span<const Eigen::Vector3d> points, int max_iterati
     const CylinderFit fit = FitFrom(points, pca.centroid, pca.axes.col(k), max_iterations);
     if (fit.ok && (!best.ok || fit.rms_m < best.rms_m)) best = fit;
   }
-  if (best.ok) {
-    Eigen::Index k = 0;
-    best.axis_direction.cwiseAbs().maxCoeff(&k);
-    if (best.axis_direction[k] < 0) best.axis_direction = -best.axis_direction;
-  }
+  if (best.ok) CanonicalDirection(best);
   return best;
+}
+
+CylinderFit RefineCylinder(std::span<const Eigen::Vector3d> points, const CylinderFit& start,
+                           int max_iterations) {
+  if (!start.ok || points.size() < 6) return FitCylinder(points, max_iterations);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  const LocalCylinder frame = FrameAlong(start.axis_point_m, start.axis_direction.normalized());
+  Eigen::Matrix<double, 5, 1> x;
+  x << 0, 0, 0, 0, start.radius_m;
+  CylinderFit fit = RunLm(points, frame, x, centroid, max_iterations);
+  if (!fit.ok) return FitCylinder(points, max_iterations);
+  CanonicalDirection(fit);
+  return fit;
 }
 
 double CylinderSurfaceDistance(const CylinderFit& c, const Eigen::Vector3d& p) {

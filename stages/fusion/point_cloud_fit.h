@@ -60,6 +60,12 @@ struct CylinderFit {
 };
 CylinderFit FitCylinder(std::span<const Eigen::Vector3d> points, int max_iterations = 50);
 
+/// One LM run started from a previous fit (the cloud grew a little since): much cheaper
+/// than FitCylinder's three starts. Falls back to FitCylinder when `start` is not ok or the
+/// run fails.
+CylinderFit RefineCylinder(std::span<const Eigen::Vector3d> points, const CylinderFit& start,
+                           int max_iterations = 50);
+
 /// Distance of p to the cylinder's surface (signed: > 0 outside).
 double CylinderSurfaceDistance(const CylinderFit& c, const Eigen::Vector3d& p);
 

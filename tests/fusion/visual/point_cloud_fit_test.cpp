@@ -129,5 +129,24 @@ TEST(PointCloudFit, CylinderFitIsExactWithoutNoise) {
   for (const Eigen::Vector3d& p : points) EXPECT_NEAR(CylinderSurfaceDistance(f, p), 0, 1e-7);
 }
 
+TEST(PointCloudFit, RefineFromAPreviousFitMatchesAFreshFit) {
+  const Eigen::Isometry3d X_OC =
+      MakePose({0.01, 0, 0}, Eigen::AngleAxisd(0.4, Eigen::Vector3d(0, 1, 1).normalized()));
+  const std::vector<Eigen::Vector3d> all =
+      CylinderPoints(X_OC, 0.02, {kPi / 2, 0.04}, 0.0002, 1200, 9);
+  // The fit of the first 300 points is the start for all 1200 (the cloud grew).
+  const CylinderFit early = FitCylinder(std::span<const Eigen::Vector3d>(all.data(), 300));
+  ASSERT_TRUE(early.ok);
+  const CylinderFit refined = RefineCylinder(all, early);
+  const CylinderFit fresh = FitCylinder(all);
+  ASSERT_TRUE(refined.ok);
+  EXPECT_NEAR(refined.radius_m, fresh.radius_m, 1e-7);
+  EXPECT_NEAR(refined.rms_m, fresh.rms_m, 1e-9);
+  EXPECT_GT(std::abs(refined.axis_direction.dot(fresh.axis_direction)), 1 - 1e-9);
+  EXPECT_LE(refined.iterations, fresh.iterations + 1);
+  // No usable start: the fresh fit.
+  EXPECT_NEAR(RefineCylinder(all, CylinderFit{}).radius_m, fresh.radius_m, 1e-12);
+}
+
 }  // namespace
 }  // namespace vtp
