@@ -44,12 +44,12 @@ enum class FusionPhase : std::uint8_t {
 struct FusionState {
   static constexpr std::string_view kTypeName = "FusionState";
   FusionPhase phase = FusionPhase::kNone;
-  std::int64_t phase_entered_ns = 0;        ///< graph time the phase began
-  std::array<double, 6> p_tact_diagonal{};  ///< (vx, vy, vz, ωx, ωy, ωz)
+  std::int64_t phase_entered_ns = 0;         ///< graph time the phase began
+  std::array<double, 6> p_tact_diagonal{};   ///< (vx, vy, vz, ωx, ωy, ωz)
   std::array<double, 6> p_vis_diagonal{};
-  bool tactile_priority = true;   ///< which modality the null-space composition favours
-  double visual_error_norm = 0;   ///< ‖e‖ of the visual task (px or m, by task)
-  double tactile_error_norm = 0;  ///< ‖Δf‖ of the tactile task
+  bool tactile_priority = true;  ///< which modality the null-space composition favours
+  double visual_error_norm = 0;  ///< ‖e‖ of the visual task (px or m, by task)
+  double tactile_error_norm = 0; ///< ‖Δf‖ of the tactile task
 };
 
 /// Contact points registered into an object frame during exploration, and the
