@@ -1,8 +1,10 @@
 #include "stages/builtin_catalog.h"
 
 #include "stages/fusion/grasp_supervisor.h"
+#include "stages/fusion/point_cloud.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
+#include "stages/fusion/visual_servo.h"
 #include "stages/io/contact_sink.h"
 #include "stages/io/dds_publish.h"
 #include "stages/io/dds_subscribe.h"
@@ -52,6 +54,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<GraspSupervisor>();
     c.Add<TactileServo>();
     c.Add<TwistFusion>();
+    c.Add<VisualServo>();
+    c.Add<PointCloudStage>();
     return c;
   }();
   return catalog;

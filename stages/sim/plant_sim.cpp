@@ -101,6 +101,7 @@ void PlantSim::Process() {
   truth.Emit(truth_, now);
   for (int f = 0; f < 2; ++f) {
     SensorPose pose;
+    pose.sensor_id = f == PlantModel::kLeft ? 0 : 1;  // as the tactile frames
     pose.frame.assign(f == PlantModel::kLeft ? "sensor_left" : "sensor_right");
     pose.base.assign("world");
     pose.X_WS = Pose3::FromIsometry(model_.X_WS(f));

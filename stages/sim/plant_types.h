@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "pipeline/fixed_string.h"
+#include "stages/fusion/sensor_pose.h"  // SensorPose: X_WS of each fingertip sensor
 #include "stages/vision/vision_types.h"
 
 namespace vtp {
@@ -21,15 +22,6 @@ namespace vtp {
 struct PlantCommand {
   static constexpr std::string_view kTypeName = "PlantCommand";
   double v_gripper_m_s = 0;
-};
-
-/// A frame's pose from the kinematics: X_WS of a tactile sensor (or any frame `frame`
-/// in `base`).
-struct SensorPose {
-  static constexpr std::string_view kTypeName = "SensorPose";
-  FixedString<32> frame;  ///< e.g. "sensor_left"
-  FixedString<32> base;   ///< e.g. "world"
-  Pose3 X_WS;
 };
 
 /// Where the object is: standing on its mount, held by the grasp, or sliding in it.
