@@ -9,6 +9,7 @@ vtp_add_library(NAME pipeline
     graph.cpp
     graph_config.cpp
     metrics.cpp
+    number_list.cpp
     params.cpp
     stage.cpp
     stats_report.cpp

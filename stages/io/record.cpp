@@ -33,17 +33,8 @@ void RecordParams::Validate() const {
           "must be close, flush or never");
   Require(ring_bytes >= 4096 && ring_bytes <= (std::int64_t{1} << 32), "ring_bytes", ring_bytes,
           "must be between 4096 and 2^32");
-  Require(streams.size() == types.size(), "types", types.size(),
-          "needs one type per stream (" + std::to_string(streams.size()) + " streams)");
+  io::RequireStreamTypes(streams, types);
   Require(streams.size() <= 0xFFFF, "streams", streams.size(), "at most 65535 streams");
-  for (std::size_t i = 0; i < streams.size(); ++i) {
-    Require(!streams[i].empty(), "streams", "\"\"", "a stream name must not be empty");
-    for (std::size_t j = 0; j < i; ++j) {
-      Require(streams[j] != streams[i], "streams", streams[i], "is listed twice");
-    }
-    Require(io::FindWireType(types[i]) != nullptr, "types", types[i],
-            "has no wire type (types: " + io::WireTypeNames() + ")");
-  }
 }
 
 Record::Record(const Params& p) : p_(p) {

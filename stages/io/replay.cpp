@@ -11,16 +11,7 @@ namespace vtp {
 void ReplayParams::Validate() const {
   Require(std::isfinite(speed) && speed >= 0, "speed", speed,
           "must be >= 0 (0: as fast as possible)");
-  Require(streams.size() == types.size(), "types", types.size(),
-          "needs one type per stream (" + std::to_string(streams.size()) + " streams)");
-  for (std::size_t i = 0; i < streams.size(); ++i) {
-    Require(!streams[i].empty(), "streams", "\"\"", "a stream name must not be empty");
-    for (std::size_t j = 0; j < i; ++j) {
-      Require(streams[j] != streams[i], "streams", streams[i], "is listed twice");
-    }
-    Require(io::FindWireType(types[i]) != nullptr, "types", types[i],
-            "has no wire type (types: " + io::WireTypeNames() + ")");
-  }
+  io::RequireStreamTypes(streams, types);
 }
 
 Replay::Replay(const Params& p) : p_(p) {

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "pipeline/config_error.h"
 #include "stages/io/proto_wire_type.h"
 
 #include <google/protobuf/descriptor.h>
@@ -31,6 +32,20 @@ std::string WireTypeNames() {
     names += type->type_name();
   }
   return names;
+}
+
+void RequireStreamTypes(const std::vector<std::string>& streams,
+                        const std::vector<std::string>& types) {
+  Require(streams.size() == types.size(), "types", types.size(),
+          "needs one type per stream (" + std::to_string(streams.size()) + " streams)");
+  for (std::size_t i = 0; i < streams.size(); ++i) {
+    Require(!streams[i].empty(), "streams", "\"\"", "a stream name must not be empty");
+    for (std::size_t j = 0; j < i; ++j) {
+      Require(streams[j] != streams[i], "streams", streams[i], "is listed twice");
+    }
+    Require(FindWireType(types[i]) != nullptr, "types", types[i],
+            "has no wire type (types: " + WireTypeNames() + ")");
+  }
 }
 
 }  // namespace vtp::io

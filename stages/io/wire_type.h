@@ -80,4 +80,10 @@ const std::vector<const WireType*>& AllWireTypes();
 /// "ContactSet, MarkerPose, ...", for error messages that list what is allowed.
 std::string WireTypeNames();
 
+/// The `streams` and `types` parameters of a stage with one port per recorded stream
+/// (Record, Replay): one type per stream, names non-empty and unique, every type a wire
+/// type. Throws ConfigError naming the parameter otherwise.
+void RequireStreamTypes(const std::vector<std::string>& streams,
+                        const std::vector<std::string>& types);
+
 }  // namespace vtp::io

@@ -50,6 +50,10 @@ bool ParseArucoDictionary(std::string_view name, PREDEFINED_DICTIONARY_NAME* out
   return false;
 }
 
+std::span<const std::pair<std::string_view, PREDEFINED_DICTIONARY_NAME>> ArucoDictionaries() {
+  return kDictionaries;
+}
+
 std::string ArucoDictionaryNames() {
   std::string names;
   for (const auto& [dict_name, value] : kDictionaries) {

@@ -3,8 +3,10 @@
 /// cv::aruco predefined dictionaries by name ("DICT_4X4_50" ... "DICT_APRILTAG_36h11",
 /// "DICT_ARUCO_ORIGINAL"; case-insensitive, the "DICT_" prefix optional).
 
+#include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <opencv2/aruco.hpp>
 
@@ -14,5 +16,9 @@ namespace vtp {
 bool ParseArucoDictionary(std::string_view name, cv::aruco::PREDEFINED_DICTIONARY_NAME* out);
 /// Every accepted name, comma separated, for error messages.
 std::string ArucoDictionaryNames();
+
+/// The predefined dictionaries, canonical name and value, in OpenCV's order.
+std::span<const std::pair<std::string_view, cv::aruco::PREDEFINED_DICTIONARY_NAME>>
+ArucoDictionaries();
 
 }  // namespace vtp

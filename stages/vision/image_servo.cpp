@@ -6,33 +6,14 @@
 #include <sstream>
 
 #include "pipeline/config_error.h"
+#include "pipeline/number_list.h"
 
 namespace vtp {
 
 namespace {
 
-/// The numbers in `text`, separated by spaces or commas. @throws ConfigError.
-std::vector<double> ParseNumbers(const std::string& text, const std::string& field,
-                                 std::size_t count) {
-  std::string spaced = text;
-  std::replace(spaced.begin(), spaced.end(), ',', ' ');
-  std::istringstream in(spaced);
-  std::vector<double> out;
-  std::string token;
-  while (in >> token) {
-    char* end = nullptr;
-    const double x = std::strtod(token.c_str(), &end);
-    Require(end != token.c_str() && *end == '\0' && std::isfinite(x), field, '"' + text + '"',
-            "'" + token + "' is not a finite number");
-    out.push_back(x);
-  }
-  Require(out.size() == count, field, '"' + text + '"',
-          "must be " + std::to_string(count) + " numbers separated by spaces or commas");
-  return out;
-}
-
 Eigen::Vector2d ParsePixel(const std::string& text, const std::string& field) {
-  const std::vector<double> v = ParseNumbers(text, field, 2);
+  const std::vector<double> v = ParseNumberList(text, field, 2);
   return {v[0], v[1]};
 }
 
@@ -66,8 +47,8 @@ std::vector<std::string> ParsePatchNames(const std::string& text, const std::str
 
 Eigen::Isometry3d ParseCameraPose(const std::string& xyz, const std::string& quat_wxyz,
                                   const std::string& xyz_field, const std::string& quat_field) {
-  const std::vector<double> t = ParseNumbers(xyz, xyz_field, 3);
-  const std::vector<double> q = ParseNumbers(quat_wxyz, quat_field, 4);
+  const std::vector<double> t = ParseNumberList(xyz, xyz_field, 3);
+  const std::vector<double> q = ParseNumberList(quat_wxyz, quat_field, 4);
   const Eigen::Quaterniond rotation(q[0], q[1], q[2], q[3]);
   Require(std::abs(rotation.norm() - 1.0) < 1e-3, quat_field, '"' + quat_wxyz + '"',
           "must be a unit quaternion (norm within 1e-3 of 1)");

@@ -4,46 +4,14 @@
 #include <utility>
 
 #include "pipeline/config_error.h"
+#include "stages/vision/aruco_dictionary.h"
 
 namespace vtp {
-
-namespace {
-
-using cv::aruco::PREDEFINED_DICTIONARY_NAME;
-
-const std::vector<std::pair<std::string, PREDEFINED_DICTIONARY_NAME>>& Predefined() {
-  static const std::vector<std::pair<std::string, PREDEFINED_DICTIONARY_NAME>> kAll = {
-      {"DICT_4X4_50", cv::aruco::DICT_4X4_50},
-      {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
-      {"DICT_4X4_250", cv::aruco::DICT_4X4_250},
-      {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
-      {"DICT_5X5_50", cv::aruco::DICT_5X5_50},
-      {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
-      {"DICT_5X5_250", cv::aruco::DICT_5X5_250},
-      {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
-      {"DICT_6X6_50", cv::aruco::DICT_6X6_50},
-      {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
-      {"DICT_6X6_250", cv::aruco::DICT_6X6_250},
-      {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
-      {"DICT_7X7_50", cv::aruco::DICT_7X7_50},
-      {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
-      {"DICT_7X7_250", cv::aruco::DICT_7X7_250},
-      {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
-      {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL},
-      {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
-      {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
-      {"DICT_APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10},
-      {"DICT_APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11},
-  };
-  return kAll;
-}
-
-}  // namespace
 
 const std::vector<std::string>& PredefinedDictionaryNames() {
   static const std::vector<std::string> kNames = [] {
     std::vector<std::string> names;
-    for (const auto& [name, id] : Predefined()) names.push_back(name);
+    for (const auto& [name, id] : ArucoDictionaries()) names.emplace_back(name);
     return names;
   }();
   return kNames;
@@ -51,7 +19,7 @@ const std::vector<std::string>& PredefinedDictionaryNames() {
 
 cv::Ptr<cv::aruco::Dictionary> LoadMarkerDictionary(const std::string& name_or_file,
                                                     const std::string& field) {
-  for (const auto& [name, id] : Predefined()) {
+  for (const auto& [name, id] : ArucoDictionaries()) {
     if (name == name_or_file) return cv::aruco::getPredefinedDictionary(id);
   }
   if (name_or_file.rfind("DICT_", 0) == 0 || !std::filesystem::is_regular_file(name_or_file)) {
