@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/schemas/round_trip.h"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -9,19 +11,7 @@
 namespace vtp {
 namespace {
 
-template <class T, class P>
-T RoundTrip(const T& in) {
-  P proto;
-  ToProto(in, &proto);
-  std::string bytes;
-  EXPECT_TRUE(proto.SerializeToString(&bytes));
-  P parsed;
-  EXPECT_TRUE(parsed.ParseFromString(bytes));
-  T out;
-  std::string why;
-  EXPECT_TRUE(FromProto(parsed, &out, &why)) << why;
-  return out;
-}
+using testing::RoundTrip;
 
 Pose3 SomePose(double angle) {
   Pose3 p;
