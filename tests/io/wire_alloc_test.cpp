@@ -18,6 +18,9 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
+// Out of line, so GCC does not pair an inlined free() with the builtin operator new and
+// report a mismatch (-Wmismatched-new-delete, a false positive here).
+[[gnu::noinline]] void Release(void* p) noexcept { std::free(p); }
 }  // namespace
 
 void* operator new(std::size_t size) {
@@ -25,8 +28,8 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept { Release(p); }
+void operator delete(void* p, std::size_t) noexcept { Release(p); }
 
 namespace vtp::io {
 namespace {
