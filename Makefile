@@ -34,12 +34,15 @@ tsan: setup
 	@cmake --build build-tsan -j $(JOBS) --target concurrency_tests
 	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan -L concurrency --output-on-failure -j $(JOBS)
 
-# Every test under AddressSanitizer and UndefinedBehaviorSanitizer.
+# Every test under AddressSanitizer and UndefinedBehaviorSanitizer. Fast DDS 2.9 itself
+# deletes its statistics writer through the wrong type (~RTPSWriter), so every process that
+# makes a participant (vtpipe run/echo in the DDS tests too) runs with that one check off.
 asan: setup
 	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DVTP_SANITIZE=address,undefined -DVTP_BUILD_BENCH=OFF > /dev/null
 	@cmake --build build-asan -j $(JOBS)
-	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j $(JOBS)
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=new_delete_type_mismatch=0 \
+	  ctest --test-dir build-asan --output-on-failure -j $(JOBS)
 
 # The .vtlog reader under libFuzzer (clang), ~60 s from a seed corpus the seeds tool writes.
 FUZZ_SECONDS ?= 60
