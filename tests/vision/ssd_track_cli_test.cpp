@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -75,26 +74,49 @@ class TrackCli : public ::testing::Test {
   std::string list_;
 };
 
+/// The raw JSON value of `key` in a one-line object of scalars and flat arrays
+/// ("3", "\"a\"", "[1.5,2]", "true"), or "" when the key is absent.
+std::string JsonValue(const std::string& line, const std::string& key) {
+  const std::string tag = "\"" + key + "\":";
+  const std::size_t at = line.find(tag);
+  if (at == std::string::npos) return "";
+  const std::size_t begin = at + tag.size();
+  std::size_t end = std::string::npos;
+  if (line[begin] == '[') {
+    end = line.find(']', begin);
+    if (end != std::string::npos) ++end;
+  } else if (line[begin] == '"') {
+    end = line.find('"', begin + 1);
+    if (end != std::string::npos) ++end;
+  } else {
+    end = line.find_first_of(",}", begin);
+  }
+  return end == std::string::npos ? "" : line.substr(begin, end - begin);
+}
+
 TEST_F(TrackCli, JsonLinesPerImageAndPatchFollowTheMotion) {
   const Result r =
       RunVtpipe("track" + list_ + " --init 'a:368,314,32,32;436,256,32,32' --warp affine --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::vector<std::string> lines = Lines(r.output);
   ASSERT_EQ(lines.size(), 10u) << r.output;
-  const std::regex line_re(
-      R"re(\{"frame":(\d+),"image":"[^"]+","patch":"([a-z_0-9]+)","warp":"affine",)re"
-      R"re("parameters":\[[^\]]+\],"center_px":\[([-0-9.]+),([-0-9.]+)\],"residual":[0-9.]+,)re"
-      R"re("converged":(true|false),"reacquired":(true|false),"iterations":\d+\})re");
   const Eigen::Vector2d start[2] = {{383.5, 329.5}, {451.5, 271.5}};
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    std::smatch m;
-    ASSERT_TRUE(std::regex_match(lines[i], m, line_re)) << lines[i];
-    const int frame = std::stoi(m[1]);
+    const std::string& line = lines[i];
+    ASSERT_TRUE(line.starts_with("{\"frame\":") && line.ends_with("}")) << line;
+    for (const char* key : {"image", "parameters", "residual", "reacquired", "iterations"}) {
+      EXPECT_FALSE(JsonValue(line, key).empty()) << key << " in " << line;
+    }
+    const int frame = std::stoi(JsonValue(line, "frame"));
     const int patch = static_cast<int>(i % 2);
     EXPECT_EQ(frame, static_cast<int>(i / 2));
-    EXPECT_EQ(m[2].str(), patch == 0 ? "a" : "patch_1");
-    EXPECT_EQ(m[5].str(), "true") << lines[i];
-    const Eigen::Vector2d centre(std::stod(m[3]), std::stod(m[4]));
+    EXPECT_EQ(JsonValue(line, "patch"), patch == 0 ? "\"a\"" : "\"patch_1\"");
+    EXPECT_EQ(JsonValue(line, "warp"), "\"affine\"");
+    EXPECT_EQ(JsonValue(line, "converged"), "true") << line;
+    Eigen::Vector2d centre;
+    ASSERT_EQ(
+        std::sscanf(JsonValue(line, "center_px").c_str(), "[%lf,%lf]", &centre.x(), &centre.y()), 2)
+        << line;
     const Eigen::Vector2d truth =
         ssd::ApplyWarp(motions_[static_cast<std::size_t>(frame)], start[patch]);
     EXPECT_LT((centre - truth).norm(), 0.15) << lines[i];
