@@ -37,12 +37,14 @@ tsan: setup
 # Every test under AddressSanitizer and UndefinedBehaviorSanitizer. Fast DDS 2.9 itself
 # deletes its statistics writer through the wrong type (~RTPSWriter), so every process that
 # makes a participant (vtpipe run/echo in the DDS tests too) runs with that one check off.
+# OpenCV's gPhoto2 backend probes USB cameras (libgphoto2, libusb) whenever VideoCapture
+# opens a path and never frees what it found; it is off here so LeakSanitizer sees ours.
 asan: setup
 	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DVTP_SANITIZE=address,undefined -DVTP_BUILD_BENCH=OFF > /dev/null
 	@cmake --build build-asan -j $(JOBS)
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=new_delete_type_mismatch=0 \
-	  ctest --test-dir build-asan --output-on-failure -j $(JOBS)
+	  OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0 ctest --test-dir build-asan --output-on-failure -j $(JOBS)
 
 # The .vtlog reader under libFuzzer (clang), ~60 s from a seed corpus the seeds tool writes.
 FUZZ_SECONDS ?= 60
