@@ -12,14 +12,7 @@ namespace {
 TactileSimParams Effective(TactileSimParams p) {
   p.Validate();
   if (p.ideal) {
-    p.gain_spread = 0;
-    p.offset_spread_counts = 0;
-    p.saturation_pressure_pa = 0;
-    p.coupling_ratio = 0;
-    p.noise_counts = 0;
-    p.drift_counts_per_s = 0;
-    p.dead_taxels = 0;
-    p.stuck_taxels = 0;
+    p.SwitchOffNonidealities();
   }
   return p;
 }

@@ -64,6 +64,17 @@ void RequireFinite(double value, const std::string& field) {
 
 }  // namespace
 
+void TactileSimParams::SwitchOffNonidealities() {
+  gain_spread = 0;
+  offset_spread_counts = 0;
+  saturation_pressure_pa = 0;
+  coupling_ratio = 0;
+  noise_counts = 0;
+  drift_counts_per_s = 0;
+  dead_taxels = 0;
+  stuck_taxels = 0;
+}
+
 void TactileSimParams::Validate() const {
   Require(rows >= 1 && rows <= 32, "rows", rows, "must be 1..32");
   Require(cols >= 1 && cols <= 32, "cols", cols, "must be 1..32");

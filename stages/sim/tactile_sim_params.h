@@ -166,6 +166,8 @@ struct TactileSimParams {
       "switch every non-ideality off (spread, nonlinearity, crosstalk, noise, drift, faults)");
   }
   void Validate() const;
+  /// Sets every non-ideality to off (what `ideal: true` means), leaving `ideal` itself.
+  void SwitchOffNonidealities();
 
  private:
   template <class V>

@@ -15,14 +15,7 @@ TactileSimParams Clean() {
   TactileSimParams p;
   p.motion = "slide";  // pressed from ramp_s on, still (speed 0)
   p.speed_m_s = 0;
-  p.gain_spread = 0;
-  p.offset_spread_counts = 0;
-  p.saturation_pressure_pa = 0;
-  p.coupling_ratio = 0;
-  p.noise_counts = 0;
-  p.drift_counts_per_s = 0;
-  p.dead_taxels = 0;
-  p.stuck_taxels = 0;
+  p.SwitchOffNonidealities();
   return p;
 }
 
