@@ -48,7 +48,8 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 using Bytes = std::vector<std::uint8_t>;
 using namespace std::chrono_literals;
 
-constexpr auto kTimeout = 5000ms;
+// Generous: it only bounds a failure, and ASan runs beside other tests on two cores.
+constexpr auto kTimeout = 15000ms;
 constexpr const char* kType = "vtp::TestBytes";
 
 class NoIntraprocess : public ::testing::Environment {
@@ -499,6 +500,12 @@ TEST(DdsBytesReader, CountsUndecodableSamplesAndKeepsGoing) {
       rogue.publisher()->create_datawriter(raw_topic, ToDataWriterQos(qos));
   ASSERT_NE(raw_writer, nullptr);
   ASSERT_TRUE(reader.WaitForWriters(1, kTimeout));
+  // Both sides matched before writing, so no sample depends on the order of discovery.
+  ASSERT_TRUE(WaitUntil([&] {
+    fdds::PublicationMatchedStatus status;
+    raw_writer->get_publication_matched_status(status);
+    return status.current_count >= 1;
+  }));
 
   Bytes lying = {0x00, 0x01, 0x00, 0x00, 0xE8, 0x03, 0x00, 0x00, 1, 2, 3};  // claims 1000
   Bytes truncated = {0x00, 0x01, 0x00};
@@ -506,6 +513,8 @@ TEST(DdsBytesReader, CountsUndecodableSamplesAndKeepsGoing) {
   ASSERT_TRUE(raw_writer->write(&lying));
   ASSERT_TRUE(raw_writer->write(&truncated));
   ASSERT_TRUE(raw_writer->write(&good));
+  EXPECT_EQ(raw_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(15, 0)),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   ASSERT_TRUE(WaitUntil([&] { return reader.received() + reader.undecodable() >= 3; }))
       << reader.received() << " received, " << reader.undecodable() << " undecodable";
   EXPECT_EQ(reader.undecodable(), 2u);

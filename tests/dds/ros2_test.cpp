@@ -62,7 +62,7 @@ using testing::CdrField;
 using Bytes = std::vector<std::uint8_t>;
 using namespace std::chrono_literals;
 
-constexpr auto kTimeout = 5000ms;
+constexpr auto kTimeout = 15000ms;  // bounds only a failure; ASan shares two cores
 constexpr const char* kIdlPath = "tests/dds/idl/geometry_msgs.idl";
 
 class NoIntraprocess : public ::testing::Environment {
