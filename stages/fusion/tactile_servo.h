@@ -3,7 +3,7 @@
 /// TactileServo: the tactile servo of the visuo-tactile framework paper. Each ContactSet
 /// gives one sensor twist V_WS_S = P_tact·J_s⁻¹·PID(f − f*), computed by TactileServoLaw
 /// (tactile_servo_law.h: feature error, PID, the fixed inverted sensor Jacobian, its signs
-/// and the sensor frame convention, z into the sensor). dt comes from the messages'
+/// and the sensor frame convention, z the outward normal). dt comes from the messages'
 /// origin times; a message not newer than the previous one is counted as bad input and
 /// gives no output.
 ///
@@ -73,7 +73,7 @@ struct TactileServoParams {
     v("max_linear_m_s", max_linear_m_s, "|v| limit of the twist (direction kept)");
     v("max_angular_rad_s", max_angular_rad_s, "|w| limit of the twist (direction kept)");
     v("approach_speed_m_s", approach_speed_m_s,
-      "without contact, move toward the touched side (-z) at this speed; 0: stand still");
+      "without contact, move toward the touched side (+z) at this speed; 0: stand still");
     v("sensor_frame", sensor_frame, "Twist.body and expressed_in: the sensor frame S");
     v("base_frame", base_frame, "Twist.base: the frame the sensor moves in");
   }

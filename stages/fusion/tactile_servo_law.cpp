@@ -22,9 +22,9 @@ Eigen::Matrix<double, 6, 4> InverseSensorJacobian(const Vector6d& s) {
   Eigen::Matrix<double, 6, 4> j = Eigen::Matrix<double, 6, 4>::Zero();
   j(0, 0) = s[0];   // vx ← Δx
   j(1, 1) = s[1];   // vy ← Δy
-  j(2, 2) = s[2];   // vz ← ΔF
-  j(3, 1) = s[3];   // ωx ← Δy
-  j(4, 0) = -s[4];  // ωy ← −Δx
+  j(2, 2) = -s[2];  // vz ← −ΔF  (z is the outward normal: +z presses)
+  j(3, 1) = -s[3];  // ωx ← −Δy
+  j(4, 0) = s[4];   // ωy ←  Δx
   j(5, 3) = s[5];   // ωz ← Δα
   return j;
 }
@@ -64,7 +64,7 @@ TactileServoStep TactileServoLaw::Update(const ContactSet& contacts, std::int64_
     step.pid_reset = tracked_id_ >= 0;
     pid_.Reset();
     tracked_id_ = -1;
-    step.twist[2] = -p_.approach_speed_m_s;
+    step.twist[2] = p_.approach_speed_m_s;  // toward what the sensor touches
     step.twist = p_.projector_diagonal.cwiseProduct(step.twist);
     last_ = step;
     return step;

@@ -10,22 +10,23 @@
 ///
 ///   V = J_s⁻¹·u,  J_s⁻¹ = [[ s0,  0,  0,  0],      vx ← Δx
 ///                          [  0, s1,  0,  0],      vy ← Δy
-///                          [  0,  0, s2,  0],      vz ← ΔF
-///                          [  0, s3,  0,  0],      ωx ← Δy
-///                          [−s4,  0,  0,  0],      ωy ← −Δx
+///                          [  0,  0,−s2,  0],      vz ← −ΔF
+///                          [  0,−s3,  0,  0],      ωx ← −Δy
+///                          [ s4,  0,  0,  0],      ωy ← Δx
 ///                          [  0,  0,  0, s5]]      ωz ← Δα
 ///
 /// and masks it with the task projector: V_s^tact = P_tact·V (6×6 diagonal 0/1, order
 /// vx vy vz ωx ωy ωz). The result is the sensor's twist V_WS_S (in the sensor frame S).
 ///
-/// Frame and sign convention (why the rows are all positive but ωy): the sensor frame S
-/// has x along the array's columns, y along its rows (ContactSet's coordinates) and z
-/// = x × y pointing INTO the sensor, so the touched side is −z. Then, against a fixed
-/// object: moving S by +x moves the contact centroid by −x (vx = +s0·u_x reduces a
-/// positive Δx); moving by +z retracts (vz = +s2·u_F lowers a force above its set point);
-/// rolling about +x moves the contact toward −y (ωx = +s3·u_y); rolling about +y moves it
-/// toward +x (ωy = −s4·u_x); turning about +z turns the contact's axis by −ω (ωz = +s5·u_α).
-/// A sensor whose z points out of its surface flips rows 2, 3, 4: give s2, s3, s4 negative.
+/// Frame and sign convention (the project's, sensor_pose.h): the sensor frame S has x
+/// along the array's columns, y along its rows (ContactSet's coordinates) and z = x × y
+/// the OUTWARD surface normal, so what the sensor touches lies at +z. Then, against a
+/// fixed object: moving S by +x moves the contact centroid by −x (vx = +s0·u_x reduces a
+/// positive Δx); moving by +z presses (vz = −s2·u_F lowers a force above its set point);
+/// rolling about +x moves the contact toward +y (ωx = −s3·u_y); rolling about +y moves it
+/// toward −x (ωy = +s4·u_x); turning about +z turns the contact's axis by −ω (ωz = +s5·u_α).
+/// A sensor whose x × y points into its surface flips rows 2, 3, 4: give s2, s3, s4
+/// negative.
 /// Units: s0, s1, s2, s5 are 1 (the PID gains carry m/s per m, m/s per N, rad/s per rad);
 /// s3, s4 are rad/m, the reciprocal of the rolling radius (rotating by dθ about a contact
 /// of curvature radius ρ moves it ρ·dθ on the sensor).

@@ -76,7 +76,7 @@ TEST(FusionGraph, TactileChainDrivesServoAndFusion) {
   EXPECT_GT(last.measurement[2], 0.5);
   EXPECT_LT(last.measurement[2], 1.3);
   EXPECT_NEAR(last.error[2], last.measurement[2] - 0.3, 1e-12);
-  EXPECT_GT(last.twist[2], 0.0);  // retreat: +z in S
+  EXPECT_LT(last.twist[2], 0.0);  // retreat: −z in S (z is the outward normal)
   const Twist& out = fusion.last_twist();
   EXPECT_EQ(out.expressed_in.view(), "world");
   EXPECT_EQ(out.body.view(), "tip");

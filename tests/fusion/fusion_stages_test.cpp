@@ -59,9 +59,9 @@ TEST(TactileServoStage, EmitsSensorFrameTwistAndStatus) {
   EXPECT_EQ(t.base.view(), "world");
   EXPECT_EQ(t.expressed_in.view(), "left_tip");
   EXPECT_EQ(twists[0].origin_ns, 1'000'000);
-  EXPECT_NEAR(t.linear_m_s.x(), 0.002, 1e-12);    // 2/s · 1 mm
-  EXPECT_NEAR(t.linear_m_s.z(), 0.005, 1e-12);    // 0.01 m/(N s) · 0.5 N: retract
-  EXPECT_NEAR(t.angular_rad_s.y(), -0.1, 1e-12);  // −50 rad/m · 2/s · 1 mm
+  EXPECT_NEAR(t.linear_m_s.x(), 0.002, 1e-12);   // 2/s · 1 mm
+  EXPECT_NEAR(t.linear_m_s.z(), -0.005, 1e-12);  // 0.01 m/(N s) · 0.5 N: retract (−z)
+  EXPECT_NEAR(t.angular_rad_s.y(), 0.1, 1e-12);  // 50 rad/m · 2/s · 1 mm
   const auto status = h.Drain<TactileServoStatus>("status");
   ASSERT_EQ(status.size(), 1u);
   EXPECT_TRUE(status[0].payload.in_contact);

@@ -22,6 +22,15 @@ using vtp::testing::StageHarness;
 constexpr std::int64_t kStepNs = 4'000'000;  // 250 Hz control
 constexpr double kDt = 1e-9 * kStepNs;
 
+/// R_WS of a sensor whose outward normal z_S is `normal_W` (±z_W), yawed by `yaw_rad`
+/// about it: x_S = Rz(yaw)·x_W.
+Eigen::Matrix3d Facing(const Eigen::Vector3d& normal_W, double yaw_rad) {
+  const Eigen::Matrix3d flip =
+      normal_W.z() < 0 ? Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).matrix()
+                       : Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).matrix() * flip;
+}
+
 struct PadPlant {
   double stiffness_n_m = 2000;
   Eigen::Vector3d pad_center_W = Eigen::Vector3d::Zero();
@@ -34,7 +43,7 @@ struct PadPlant {
 
   double Force() const {
     const double penetration = sphere_radius_m > 0
-                                   ? sphere_radius_m + (X_WS.inverse() * pad_center_W).z()
+                                   ? sphere_radius_m - (X_WS.inverse() * pad_center_W).z()
                                    : normal_W.dot(pad_center_W - X_WS.translation());
     return penetration > 0 ? stiffness_n_m * penetration : 0.0;
   }
@@ -140,7 +149,7 @@ Loop DefaultLoop() {
   f.p_vis_diagonal = {0, 0, 0, 0, 0, 0};
   // Start 1 mm above the pad, 4 mm / −3 mm off its centre, yawed 0.3 rad.
   loop.plant.X_WS.translation() = Eigen::Vector3d(-0.004, 0.003, 0.001);
-  loop.plant.X_WS.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).matrix();
+  loop.plant.X_WS.linear() = Facing(-Eigen::Vector3d::UnitZ(), 0.3);
   return loop;
 }
 
@@ -170,9 +179,7 @@ TEST(TactileClosedLoop, ConvergesToForceCentroidAndOrientationSetPoints) {
 TEST(TactileClosedLoop, ConvergesWithTheSensorFacingUpUnderAPad) {
   Loop loop = DefaultLoop();
   loop.plant.normal_W = -Eigen::Vector3d::UnitZ();
-  loop.plant.X_WS.linear() = (Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()) *
-                              Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))
-                                 .matrix();
+  loop.plant.X_WS.linear() = Facing(Eigen::Vector3d::UnitZ(), 0.3);
   loop.plant.X_WS.translation() = Eigen::Vector3d(-0.004, 0.003, -0.001);
   const Loop::Result r = loop.Run(8.0);
   EXPECT_NEAR(r.contact_step * kDt, 0.2, 0.02);
@@ -193,7 +200,9 @@ TEST(TactileClosedLoop, RollingOnASphereBringsTheContactToItsSetPoint) {
   loop.servo_params.jacobian_scale = {1, 1, 1, 1 / rho, 1 / rho, 1};
   loop.fusion_params.p_tact_diagonal = {0, 0, 1, 1, 1, 0};
   loop.plant.X_WS = Eigen::Isometry3d::Identity();
-  loop.plant.X_WS.translation() = Eigen::Vector3d(0.004, -0.003, rho + 0.001);
+  loop.plant.X_WS.linear() = Facing(-Eigen::Vector3d::UnitZ(), 0);
+  // Facing down (y_S = −y_W): the contact starts at (−4, 3) mm in S.
+  loop.plant.X_WS.translation() = Eigen::Vector3d(0.004, 0.003, rho + 0.001);
   const Loop::Result r = loop.Run(8.0);
   EXPECT_NEAR(r.contact_step * kDt, 0.2, 0.02);
   EXPECT_NEAR(r.force_n, 1.0, 1e-4);
@@ -202,11 +211,11 @@ TEST(TactileClosedLoop, RollingOnASphereBringsTheContactToItsSetPoint) {
   EXPECT_LT(r.settle_s, 5.0);
   // Rolled, not slid: the contact moved 7.2 mm on the sensor, so the sensor tilted by
   // about 7.2 mm / ρ = 0.36 rad, and its origin stayed near the sphere's surface.
-  const Eigen::Vector3d z_S = loop.plant.X_WS.linear().col(2);
-  EXPECT_NEAR(std::acos(z_S.z()), std::hypot(0.006, 0.004) / rho, 0.03);
+  const Eigen::Vector3d z_S = loop.plant.X_WS.linear().col(2);  // outward: toward the sphere
+  EXPECT_NEAR(std::acos(-z_S.z()), std::hypot(0.006, 0.004) / rho, 0.03);
   EXPECT_NEAR(loop.plant.X_WS.translation().norm(), rho + 0.0005, 0.002);
   std::printf("rolling: settled at %.3f s, tilt %.3f rad, final centroid error %.2e m\n",
-              r.settle_s, std::acos(z_S.z()),
+              r.settle_s, std::acos(-z_S.z()),
               std::hypot(r.centroid_m.x() - 0.002, r.centroid_m.y() + 0.001));
 }
 

@@ -40,9 +40,9 @@ TEST(InverseSensorJacobian, RowsMapEachFeatureToItsTwistComponent) {
   Eigen::Matrix<double, 6, 4> expected;
   expected << 2, 0, 0, 0,  // vx ← Δx
       0, 3, 0, 0,          // vy ← Δy
-      0, 0, 4, 0,          // vz ← ΔF
-      0, 5, 0, 0,          // ωx ← Δy
-      -6, 0, 0, 0,         // ωy ← −Δx
+      0, 0, -4, 0,         // vz ← −ΔF (z outward: +z presses)
+      0, -5, 0, 0,         // ωx ← −Δy
+      6, 0, 0, 0,          // ωy ← Δx
       0, 0, 0, 7;          // ωz ← Δα
   EXPECT_EQ(J, expected);
 }
@@ -55,9 +55,9 @@ TEST(TactileServoLaw, EachFeatureErrorDrivesTheRightComponentWithTheRightSign) {
     Vector6d expected;
   };
   Vector6d centroid_x, centroid_y, force, axis;
-  centroid_x << 0.002, 0, 0, 0, -0.002, 0;  // contact at +x: slide +x, roll −y
-  centroid_y << 0, 0.003, 0, 0.003, 0, 0;   // contact at +y: slide +y, roll +x
-  force << 0, 0, 0.5, 0, 0, 0;              // 0.5 N too much: retract (+z, out of contact)
+  centroid_x << 0.002, 0, 0, 0, 0.002, 0;   // contact at +x: slide +x, roll +y
+  centroid_y << 0, 0.003, 0, -0.003, 0, 0;  // contact at +y: slide +y, roll −x
+  force << 0, 0, -0.5, 0, 0, 0;             // 0.5 N too much: retract (−z, away from it)
   axis << 0, 0, 0, 0, 0, 0.2;               // axis turned +0.2 rad: turn +z
   const Case cases[] = {
       {OneContact(0.002, 0, 1.0, 0), centroid_x},
@@ -71,9 +71,9 @@ TEST(TactileServoLaw, EachFeatureErrorDrivesTheRightComponentWithTheRightSign) {
     ASSERT_TRUE(step.in_contact);
     EXPECT_TRUE(step.twist.isApprox(c.expected, 1e-12)) << step.twist.transpose();
   }
-  // Too little force presses in (−z).
+  // Too little force presses in (+z, toward what it touches).
   TactileServoLaw law(UnitLaw());
-  EXPECT_NEAR(law.Update(OneContact(0, 0, 0.4, 0), 0).twist[2], -0.6, 1e-12);
+  EXPECT_NEAR(law.Update(OneContact(0, 0, 0.4, 0), 0).twist[2], 0.6, 1e-12);
 }
 
 TEST(TactileServoLaw, ProjectorMasksComponents) {
@@ -82,7 +82,7 @@ TEST(TactileServoLaw, ProjectorMasksComponents) {
   TactileServoLaw law(p);
   const TactileServoStep step = law.Update(OneContact(0.002, 0.003, 1.5, 0.2), 0);
   Vector6d expected;
-  expected << 0, 0, 0.5, 0.003, -0.002, 0;
+  expected << 0, 0, -0.5, -0.003, 0.002, 0;
   EXPECT_TRUE(step.twist.isApprox(expected, 1e-12)) << step.twist.transpose();
 }
 
@@ -126,7 +126,7 @@ TEST(TactileServoLaw, ContactLossResetsAndApproachSeeks) {
   EXPECT_TRUE(lost.pid_reset);
   EXPECT_EQ(law.pid().integral()[0], 0.0);
   Vector6d seek = Vector6d::Zero();
-  seek[2] = -0.003;
+  seek[2] = 0.003;  // +z: toward what the sensor would touch
   EXPECT_EQ(lost.twist, seek);
   // A contact below min_force_n is no contact.
   EXPECT_FALSE(law.Update(OneContact(0, 0, 0.01, 0), 12'000'000).in_contact);
