@@ -59,10 +59,10 @@ TwistFusion::TwistFusion(const Params& p)
   out_.expressed_in.assign(p_.world_frame);
 }
 
-Eigen::Isometry3d TwistFusion::SensorPose() {
-  const Message<FramePose>* m = pose.Latest();
-  if (m == nullptr) return X_WS_default_;
-  const FramePose& x = m->payload;
+Eigen::Isometry3d TwistFusion::CurrentSensorPose() {
+  const Message<SensorPose>* m = pose.Latest();
+  if (m == nullptr || !m->payload.valid) return X_WS_default_;
+  const Pose3& x = m->payload.X_WS;
   const bool ok = x.translation_m.allFinite() && x.rotation.coeffs().allFinite() &&
                   std::abs(x.rotation.norm() - 1.0) < 1e-3;
   if (!ok) {
@@ -72,7 +72,10 @@ Eigen::Isometry3d TwistFusion::SensorPose() {
     }
     return X_WS_default_;
   }
-  return x.ToIsometry();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = x.rotation.normalized().toRotationMatrix();
+  X.translation() = x.translation_m;
+  return X;
 }
 
 Vector6d TwistFusion::VisualInSensor(const Eigen::Isometry3d& X_WS, std::int64_t now_stamp_ns) {
@@ -126,7 +129,7 @@ void TwistFusion::Fuse(const Message<Twist>& m) {
     }
   }
 
-  const Eigen::Isometry3d X_WS = SensorPose();
+  const Eigen::Isometry3d X_WS = CurrentSensorPose();
   const Vector6d v_vis = VisualInSensor(X_WS, m.stamp_ns);
   const Vector6d v_s = FuseTwists(p_tact, v_tact, p_vis, v_vis, priority);
   const Vector6d v_w =
@@ -144,7 +147,19 @@ void TwistFusion::Fuse(const Message<Twist>& m) {
 }
 
 void TwistFusion::Process() {
-  while (tactile.Read(in_)) Fuse(in_);
+  if (tactile.connected()) {
+    while (tactile.Read(in_)) Fuse(in_);
+    return;
+  }
+  // Vision only: each new visual twist triggers one output, the tactile twist zero.
+  const Message<Twist>* v = visual.Latest();
+  if (v == nullptr || v->seq == last_visual_trigger_seq_) return;
+  last_visual_trigger_seq_ = v->seq;
+  in_ = Message<Twist>{};
+  in_.payload.expressed_in.assign(p_.sensor_frame);
+  in_.stamp_ns = v->stamp_ns;
+  in_.origin_ns = v->origin_ns;
+  Fuse(in_);
 }
 
 }  // namespace vtp

@@ -20,8 +20,9 @@
 /// The projectors (and, with priority_from_state, the priority unless it is none) come
 /// from the newest `state` when one is connected and has arrived, else from the parameters.
 ///
-/// Ports: in `tactile` (Twist, queue), `visual` (Twist, latest, optional), `state`
-/// (FusionState, latest, optional), `pose` (FramePose X_WS, latest, optional); out `twist`
+/// Ports: in `tactile` (Twist, queue, optional: without it each new `visual` twist
+/// triggers one output with a zero tactile twist), `visual` (Twist, latest, optional), `state`
+/// (FusionState, latest, optional), `pose` (SensorPose X_WS, latest, optional); out `twist`
 /// (Twist: body sensor_frame, base and expressed_in world_frame) and `state` (FusionState:
 /// the projectors and priority applied, phase and error norms passed on from the input).
 ///
@@ -38,6 +39,7 @@
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_payloads.h"
 #include "stages/fusion/fusion_types.h"
+#include "stages/fusion/sensor_pose.h"
 #include "stages/fusion/twist_fusion.h"
 
 namespace vtp {
@@ -93,17 +95,17 @@ class TwistFusion final : public Stage {
   /// The last twist emitted (for tests and tools; not synchronized with Process).
   const Twist& last_twist() const { return out_; }
 
-  InputPort<Twist> tactile{*this, "tactile"};
+  InputPort<Twist> tactile{*this, "tactile", InputMode::kQueue, /*optional=*/true};
   InputPort<Twist> visual{*this, "visual", InputMode::kLatest, /*optional=*/true};
   InputPort<FusionState> state_in{*this, "state", InputMode::kLatest, /*optional=*/true};
-  InputPort<FramePose> pose{*this, "pose", InputMode::kLatest, /*optional=*/true};
+  InputPort<SensorPose> pose{*this, "pose", InputMode::kLatest, /*optional=*/true};
   OutputPort<Twist> twist{*this, "twist"};
   OutputPort<FusionState> state{*this, "state"};
 
  private:
   /// The visual twist in S, or zero (absent, stale, bad frame).
   Vector6d VisualInSensor(const Eigen::Isometry3d& X_WS, std::int64_t now_stamp_ns);
-  Eigen::Isometry3d SensorPose();
+  Eigen::Isometry3d CurrentSensorPose();
   void Fuse(const Message<Twist>& tactile_message);
 
   Params p_;
@@ -117,6 +119,7 @@ class TwistFusion final : public Stage {
   std::uint64_t last_bad_visual_seq_ = ~0ull;
   std::uint64_t last_bad_state_seq_ = ~0ull;
   std::uint64_t last_bad_pose_seq_ = ~0ull;
+  std::uint64_t last_visual_trigger_seq_ = ~0ull;
   std::uint64_t stale_visual_ = 0;
 };
 

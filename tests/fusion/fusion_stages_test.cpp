@@ -187,8 +187,9 @@ TEST(TwistFusionStage, StaleVisualCountsAsZeroAndPoseInputWins) {
   TwistFusion stage(p);
   StageHarness h(stage);
   h.Watch<Twist>("twist");
-  FramePose X_WS;
-  X_WS.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
+  SensorPose X_WS;
+  X_WS.X_WS.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
   h.Feed("pose", X_WS);
   h.SetTimeNs(0);
   h.Feed("visual", MakeTwist("sensor", {0.01, 0, 0}, {0, 0, 0}));

@@ -102,9 +102,8 @@ struct Loop {
       if (contacts.count > 0 && r.contact_step < 0) r.contact_step = k;
       hs.Feed("contacts", contacts, t);
       hs.ProcessAll();
-      FramePose pose;
-      pose.rotation = Eigen::Quaterniond(plant.X_WS.linear());
-      pose.translation_m = plant.X_WS.translation();
+      SensorPose pose;
+      pose.X_WS = Pose3::FromIsometry(plant.X_WS);
       hf.Feed("pose", pose, t);
       for (const Message<Twist>& m : hs.Drain<Twist>("twist")) hf.Feed("tactile", m.payload, t);
       hf.ProcessAll();
