@@ -2,5 +2,6 @@
 vtp_add_library(NAME plant_sim
                 SOURCES ${CMAKE_CURRENT_LIST_DIR}/plant_params.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_model.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/plant_command.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_sim.cpp
                 PUBLIC_LIBS vtp::sim vtp::pipeline vtp::tactile Eigen3::Eigen)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "stages/sim/plant_command.h"
+
 namespace vtp {
 namespace {
 
@@ -62,24 +64,34 @@ void PlantSim::RenderTactile(int finger, double t_s) {
 void PlantSim::Process() {
   const std::int64_t now = NowNs();
   if (steps_ >= 0) {
-    Eigen::Vector3d v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+    ToolCommand command;
     if (const Message<Twist>* m = twist.Latest()) {
-      if (Finite(m->payload.linear_m_s) && Finite(m->payload.angular_rad_s)) {
-        v = m->payload.linear_m_s;
-        w = m->payload.angular_rad_s;
-      } else {
-        CountBadInput();
+      const Twist& t = m->payload;
+      const bool finite = Finite(t.linear_m_s) && Finite(t.angular_rad_s);
+      if (!finite || !AddBodyTwist(model_, t.body.view(), t.linear_m_s, t.angular_rad_s, command)) {
+        if (m->seq != last_bad_twist_seq_) CountBadInput();
+        last_bad_twist_seq_ = m->seq;
       }
     }
-    double v_gripper_m_s = 0;
     if (const Message<PlantCommand>* m = gripper.Latest()) {
       if (std::isfinite(m->payload.v_gripper_m_s)) {
-        v_gripper_m_s = m->payload.v_gripper_m_s;
+        command.opening_rate_m_s += m->payload.v_gripper_m_s;
       } else {
         CountBadInput();
       }
     }
-    model_.Step(v, w, v_gripper_m_s);
+    if (const Message<GripperCommand>* m = grasp.Latest()) {
+      const GripperCommand& g = m->payload;
+      const bool finite = std::isfinite(g.approach_speed_m_s) && std::isfinite(g.v_tool_m_s) &&
+                          std::isfinite(g.v_gripper_m_s) && std::isfinite(g.roll_rad_s);
+      if (finite) {
+        AddGraspCommand(model_, g, command);
+      } else if (m->seq != last_bad_grasp_seq_) {
+        CountBadInput();
+        last_bad_grasp_seq_ = m->seq;
+      }
+    }
+    model_.Step(command.v_WT_W_m_s, command.w_WT_W_rad_s, command.opening_rate_m_s);
   }
   ++steps_;
   const double t_s = model_.truth().time_s;

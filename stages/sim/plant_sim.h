@@ -16,13 +16,15 @@
 /// one step. A twist or command with a non-finite value is counted as bad input and
 /// treated as zero.
 ///
-/// Ports: in `twist` (Twist, latest, optional), in `gripper` (PlantCommand, latest,
-/// optional); out `tactile_left`, `tactile_right` (TactileFrame, raw counts; every
-/// tactile_every-th step), `contact_truth_left`, `contact_truth_right` (ContactTruth of
-/// the tactile model, with the frames), `truth` (PlantTruth), `sensor_pose_left`,
-/// `sensor_pose_right` (SensorPose X_WS), `object_pose` (MarkerPose with the exact X_WO,
-/// every object_pose_every-th step: a perfect marker tracker, camera C = W, for loops
-/// that run without the camera).
+/// Ports: in `twist` (Twist, latest, optional: the twist of its `body` frame, "tool" (or
+/// empty), "sensor_left" or "sensor_right", both parts in W; another body is bad input),
+/// in `gripper` (PlantCommand, latest, optional), in `grasp` (GripperCommand, latest,
+/// optional: the grasp supervisor's command, plant_command.h; all three add up); out
+/// `tactile_left`, `tactile_right` (TactileFrame, raw counts; every tactile_every-th step),
+/// `contact_truth_left`, `contact_truth_right` (ContactTruth of the tactile model, with the
+/// frames), `truth` (PlantTruth), `sensor_pose_left`, `sensor_pose_right` (SensorPose X_WS),
+/// `object_pose` (MarkerPose with the exact X_WO, every object_pose_every-th step: a perfect marker
+/// tracker, camera C = W, for loops that run without the camera).
 ///
 ///   plant:
 ///     kind: PlantSim
@@ -30,7 +32,7 @@
 ///              opening_m: 0.06, contact_stiffness_n_m: 1000, friction_coefficient: 0.5}
 ///   connections:
 ///     - {from: fusion.twist, to: plant.twist}       # latest: the feedback cycle
-///     - {from: supervisor.gripper, to: plant.gripper}
+///     - {from: supervisor.gripper, to: plant.grasp}
 
 #include <array>
 #include <cstdint>
@@ -38,6 +40,7 @@
 
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
+#include "stages/fusion/grasp_types.h"
 #include "stages/sim/plant_model.h"
 #include "stages/sim/plant_params.h"
 #include "stages/sim/plant_types.h"
@@ -67,6 +70,7 @@ class PlantSim final : public Stage {
 
   InputPort<Twist> twist{*this, "twist", InputMode::kLatest, true};
   InputPort<PlantCommand> gripper{*this, "gripper", InputMode::kLatest, true};
+  InputPort<GripperCommand> grasp{*this, "grasp", InputMode::kLatest, true};
   OutputPort<TactileFrame> tactile_left{*this, "tactile_left"};
   OutputPort<TactileFrame> tactile_right{*this, "tactile_right"};
   OutputPort<ContactTruth> contact_truth_left{*this, "contact_truth_left"};
@@ -87,6 +91,8 @@ class PlantSim final : public Stage {
   std::array<ContactTruth, 2> contact_truth_{};
   PlantTruth truth_;
   MarkerPose object_pose_;
+  std::uint64_t last_bad_twist_seq_ = ~0ull;
+  std::uint64_t last_bad_grasp_seq_ = ~0ull;
 };
 
 }  // namespace vtp

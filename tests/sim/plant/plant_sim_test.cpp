@@ -85,9 +85,61 @@ TEST(PlantSim, NonFiniteTwistIsCountedAndIgnored) {
   bad.linear_m_s = Eigen::Vector3d(NAN, 0, 0);
   r.h.Feed("twist", bad);
   r.Steps(3);
-  EXPECT_EQ(r.sim.metrics().bad_inputs.Get(), 2u);  // read on each step after the first
+  EXPECT_EQ(r.sim.metrics().bad_inputs.Get(), 1u);  // one bad message, held for two steps
   const auto truth = r.h.Drain<PlantTruth>("truth");
   EXPECT_TRUE(truth.back().payload.X_WT.translation_m.allFinite());
+  Twist stranger;
+  stranger.body.assign("elbow");  // not a frame of the gripper
+  stranger.linear_m_s = Eigen::Vector3d(0.01, 0, 0);
+  r.h.Feed("twist", stranger);
+  r.Steps(2);
+  EXPECT_EQ(r.sim.metrics().bad_inputs.Get(), 2u);
+  EXPECT_EQ(r.h.Drain<PlantTruth>("truth").back().payload.X_WT.translation_m,
+            truth.back().payload.X_WT.translation_m);
+}
+
+// A sensor frame's twist (what TwistFusion publishes) moves that sensor's origin at its
+// linear velocity while the whole gripper turns at its angular velocity.
+TEST(PlantSim, SensorFrameTwistMovesThatSensorsOrigin) {
+  PlantRun r(IdealParams());
+  r.Steps(1);
+  const Eigen::Vector3d p0 =
+      r.h.Drain<SensorPose>("sensor_pose_left").back().payload.X_WS.translation_m;
+  Twist t;
+  t.body.assign("sensor_left");
+  t.linear_m_s = Eigen::Vector3d(0.01, -0.02, 0.005);
+  t.angular_rad_s = Eigen::Vector3d(0, 0, 0.5);
+  r.h.Feed("twist", t);
+  r.Steps(50);  // 0.2 s
+  const Eigen::Vector3d p1 =
+      r.h.Drain<SensorPose>("sensor_pose_left").back().payload.X_WS.translation_m;
+  // The origin moves on a circle's chord as the frame turns; to first order v·t.
+  EXPECT_LT((p1 - p0 - 0.2 * t.linear_m_s).norm(), 1e-9 + 0.2 * 0.2 * 0.5 * 0.03);
+  const PlantTruth end = r.h.Drain<PlantTruth>("truth").back().payload;
+  EXPECT_NEAR(Eigen::AngleAxisd(end.X_WT.rotation).angle(), 0.1, 1e-9);
+}
+
+// The grasp supervisor's command: v_tool along a = −y_T, the opening at twice
+// v_gripper, and roll about the left sensor's y through the tool origin without contact.
+TEST(PlantSim, GraspCommandMovesToolAlongTheGraspAxisAndOpensAtTwiceVGripper) {
+  PlantRun r(IdealParams());
+  r.Steps(1);
+  const PlantTruth start = r.h.Drain<PlantTruth>("truth").back().payload;
+  GripperCommand g;
+  g.v_tool_m_s = 0.004;
+  g.approach_speed_m_s = 0.001;
+  g.v_gripper_m_s = 0.002;
+  r.h.Feed("grasp", g);
+  r.Steps(100);  // 0.4 s
+  const PlantTruth end = r.h.Drain<PlantTruth>("truth").back().payload;
+  const Eigen::Vector3d a_W = -(start.X_WT.rotation * Eigen::Vector3d::UnitY());
+  EXPECT_LT((end.X_WT.translation_m - start.X_WT.translation_m - 0.4 * 0.005 * a_W).norm(), 1e-12);
+  EXPECT_NEAR(end.opening_m - start.opening_m, 0.4 * 2 * 0.002, 1e-12);
+  g.stop = true;
+  r.h.Feed("grasp", g);
+  r.Steps(10);
+  EXPECT_EQ(r.h.Drain<PlantTruth>("truth").back().payload.X_WT.translation_m,
+            end.X_WT.translation_m);
 }
 
 TEST(PlantSim, TactileFramesRenderThePlantsContact) {
