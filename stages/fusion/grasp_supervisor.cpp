@@ -1,5 +1,7 @@
 #include "stages/fusion/grasp_supervisor.h"
 
+#include <algorithm>
+
 #include "pipeline/config_error.h"
 
 namespace vtp {
@@ -44,17 +46,19 @@ void GraspSupervisor::Process() {
                                servo_event_.payload.error_norm_px);
   }
   std::int64_t event_origin_ns = -1;
-  while (events.Read(event_)) {
-    const auto id = static_cast<std::int64_t>(event_.payload.sensor_id);
-    if (id == p_.finger1_sensor_id) {
-      machine_.OnTactileEvent(0, event_.payload);
-    } else if (id == p_.finger2_sensor_id) {
-      machine_.OnTactileEvent(1, event_.payload);
-    } else {
-      CountBadInput();
-      continue;
+  for (InputPort<TactileEvent>* port : {&events, &events2}) {
+    while (port->Read(event_)) {
+      const auto id = static_cast<std::int64_t>(event_.payload.sensor_id);
+      if (id == p_.finger1_sensor_id) {
+        machine_.OnTactileEvent(0, event_.payload);
+      } else if (id == p_.finger2_sensor_id) {
+        machine_.OnTactileEvent(1, event_.payload);
+      } else {
+        CountBadInput();
+        continue;
+      }
+      event_origin_ns = std::max(event_origin_ns, event_.origin_ns);
     }
-    event_origin_ns = event_.origin_ns;
   }
   bool stepped = false;
   while (contacts1.Read(contacts1_)) {

@@ -16,7 +16,8 @@
 /// With neither servo input connected, the machine starts in make contact.
 ///
 /// Ports: in `contacts1` (ContactSet, queue), `contacts2` (ContactSet, latest),
-/// `events` (TactileEvent, queue, optional), `servo` (ServoStatus, latest, optional),
+/// `events`, `events2` (TactileEvent, queue, optional: one per finger's ShearSlip, each
+/// assigned by sensor_id), `servo` (ServoStatus, latest, optional),
 /// `servo_events` (ServoEvent, queue, optional); out `state` (FusionState), `gripper`
 /// (GripperCommand), `phase_events` (PhaseEvent).
 ///
@@ -67,6 +68,8 @@ class GraspSupervisor final : public Stage {
   InputPort<ContactSet> contacts1{*this, "contacts1"};
   InputPort<ContactSet> contacts2{*this, "contacts2", InputMode::kLatest};
   InputPort<TactileEvent> events{*this, "events", InputMode::kQueue, true};
+  /// The second finger's ShearSlip events (one edge per input): the same handling.
+  InputPort<TactileEvent> events2{*this, "events2", InputMode::kQueue, true};
   InputPort<ServoStatus> servo{*this, "servo", InputMode::kLatest, true};
   InputPort<ServoEvent> servo_events{*this, "servo_events", InputMode::kQueue, true};
   OutputPort<FusionState> state{*this, "state"};

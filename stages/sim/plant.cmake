@@ -4,4 +4,5 @@ vtp_add_library(NAME plant_sim
                         ${CMAKE_CURRENT_LIST_DIR}/plant_model.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_command.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_sim.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/tool_script.cpp
                 PUBLIC_LIBS vtp::sim vtp::pipeline vtp::tactile Eigen3::Eigen)

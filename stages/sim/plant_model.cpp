@@ -14,13 +14,17 @@ PlantParams Validated(const PlantParams& p) {
   return p;
 }
 
-/// Mass at time `t_s`: the object's, the fixed added mass and the schedule's steps so far.
+/// Mass at time `t_s`: the object's, the fixed added mass and the schedule's additions so
+/// far (each a step, or a linear ramp over pour_s from its time).
 double MassKg(const PlantParams& p, double t_s) {
   PlantObjectShape shape{};
   VTP_CHECK(ParsePlantObject(p.object, shape));
   double added_kg = p.added_mass_kg;
   for (std::size_t i = 0; i + 1 < p.added_mass_schedule.size(); i += 2) {
-    if (t_s >= p.added_mass_schedule[i]) added_kg += p.added_mass_schedule[i + 1];
+    const double since_s = t_s - p.added_mass_schedule[i];
+    if (since_s < 0) continue;
+    const double fraction = p.pour_s > 0 ? std::min(1.0, since_s / p.pour_s) : 1.0;
+    added_kg += fraction * p.added_mass_schedule[i + 1];
   }
   if (shape == PlantObjectShape::kCup) return p.cup_mass_kg + added_kg;
   const double r = p.object_radius_m;

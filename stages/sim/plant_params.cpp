@@ -51,6 +51,7 @@ void PlantParams::Validate() const {
   }
   Require(pos(object_density_kg_m3), "object_density_kg_m3", object_density_kg_m3, positive);
   Require(nonneg(added_mass_kg), "added_mass_kg", added_mass_kg, non_negative);
+  Require(std::isfinite(pour_s) && pour_s >= 0, "pour_s", pour_s, "must be finite and >= 0 s");
   Require(added_mass_schedule.size() % 2 == 0, "added_mass_schedule", added_mass_schedule.size(),
           "must hold pairs time_s, kg (an even count of numbers)");
   for (std::size_t i = 0; i + 1 < added_mass_schedule.size(); i += 2) {

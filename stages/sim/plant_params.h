@@ -41,6 +41,7 @@ struct PlantParams {
   double object_density_kg_m3 = 700;
   double added_mass_kg = 0;
   std::vector<double> added_mass_schedule;
+  double pour_s = 0;
   double cup_mass_kg = 0.004;
   double cup_wall_stiffness_n_m = 300;
   double cup_crush_deflection_m = 0.004;
@@ -86,6 +87,7 @@ struct PlantParams {
     v("added_mass_kg", added_mass_kg, "mass added to the object (payload, water)");
     v("added_mass_schedule", added_mass_schedule,
       "pairs time_s, kg: from time_s on that much more mass (water poured in), cumulative");
+    v("pour_s", pour_s, "each scheduled addition ramps in linearly over this time; 0: a step");
     v("cup_mass_kg", cup_mass_kg, "cup: the empty cup's mass (its density is not used)");
     v("cup_wall_stiffness_n_m", cup_wall_stiffness_n_m,
       "cup: wall stiffness, in series with contact_stiffness_n_m");

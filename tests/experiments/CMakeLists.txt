@@ -1,0 +1,5 @@
+# Acceptance tests of the experiment graphs (graphs/seed_*.yaml) under the simulated clock.
+add_library(vtp_experiment_run STATIC experiment_run.cpp)
+target_include_directories(vtp_experiment_run PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(vtp_experiment_run PUBLIC vtp::stages PRIVATE vtp_build_flags)
+vtp_add_test(NAME optical_cup_test SOURCES optical_cup_test.cpp LIBS vtp_experiment_run)

@@ -1,0 +1,102 @@
+#include "tests/experiments/experiment_run.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "pipeline/config_error.h"
+#include "stages/builtin_catalog.h"
+
+namespace vtp::testing {
+
+void ExperimentProbe::Process() {
+  Message<PlantTruth> t;
+  while (truth.Read(t)) truths.push_back(t.payload);
+  Message<PhaseEvent> p;
+  while (phases.Read(p)) phase_events.push_back(p.payload);
+  Message<GripperCommand> c;
+  while (command.Read(c)) commands.push_back(c.payload);
+  Message<TactileEvent> e;
+  for (InputPort<TactileEvent>* port : {&events_left, &events_right}) {
+    while (port->Read(e)) {
+      tactile_events.push_back(e.payload);
+      tactile_event_times_s.push_back(1e-9 * static_cast<double>(e.origin_ns));
+    }
+  }
+  Message<Twist> w;
+  while (twist.Read(w)) twists.push_back(w.payload);
+  if (const Message<PointCloud>* m = cloud.Latest()) {
+    last_cloud = m->payload;
+    has_cloud = true;
+  }
+}
+
+ExperimentRun RunExperiment(const std::string& graph_file, double duration_s,
+                            const std::map<std::string, std::string>& overrides,
+                            const std::vector<std::pair<std::string, std::string>>& taps) {
+  ExperimentRun run;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(graph_file);
+  } catch (const YAML::Exception& e) {
+    run.failure = graph_file + ": " + e.what();
+    return run;
+  }
+  std::map<std::string, std::string> all = overrides;
+  if (const char* extra = std::getenv("VTP_EXPERIMENT_SET")) {  // "stage.param=value;..."
+    std::stringstream list(extra);
+    std::string item;
+    while (std::getline(list, item, ';')) {
+      const auto eq = item.find('=');
+      if (eq != std::string::npos) all[item.substr(0, eq)] = item.substr(eq + 1);
+    }
+  }
+  for (const auto& [key, value] : all) {
+    const auto dot = key.find('.');
+    root["stages"][key.substr(0, dot)]["params"][key.substr(dot + 1)] = YAML::Load(value);
+  }
+  YAML::Node probe;
+  probe["kind"] = std::string(ExperimentProbe::kKind);
+  if (root["groups"]) probe["group"] = root["groups"].begin()->first.as<std::string>();
+  root["stages"]["probe"] = probe;
+  for (const auto& [from, port] : taps) {
+    YAML::Node edge;
+    edge["from"] = from;
+    edge["to"] = "probe." + port;
+    edge["capacity"] = 1024;
+    edge["overflow"] = "block";
+    root["connections"].push_back(edge);
+  }
+  std::ostringstream text;
+  text << root;
+  Catalog catalog = BuiltinCatalog();
+  catalog.Add<ExperimentProbe>();
+  try {
+    run.graph = Graph::FromText(text.str(), graph_file, catalog);
+  } catch (const ConfigError& e) {
+    run.failure = e.what();
+    return run;
+  }
+  run.probe = dynamic_cast<ExperimentProbe*>(run.graph->FindStage("probe"));
+  Executor executor(*run.graph, RunOptions{duration_s, 0, false, 32});
+  executor.Start();
+  if (!executor.WaitFor(static_cast<std::int64_t>(600e9))) {
+    executor.RequestStop();
+    run.failure = "the run did not end";
+  }
+  executor.Join();
+  if (executor.failure()) {
+    run.failure = executor.failure()->stage + ": " + executor.failure()->message;
+  }
+  return run;
+}
+
+std::vector<FusionPhase> PhasesEntered(const ExperimentProbe& probe) {
+  std::vector<FusionPhase> out;
+  for (const PhaseEvent& e : probe.phase_events) out.push_back(e.to);
+  return out;
+}
+
+}  // namespace vtp::testing
