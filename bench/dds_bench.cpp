@@ -1,18 +1,33 @@
 // dds_bench: vtpipe's DDS path against a raw Fast DDS publisher/subscriber of the same
 // bytes, between two PROCESSES (fork), over shared memory and over UDP (loopback).
 //
-//   vtpipe: in-process struct -> protobuf (ToProto + SerializeToString) -> BytesWriter
-//           ... BytesReader -> ParseFromArray + FromProto
+//   vtpipe: a graph publisher (a feeder stage's port -> edge -> the DdsPublish stage:
+//           ToProto, protobuf straight into the DDS payload, DataWriter) ... BytesReader
+//           -> the wire type's EmitParsed (parse + FromProto onto a port, as DdsSubscribe)
 //   raw:    the same bytes, serialized once up front, through a DataWriter/DataReader of
-//           a minimal sequence<octet> TopicDataType written here, no parsing
+//           a minimal sequence<octet> TopicDataType written here, no parsing: what a
+//           user would write to move opaque bytes with Fast DDS.
 //
-// Latency: ping-pong, the child echoes each sample back; one-way = round trip / 2;
-// p50 and p99 over kPings. Throughput: windows of kWindow samples, the child acks the
-// last of each window; samples/s over kWindows windows. Both reliable, keep last 64,
-// data sharing off, so every sample crosses the chosen transport. Payloads: a ContactSet
-// with 8 contacts (~1 KB serialized) and a Twist. Ratios vtpipe / raw (goals: latency
-// ≤ 1.2×, throughput ≥ 0.9×). Each configuration runs about a second, five times,
-// alternating raw and vtpipe; the table gives medians.
+// Latency: ping-pong. The echo process answers from its listener thread: raw writes back
+// the sample it took; vtpipe decodes it into the in-process struct and publishes that
+// through its own DdsPublish (a subscribe -> publish relay), so each one-way trip
+// (= round trip / 2) pays one encode and one decode. p50 and p99 over kPings.
+// Throughput: windows of kWindow samples, the echo process decodes every sample and
+// acks the last of each window; samples/s over kWindows windows.
+// Both sides: reliable, transient local, keep last 64, data sharing off (every sample
+// crosses the chosen transport), listeners, one participant per process. Payloads: a
+// ContactSet with 8 contacts (~1 KB) and a Twist (~100 B).
+//
+// Method, for a noisy shared machine: each configuration runs --reps times (default 5),
+// raw and vtpipe alternating (raw first on even repetitions, vtpipe first on odd ones),
+// each run in fresh processes on a fresh domain. The table gives medians of each side
+// and the median (and range) of the per-repetition ratios vtpipe / raw. Goals: latency
+// ratio <= 1.2, throughput ratio >= 0.9.
+//
+//   dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] [--profile]
+//
+// --profile prints, from every process, the mean time per sample spent in the bench's
+// calls into each side (send: encode + write; receive: the listener's work per sample).
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -24,13 +39,16 @@
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <span>
 #include <string>
+#include <string_view>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -47,16 +65,16 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "pipeline/clock.h"
 #include "pipeline/dds/bytes_reader.h"
-#include "pipeline/dds/bytes_writer.h"
 #include "pipeline/dds/participant.h"
+#include "pipeline/dds/participant_cache.h"
 #include "pipeline/dds/qos_profile.h"
-#include "schemas/fusion_convert.h"
-#include "schemas/tactile_convert.h"
+#include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
+#include "stages/io/dds_publish.h"
+#include "stages/io/wire_type.h"
 #include "stages/tactile/tactile_frame.h"
-#include "vtp/fusion.pb.h"
-#include "vtp/tactile.pb.h"
 
 namespace {
 
@@ -70,6 +88,9 @@ constexpr int kPings = 2000;
 constexpr int kWindow = 32;
 constexpr int kWindows = 300;
 constexpr int kDepth = 64;
+constexpr std::uint64_t kTotalSamples = kPings + static_cast<std::uint64_t>(kWindow) * kWindows;
+
+bool g_profile = false;
 
 // --- Payloads ----------------------------------------------------------------------------
 
@@ -109,75 +130,183 @@ vtp::Twist MakeTwist() {
   return t;
 }
 
-// The vtpipe path's per-sample work: struct -> protobuf bytes, and back.
-struct Codec {
-  explicit Codec(Payload p) : payload(p) {}
-  Payload payload;
-  vtp::ContactSet set = MakeContactSet();
-  vtp::Twist twist = MakeTwist();
-  vtp::v1::ContactSet set_proto;
-  vtp::v1::Twist twist_proto;
-  std::string bytes;
-
-  std::span<const std::uint8_t> Encode(std::uint32_t seq) {
-    if (payload == Payload::kContactSet) {
-      set.contacts[0].id = static_cast<std::int32_t>(seq);
-      vtp::ToProto(set, &set_proto);
-      set_proto.mutable_header()->set_seq(seq);
-      set_proto.SerializeToString(&bytes);
-    } else {
-      vtp::ToProto(twist, &twist_proto);
-      twist_proto.mutable_header()->set_seq(seq);
-      twist_proto.SerializeToString(&bytes);
-    }
-    return {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()};
+template <class T>
+T MakePayload() {
+  if constexpr (std::is_same_v<T, vtp::ContactSet>) {
+    return MakeContactSet();
+  } else {
+    return MakeTwist();
   }
-  bool Decode(std::span<const std::uint8_t> b) {
-    if (payload == Payload::kContactSet) {
-      return set_proto.ParseFromArray(b.data(), static_cast<int>(b.size())) &&
-             vtp::FromProto(set_proto, &set);
-    }
-    return twist_proto.ParseFromArray(b.data(), static_cast<int>(b.size())) &&
-           vtp::FromProto(twist_proto, &twist);
-  }
-};
-
-Bytes SerializedOnce(Payload payload) {
-  Codec codec(payload);
-  const auto b = codec.Encode(0);
-  return Bytes(b.begin(), b.end());
 }
 
-// --- Links: send bytes one way, receive the other way -------------------------------------
+const char* PayloadName(Payload p) { return p == Payload::kContactSet ? "ContactSet" : "Twist"; }
 
-using Receive = std::function<void(std::span<const std::uint8_t>)>;
+/// A stage that only owns ports (the bench plays the graph around DdsPublish).
+class PortOwner final : public vtp::Stage {
+ public:
+  explicit PortOwner(std::string name, const vtp::Clock& clock) {
+    set_name(std::move(name));
+    set_clock(&clock);
+  }
+  std::string_view kind() const override { return "BenchPorts"; }
+  void Process() override {}
+};
+
+const vtp::SteadyClock& BenchClock() {
+  static const vtp::SteadyClock clock;
+  return clock;
+}
+
+/// The bytes vtpipe puts on the wire for the payload, as the raw side sends them: the
+/// wire type's serialization of one message read off an edge (no DDS involved).
+template <class T>
+Bytes SerializedOnce() {
+  PortOwner feeder("feeder", BenchClock()), sink("publish", BenchClock());
+  vtp::OutputPort<T> out(feeder, "out");
+  vtp::InputPort<T> in(sink, "in");
+  const auto edge = vtp::ConnectPorts(out, in, 4, vtp::Overflow::kBlock);
+  out.Emit(MakePayload<T>(), BenchClock().NowNs());
+  std::string bytes;
+  vtp::io::WireEnvelope envelope;
+  vtp::io::FindWireType(T::kTypeName)->ReadSerialized(in, "feeder.out", "", bytes, envelope);
+  return Bytes(bytes.begin(), bytes.end());
+}
+
+/// Mean nanoseconds per call of one timed step (--profile).
+struct StepTimer {
+  std::int64_t total_ns = 0;
+  std::int64_t calls = 0;
+  template <class F>
+  void Time(F&& f) {
+    if (!g_profile) {
+      f();
+      return;
+    }
+    const auto t0 = Clock::now();
+    f();
+    total_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+    ++calls;
+  }
+  double MeanUs() const { return calls ? total_ns / 1e3 / static_cast<double>(calls) : 0.0; }
+};
+
+// --- Links: send one way, receive the other way ------------------------------------------
+
+/// Called on the listener thread once per received (and, for vtpipe, decoded) sample.
+using OnSample = std::function<void()>;
 
 class Link {
  public:
   virtual ~Link() = default;
-  virtual void Send(std::span<const std::uint8_t> bytes) = 0;
+  /// A new sample (parent).
+  virtual void SendNew(std::uint32_t seq) = 0;
+  /// Sends back the sample just received; only from inside OnSample (echo process).
+  virtual void EchoLast() = 0;
   virtual bool WaitMatched() = 0;
+  virtual bool bad() const = 0;
+  /// The --profile line of this process.
+  virtual void PrintProfile(const char* who) const = 0;
 };
 
+/// vtpipe: feeder port -> DdsPublish (publishing), BytesReader -> EmitParsed onto a port
+/// (subscribing), on the process's shared participant, as a graph does.
+template <class T>
 class VtpLink final : public Link {
  public:
   VtpLink(int domain, vtp::dds::Transport transport, const std::string& out, const std::string& in,
-          Receive receive)
-      : participant_({.domain_id = domain, .transport = transport, .name = "dds_bench_vtp"}),
-        writer_(participant_, out, "vtp::Bench", vtp::dds::QosProfileByName("state", kDepth)),
-        reader_(participant_, in, "vtp::Bench", vtp::dds::QosProfileByName("state", kDepth),
-                [receive](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) {
-                  receive(b);
-                }) {}
-  void Send(std::span<const std::uint8_t> bytes) override { writer_.Write(bytes); }
+          OnSample on_sample)
+      : wire_(*vtp::io::FindWireType(T::kTypeName)),
+        on_sample_(std::move(on_sample)),
+        participant_(vtp::dds::SharedParticipant({.domain_id = domain, .transport = transport})),
+        publish_(PublishParams(domain, transport, out)) {
+    publish_.set_name("publish:" + out);
+    publish_.set_clock(&BenchClock());
+    publish_edge_ = vtp::ConnectPorts(feeder_out_, publish_.in(), 4, vtp::Overflow::kBlock);
+    decoded_edge_ = vtp::ConnectPorts(decoded_out_, decoded_in_, 4, vtp::Overflow::kDropOldest);
+    publish_.Start();
+    reader_ = std::make_unique<vtp::dds::BytesReader>(
+        *participant_, in, wire_.dds_type_name(), vtp::dds::QosProfileByName("state", kDepth),
+        [this](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) { Receive(b); });
+  }
+  ~VtpLink() override {
+    reader_.reset();
+    publish_.Stop();
+  }
+
+  void SendNew(std::uint32_t seq) override {
+    send_.Time([&] {
+      SetSeq(seq);
+      feeder_out_.Emit(payload_, BenchClock().NowNs());
+      publish_.Process();
+    });
+  }
+  void EchoLast() override {
+    echo_.Time([&] {
+      feeder_out_.Emit(last_.payload, last_.origin_ns);
+      publish_.Process();
+    });
+  }
   bool WaitMatched() override {
-    return writer_.WaitForReaders(1, 10s) && reader_.WaitForWriters(1, 10s);
+    const auto deadline = Clock::now() + 10s;
+    while (publish_.matched_readers() < 1 && Clock::now() < deadline)
+      std::this_thread::sleep_for(2ms);
+    return publish_.matched_readers() >= 1 && reader_->WaitForWriters(1, 10s);
+  }
+  bool bad() const override { return bad_ || publish_.write_failures() > 0; }
+  void PrintProfile(const char* who) const override {
+    std::fprintf(stderr,
+                 "  [%s vtp] send (emit+DdsPublish) %.2f us x%lld | echo %.2f us x%lld | "
+                 "receive (decode+emit) %.2f us x%lld\n",
+                 who, send_.MeanUs(), static_cast<long long>(send_.calls), echo_.MeanUs(),
+                 static_cast<long long>(echo_.calls), receive_.MeanUs(),
+                 static_cast<long long>(receive_.calls));
   }
 
  private:
-  vtp::dds::Participant participant_;
-  vtp::dds::BytesWriter writer_;
-  vtp::dds::BytesReader reader_;
+  static vtp::io::DdsPublishParams PublishParams(int domain, vtp::dds::Transport transport,
+                                                 const std::string& topic) {
+    vtp::io::DdsPublishParams p;
+    p.topic = topic;
+    p.type = std::string(T::kTypeName);
+    p.qos = "state";
+    p.depth = kDepth;
+    p.domain_id = domain;
+    p.transport = std::string(vtp::dds::TransportName(transport));
+    return p;
+  }
+  void SetSeq(std::uint32_t seq) {
+    // A field that changes per sample, so nothing can be cached across samples.
+    if constexpr (std::is_same_v<T, vtp::ContactSet>) {
+      payload_.contacts[0].id = static_cast<std::int32_t>(seq);
+    } else {
+      payload_.linear_m_s.x() = 1e-6 * seq;
+    }
+  }
+  void Receive(std::span<const std::uint8_t> b) {
+    receive_.Time([&] {
+      const std::string_view bytes(reinterpret_cast<const char*>(b.data()), b.size());
+      if (!wire_.EmitParsed(decoded_out_, bytes, envelope_) || !decoded_in_.Read(last_))
+        bad_ = true;
+    });
+    on_sample_();
+  }
+
+  const vtp::io::WireType& wire_;
+  OnSample on_sample_;
+  T payload_ = MakePayload<T>();
+  PortOwner feeder_{"feeder", BenchClock()};
+  PortOwner subscriber_{"subscribe", BenchClock()};
+  vtp::OutputPort<T> feeder_out_{feeder_, "out"};
+  vtp::OutputPort<T> decoded_out_{subscriber_, "out"};
+  vtp::InputPort<T> decoded_in_{feeder_, "in"};
+  vtp::Message<T> last_;
+  vtp::io::WireEnvelope envelope_;
+  std::shared_ptr<vtp::dds::Participant> participant_;  // outlives publish_ and reader_
+  vtp::io::DdsPublish publish_;
+  std::unique_ptr<vtp::EdgeBase> publish_edge_, decoded_edge_;
+  std::unique_ptr<vtp::dds::BytesReader> reader_;
+  bool bad_ = false;
+  StepTimer send_, echo_, receive_;
 };
 
 // The raw side: a minimal sequence<octet> type and plain Fast DDS entities.
@@ -227,8 +356,9 @@ class RawType final : public fdds::TopicDataType {
 class RawLink final : public Link, private fdds::DataReaderListener {
  public:
   RawLink(int domain, vtp::dds::Transport transport, const std::string& out, const std::string& in,
-          Receive receive)
-      : receive_(std::move(receive)) {
+          Bytes bytes, OnSample on_sample)
+      : on_sample_(std::move(on_sample)) {
+    send_sample_.bytes = std::move(bytes);
     fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
     pqos.transport().use_builtin_transports = false;
     if (transport == vtp::dds::Transport::kShm) {
@@ -268,12 +398,15 @@ class RawLink final : public Link, private fdds::DataReaderListener {
   }
   ~RawLink() override {
     reader_->set_listener(nullptr);
+    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
-  void Send(std::span<const std::uint8_t> bytes) override {
-    send_sample_.bytes.assign(bytes.begin(), bytes.end());
-    writer_->write(&send_sample_);
+  void SendNew(std::uint32_t /*seq*/) override {
+    send_.Time([&] { writer_->write(&send_sample_); });
+  }
+  void EchoLast() override {
+    echo_.Time([&] { writer_->write(&take_sample_); });
   }
   bool WaitMatched() override {
     const auto deadline = Clock::now() + 10s;
@@ -287,16 +420,30 @@ class RawLink final : public Link, private fdds::DataReaderListener {
     }
     return false;
   }
+  bool bad() const override { return false; }
+  void PrintProfile(const char* who) const override {
+    std::fprintf(stderr,
+                 "  [%s raw] send (write) %.2f us x%lld | echo %.2f us x%lld | "
+                 "receive (take) %.2f us x%lld\n",
+                 who, send_.MeanUs(), static_cast<long long>(send_.calls), echo_.MeanUs(),
+                 static_cast<long long>(echo_.calls), receive_.MeanUs(),
+                 static_cast<long long>(receive_.calls));
+  }
 
  private:
   void on_data_available(fdds::DataReader* reader) override {
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&take_sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) receive_(take_sample_.bytes);
+    for (;;) {
+      fdds::SampleInfo info;
+      bool taken = false;
+      receive_.Time([&] {
+        taken = reader->take_next_sample(&take_sample_, &info) == ReturnCode_t::RETCODE_OK;
+      });
+      if (!taken) return;
+      if (info.valid_data) on_sample_();
     }
   }
 
-  Receive receive_;
+  OnSample on_sample_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -306,96 +453,83 @@ class RawLink final : public Link, private fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
   RawSample send_sample_;
   RawSample take_sample_;
+  StepTimer send_, echo_, receive_;
 };
 
 struct Config {
   bool vtpipe;
   vtp::dds::Transport transport;
   Payload payload;
+  std::string Name() const {
+    return std::string(PayloadName(payload)) + "/" +
+           std::string(vtp::dds::TransportName(transport));
+  }
 };
 
-std::unique_ptr<Link> MakeLink(const Config& c, int domain, bool parent, Receive receive) {
+std::unique_ptr<Link> MakeLink(const Config& c, int domain, bool parent, OnSample on_sample) {
   const std::string ping = "bench/ping", pong = "bench/pong";
   const std::string& out = parent ? ping : pong;
   const std::string& in = parent ? pong : ping;
-  if (c.vtpipe) return std::make_unique<VtpLink>(domain, c.transport, out, in, std::move(receive));
-  return std::make_unique<RawLink>(domain, c.transport, out, in, std::move(receive));
+  const bool contacts = c.payload == Payload::kContactSet;
+  if (c.vtpipe && contacts)
+    return std::make_unique<VtpLink<vtp::ContactSet>>(domain, c.transport, out, in, on_sample);
+  if (c.vtpipe)
+    return std::make_unique<VtpLink<vtp::Twist>>(domain, c.transport, out, in, on_sample);
+  Bytes bytes = contacts ? SerializedOnce<vtp::ContactSet>() : SerializedOnce<vtp::Twist>();
+  return std::make_unique<RawLink>(domain, c.transport, out, in, std::move(bytes), on_sample);
 }
 
-// --- Child: echo ---------------------------------------------------------------------------
+// --- Echo process ------------------------------------------------------------------------
 
-// Echoes every ping during the latency phase; in the throughput phase (first byte of
-// the sample... no: the sample count) acks the last sample of each window with a pong.
+// Echoes each of the kPings pings, then acks the last sample of each throughput window,
+// from the listener thread; exits once everything arrived.
 [[noreturn]] void RunChild(const Config& c, int domain) {
-  Codec codec(c.payload);
   std::mutex mutex;
   std::condition_variable cv;
-  std::vector<Bytes> pending;
-  std::uint64_t received = 0;
-  bool bad = false;
-  auto link = MakeLink(c, domain, false, [&](std::span<const std::uint8_t> b) {
-    if (c.vtpipe && !codec.Decode(b)) bad = true;
-    std::lock_guard<std::mutex> lock(mutex);
-    ++received;
-    // Pings (the first kPings samples) are echoed; then every kWindow-th sample is acked.
-    if (received <= kPings || (received - kPings) % kWindow == 0)
-      pending.emplace_back(b.begin(), b.end());
-    cv.notify_one();
-  });
-  link->WaitMatched();
-  const std::uint64_t total = kPings + static_cast<std::uint64_t>(kWindow) * kWindows;
-  std::uint64_t acked = 0;
-  const auto deadline = Clock::now() + 60s;
-  while (Clock::now() < deadline) {
-    std::vector<Bytes> batch;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      cv.wait_for(lock, 100ms, [&] { return !pending.empty(); });
-      batch.swap(pending);
-      acked = received;
+  std::atomic<std::uint64_t> received{0};
+  std::atomic<Link*> link_ptr{nullptr};
+  auto link = MakeLink(c, domain, false, [&] {
+    const std::uint64_t n = received.fetch_add(1) + 1;
+    Link* echo = link_ptr.load();
+    if (echo != nullptr && (n <= kPings || (n - kPings) % kWindow == 0)) echo->EchoLast();
+    if (n == kTotalSamples) {
+      std::lock_guard<std::mutex> lock(mutex);
+      cv.notify_one();
     }
-    for (const Bytes& b : batch) link->Send(b);
-    if (acked >= total && batch.empty()) break;
+  });
+  link_ptr.store(link.get());
+  link->WaitMatched();
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    cv.wait_for(lock, 60s, [&] { return received >= kTotalSamples; });
   }
-  std::this_thread::sleep_for(200ms);  // let the last acks go out
-  link.reset();
+  const bool bad = link->bad();
+  if (g_profile) link->PrintProfile("echo");
+  link.reset();  // waits for the last acks (reliable)
   std::_Exit(bad ? 3 : 0);
 }
 
-// --- Parent: measure -----------------------------------------------------------------------
+// --- Measuring process -------------------------------------------------------------------
 
 struct Result {
   double p50_us = 0;
   double p99_us = 0;
   double samples_per_s = 0;
-  std::size_t bytes = 0;
   bool ok = false;
 };
 
 Result RunParent(const Config& c, int domain) {
   Result r;
-  Codec codec(c.payload);
-  const Bytes fixed = SerializedOnce(c.payload);
-  r.bytes = fixed.size();
   std::mutex mutex;
   std::condition_variable cv;
-  std::uint64_t replies = 0;
-  bool bad = false;
-  auto link = MakeLink(c, domain, true, [&](std::span<const std::uint8_t> b) {
-    if (c.vtpipe && !codec.Decode(b)) bad = true;
+  std::uint64_t replies = 0;  // guarded by mutex
+  auto link = MakeLink(c, domain, true, [&] {
     std::lock_guard<std::mutex> lock(mutex);
     ++replies;
     cv.notify_one();
   });
   if (!link->WaitMatched()) return r;
   std::this_thread::sleep_for(100ms);
-  auto send = [&](std::uint32_t seq) {
-    if (c.vtpipe) {
-      link->Send(codec.Encode(seq));
-    } else {
-      link->Send(fixed);
-    }
-  };
   auto wait_replies = [&](std::uint64_t n) {
     std::unique_lock<std::mutex> lock(mutex);
     return cv.wait_for(lock, 5s, [&] { return replies >= n; });
@@ -405,7 +539,7 @@ Result RunParent(const Config& c, int domain) {
   one_way_us.reserve(kPings);
   for (int i = 0; i < kPings; ++i) {
     const auto t0 = Clock::now();
-    send(static_cast<std::uint32_t>(i));
+    link->SendNew(static_cast<std::uint32_t>(i));
     if (!wait_replies(static_cast<std::uint64_t>(i) + 1)) return r;
     const auto t1 = Clock::now();
     one_way_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / 2);
@@ -416,12 +550,14 @@ Result RunParent(const Config& c, int domain) {
 
   const auto t0 = Clock::now();
   for (int w = 0; w < kWindows; ++w) {
-    for (int i = 0; i < kWindow; ++i) send(static_cast<std::uint32_t>(kPings + w * kWindow + i));
+    for (int i = 0; i < kWindow; ++i)
+      link->SendNew(static_cast<std::uint32_t>(kPings + w * kWindow + i));
     if (!wait_replies(static_cast<std::uint64_t>(kPings) + w + 1)) return r;
   }
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.samples_per_s = kWindow * kWindows / s;
-  r.ok = !bad;
+  r.ok = !link->bad();
+  if (g_profile) link->PrintProfile("measure");
   return r;
 }
 
@@ -430,6 +566,7 @@ Result RunParent(const Config& c, int domain) {
 // A configuration that has not finished within 60 s is killed and reported as failed.
 Result Run(const Config& c, int domain) {
   std::fflush(stdout);
+  std::fflush(stderr);
   int fds[2];
   if (::pipe(fds) != 0) return {};
   const pid_t echo = ::fork();
@@ -468,56 +605,111 @@ Result Run(const Config& c, int domain) {
   return r;
 }
 
-constexpr int kRepetitions = 5;
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
 
-/// Field-wise medians of `runs` (ok only if every run was).
-Result Median(std::vector<Result> runs) {
-  Result m = runs.front();
-  const auto median_of = [&runs](auto field) {
-    std::vector<double> v;
-    for (const Result& r : runs) v.push_back(r.*field);
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
-  m.p50_us = median_of(&Result::p50_us);
-  m.p99_us = median_of(&Result::p99_us);
-  m.samples_per_s = median_of(&Result::samples_per_s);
-  for (const Result& r : runs) m.ok = m.ok && r.ok;
-  return m;
+/// Median and range of a list of ratios, "1.05 [0.98-1.12]".
+std::string RatioText(const std::vector<double>& v) {
+  if (v.empty()) return "-";
+  char text[48];
+  std::snprintf(text, sizeof text, "%.2f [%.2f-%.2f]", Median(v),
+                *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end()));
+  return text;
+}
+
+struct Options {
+  int reps = 5;
+  std::string only;  // substring of "ContactSet/shm"; empty: all
+  std::string side;  // "raw" or "vtp": only that side (profiling); empty: both
+};
+
+Options ParseOptions(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--reps" && has_value) {
+      o.reps = std::max(1, std::atoi(argv[++i]));
+    } else if (arg == "--only" && has_value) {
+      o.only = argv[++i];
+    } else if (arg == "--side" && has_value) {
+      o.side = argv[++i];
+    } else if (arg == "--profile") {
+      g_profile = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
+                   "[--profile]\n");
+      std::exit(2);
+    }
+  }
+  return o;
 }
 
 }  // namespace
 
-int main() {
-  int domain = static_cast<int>(::getpid() % 100) + 100;
-  std::printf("dds_bench: publisher and subscriber in two processes; one-way latency = RTT/2\n");
-  std::printf("%-10s %-4s %6s | %9s %9s %10s | %9s %9s %10s | %6s %6s %6s\n", "payload", "tr",
-              "bytes", "raw p50", "raw p99", "raw /s", "vtp p50", "vtp p99", "vtp /s", "p50 x",
-              "p99 x", "thr x");
+int main(int argc, char** argv) {
+  const Options options = ParseOptions(argc, argv);
+  // A fresh domain per run (no stale announcements from the previous one), in 100..229.
+  int run_index = 0;
+  const auto next_domain = [&] { return 100 + static_cast<int>((::getpid() + run_index++) % 130); };
+  std::printf(
+      "dds_bench: two processes, one-way latency = RTT/2, %d interleaved repetitions; "
+      "medians, ratio = vtp/raw median [min-max] over repetitions\n",
+      options.reps);
+  std::printf("%-14s %5s | %8s %8s %8s | %8s %8s %8s | %-17s %-17s %-17s\n", "config", "bytes",
+              "raw p50", "raw p99", "raw /s", "vtp p50", "vtp p99", "vtp /s", "p50 x", "p99 x",
+              "thr x");
   bool all_ok = true;
   for (Payload payload : {Payload::kContactSet, Payload::kTwist}) {
     for (vtp::dds::Transport transport : {vtp::dds::Transport::kShm, vtp::dds::Transport::kUdp}) {
-      // Interleaved repetitions, medians: on a shared machine one run of either side can
-      // swing several times; alternating puts both under the same conditions.
-      std::vector<Result> raws, vtps;
-      for (int rep = 0; rep < kRepetitions; ++rep) {
-        raws.push_back(Run({false, transport, payload}, domain++));
-        vtps.push_back(Run({true, transport, payload}, domain++));
+      const Config raw_config{false, transport, payload}, vtp_config{true, transport, payload};
+      if (raw_config.Name().find(options.only) == std::string::npos) continue;
+      const bool run_raw = options.side != "vtp", run_vtp = options.side != "raw";
+      std::vector<double> raw_p50, raw_p99, raw_thr, vtp_p50, vtp_p99, vtp_thr;
+      std::vector<double> x_p50, x_p99, x_thr;
+      bool ok = true;
+      for (int rep = 0; rep < options.reps; ++rep) {
+        // Alternating order: neither side always runs right after a long idle or load.
+        Result raw, vtp;
+        if (rep % 2 == 0) {
+          if (run_raw) raw = Run(raw_config, next_domain());
+          if (run_vtp) vtp = Run(vtp_config, next_domain());
+        } else {
+          if (run_vtp) vtp = Run(vtp_config, next_domain());
+          if (run_raw) raw = Run(raw_config, next_domain());
+        }
+        ok = ok && (!run_raw || raw.ok) && (!run_vtp || vtp.ok);
+        if (run_raw && raw.ok) {
+          raw_p50.push_back(raw.p50_us);
+          raw_p99.push_back(raw.p99_us);
+          raw_thr.push_back(raw.samples_per_s);
+        }
+        if (run_vtp && vtp.ok) {
+          vtp_p50.push_back(vtp.p50_us);
+          vtp_p99.push_back(vtp.p99_us);
+          vtp_thr.push_back(vtp.samples_per_s);
+        }
+        if (raw.ok && vtp.ok) {
+          x_p50.push_back(vtp.p50_us / raw.p50_us);
+          x_p99.push_back(vtp.p99_us / raw.p99_us);
+          x_thr.push_back(vtp.samples_per_s / raw.samples_per_s);
+        }
       }
-      const Result raw = Median(raws);
-      const Result vtp = Median(vtps);
-      all_ok = all_ok && raw.ok && vtp.ok;
+      all_ok = all_ok && ok;
+      const std::size_t bytes = payload == Payload::kContactSet
+                                    ? SerializedOnce<vtp::ContactSet>().size()
+                                    : SerializedOnce<vtp::Twist>().size();
       std::printf(
-          "%-10s %-4s %6zu | %8.1fus %8.1fus %10.0f | %8.1fus %8.1fus %10.0f | %6.2f %6.2f "
-          "%6.2f%s\n",
-          payload == Payload::kContactSet ? "ContactSet" : "Twist",
-          transport == vtp::dds::Transport::kShm ? "shm" : "udp", vtp.bytes, raw.p50_us, raw.p99_us,
-          raw.samples_per_s, vtp.p50_us, vtp.p99_us, vtp.samples_per_s, vtp.p50_us / raw.p50_us,
-          vtp.p99_us / raw.p99_us, vtp.samples_per_s / raw.samples_per_s,
-          raw.ok && vtp.ok ? "" : "  (FAILED)");
+          "%-14s %5zu | %6.1fus %6.1fus %8.0f | %6.1fus %6.1fus %8.0f | %-17s %-17s %-17s%s\n",
+          raw_config.Name().c_str(), bytes, Median(raw_p50), Median(raw_p99), Median(raw_thr),
+          Median(vtp_p50), Median(vtp_p99), Median(vtp_thr), RatioText(x_p50).c_str(),
+          RatioText(x_p99).c_str(), RatioText(x_thr).c_str(), ok ? "" : "  (FAILED runs)");
       std::fflush(stdout);
     }
   }
-  std::printf("goals: latency x <= 1.2, throughput x >= 0.9\n");
+  std::printf("goals: p50 x <= 1.2 (latency), thr x >= 0.9 (throughput)\n");
   return all_ok ? 0 : 1;
 }

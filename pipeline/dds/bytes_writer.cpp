@@ -39,12 +39,26 @@ BytesWriter::~BytesWriter() {
 }
 
 bool BytesWriter::Write(std::span<const std::uint8_t> bytes) {
-  bool ok = false;
-  if (bytes.size() <= max_payload_bytes_) {
-    std::lock_guard<std::mutex> lock(write_mutex_);
-    sample_.bytes.assign(bytes.begin(), bytes.end());
-    ok = writer_->write(&sample_);
-  }
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  sample_.encoder = nullptr;
+  // A non-null view even for no bytes, so that serialize() never falls back to `bytes`.
+  static constexpr std::uint8_t kNoBytes = 0;
+  sample_.view = bytes.data() != nullptr ? bytes : std::span<const std::uint8_t>(&kNoBytes, 0);
+  const bool ok = WriteSample(bytes.size());
+  sample_.view = {};
+  return ok;
+}
+
+bool BytesWriter::Write(const OctetEncoder& encoder) {
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  sample_.encoder = &encoder;
+  const bool ok = WriteSample(encoder.size());
+  sample_.encoder = nullptr;
+  return ok;
+}
+
+bool BytesWriter::WriteSample(std::size_t size) {
+  const bool ok = size <= max_payload_bytes_ && writer_->write(&sample_);
   (ok ? written_ : failed_).fetch_add(1, std::memory_order_relaxed);
   return ok;
 }

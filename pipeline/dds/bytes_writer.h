@@ -41,9 +41,12 @@ class BytesWriter {
   BytesWriter& operator=(const BytesWriter&) = delete;
 
   /// Publishes one sample. False, and counted in failed(), when the payload exceeds
-  /// max_payload_bytes or Fast DDS rejects the write. Reuses one buffer, so a steady
-  /// stream of similar sizes does not allocate here.
+  /// max_payload_bytes or Fast DDS rejects the write. The bytes are copied once, into
+  /// the DDS payload; nothing is allocated here.
   bool Write(std::span<const std::uint8_t> bytes);
+  /// Publishes one sample whose octets `encoder` writes straight into the DDS payload
+  /// (no intermediate buffer); otherwise as Write(bytes).
+  bool Write(const OctetEncoder& encoder);
 
   std::uint64_t written() const { return written_.load(std::memory_order_relaxed); }
   std::uint64_t failed() const { return failed_.load(std::memory_order_relaxed); }
@@ -73,8 +76,10 @@ class BytesWriter {
   eprosima::fastdds::dds::Topic* topic_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 
+  bool WriteSample(std::size_t size);  // requires write_mutex_
+
   std::mutex write_mutex_;
-  OctetSample sample_;  // guarded by write_mutex_
+  OctetSample sample_;  // guarded by write_mutex_; its view or encoder is set per write
 
   mutable std::mutex match_mutex_;
   mutable std::condition_variable match_changed_;

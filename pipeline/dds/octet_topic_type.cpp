@@ -1,12 +1,10 @@
 #include "pipeline/dds/octet_topic_type.h"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <string>
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
-#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "pipeline/config_error.h"
@@ -14,8 +12,6 @@
 namespace vtp::dds {
 namespace {
 
-using eprosima::fastcdr::Cdr;
-using eprosima::fastcdr::FastBuffer;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 // Encapsulation identifiers (RTPS 2.3 §10.2): byte 0 is always 0, byte 1 the kind.
@@ -39,21 +35,29 @@ OctetTopicType::OctetTopicType(const std::string& type_name, std::uint32_t max_p
 
 bool OctetTopicType::serialize(void* data, SerializedPayload_t* payload) {
   const auto& sample = *static_cast<const OctetSample*>(data);
-  if (sample.bytes.size() > max_payload_bytes_) return false;
-  const std::uint32_t size = kOverheadBytes + static_cast<std::uint32_t>(sample.bytes.size());
+  const std::size_t count = sample.write_size();
+  if (count > max_payload_bytes_) return false;
+  const std::uint32_t size = kOverheadBytes + static_cast<std::uint32_t>(count);
   if (payload == nullptr || payload->data == nullptr || payload->max_size < size) return false;
 
-  FastBuffer buffer(reinterpret_cast<char*>(payload->data), payload->max_size);
-  Cdr cdr(buffer, Cdr::LITTLE_ENDIANNESS, Cdr::DDS_CDR);
-  try {
-    cdr.serialize_encapsulation();
-    cdr << static_cast<std::uint32_t>(sample.bytes.size());  // sequence length
-    if (!sample.bytes.empty()) cdr.serializeArray(sample.bytes.data(), sample.bytes.size());
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    return false;
+  // Little-endian CDR: encapsulation header, the sequence length, the octets (an octet
+  // sequence needs no alignment padding). Written by hand: the payload is the only buffer.
+  std::uint8_t* out = payload->data;
+  out[0] = 0x00;
+  out[1] = kCdrLittleEndian;
+  out[2] = 0x00;
+  out[3] = 0x00;
+  const auto length = static_cast<std::uint32_t>(count);
+  for (int i = 0; i < 4; ++i) out[4 + i] = static_cast<std::uint8_t>(length >> (8 * i));
+  if (sample.encoder != nullptr) {
+    sample.encoder->EncodeTo(out + kOverheadBytes);
+  } else if (count > 0) {
+    const std::uint8_t* octets =
+        sample.view.data() != nullptr ? sample.view.data() : sample.bytes.data();
+    std::memcpy(out + kOverheadBytes, octets, count);
   }
   payload->encapsulation = CDR_LE;
-  payload->length = static_cast<std::uint32_t>(cdr.getSerializedDataLength());
+  payload->length = size;
   return true;
 }
 
@@ -67,29 +71,22 @@ bool OctetTopicType::deserialize(SerializedPayload_t* payload, void* data) {
   // Only plain CDR: a parameter list or XCDR2 encapsulation is not this type.
   const std::uint8_t* raw = payload->data;
   if (raw[0] != 0 || (raw[1] != kCdrBigEndian && raw[1] != kCdrLittleEndian)) return false;
-
-  FastBuffer buffer(reinterpret_cast<char*>(payload->data), length);
-  Cdr cdr(buffer, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR);
-  try {
-    cdr.read_encapsulation();  // sets the byte order from the header
-    std::uint32_t count = 0;
-    cdr >> count;
-    // Checked before resizing: a forged length must not allocate.
-    const std::size_t remaining = length - cdr.getSerializedDataLength();
-    if (count > remaining || count > max_payload_bytes_) return false;
-    sample.bytes.resize(count);
-    if (count > 0) cdr.deserializeArray(sample.bytes.data(), count);
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    sample.bytes.clear();
-    return false;
+  const bool little_endian = raw[1] == kCdrLittleEndian;
+  std::uint32_t count = 0;
+  for (int i = 0; i < 4; ++i) {
+    const std::uint32_t octet = raw[4 + i];
+    count |= octet << (8 * (little_endian ? i : 3 - i));
   }
-  payload->encapsulation = raw[1] == kCdrLittleEndian ? CDR_LE : CDR_BE;
+  // Checked before copying: a forged length must not allocate or overrun.
+  if (count > length - kOverheadBytes || count > max_payload_bytes_) return false;
+  sample.bytes.assign(raw + kOverheadBytes, raw + kOverheadBytes + count);
+  payload->encapsulation = little_endian ? CDR_LE : CDR_BE;
   sample.valid = true;
   return true;
 }
 
 std::function<std::uint32_t()> OctetTopicType::getSerializedSizeProvider(void* data) {
-  const std::size_t payload_bytes = static_cast<const OctetSample*>(data)->bytes.size();
+  const std::size_t payload_bytes = static_cast<const OctetSample*>(data)->write_size();
   // Clamped: an oversized sample asks for no more than the maximum, then fails to
   // serialize, instead of making Fast DDS allocate its full size first.
   const auto size =

@@ -12,8 +12,10 @@
 /// it with that one-line IDL; the DDS type name is the protobuf full name with `::`
 /// (`vtp::ContactSet`), so the name says how to parse the bytes.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,7 +23,23 @@
 
 namespace vtp::dds {
 
+/// Writes a sample's octets straight into the DDS payload (write side), so that a
+/// message serializer (protobuf's SerializeWithCachedSizesToArray) needs no buffer of
+/// its own and no copy. size() must not change between the calls of one write.
+class OctetEncoder {
+ public:
+  virtual ~OctetEncoder() = default;
+  /// Octets EncodeTo writes.
+  virtual std::size_t size() const = 0;
+  /// Writes exactly size() octets to `out`.
+  virtual void EncodeTo(std::uint8_t* out) const = 0;
+};
+
 /// One sample of an OctetTopicType topic.
+///
+/// The octets written are, in this order of precedence: `encoder`'s, `view`, `bytes`.
+/// A reader's sample always receives them in `bytes` (its capacity is reused, so a
+/// steady stream does not allocate).
 struct OctetSample {
   std::vector<std::uint8_t> bytes;
   /// Not on the wire. Set by OctetTopicType::deserialize: false when it rejected the
@@ -29,6 +47,16 @@ struct OctetSample {
   /// RETCODE_NO_DATA (older releases returned it as if valid), so this flag is how a
   /// reader tells "undecodable" from "nothing there" or "empty".
   bool valid = true;
+  /// Write side only, not owned: octets to write instead of `bytes` (no copy).
+  std::span<const std::uint8_t> view = {};
+  /// Write side only, not owned: writes the octets itself (no copy, no buffer).
+  const OctetEncoder* encoder = nullptr;
+
+  /// Octets serialize() would write.
+  std::size_t write_size() const {
+    if (encoder != nullptr) return encoder->size();
+    return view.data() != nullptr ? view.size() : bytes.size();
+  }
 };
 
 /// TopicDataType for OctetSample. Keyless, unbounded (variable size), not plain.

@@ -16,22 +16,26 @@
 /// `M` is a generated protobuf message of schemas/vtp; the DDS type name is "vtp::" plus
 /// its message name (vtp.v1.ContactSet → "vtp::ContactSet", DESIGN §6), so only writers
 /// of that type match. The callback runs on a Fast DDS listener thread, one sample at a
-/// time; the message it gets is reused and valid only during the call. A sample whose
-/// CDR envelope or protobuf bytes do not decode is counted in undecodable() and never
-/// reaches the callback; an exception thrown by the callback is counted in
-/// callback_errors(). The participant is the process's shared one for (domain,
-/// transport) (participant_cache.h).
+/// time; the message it gets is valid only during the call (it lives on a reused arena).
+/// A sample whose CDR envelope or protobuf bytes do not decode is counted in
+/// undecodable() and never reaches the callback; an exception thrown by the callback is
+/// counted in callback_errors(). The participant is the process's shared one for
+/// (domain, transport) (participant_cache.h).
 ///
 /// Link vtp::dds and the schemas library (vtp::schemas) that holds M.
 
 #include <atomic>
 #include <chrono>
+#include <climits>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <span>
 #include <string>
 #include <utility>
+
+#include <google/protobuf/arena.h>
 
 #include "pipeline/dds/bytes_reader.h"
 #include "pipeline/dds/octet_topic_type.h"
@@ -99,18 +103,29 @@ class Subscriber {
   }
 
  private:
+  // Parses onto an arena whose first block is arena_block_: protobuf's Clear() frees a
+  // heap message's sub-messages (the header), so a reused heap message would allocate on
+  // every sample; a message that fits the block allocates nothing.
   void OnBytes(std::span<const std::uint8_t> bytes, const SampleMeta& meta) {
-    message_.Clear();
-    if (!message_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    google::protobuf::ArenaOptions options;
+    options.initial_block = arena_block_.get();
+    options.initial_block_size = kArenaBlockBytes;
+    google::protobuf::Arena arena(options);
+    M* message = google::protobuf::Arena::CreateMessage<M>(&arena);
+    if (bytes.size() > static_cast<std::size_t>(INT_MAX) ||
+        !message->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
       unparsable_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
     delivered_.fetch_add(1, std::memory_order_relaxed);
-    callback_(message_, meta);
+    callback_(*message, meta);
   }
 
+  static constexpr std::size_t kArenaBlockBytes = 64 * 1024;
+
   Callback callback_;
-  M message_;  // used on the listener thread only
+  // Used on the listener thread only.
+  std::unique_ptr<char[]> arena_block_ = std::make_unique<char[]>(kArenaBlockBytes);
   std::atomic<std::uint64_t> delivered_{0};
   std::atomic<std::uint64_t> unparsable_{0};
   std::shared_ptr<Participant> participant_;  // outlives reader_

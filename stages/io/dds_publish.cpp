@@ -1,7 +1,11 @@
 #include "stages/io/dds_publish.h"
 
 #include <chrono>
+#include <cstddef>
+#include <cstdint>
 #include <sstream>
+
+#include <google/protobuf/message_lite.h>
 
 #include "pipeline/config_error.h"
 #include "pipeline/dds/participant_cache.h"
@@ -19,6 +23,22 @@ bool IsRos2Mappable(const std::string& type) {
   }
   return false;
 }
+
+/// Serializes a protobuf message straight into the DDS payload: no buffer, no copy.
+class ProtoEncoder final : public dds::OctetEncoder {
+ public:
+  explicit ProtoEncoder(const google::protobuf::MessageLite& message)
+      : message_(message), size_(message.ByteSizeLong()) {}
+  std::size_t size() const override { return size_; }
+  void EncodeTo(std::uint8_t* out) const override {
+    // ByteSizeLong (above) cached the sizes this relies on.
+    message_.SerializeWithCachedSizesToArray(out);
+  }
+
+ private:
+  const google::protobuf::MessageLite& message_;
+  std::size_t size_;
+};
 
 }  // namespace
 
@@ -79,10 +99,10 @@ void DdsPublish::Process() {
     if (ros2_->PublishNext(*in_)) published_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  if (!wire_->ReadSerialized(*in_, source_, p_.frame_id, bytes_, envelope_)) return;
-  const std::span<const std::uint8_t> view(reinterpret_cast<const std::uint8_t*>(bytes_.data()),
-                                           bytes_.size());
-  if (writer_->Write(view)) {
+  const google::protobuf::MessageLite* message =
+      wire_->ReadMessage(*in_, source_, p_.frame_id, envelope_);
+  if (message == nullptr) return;
+  if (writer_->Write(ProtoEncoder(*message))) {
     published_.fetch_add(1, std::memory_order_relaxed);
   } else {
     write_failures_.fetch_add(1, std::memory_order_relaxed);

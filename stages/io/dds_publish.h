@@ -96,7 +96,6 @@ class DdsPublish final : public Stage {
   dds::ParticipantOptions participant_options_;
   std::unique_ptr<InputPortBase> in_;
   std::string source_;  // "stage.port" of the producer
-  std::string bytes_;   // reused serialization buffer
   WireEnvelope envelope_;
   std::uint64_t arrived_ = 0;
   std::shared_ptr<dds::Participant> participant_;  // outlives writer_ and ros2_

@@ -9,7 +9,8 @@
 /// thread_local (one set per thread and type), and parsing happens on an arena in a
 /// per-thread block. Once warm, a call allocates nothing: ToProto overwrites every
 /// field of the reused proto (strings and repeated fields keep their capacity),
-/// SerializeToString reuses `bytes`, and a parse fits the 256 KiB arena block.
+/// SerializeToString reuses `bytes` (ReadMessage hands the proto itself to a caller that
+/// serializes into its own buffer), and a parse fits the 256 KiB arena block.
 
 #include <climits>
 #include <memory>
@@ -60,21 +61,17 @@ class ProtoWireType final : public WireType {
 
   bool ReadSerialized(InputPortBase& input, std::string_view source, std::string_view frame_id,
                       std::string& bytes, WireEnvelope& envelope) const override {
-    VTP_CHECK(input.type() == typeid(T));
-    static thread_local Message<T> message;
-    static thread_local Proto proto;
-    if (!static_cast<InputPort<T>&>(input).Read(message)) return false;
-    ToProto(message.payload, &proto);
-    v1::Header* header = proto.mutable_header();
-    header->set_seq(message.seq);
-    header->set_stamp_ns(message.stamp_ns);
-    header->set_origin_ns(message.origin_ns);
-    header->set_frame_id(frame_id.data(), frame_id.size());
-    header->set_source(source.data(), source.size());
-    envelope = {message.seq, message.stamp_ns, message.origin_ns};
+    const Proto* proto = ReadProto(input, source, frame_id, envelope);
+    if (proto == nullptr) return false;
     // Cannot fail for these messages (no required fields, far below 2 GiB).
-    VTP_CHECK(proto.SerializeToString(&bytes));
+    VTP_CHECK(proto->SerializeToString(&bytes));
     return true;
+  }
+
+  const google::protobuf::MessageLite* ReadMessage(InputPortBase& input, std::string_view source,
+                                                   std::string_view frame_id,
+                                                   WireEnvelope& envelope) const override {
+    return ReadProto(input, source, frame_id, envelope);
   }
 
   bool Discard(InputPortBase& input) const override {
@@ -98,6 +95,23 @@ class ProtoWireType final : public WireType {
   }
 
  private:
+  static const Proto* ReadProto(InputPortBase& input, std::string_view source,
+                                std::string_view frame_id, WireEnvelope& envelope) {
+    VTP_CHECK(input.type() == typeid(T));
+    static thread_local Message<T> message;
+    static thread_local Proto proto;
+    if (!static_cast<InputPort<T>&>(input).Read(message)) return nullptr;
+    ToProto(message.payload, &proto);
+    v1::Header* header = proto.mutable_header();
+    header->set_seq(message.seq);
+    header->set_stamp_ns(message.stamp_ns);
+    header->set_origin_ns(message.origin_ns);
+    header->set_frame_id(frame_id.data(), frame_id.size());
+    header->set_source(source.data(), source.size());
+    envelope = {message.seq, message.stamp_ns, message.origin_ns};
+    return &proto;
+  }
+
   // Parses into a message on an arena whose first block is this thread's scratch block:
   // protobuf's Clear() (called by every Parse) frees sub-messages off an arena, so a
   // reused heap message would allocate its header on every call.

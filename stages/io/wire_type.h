@@ -21,7 +21,8 @@
 
 namespace google::protobuf {
 class Descriptor;
-}
+class MessageLite;
+}  // namespace google::protobuf
 
 namespace vtp::io {
 
@@ -54,6 +55,15 @@ class WireType {
   virtual bool ReadSerialized(InputPortBase& input, std::string_view source,
                               std::string_view frame_id, std::string& bytes,
                               WireEnvelope& envelope) const = 0;
+
+  /// As ReadSerialized, but returns the filled protobuf message instead of its bytes,
+  /// for writers that serialize straight into their own buffer (DdsPublish into the DDS
+  /// payload). The message is this thread's reused one of this type: valid until this
+  /// thread's next ReadMessage or ReadSerialized of this type. nullptr when nothing waits.
+  virtual const google::protobuf::MessageLite* ReadMessage(InputPortBase& input,
+                                                           std::string_view source,
+                                                           std::string_view frame_id,
+                                                           WireEnvelope& envelope) const = 0;
 
   /// Reads and drops the oldest message waiting on `input` (rate decimation). False
   /// when nothing waits.
