@@ -54,6 +54,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <google/protobuf/message_lite.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -65,8 +66,10 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "bench/allocation_count.h"
 #include "pipeline/clock.h"
 #include "pipeline/dds/bytes_reader.h"
+#include "pipeline/dds/octet_topic_type.h"
 #include "pipeline/dds/participant.h"
 #include "pipeline/dds/participant_cache.h"
 #include "pipeline/dds/qos_profile.h"
@@ -88,7 +91,6 @@ constexpr int kPings = 2000;
 constexpr int kWindow = 32;
 constexpr int kWindows = 300;
 constexpr int kDepth = 64;
-constexpr std::uint64_t kTotalSamples = kPings + static_cast<std::uint64_t>(kWindow) * kWindows;
 
 bool g_profile = false;
 
@@ -189,6 +191,88 @@ struct StepTimer {
   }
   double MeanUs() const { return calls ? total_ns / 1e3 / static_cast<double>(calls) : 0.0; }
 };
+
+// --- Codec profile (--codec): the per-sample CPU steps of vtpipe's path, no DDS -----------
+
+/// Mean nanoseconds of `step` over `n` calls.
+template <class F>
+double NsPer(int n, F&& step) {
+  const auto t0 = Clock::now();
+  for (int i = 0; i < n; ++i) step(i);
+  return std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / n;
+}
+
+/// Serializes a protobuf message straight into a buffer (as DdsPublish's encoder does).
+class BenchProtoEncoder final : public vtp::dds::OctetEncoder {
+ public:
+  explicit BenchProtoEncoder(const google::protobuf::MessageLite& m)
+      : m_(m), size_(m.ByteSizeLong()) {}
+  std::size_t size() const override { return size_; }
+  void EncodeTo(std::uint8_t* out) const override { m_.SerializeWithCachedSizesToArray(out); }
+
+ private:
+  const google::protobuf::MessageLite& m_;
+  std::size_t size_;
+};
+
+template <class T>
+void ProfileCodec() {
+  constexpr int kN = 100000;
+  const vtp::io::WireType& wire = *vtp::io::FindWireType(T::kTypeName);
+  PortOwner feeder("feeder", BenchClock()), publish("publish", BenchClock());
+  vtp::OutputPort<T> out(feeder, "out");
+  vtp::InputPort<T> in(publish, "in");
+  vtp::OutputPort<T> decoded_out(publish, "decoded");
+  vtp::InputPort<T> decoded_in(feeder, "decoded");
+  const auto edge = vtp::ConnectPorts(out, in, 4, vtp::Overflow::kBlock);
+  const auto decoded_edge = vtp::ConnectPorts(decoded_out, decoded_in, 4, vtp::Overflow::kBlock);
+  const T payload = MakePayload<T>();
+  vtp::io::WireEnvelope envelope;
+  const google::protobuf::MessageLite* message = nullptr;
+
+  const double emit_ns = NsPer(kN, [&](int) {
+    out.Emit(payload, 0);
+    vtp::Message<T> m;
+    in.Read(m);
+  });
+  const double to_proto_ns = NsPer(kN, [&](int) {
+    out.Emit(payload, 0);
+    message = wire.ReadMessage(in, "feeder.out", "", envelope);
+  });
+  const double size_ns = NsPer(kN, [&](int) { (void)message->ByteSizeLong(); });
+  vtp::dds::OctetTopicType type(std::string(wire.dds_type_name()));
+  SerializedPayload_t dds_payload(1 << 16);
+  vtp::dds::OctetSample sample;
+  const double encode_ns = NsPer(kN, [&](int) {
+    const BenchProtoEncoder encoder(*message);
+    sample.encoder = &encoder;
+    type.serialize(&sample, &dds_payload);
+  });
+  sample.encoder = nullptr;
+  std::string bytes;
+  std::vector<std::uint8_t> copy;
+  const double old_encode_ns = NsPer(kN, [&](int) {
+    message->SerializeToString(&bytes);
+    copy.assign(bytes.begin(), bytes.end());  // BytesWriter's OctetSample
+    sample.bytes = copy;
+    type.serialize(&sample, &dds_payload);
+  });
+  vtp::dds::OctetSample taken;
+  const double take_ns = NsPer(kN, [&](int) { type.deserialize(&dds_payload, &taken); });
+  const std::string_view view(reinterpret_cast<const char*>(taken.bytes.data()),
+                              taken.bytes.size());
+  const double decode_ns = NsPer(kN, [&](int) {
+    vtp::Message<T> m;
+    wire.EmitParsed(decoded_out, view, envelope);
+    decoded_in.Read(m);
+  });
+  std::printf(
+      "%-10s %4zu B | ring %5.0f | ToProto+header %5.0f | ByteSize %4.0f | serialize into "
+      "payload %5.0f (old: string + vector + copy %5.0f) | deserialize %4.0f | "
+      "parse+FromProto+emit %5.0f | ns/sample\n",
+      std::string(T::kTypeName).c_str(), taken.bytes.size(), emit_ns, to_proto_ns - emit_ns,
+      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns);
+}
 
 // --- Links: send one way, receive the other way ------------------------------------------
 
@@ -456,56 +540,87 @@ class RawLink final : public Link, private fdds::DataReaderListener {
   StepTimer send_, echo_, receive_;
 };
 
+// --- Runs --------------------------------------------------------------------------------
+
+enum Side { kRaw = 0, kVtp = 1, kSides = 2 };
+
 struct Config {
-  bool vtpipe;
   vtp::dds::Transport transport;
   Payload payload;
+  bool sides[kSides] = {true, true};
   std::string Name() const {
     return std::string(PayloadName(payload)) + "/" +
            std::string(vtp::dds::TransportName(transport));
   }
 };
 
-std::unique_ptr<Link> MakeLink(const Config& c, int domain, bool parent, OnSample on_sample) {
+// Per side: warm-up pings, measured pings, then the throughput windows.
+constexpr int kWarmup = 200;
+constexpr int kBlock = 50;  // pings per turn before the other side's turn
+constexpr std::uint64_t kTotalSamples =
+    kWarmup + kPings + static_cast<std::uint64_t>(kWindow) * kWindows;
+
+/// A side's link; the two sides live in the same processes (raw on `domain`, vtpipe on
+/// `domain + 1`) and take turns, so both meet the same load on the machine.
+std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool parent,
+                               OnSample on_sample) {
   const std::string ping = "bench/ping", pong = "bench/pong";
   const std::string& out = parent ? ping : pong;
   const std::string& in = parent ? pong : ping;
   const bool contacts = c.payload == Payload::kContactSet;
-  if (c.vtpipe && contacts)
-    return std::make_unique<VtpLink<vtp::ContactSet>>(domain, c.transport, out, in, on_sample);
-  if (c.vtpipe)
-    return std::make_unique<VtpLink<vtp::Twist>>(domain, c.transport, out, in, on_sample);
+  if (side == kVtp && contacts)
+    return std::make_unique<VtpLink<vtp::ContactSet>>(domain + 1, c.transport, out, in, on_sample);
+  if (side == kVtp)
+    return std::make_unique<VtpLink<vtp::Twist>>(domain + 1, c.transport, out, in, on_sample);
   Bytes bytes = contacts ? SerializedOnce<vtp::ContactSet>() : SerializedOnce<vtp::Twist>();
   return std::make_unique<RawLink>(domain, c.transport, out, in, std::move(bytes), on_sample);
 }
 
 // --- Echo process ------------------------------------------------------------------------
 
-// Echoes each of the kPings pings, then acks the last sample of each throughput window,
-// from the listener thread; exits once everything arrived.
+// Per side: echoes every ping (warm-up and measured), then acks the last sample of each
+// throughput window, from the listener thread; exits once everything arrived.
 [[noreturn]] void RunChild(const Config& c, int domain) {
   std::mutex mutex;
   std::condition_variable cv;
-  std::atomic<std::uint64_t> received{0};
-  std::atomic<Link*> link_ptr{nullptr};
-  auto link = MakeLink(c, domain, false, [&] {
-    const std::uint64_t n = received.fetch_add(1) + 1;
-    Link* echo = link_ptr.load();
-    if (echo != nullptr && (n <= kPings || (n - kPings) % kWindow == 0)) echo->EchoLast();
-    if (n == kTotalSamples) {
-      std::lock_guard<std::mutex> lock(mutex);
-      cv.notify_one();
+  std::atomic<std::uint64_t> received[kSides] = {0, 0};
+  std::atomic<Link*> links[kSides] = {nullptr, nullptr};
+  std::unique_ptr<Link> owned[kSides];
+  constexpr std::uint64_t kPingsPerSide = kWarmup + kPings;
+  for (int side = 0; side < kSides; ++side) {
+    if (!c.sides[side]) continue;
+    owned[side] = MakeLink(c, side, domain, false, [&, side] {
+      const std::uint64_t n = received[side].fetch_add(1) + 1;
+      Link* link = links[side].load();
+      if (link != nullptr && (n <= kPingsPerSide || (n - kPingsPerSide) % kWindow == 0))
+        link->EchoLast();
+      if (n == kTotalSamples) {
+        std::lock_guard<std::mutex> lock(mutex);
+        cv.notify_one();
+      }
+    });
+    links[side].store(owned[side].get());
+  }
+  for (const auto& link : owned) {
+    if (link) link->WaitMatched();
+  }
+  const auto done = [&] {
+    for (int side = 0; side < kSides; ++side) {
+      if (c.sides[side] && received[side].load() < kTotalSamples) return false;
     }
-  });
-  link_ptr.store(link.get());
-  link->WaitMatched();
+    return true;
+  };
   {
     std::unique_lock<std::mutex> lock(mutex);
-    cv.wait_for(lock, 60s, [&] { return received >= kTotalSamples; });
+    cv.wait_for(lock, 60s, done);
   }
-  const bool bad = link->bad();
-  if (g_profile) link->PrintProfile("echo");
-  link.reset();  // waits for the last acks (reliable)
+  bool bad = false;
+  for (auto& link : owned) {
+    if (!link) continue;
+    bad = bad || link->bad();
+    if (g_profile) link->PrintProfile("echo");
+  }
+  for (auto& link : owned) link.reset();  // each waits for its last acks (reliable)
   std::_Exit(bad ? 3 : 0);
 }
 
@@ -515,56 +630,111 @@ struct Result {
   double p50_us = 0;
   double p99_us = 0;
   double samples_per_s = 0;
+  double allocations_per_sample = 0;  // measuring process, throughput phase (--profile)
+};
+
+struct RunResult {
+  Result sides[kSides];
   bool ok = false;
 };
 
-Result RunParent(const Config& c, int domain) {
-  Result r;
+/// One side seen from the measuring process: its link and its reply count.
+struct MeasuredSide {
+  std::unique_ptr<Link> link;
+  std::uint64_t replies = 0;  // guarded by the mutex of RunParent
+  std::uint32_t seq = 0;
+  std::vector<double> one_way_us;
+  double window_s = 0;
+  std::uint64_t window_allocations = 0;
+};
+
+RunResult RunParent(const Config& c, int domain) {
+  RunResult r;
   std::mutex mutex;
   std::condition_variable cv;
-  std::uint64_t replies = 0;  // guarded by mutex
-  auto link = MakeLink(c, domain, true, [&] {
-    std::lock_guard<std::mutex> lock(mutex);
-    ++replies;
-    cv.notify_one();
-  });
-  if (!link->WaitMatched()) return r;
+  MeasuredSide sides[kSides];
+  std::vector<int> active;
+  for (int side = 0; side < kSides; ++side) {
+    if (!c.sides[side]) continue;
+    active.push_back(side);
+    sides[side].link = MakeLink(c, side, domain, true, [&, side] {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++sides[side].replies;
+      cv.notify_one();
+    });
+  }
+  for (int side : active) {
+    if (!sides[side].link->WaitMatched()) return r;
+  }
   std::this_thread::sleep_for(100ms);
-  auto wait_replies = [&](std::uint64_t n) {
+  // Sends n samples on `side`, then waits until its reply count reaches `replies`.
+  const auto send_and_wait = [&](MeasuredSide& s, int n, std::uint64_t replies) {
+    for (int i = 0; i < n; ++i) s.link->SendNew(s.seq++);
     std::unique_lock<std::mutex> lock(mutex);
-    return cv.wait_for(lock, 5s, [&] { return replies >= n; });
+    return cv.wait_for(lock, 5s, [&] { return s.replies >= replies; });
+  };
+  const auto ping = [&](MeasuredSide& s, bool record) {
+    const auto t0 = Clock::now();
+    if (!send_and_wait(s, 1, s.replies + 1)) return false;
+    const auto t1 = Clock::now();
+    if (record)
+      s.one_way_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / 2);
+    return true;
+  };
+  // Turns alternate between the sides; the side that goes first alternates too.
+  const auto turn_order = [&](int turn) {
+    std::vector<int> order = active;
+    if (turn % 2 == 1) std::reverse(order.begin(), order.end());
+    return order;
   };
 
-  std::vector<double> one_way_us;
-  one_way_us.reserve(kPings);
-  for (int i = 0; i < kPings; ++i) {
-    const auto t0 = Clock::now();
-    link->SendNew(static_cast<std::uint32_t>(i));
-    if (!wait_replies(static_cast<std::uint64_t>(i) + 1)) return r;
-    const auto t1 = Clock::now();
-    one_way_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / 2);
+  for (int turn = 0; turn < kWarmup / kBlock; ++turn) {
+    for (int side : turn_order(turn)) {
+      for (int i = 0; i < kBlock; ++i) {
+        if (!ping(sides[side], false)) return r;
+      }
+    }
   }
-  std::sort(one_way_us.begin(), one_way_us.end());
-  r.p50_us = one_way_us[one_way_us.size() / 2];
-  r.p99_us = one_way_us[one_way_us.size() * 99 / 100];
-
-  const auto t0 = Clock::now();
+  for (int side : active) sides[side].one_way_us.reserve(kPings);
+  for (int turn = 0; turn < kPings / kBlock; ++turn) {
+    for (int side : turn_order(turn)) {
+      for (int i = 0; i < kBlock; ++i) {
+        if (!ping(sides[side], true)) return r;
+      }
+    }
+  }
   for (int w = 0; w < kWindows; ++w) {
-    for (int i = 0; i < kWindow; ++i)
-      link->SendNew(static_cast<std::uint32_t>(kPings + w * kWindow + i));
-    if (!wait_replies(static_cast<std::uint64_t>(kPings) + w + 1)) return r;
+    for (int side : turn_order(w)) {
+      MeasuredSide& s = sides[side];
+      const std::uint64_t allocations = AllocationCount();
+      const auto t0 = Clock::now();
+      if (!send_and_wait(s, kWindow, s.replies + 1)) return r;
+      s.window_s += std::chrono::duration<double>(Clock::now() - t0).count();
+      s.window_allocations += AllocationCount() - allocations;
+    }
   }
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  r.samples_per_s = kWindow * kWindows / s;
-  r.ok = !link->bad();
-  if (g_profile) link->PrintProfile("measure");
+
+  r.ok = true;
+  for (int side : active) {
+    MeasuredSide& s = sides[side];
+    std::sort(s.one_way_us.begin(), s.one_way_us.end());
+    Result& out = r.sides[side];
+    out.p50_us = s.one_way_us[s.one_way_us.size() / 2];
+    out.p99_us = s.one_way_us[s.one_way_us.size() * 99 / 100];
+    out.samples_per_s = kWindow * kWindows / s.window_s;
+    out.allocations_per_sample =
+        static_cast<double>(s.window_allocations) / (kWindow * static_cast<double>(kWindows));
+    r.ok = r.ok && !s.link->bad();
+    if (g_profile) s.link->PrintProfile("measure");
+  }
+  for (int side : active) sides[side].link.reset();
   return r;
 }
 
-// Both sides run in children forked from this process, which never starts Fast DDS
-// itself: a fork after Fast DDS threads exist would copy its locked state into the child.
-// A configuration that has not finished within 60 s is killed and reported as failed.
-Result Run(const Config& c, int domain) {
+// Both processes are forked from this one, which never starts Fast DDS itself: a fork
+// after Fast DDS threads exist would copy its locked state into the child. A run that
+// has not finished within 60 s is killed and reported as failed.
+RunResult Run(const Config& c, int domain) {
   std::fflush(stdout);
   std::fflush(stderr);
   int fds[2];
@@ -578,16 +748,15 @@ Result Run(const Config& c, int domain) {
   const pid_t measure = ::fork();
   if (measure == 0) {
     ::close(fds[0]);
-    const Result r = RunParent(c, domain);
+    const RunResult r = RunParent(c, domain);
     const ssize_t n = ::write(fds[1], &r, sizeof r);
     std::_Exit(n == static_cast<ssize_t>(sizeof r) ? 0 : 4);
   }
   ::close(fds[1]);
-  Result r;
+  RunResult r;
   const ssize_t n = ::read(fds[0], &r, sizeof r);  // EOF (0) if the child died
   ::close(fds[0]);
-  if (n != static_cast<ssize_t>(sizeof r)) r = Result{};
-  bool ok = r.ok;
+  if (n != static_cast<ssize_t>(sizeof r)) r = RunResult{};
   for (pid_t child : {measure, echo}) {
     int status = 0;
     const auto deadline = Clock::now() + 60s;
@@ -599,9 +768,8 @@ Result Run(const Config& c, int domain) {
       }
       std::this_thread::sleep_for(10ms);
     }
-    ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    r.ok = r.ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   }
-  r.ok = ok;
   return r;
 }
 
@@ -623,6 +791,7 @@ struct Options {
   int reps = 5;
   std::string only;  // substring of "ContactSet/shm"; empty: all
   std::string side;  // "raw" or "vtp": only that side (profiling); empty: both
+  bool codec = false;
 };
 
 Options ParseOptions(int argc, char** argv) {
@@ -634,14 +803,17 @@ Options ParseOptions(int argc, char** argv) {
       o.reps = std::max(1, std::atoi(argv[++i]));
     } else if (arg == "--only" && has_value) {
       o.only = argv[++i];
-    } else if (arg == "--side" && has_value) {
+    } else if (arg == "--side" && has_value &&
+               (std::string_view(argv[i + 1]) == "raw" || std::string_view(argv[i + 1]) == "vtp")) {
       o.side = argv[++i];
     } else if (arg == "--profile") {
       g_profile = true;
+    } else if (arg == "--codec") {
+      o.codec = true;
     } else {
       std::fprintf(stderr,
                    "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
-                   "[--profile]\n");
+                   "[--profile] [--codec]\n");
       std::exit(2);
     }
   }
@@ -652,47 +824,46 @@ Options ParseOptions(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   const Options options = ParseOptions(argc, argv);
-  // A fresh domain per run (no stale announcements from the previous one), in 100..229.
+  if (options.codec) {
+    ProfileCodec<vtp::ContactSet>();
+    ProfileCodec<vtp::Twist>();
+    return 0;
+  }
+  // A fresh pair of domains per run (no stale announcements from the previous run).
   int run_index = 0;
-  const auto next_domain = [&] { return 100 + static_cast<int>((::getpid() + run_index++) % 130); };
+  const auto next_domain = [&] {
+    return 100 + 2 * static_cast<int>((::getpid() + run_index++) % 60);
+  };
   std::printf(
-      "dds_bench: two processes, one-way latency = RTT/2, %d interleaved repetitions; "
-      "medians, ratio = vtp/raw median [min-max] over repetitions\n",
-      options.reps);
+      "dds_bench: two processes; raw and vtpipe share them and take turns (%d-ping blocks, "
+      "single windows); one-way latency = RTT/2; %d runs in fresh processes.\n"
+      "Absolute values: medians over runs. Ratios vtp/raw: median [min-max] over runs.\n",
+      kBlock, options.reps);
   std::printf("%-14s %5s | %8s %8s %8s | %8s %8s %8s | %-17s %-17s %-17s\n", "config", "bytes",
               "raw p50", "raw p99", "raw /s", "vtp p50", "vtp p99", "vtp /s", "p50 x", "p99 x",
               "thr x");
   bool all_ok = true;
   for (Payload payload : {Payload::kContactSet, Payload::kTwist}) {
     for (vtp::dds::Transport transport : {vtp::dds::Transport::kShm, vtp::dds::Transport::kUdp}) {
-      const Config raw_config{false, transport, payload}, vtp_config{true, transport, payload};
-      if (raw_config.Name().find(options.only) == std::string::npos) continue;
-      const bool run_raw = options.side != "vtp", run_vtp = options.side != "raw";
-      std::vector<double> raw_p50, raw_p99, raw_thr, vtp_p50, vtp_p99, vtp_thr;
-      std::vector<double> x_p50, x_p99, x_thr;
+      Config config{transport, payload};
+      if (config.Name().find(options.only) == std::string::npos) continue;
+      config.sides[kRaw] = options.side != "vtp";
+      config.sides[kVtp] = options.side != "raw";
+      std::vector<double> values[kSides][4], x_p50, x_p99, x_thr;
       bool ok = true;
       for (int rep = 0; rep < options.reps; ++rep) {
-        // Alternating order: neither side always runs right after a long idle or load.
-        Result raw, vtp;
-        if (rep % 2 == 0) {
-          if (run_raw) raw = Run(raw_config, next_domain());
-          if (run_vtp) vtp = Run(vtp_config, next_domain());
-        } else {
-          if (run_vtp) vtp = Run(vtp_config, next_domain());
-          if (run_raw) raw = Run(raw_config, next_domain());
+        const RunResult run = Run(config, next_domain());
+        ok = ok && run.ok;
+        if (!run.ok) continue;
+        for (int side = 0; side < kSides; ++side) {
+          const Result& s = run.sides[side];
+          values[side][0].push_back(s.p50_us);
+          values[side][1].push_back(s.p99_us);
+          values[side][2].push_back(s.samples_per_s);
+          values[side][3].push_back(s.allocations_per_sample);
         }
-        ok = ok && (!run_raw || raw.ok) && (!run_vtp || vtp.ok);
-        if (run_raw && raw.ok) {
-          raw_p50.push_back(raw.p50_us);
-          raw_p99.push_back(raw.p99_us);
-          raw_thr.push_back(raw.samples_per_s);
-        }
-        if (run_vtp && vtp.ok) {
-          vtp_p50.push_back(vtp.p50_us);
-          vtp_p99.push_back(vtp.p99_us);
-          vtp_thr.push_back(vtp.samples_per_s);
-        }
-        if (raw.ok && vtp.ok) {
+        if (config.sides[kRaw] && config.sides[kVtp]) {
+          const Result &raw = run.sides[kRaw], &vtp = run.sides[kVtp];
           x_p50.push_back(vtp.p50_us / raw.p50_us);
           x_p99.push_back(vtp.p99_us / raw.p99_us);
           x_thr.push_back(vtp.samples_per_s / raw.samples_per_s);
@@ -704,9 +875,14 @@ int main(int argc, char** argv) {
                                     : SerializedOnce<vtp::Twist>().size();
       std::printf(
           "%-14s %5zu | %6.1fus %6.1fus %8.0f | %6.1fus %6.1fus %8.0f | %-17s %-17s %-17s%s\n",
-          raw_config.Name().c_str(), bytes, Median(raw_p50), Median(raw_p99), Median(raw_thr),
-          Median(vtp_p50), Median(vtp_p99), Median(vtp_thr), RatioText(x_p50).c_str(),
-          RatioText(x_p99).c_str(), RatioText(x_thr).c_str(), ok ? "" : "  (FAILED runs)");
+          config.Name().c_str(), bytes, Median(values[kRaw][0]), Median(values[kRaw][1]),
+          Median(values[kRaw][2]), Median(values[kVtp][0]), Median(values[kVtp][1]),
+          Median(values[kVtp][2]), RatioText(x_p50).c_str(), RatioText(x_p99).c_str(),
+          RatioText(x_thr).c_str(), ok ? "" : "  (FAILED runs)");
+      if (g_profile) {
+        std::printf("  allocations per sample in the measuring process: raw %.2f, vtp %.2f\n",
+                    Median(values[kRaw][3]), Median(values[kVtp][3]));
+      }
       std::fflush(stdout);
     }
   }

@@ -6,11 +6,12 @@
 ///
 /// Wire types are shared singletons used from any executor thread at once, so they hold
 /// no mutable state: the scratch Message<T>, payload and Proto each call needs are
-/// thread_local (one set per thread and type), and parsing happens on an arena in a
-/// per-thread block. Once warm, a call allocates nothing: ToProto overwrites every
+/// thread_local (one set per thread and type), and parsing happens on a per-thread,
+/// per-type arena. Once warm, a call allocates nothing: ToProto overwrites every
 /// field of the reused proto (strings and repeated fields keep their capacity),
 /// SerializeToString reuses `bytes` (ReadMessage hands the proto itself to a caller that
-/// serializes into its own buffer), and a parse fits the 256 KiB arena block.
+/// serializes into its own buffer), and a parse reuses a per-thread arena message
+/// (internal::ParseArena).
 
 #include <climits>
 #include <memory>
@@ -28,20 +29,38 @@
 namespace vtp::io {
 
 namespace internal {
-/// This thread's scratch block for parse arenas (256 KiB, made on first use), or a null
-/// block when this thread already holds it (a nested parse then uses the heap).
-class ArenaBlockLease {
+/// This thread's parse arena for one message type: a reused message on an arena whose
+/// first block (kBlockBytes, made on first use) is owned here. Parsing into the reused
+/// message only bump-allocates (protobuf's Clear() on an arena message drops sub-messages
+/// without freeing them), and the arena is reset once half the block is used, so a parse
+/// of a message up to kBlockBytes / 2 allocates nothing and costs no arena set-up.
+template <class Proto>
+class ParseArena {
  public:
-  ArenaBlockLease();
-  ~ArenaBlockLease();
-  ArenaBlockLease(const ArenaBlockLease&) = delete;
-  ArenaBlockLease& operator=(const ArenaBlockLease&) = delete;
-  char* data() const { return data_; }
-  std::size_t size() const { return size_; }
+  static constexpr std::size_t kBlockBytes = 256 * 1024;
+  ParseArena() : arena_(Options(block_.get())) {}
+  ParseArena(const ParseArena&) = delete;
+  ParseArena& operator=(const ParseArena&) = delete;
+
+  /// A message to parse into; its previous content is garbage.
+  Proto& Fresh() {
+    if (proto_ == nullptr || arena_.SpaceUsed() > kBlockBytes / 2) {
+      arena_.Reset();
+      proto_ = google::protobuf::Arena::CreateMessage<Proto>(&arena_);
+    }
+    return *proto_;
+  }
 
  private:
-  char* data_ = nullptr;
-  std::size_t size_ = 0;
+  static google::protobuf::ArenaOptions Options(char* block) {
+    google::protobuf::ArenaOptions options;
+    options.initial_block = block;
+    options.initial_block_size = kBlockBytes;
+    return options;
+  }
+  std::unique_ptr<char[]> block_ = std::make_unique<char[]>(kBlockBytes);
+  google::protobuf::Arena arena_;  // destroyed before block_
+  Proto* proto_ = nullptr;
 };
 }  // namespace internal
 
@@ -112,16 +131,26 @@ class ProtoWireType final : public WireType {
     return &proto;
   }
 
-  // Parses into a message on an arena whose first block is this thread's scratch block:
-  // protobuf's Clear() (called by every Parse) frees sub-messages off an arena, so a
-  // reused heap message would allocate its header on every call.
+  // Parses into this thread's reused arena message of the type (internal::ParseArena).
+  // Parse does not nest for one type on one thread (FromProto parses nothing); should it
+  // ever, the inner call parses into a message of its own on the heap.
   static bool Parse(std::string_view bytes, T& payload, WireEnvelope* envelope, std::string* why) {
-    internal::ArenaBlockLease block;
-    google::protobuf::ArenaOptions options;
-    options.initial_block = block.data();
-    options.initial_block_size = block.size();
-    google::protobuf::Arena arena(options);
-    Proto* proto = google::protobuf::Arena::CreateMessage<Proto>(&arena);
+    static thread_local internal::ParseArena<Proto> scratch;
+    static thread_local bool busy = false;
+    if (busy) {
+      Proto own;
+      return ParseInto(own, bytes, payload, envelope, why);
+    }
+    struct Busy {
+      Busy() { busy = true; }
+      ~Busy() { busy = false; }
+    } guard;
+    return ParseInto(scratch.Fresh(), bytes, payload, envelope, why);
+  }
+
+  static bool ParseInto(Proto& message, std::string_view bytes, T& payload, WireEnvelope* envelope,
+                        std::string* why) {
+    Proto* proto = &message;
     if (bytes.size() > static_cast<std::size_t>(INT_MAX) ||
         !proto->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
       if (why != nullptr) {

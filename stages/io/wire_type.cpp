@@ -1,9 +1,6 @@
 #include "stages/io/wire_type.h"
 
-#include <memory>
-
 #include "pipeline/config_error.h"
-#include "stages/io/proto_wire_type.h"
 
 #include <google/protobuf/descriptor.h>
 
@@ -49,28 +46,3 @@ void RequireStreamTypes(const std::vector<std::string>& streams,
 }
 
 }  // namespace vtp::io
-
-namespace vtp::io::internal {
-
-namespace {
-constexpr std::size_t kArenaBlockBytes = 256 * 1024;
-struct ThreadBlock {
-  std::unique_ptr<char[]> bytes;
-  bool leased = false;
-};
-thread_local ThreadBlock t_block;
-}  // namespace
-
-ArenaBlockLease::ArenaBlockLease() {
-  if (t_block.leased) return;
-  if (!t_block.bytes) t_block.bytes = std::make_unique<char[]>(kArenaBlockBytes);
-  t_block.leased = true;
-  data_ = t_block.bytes.get();
-  size_ = kArenaBlockBytes;
-}
-
-ArenaBlockLease::~ArenaBlockLease() {
-  if (data_ != nullptr) t_block.leased = false;
-}
-
-}  // namespace vtp::io::internal
