@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -145,6 +146,50 @@ TEST(DdsOctetTopicType, SerializesAsLittleEndianCdrSequenceOfOctets) {
   Bytes expected = {0x00, 0x01, 0x00, 0x00, 0x2C, 0x01, 0x00, 0x00};  // 300 = 0x012C
   expected.insert(expected.end(), big.begin(), big.end());
   EXPECT_EQ(Serialize(type, big), expected);
+}
+
+// Writes `bytes` through the encoder interface, as DdsPublish does with protobuf.
+class CopyEncoder final : public OctetEncoder {
+ public:
+  explicit CopyEncoder(const Bytes& bytes) : bytes_(bytes) {}
+  std::size_t size() const override { return bytes_.size(); }
+  void EncodeTo(std::uint8_t* out) const override { std::copy(bytes_.begin(), bytes_.end(), out); }
+
+ private:
+  const Bytes& bytes_;
+};
+
+Bytes SerializeWith(OctetTopicType& type, OctetSample sample) {
+  SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  EXPECT_TRUE(type.serialize(&sample, &payload));
+  return Bytes(payload.data, payload.data + payload.length);
+}
+
+TEST(DdsOctetTopicType, ViewAndEncoderWriteTheSameWireBytesAsOwnedBytes) {
+  OctetTopicType type(kType, 1000);
+  for (const Bytes& bytes : {Bytes{}, Bytes{0xDE, 0xAD, 0xBE}, Pattern(300)}) {
+    const Bytes expected = Serialize(type, bytes);
+    OctetSample viewed;
+    viewed.bytes = {9, 9, 9};  // ignored: the view wins
+    viewed.view = bytes.empty() ? std::span<const std::uint8_t>(expected.data(), 0)
+                                : std::span<const std::uint8_t>(bytes);
+    EXPECT_EQ(SerializeWith(type, viewed), expected);
+    const CopyEncoder encoder(bytes);
+    OctetSample encoded;
+    encoded.view = viewed.view;  // ignored: the encoder wins
+    encoded.encoder = &encoder;
+    EXPECT_EQ(SerializeWith(type, encoded), expected);
+    OctetSample read;
+    ASSERT_TRUE(Deserialize(type, SerializeWith(type, encoded), &read));
+    EXPECT_EQ(read.bytes, bytes);
+  }
+  // The limit holds for an encoder too.
+  const Bytes big = Pattern(1001);
+  const CopyEncoder too_big(big);
+  OctetSample sample;
+  sample.encoder = &too_big;
+  SerializedPayload_t payload(2000);
+  EXPECT_FALSE(type.serialize(&sample, &payload));
 }
 
 TEST(DdsOctetTopicType, NameSizeAndKeylessness) {
