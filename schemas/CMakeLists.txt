@@ -9,6 +9,13 @@ set(vtp_schema_converters convert_checks.cpp tactile_convert.cpp vision_convert.
 # The grasp supervisor's GripperCommand and PhaseEvent.
 list(APPEND vtp_protos ${CMAKE_CURRENT_SOURCE_DIR}/vtp/grasp.proto)
 list(APPEND vtp_schema_converters grasp_convert.cpp)
+# The remaining in-process payloads: sensor/frame poses, servo status and events, the
+# plant, camera and optical simulators' truth, the optical sensor's forces. Their headers
+# are plain structs (or stage headers whose structs alone are used): no stage library links.
+list(APPEND vtp_protos ${CMAKE_CURRENT_SOURCE_DIR}/vtp/plant.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/vtp/optical.proto)
+list(APPEND vtp_schema_converters fusion_payloads_convert.cpp servo_convert.cpp
+  camera_truth_convert.cpp optical_convert.cpp plant_convert.cpp)
 add_library(vtp_schemas ${vtp_protos} ${vtp_schema_converters})
 add_library(vtp::schemas ALIAS vtp_schemas)
 set_target_properties(vtp_schemas PROPERTIES EXPORT_NAME schemas)
@@ -22,6 +29,8 @@ target_link_libraries(vtp_schemas PUBLIC protobuf::libprotobuf vtp::pipeline Eig
 install(FILES header_convert.h convert_checks.h tactile_convert.h vision_convert.h
         fusion_convert.h stats_convert.h DESTINATION include/vtpipe/schemas)
 install(FILES grasp_convert.h DESTINATION include/vtpipe/schemas)
+install(FILES vector_convert.h fusion_payloads_convert.h servo_convert.h camera_truth_convert.h
+        optical_convert.h plant_convert.h DESTINATION include/vtpipe/schemas)
 set_property(GLOBAL APPEND PROPERTY VTP_EXPORTED_TARGETS vtp_schemas)
 install(DIRECTORY ${PROJECT_BINARY_DIR}/schemas/vtp DESTINATION include/vtpipe/schemas
         FILES_MATCHING PATTERN "*.pb.h")

@@ -1,5 +1,8 @@
 #include "schemas/convert_checks.h"
 
+#include <algorithm>
+#include <cstdio>
+
 namespace vtp::convert {
 
 bool Reject(std::string* why, std::string_view where, std::string_view what) {
@@ -28,6 +31,20 @@ bool CheckName(const std::string& name, std::size_t capacity, std::string_view w
 bool CheckFinite(double value, std::string_view where, std::string* why) {
   if (std::isfinite(value)) return true;
   return Reject(why, where, "is " + std::to_string(value) + ", must be finite");
+}
+
+EntryField::EntryField(std::string_view list, int index, std::string_view field) {
+  const int n = std::snprintf(text_, sizeof text_, "%.*s[%d].%.*s", static_cast<int>(list.size()),
+                              list.data(), index, static_cast<int>(field.size()), field.data());
+  size_ = n < 0 ? 0 : std::min(static_cast<std::size_t>(n), sizeof text_ - 1);
+}
+
+bool CheckFiniteFields(std::initializer_list<std::pair<std::string_view, double>> fields,
+                       std::string_view list, int index, std::string* why) {
+  for (const auto& [name, value] : fields) {
+    if (!std::isfinite(value)) return CheckFinite(value, EntryField(list, index, name), why);
+  }
+  return true;
 }
 
 }  // namespace vtp::convert

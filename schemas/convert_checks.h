@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <google/protobuf/repeated_field.h>
 
@@ -32,5 +34,23 @@ bool CheckName(const std::string& name, std::size_t capacity, std::string_view w
                std::string* why);
 /// Checks that `value` is finite.
 bool CheckFinite(double value, std::string_view where, std::string* why);
+
+/// "list[index].field" (e.g. "PlantTruth.contacts[1].force_w_n") in a fixed buffer, so
+/// the `where` of a check on one entry of a repeated field costs no allocation on the
+/// success path. Truncated past 95 characters.
+class EntryField {
+ public:
+  EntryField(std::string_view list, int index, std::string_view field);
+  operator std::string_view() const { return {text_, size_}; }
+
+ private:
+  char text_[96];
+  std::size_t size_ = 0;
+};
+
+/// Checks that every (field name, value) of entry `index` of `list` is finite; the first
+/// that is not is reported as EntryField(list, index, name).
+bool CheckFiniteFields(std::initializer_list<std::pair<std::string_view, double>> fields,
+                       std::string_view list, int index, std::string* why);
 
 }  // namespace vtp::convert

@@ -2,7 +2,8 @@
 /// @file
 /// In-process payloads of the fusion stages besides fusion_types.h's Twist and
 /// FusionState: a pose of one frame in another (the sensor pose X_WS from kinematics or a
-/// plant) and the tactile servo's status. In-process only so far (no protobuf schema).
+/// plant) and the tactile servo's status. Wire types vtp.v1.FramePose and
+/// vtp.v1.TactileServoStatus (schemas/fusion_payloads_convert.h).
 
 #include <cstdint>
 #include <string_view>

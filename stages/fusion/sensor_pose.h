@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// SensorPose: the kinematics' pose X_WS of a tactile sensor frame S in the world W, an
-/// in-process payload (no wire schema yet) for VisualServo and PointCloud.
+/// in-process payload for VisualServo and PointCloud (wire type vtp.v1.SensorPose,
+/// schemas/fusion_payloads_convert.h).
 ///
 /// The sensor frame S is the frame ContactSet positions are in: origin at the centre of
 /// taxel (0, 0), x along columns, y along rows, z = x × y the outward surface normal

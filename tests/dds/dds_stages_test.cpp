@@ -150,7 +150,7 @@ TEST(DdsStagesRig, EveryWireTypeHasASampleWithItsFieldsSet) {
     const std::string bytes = SampleBytes(*wire, 2, &level);
     EXPECT_FALSE(bytes.empty()) << wire->type_name();
     EXPECT_GE(level, 1) << wire->type_name() << ": only the header survives its converter";
-    std::printf("%-16s sample fill level %d, %zu bytes\n", std::string(wire->type_name()).c_str(),
+    std::printf("%-18s sample fill level %d, %zu bytes\n", std::string(wire->type_name()).c_str(),
                 level, bytes.size());
   }
 }

@@ -145,6 +145,36 @@ inline std::string ExplicitSampleText(std::string_view type_name) {
       {"FusionState",
        "phase: 1 phase_entered_ns: 5 p_tact_diagonal: [1, 1, 0, 0, 0, 1] "
        "p_vis_diagonal: [0, 0, 1, 1, 1, 0] tactile_priority: true visual_error_norm: 2.5"},
+      {"SensorPose",
+       "sensor_id: 1 frame: 'left_sensor' base: 'world' valid: true "
+       "x_ws { rotation { z: 0.6 w: 0.8 } translation_m { x: 0.1 y: -0.02 z: 0.3 } }"},
+      {"FramePose",
+       "base: 'world' body: 'tool' x_ab { rotation { x: 0.6 w: 0.8 } translation_m { z: 0.25 } }"},
+      {"ServoStatus",
+       "valid: true error_px { x: 3 y: -4 } error_px { x: -1 y: 2.5 } error_norm_px: 5.6 "
+       "speed_m_s: 0.01 robot_w_m { x: 0.05 z: 0.8 } depth_m: [0.8, 0.85] triangulated: true "
+       "sigma_min: 100 sigma_max: 800 damping: 2"},
+      {"PlantTruth",
+       "time_s: 1.5 x_wt { translation_m { z: 0.1 } } x_wo { rotation { z: 0.6 w: 0.8 } } "
+       "opening_m: 0.04 object_state: PLANT_OBJECT_STATE_HELD object_mass_kg: 0.1 "
+       "contacts { in_contact: true normal_force_n: 1.5 x_m: 0.001 force_w_n { x: 1.5 z: 0.1 } } "
+       "contacts { in_contact: true normal_force_n: 1.4 normal_w { x: -1 } } "
+       "ft_force_n { z: -0.2 } ft_torque_n_m { x: 0.01 }"},
+      {"CameraTruth",
+       "camera_id: 1 index: 7 time_s: 0.25 x_co { translation_m { z: 0.8 } } "
+       "markers { id: 3 size_m: 0.03 corners_px [{ x: 1 y: 2 }, { x: 3 y: 4 }, { x: 5 y: 6 }, "
+       "{ x: 7 y: 8 }] visible: true } "
+       "patches { name: 'corner' size_m: 0.02 center_px { x: 5 y: 6 } corners_px [{ x: 1 }, "
+       "{ x: 2 }, { x: 3 }, { x: 4 }] h_from_first: [1, 0, 2, 0, 1, 3, 0, 0, 1] "
+       "affine_from_first: [1, 0, 2, 0, 1, 3] visible: true }"},
+      {"OpticalForces",
+       "sensor_id: 1 baseline_ready: true flags: 4 max_force_element: 1 "
+       "repush_direction_s { z: 1 } total_normal_n: 1.2 stiffness: STIFFNESS_CLASS_HARD "
+       "elements { centroid_x_px: 30 centroid_y_px: 40 } "
+       "elements { linear_force_n: 1.1 contact_pixels: 12 force_n { x: 0.1 z: 1.2 } flags: 4 }"},
+      {"OpticalTruth",
+       "phase: PHASE_SHEAR max_force_element: 0 "
+       "elements { normal_n: 1.5 shear_x_n: 0.2 centre_x_px: 30 centre_y_px: 40 radius_px: 5 }"},
   };
   const auto found = kText.find(type_name);
   return found == kText.end() ? std::string() : found->second;

@@ -11,7 +11,13 @@
 #include <vector>
 
 #include "pipeline/clock.h"
+#include "schemas/camera_truth_convert.h"
 #include "schemas/fusion_convert.h"
+#include "schemas/fusion_payloads_convert.h"
+#include "schemas/grasp_convert.h"
+#include "schemas/optical_convert.h"
+#include "schemas/plant_convert.h"
+#include "schemas/servo_convert.h"
 #include "schemas/tactile_convert.h"
 #include "schemas/vision_convert.h"
 
@@ -106,6 +112,109 @@ PointCloud Sample(PointCloud*) {
   return c;
 }
 
+GripperCommand Sample(GripperCommand*) {
+  GripperCommand c;
+  c.phase = FusionPhase::kGraspForce;
+  c.v_gripper_m_s = -0.002;
+  c.finger_force_n = {1.0, 1.25};
+  c.desired_force_n = 1.5;
+  return c;
+}
+PhaseEvent Sample(PhaseEvent*) {
+  PhaseEvent e;
+  e.from = FusionPhase::kApproach;
+  e.to = FusionPhase::kMakeContact;
+  e.reason.assign("visual servo converged");
+  e.time_ns = 2'000'000'000;
+  return e;
+}
+Pose3 SamplePose() {
+  Pose3 p;
+  p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitX()));
+  p.translation_m = Eigen::Vector3d(0.01, 0.02, 0.3);
+  return p;
+}
+SensorPose Sample(SensorPose*) {
+  SensorPose s;
+  s.sensor_id = 1;
+  s.frame.assign("left_sensor");
+  s.base.assign("world");
+  s.X_WS = SamplePose();
+  return s;
+}
+FramePose Sample(FramePose*) {
+  FramePose f;
+  f.base.assign("world");
+  f.body.assign("tool");
+  f.rotation = SamplePose().rotation;
+  f.translation_m = Eigen::Vector3d(0, 0, 0.2);
+  return f;
+}
+TactileServoStatus Sample(TactileServoStatus*) {
+  TactileServoStatus s;
+  s.in_contact = true;
+  s.contact_id = 2;
+  s.error = Eigen::Vector4d(0.001, -0.002, 0.1, 0.05);
+  s.command = Eigen::Vector4d(0.01, 0.02, 0.003, -0.1);
+  s.error_norm = s.error.norm();
+  return s;
+}
+ServoStatus Sample(ServoStatus*) {
+  ServoStatus s;
+  s.valid = true;
+  s.error_px = {Eigen::Vector2d(3, -4), Eigen::Vector2d(-1, 2)};
+  s.error_norm_px = std::sqrt(30.0);
+  s.depth_m = {0.8, 0.85};
+  s.robot_W_m = Eigen::Vector3d(0.05, 0, 0.8);
+  return s;
+}
+ServoEvent Sample(ServoEvent*) { return {ServoEvent::Kind::kResumed, 4.5, 0.002}; }
+PlantCommand Sample(PlantCommand*) { return {-0.003}; }
+PlantTruth Sample(PlantTruth*) {
+  PlantTruth t;
+  t.time_s = 1.25;
+  t.X_WO = SamplePose();
+  t.opening_m = 0.04;
+  t.object_state = PlantObjectState::kHeld;
+  t.contacts[1].in_contact = true;
+  t.contacts[1].normal_force_n = 1.5;
+  t.contacts[1].force_W = Eigen::Vector3d(-1.5, 0, 0.1);
+  t.ft_force_n = Eigen::Vector3d(0, 0, -0.2);
+  return t;
+}
+CameraTruth Sample(CameraTruth*) {
+  CameraTruth t;
+  t.camera_id = 1;
+  t.index = 9;
+  t.X_CO = SamplePose();
+  t.marker_count = 1;
+  t.markers[0].id = 3;
+  t.markers[0].corners_px.fill(Eigen::Vector2d(10, 20));
+  t.patch_count = 1;
+  t.patches[0].name.assign("corner");
+  t.patches[0].center_px = Eigen::Vector2d(5, 6);
+  t.patches[0].corners_px.fill(Eigen::Vector2d(1, 2));
+  return t;
+}
+OpticalForces Sample(OpticalForces*) {
+  OpticalForces f;
+  f.count = 2;
+  f.flags = kFlagTouch;
+  f.max_force_element = 1;
+  f.elements[1].force_n = Eigen::Vector3d(0.1, 0, 1.2);
+  f.elements[1].flags = kFlagTouch;
+  f.total_normal_n = 1.2;
+  return f;
+}
+OpticalTruth Sample(OpticalTruth*) {
+  OpticalTruth t;
+  t.phase = OpticalTruth::Phase::kShear;
+  t.count = 1;
+  t.max_force_element = 0;
+  t.elements[0] = {1.5, 0.2, 0, 30, 40, 5, false};
+  return t;
+}
+
 // Payload equality through the converters (which are tested field by field).
 template <class Proto, class T>
 std::string Canonical(const T& payload) {
@@ -159,12 +268,17 @@ struct Pair {
   using Payload = T;
   using Proto = P;
 };
-using AllPairs =
-    ::testing::Types<Pair<TactileFrame, v1::TactileFrame>, Pair<ContactSet, v1::ContactSet>,
-                     Pair<ContactTruth, v1::ContactTruth>, Pair<TactileEvent, v1::TactileEvent>,
-                     Pair<MarkerPose, v1::MarkerPose>, Pair<TrackedPatches, v1::TrackedPatches>,
-                     Pair<Twist, v1::Twist>, Pair<FusionState, v1::FusionState>,
-                     Pair<PointCloud, v1::PointCloud>>;
+using AllPairs = ::testing::Types<
+    Pair<TactileFrame, v1::TactileFrame>, Pair<ContactSet, v1::ContactSet>,
+    Pair<ContactTruth, v1::ContactTruth>, Pair<TactileEvent, v1::TactileEvent>,
+    Pair<MarkerPose, v1::MarkerPose>, Pair<TrackedPatches, v1::TrackedPatches>,
+    Pair<Twist, v1::Twist>, Pair<FusionState, v1::FusionState>, Pair<PointCloud, v1::PointCloud>,
+    Pair<GripperCommand, v1::GripperCommand>, Pair<PhaseEvent, v1::PhaseEvent>,
+    Pair<SensorPose, v1::SensorPose>, Pair<FramePose, v1::FramePose>,
+    Pair<TactileServoStatus, v1::TactileServoStatus>, Pair<ServoStatus, v1::ServoStatus>,
+    Pair<ServoEvent, v1::ServoEvent>, Pair<PlantCommand, v1::PlantCommand>,
+    Pair<PlantTruth, v1::PlantTruth>, Pair<CameraTruth, v1::CameraTruth>,
+    Pair<OpticalForces, v1::OpticalForces>, Pair<OpticalTruth, v1::OpticalTruth>>;
 TYPED_TEST_SUITE(WireTypeRoundTrip, AllPairs);
 
 TYPED_TEST(WireTypeRoundTrip, ThroughPortsBytesAndBack) {
@@ -274,10 +388,12 @@ TEST(WireType, ValidBytesBeyondTheInProcessLimitsAreRejected) {
 }
 
 TEST(WireType, LookupByEveryName) {
-  const std::vector<std::string> names = {"TactileFrame",   "ContactSet",  "ContactTruth",
-                                          "TactileEvent",   "MarkerPose",  "TrackedPatches",
-                                          "Twist",          "FusionState", "PointCloud",
-                                          "GripperCommand", "PhaseEvent"};
+  const std::vector<std::string> names = {
+      "TactileFrame",   "ContactSet",   "ContactTruth", "TactileEvent",       "MarkerPose",
+      "TrackedPatches", "Twist",        "FusionState",  "PointCloud",         "GripperCommand",
+      "PhaseEvent",     "SensorPose",   "FramePose",    "TactileServoStatus", "ServoStatus",
+      "ServoEvent",     "PlantCommand", "PlantTruth",   "CameraTruth",        "OpticalForces",
+      "OpticalTruth"};
   ASSERT_EQ(AllWireTypes().size(), names.size());
   for (std::size_t i = 0; i < names.size(); ++i) {
     const WireType* type = FindWireType(names[i]);

@@ -3,3 +3,8 @@ vtp_add_test(NAME tactile_convert_test SOURCES tactile_convert_test.cpp LIBS vtp
 vtp_add_test(NAME vision_convert_test SOURCES vision_convert_test.cpp LIBS vtp::schemas)
 vtp_add_test(NAME fusion_convert_test SOURCES fusion_convert_test.cpp LIBS vtp::schemas)
 vtp_add_test(NAME stats_convert_test SOURCES stats_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME fusion_payloads_convert_test SOURCES fusion_payloads_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME servo_convert_test SOURCES servo_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME camera_truth_convert_test SOURCES camera_truth_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME optical_convert_test SOURCES optical_convert_test.cpp LIBS vtp::schemas)
+vtp_add_test(NAME plant_convert_test SOURCES plant_convert_test.cpp LIBS vtp::schemas)
