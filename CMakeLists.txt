@@ -31,6 +31,7 @@ add_subdirectory(pipeline/record)
 add_subdirectory(schemas)
 add_subdirectory(pipeline/dds)
 add_subdirectory(stages)
+add_subdirectory(tools/plot)
 add_subdirectory(pipeline/cli)
 
 if(VTP_BUILD_TESTS)

@@ -6,6 +6,7 @@
 #include "pipeline/cli/dds_commands.h"
 #include "pipeline/cli/log_command.h"
 #include "pipeline/cli/markers_command.h"
+#include "pipeline/cli/plot_command.h"
 #include "pipeline/cli/track_command.h"
 
 int main(int argc, char** argv) {
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
   vtp::cli::RegisterLogCommand(app, commands);
   vtp::cli::RegisterDdsCommands(app, commands);
   vtp::cli::RegisterTrackCommand(app, commands);
+  vtp::cli::RegisterPlotCommand(app, commands);
 
   try {
     app.parse(argc, argv);
