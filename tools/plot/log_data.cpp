@@ -1,6 +1,9 @@
 #include "tools/plot/log_data.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <string_view>
 
