@@ -32,6 +32,10 @@ void VisualServoParams::Validate() const {
   visual::ParseDirection(approach_direction_o, "approach_direction_o", /*allow_zero=*/true);
   Require(std::isfinite(standoff_m) && standoff_m >= 0, "standoff_m", standoff_m,
           "must be finite and >= 0 m");
+  Require(std::isfinite(converged_speed_m_s) && converged_speed_m_s > 0, "converged_speed_m_s",
+          converged_speed_m_s, "must be finite and > 0 m/s");
+  Require(std::isfinite(converged_hold_s) && converged_hold_s >= 0, "converged_hold_s",
+          converged_hold_s, "must be finite and >= 0 s");
   visual::ParseVector3(contact_target_o_m, "contact_target_o_m");
   if (!grasp_contact_o_m.empty()) visual::ParseVector3(grasp_contact_o_m, "grasp_contact_o_m");
   Require(object_target_xyz_m.empty() == object_target_quat_wxyz.empty(), "object_target_xyz_m",
@@ -83,13 +87,25 @@ void VisualServo::Start() {
                                      "object_target_xyz_m", "object_target_quat_wxyz");
   }
   explore_start_ns_ = -1;
+  slow_since_ns_ = -1;
 }
 
-void VisualServo::Emit(const VisualServoCommand& c, std::int64_t origin_ns) {
+void VisualServo::Emit(const VisualServoCommand& c, std::int64_t origin_ns, bool valid) {
   last_ = c;
   twist_.linear_m_s = c.v_W_m_s;
   twist_.angular_rad_s = c.w_W_rad_s;
   twist.Emit(twist_, origin_ns);
+  ServoStatus st;
+  st.valid = valid;
+  st.speed_m_s = c.v_W_m_s.norm();
+  if (!valid || st.speed_m_s >= p_.converged_speed_m_s) {
+    slow_since_ns_ = -1;
+  } else if (slow_since_ns_ < 0) {
+    slow_since_ns_ = origin_ns;
+  }
+  st.converged = slow_since_ns_ >= 0 &&
+                 1e-9 * static_cast<double>(origin_ns - slow_since_ns_) >= p_.converged_hold_s;
+  status.Emit(st, origin_ns);
 }
 
 void VisualServo::Tick(const Message<ContactSet>& m) {
@@ -109,7 +125,7 @@ void VisualServo::Tick(const Message<ContactSet>& m) {
   }
   if (!ok) {
     ++invalid_ticks_;
-    Emit(VisualServoCommand{}, m.origin_ns);
+    Emit(VisualServoCommand{}, m.origin_ns, false);
     return;
   }
   const Eigen::Isometry3d X_WO = o->payload.X_WO.ToIsometry();
@@ -133,7 +149,7 @@ void VisualServo::Tick(const Message<ContactSet>& m) {
                        1e-9 * static_cast<double>(NowNs() - explore_start_ns_), p_.gains);
       break;
   }
-  Emit(c, m.origin_ns);
+  Emit(c, m.origin_ns, true);
 }
 
 void VisualServo::Process() {

@@ -21,7 +21,8 @@
 /// newest twist stops; it counts in invalid_ticks(). Non-finite inputs count as bad input.
 /// Exploration time runs from the first valid tick, on the graph clock.
 ///
-/// Ports: in `contacts` (ContactSet, queue), `object` (MarkerPose, latest), `sensor_pose`
+/// Ports (out `status`: ServoStatus per twist, converged below converged_speed_m_s):
+/// in `contacts` (ContactSet, queue), `object` (MarkerPose, latest), `sensor_pose`
 /// (SensorPose, latest); out `twist` (Twist V_WS_W: body = body_frame, base and
 /// expressed_in = world_frame).
 ///
@@ -40,6 +41,7 @@
 #include "stages/fusion/sensor_pose.h"
 #include "stages/fusion/visual_servo_law.h"
 #include "stages/tactile/tactile_frame.h"
+#include "stages/vision/servo_types.h"
 #include "stages/vision/vision_types.h"
 
 namespace vtp {
@@ -58,6 +60,8 @@ struct VisualServoParams {
   std::string object_target_quat_wxyz;
   ExplorationProfile explore;
   std::string explore_u_o = "1 0 0";
+  double converged_speed_m_s = 0.0005;
+  double converged_hold_s = 0.1;
   std::string explore_w_o = "0 1 0";
   std::string body_frame = "sensor";
   std::string world_frame = "world";
@@ -90,6 +94,9 @@ struct VisualServoParams {
     v("explore_w_o", explore_w_o, "explore: sideways direction, orthogonal to explore_u_o");
     v("body_frame", body_frame, "Twist.body: the sensor frame S");
     v("world_frame", world_frame, "Twist.base and expressed_in: W");
+    v("converged_speed_m_s", converged_speed_m_s,
+      "status: converged while |v| stays below this (the grasping paper's 0.5 mm/s)");
+    v("converged_hold_s", converged_hold_s, "status: ... for at least this long");
   }
   /// @throws ConfigError naming the field.
   void Validate() const;
@@ -123,10 +130,13 @@ class VisualServo final : public Stage {
   InputPort<MarkerPose> object{*this, "object", InputMode::kLatest};
   InputPort<SensorPose> sensor_pose{*this, "sensor_pose", InputMode::kLatest};
   OutputPort<Twist> twist{*this, "twist"};
+  /// One per twist: valid (the law ran), speed_m_s = |v|, converged (below
+  /// converged_speed_m_s for converged_hold_s); the pixel fields are ImageServo's, 0 here.
+  OutputPort<ServoStatus> status{*this, "status"};
 
  private:
   void Tick(const Message<ContactSet>& m);
-  void Emit(const VisualServoCommand& c, std::int64_t origin_ns);
+  void Emit(const VisualServoCommand& c, std::int64_t origin_ns, bool valid);
 
   Params p_;
   VisualServoMode mode_;
@@ -140,6 +150,7 @@ class VisualServo final : public Stage {
   Message<ContactSet> scratch_;
   Twist twist_;
   std::uint64_t invalid_ticks_ = 0;
+  std::int64_t slow_since_ns_ = -1;  ///< origin time since |v| is below the threshold
 };
 
 }  // namespace vtp

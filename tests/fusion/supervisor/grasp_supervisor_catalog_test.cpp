@@ -16,7 +16,7 @@ namespace {
 TEST(GraspSupervisorStage, CatalogConstructsItAndParamErrorsNameTheField) {
   const KindInfo* kind = BuiltinCatalog().Find("GraspSupervisor");
   ASSERT_NE(kind, nullptr);
-  EXPECT_EQ(kind->ports.size(), 8u);
+  EXPECT_EQ(kind->ports.size(), 9u);
   std::vector<ParamProblem> problems;
   EXPECT_NE(kind->make(YAML::Node(), problems), nullptr);
   EXPECT_NE(kind->make(YAML::Node(YAML::NodeType::Map), problems), nullptr);
