@@ -15,6 +15,7 @@ vtp_add_library(NAME tactile
     crosstalk.cpp
     calibration_file.cpp
     calibration_core.cpp
+    calibration_drift.cpp
     taxel_calibration.cpp
     # contact features and shear/slip (add sources here)
     contact_blob.cpp

@@ -40,25 +40,14 @@ int Measure(std::size_t n, const float* __restrict raw, const float* __restrict 
   return in_contact;
 }
 
-/// b += α·(raw − b) where hold is 0; the float copy follows.
-void FollowDrift(std::size_t n, const float* __restrict raw, const std::uint8_t* __restrict hold,
-                 double alpha, double* __restrict baseline, float* __restrict baseline_f) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = hold[i] ? 0.0 : alpha;
-    const double b = baseline[i] + a * (static_cast<double>(raw[i]) - baseline[i]);
-    baseline[i] = b;
-    baseline_f[i] = static_cast<float>(b);
-  }
-}
-
-void Or(std::size_t n, const std::uint8_t* __restrict a, const std::uint8_t* __restrict b,
-        std::uint8_t* __restrict out) {
-  for (std::size_t i = 0; i < n; ++i) out[i] = a[i] | b[i];
-}
 }  // namespace
 
 TaxelCalibrator::TaxelCalibrator(const CalibrationData& data, const TaxelCalibratorOptions& options)
-    : options_(options), rows_(data.rows), cols_(data.cols), n_(data.rows * data.cols) {
+    : options_(options),
+      rows_(data.rows),
+      cols_(data.cols),
+      n_(data.rows * data.cols),
+      drift_(std::max(n_, 1)) {
   if (rows_ < 1 || cols_ < 1) throw std::invalid_argument("calibration has no taxels");
   const auto n = At(n_);
   if (data.gain_pa_per_count.size() != n || data.offset_counts.size() != n) {
@@ -111,9 +100,6 @@ TaxelCalibrator::TaxelCalibrator(const CalibrationData& data, const TaxelCalibra
   tare_sum_.assign(n, 0);
   tare_sum_sq_.assign(n, 0);
   baseline_.assign(n, 0);
-  baseline_f_.assign(n, 0);
-  hold_.assign(n, 0);
-  saved_.assign(n, 0);
   noise_.assign(n, 0);
   threshold_.assign(n, 0);
   dead_.reserve(n);
@@ -137,7 +123,7 @@ void TaxelCalibrator::ResetTare() {
   tare_done_ = false;
   if (options_.tare_frames == 0) {
     baseline_ = offset_;
-    std::copy(offset_.begin(), offset_.end(), baseline_f_.begin());
+    drift_.Reset(baseline_);
     std::fill(noise_.begin(), noise_.end(), static_cast<float>(options_.noise_floor_counts));
     std::fill(threshold_.begin(), threshold_.end(),
               static_cast<float>(options_.contact_threshold_sigma * options_.noise_floor_counts));
@@ -179,7 +165,6 @@ void TaxelCalibrator::FinishTare() {
     const double var =
         count > 1 ? std::max(0.0, (tare_sum_sq_[i] - tare_sum_[i] * mean) / (count - 1)) : 0.0;
     baseline_[i] = tare_first_[i] + mean;
-    baseline_f_[i] = static_cast<float>(baseline_[i]);
     noise_[i] = static_cast<float>(std::max(std::sqrt(var), options_.noise_floor_counts));
     threshold_[i] = static_cast<float>(options_.contact_threshold_sigma * noise_[i]);
     if (tare_sum_sq_[i] == 0) ++stuck;
@@ -190,6 +175,7 @@ void TaxelCalibrator::FinishTare() {
       if (tare_sum_sq_[At(i)] == 0) MarkDead(i);
     }
   }
+  drift_.Reset(baseline_);
   tare_done_ = true;
   report_.dead = static_cast<int>(dead_.size());
 }
@@ -253,8 +239,9 @@ CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double 
 
   // 1. Counts above baseline, contact, gain; then the few bad taxels, if any.
   int bad_count = 0;
-  int in_contact = Measure(n, raw.data(), baseline_f_.data(), sign_.data(), threshold_.data(),
-                           gain_.data(), rail_.data(), contact_.data(), p, bad_count);
+  int in_contact =
+      Measure(n, raw.data(), drift_.baseline_f().data(), sign_.data(), threshold_.data(),
+              gain_.data(), rail_.data(), contact_.data(), p, bad_count);
   bad_.clear();
   if (bad_count > 0) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -301,25 +288,14 @@ CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double 
   // 3. Crosstalk.
   if (crosstalk_) crosstalk_->Solve(work_, pressure_pa);
 
-  // 4. Drift, held around contacts and at invalid taxels.
+  // 4. Drift, held around contacts; invalid taxels keep their baseline.
   if (options_.drift_tau_s > 0 && dt_s > 0) {
-    if (dt_s != last_dt_s_) {
-      last_dt_s_ = dt_s;
-      alpha_ = -std::expm1(-dt_s / options_.drift_tau_s);
-    }
     if (in_contact > 0) {
       Dilate();
     } else {
       std::fill(frozen_.begin(), frozen_.end(), std::uint8_t{0});
     }
-    Or(n, frozen_.data(), invalid_.data(), hold_.data());
-    // α·(NaN − b) is NaN even where held: put the bad taxels' baselines back.
-    for (std::size_t k = 0; k < bad_.size(); ++k) saved_[k] = baseline_[At(bad_[k])];
-    FollowDrift(n, raw.data(), hold_.data(), alpha_, baseline_.data(), baseline_f_.data());
-    for (std::size_t k = 0; k < bad_.size(); ++k) {
-      baseline_[At(bad_[k])] = saved_[k];
-      baseline_f_[At(bad_[k])] = static_cast<float>(saved_[k]);
-    }
+    drift_.Update(raw, frozen_, invalid_, sign_, threshold_, dt_s, options_.drift_tau_s);
   }
   for (int i : bad_) {
     if (!std::binary_search(dead_.begin(), dead_.end(), i)) invalid_[At(i)] = 0;

@@ -10,11 +10,14 @@
 ///     mean of their valid 8-neighbours; a saturated taxel keeps its own value when that is
 ///     larger (its reading is a lower bound on the load).
 ///  3. Crosstalk: p_true solves C·p_true = p (CrosstalkSolver), when the file has coupling.
-///  4. Drift: bᵢ follows the counts with time constant τ, bᵢ += (1 − e^(−dt/τ))·(counts − bᵢ),
-///     except where the taxel or one of its 8-neighbours is in contact (sign(gᵢ)·d above
-///     k·σᵢ, σᵢ the noise measured during the tare) or invalid: a held contact is never
-///     tared away. A load that builds up slower than about k·σ/τ counts per second is
-///     indistinguishable from drift and is followed.
+///  4. Drift (BaselineDrift, calibration_drift.h): bᵢ follows a level and a rate with time
+///     constant τ, except where the taxel or one of its 8-neighbours is in contact
+///     (sign(gᵢ)·d above k·σᵢ, σᵢ the noise measured during the tare): there it is
+///     extrapolated with the rate learned before, and on the faint rim next to a contact
+///     corrected by the drift rate fitted during the hold, so a held contact is never
+///     tared away and unloaded rim taxels do not drift into it. Invalid taxels keep their
+///     baseline. A load that builds up over much more than τ is indistinguishable from
+///     drift and is followed.
 /// Before that, the first `tare_frames` frames set bᵢ (their mean) and σᵢ (their standard
 /// deviation, at least `noise_floor_counts`); those frames give no output. With
 /// tare_frames = 0 the baseline starts at the file's offset_counts.
@@ -26,6 +29,7 @@
 #include <span>
 #include <vector>
 
+#include "stages/tactile/calibration_drift.h"
 #include "stages/tactile/calibration_file.h"
 #include "stages/tactile/crosstalk.h"
 
@@ -33,7 +37,7 @@ namespace vtp {
 
 struct TaxelCalibratorOptions {
   int tare_frames = 100;               ///< frames averaged for the baseline; 0: no tare
-  double drift_tau_s = 30;             ///< baseline follower time constant; 0: no drift tracking
+  double drift_tau_s = 5;              ///< baseline follower time constant; 0: no drift tracking
   double contact_threshold_sigma = 5;  ///< contact when the load exceeds this many noise stds
   double noise_floor_counts = 0.5;     ///< smallest noise std assumed (noiseless sources)
   double adc_min_counts = 0;           ///< ADC range: a reading at the limit in the
@@ -76,7 +80,9 @@ class TaxelCalibrator {
   bool tared() const { return tare_done_; }
   bool has_crosstalk() const { return crosstalk_.has_value(); }
   const CalibrationReport& last_report() const { return report_; }
-  std::span<const double> baseline_counts() const { return baseline_; }
+  std::span<const double> baseline_counts() const { return drift_.level_counts(); }
+  /// Drift rate per taxel learned by the baseline follower (counts/s).
+  std::span<const double> drift_rate_counts_per_s() const { return drift_.rate_counts_per_s(); }
   /// Noise standard deviation per taxel, from the tare (at least the floor).
   std::span<const float> noise_counts() const { return noise_; }
   /// Dead taxels (file and stuck), ascending.
@@ -117,10 +123,8 @@ class TaxelCalibrator {
   std::vector<double> tare_sum_sq_;
 
   // State.
-  std::vector<double> baseline_;    // the drift follower's state
-  std::vector<float> baseline_f_;   // the same in float, for the per-frame pass
-  std::vector<std::uint8_t> hold_;  // frozen or invalid: the baseline stays
-  std::vector<double> saved_;       // baselines of bad taxels across the drift pass
+  std::vector<double> baseline_;  // from the tare (or the file): where the drift starts
+  BaselineDrift drift_;
   std::vector<float> noise_;
   std::vector<float> threshold_;       // contact_threshold_sigma · noise
   std::vector<int> dead_;              // capacity n
@@ -131,8 +135,6 @@ class TaxelCalibrator {
   std::vector<std::uint8_t> frozen_;
   std::vector<float> work_;  // pressure before crosstalk
   std::optional<CrosstalkSolver> crosstalk_;
-  double last_dt_s_ = -1;
-  double alpha_ = 0;
   CalibrationReport report_;
 };
 

@@ -19,7 +19,7 @@
 ///
 ///   left_calib:
 ///     kind: TaxelCalibration
-///     params: {calibration: calib/left.yaml, tare_frames: 200, drift_tau_s: 30}
+///     params: {calibration: calib/left.yaml, tare_frames: 200, drift_tau_s: 5}
 
 #include <cstdint>
 #include <memory>
@@ -42,7 +42,7 @@ struct TaxelCalibrationParams {
   int cols = 0;
   double gain_pa_per_count = 1;
   int tare_frames = 100;
-  double drift_tau_s = 30;
+  double drift_tau_s = 5;
   double contact_threshold_sigma = 5;
   double noise_floor_counts = 0.5;
   double adc_min_counts = 0;

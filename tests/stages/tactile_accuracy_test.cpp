@@ -86,7 +86,12 @@ class Chain {
   static TaxelCalibratorOptions Options() {
     TaxelCalibratorOptions o;
     o.tare_frames = 100;
-    o.drift_tau_s = 30;
+    // The drift follower must be fast against the sim's drift (0.5 counts/s on each
+    // taxel, random sign) relative to its 5σ = 10-count contact threshold: with τ = 30 s
+    // a level-and-rate follower still lags up to r·τ/e = 5.5 counts while it learns the
+    // rate, and the rim fit needs τ² ≪ T² (3679 false slips over 60 s with the old
+    // first-order follower, 2100 with this one at τ = 30 s, none at 5 s).
+    o.drift_tau_s = 5;
     return o;
   }
 
@@ -119,6 +124,8 @@ class Chain {
   const TactileFrame& raw() const { return raw_; }
   TactileSimModel& model() { return model_; }
   const ContactFeatureExtractor& features() const { return features_; }
+  const TaxelCalibrator& calibrator() const { return calibrator_; }
+  const TactileFrame& pressure() const { return pressure_; }
 
  private:
   TactileSimModel model_;
@@ -421,12 +428,12 @@ TEST(TactileAccuracy, SlipDetectedWithin5msOfOnset) {
 
 TEST(TactileAccuracy, NoFalseSlipOverStaticHold) {
   // Static hold at 1.9 kHz with noise and drift: the stick phase of stick_slip (tangential
-  // load builds, nothing moves) with the onset never reached.
-  // GAP: the issue asks for 60 s (114 000 frames, 3.1 s to run). Measured over 60 s: 3679
-  // false SLIP starts, the first at 5.88 s — drift under the baseline frozen by the contact
-  // grows the region's rim until its taxels flicker across the break threshold and the
-  // centroid jumps. So this asserts the longest clean hold achieved, 5 s.
-  constexpr double kHoldS = 5;
+  // load builds, nothing moves) with the onset never reached; 60 s, 114 000 frames.
+  // Before BaselineDrift: 3679 false SLIP starts, the first at 5.88 s (drift under the
+  // baseline frozen by the contact grew the region's rim until its taxels flickered
+  // across the break threshold and the centroid jumped). The contact's own taxels still
+  // drift (their rate is unobservable under the load): the report shows how far.
+  constexpr double kHoldS = 60;
   TactileSimParams p = SimParams(400);
   p.motion = "stick_slip";
   p.peak_force_n = 1.2;
@@ -436,6 +443,14 @@ TEST(TactileAccuracy, NoFalseSlipOverStaticHold) {
   chain.Prime();
   int starts = 0;
   const double first = FirstSlip(chain, p.rate_hz, kHoldS, starts);
+  ContactSet last;
+  chain.Step(kHoldS, last);
+  const ContactSet::Contact* c = Nearest(last, chain.truth().contacts[0]);
+  ASSERT_NE(c, nullptr);
+  const auto& truth = chain.truth().contacts[0];
+  Report("e_hold_end_centroid_err_pitch",
+         std::hypot(c->x_m - truth.x_m, c->y_m - truth.y_m) / kPitch);
+  Report("e_hold_end_force_err_percent", 100 * (c->force_n - truth.force_n) / truth.force_n);
   Report("e_hold_simulated_s", kHoldS);
   Report("e_hold_false_slips", starts);
   Report("e_hold_seconds", Seconds(t0));

@@ -148,7 +148,8 @@ TEST(TaxelCalibrator, FollowsSlowDriftWhenUnloaded) {
     follower.Calibrate(raw, kDt, out);
     fixed.Calibrate(raw, kDt, out_fixed);
   }
-  // 20 s of drift at 1 count/s: the follower lags by rate·τ = 2 counts.
+  // 20 s of drift at 1 count/s = 10τ: the level-and-rate follower does not lag (a
+  // first-order one would by rate·τ = 2 counts for ever).
   double mean = 0, mean_fixed = 0;
   for (int k = 0; k < 20000; ++k) {
     array.Drift(1.0 * kDt);
@@ -160,8 +161,55 @@ TEST(TaxelCalibrator, FollowsSlowDriftWhenUnloaded) {
     mean += out[static_cast<std::size_t>(i)] / 256.0;
     mean_fixed += out_fixed[static_cast<std::size_t>(i)] / 256.0;
   }
-  EXPECT_NEAR(mean, 2.0, 1.0);
+  EXPECT_NEAR(mean, 0.0, 0.3);
   EXPECT_NEAR(mean_fixed, 20.0, 1.0);
+  for (const double rate : follower.drift_rate_counts_per_s()) EXPECT_NEAR(rate, 1.0, 0.1);
+}
+
+TEST(TaxelCalibrator, RimDriftNextToAHeldContactIsRemoved) {
+  // A 4 × 4 press of 300 counts held for 20 s = 10τ from just after the tare (no drift
+  // rate learned yet). The unloaded taxels round it are held too (they are next to the
+  // contact) but drift at ±1 count/s; without the rim's drift fit they would read ±20
+  // counts at the end, above the 5σ contact threshold, and the contact would grow.
+  FakeArray array(16, 16, 2.0);
+  TaxelCalibrator cal(IdentityCalibration(16, 16), Options(100, 2.0));
+  std::vector<float> out(256);
+  Tare(cal, array, out, 100);
+  const auto core = [](int r, int c) { return r >= 6 && r <= 9 && c >= 6 && c <= 9; };
+  const auto rim = [&](int r, int c) {
+    return r >= 5 && r <= 10 && c >= 5 && c <= 10 && !core(r, c);
+  };
+  for (int r = 0; r < 16; ++r) {
+    for (int c = 0; c < 16; ++c) {
+      if (core(r, c)) array.load()[static_cast<std::size_t>(array.index(r, c))] = 300;
+    }
+  }
+  std::vector<double> sum(256, 0);
+  const int frames = 20000, last = 500;
+  for (int k = 0; k < frames; ++k) {
+    for (int r = 0; r < 16; ++r) {
+      for (int c = 0; c < 16; ++c) {
+        if (rim(r, c))
+          array.load()[static_cast<std::size_t>(array.index(r, c))] += ((r + c) % 2 ? 1 : -1) * kDt;
+      }
+    }
+    ASSERT_EQ(cal.Calibrate(array.Read(), kDt, out), CalibrationStatus::kCalibrated);
+    if (k >= frames - last) {
+      for (int i = 0; i < 256; ++i)
+        sum[static_cast<std::size_t>(i)] += out[static_cast<std::size_t>(i)];
+    }
+  }
+  EXPECT_EQ(cal.last_report().in_contact, 16);
+  for (int r = 0; r < 16; ++r) {
+    for (int c = 0; c < 16; ++c) {
+      const std::size_t i = static_cast<std::size_t>(array.index(r, c));
+      const double expected = core(r, c) ? 300 : 0;
+      EXPECT_NEAR(sum[i] / last, expected, 0.02 * expected + 2) << "taxel " << r << ", " << c;
+      if (rim(r, c)) {
+        EXPECT_EQ(cal.frozen()[i], 1) << "taxel " << r << ", " << c;
+      }
+    }
+  }
 }
 
 TEST(TaxelCalibrator, PersistentContactIsNotTaredAway) {

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// BaselineDrift: the per-taxel baseline of TaxelCalibrator, following slow drift.
+///
+/// Drift is modelled as a level bᵢ and a rate sᵢ (counts/s): a slowly changing offset is
+/// linear over the minutes of a grasp (a first-order follower lags a drift rate r by r·τ
+/// for ever: 15 counts at r = 0.5 counts/s, τ = 30 s, above a 5σ contact threshold of
+/// 10 counts, so unloaded taxels became contacts after half a minute).
+///
+///  - Free taxels: a critically damped level-and-rate (α–β) tracker with both poles at
+///    1 − α, α = 1 − e^(−dt/τ): bᵢ += sᵢ·dt; e = counts − bᵢ; bᵢ += (2α − α²)·e;
+///    sᵢ += α²·e/dt. A constant rate is followed without lag; a load that builds up over
+///    less than about τ is not.
+///  - Held taxels (in or next to a contact): the level is extrapolated with the rate
+///    learned while free, bᵢ += sᵢ·dt, and the load dᵢ = counts − bᵢ is not followed.
+///    A held taxel whose load is faint (fitted level below 2·threshold, i.e. the rim next
+///    to a contact, often not loaded at all) is also fitted, over the frames of its hold,
+///    with a line dᵢ(t) = L + ρ·(t − t_hold); ρ, shrunk by T²/(T² + τ²) for a hold of
+///    length T (a change faster than τ is a load, not drift), corrects its baseline:
+///    the constant faint load L is kept and the drift under it removed. The weight on the
+///    correction falls linearly from 1 at a fitted level of 1·threshold to 0 at
+///    2·threshold, so a loaded taxel (whose load changes would read as a rate) is only
+///    extrapolated. When the hold ends the correction and its rate are kept.
+///
+/// Allocates in the constructor only.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace vtp {
+
+class BaselineDrift {
+ public:
+  explicit BaselineDrift(int taxels);
+
+  /// Starts from these levels, rates zero and no holds.
+  void Reset(std::span<const double> baseline_counts);
+
+  /// One frame: `hold` 1 where the taxel is in or next to a contact, `skip` 1 where the
+  /// reading is not to be used (dead, NaN, saturated: everything about that taxel stays);
+  /// `sign` the loaded direction and `threshold` the contact threshold (counts) per taxel.
+  void Update(std::span<const float> raw_counts, std::span<const std::uint8_t> hold,
+              std::span<const std::uint8_t> skip, std::span<const float> sign,
+              std::span<const float> threshold, double dt_s, double tau_s);
+
+  /// The baseline as the next frame should subtract it (with the faint-hold correction).
+  std::span<const float> baseline_f() const { return baseline_f_; }
+  std::span<const double> level_counts() const { return level_; }
+  std::span<const double> rate_counts_per_s() const { return rate_; }
+
+ private:
+  struct Hold {  // sums over the frames of a hold, x = time since it began, d = counts − b
+    double n = 0, x = 0, xx = 0, d = 0, xd = 0;
+    double t_s = 0;
+    double correction = 0;       // applied to the baseline, counts
+    double correction_rate = 0;  // its rate, counts/s
+  };
+
+  void Held(std::size_t i, float raw, float sign, float threshold, double dt_s, double tau_s);
+
+  std::vector<double> level_;
+  std::vector<double> rate_;
+  std::vector<float> baseline_f_;
+  std::vector<std::uint8_t> holding_;
+  std::vector<Hold> holds_;
+  double last_dt_s_ = -1, last_tau_s_ = -1;
+  double k_level_ = 0, k_rate_ = 0;
+};
+
+}  // namespace vtp
