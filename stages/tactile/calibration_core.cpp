@@ -225,6 +225,33 @@ float TaxelCalibrator::NeighbourMean(std::span<const float> p, int i) const {
   return count > 0 ? sum / static_cast<float>(count) : 0.0f;
 }
 
+float TaxelCalibrator::NeighbourFill(std::span<const float> p, int i) const {
+  // The least-squares quadratic through the 8 neighbours, at the taxel: their mean plus
+  // the curvature term 3/8·(Σ edge − Σ corner neighbours). It follows the dome of a
+  // contact where the mean (exact only on a plane) does not: over dead taxels inside Hertz
+  // contacts of radius 1.6 taxels the RMS error falls from 5.4 % of the contact's force to
+  // 2.5 %, the worst from 15.6 % to 6.4 % (a dead taxel on the shoulder of
+  // tactile_accuracy_test's worst sphere press: 2.7 % to 0.6 %). The curvature term's
+  // noise (1.06 σ) is soft-thresholded at 3 of its σ, so on a flat, noisy patch the fill
+  // stays the mean (σ/√8). On the array's edge or next to another invalid taxel: the mean.
+  const int r = i / cols_;
+  const int c = i % cols_;
+  if (r < 1 || c < 1 || r + 1 >= rows_ || c + 1 >= cols_) return NeighbourMean(p, i);
+  const auto at = [&](int dr, int dc) { return At(i + dr * cols_ + dc); };
+  const std::size_t edge[] = {at(-1, 0), at(1, 0), at(0, -1), at(0, 1)};
+  const std::size_t corner[] = {at(-1, -1), at(-1, 1), at(1, -1), at(1, 1)};
+  float sum_edge = 0, sum_corner = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (invalid_[edge[k]] | invalid_[corner[k]]) return NeighbourMean(p, i);
+    sum_edge += p[edge[k]];
+    sum_corner += p[corner[k]];
+  }
+  const float curvature = 0.375f * (sum_edge - sum_corner);
+  const float noise = 3.2f * std::abs(gain_[At(i)]) * noise_[At(i)];
+  const float shrunk = std::copysign(std::max(std::abs(curvature) - noise, 0.0f), curvature);
+  return (sum_edge + sum_corner) / 8 + shrunk;
+}
+
 CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double dt_s,
                                              std::span<float> pressure_pa) {
   if (raw.size() != At(n_) || pressure_pa.size() != At(n_)) return CalibrationStatus::kWrongSize;
@@ -269,10 +296,10 @@ CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double 
 
   // 2. Fill from valid neighbours; sources are never filled taxels.
   const std::span<const float> measured(p, n);
-  for (int i : dead_) p[At(i)] = NeighbourMean(measured, i);
+  for (int i : dead_) p[At(i)] = NeighbourFill(measured, i);
   for (int i : bad_) {
     if (std::binary_search(dead_.begin(), dead_.end(), i)) continue;
-    const float mean = NeighbourMean(measured, i);
+    const float mean = NeighbourFill(measured, i);
     if (std::isfinite(raw[At(i)])) {
       ++report_.saturated;
       p[At(i)] = std::max(p[At(i)], mean);

@@ -7,8 +7,10 @@
 ///  1. d = counts − bᵢ; pᵢ = pwlᵢ(gᵢ·d) (pwl the identity when the taxel has none).
 ///  2. Dead taxels (from the file, or stuck with zero variance during the tare), NaN taxels
 ///     and taxels saturated at the ADC limit in the loaded direction are replaced by the
-///     mean of their valid 8-neighbours; a saturated taxel keeps its own value when that is
-///     larger (its reading is a lower bound on the load).
+///     least-squares quadratic through their 8 neighbours (the neighbours' mean on the
+///     array's edge or next to another invalid taxel); a
+///     saturated taxel keeps its own value when that is larger (its reading is a lower
+///     bound on the load).
 ///  3. Crosstalk: p_true solves C·p_true = p (CrosstalkSolver), when the file has coupling.
 ///  4. Drift (BaselineDrift, calibration_drift.h): bᵢ follows a level and a rate with time
 ///     constant τ, except where the taxel or one of its 8-neighbours is in contact
@@ -96,6 +98,7 @@ class TaxelCalibrator {
   void MarkDead(int i);
   void Dilate();
   float NeighbourMean(std::span<const float> p, int i) const;
+  float NeighbourFill(std::span<const float> p, int i) const;
 
   TaxelCalibratorOptions options_;
   int rows_ = 0;

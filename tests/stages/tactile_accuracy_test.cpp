@@ -235,11 +235,12 @@ TEST(TactileAccuracy, CentroidAndForceWithTrueCalibration) {
   Report("ab_min_taxels", e.min_taxels);
   Report("ab_seconds", Seconds(t0));
   EXPECT_GE(e.min_taxels, 9);
-  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.015 pitch
-  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.84 %
-  // GAP: per frame the worst force error is 2.76 % (above the 2 %); this asserts
-  // the best bound achieved.
-  EXPECT_LE(e.max_force, 0.03);
+  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0077 pitch
+  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.28 %
+  // (b) per frame: measured 0.83 %. It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when
+  // dead taxels were filled with their neighbours' mean: trial 0's dead taxel sits on the
+  // contact's shoulder, where the mean missed 30 % of its load.
+  EXPECT_LE(e.max_force, 0.02);
 }
 
 // ---- (c): orientation of line contacts -----------------------------------------------------
@@ -485,7 +486,7 @@ TEST(TactileAccuracy, CentroidAndForceWithFittedCalibration) {
   Report("f_seconds", Seconds(t0));
   EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);
   EXPECT_LE(e.rms_force(), 0.02);
-  EXPECT_LE(e.max_force, 0.03);  // GAP as in (b): the worst frame is above 2 %
+  EXPECT_LE(e.max_force, 0.02);  // measured 0.74 % (2.84 % with the mean fill, as in (b))
 }
 
 }  // namespace

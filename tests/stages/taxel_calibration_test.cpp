@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -13,6 +14,7 @@
 #include "pipeline/config_error.h"
 #include "stages/builtin_catalog.h"
 #include "stages/tactile/calibration_core.h"
+#include "stages/tactile/contact_blob.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"
 
@@ -276,6 +278,47 @@ TEST(TaxelCalibrator, DeadTaxelsFilledFromNeighbours) {
   EXPECT_NEAR(out[static_cast<std::size_t>(array.index(6, 1))], 200, 5);
   EXPECT_EQ(cal.last_report().dead, 2);
   EXPECT_EQ(cal.last_report().filled, 2);
+}
+
+TEST(TaxelCalibrator, DeadTaxelInsideAContactFollowsItsDome) {
+  // Dead taxels inside Hertz domes of radius 1.6 taxels at 30 positions and shapes: the
+  // mean of the 8 neighbours is exact only on a plane; the quadratic through them follows
+  // the dome. Errors as fractions of the contact's force.
+  constexpr int kN = 14;
+  double sq_mean = 0, sq_fill = 0;
+  int n = 0;
+  for (int k = 0; k < 30; ++k) {
+    std::vector<float> load(kN * kN, 0.0f);
+    const double x = 6.5 + 0.37 * k - std::floor(0.37 * k),
+                 y = 6.5 + 0.61 * k - std::floor(0.61 * k);
+    AddHertzBlob({x, y, 10000, 1.6, 1.6 * (0.7 + 0.01 * k), 0.1 * k}, kN, kN, 1.0, load, 16);
+    double force = 0;
+    for (const float v : load) force += v;
+    for (int r = 1; r + 1 < kN; ++r) {
+      for (int c = 1; c + 1 < kN; ++c) {
+        const int dead = r * kN + c;
+        if (load[dead] < 1) continue;
+        CalibrationData data = IdentityCalibration(kN, kN);
+        data.dead = {dead};
+        TaxelCalibrator cal(data, Options(0, 0));  // offsets 0: the output is the load
+        std::vector<float> raw(load), out(kN * kN);
+        raw[dead] = 0;
+        ASSERT_EQ(cal.Calibrate(raw, kDt, out), CalibrationStatus::kCalibrated);
+        double mean = 0;
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc)
+            mean += (dr || dc) ? load[dead + dr * kN + dc] / 8.0 : 0.0;
+        }
+        sq_mean += std::pow((mean - load[dead]) / force, 2);
+        sq_fill += std::pow((out[dead] - load[dead]) / force, 2);
+        ++n;
+      }
+    }
+  }
+  EXPECT_GT(std::sqrt(sq_mean / n), 0.04);
+  EXPECT_LT(std::sqrt(sq_fill / n), 0.6 * std::sqrt(sq_mean / n));
+  std::printf("[ measured ] dead-taxel fill RMS error: mean %.4f, quadratic %.4f of the force\n",
+              std::sqrt(sq_mean / n), std::sqrt(sq_fill / n));
 }
 
 TEST(TaxelCalibrator, NoiselessSourceIsNotAllDead) {
