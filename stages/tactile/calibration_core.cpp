@@ -322,7 +322,7 @@ CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double 
     } else {
       std::fill(frozen_.begin(), frozen_.end(), std::uint8_t{0});
     }
-    drift_.Update(raw, frozen_, invalid_, sign_, threshold_, dt_s, options_.drift_tau_s);
+    drift_.Update(raw, frozen_, contact_, invalid_, sign_, threshold_, dt_s, options_.drift_tau_s);
   }
   for (int i : bad_) {
     if (!std::binary_search(dead_.begin(), dead_.end(), i)) invalid_[At(i)] = 0;

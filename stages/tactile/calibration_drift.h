@@ -22,6 +22,8 @@
 ///    2·threshold, so a loaded taxel (whose load changes would read as a rate) is only
 ///    extrapolated. When the hold ends the correction and its rate are kept.
 ///
+/// Drift is slow, so the tracker steps one eighth of the taxels per frame, each on the
+/// mean of its last 8 frames (held, in contact or skipped if it was in any of them).
 /// Allocates in the constructor only.
 
 #include <cstdint>
@@ -37,12 +39,14 @@ class BaselineDrift {
   /// Starts from these levels, rates zero and no holds.
   void Reset(std::span<const double> baseline_counts);
 
-  /// One frame: `hold` 1 where the taxel is in or next to a contact, `skip` 1 where the
-  /// reading is not to be used (dead, NaN, saturated: everything about that taxel stays);
-  /// `sign` the loaded direction and `threshold` the contact threshold (counts) per taxel.
+  /// One frame: `hold` 1 where the taxel is in or next to a contact, `core` 1 where it is
+  /// in contact itself (its frames do not enter the rim fit), `skip` 1 where the reading
+  /// is not to be used (dead, NaN, saturated: everything about that taxel stays); `sign`
+  /// the loaded direction and `threshold` the contact threshold (counts) per taxel.
   void Update(std::span<const float> raw_counts, std::span<const std::uint8_t> hold,
-              std::span<const std::uint8_t> skip, std::span<const float> sign,
-              std::span<const float> threshold, double dt_s, double tau_s);
+              std::span<const std::uint8_t> core, std::span<const std::uint8_t> skip,
+              std::span<const float> sign, std::span<const float> threshold, double dt_s,
+              double tau_s);
 
   /// The baseline as the next frame should subtract it (with the faint-hold correction).
   std::span<const float> baseline_f() const { return baseline_f_; }
@@ -50,22 +54,27 @@ class BaselineDrift {
   std::span<const double> rate_counts_per_s() const { return rate_; }
 
  private:
-  struct Hold {  // sums over the frames of a hold, x = time since it began, d = counts − b
+  struct Fit {  // sums over a hold's rim frames: x = time since the hold began, d = counts − b
+    double hold_start_s = -1;  // the hold they belong to
     double n = 0, x = 0, xx = 0, d = 0, xd = 0;
-    double t_s = 0;
-    double correction = 0;       // applied to the baseline, counts
-    double correction_rate = 0;  // its rate, counts/s
   };
 
-  void Held(std::size_t i, float raw, float sign, float threshold, double dt_s, double tau_s);
+  void FitRim(std::size_t i, float counts, float frames, float sign, float threshold, double tau_s);
 
+  double now_s_ = 0;  // time of the current frame since Reset
   std::vector<double> level_;
   std::vector<double> rate_;
+  std::vector<double> hold_start_s_;     // when the taxel's hold began
+  std::vector<double> correction_rate_;  // the rim fit's drift rate, 0 when not holding
   std::vector<float> baseline_f_;
   std::vector<std::uint8_t> holding_;
-  std::vector<Hold> holds_;
-  double last_dt_s_ = -1, last_tau_s_ = -1;
-  double k_level_ = 0, k_rate_ = 0;
+  std::vector<Fit> fits_;
+  std::vector<float> sum_counts_;  // since the taxel's last step
+  std::vector<float> mean_counts_;
+  std::vector<std::uint8_t> hold_any_, core_any_, skip_any_;
+  std::vector<double> chunk_dt_s_;  // time since each chunk's last step
+  std::vector<int> chunk_frames_;
+  std::uint64_t frame_ = 0;
 };
 
 }  // namespace vtp

@@ -267,8 +267,10 @@ TEST(TactileAccuracy, OrientationOfLineContacts) {
   Report("c_orientation_max_deg", e.max_orientation / kDeg);
   Report("c_seconds", Seconds(t0));
   // GAP: the issue asks ≤ 2°. Measured with the default line (20 mm × 4 mm on a 5 mm
-  // pitch): RMS 3.8°, worst 8.4° — the taxel sampling of a contact one taxel wide biases
-  // the second moments toward the grid axes. This asserts the best bound achieved.
+  // pitch): RMS 3.9°, worst 8.4° — the taxel sampling of a contact one taxel wide biases
+  // the second moments toward the grid axes (noiseless and unthresholded: worst 9.8°; 5–20°
+  // off an axis the line lies within one row). Model-based refinements tried are listed in
+  // docs/tactile.md; none reached 2°. This asserts the best bound achieved.
   EXPECT_LE(e.max_orientation, 9 * kDeg);
 }
 
