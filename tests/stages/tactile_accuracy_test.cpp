@@ -86,7 +86,12 @@ class Chain {
   static TaxelCalibratorOptions Options() {
     TaxelCalibratorOptions o;
     o.tare_frames = 100;
-    o.drift_tau_s = 30;
+    // The drift follower must be fast against the sim's drift (0.5 counts/s on each
+    // taxel, random sign) relative to its 5σ = 10-count contact threshold: with τ = 30 s
+    // a level-and-rate follower still lags up to r·τ/e = 5.5 counts while it learns the
+    // rate, and the rim fit needs τ² ≪ T² (3679 false slips over 60 s with the old
+    // first-order follower, 2100 with this one at τ = 30 s, none at 5 s).
+    o.drift_tau_s = 5;
     return o;
   }
 
@@ -119,6 +124,8 @@ class Chain {
   const TactileFrame& raw() const { return raw_; }
   TactileSimModel& model() { return model_; }
   const ContactFeatureExtractor& features() const { return features_; }
+  const TaxelCalibrator& calibrator() const { return calibrator_; }
+  const TactileFrame& pressure() const { return pressure_; }
 
  private:
   TactileSimModel model_;
@@ -228,11 +235,12 @@ TEST(TactileAccuracy, CentroidAndForceWithTrueCalibration) {
   Report("ab_min_taxels", e.min_taxels);
   Report("ab_seconds", Seconds(t0));
   EXPECT_GE(e.min_taxels, 9);
-  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.015 pitch
-  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.84 %
-  // GAP: per frame the worst force error is 2.76 % (above the issue's 2 %); this asserts
-  // the best bound achieved.
-  EXPECT_LE(e.max_force, 0.03);
+  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0077 pitch
+  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.28 %
+  // (b) per frame: measured 0.83 %. It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when
+  // dead taxels were filled with their neighbours' mean: trial 0's dead taxel sits on the
+  // contact's shoulder, where the mean missed 30 % of its load.
+  EXPECT_LE(e.max_force, 0.02);
 }
 
 // ---- (c): orientation of line contacts -----------------------------------------------------
@@ -259,8 +267,10 @@ TEST(TactileAccuracy, OrientationOfLineContacts) {
   Report("c_orientation_max_deg", e.max_orientation / kDeg);
   Report("c_seconds", Seconds(t0));
   // GAP: the issue asks ≤ 2°. Measured with the default line (20 mm × 4 mm on a 5 mm
-  // pitch): RMS 3.8°, worst 8.4° — the taxel sampling of a contact one taxel wide biases
-  // the second moments toward the grid axes. This asserts the best bound achieved.
+  // pitch): RMS 3.9°, worst 8.4° — the taxel sampling of a contact one taxel wide biases
+  // the second moments toward the grid axes (noiseless and unthresholded: worst 9.8°; 5–20°
+  // off an axis the line lies within one row). Model-based refinements tried are listed in
+  // docs/tactile.md; none reached 2°. This asserts the best bound achieved.
   EXPECT_LE(e.max_orientation, 9 * kDeg);
 }
 
@@ -421,12 +431,12 @@ TEST(TactileAccuracy, SlipDetectedWithin5msOfOnset) {
 
 TEST(TactileAccuracy, NoFalseSlipOverStaticHold) {
   // Static hold at 1.9 kHz with noise and drift: the stick phase of stick_slip (tangential
-  // load builds, nothing moves) with the onset never reached.
-  // GAP: the issue asks for 60 s (114 000 frames, 3.1 s to run). Measured over 60 s: 3679
-  // false SLIP starts, the first at 5.88 s — drift under the baseline frozen by the contact
-  // grows the region's rim until its taxels flicker across the break threshold and the
-  // centroid jumps. So this asserts the longest clean hold achieved, 5 s.
-  constexpr double kHoldS = 5;
+  // load builds, nothing moves) with the onset never reached; 60 s, 114 000 frames.
+  // Before BaselineDrift: 3679 false SLIP starts, the first at 5.88 s (drift under the
+  // baseline frozen by the contact grew the region's rim until its taxels flickered
+  // across the break threshold and the centroid jumped). The contact's own taxels still
+  // drift (their rate is unobservable under the load): the report shows how far.
+  constexpr double kHoldS = 60;
   TactileSimParams p = SimParams(400);
   p.motion = "stick_slip";
   p.peak_force_n = 1.2;
@@ -436,6 +446,14 @@ TEST(TactileAccuracy, NoFalseSlipOverStaticHold) {
   chain.Prime();
   int starts = 0;
   const double first = FirstSlip(chain, p.rate_hz, kHoldS, starts);
+  ContactSet last;
+  chain.Step(kHoldS, last);
+  const ContactSet::Contact* c = Nearest(last, chain.truth().contacts[0]);
+  ASSERT_NE(c, nullptr);
+  const auto& truth = chain.truth().contacts[0];
+  Report("e_hold_end_centroid_err_pitch",
+         std::hypot(c->x_m - truth.x_m, c->y_m - truth.y_m) / kPitch);
+  Report("e_hold_end_force_err_percent", 100 * (c->force_n - truth.force_n) / truth.force_n);
   Report("e_hold_simulated_s", kHoldS);
   Report("e_hold_false_slips", starts);
   Report("e_hold_seconds", Seconds(t0));
@@ -470,7 +488,7 @@ TEST(TactileAccuracy, CentroidAndForceWithFittedCalibration) {
   Report("f_seconds", Seconds(t0));
   EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);
   EXPECT_LE(e.rms_force(), 0.02);
-  EXPECT_LE(e.max_force, 0.03);  // GAP as in (b): the worst frame is above 2 %
+  EXPECT_LE(e.max_force, 0.02);  // measured 0.74 % (2.84 % with the mean fill, as in (b))
 }
 
 }  // namespace

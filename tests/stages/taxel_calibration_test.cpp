@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -13,6 +14,7 @@
 #include "pipeline/config_error.h"
 #include "stages/builtin_catalog.h"
 #include "stages/tactile/calibration_core.h"
+#include "stages/tactile/contact_blob.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"
 
@@ -148,7 +150,8 @@ TEST(TaxelCalibrator, FollowsSlowDriftWhenUnloaded) {
     follower.Calibrate(raw, kDt, out);
     fixed.Calibrate(raw, kDt, out_fixed);
   }
-  // 20 s of drift at 1 count/s: the follower lags by rate·τ = 2 counts.
+  // 20 s of drift at 1 count/s = 10τ: the level-and-rate follower does not lag (a
+  // first-order one would by rate·τ = 2 counts for ever).
   double mean = 0, mean_fixed = 0;
   for (int k = 0; k < 20000; ++k) {
     array.Drift(1.0 * kDt);
@@ -160,8 +163,55 @@ TEST(TaxelCalibrator, FollowsSlowDriftWhenUnloaded) {
     mean += out[static_cast<std::size_t>(i)] / 256.0;
     mean_fixed += out_fixed[static_cast<std::size_t>(i)] / 256.0;
   }
-  EXPECT_NEAR(mean, 2.0, 1.0);
+  EXPECT_NEAR(mean, 0.0, 0.3);
   EXPECT_NEAR(mean_fixed, 20.0, 1.0);
+  for (const double rate : follower.drift_rate_counts_per_s()) EXPECT_NEAR(rate, 1.0, 0.1);
+}
+
+TEST(TaxelCalibrator, RimDriftNextToAHeldContactIsRemoved) {
+  // A 4 × 4 press of 300 counts held for 20 s = 10τ from just after the tare (no drift
+  // rate learned yet). The unloaded taxels round it are held too (they are next to the
+  // contact) but drift at ±1 count/s; without the rim's drift fit they would read ±20
+  // counts at the end, above the 5σ contact threshold, and the contact would grow.
+  FakeArray array(16, 16, 2.0);
+  TaxelCalibrator cal(IdentityCalibration(16, 16), Options(100, 2.0));
+  std::vector<float> out(256);
+  Tare(cal, array, out, 100);
+  const auto core = [](int r, int c) { return r >= 6 && r <= 9 && c >= 6 && c <= 9; };
+  const auto rim = [&](int r, int c) {
+    return r >= 5 && r <= 10 && c >= 5 && c <= 10 && !core(r, c);
+  };
+  for (int r = 0; r < 16; ++r) {
+    for (int c = 0; c < 16; ++c) {
+      if (core(r, c)) array.load()[static_cast<std::size_t>(array.index(r, c))] = 300;
+    }
+  }
+  std::vector<double> sum(256, 0);
+  const int frames = 20000, last = 500;
+  for (int k = 0; k < frames; ++k) {
+    for (int r = 0; r < 16; ++r) {
+      for (int c = 0; c < 16; ++c) {
+        if (rim(r, c))
+          array.load()[static_cast<std::size_t>(array.index(r, c))] += ((r + c) % 2 ? 1 : -1) * kDt;
+      }
+    }
+    ASSERT_EQ(cal.Calibrate(array.Read(), kDt, out), CalibrationStatus::kCalibrated);
+    if (k >= frames - last) {
+      for (int i = 0; i < 256; ++i)
+        sum[static_cast<std::size_t>(i)] += out[static_cast<std::size_t>(i)];
+    }
+  }
+  EXPECT_EQ(cal.last_report().in_contact, 16);
+  for (int r = 0; r < 16; ++r) {
+    for (int c = 0; c < 16; ++c) {
+      const std::size_t i = static_cast<std::size_t>(array.index(r, c));
+      const double expected = core(r, c) ? 300 : 0;
+      EXPECT_NEAR(sum[i] / last, expected, 0.02 * expected + 2) << "taxel " << r << ", " << c;
+      if (rim(r, c)) {
+        EXPECT_EQ(cal.frozen()[i], 1) << "taxel " << r << ", " << c;
+      }
+    }
+  }
 }
 
 TEST(TaxelCalibrator, PersistentContactIsNotTaredAway) {
@@ -228,6 +278,47 @@ TEST(TaxelCalibrator, DeadTaxelsFilledFromNeighbours) {
   EXPECT_NEAR(out[static_cast<std::size_t>(array.index(6, 1))], 200, 5);
   EXPECT_EQ(cal.last_report().dead, 2);
   EXPECT_EQ(cal.last_report().filled, 2);
+}
+
+TEST(TaxelCalibrator, DeadTaxelInsideAContactFollowsItsDome) {
+  // Dead taxels inside Hertz domes of radius 1.6 taxels at 30 positions and shapes: the
+  // mean of the 8 neighbours is exact only on a plane; the quadratic through them follows
+  // the dome. Errors as fractions of the contact's force.
+  constexpr int kN = 14;
+  double sq_mean = 0, sq_fill = 0;
+  int n = 0;
+  for (int k = 0; k < 30; ++k) {
+    std::vector<float> load(kN * kN, 0.0f);
+    const double x = 6.5 + 0.37 * k - std::floor(0.37 * k),
+                 y = 6.5 + 0.61 * k - std::floor(0.61 * k);
+    AddHertzBlob({x, y, 10000, 1.6, 1.6 * (0.7 + 0.01 * k), 0.1 * k}, kN, kN, 1.0, load, 16);
+    double force = 0;
+    for (const float v : load) force += v;
+    for (int r = 1; r + 1 < kN; ++r) {
+      for (int c = 1; c + 1 < kN; ++c) {
+        const int dead = r * kN + c;
+        if (load[dead] < 1) continue;
+        CalibrationData data = IdentityCalibration(kN, kN);
+        data.dead = {dead};
+        TaxelCalibrator cal(data, Options(0, 0));  // offsets 0: the output is the load
+        std::vector<float> raw(load), out(kN * kN);
+        raw[dead] = 0;
+        ASSERT_EQ(cal.Calibrate(raw, kDt, out), CalibrationStatus::kCalibrated);
+        double mean = 0;
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc)
+            mean += (dr || dc) ? load[dead + dr * kN + dc] / 8.0 : 0.0;
+        }
+        sq_mean += std::pow((mean - load[dead]) / force, 2);
+        sq_fill += std::pow((out[dead] - load[dead]) / force, 2);
+        ++n;
+      }
+    }
+  }
+  EXPECT_GT(std::sqrt(sq_mean / n), 0.04);
+  EXPECT_LT(std::sqrt(sq_fill / n), 0.6 * std::sqrt(sq_mean / n));
+  std::printf("[ measured ] dead-taxel fill RMS error: mean %.4f, quadratic %.4f of the force\n",
+              std::sqrt(sq_mean / n), std::sqrt(sq_fill / n));
 }
 
 TEST(TaxelCalibrator, NoiselessSourceIsNotAllDead) {
