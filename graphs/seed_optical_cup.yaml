@@ -30,7 +30,7 @@ stages:
   left_calib:
     kind: TaxelCalibration
     group: loop
-    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 30, crosstalk_ratio: 0.03}
+    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 5, crosstalk_ratio: 0.03}
   left_contacts:
     kind: ContactFeatures
     group: loop
@@ -42,7 +42,7 @@ stages:
   right_calib:
     kind: TaxelCalibration
     group: loop
-    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 30, crosstalk_ratio: 0.03}
+    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 5, crosstalk_ratio: 0.03}
   right_contacts:
     kind: ContactFeatures
     group: loop

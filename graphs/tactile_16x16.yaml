@@ -22,7 +22,7 @@ stages:
   left_calib:
     kind: TaxelCalibration
     group: tactile
-    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 30,
+    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 5,
              crosstalk_ratio: 0.03}
   left_contacts:
     kind: ContactFeatures

@@ -95,13 +95,10 @@ CupOutcome RunCup(const std::map<std::string, std::string>& overrides) {
   return o;
 }
 
-// With exact pressure arrays (plant `ideal: true`): the experiment as the paper ran it.
-TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithExactArrays) {
-  const CupOutcome o = RunCup({{"plant.ideal", "true"}});
+void ExpectTheCupHeld(const CupOutcome& o) {
   EXPECT_FALSE(o.dropped);
   EXPECT_FALSE(o.crushed);
   EXPECT_LT(o.slide_mm, 20.0);
-  EXPECT_EQ(o.slips_holding, 0);  // 4 g and 64 g are carried by the TOUCH grip
   // 80 and 20 mL exceed what the grip carries: slips, each answered by a re-push.
   EXPECT_GE(o.slips_80, 1);
   EXPECT_GE(o.slips_20, 1);
@@ -110,17 +107,20 @@ TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithExactArrays) {
   EXPECT_LT(o.peak_force_n, kOverForceN);    // ...and never went above F_H
 }
 
-// The graph as it is, with the arrays' noise, spread, crosstalk and drift.
-// GAP (issue 3's static hold): the arrays' false SLIPs while holding re-push the grip up
-// to F_H before the pours, so the pours need no further slip; the cup is still never
-// dropped or crushed, and the true force stays within the arrays' 5 % force error of F_H.
-TEST(SeedOpticalCup, NeverDropsOrCrushesTheCupWithRealisticArrays) {
+// With exact pressure arrays (plant `ideal: true`).
+TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithExactArrays) {
+  const CupOutcome o = RunCup({{"plant.ideal", "true"}});
+  ExpectTheCupHeld(o);
+  EXPECT_EQ(o.slips_holding, 0);  // 4 g and 64 g are carried by the TOUCH grip
+}
+
+// The graph as it is, with the arrays' noise, spread, crosstalk, drift and dead taxel.
+TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithRealisticArrays) {
   const CupOutcome o = RunCup({});
-  EXPECT_FALSE(o.dropped);
-  EXPECT_FALSE(o.crushed);
-  EXPECT_LT(o.slide_mm, 20.0);
-  EXPECT_GE(o.final_sum_n, o.needed_sum_n);
-  EXPECT_LT(o.peak_force_n, 1.05 * kOverForceN);
+  ExpectTheCupHeld(o);
+  // Measured 2 false SLIPs in the 33 s hold before the pours (each a short re-push of
+  // ~0.1 s); the bound leaves one spare.
+  EXPECT_LE(o.slips_holding, 3);
 }
 
 }  // namespace
