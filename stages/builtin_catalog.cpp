@@ -14,6 +14,7 @@
 #include "stages/sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/plant_sim.h"
+#include "stages/sim/servo_float.h"
 #include "stages/sim/tool_script.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/tactile/contact_features.h"
@@ -44,6 +45,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<CameraSim>();
     c.Add<PlantSim>();
     c.Add<ToolScript>();
+    c.Add<ServoFloatGrasp>();
     c.Add<MarkerPoseStage>();
     c.Add<MarkerPoseSink>();
     c.Add<ImageServo>();

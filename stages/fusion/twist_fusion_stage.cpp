@@ -38,6 +38,8 @@ void TwistFusionParams::Validate() const {
   PoseFromLists(sensor_xyz_m, sensor_quat_wxyz, "sensor_xyz_m", "sensor_quat_wxyz");
   Require(world_twist == "sensor_origin" || world_twist == "spatial", "world_twist", world_twist,
           "must be sensor_origin or spatial");
+  Require(trigger == "tactile" || trigger == "visual", "trigger", trigger,
+          "must be tactile or visual");
   Require(std::isfinite(visual_timeout_s) && visual_timeout_s >= 0, "visual_timeout_s",
           visual_timeout_s, "must be finite and >= 0 s");
   RequireFrameName(sensor_frame, "sensor_frame");
@@ -47,7 +49,11 @@ void TwistFusionParams::Validate() const {
 }
 
 TwistFusion::TwistFusion(const Params& p)
-    : p_((p.Validate(), p)),
+    : tactile(*this, "tactile", p.trigger == "visual" ? InputMode::kLatest : InputMode::kQueue,
+              /*optional=*/true),
+      visual(*this, "visual", p.trigger == "visual" ? InputMode::kQueue : InputMode::kLatest,
+             /*optional=*/true),
+      p_((p.Validate(), p)),
       priority_(ParseFusionPriority(p_.priority, "priority")),
       spatial_(p_.world_twist == "spatial"),
       p_tact_(ToVector<6>(p_.p_tact_diagonal)),
@@ -78,8 +84,8 @@ Eigen::Isometry3d TwistFusion::CurrentSensorPose() {
   return X;
 }
 
-Vector6d TwistFusion::VisualInSensor(const Eigen::Isometry3d& X_WS, std::int64_t now_stamp_ns) {
-  const Message<Twist>* m = visual.Latest();
+Vector6d TwistFusion::VisualInSensor(const Message<Twist>* m, const Eigen::Isometry3d& X_WS,
+                                     std::int64_t now_stamp_ns) {
   if (m == nullptr) return Vector6d::Zero();
   const auto timeout_ns = static_cast<std::int64_t>(p_.visual_timeout_s * 1e9);
   if (timeout_ns > 0 && now_stamp_ns - m->stamp_ns > timeout_ns) {
@@ -102,7 +108,7 @@ Vector6d TwistFusion::VisualInSensor(const Eigen::Isometry3d& X_WS, std::int64_t
   return RotateTwist(X_WS.linear().transpose()) * v;  // V_·_W → V_·_S
 }
 
-void TwistFusion::Fuse(const Message<Twist>& m) {
+void TwistFusion::Fuse(const Message<Twist>& m, const Message<Twist>* visual_message) {
   const Twist& t = m.payload;
   const std::string_view frame = t.expressed_in.view();
   const Vector6d v_tact = ToTwistVector(t);
@@ -130,7 +136,7 @@ void TwistFusion::Fuse(const Message<Twist>& m) {
   }
 
   const Eigen::Isometry3d X_WS = CurrentSensorPose();
-  const Vector6d v_vis = VisualInSensor(X_WS, m.stamp_ns);
+  const Vector6d v_vis = VisualInSensor(visual_message, X_WS, m.stamp_ns);
   const Vector6d v_s = FuseTwists(p_tact, v_tact, p_vis, v_vis, priority);
   const Vector6d v_w =
       spatial_ ? Vector6d(Adjoint(X_WS) * v_s) : Vector6d(RotateTwist(X_WS.linear()) * v_s);
@@ -147,19 +153,22 @@ void TwistFusion::Fuse(const Message<Twist>& m) {
 }
 
 void TwistFusion::Process() {
-  if (tactile.connected()) {
-    while (tactile.Read(in_)) Fuse(in_);
+  if (p_.trigger != "visual") {
+    while (tactile.Read(in_)) Fuse(in_, visual.Latest());
     return;
   }
-  // Vision only: each new visual twist triggers one output, the tactile twist zero.
-  const Message<Twist>* v = visual.Latest();
-  if (v == nullptr || v->seq == last_visual_trigger_seq_) return;
-  last_visual_trigger_seq_ = v->seq;
-  in_ = Message<Twist>{};
-  in_.payload.expressed_in.assign(p_.sensor_frame);
-  in_.stamp_ns = v->stamp_ns;
-  in_.origin_ns = v->origin_ns;
-  Fuse(in_);
+  // Each visual twist triggers; the tactile twist is the newest one, or zero.
+  while (visual.Read(visual_in_)) {
+    if (const Message<Twist>* t = tactile.Latest()) {
+      in_ = *t;
+    } else {
+      in_ = Message<Twist>{};
+      in_.payload.expressed_in.assign(p_.sensor_frame);
+    }
+    in_.stamp_ns = visual_in_.stamp_ns;
+    in_.origin_ns = visual_in_.origin_ns;
+    Fuse(in_, &visual_in_);
+  }
 }
 
 }  // namespace vtp

@@ -20,8 +20,9 @@
 /// The projectors (and, with priority_from_state, the priority unless it is none) come
 /// from the newest `state` when one is connected and has arrived, else from the parameters.
 ///
-/// Ports: in `tactile` (Twist, queue, optional: without it each new `visual` twist
-/// triggers one output with a zero tactile twist), `visual` (Twist, latest, optional), `state`
+/// Ports: in `tactile` (Twist, queue, optional), `visual` (Twist, latest, optional) — with
+/// `trigger: visual` the roles swap: each visual twist gives one output and the newest
+/// tactile twist (zero before the first) is sampled — `state`
 /// (FusionState, latest, optional), `pose` (SensorPose X_WS, latest, optional); out `twist`
 /// (Twist: body sensor_frame, base and expressed_in world_frame) and `state` (FusionState:
 /// the projectors and priority applied, phase and error norms passed on from the input).
@@ -53,6 +54,7 @@ struct TwistFusionParams {
   std::vector<double> sensor_quat_wxyz = {1, 0, 0, 0};
   std::string world_twist = "sensor_origin";
   double visual_timeout_s = 0.1;
+  std::string trigger = "tactile";
   std::string sensor_frame = "sensor";
   std::string world_frame = "world";
 
@@ -69,6 +71,9 @@ struct TwistFusionParams {
     v("world_twist", world_twist,
       "sensor_origin: V_WS_W at S's origin (blkdiag(R, R)); spatial: the adjoint Ad_X_WS");
     v("visual_timeout_s", visual_timeout_s, "an older visual twist counts as zero; 0: never");
+    v("trigger", trigger,
+      "tactile: each tactile twist gives one output (visual sampled); visual: each visual "
+      "twist does (a vision-only loop; the newest tactile twist, if any, is sampled)");
     v("sensor_frame", sensor_frame, "the sensor frame S the input twists are expressed in");
     v("world_frame", world_frame, "the world frame W of the output twist");
   }
@@ -95,8 +100,8 @@ class TwistFusion final : public Stage {
   /// The last twist emitted (for tests and tools; not synchronized with Process).
   const Twist& last_twist() const { return out_; }
 
-  InputPort<Twist> tactile{*this, "tactile", InputMode::kQueue, /*optional=*/true};
-  InputPort<Twist> visual{*this, "visual", InputMode::kLatest, /*optional=*/true};
+  InputPort<Twist> tactile;  ///< queue (trigger: tactile) or latest; optional
+  InputPort<Twist> visual;   ///< latest (trigger: tactile) or queue; optional
   InputPort<FusionState> state_in{*this, "state", InputMode::kLatest, /*optional=*/true};
   InputPort<SensorPose> pose{*this, "pose", InputMode::kLatest, /*optional=*/true};
   OutputPort<Twist> twist{*this, "twist"};
@@ -104,9 +109,11 @@ class TwistFusion final : public Stage {
 
  private:
   /// The visual twist in S, or zero (absent, stale, bad frame).
-  Vector6d VisualInSensor(const Eigen::Isometry3d& X_WS, std::int64_t now_stamp_ns);
+  Vector6d VisualInSensor(const Message<Twist>* m, const Eigen::Isometry3d& X_WS,
+                          std::int64_t now_stamp_ns);
   Eigen::Isometry3d CurrentSensorPose();
-  void Fuse(const Message<Twist>& tactile_message);
+  /// One output; `visual_message` null: none (or too old).
+  void Fuse(const Message<Twist>& tactile_message, const Message<Twist>* visual_message);
 
   Params p_;
   FusionPriority priority_;
@@ -115,11 +122,11 @@ class TwistFusion final : public Stage {
   Vector6d p_vis_;
   Eigen::Isometry3d X_WS_default_;
   Message<Twist> in_;
+  Message<Twist> visual_in_;
   Twist out_;
   std::uint64_t last_bad_visual_seq_ = ~0ull;
   std::uint64_t last_bad_state_seq_ = ~0ull;
   std::uint64_t last_bad_pose_seq_ = ~0ull;
-  std::uint64_t last_visual_trigger_seq_ = ~0ull;
   std::uint64_t stale_visual_ = 0;
 };
 

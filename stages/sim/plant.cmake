@@ -5,4 +5,5 @@ vtp_add_library(NAME plant_sim
                         ${CMAKE_CURRENT_LIST_DIR}/plant_command.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_sim.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/tool_script.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/servo_float.cpp
                 PUBLIC_LIBS vtp::sim vtp::pipeline vtp::tactile Eigen3::Eigen)

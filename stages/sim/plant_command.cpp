@@ -31,7 +31,8 @@ void AddGraspCommand(const PlantModel& plant, const GripperCommand& grasp, ToolC
   if (grasp.roll_rad_s != 0) {
     const PlantContactTruth& c = plant.truth().contacts[PlantModel::kLeft];
     const Eigen::Vector3d pivot_W = c.in_contact ? c.position_W : X_WT.translation();
-    const Eigen::Vector3d axis_W = plant.X_WS(PlantModel::kLeft).linear().col(1);
+    // −y_S: rolling the fingertip this way round the object moves the contact toward +x_S.
+    const Eigen::Vector3d axis_W = -plant.X_WS(PlantModel::kLeft).linear().col(1);
     const Eigen::Vector3d w_W = grasp.roll_rad_s * axis_W;
     command.v_WT_W_m_s += w_W.cross(X_WT.translation() - pivot_W);
     command.w_WT_W_rad_s += w_W;

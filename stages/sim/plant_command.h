@@ -31,9 +31,10 @@ bool AddBodyTwist(const PlantModel& plant, std::string_view body, const Eigen::V
 /// (sensor_id 0), so the grasp axis a (finger 1 → finger 2) is −y_T:
 ///  - the tool moves at (approach_speed_m_s + v_tool_m_s) along a;
 ///  - the opening changes at 2·v_gripper_m_s (each fingertip moves at v_gripper_m_s);
-///  - roll_rad_s turns the tool about the fingertip's cylinder axis (y_S of the left
-///    sensor, = z_T) through the left finger's contact point (the tool origin without
-///    contact); positive roll moves that contact toward +x_S, increasing φ;
+///  - roll_rad_s turns the tool about the fingertip's cylinder axis (−y_S of the left
+///    sensor, = −z_T) through the left finger's contact point (the tool origin without
+///    contact); positive roll moves that contact toward +x_S, increasing φ (measured:
+///    the supervisor's roll = −gain·φ then drives φ to 0);
 ///  - `stop` adds nothing; the re-push vector is already in v_gripper_m_s (ignored).
 void AddGraspCommand(const PlantModel& plant, const GripperCommand& grasp, ToolCommand& command);
 

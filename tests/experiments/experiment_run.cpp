@@ -35,7 +35,8 @@ void ExperimentProbe::Process() {
 
 ExperimentRun RunExperiment(const std::string& graph_file, double duration_s,
                             const std::map<std::string, std::string>& overrides,
-                            const std::vector<std::pair<std::string, std::string>>& taps) {
+                            const std::vector<std::pair<std::string, std::string>>& taps,
+                            const std::function<void(YAML::Node&)>& edit) {
   ExperimentRun run;
   YAML::Node root;
   try {
@@ -57,6 +58,7 @@ ExperimentRun RunExperiment(const std::string& graph_file, double duration_s,
     const auto dot = key.find('.');
     root["stages"][key.substr(0, dot)]["params"][key.substr(dot + 1)] = YAML::Load(value);
   }
+  if (edit) edit(root);
   YAML::Node probe;
   probe["kind"] = std::string(ExperimentProbe::kKind);
   if (root["groups"]) probe["group"] = root["groups"].begin()->first.as<std::string>();
@@ -91,6 +93,27 @@ ExperimentRun RunExperiment(const std::string& graph_file, double duration_s,
     run.failure = executor.failure()->stage + ": " + executor.failure()->message;
   }
   return run;
+}
+
+void RemoveStage(YAML::Node& root, const std::string& name) {
+  root["stages"].remove(name);
+  YAML::Node kept(YAML::NodeType::Sequence);
+  const std::string prefix = name + ".";
+  for (const YAML::Node& c : root["connections"]) {
+    const auto from = c["from"].as<std::string>(), to = c["to"].as<std::string>();
+    if (from.rfind(prefix, 0) != 0 && to.rfind(prefix, 0) != 0) kept.push_back(c);
+  }
+  root["connections"] = kept;
+}
+
+void Connect(YAML::Node& root, const std::string& from, const std::string& to, int capacity,
+             const std::string& overflow) {
+  YAML::Node edge;
+  edge["from"] = from;
+  edge["to"] = to;
+  edge["capacity"] = capacity;
+  edge["overflow"] = overflow;
+  root["connections"].push_back(edge);
 }
 
 std::vector<FusionPhase> PhasesEntered(const ExperimentProbe& probe) {

@@ -3,11 +3,14 @@
 // overrides, under its simulated clock, with an ExperimentProbe stage tapped onto the
 // streams the acceptance test judges (fan-out: the graph's own edges are untouched).
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
@@ -61,9 +64,18 @@ struct ExperimentRun {
 
 /// `overrides`: "stage.param" → YAML value text (VTP_EXPERIMENT_SET="stage.param=value;..."
 /// adds more, for exploring a run by hand). `taps`: "stage.port" → probe port.
+/// `edit`, when given, rewrites the parsed graph before the probe is added (e.g. a
+/// baseline stage in place of another).
 ExperimentRun RunExperiment(const std::string& graph_file, double duration_s,
                             const std::map<std::string, std::string>& overrides,
-                            const std::vector<std::pair<std::string, std::string>>& taps);
+                            const std::vector<std::pair<std::string, std::string>>& taps,
+                            const std::function<void(YAML::Node&)>& edit = {});
+
+/// Removes the stage `name` and every connection to or from it.
+void RemoveStage(YAML::Node& root, const std::string& name);
+/// Appends a connection {from, to, capacity, overflow}.
+void Connect(YAML::Node& root, const std::string& from, const std::string& to, int capacity = 64,
+             const std::string& overflow = "block");
 
 /// The phases entered, in order (PhaseEvent::to).
 std::vector<FusionPhase> PhasesEntered(const ExperimentProbe& probe);
