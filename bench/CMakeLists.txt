@@ -25,6 +25,17 @@ function(vtp_add_visp_to_ssd_bench)
 endfunction()
 vtp_add_visp_to_ssd_bench()
 
+# The whole chain (two 1.9 kHz arrays and a camera to the published twist) against the
+# same algorithms wired with tbb::flow::graph; only when TBB (Debian libtbb-dev) is found.
+find_package(TBB QUIET)
+if(TBB_FOUND)
+  vtp_add_bench(NAME pipeline_bench
+    SOURCES pipeline_bench.cpp pipeline_bench_common.cpp pipeline_bench_inputs.cpp
+            pipeline_bench_stages.cpp pipeline_bench_finger.cpp pipeline_bench_direct.cpp
+            pipeline_bench_vtpipe.cpp pipeline_bench_tbb.cpp
+    LIBS vtp::stages TBB::tbb)
+endif()
+
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
 set(vtp_bench_commands)

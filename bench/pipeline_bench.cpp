@@ -1,0 +1,272 @@
+/// @file
+/// The whole visuo-tactile chain, vtpipe against tbb::flow::graph, in one process.
+///
+/// Two 16×16 tactile arrays at 1.9 kHz and a 30 Hz camera → TaxelCalibration →
+/// ContactFeatures → TactileServo and VisualServo → TwistFusion → DdsPublish (Fast DDS,
+/// shared memory, no subscriber), one chain per finger. vtpipe runs it as a graph file
+/// (pipeline_bench_vtpipe.cpp); the TBB variant wires the same algorithms with
+/// tbb::flow nodes (pipeline_bench_tbb.cpp). Inputs are pre-rendered and replayed by both
+/// (pipeline_bench_inputs.cpp; the render costs are printed): TactileSim frames, and
+/// object poses from CameraSim → MarkerPose.
+///
+/// - Paced: both arrays at 1.9 kHz, the camera at 30 Hz, for --paced_seconds (8);
+///   latency = end of the DDS write − the tactile frame's origin_ns, per finger.
+/// - FreeRunning: the tactile sources as fast as the chain takes them (the camera stays
+///   at 30 Hz, holding one pose), --free_frames per finger; frames/s through the publish.
+///   Origins are virtual (k / 1.9 kHz) so that both variants compute the same twists:
+///   the run fails unless both publish the same number of twists per finger and the
+///   same last twist.
+/// - Direct: one finger's algorithms in a plain loop, each step timed: the work per frame.
+///
+/// After the runs, a table with the ratios and the goals (p99 ≤ 50 µs paced; vtpipe's
+/// saturation throughput ≥ 3× TBB's). The machine has 2 shared cores: absolute numbers
+/// move between runs, the side-by-side ratios much less.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <string_view>
+
+#include <benchmark/benchmark.h>
+
+#include "bench/pipeline_bench_common.h"
+#include "bench/pipeline_bench_direct.h"
+#include "bench/pipeline_bench_finger.h"
+#include "bench/pipeline_bench_tbb.h"
+#include "bench/pipeline_bench_vtpipe.h"
+
+namespace vtp::bench {
+namespace {
+
+struct Options {
+  double paced_seconds = 8;
+  std::int64_t free_frames = 40'000;
+  bool print_graph = false;
+};
+Options g_options;
+int g_dds_domain = 0;
+std::map<std::string, RunResult> g_results;
+
+const LatencySummary& WorseFinger(const RunResult& r, std::uint64_t LatencySummary::*field) {
+  return r.finger_latency[0].*field >= r.finger_latency[1].*field ? r.finger_latency[0]
+                                                                  : r.finger_latency[1];
+}
+
+void SetCounters(benchmark::State& state, const RunResult& r, bool paced) {
+  state.SetIterationTime(static_cast<double>(r.wall_ns) * 1e-9);
+  state.counters["twists"] = static_cast<double>(r.twists[0] + r.twists[1]);
+  state.counters["cores"] = static_cast<double>(r.cpu_ns) / static_cast<double>(r.wall_ns);
+  if (paced) {
+    state.counters["p50_us"] = WorseFinger(r, &LatencySummary::p50_ns).p50_ns * 1e-3;
+    state.counters["p99_us"] = WorseFinger(r, &LatencySummary::p99_ns).p99_ns * 1e-3;
+    state.counters["p999_us"] = WorseFinger(r, &LatencySummary::p999_ns).p999_ns * 1e-3;
+    state.counters["max_us"] = WorseFinger(r, &LatencySummary::max_ns).max_ns * 1e-3;
+    state.counters["late"] = static_cast<double>(r.late_frames);
+  } else {
+    state.counters["frames_per_s"] = r.frames_per_s();
+  }
+}
+
+void BM_Run(benchmark::State& state, std::string name, bool tbb, bool paced) {
+  const RunSpec spec{
+      .paced = paced,
+      .frames_per_finger =
+          paced ? std::llround(g_options.paced_seconds * kTactileRateHz) : g_options.free_frames,
+      .dds_domain = g_dds_domain};
+  if (g_options.print_graph && !tbb) std::printf("%s\n", VtpipeGraphYaml(spec).c_str());
+  for (auto _ : state) {
+    const RunResult r = tbb ? RunTbb(spec) : RunVtpipe(spec);
+    if (!r.error.empty()) {
+      state.SkipWithError(r.error.c_str());
+      break;
+    }
+    SetCounters(state, r, paced);
+    g_results[name] = r;
+  }
+}
+
+StepCosts g_direct;
+
+void BM_Direct(benchmark::State& state) {
+  for (auto _ : state) {
+    const StepCosts c = MeasureStepCosts(g_options.free_frames, g_dds_domain);
+    g_direct = c;
+    state.SetIterationTime(c.total_ns * static_cast<double>(c.frames) * 1e-9);
+    for (int s = 0; s < StepCosts::kSteps; ++s) {
+      state.counters[std::string(StepCosts::kNames[static_cast<std::size_t>(s)]) + "_ns"] =
+          c.mean_ns[static_cast<std::size_t>(s)];
+    }
+    state.counters["frame_ns"] = c.total_ns;
+  }
+}
+
+double Ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
+
+/// Both variants computed the same: counts per finger, and the last twist bit for bit
+/// (the same algorithms on the same inputs in the same order). Prints what differs.
+bool SameOutputs(const RunResult& a, const RunResult& b, std::int64_t frames) {
+  bool same = true;
+  for (int f = 0; f < kFingers; ++f) {
+    const auto i = static_cast<std::size_t>(f);
+    const Twist& x = a.last_twist[i];
+    const Twist& y = b.last_twist[i];
+    const double diff = std::max((x.linear_m_s - y.linear_m_s).cwiseAbs().maxCoeff(),
+                                 (x.angular_rad_s - y.angular_rad_s).cwiseAbs().maxCoeff());
+    std::printf(
+        "  %-5s twists vtpipe %llu, tbb %llu (of %lld frames); last twist |diff| %.3g; "
+        "v = [%.6g %.6g %.6g] m/s, w = [%.6g %.6g %.6g] rad/s\n",
+        FingerName(f), static_cast<unsigned long long>(a.twists[i]),
+        static_cast<unsigned long long>(b.twists[i]), static_cast<long long>(frames), diff,
+        x.linear_m_s.x(), x.linear_m_s.y(), x.linear_m_s.z(), x.angular_rad_s.x(),
+        x.angular_rad_s.y(), x.angular_rad_s.z());
+    same = same && a.twists[i] == b.twists[i] && a.twists[i] > 0 && diff == 0.0;
+  }
+  return same;
+}
+
+int PrintSummary(const Inputs& in) {
+  const auto find = [](const char* name) -> const RunResult* {
+    const auto it = g_results.find(name);
+    return it == g_results.end() ? nullptr : &it->second;
+  };
+  int status = 0;
+  std::printf(
+      "\nInputs replayed: TactileSim %.1f µs/frame (x2 arrays at 1.9 kHz = %.0f %% of a "
+      "core), CameraSim+MarkerPose %.1f ms/frame (30 Hz = %.0f %% of a core)\n",
+      in.tactile_render_ns * 1e-3, in.tactile_render_ns * 2 * kTactileRateHz * 1e-7,
+      in.camera_render_ns * 1e-6, in.camera_render_ns * kCameraRateHz * 1e-7);
+  const RunResult* vp = find("Paced/vtpipe");
+  const RunResult* tp = find("Paced/tbb");
+  if (vp && tp) {
+    std::printf("\nPaced, 2 x 1.9 kHz + 30 Hz, origin -> DDS write done (µs)\n");
+    std::printf("%-8s %-6s %9s %9s %9s %9s %7s %6s\n", "variant", "finger", "p50", "p99", "p99.9",
+                "max", "late", "cores");
+    for (const auto& [label, r] : {std::pair{"vtpipe", vp}, std::pair{"tbb", tp}}) {
+      for (int f = 0; f < kFingers; ++f) {
+        const LatencySummary& s = r->finger_latency[static_cast<std::size_t>(f)];
+        std::printf("%-8s %-6s %9.1f %9.1f %9.1f %9.1f %7llu %6.2f\n", label, FingerName(f),
+                    s.p50_ns * 1e-3, s.p99_ns * 1e-3, s.p999_ns * 1e-3, s.max_ns * 1e-3,
+                    static_cast<unsigned long long>(r->late_frames),
+                    static_cast<double>(r->cpu_ns) / static_cast<double>(r->wall_ns));
+      }
+    }
+    const double v99 = WorseFinger(*vp, &LatencySummary::p99_ns).p99_ns;
+    const double t99 = WorseFinger(*tp, &LatencySummary::p99_ns).p99_ns;
+    std::printf("ratio vtpipe/tbb (worse finger): p50 %.2f, p99 %.2f, p99.9 %.2f\n",
+                Ratio(WorseFinger(*vp, &LatencySummary::p50_ns).p50_ns,
+                      WorseFinger(*tp, &LatencySummary::p50_ns).p50_ns),
+                Ratio(v99, t99),
+                Ratio(WorseFinger(*vp, &LatencySummary::p999_ns).p999_ns,
+                      WorseFinger(*tp, &LatencySummary::p999_ns).p999_ns));
+    std::printf("goal p99 <= 50 µs: vtpipe %.1f µs -> %s\n", v99 * 1e-3,
+                v99 <= 50'000 ? "met" : "NOT met");
+    if (vp->twists != tp->twists) {
+      std::printf("ERROR: paced runs published different twist counts\n");
+      status = 1;
+    }
+  }
+  const RunResult* vf = find("FreeRunning/vtpipe");
+  const RunResult* tf = find("FreeRunning/tbb");
+  if (vf && tf) {
+    const double ratio = Ratio(vf->frames_per_s(), tf->frames_per_s());
+    std::printf("\nFree-running, %lld frames per finger, both fingers through the publish\n",
+                static_cast<long long>(g_options.free_frames));
+    std::printf(
+        "  vtpipe %.0f frames/s (%.2f cores), tbb %.0f frames/s (%.2f cores), "
+        "ratio vtpipe/tbb %.2f\n",
+        vf->frames_per_s(), static_cast<double>(vf->cpu_ns) / static_cast<double>(vf->wall_ns),
+        tf->frames_per_s(), static_cast<double>(tf->cpu_ns) / static_cast<double>(tf->wall_ns),
+        ratio);
+    std::printf("goal throughput >= 3x tbb: %.2fx -> %s\n", ratio, ratio >= 3 ? "met" : "NOT met");
+    std::printf("outputs:\n");
+    if (!SameOutputs(*vf, *tf, g_options.free_frames)) {
+      std::printf("ERROR: the variants' outputs differ\n");
+      status = 1;
+    }
+  }
+  if (vf != nullptr && g_direct.frames > 0) {
+    std::printf(
+        "\nWhere a frame's time goes (left finger, mean ns): the algorithms alone in one "
+        "thread, and vtpipe's Process() times in the free-running run\n");
+    for (int s = 0; s < StepCosts::kSteps; ++s) {
+      std::printf("  direct %-14s %8.0f\n", StepCosts::kNames[static_cast<std::size_t>(s)],
+                  g_direct.mean_ns[static_cast<std::size_t>(s)]);
+    }
+    std::printf("  direct %-14s %8.0f  (one core: %.0f frames/s; two: %.0f)\n", "total",
+                g_direct.total_ns, 1e9 / g_direct.total_ns, 2e9 / g_direct.total_ns);
+    for (const auto& [stage, ns] : vf->stage_process_ns) {
+      std::printf("  vtpipe %-26s %8.0f\n", stage.c_str(), ns);
+    }
+  }
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3) {
+    std::printf("\nload average at the end: %.2f %.2f %.2f (2 cores, shared)\n", load[0], load[1],
+                load[2]);
+  }
+  std::printf("(a run missing here was filtered out or failed)\n");
+  return status;
+}
+
+void RegisterAll() {
+  for (const bool paced : {true, false}) {
+    for (const bool tbb : {false, true}) {
+      const std::string name =
+          std::string(paced ? "Paced/" : "FreeRunning/") + (tbb ? "tbb" : "vtpipe");
+      benchmark::RegisterBenchmark(name.c_str(), BM_Run, name, tbb, paced)
+          ->Iterations(1)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  benchmark::RegisterBenchmark("Direct/one_finger_one_thread", BM_Direct)
+      ->Iterations(1)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
+}
+
+/// Reads and removes this bench's own flags.
+void ParseOwnFlags(int& argc, char** argv) {
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg.starts_with("--paced_seconds=")) {
+      g_options.paced_seconds = std::atof(argv[i] + 16);
+    } else if (arg.starts_with("--free_frames=")) {
+      g_options.free_frames = std::atoll(argv[i] + 14);
+    } else if (arg == "--print_graph") {
+      g_options.print_graph = true;
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  argc = out;
+}
+
+}  // namespace
+}  // namespace vtp::bench
+
+int main(int argc, char** argv) {
+  using namespace vtp::bench;
+  ParseOwnFlags(argc, argv);
+  g_dds_domain = static_cast<int>(::getpid() % 100) + 100;  // apart from other processes
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  Inputs inputs;
+  try {
+    inputs = RenderInputs();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pipeline_bench: %s\n", e.what());
+    return 1;
+  }
+  SetSharedInputs(&inputs);
+  const auto participant = BenchParticipant(g_dds_domain);  // made once, outside the runs
+  RegisterAll();
+  benchmark::RunSpecifiedBenchmarks();
+  const int status = PrintSummary(inputs);
+  benchmark::Shutdown();
+  return status;
+}

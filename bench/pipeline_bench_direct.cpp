@@ -1,0 +1,67 @@
+#include "bench/pipeline_bench_direct.h"
+
+#include <optional>
+
+#include "bench/pipeline_bench_finger.h"
+
+namespace vtp::bench {
+
+StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
+  FingerCalibration calibration;
+  FingerFeatures features;
+  FingerTactileServo tactile_servo(0);
+  FingerVisualServo visual_servo(0);
+  FingerFusion fusion(0);
+  TwistWriter writer(0, dds_domain);
+  const std::optional<MarkerPose> object = SharedInputs().poses.front();
+  const std::optional<SensorPose> sensor = FingerSensorPose(0);
+  const std::vector<TactileFrame>& rendered = SharedInputs().frames[0];
+
+  Message<TactileFrame> raw;
+  Message<TactileFrame> calibrated;
+  Message<ContactSet> contacts;
+  Message<Twist> tactile;
+  Message<Twist> visual;
+  Message<Twist> fused;
+  std::array<std::int64_t, StepCosts::kSteps> sum_ns{};
+  std::array<std::int64_t, StepCosts::kSteps> count{};
+  for (std::int64_t k = 0; k < frames; ++k) {
+    raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
+    raw.seq = static_cast<std::uint64_t>(k);
+    raw.origin_ns = (k + 1) * kTactilePeriodNs;
+    std::array<std::int64_t, StepCosts::kSteps + 1> t{};
+    int steps = 0;
+    t[0] = SteadyNowNs();
+    if (calibration.Run(raw, calibrated)) {
+      t[++steps] = SteadyNowNs();
+      if (features.Run(calibrated, contacts)) {
+        t[++steps] = SteadyNowNs();
+        tactile_servo.Run(contacts, tactile);
+        t[++steps] = SteadyNowNs();
+        visual_servo.Run(contacts, object, sensor, visual);
+        t[++steps] = SteadyNowNs();
+        fusion.Run(tactile, visual, fused);
+        fused.stamp_ns = SteadyNowNs();
+        t[++steps] = fused.stamp_ns;
+        writer.Publish(fused);
+        t[++steps] = SteadyNowNs();
+      }
+    }
+    for (int s = 0; s < steps; ++s) {
+      sum_ns[static_cast<std::size_t>(s)] +=
+          t[static_cast<std::size_t>(s) + 1] - t[static_cast<std::size_t>(s)];
+      ++count[static_cast<std::size_t>(s)];
+    }
+  }
+  StepCosts costs;
+  costs.frames = frames;
+  for (int s = 0; s < StepCosts::kSteps; ++s) {
+    const auto i = static_cast<std::size_t>(s);
+    costs.mean_ns[i] =
+        count[i] > 0 ? static_cast<double>(sum_ns[i]) / static_cast<double>(count[i]) : 0.0;
+    costs.total_ns += costs.mean_ns[i];
+  }
+  return costs;
+}
+
+}  // namespace vtp::bench

@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// The bench's own vtpipe stages: sources replaying the pre-rendered inputs
+/// (SharedInputs()) and a sink that keeps MarkerPoses (used to pre-render them), and
+/// the catalog of the built-in kinds plus these.
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "bench/pipeline_bench_common.h"
+#include "pipeline/catalog.h"
+#include "pipeline/config_error.h"
+#include "pipeline/params.h"
+#include "pipeline/stage.h"
+
+namespace vtp::bench {
+
+struct TactileReplayParams {
+  int finger = 0;
+  double rate_hz = kTactileRateHz;
+  std::int64_t frames = 1;
+  bool virtual_origin = false;
+  template <class V>
+  void Visit(V& v) {
+    v("finger", finger, "0 left, 1 right: which pre-rendered TactileSim frames");
+    v("rate_hz", rate_hz, "frame rate; 0 free-runs");
+    v("frames", frames, "frames to emit (looping over the rendered ones), then finish");
+    v("virtual_origin", virtual_origin,
+      "origin_ns = k / 1.9 kHz (deterministic, for free-running runs) instead of now");
+  }
+  void Validate() const {
+    Require(finger == 0 || finger == 1, "finger", finger, "must be 0 or 1");
+    Require(rate_hz >= 0, "rate_hz", rate_hz, "must be >= 0");
+    Require(frames >= 1, "frames", frames, "must be >= 1");
+  }
+};
+
+/// Replays a finger's TactileSim frames: frame k is rendered frame k mod their count.
+class TactileReplay final : public Stage {
+ public:
+  using Params = TactileReplayParams;
+  static constexpr std::string_view kKind = "BenchTactileReplay";
+  static constexpr std::string_view kDoc = "replays pre-rendered TactileSim frames";
+  explicit TactileReplay(const Params& p);
+  std::string_view kind() const override { return kKind; }
+  std::int64_t period_ns() const override { return period_ns_; }
+  void Process() override;
+
+  OutputPort<TactileFrame> frames{*this, "frames"};
+
+ private:
+  Params p_;
+  std::int64_t period_ns_;
+  std::int64_t next_ = 0;
+};
+
+struct PoseReplayParams {
+  double rate_hz = kCameraRateHz;
+  bool hold_first = false;
+  template <class V>
+  void Visit(V& v) {
+    v("rate_hz", rate_hz, "camera frame rate");
+    v("hold_first", hold_first, "emit the first pose every time (deterministic runs)");
+  }
+  void Validate() const { Require(rate_hz > 0, "rate_hz", rate_hz, "must be > 0"); }
+};
+
+/// Replays the pre-rendered CameraSim → MarkerPose object poses at the camera's rate.
+class PoseReplay final : public Stage {
+ public:
+  using Params = PoseReplayParams;
+  static constexpr std::string_view kKind = "BenchPoseReplay";
+  static constexpr std::string_view kDoc = "replays pre-rendered MarkerPoses";
+  explicit PoseReplay(const Params& p);
+  std::string_view kind() const override { return kKind; }
+  std::int64_t period_ns() const override { return period_ns_; }
+  void Process() override;
+
+  OutputPort<MarkerPose> poses{*this, "poses"};
+
+ private:
+  Params p_;
+  std::int64_t period_ns_;
+  std::size_t next_ = 0;
+};
+
+struct KinematicsParams {
+  int finger = 0;
+  double rate_hz = kCameraRateHz;
+  template <class V>
+  void Visit(V& v) {
+    v("finger", finger, "0 left, 1 right");
+    v("rate_hz", rate_hz, "pose rate");
+  }
+  void Validate() const {
+    Require(finger == 0 || finger == 1, "finger", finger, "must be 0 or 1");
+    Require(rate_hz > 0, "rate_hz", rate_hz, "must be > 0");
+  }
+};
+
+/// The kinematics of a fixed finger: FingerSensorPose(finger) at a rate.
+class Kinematics final : public Stage {
+ public:
+  using Params = KinematicsParams;
+  static constexpr std::string_view kKind = "BenchKinematics";
+  static constexpr std::string_view kDoc = "a finger's constant sensor pose";
+  explicit Kinematics(const Params& p);
+  std::string_view kind() const override { return kKind; }
+  std::int64_t period_ns() const override { return period_ns_; }
+  void Process() override { pose.Emit(pose_, NowNs()); }
+
+  OutputPort<SensorPose> pose{*this, "pose"};
+
+ private:
+  std::int64_t period_ns_;
+  SensorPose pose_;
+};
+
+/// Keeps every MarkerPose it reads (read it after Executor::Join).
+class PoseCollector final : public Stage {
+ public:
+  using Params = NoParams;
+  static constexpr std::string_view kKind = "BenchPoseCollector";
+  static constexpr std::string_view kDoc = "keeps MarkerPoses";
+  explicit PoseCollector(const Params&) {}
+  std::string_view kind() const override { return kKind; }
+  void Process() override;
+  const std::vector<MarkerPose>& poses() const { return poses_; }
+
+  InputPort<MarkerPose> in{*this, "poses"};
+
+ private:
+  Message<MarkerPose> message_;
+  std::vector<MarkerPose> poses_;
+};
+
+/// BuiltinCatalog() plus the stages above.
+const Catalog& BenchCatalog();
+
+}  // namespace vtp::bench
