@@ -34,6 +34,14 @@ if(TBB_FOUND)
             pipeline_bench_stages.cpp pipeline_bench_finger.cpp pipeline_bench_direct.cpp
             pipeline_bench_vtpipe.cpp pipeline_bench_tbb.cpp
     LIBS vtp::stages TBB::tbb)
+  # Correctness only, no timing: in free-running mode both variants publish the same
+  # number of twists per finger and the same last twist (the bench exits 1 otherwise).
+  if(VTP_BUILD_TESTS)
+    add_test(NAME pipeline_bench_outputs_equal
+             COMMAND pipeline_bench --free_frames=5000 --free_rounds=2
+                     --benchmark_filter=FreeRunning
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
 endif()
 
 # `make bench` runs every benchmark binary registered above.

@@ -12,7 +12,8 @@
 /// - Paced: both arrays at 1.9 kHz, the camera at 30 Hz, for --paced_seconds (8);
 ///   latency = end of the DDS write − the tactile frame's origin_ns, per finger.
 /// - FreeRunning: the tactile sources as fast as the chain takes them (the camera stays
-///   at 30 Hz, holding one pose), --free_frames per finger; frames/s through the publish.
+///   at 30 Hz, holding one pose), --free_frames (40000) per finger, --free_rounds (3)
+///   alternating rounds, the best kept; frames/s through the publish.
 ///   Origins are virtual (k / 1.9 kHz) so that both variants compute the same twists:
 ///   the run fails unless both publish the same number of twists per finger and the
 ///   same last twist.
@@ -28,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -43,8 +45,9 @@ namespace vtp::bench {
 namespace {
 
 struct Options {
-  double paced_seconds = 8;
+  double paced_seconds = 6;
   std::int64_t free_frames = 40'000;
+  int free_rounds = 3;
   bool print_graph = false;
 };
 Options g_options;
@@ -66,14 +69,24 @@ void SetCounters(benchmark::State& state, const RunResult& r, bool paced) {
     state.counters["p999_us"] = WorseFinger(r, &LatencySummary::p999_ns).p999_ns * 1e-3;
     state.counters["max_us"] = WorseFinger(r, &LatencySummary::max_ns).max_ns * 1e-3;
     state.counters["late"] = static_cast<double>(r.late_frames);
+    state.counters["refused"] = static_cast<double>(r.refused_frames);
   } else {
     state.counters["frames_per_s"] = r.frames_per_s();
   }
 }
 
-void BM_Run(benchmark::State& state, std::string name, bool tbb, bool paced) {
+bool SameOutputs(const RunResult& a, const RunResult& b, std::int64_t frames, bool print);
+
+/// The free-running runs' first result, which every later one must equal.
+std::optional<RunResult> g_reference;
+bool g_outputs_differ = false;
+
+/// Paced runs are stored under `variant`; free-running ones keep the best throughput of
+/// the rounds, each round's outputs checked against the first.
+void BM_Run(benchmark::State& state, std::string variant, bool tbb, bool paced, Origin origin) {
   const RunSpec spec{
       .paced = paced,
+      .origin = origin,
       .frames_per_finger =
           paced ? std::llround(g_options.paced_seconds * kTactileRateHz) : g_options.free_frames,
       .dds_domain = g_dds_domain};
@@ -85,7 +98,21 @@ void BM_Run(benchmark::State& state, std::string name, bool tbb, bool paced) {
       break;
     }
     SetCounters(state, r, paced);
-    g_results[name] = r;
+    if (!paced) {
+      if (!g_reference) g_reference = r;
+      if (!SameOutputs(*g_reference, r, spec.frames_per_finger, /*print=*/false)) {
+        std::printf("%s differs from the first free-running run (first, then this one):\n",
+                    variant.c_str());
+        SameOutputs(*g_reference, *g_reference, spec.frames_per_finger, /*print=*/true);
+        SameOutputs(r, r, spec.frames_per_finger, /*print=*/true);
+        g_outputs_differ = true;
+        state.SkipWithError("outputs differ from the first free-running run");
+      }
+    }
+    const auto best = g_results.find(variant);
+    if (paced || best == g_results.end() || r.frames_per_s() > best->second.frames_per_s()) {
+      g_results[variant] = r;
+    }
   }
 }
 
@@ -107,8 +134,8 @@ void BM_Direct(benchmark::State& state) {
 double Ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
 
 /// Both variants computed the same: counts per finger, and the last twist bit for bit
-/// (the same algorithms on the same inputs in the same order). Prints what differs.
-bool SameOutputs(const RunResult& a, const RunResult& b, std::int64_t frames) {
+/// (the same algorithms on the same inputs in the same order); `print` shows both.
+bool SameOutputs(const RunResult& a, const RunResult& b, std::int64_t frames, bool print) {
   bool same = true;
   for (int f = 0; f < kFingers; ++f) {
     const auto i = static_cast<std::size_t>(f);
@@ -116,16 +143,56 @@ bool SameOutputs(const RunResult& a, const RunResult& b, std::int64_t frames) {
     const Twist& y = b.last_twist[i];
     const double diff = std::max((x.linear_m_s - y.linear_m_s).cwiseAbs().maxCoeff(),
                                  (x.angular_rad_s - y.angular_rad_s).cwiseAbs().maxCoeff());
-    std::printf(
-        "  %-5s twists vtpipe %llu, tbb %llu (of %lld frames); last twist |diff| %.3g; "
-        "v = [%.6g %.6g %.6g] m/s, w = [%.6g %.6g %.6g] rad/s\n",
-        FingerName(f), static_cast<unsigned long long>(a.twists[i]),
-        static_cast<unsigned long long>(b.twists[i]), static_cast<long long>(frames), diff,
-        x.linear_m_s.x(), x.linear_m_s.y(), x.linear_m_s.z(), x.angular_rad_s.x(),
-        x.angular_rad_s.y(), x.angular_rad_s.z());
+    if (print) {
+      std::printf(
+          "  %-5s twists vtpipe %llu, tbb %llu (of %lld frames); last twist |diff| %.3g; "
+          "v = [%.6g %.6g %.6g] m/s, w = [%.6g %.6g %.6g] rad/s\n",
+          FingerName(f), static_cast<unsigned long long>(a.twists[i]),
+          static_cast<unsigned long long>(b.twists[i]), static_cast<long long>(frames), diff,
+          x.linear_m_s.x(), x.linear_m_s.y(), x.linear_m_s.z(), x.angular_rad_s.x(),
+          x.angular_rad_s.y(), x.angular_rad_s.z());
+    }
     same = same && a.twists[i] == b.twists[i] && a.twists[i] > 0 && diff == 0.0;
   }
   return same;
+}
+
+/// The paced runs of one origin definition side by side; 1 when their counts differ.
+int PrintPaced(const char* title, const RunResult& v, const RunResult& t) {
+  const RunResult* vp = &v;
+  const RunResult* tp = &t;
+  int status = 0;
+  std::printf("\n%s\n", title);
+  std::printf("%-8s %-6s %9s %9s %9s %9s %7s %7s %6s\n", "variant", "finger", "p50", "p99", "p99.9",
+              "max", "late", "refused", "cores");
+  for (const auto& [label, r] : {std::pair{"vtpipe", vp}, std::pair{"tbb", tp}}) {
+    for (int f = 0; f < kFingers; ++f) {
+      const LatencySummary& s = r->finger_latency[static_cast<std::size_t>(f)];
+      std::printf("%-8s %-6s %9.1f %9.1f %9.1f %9.1f %7llu %7llu %6.2f\n", label, FingerName(f),
+                  s.p50_ns * 1e-3, s.p99_ns * 1e-3, s.p999_ns * 1e-3, s.max_ns * 1e-3,
+                  static_cast<unsigned long long>(r->late_frames),
+                  static_cast<unsigned long long>(r->refused_frames),
+                  static_cast<double>(r->cpu_ns) / static_cast<double>(r->wall_ns));
+    }
+  }
+  const double v99 = WorseFinger(*vp, &LatencySummary::p99_ns).p99_ns;
+  const double t99 = WorseFinger(*tp, &LatencySummary::p99_ns).p99_ns;
+  std::printf("ratio vtpipe/tbb (worse finger): p50 %.2f, p99 %.2f, p99.9 %.2f\n",
+              Ratio(WorseFinger(*vp, &LatencySummary::p50_ns).p50_ns,
+                    WorseFinger(*tp, &LatencySummary::p50_ns).p50_ns),
+              Ratio(v99, t99),
+              Ratio(WorseFinger(*vp, &LatencySummary::p999_ns).p999_ns,
+                    WorseFinger(*tp, &LatencySummary::p999_ns).p999_ns));
+  std::printf("goal p99 <= 50 µs: vtpipe %.1f µs -> %s\n", v99 * 1e-3,
+              v99 <= 50'000 ? "met" : "NOT met");
+  if (tp->refused_frames > 0) {
+    std::printf("tbb refused %llu frames (its graph was %d frames behind): counts not compared\n",
+                static_cast<unsigned long long>(tp->refused_frames), kCapacity);
+  } else if (vp->twists != tp->twists) {
+    std::printf("ERROR: the paced runs published different numbers of twists\n");
+    status = 1;
+  }
+  return status;
 }
 
 int PrintSummary(const Inputs& in) {
@@ -139,42 +206,25 @@ int PrintSummary(const Inputs& in) {
       "core), CameraSim+MarkerPose %.1f ms/frame (30 Hz = %.0f %% of a core)\n",
       in.tactile_render_ns * 1e-3, in.tactile_render_ns * 2 * kTactileRateHz * 1e-7,
       in.camera_render_ns * 1e-6, in.camera_render_ns * kCameraRateHz * 1e-7);
-  const RunResult* vp = find("Paced/vtpipe");
-  const RunResult* tp = find("Paced/tbb");
-  if (vp && tp) {
-    std::printf("\nPaced, 2 x 1.9 kHz + 30 Hz, origin -> DDS write done (µs)\n");
-    std::printf("%-8s %-6s %9s %9s %9s %9s %7s %6s\n", "variant", "finger", "p50", "p99", "p99.9",
-                "max", "late", "cores");
-    for (const auto& [label, r] : {std::pair{"vtpipe", vp}, std::pair{"tbb", tp}}) {
-      for (int f = 0; f < kFingers; ++f) {
-        const LatencySummary& s = r->finger_latency[static_cast<std::size_t>(f)];
-        std::printf("%-8s %-6s %9.1f %9.1f %9.1f %9.1f %7llu %6.2f\n", label, FingerName(f),
-                    s.p50_ns * 1e-3, s.p99_ns * 1e-3, s.p999_ns * 1e-3, s.max_ns * 1e-3,
-                    static_cast<unsigned long long>(r->late_frames),
-                    static_cast<double>(r->cpu_ns) / static_cast<double>(r->wall_ns));
-      }
-    }
-    const double v99 = WorseFinger(*vp, &LatencySummary::p99_ns).p99_ns;
-    const double t99 = WorseFinger(*tp, &LatencySummary::p99_ns).p99_ns;
-    std::printf("ratio vtpipe/tbb (worse finger): p50 %.2f, p99 %.2f, p99.9 %.2f\n",
-                Ratio(WorseFinger(*vp, &LatencySummary::p50_ns).p50_ns,
-                      WorseFinger(*tp, &LatencySummary::p50_ns).p50_ns),
-                Ratio(v99, t99),
-                Ratio(WorseFinger(*vp, &LatencySummary::p999_ns).p999_ns,
-                      WorseFinger(*tp, &LatencySummary::p999_ns).p999_ns));
-    std::printf("goal p99 <= 50 µs: vtpipe %.1f µs -> %s\n", v99 * 1e-3,
-                v99 <= 50'000 ? "met" : "NOT met");
-    if (vp->twists != tp->twists) {
-      std::printf("ERROR: paced runs published different twist counts\n");
-      status = 1;
-    }
+  for (const auto& [name, title] :
+       {std::pair{"Paced",
+                  "Paced, 2 x 1.9 kHz + 30 Hz: origin_ns (when the source emits the frame) "
+                  "-> DDS write done (µs)"},
+        std::pair{"PacedFromSlot",
+                  "Paced, latency from the frame's sampling slot (a late "
+                  "source's delay included) -> DDS write done (µs)"}}) {
+    const RunResult* vp = find((std::string(name) + "/vtpipe").c_str());
+    const RunResult* tp = find((std::string(name) + "/tbb").c_str());
+    if (vp && tp) status |= PrintPaced(title, *vp, *tp);
   }
   const RunResult* vf = find("FreeRunning/vtpipe");
   const RunResult* tf = find("FreeRunning/tbb");
   if (vf && tf) {
     const double ratio = Ratio(vf->frames_per_s(), tf->frames_per_s());
-    std::printf("\nFree-running, %lld frames per finger, both fingers through the publish\n",
-                static_cast<long long>(g_options.free_frames));
+    std::printf(
+        "\nFree-running, %lld frames per finger, both fingers through the publish "
+        "(best of %d rounds each)\n",
+        static_cast<long long>(g_options.free_frames), g_options.free_rounds);
     std::printf(
         "  vtpipe %.0f frames/s (%.2f cores), tbb %.0f frames/s (%.2f cores), "
         "ratio vtpipe/tbb %.2f\n",
@@ -183,7 +233,7 @@ int PrintSummary(const Inputs& in) {
         ratio);
     std::printf("goal throughput >= 3x tbb: %.2fx -> %s\n", ratio, ratio >= 3 ? "met" : "NOT met");
     std::printf("outputs:\n");
-    if (!SameOutputs(*vf, *tf, g_options.free_frames)) {
+    if (!SameOutputs(*vf, *tf, g_options.free_frames, /*print=*/true) || g_outputs_differ) {
       std::printf("ERROR: the variants' outputs differ\n");
       status = 1;
     }
@@ -211,15 +261,27 @@ int PrintSummary(const Inputs& in) {
   return status;
 }
 
+void Register(const std::string& name, const std::string& variant, bool tbb, bool paced,
+              Origin origin) {
+  benchmark::RegisterBenchmark(name.c_str(), BM_Run, variant, tbb, paced, origin)
+      ->Iterations(1)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
+}
+
 void RegisterAll() {
-  for (const bool paced : {true, false}) {
+  for (const auto& [group, origin] :
+       {std::pair{"Paced/", Origin::kEmit}, std::pair{"PacedFromSlot/", Origin::kSlot}}) {
     for (const bool tbb : {false, true}) {
-      const std::string name =
-          std::string(paced ? "Paced/" : "FreeRunning/") + (tbb ? "tbb" : "vtpipe");
-      benchmark::RegisterBenchmark(name.c_str(), BM_Run, name, tbb, paced)
-          ->Iterations(1)
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
+      const std::string name = std::string(group) + (tbb ? "tbb" : "vtpipe");
+      Register(name, name, tbb, true, origin);
+    }
+  }
+  // Alternating rounds, so that a change in the machine's load hits both variants.
+  for (int round = 1; round <= g_options.free_rounds; ++round) {
+    for (const bool tbb : {false, true}) {
+      const std::string variant = std::string("FreeRunning/") + (tbb ? "tbb" : "vtpipe");
+      Register(variant + "/round:" + std::to_string(round), variant, tbb, false, Origin::kVirtual);
     }
   }
   benchmark::RegisterBenchmark("Direct/one_finger_one_thread", BM_Direct)
@@ -237,6 +299,8 @@ void ParseOwnFlags(int& argc, char** argv) {
       g_options.paced_seconds = std::atof(argv[i] + 16);
     } else if (arg.starts_with("--free_frames=")) {
       g_options.free_frames = std::atoll(argv[i] + 14);
+    } else if (arg.starts_with("--free_rounds=")) {
+      g_options.free_rounds = std::atoi(argv[i] + 14);
     } else if (arg == "--print_graph") {
       g_options.print_graph = true;
     } else {

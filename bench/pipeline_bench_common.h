@@ -58,9 +58,17 @@ Inputs RenderInputs();
 const Inputs& SharedInputs();
 void SetSharedInputs(const Inputs* inputs);
 
+/// What a tactile frame's origin_ns is.
+enum class Origin {
+  kEmit,     ///< when the source emits it (as TactileSim does)
+  kSlot,     ///< its sampling slot, first + m / 1.9 kHz: counts a late source's delay too
+  kVirtual,  ///< k / 1.9 kHz from 0, deterministic (free-running runs)
+};
+
 /// How a run is driven.
 struct RunSpec {
   bool paced = true;  ///< sources at 1.9 kHz (else tactile sources free-run)
+  Origin origin = Origin::kEmit;
   std::int64_t frames_per_finger = 0;
   int dds_domain = 0;
 };
@@ -73,6 +81,7 @@ struct RunResult {
   std::array<std::uint64_t, kFingers> twists{};  ///< twists published per finger
   std::array<Twist, kFingers> last_twist{};      ///< the last twist published per finger
   std::uint64_t late_frames = 0;                 ///< paced sources behind by a period
+  std::uint64_t refused_frames = 0;              ///< TBB, paced: frames the full limiter refused
   /// Per finger, tactile origin_ns → end of the DDS write (meaningful in paced runs).
   std::array<LatencySummary, kFingers> finger_latency{};
   /// vtpipe only: the left finger's stages, mean time inside Process() (ns).

@@ -1,5 +1,6 @@
 #include "bench/pipeline_bench_stages.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "stages/builtin_catalog.h"
@@ -12,15 +13,33 @@ std::int64_t PeriodOf(double rate_hz) {
 }
 }  // namespace
 
-TactileReplay::TactileReplay(const Params& p) : p_(p), period_ns_(PeriodOf(p.rate_hz)) {}
+TactileReplay::TactileReplay(const Params& p)
+    : p_(p),
+      period_ns_(PeriodOf(p.rate_hz)),
+      origin_(p.origin == "slot"      ? Origin::kSlot
+              : p.origin == "virtual" ? Origin::kVirtual
+                                      : Origin::kEmit) {}
 
 void TactileReplay::Process() {
   const std::vector<TactileFrame>& rendered =
       SharedInputs().frames[static_cast<std::size_t>(p_.finger)];
   const TactileFrame& frame = rendered[static_cast<std::size_t>(next_) % rendered.size()];
   ++next_;
-  // Virtual origins start one period in, so that every one is positive and increasing.
-  frames.Emit(frame, p_.virtual_origin ? next_ * kTactilePeriodNs : NowNs());
+  const std::int64_t now = NowNs();
+  std::int64_t origin = now;
+  if (origin_ == Origin::kVirtual) {
+    origin = next_ * kTactilePeriodNs;  // from one period in: positive and increasing
+  } else if (origin_ == Origin::kSlot) {
+    // The executor emits at start + m·period, never before; after a late frame it skips
+    // the slots missed and keeps the phase. start is not known here: its estimate is the
+    // earliest now − m·period seen (an estimate too late by d makes a frame less than d
+    // late fall into the slot before, which max() corrects).
+    if (slot0_ns_ < 0) slot0_ns_ = now;
+    last_slot_ = std::max(last_slot_ + 1, (now - slot0_ns_) / period_ns_);
+    slot0_ns_ = std::min(slot0_ns_, now - last_slot_ * period_ns_);
+    origin = slot0_ns_ + last_slot_ * period_ns_;  // <= now
+  }
+  frames.Emit(frame, origin);
   if (next_ >= p_.frames) Finish();
 }
 

@@ -5,6 +5,7 @@
 /// the catalog of the built-in kinds plus these.
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -20,19 +21,23 @@ struct TactileReplayParams {
   int finger = 0;
   double rate_hz = kTactileRateHz;
   std::int64_t frames = 1;
-  bool virtual_origin = false;
+  std::string origin = "emit";
   template <class V>
   void Visit(V& v) {
     v("finger", finger, "0 left, 1 right: which pre-rendered TactileSim frames");
     v("rate_hz", rate_hz, "frame rate; 0 free-runs");
     v("frames", frames, "frames to emit (looping over the rendered ones), then finish");
-    v("virtual_origin", virtual_origin,
-      "origin_ns = k / 1.9 kHz (deterministic, for free-running runs) instead of now");
+    v("origin", origin,
+      "origin_ns: emit (now), slot (the sampling slot: start + m / rate, late or not) or "
+      "virtual (k / 1.9 kHz from 0: deterministic, for free-running runs)");
   }
   void Validate() const {
     Require(finger == 0 || finger == 1, "finger", finger, "must be 0 or 1");
     Require(rate_hz >= 0, "rate_hz", rate_hz, "must be >= 0");
     Require(frames >= 1, "frames", frames, "must be >= 1");
+    Require(origin == "emit" || origin == "slot" || origin == "virtual", "origin", origin,
+            "must be emit, slot or virtual");
+    Require(origin != "slot" || rate_hz > 0, "origin", origin, "slot needs a rate");
   }
 };
 
@@ -52,7 +57,10 @@ class TactileReplay final : public Stage {
  private:
   Params p_;
   std::int64_t period_ns_;
+  Origin origin_;
   std::int64_t next_ = 0;
+  std::int64_t slot0_ns_ = -1;  // estimate of slot 0: the executor's start
+  std::int64_t last_slot_ = -1;
 };
 
 struct PoseReplayParams {

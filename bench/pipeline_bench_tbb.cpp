@@ -53,6 +53,8 @@ class FingerGraph {
         limiter(g, kCapacity),
         calib_node_(g, flow::serial,
                     [this](const FrameMsg& in, CalibPorts::output_ports_type& out) {
+                      if (in.seq != next_seq_) out_of_order_.fetch_add(1);
+                      next_seq_ = in.seq + 1;
                       if (calibration_.Run(in, calibrated_)) {
                         std::get<0>(out).try_put(calibrated_);
                       } else {
@@ -120,6 +122,8 @@ class FingerGraph {
   /// Read after wait_for_all.
   std::uint64_t published() const { return published_; }
   std::uint64_t bad() const { return bad_.load(); }
+  /// Frames that reached the calibration in another order than the source's.
+  std::uint64_t out_of_order() const { return out_of_order_.load(); }
   const Twist& last() const { return last_; }
   LatencySummary latency() const { return latency_.Summarize(); }
 
@@ -138,6 +142,8 @@ class FingerGraph {
   LatencyHistogram latency_;
   std::uint64_t published_ = 0;
   std::atomic<std::uint64_t> bad_{0};
+  std::uint64_t next_seq_ = 0;
+  std::atomic<std::uint64_t> out_of_order_{0};
   Twist last_;
 
  public:
@@ -161,15 +167,17 @@ FrameMsg FrameAt(int finger, std::int64_t k, std::int64_t origin_ns) {
 }
 
 /// A sensor driver's thread: puts frame k at start + k·period (late frames counted, the
-/// phase kept, as vtpipe's sources do).
+/// phase kept, as vtpipe's sources do), its origin the time it is put or its slot.
 void PaceFinger(FingerGraph& finger, int index, std::int64_t frames, std::int64_t start_ns,
-                std::atomic<std::uint64_t>& late, std::atomic<std::uint64_t>& rejected) {
+                Origin origin, std::atomic<std::uint64_t>& late,
+                std::atomic<std::uint64_t>& rejected) {
   prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
   std::int64_t next_ns = start_ns;
   for (std::int64_t k = 0; k < frames; ++k) {
     SleepUntil(next_ns);
     const std::int64_t now = SteadyNowNs();
-    if (!finger.limiter.try_put(FrameAt(index, k, now))) rejected.fetch_add(1);
+    const std::int64_t origin_ns = origin == Origin::kSlot ? next_ns : now;
+    if (!finger.limiter.try_put(FrameAt(index, k, origin_ns))) rejected.fetch_add(1);
     next_ns += kTactilePeriodNs;
     if (now - next_ns >= kTactilePeriodNs) {
       const std::int64_t missed = (now - next_ns) / kTactilePeriodNs;
@@ -240,7 +248,8 @@ RunResult RunTbb(const RunSpec& spec) {
       std::vector<std::thread> pacers;
       for (int f = 0; f < kFingers; ++f) {
         pacers.emplace_back(PaceFinger, std::ref(*fingers[static_cast<std::size_t>(f)]), f,
-                            spec.frames_per_finger, t0, std::ref(late), std::ref(rejected));
+                            spec.frames_per_finger, t0, spec.origin, std::ref(late),
+                            std::ref(rejected));
       }
       for (std::thread& t : pacers) t.join();
       arena.execute([&] { g->wait_for_all(); });
@@ -264,6 +273,10 @@ RunResult RunTbb(const RunSpec& spec) {
       r.last_twist[i] = fg.last();
       r.finger_latency[i] = fg.latency();
       if (fg.bad() != 0) r.error = "bad frames, stale contacts or DDS write failures";
+      if (fg.out_of_order() != 0) {
+        r.error =
+            std::to_string(fg.out_of_order()) + " frames reached the calibration out of order";
+      }
     }
     arena.execute([&] {
       sources.clear();

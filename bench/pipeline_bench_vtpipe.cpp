@@ -26,8 +26,11 @@ void AppendFinger(std::ostringstream& y, int f, const RunSpec& spec) {
   const std::string n = FingerName(f);
   y << "  " << n << "_array:\n    kind: " << TactileReplay::kKind << "\n    group: " << n
     << "\n    params: {finger: " << f << ", rate_hz: " << (spec.paced ? kTactileRateHz : 0)
-    << ", frames: " << spec.frames_per_finger
-    << ", virtual_origin: " << (spec.paced ? "false" : "true") << "}\n";
+    << ", frames: " << spec.frames_per_finger << ", origin: "
+    << (spec.origin == Origin::kSlot      ? "slot"
+        : spec.origin == Origin::kVirtual ? "virtual"
+                                          : "emit")
+    << "}\n";
   y << "  " << n << "_kinematics:\n    kind: " << Kinematics::kKind
     << "\n    group: vision\n    params: {finger: " << f << "}\n";
   const std::pair<const char*, std::string> stages[] = {
