@@ -72,6 +72,7 @@ void SetCounters(benchmark::State& state, const RunResult& r, bool paced) {
     state.counters["refused"] = static_cast<double>(r.refused_frames);
   } else {
     state.counters["frames_per_s"] = r.frames_per_s();
+    state.counters["cpu_ns_per_frame"] = r.cpu_ns_per_frame();
   }
 }
 
@@ -231,6 +232,10 @@ int PrintSummary(const Inputs& in) {
         vf->frames_per_s(), static_cast<double>(vf->cpu_ns) / static_cast<double>(vf->wall_ns),
         tf->frames_per_s(), static_cast<double>(tf->cpu_ns) / static_cast<double>(tf->wall_ns),
         ratio);
+    std::printf(
+        "  CPU per frame (all threads): vtpipe %.0f ns, tbb %.0f ns, ratio tbb/vtpipe %.2f\n",
+        vf->cpu_ns_per_frame(), tf->cpu_ns_per_frame(),
+        Ratio(tf->cpu_ns_per_frame(), vf->cpu_ns_per_frame()));
     std::printf("goal throughput >= 3x tbb: %.2fx -> %s\n", ratio, ratio >= 3 ? "met" : "NOT met");
     std::printf("outputs:\n");
     if (!SameOutputs(*vf, *tf, g_options.free_frames, /*print=*/true) || g_outputs_differ) {

@@ -90,6 +90,12 @@ struct RunResult {
     const double n = static_cast<double>(twists[0] + twists[1]);
     return wall_ns > 0 ? n * 1e9 / static_cast<double>(wall_ns) : 0.0;
   }
+  /// CPU time of the whole process per published twist: moves less than wall time when
+  /// the machine's other load takes cores away.
+  double cpu_ns_per_frame() const {
+    const double n = static_cast<double>(twists[0] + twists[1]);
+    return n > 0 ? static_cast<double>(cpu_ns) / n : 0.0;
+  }
 };
 
 std::int64_t SteadyNowNs();
