@@ -321,6 +321,14 @@ void ParseOwnFlags(int& argc, char** argv) {
 int main(int argc, char** argv) {
   using namespace vtp::bench;
   ParseOwnFlags(argc, argv);
+  if (!(g_options.paced_seconds > 0) || g_options.free_frames < 100 || g_options.free_rounds < 1) {
+    std::fprintf(stderr,
+                 "pipeline_bench: need --paced_seconds > 0 (got %g), --free_frames >= 100 (got "
+                 "%lld), --free_rounds >= 1 (got %d)\n",
+                 g_options.paced_seconds, static_cast<long long>(g_options.free_frames),
+                 g_options.free_rounds);
+    return 1;
+  }
   g_dds_domain = static_cast<int>(::getpid() % 100) + 100;  // apart from other processes
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -86,8 +86,11 @@ P ParseParams(const std::string& yaml, const std::string& what) {
   YamlParamReader reader(YAML::Load(yaml), problems);
   params.Visit(reader);
   reader.ReportUnknownKeys();
-  if (!problems.empty())
-    throw ConfigError(problems.front().field, what + ": " + problems.front().message);
+  if (!problems.empty()) {
+    std::string message = what + ":";
+    for (const ParamProblem& p : problems) message += " " + p.message + ";";
+    throw ConfigError(problems.front().field, message);
+  }
   params.Validate();
   return params;
 }

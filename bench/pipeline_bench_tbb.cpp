@@ -244,6 +244,14 @@ RunResult RunTbb(const RunSpec& spec) {
     const std::int64_t cpu0 = ProcessCpuNs();
     const std::int64_t t0 = SteadyNowNs();
     std::thread camera(PaceCamera, std::ref(*sampled), !spec.paced, t0, std::cref(stop_camera));
+    struct StopCamera {  // also when wait_for_all rethrows a node's exception
+      std::atomic<bool>& stop;
+      std::thread& thread;
+      ~StopCamera() {
+        stop.store(true);
+        if (thread.joinable()) thread.join();
+      }
+    } stop_camera_at_exit{stop_camera, camera};
     if (spec.paced) {
       std::vector<std::thread> pacers;
       for (int f = 0; f < kFingers; ++f) {
