@@ -187,20 +187,25 @@ void PaceFinger(FingerGraph& finger, int index, std::int64_t frames, std::int64_
   }
 }
 
-/// The camera and kinematics thread: poses at 30 Hz until `stop`.
+/// Puts camera frame k's object pose and the sensor poses.
+void PutPoses(SampledInputs& sampled, bool hold_first, std::int64_t k) {
+  const std::vector<MarkerPose>& poses = SharedInputs().poses;
+  sampled.object.try_put(poses[hold_first ? 0 : static_cast<std::size_t>(k) % poses.size()]);
+  for (int f = 0; f < kFingers; ++f) sampled.sensor(f).try_put(FingerSensorPose(f));
+}
+
+/// The camera and kinematics thread: poses at 30 Hz until `stop`, from frame 1 (frame 0
+/// is put before the tactile sources start, so that free-running runs are deterministic).
 void PaceCamera(SampledInputs& sampled, bool hold_first, std::int64_t start_ns,
                 const std::atomic<bool>& stop) {
   prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
-  const std::vector<MarkerPose>& poses = SharedInputs().poses;
-  const SensorPose sensor[kFingers] = {FingerSensorPose(0), FingerSensorPose(1)};
   const auto period_ns = static_cast<std::int64_t>(1e9 / kCameraRateHz);
-  for (std::int64_t k = 0; !stop.load(); ++k) {
-    sampled.object.try_put(poses[hold_first ? 0 : static_cast<std::size_t>(k) % poses.size()]);
-    for (int f = 0; f < kFingers; ++f) sampled.sensor(f).try_put(sensor[f]);
-    const std::int64_t next_ns = start_ns + (k + 1) * period_ns;
+  for (std::int64_t k = 1; !stop.load(); ++k) {
+    const std::int64_t next_ns = start_ns + k * period_ns;
     while (!stop.load() && SteadyNowNs() < next_ns) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
+    if (!stop.load()) PutPoses(sampled, hold_first, k);
   }
 }
 
@@ -242,6 +247,7 @@ RunResult RunTbb(const RunSpec& spec) {
     std::atomic<std::uint64_t> late{0};
     std::atomic<std::uint64_t> rejected{0};
     const std::int64_t cpu0 = ProcessCpuNs();
+    PutPoses(*sampled, !spec.paced, 0);  // camera frame 0, before the first tactile frame
     const std::int64_t t0 = SteadyNowNs();
     std::thread camera(PaceCamera, std::ref(*sampled), !spec.paced, t0, std::cref(stop_camera));
     struct StopCamera {  // also when wait_for_all rethrows a node's exception

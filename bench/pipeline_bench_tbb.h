@@ -9,7 +9,8 @@
 /// servo (function_nodes) → join_node (queueing: the two twists of one frame) → fusion →
 /// publish (function_node, DDS write). Every node is serial: the algorithms keep state.
 /// The camera's object pose and the kinematics' sensor poses are overwrite_nodes that
-/// the visual servo reads with try_get (TBB's sample-and-hold).
+/// the visual servo reads with try_get (TBB's sample-and-hold); a thread puts them at
+/// 30 Hz, the first ones before the first tactile frame.
 ///
 /// Paced runs: one std::thread per sensor (as a driver's callback thread would) puts
 /// each frame at its deadline into the graph; free-running runs: an input_node per

@@ -19,11 +19,19 @@ namespace {
 constexpr std::int64_t kRunTimeoutNs = 60'000'000'000;
 
 // One thread per finger runs its whole chain, source to DDS write, so a frame never
-// changes threads; the camera replay and the kinematics share a parked third thread.
-// VisualServo is listed before TwistFusion: with ties in file order it runs first in
-// each pass, so the fusion samples the visual twist of the same frame.
+// changes threads. Its replay of the camera's poses and its kinematics (30 Hz each) run
+// on it too, listed before the tactile source: sources run in file order, so the first
+// pose and sensor pose are there before the first frame (as the TBB variant puts them
+// before it starts), which makes free-running runs deterministic. VisualServo is listed
+// before TwistFusion: with ties in file order it runs first in each pass, so the fusion
+// samples the visual twist of the same frame.
 void AppendFinger(std::ostringstream& y, int f, const RunSpec& spec) {
   const std::string n = FingerName(f);
+  y << "  " << n << "_camera:\n    kind: " << PoseReplay::kKind << "\n    group: " << n
+    << "\n    params: {rate_hz: " << kCameraRateHz
+    << ", hold_first: " << (spec.paced ? "false" : "true") << "}\n";
+  y << "  " << n << "_kinematics:\n    kind: " << Kinematics::kKind << "\n    group: " << n
+    << "\n    params: {finger: " << f << "}\n";
   y << "  " << n << "_array:\n    kind: " << TactileReplay::kKind << "\n    group: " << n
     << "\n    params: {finger: " << f << ", rate_hz: " << (spec.paced ? kTactileRateHz : 0)
     << ", frames: " << spec.frames_per_finger << ", origin: "
@@ -31,8 +39,6 @@ void AppendFinger(std::ostringstream& y, int f, const RunSpec& spec) {
         : spec.origin == Origin::kVirtual ? "virtual"
                                           : "emit")
     << "}\n";
-  y << "  " << n << "_kinematics:\n    kind: " << Kinematics::kKind
-    << "\n    group: vision\n    params: {finger: " << f << "}\n";
   const std::pair<const char*, std::string> stages[] = {
       {"calib: {kind: TaxelCalibration", CalibrationParamsYaml()},
       {"features: {kind: ContactFeatures", FeatureParamsYaml()},
@@ -60,7 +66,7 @@ void AppendConnections(std::ostringstream& y, int f) {
   }
   // Latest (sample-and-hold) inputs: drop_oldest, their default.
   y << "  - {from: " << n << "_visual_servo.twist, to: " << n << "_fusion.visual}\n";
-  y << "  - {from: camera.poses, to: " << n << "_visual_servo.object}\n";
+  y << "  - {from: " << n << "_camera.poses, to: " << n << "_visual_servo.object}\n";
   y << "  - {from: " << n << "_kinematics.pose, to: " << n << "_visual_servo.sensor_pose}\n";
 }
 
@@ -70,12 +76,8 @@ std::string VtpipeGraphYaml(const RunSpec& spec) {
   std::ostringstream y;
   y << "name: pipeline_bench_" << (spec.paced ? "paced" : "free_running") << "\n";
   y << "clock: realtime\n";
-  y << "groups:\n  left: {wait: spin_then_park}\n  right: {wait: spin_then_park}\n"
-    << "  vision: {wait: park}\n";
+  y << "groups:\n  left: {wait: spin_then_park}\n  right: {wait: spin_then_park}\n";
   y << "stages:\n";
-  y << "  camera:\n    kind: " << PoseReplay::kKind << "\n    group: vision\n"
-    << "    params: {rate_hz: " << kCameraRateHz
-    << ", hold_first: " << (spec.paced ? "false" : "true") << "}\n";
   for (int f = 0; f < kFingers; ++f) AppendFinger(y, f, spec);
   y << "connections:\n";
   for (int f = 0; f < kFingers; ++f) AppendConnections(y, f);
@@ -106,7 +108,7 @@ RunResult RunVtpipe(const RunSpec& spec) {
     executor.Start();
     const std::int64_t cpu0 = ProcessCpuNs();
     const std::int64_t t0 = SteadyNowNs();
-    // The tactile sources finish by themselves; the camera and kinematics then stop.
+    // The tactile sources finish by themselves; the pose sources then stop.
     while (!executor.finished() && !(sources[0]->end_of_stream() && sources[1]->end_of_stream())) {
       if (SteadyNowNs() - t0 > kRunTimeoutNs) {
         r.error = "vtpipe run did not end within 60 s";
