@@ -246,15 +246,22 @@ int PrintSummary(const Inputs& in) {
   if (vf != nullptr && g_direct.frames > 0) {
     std::printf(
         "\nWhere a frame's time goes (left finger, mean ns): the algorithms alone in one "
-        "thread, and vtpipe's Process() times in the free-running run\n");
+        "thread, and vtpipe's Process() times, free-running and paced (a paced frame finds "
+        "cold caches: its thread parked in between)\n");
     for (int s = 0; s < StepCosts::kSteps; ++s) {
       std::printf("  direct %-14s %8.0f\n", StepCosts::kNames[static_cast<std::size_t>(s)],
                   g_direct.mean_ns[static_cast<std::size_t>(s)]);
     }
     std::printf("  direct %-14s %8.0f  (one core: %.0f frames/s; two: %.0f)\n", "total",
                 g_direct.total_ns, 1e9 / g_direct.total_ns, 2e9 / g_direct.total_ns);
-    for (const auto& [stage, ns] : vf->stage_process_ns) {
-      std::printf("  vtpipe %-26s %8.0f\n", stage.c_str(), ns);
+    const RunResult* paced = find("Paced/vtpipe");
+    std::printf("  %-33s %8s %8s\n", "vtpipe stage", "free", "paced");
+    for (std::size_t i = 0; i < vf->stage_process_ns.size(); ++i) {
+      const auto& [stage, ns] = vf->stage_process_ns[i];
+      const bool has_paced = paced != nullptr && i < paced->stage_process_ns.size() &&
+                             paced->stage_process_ns[i].first == stage;
+      std::printf("  %-33s %8.0f %8.0f\n", stage.c_str(), ns,
+                  has_paced ? paced->stage_process_ns[i].second : 0.0);
     }
   }
   double load[3] = {0, 0, 0};
