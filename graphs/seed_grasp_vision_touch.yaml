@@ -27,7 +27,7 @@ stages:
   vservo:
     kind: VisualServo
     group: loop
-    params: {mode: approach, approach_point_o_m: "0.004 0.005 0", approach_direction_o: "0 -1 0",
+    params: {mode: approach, approach_point_o_m: "0.004 0.005 -0.0375", approach_direction_o: "0 -1 0",
              standoff_m: 0.005, position_gain_per_s: 2, max_speed_m_s: 0.03,
              body_frame: sensor_left, converged_speed_m_s: 0.0005, converged_hold_s: 0.1}
   fusion:

@@ -4,15 +4,22 @@
 
 namespace vtp {
 
+Eigen::Isometry3d PublishedSensorPose(const PlantModel& plant, int finger) {
+  const PlantParams& p = plant.params();
+  const double x = plant.fingertip() == FingertipShape::kFlat ? 0.5 * (p.cols - 1) * p.pitch_m : 0;
+  const double y = 0.5 * (p.rows - 1) * p.pitch_m;
+  return plant.X_WS(finger) * Eigen::Translation3d(-x, -y, 0);
+}
+
 bool AddBodyTwist(const PlantModel& plant, std::string_view body, const Eigen::Vector3d& v_W,
                   const Eigen::Vector3d& w_W, ToolCommand& command) {
   Eigen::Vector3d p_body_W;
   if (body.empty() || body == "tool") {
     p_body_W = plant.X_WT().translation();
   } else if (body == "sensor_left") {
-    p_body_W = plant.X_WS(PlantModel::kLeft).translation();
+    p_body_W = PublishedSensorPose(plant, PlantModel::kLeft).translation();
   } else if (body == "sensor_right") {
-    p_body_W = plant.X_WS(PlantModel::kRight).translation();
+    p_body_W = PublishedSensorPose(plant, PlantModel::kRight).translation();
   } else {
     return false;
   }

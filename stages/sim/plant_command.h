@@ -20,9 +20,16 @@ struct ToolCommand {
   double opening_rate_m_s = 0;
 };
 
+/// X_WS of finger `finger` as PlantSim publishes it (SensorPose's convention, the frame
+/// ContactSet positions are in): on a flat pad the origin is the centre of taxel (0, 0),
+/// i.e. the model's array-centre frame shifted by −((cols−1)/2, (rows−1)/2)·pitch; on a
+/// cylindrical fingertip x is arc length, which no rigid frame carries, so only y is
+/// shifted and x stays at the centre column.
+Eigen::Isometry3d PublishedSensorPose(const PlantModel& plant, int finger);
+
 /// Adds the twist of the rigidly attached frame `body` — "" or "tool" (T itself),
-/// "sensor_left" or "sensor_right" (S of that finger: the linear part is the velocity of
-/// S's origin) — both parts in W, as the equivalent tool twist
+/// "sensor_left" or "sensor_right" (S of that finger as published: the linear part is the
+/// velocity of PublishedSensorPose's origin) — both parts in W, as the equivalent tool twist
 /// v_T = v_S + ω × (p_T − p_S). False for another frame name (nothing added).
 bool AddBodyTwist(const PlantModel& plant, std::string_view body, const Eigen::Vector3d& v_W,
                   const Eigen::Vector3d& w_W, ToolCommand& command);

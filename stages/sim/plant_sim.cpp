@@ -116,7 +116,7 @@ void PlantSim::Process() {
     pose.sensor_id = f == PlantModel::kLeft ? 0 : 1;  // as the tactile frames
     pose.frame.assign(f == PlantModel::kLeft ? "sensor_left" : "sensor_right");
     pose.base.assign("world");
-    pose.X_WS = Pose3::FromIsometry(model_.X_WS(f));
+    pose.X_WS = Pose3::FromIsometry(PublishedSensorPose(model_, f));
     (f == PlantModel::kLeft ? sensor_pose_left : sensor_pose_right).Emit(pose, now);
   }
   if (steps_ % model_.params().object_pose_every == 0) {

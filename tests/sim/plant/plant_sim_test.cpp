@@ -59,7 +59,10 @@ TEST(PlantSim, PublishesEveryOutputEachStepFromTheInitialState) {
   const auto pose = r.h.Drain<SensorPose>("sensor_pose_left");
   ASSERT_EQ(pose.size(), 3u);
   EXPECT_EQ(pose[0].payload.frame.view(), "sensor_left");
-  EXPECT_LT((pose[0].payload.X_WS.translation_m - Eigen::Vector3d(0, 0.03, 0.05)).norm(), 1e-15);
+  // The pad's centre is at (0, 0.03, 0.05) with x_S = x_W, y_S = z_W; SensorPose's origin
+  // is the centre of taxel (0, 0), 7.5 pitches from it along −x_S and −y_S.
+  EXPECT_LT((pose[0].payload.X_WS.translation_m - Eigen::Vector3d(-0.0375, 0.03, 0.0125)).norm(),
+            1e-15);
   const auto frame = r.h.Drain<TactileFrame>("tactile_left");
   EXPECT_TRUE(frame.empty());  // drained above
 }
