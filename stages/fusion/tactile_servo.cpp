@@ -77,6 +77,7 @@ TactileServoLawParams TactileServoParams::ToLaw() const {
   law.max_linear_m_s = max_linear_m_s;
   law.max_angular_rad_s = max_angular_rad_s;
   law.approach_speed_m_s = approach_speed_m_s;
+  law.pivot_at_contact = pivot_at_contact;
   return law;
 }
 

@@ -46,6 +46,7 @@ struct TactileServoParams {
   double max_linear_m_s = 0.05;
   double max_angular_rad_s = 0.5;
   double approach_speed_m_s = 0;
+  bool pivot_at_contact = false;
   std::string sensor_frame = "sensor";
   std::string base_frame = "world";
 
@@ -74,6 +75,8 @@ struct TactileServoParams {
     v("max_angular_rad_s", max_angular_rad_s, "|w| limit of the twist (direction kept)");
     v("approach_speed_m_s", approach_speed_m_s,
       "without contact, move toward the touched side (+z) at this speed; 0: stand still");
+    v("pivot_at_contact", pivot_at_contact,
+      "rotate about the contact centroid, not the sensor origin (v -= w x p_c)");
     v("sensor_frame", sensor_frame, "Twist.body and expressed_in: the sensor frame S");
     v("base_frame", base_frame, "Twist.base: the frame the sensor moves in");
   }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 namespace vtp {
 
 namespace {
@@ -99,6 +101,10 @@ TactileServoStep TactileServoLaw::Update(const ContactSet& contacts, std::int64_
   Vector6d twist = p_.projector_diagonal.cwiseProduct(jacobian_ * step.command);
   const bool linear_limited = LimitNorm(twist.head<3>(), p_.max_linear_m_s);
   const bool angular_limited = LimitNorm(twist.tail<3>(), p_.max_angular_rad_s);
+  if (p_.pivot_at_contact) {
+    const Eigen::Vector3d p_c(c.x_m, c.y_m, 0);
+    twist.head<3>() -= Eigen::Vector3d(twist.tail<3>()).cross(p_c);
+  }
   step.twist = twist;
   step.saturated = pid_.saturated().any() || linear_limited || angular_limited;
   last_ = step;

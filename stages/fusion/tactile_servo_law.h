@@ -62,7 +62,11 @@ struct TactileServoLawParams {
   double min_eccentricity = 0.2;
   double max_linear_m_s = 0.05;    ///< |v| limit of the twist (direction kept)
   double max_angular_rad_s = 0.5;  ///< |ω| limit of the twist (direction kept)
-  double approach_speed_m_s = 0;   ///< −vz without contact; 0: stand still
+  double approach_speed_m_s = 0;   ///< +vz without contact; 0: stand still
+  /// The rotation turns about the contact centroid p_c = (x, y, 0) rather than S's origin:
+  /// the twist at S's origin gets v −= ω × p_c. For a sensor frame whose origin is far
+  /// from the contact (taxel (0, 0) at a corner), rolling then does not press or lift.
+  bool pivot_at_contact = false;
 };
 
 /// The fixed inverted sensor Jacobian J_s⁻¹ (6×4) with the given row scales.

@@ -27,8 +27,9 @@ void ExperimentProbe::Process() {
   }
   Message<Twist> w;
   while (twist.Read(w)) twists.push_back(w.payload);
-  if (const Message<PointCloud>* m = cloud.Latest()) {
-    last_cloud = m->payload;
+  Message<PointCloud> m;
+  while (cloud.Read(m)) {
+    last_cloud = m.payload;
     has_cloud = true;
   }
 }

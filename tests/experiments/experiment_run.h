@@ -44,7 +44,7 @@ class ExperimentProbe final : public Stage {
   InputPort<TactileEvent> events_left{*this, "events_left", InputMode::kQueue, true};
   InputPort<TactileEvent> events_right{*this, "events_right", InputMode::kQueue, true};
   InputPort<Twist> twist{*this, "twist", InputMode::kQueue, true};
-  InputPort<PointCloud> cloud{*this, "cloud", InputMode::kLatest, true};
+  InputPort<PointCloud> cloud{*this, "cloud", InputMode::kQueue, true};
 
   std::vector<PlantTruth> truths;
   std::vector<PhaseEvent> phase_events;
