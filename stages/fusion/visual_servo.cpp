@@ -1,6 +1,9 @@
 #include "stages/fusion/visual_servo.h"
 
 #include <cmath>
+#include <string>
+
+#include <Eigen/Geometry>
 
 #include "pipeline/config_error.h"
 #include "stages/fusion/point_cloud_fit.h"
@@ -21,8 +24,10 @@ VisualServoMode VisualServoParams::ParsedMode() const {
   if (mode == "maintain_adjust") return VisualServoMode::kMaintainAdjust;
   if (mode == "in_hand") return VisualServoMode::kInHand;
   if (mode == "explore") return VisualServoMode::kExplore;
-  throw ConfigError("mode",
-                    "mode = " + mode + ": must be approach, maintain_adjust, in_hand or explore");
+  if (mode == "by_phase") return VisualServoMode::kByPhase;
+  throw ConfigError(
+      "mode",
+      "mode = " + mode + ": must be approach, maintain_adjust, in_hand, explore or by_phase");
 }
 
 void VisualServoParams::Validate() const {
@@ -36,6 +41,14 @@ void VisualServoParams::Validate() const {
           converged_speed_m_s, "must be finite and > 0 m/s");
   Require(std::isfinite(converged_hold_s) && converged_hold_s >= 0, "converged_hold_s",
           converged_hold_s, "must be finite and >= 0 s");
+  Require(target_schedule.size() % 7 == 0, "target_schedule", target_schedule.size(),
+          "must hold whole 7-tuples [t_s, dx, dy, dz, rx, ry, rz]");
+  for (std::size_t i = 0; i < target_schedule.size(); ++i) {
+    Require(std::isfinite(target_schedule[i]) &&
+                (i % 7 != 0 || i == 0 || target_schedule[i] > target_schedule[i - 7]),
+            "target_schedule[" + std::to_string(i) + "]", target_schedule[i],
+            "must be finite, with increasing times");
+  }
   visual::ParseVector3(contact_target_o_m, "contact_target_o_m");
   if (!grasp_contact_o_m.empty()) visual::ParseVector3(grasp_contact_o_m, "grasp_contact_o_m");
   Require(object_target_xyz_m.empty() == object_target_quat_wxyz.empty(), "object_target_xyz_m",
@@ -88,6 +101,52 @@ void VisualServo::Start() {
   }
   explore_start_ns_ = -1;
   slow_since_ns_ = -1;
+  X_WO_in_hand_start_.reset();
+  in_hand_start_ns_ = -1;
+}
+
+std::optional<VisualServoMode> VisualServo::ModeNow() {
+  if (mode_ != VisualServoMode::kByPhase) return mode_;
+  const Message<FusionState>* s = state.Latest();
+  if (s == nullptr) return VisualServoMode::kApproach;
+  switch (s->payload.phase) {
+    case FusionPhase::kApproach:
+      return VisualServoMode::kApproach;
+    case FusionPhase::kMakeContact:
+    case FusionPhase::kReorient:
+    case FusionPhase::kTwoFingerContact:
+    case FusionPhase::kGraspForce:
+    case FusionPhase::kMaintain:
+      return VisualServoMode::kMaintainAdjust;
+    case FusionPhase::kManipulate:
+      return VisualServoMode::kInHand;
+    case FusionPhase::kExplore:
+      return VisualServoMode::kExplore;
+    default:
+      return std::nullopt;
+  }
+}
+
+Eigen::Isometry3d VisualServo::InHandTarget(const Eigen::Isometry3d& X_WO) {
+  if (!X_WO_in_hand_start_) {
+    X_WO_in_hand_start_ = X_WO;
+    in_hand_start_ns_ = NowNs();
+  }
+  const auto& sched = p_.target_schedule;
+  if (sched.empty()) return X_WO_target_ ? *X_WO_target_ : *X_WO_in_hand_start_;
+  const double t_s = 1e-9 * static_cast<double>(NowNs() - in_hand_start_ns_);
+  Eigen::Isometry3d target = *X_WO_in_hand_start_;
+  for (std::size_t i = 0; i < sched.size() && sched[i] <= t_s; i += 7) {
+    const Eigen::Vector3d d(sched[i + 1], sched[i + 2], sched[i + 3]);
+    const Eigen::Vector3d r(sched[i + 4], sched[i + 5], sched[i + 6]);
+    target = *X_WO_in_hand_start_;
+    target.translation() += d;
+    if (r.norm() > 0) {
+      target.linear() =
+          Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix() * target.linear();
+    }
+  }
+  return target;
 }
 
 void VisualServo::Emit(const VisualServoCommand& c, std::int64_t origin_ns, bool valid) {
@@ -117,8 +176,10 @@ void VisualServo::Tick(const Message<ContactSet>& m) {
     CountBadInput();
     ok = false;
   }
+  const std::optional<VisualServoMode> mode = ModeNow();
+  ok = ok && mode.has_value();
   Eigen::Vector3d p_c_S = Eigen::Vector3d::Zero();
-  if (ok && mode_ != VisualServoMode::kApproach) {
+  if (ok && *mode != VisualServoMode::kApproach) {
     const visual::CentroidResult r = visual::ContactCentroid(m.payload, p_c_S);
     if (r == visual::CentroidResult::kNotFinite) CountBadInput();
     ok = r == visual::CentroidResult::kOk;
@@ -131,7 +192,8 @@ void VisualServo::Tick(const Message<ContactSet>& m) {
   const Eigen::Isometry3d X_WO = o->payload.X_WO.ToIsometry();
   const Eigen::Isometry3d X_WS = s->payload.X_WS.ToIsometry();
   VisualServoCommand c;
-  switch (mode_) {
+  switch (*mode) {
+    case VisualServoMode::kByPhase:  // resolved by ModeNow
     case VisualServoMode::kApproach:
       c = ApproachTwist(X_WO, X_WS, approach_, p_.gains);
       break;
@@ -140,8 +202,7 @@ void VisualServo::Tick(const Message<ContactSet>& m) {
       break;
     case VisualServoMode::kInHand:
       if (!grasp_contact_O_) grasp_contact_O_ = RegisterContact(X_WO, X_WS, p_c_S);
-      if (!X_WO_target_) X_WO_target_ = X_WO;
-      c = InHandTwist(X_WO, X_WS, p_c_S, *grasp_contact_O_, *X_WO_target_, p_.gains);
+      c = InHandTwist(X_WO, X_WS, p_c_S, *grasp_contact_O_, InHandTarget(X_WO), p_.gains);
       break;
     case VisualServoMode::kExplore:
       if (explore_start_ns_ < 0) explore_start_ns_ = NowNs();

@@ -35,6 +35,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
@@ -46,7 +47,10 @@
 
 namespace vtp {
 
-enum class VisualServoMode { kApproach, kMaintainAdjust, kInHand, kExplore };
+/// kByPhase: the law follows the newest FusionState's phase (approach → approach; make
+/// contact … maintain → maintain_adjust; manipulate → in_hand; explore → explore; any
+/// other phase → a zero twist).
+enum class VisualServoMode { kApproach, kMaintainAdjust, kInHand, kExplore, kByPhase };
 
 struct VisualServoParams {
   std::string mode = "approach";
@@ -62,13 +66,14 @@ struct VisualServoParams {
   std::string explore_u_o = "1 0 0";
   double converged_speed_m_s = 0.0005;
   double converged_hold_s = 0.1;
+  std::vector<double> target_schedule;
   std::string explore_w_o = "0 1 0";
   std::string body_frame = "sensor";
   std::string world_frame = "world";
 
   template <class V>
   void Visit(V& v) {
-    v("mode", mode, "approach | maintain_adjust | in_hand | explore");
+    v("mode", mode, "approach | maintain_adjust | in_hand | explore | by_phase (the state's)");
     v("position_gain_per_s", gains.position_gain_per_s, "k_p of the position error");
     v("orientation_gain_per_s", gains.orientation_gain_per_s,
       "k_w of the orientation error (slerp rate in approach)");
@@ -97,6 +102,9 @@ struct VisualServoParams {
     v("converged_speed_m_s", converged_speed_m_s,
       "status: converged while |v| stays below this (the grasping paper's 0.5 mm/s)");
     v("converged_hold_s", converged_hold_s, "status: ... for at least this long");
+    v("target_schedule", target_schedule,
+      "in_hand: flat list of [t_s, dx, dy, dz, rx, ry, rz]: object targets relative to its "
+      "pose when in_hand starts (m, rotation vector in rad, in W), each from t_s after it");
   }
   /// @throws ConfigError naming the field.
   void Validate() const;
@@ -129,6 +137,7 @@ class VisualServo final : public Stage {
   InputPort<ContactSet> contacts{*this, "contacts"};
   InputPort<MarkerPose> object{*this, "object", InputMode::kLatest};
   InputPort<SensorPose> sensor_pose{*this, "sensor_pose", InputMode::kLatest};
+  InputPort<FusionState> state{*this, "state", InputMode::kLatest, true};  ///< by_phase
   OutputPort<Twist> twist{*this, "twist"};
   /// One per twist: valid (the law ran), speed_m_s = |v|, converged (below
   /// converged_speed_m_s for converged_hold_s); the pixel fields are ImageServo's, 0 here.
@@ -137,6 +146,10 @@ class VisualServo final : public Stage {
  private:
   void Tick(const Message<ContactSet>& m);
   void Emit(const VisualServoCommand& c, std::int64_t origin_ns, bool valid);
+  /// The law this tick runs: mode_, or the state's phase's (nullopt: none, a zero twist).
+  std::optional<VisualServoMode> ModeNow();
+  /// in_hand's X_WO target now (the schedule's, the parameter's, or the start pose).
+  Eigen::Isometry3d InHandTarget(const Eigen::Isometry3d& X_WO);
 
   Params p_;
   VisualServoMode mode_;
@@ -146,6 +159,8 @@ class VisualServo final : public Stage {
   std::optional<Eigen::Vector3d> grasp_contact_O_;
   std::optional<Eigen::Isometry3d> X_WO_target_;
   std::int64_t explore_start_ns_ = -1;
+  std::optional<Eigen::Isometry3d> X_WO_in_hand_start_;
+  std::int64_t in_hand_start_ns_ = -1;
   VisualServoCommand last_;
   Message<ContactSet> scratch_;
   Twist twist_;

@@ -41,7 +41,7 @@ TEST(VisualServoStage, InTheCatalogAndParameterErrorsNameTheField) {
   EXPECT_EQ(FirstProblemField("VisualServo", "{body_frame: \"\"}"), "body_frame");
   const KindInfo* info = BuiltinCatalog().Find("VisualServo");
   ASSERT_NE(info, nullptr);
-  EXPECT_EQ(info->ports.size(), 5u);
+  EXPECT_EQ(info->ports.size(), 6u);
 }
 
 TEST(PointCloudStage, InTheCatalogAndParameterErrorsNameTheField) {
