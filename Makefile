@@ -18,8 +18,11 @@ configure: setup
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# The closed-loop visuo-tactile manipulation experiment, live (30 s at 250 Hz), its twist
+# published over DDS as geometry_msgs/TwistStamped on rt/vtp/twist.
 demo: build
-	$(BUILD)/pipeline/cli/vtpipe run graphs/demo.yaml --duration 10
+	$(BUILD)/pipeline/cli/vtpipe run graphs/seed_visuotactile_manipulation.yaml \
+	  --set clock=realtime --duration 30
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 300

@@ -51,6 +51,9 @@ stages:
     kind: PointCloud
     group: loop
     params: {primitive: cylinder, min_spacing_m: 0.0005, publish_every: 250, min_force_n: 0.3}
+record:                    # for `vtpipe plot runs/seed_exploration.vtlog --out runs/seed_exploration`
+  path: runs/seed_exploration.vtlog
+  streams: [plant.truth, left_contacts.contacts, tservo.status, cloud.cloud, fusion.twist]
 connections:
   - {from: plant.tactile_left, to: left_calib.raw, capacity: 64, overflow: block}
   - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}

@@ -66,6 +66,9 @@ stages:
              finger1_sensor_id: 0, finger2_sensor_id: 1}
 publish:
   - {from: fusion.twist, topic: vtp/twist, ros2: true}
+record:                    # for `vtpipe plot runs/seed_grasp_vision_touch.vtlog --out runs/seed_grasp_vision_touch`
+  path: runs/seed_grasp_vision_touch.vtlog
+  streams: [plant.truth, supervisor.phase_events, supervisor.gripper, supervisor.state, left_slip.contacts, right_slip.contacts, fusion.twist]
 connections:
   - {from: plant.tactile_left, to: left_calib.raw, capacity: 64, overflow: block}
   - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}

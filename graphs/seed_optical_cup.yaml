@@ -57,6 +57,9 @@ stages:
     params: {mode: optical, touch_force_n: 0.5, over_force_n: 1.8, search_speed_m_s: 0.005,
              move_speed_m_s: 0.002, repush_speed_m_s: 0.01, repush_s: 0.1,
              finger1_sensor_id: 0, finger2_sensor_id: 1}
+record:                    # for `vtpipe plot runs/seed_optical_cup.vtlog --out runs/seed_optical_cup`
+  path: runs/seed_optical_cup.vtlog
+  streams: [plant.truth, supervisor.phase_events, supervisor.gripper, left_slip.contacts, right_slip.contacts, left_slip.events, right_slip.events]
 connections:
   - {from: plant.tactile_left, to: left_calib.raw, capacity: 64, overflow: block}
   - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}

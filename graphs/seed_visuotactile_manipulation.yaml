@@ -71,6 +71,9 @@ stages:
              phase_timeout_s: 15, finger1_sensor_id: 0, finger2_sensor_id: 1}
 publish:
   - {from: fusion.twist, topic: vtp/twist, ros2: true}
+record:                    # for `vtpipe plot runs/seed_visuotactile_manipulation.vtlog --out runs/seed_visuotactile_manipulation`
+  path: runs/seed_visuotactile_manipulation.vtlog
+  streams: [plant.truth, supervisor.phase_events, supervisor.gripper, supervisor.state, left_slip.contacts, right_slip.contacts, fusion.twist]
 connections:
   - {from: plant.tactile_left, to: left_calib.raw, capacity: 64, overflow: block}
   - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}

@@ -432,9 +432,22 @@ void ApplyOverrides(GraphConfig& config, const std::vector<std::string>& overrid
     auto fail = [&](const std::string& why) {
       diagnostics.push_back({"--set " + o, 0, 0, "", why});
     };
+    if (o.rfind("clock=", 0) == 0) {  // the graph's clock: run a simulated graph live
+      const std::string c = o.substr(6);
+      if (c == "realtime") {
+        config.clock = ClockMode::kRealtime;
+      } else if (c == "simulated") {
+        config.clock = ClockMode::kSimulated;
+      } else if (c == "replay") {
+        config.clock = ClockMode::kReplay;
+      } else {
+        fail("unknown clock '" + c + "' (allowed: realtime, simulated, replay)");
+      }
+      continue;
+    }
     if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
         dot + 1 == eq) {
-      fail("expected --set stage.param=value");
+      fail("expected --set stage.param=value or --set clock=realtime|simulated|replay");
       continue;
     }
     const std::string stage = o.substr(0, dot);

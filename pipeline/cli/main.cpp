@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--frames", run.frames, "each source stops after N frames")
       ->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--set", run.overrides, "override a parameter: stage.param=value");
+  run_cmd->add_option("--set", run.overrides,
+                      "override a parameter: stage.param=value, or the clock: clock=realtime");
   run_cmd->add_option("--stats-json", run.stats_json, "write the run's metrics as JSON here");
   run_cmd->add_flag("--free-run", run.free_run, "sources ignore their rate (throughput)");
   run_cmd->add_option("--refresh", run.refresh_s, "seconds between stats updates")

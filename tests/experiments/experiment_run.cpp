@@ -59,6 +59,7 @@ ExperimentRun RunExperiment(const std::string& graph_file, double duration_s,
     const auto dot = key.find('.');
     root["stages"][key.substr(0, dot)]["params"][key.substr(dot + 1)] = YAML::Load(value);
   }
+  root.remove("record");  // the test's probe keeps what it judges; no file is written
   if (edit) edit(root);
   YAML::Node probe;
   probe["kind"] = std::string(ExperimentProbe::kKind);

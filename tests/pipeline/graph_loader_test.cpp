@@ -733,6 +733,19 @@ TEST(GraphLoaderTest, SetOverrideChangesAParameter) {
   EXPECT_EQ(overridden->FindStage("src")->period_ns(), 10'000'000);
 }
 
+// --set clock=... runs a graph under another clock (e.g. a simulated experiment live).
+TEST(GraphLoaderTest, SetOverrideChangesTheClock) {
+  const auto live = Loads(kCounterGraph, TestCatalog(), {"clock=simulated"});
+  ASSERT_NE(live, nullptr);
+  EXPECT_EQ(live->clock_mode(), ClockMode::kSimulated);
+  const auto back = Loads(kCounterGraph, TestCatalog(), {"clock=simulated", "clock=realtime"});
+  ASSERT_NE(back, nullptr);
+  EXPECT_EQ(back->clock_mode(), ClockMode::kRealtime);
+  const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"clock=sundial"});
+  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
+  EXPECT_THAT(diagnostics[0].message, HasSubstr("unknown clock 'sundial'"));
+}
+
 TEST(GraphLoaderTest, SetOverrideAddsAParameterTheFileOmits) {
   const auto graph = Loads(R"yaml(name: t
 stages:
