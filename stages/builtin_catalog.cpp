@@ -13,6 +13,7 @@
 #include "stages/io/replay.h"
 #include "stages/sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
+#include "stages/sim/plant_camera.h"
 #include "stages/sim/plant_sim.h"
 #include "stages/sim/servo_float.h"
 #include "stages/sim/tactile_sim.h"
@@ -44,6 +45,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalForcesSink>();
     c.Add<CameraSim>();
     c.Add<PlantSim>();
+    c.Add<PlantCamera>();
     c.Add<ToolScript>();
     c.Add<ServoFloatGrasp>();
     c.Add<MarkerPoseStage>();

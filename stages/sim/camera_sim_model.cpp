@@ -179,6 +179,21 @@ CameraSimModel::ScenePoses CameraSimModel::PosesAt(double t_s) const {
   return poses;
 }
 
+CameraSimModel::ScenePoses CameraSimModel::PosesWith(const Eigen::Isometry3d& X_WO,
+                                                     const Eigen::Isometry3d& X_W_anchor,
+                                                     double t_s) const {
+  ScenePoses poses;
+  poses.X_WO = X_WO;
+  for (std::size_t slot : patch_slots_) {
+    Eigen::Isometry3d X_WP = PatchPose(slot, X_WO, t_s);
+    if (params_.patches[slot].attach != "object") {
+      X_WP.translation() = X_W_anchor * X_WP.translation();
+    }
+    poses.X_WP[slot] = X_WP;
+  }
+  return poses;
+}
+
 void CameraSimModel::Truth(int k, const ScenePoses& poses, double t_s, std::int64_t index,
                            CameraTruth& truth) const {
   const std::size_t c = static_cast<std::size_t>(k);

@@ -48,6 +48,12 @@ class CameraSimModel {
 
   /// The scripted poses at scene time t_s.
   ScenePoses PosesAt(double t_s) const;
+  /// The poses of a scene driven from outside (PlantCamera): the object at X_WO, its
+  /// patches on their trajectories in it, and each camera-attached patch carried by
+  /// X_W_anchor instead of the camera: its position is X_W_anchor · (x, y, z) of its
+  /// trajectory, its plane still facing the left camera (a billboard). W = left camera.
+  ScenePoses PosesWith(const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_W_anchor,
+                       double t_s) const;
 
   /// Renders camera k: `image` gets its 8-bit picture (CV_8UC1, or CV_8UC3 with color;
   /// written in place when it already has that size and type, as a pooled view does).

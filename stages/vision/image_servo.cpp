@@ -192,7 +192,9 @@ void ImageServo::Servo(const Message<TrackedPatches>& m1, const Message<TrackedP
   const ConvergenceMonitor::Transition transition =
       monitor_.Update(cmd.v_W_m_s, cmd.valid, std::max(m1.origin_ns, m2.origin_ns));
 
-  twist_.linear_m_s = cmd.v_W_m_s;
+  const Message<FusionState>* phase = state.Latest();
+  const bool touch_drives = phase != nullptr && phase->payload.phase != FusionPhase::kApproach;
+  twist_.linear_m_s = touch_drives ? Eigen::Vector3d::Zero() : cmd.v_W_m_s;
   twist_.angular_rad_s.setZero();
   twist.Emit(twist_, origin_ns);
 

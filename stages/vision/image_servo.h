@@ -138,6 +138,9 @@ class ImageServo final : public Stage {
 
   InputPort<TrackedPatches> patches1{*this, "patches1"};
   InputPort<TrackedPatches> patches2{*this, "patches2"};
+  /// Optional: the grasp supervisor's state. Connected, the twist is zero outside its
+  /// approach phase (the grasping paper's switch to touch); the status still reports.
+  InputPort<FusionState> state{*this, "state", InputMode::kLatest, true};
   OutputPort<Twist> twist{*this, "twist"};
   OutputPort<ServoStatus> status{*this, "status"};
   OutputPort<ServoEvent> events{*this, "events"};

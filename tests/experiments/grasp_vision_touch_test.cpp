@@ -51,7 +51,7 @@ testing::ExperimentRun RunBaseline() {
         b["params"]["desired_force_n"] = kDesiredForceN;
         root["stages"]["baseline"] = b;
         testing::Connect(root, "plant.truth", "baseline.truth");
-        testing::Connect(root, "vservo.status", "baseline.servo", 8, "drop_oldest");
+        testing::Connect(root, "servo.status", "baseline.servo", 8, "drop_oldest");
         testing::Connect(root, "baseline.grasp", "plant.grasp", 8, "drop_oldest");
         testing::Connect(root, "baseline.state", "fusion.state", 8, "drop_oldest");
       });
