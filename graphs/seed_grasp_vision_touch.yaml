@@ -38,7 +38,7 @@ stages:
       stereo_baseline_m: 0.1
       stereo_vergence_rad: 0.2
       noise_sigma: 2
-      supersample: 2
+      supersample: 1
       marker_x_m: 1.0
       patch_1_name: tube_end
       patch_1_size_m: 0.02
