@@ -41,20 +41,20 @@ double PeakDisturbanceN(const testing::ExperimentProbe& p, double until_s) {
 // The same scene under the paper's wrist-force compliance baseline ("servo float"):
 // ServoFloatGrasp in place of the supervisor, after the same visual approach.
 testing::ExperimentRun RunBaseline() {
-  return RunExperiment(
-      "graphs/seed_grasp_vision_touch.yaml", 20, {},
-      {{"plant.truth", "truth"}, {"baseline.grasp", "command"}}, [](YAML::Node& root) {
-        testing::RemoveStage(root, "supervisor");
-        YAML::Node b;
-        b["kind"] = "ServoFloatGrasp";
-        b["group"] = "loop";
-        b["params"]["desired_force_n"] = kDesiredForceN;
-        root["stages"]["baseline"] = b;
-        testing::Connect(root, "plant.truth", "baseline.truth");
-        testing::Connect(root, "servo.status", "baseline.servo", 8, "drop_oldest");
-        testing::Connect(root, "baseline.grasp", "plant.grasp", 8, "drop_oldest");
-        testing::Connect(root, "baseline.state", "fusion.state", 8, "drop_oldest");
-      });
+  return RunExperiment("graphs/seed_grasp_vision_touch.yaml", 20, {},
+                       {{"plant.truth", "truth"}, {"baseline.grasp", "command"}},
+                       [](YAML::Node& root) {
+                         testing::RemoveStage(root, "supervisor");
+                         YAML::Node b;
+                         b["kind"] = "ServoFloatGrasp";
+                         b["group"] = "loop";
+                         b["params"]["desired_force_n"] = kDesiredForceN;
+                         root["stages"]["baseline"] = b;
+                         testing::Connect(root, "plant.truth", "baseline.truth");
+                         testing::Connect(root, "servo.status", "baseline.servo", 8, "drop_oldest");
+                         testing::Connect(root, "baseline.grasp", "plant.grasp", 8, "drop_oldest");
+                         testing::Connect(root, "baseline.state", "fusion.state", 8, "drop_oldest");
+                       });
 }
 
 struct GraspOutcome {
