@@ -55,8 +55,11 @@ constexpr double kSensorZ = 0.5;
 
 std::string FusionParamsYaml(int finger) {
   const double* q = kSensorQuatWxyz[finger];
+  // visual_timeout_s: 0 — the stale-visual check compares wall-clock stamps, so a thread
+  // preempted for 0.1 s (a loaded machine) would change the outputs of one variant only;
+  // both variants' visual twists come with every tactile frame, so it never fires here.
   return "{p_tact_diagonal: [0, 0, 1, 1, 1, 0], p_vis_diagonal: [1, 1, 0, 0, 0, 0], "
-         "priority: tactile, sensor_xyz_m: [0, " +
+         "priority: tactile, visual_timeout_s: 0, sensor_xyz_m: [0, " +
          std::to_string(kSensorY[finger]) + ", " + std::to_string(kSensorZ) +
          "], sensor_quat_wxyz: [" + std::to_string(q[0]) + ", " + std::to_string(q[1]) + ", " +
          std::to_string(q[2]) + ", " + std::to_string(q[3]) +
