@@ -19,6 +19,25 @@ std::string_view ClockModeName(ClockMode mode) {
   return "?";
 }
 
+namespace {
+
+/// "realtime", "simulated" or "replay" → `out`; false (and `out` unchanged) otherwise.
+bool ParseClockMode(const std::string& name, ClockMode& out) {
+  for (const ClockMode m : {ClockMode::kRealtime, ClockMode::kSimulated, ClockMode::kReplay}) {
+    if (name == ClockModeName(m)) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string UnknownClock(const std::string& name) {
+  return "unknown clock '" + name + "' (allowed: realtime, simulated, replay)";
+}
+
+}  // namespace
+
 std::string_view WaitStrategyName(WaitStrategy wait) {
   switch (wait) {
     case WaitStrategy::kSpin:
@@ -388,15 +407,7 @@ GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
   if (const YAML::Node clock = root["clock"]) {
     std::string c;
     ScalarOf(clock, c);
-    if (c == "realtime") {
-      config.clock = ClockMode::kRealtime;
-    } else if (c == "simulated") {
-      config.clock = ClockMode::kSimulated;
-    } else if (c == "replay") {
-      config.clock = ClockMode::kReplay;
-    } else {
-      report.At(clock, "unknown clock '" + c + "' (allowed: realtime, simulated, replay)");
-    }
+    if (!ParseClockMode(c, config.clock)) report.At(clock, UnknownClock(c));
   }
   if (const YAML::Node groups = root["groups"]) ParseGroups(groups, config, report);
   if (!config.FindGroup(kDefaultGroup)) {
@@ -434,15 +445,7 @@ void ApplyOverrides(GraphConfig& config, const std::vector<std::string>& overrid
     };
     if (o.rfind("clock=", 0) == 0) {  // the graph's clock: run a simulated graph live
       const std::string c = o.substr(6);
-      if (c == "realtime") {
-        config.clock = ClockMode::kRealtime;
-      } else if (c == "simulated") {
-        config.clock = ClockMode::kSimulated;
-      } else if (c == "replay") {
-        config.clock = ClockMode::kReplay;
-      } else {
-        fail("unknown clock '" + c + "' (allowed: realtime, simulated, replay)");
-      }
+      if (!ParseClockMode(c, config.clock)) fail(UnknownClock(c));
       continue;
     }
     if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
