@@ -14,3 +14,7 @@ add_dependencies(cli_test vtpipe)
 # libstdc++ 12's <regex> trips -Wmaybe-uninitialized inside std::function under
 # -fsanitize=address at -O2 (a false positive in the library header, not in this test).
 target_compile_options(cli_test PRIVATE -Wno-maybe-uninitialized)
+# Every graph in graphs/ runs (1 s, simulated clock) and feeds every one of its stages.
+add_test(NAME graphs_run COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline/graphs_run_test.sh
+                                 $<TARGET_FILE:vtpipe> ${PROJECT_SOURCE_DIR})
+set_tests_properties(graphs_run PROPERTIES TIMEOUT 300)
