@@ -7,7 +7,9 @@
 #     tangent x_O (2 mm/s, ±16 mm back and forth), η = 10 mm · sin along the axis z_O
 #     (pitch 16 mm) with P_vis = vx, vy in S;
 #   - TwistFusion adds them (priority none) and PlantSim moves the tool.
-# The object pose comes from the plant's perfect tracker (`object_pose`, 31 Hz). The pad is
+# The object pose comes from a simulated camera 0.5 m above the mount (PlantCamera, 31 Hz,
+# 640×480, f 600 px, noise σ 2) reading a 30 mm AprilTag 36h11 on the cylinder's top cap
+# with MarkerPose (aruco, edge-refined corners, tracking). The pad is
 # stiff (5000 N/m): the registered points lie F/k = 0.2 mm inside the surface.
 name: seed_exploration
 clock: simulated
@@ -20,6 +22,18 @@ stages:
     params: {control_rate_hz: 250, object: cylinder, object_radius_m: 0.02, object_height_m: 0.1,
              fingertip: flat, opening_m: 0.1, max_opening_m: 0.12, tool_y_m: -0.029,
              tool_z_m: 0.05, friction_coefficient: 0.3, contact_stiffness_n_m: 5000, seed: 31}
+  camera:
+    kind: PlantCamera
+    group: loop
+    params: {every: 8, camera_xyz_m: "0.05 0.05 0.55", camera_quat_wxyz: "0 1 0 0",
+             noise_sigma: 2, supersample: 2, marker_id: 7, marker_size_m: 0.03,
+             marker_z_m: 0.05}
+  marker:
+    kind: MarkerPose
+    group: loop
+    params: {dictionary: DICT_APRILTAG_36h11, detector: aruco, marker_size_m: 0.03,
+             marker_ids: "7", marker_offsets: "0,0,0.05,0,0,0",
+             X_WC: "0.05,0.05,0.55,3.141592653589793,0,0", tracking: true}
   left_calib:
     kind: TaxelCalibration
     group: loop
@@ -53,16 +67,18 @@ stages:
     params: {primitive: cylinder, min_spacing_m: 0.0005, publish_every: 250, min_force_n: 0.3}
 record:                    # for `vtpipe plot runs/seed_exploration.vtlog --out runs/seed_exploration`
   path: runs/seed_exploration.vtlog
-  streams: [plant.truth, left_contacts.contacts, tservo.status, cloud.cloud, fusion.twist]
+  streams: [marker.poses, plant.truth, left_contacts.contacts, tservo.status, cloud.cloud, fusion.twist]
 connections:
   - {from: plant.tactile_left, to: left_calib.raw, capacity: 64, overflow: block}
   - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}
   - {from: left_contacts.contacts, to: tservo.contacts, capacity: 64, overflow: block}
   - {from: left_contacts.contacts, to: vservo.contacts, capacity: 64, overflow: block}
   - {from: left_contacts.contacts, to: cloud.contacts, capacity: 64, overflow: block}
-  - {from: plant.object_pose, to: vservo.object, capacity: 8, overflow: drop_oldest}
+  - {from: plant.truth, to: camera.truth, capacity: 64, overflow: block}
+  - {from: camera.frames, to: marker.frames, capacity: 4, overflow: block}
+  - {from: marker.poses, to: vservo.object, capacity: 8, overflow: drop_oldest}
   - {from: plant.sensor_pose_left, to: vservo.sensor_pose, capacity: 8, overflow: drop_oldest}
-  - {from: plant.object_pose, to: cloud.object, capacity: 8, overflow: drop_oldest}
+  - {from: marker.poses, to: cloud.object, capacity: 8, overflow: drop_oldest}
   - {from: plant.sensor_pose_left, to: cloud.sensor_pose, capacity: 8, overflow: drop_oldest}
   - {from: tservo.twist, to: fusion.tactile, capacity: 64, overflow: block}
   - {from: vservo.twist, to: fusion.visual, capacity: 8, overflow: drop_oldest}

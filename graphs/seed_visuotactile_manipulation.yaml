@@ -9,7 +9,11 @@
 #     (relative to where it was lifted from): up 20 mm, then +10 cm along x, y and z in
 #     turn, then 30° about z and 20° about y, a new target every 3 s; then it holds.
 # The twist (left sensor's, in W) reaches the plant and DDS (geometry_msgs/TwistStamped
-# on rt/vtp/twist). The object pose comes from the plant's perfect tracker (31 Hz).
+# on rt/vtp/twist). The object pose comes from a simulated camera 0.5 m above the mount
+# (PlantCamera, 31 Hz, 640×480, f 600 px, noise σ 2, area-sampled 2×2) reading a 30 mm
+# AprilTag 36h11 on the cylinder's top cap (z = 50 mm in O) with MarkerPose (aruco,
+# edge-refined corners, tracking); X_WC here and in PlantCamera are the same pose
+# (looking straight down: camera x = world x, z = −world z).
 name: seed_visuotactile_manipulation
 clock: simulated
 groups:
@@ -21,6 +25,18 @@ stages:
     params: {control_rate_hz: 250, object: cylinder, object_radius_m: 0.02, object_height_m: 0.1,
              fingertip: flat, opening_m: 0.06, friction_coefficient: 0.8,
              tool_x_m: -0.08, tool_y_m: 0.0, tool_z_m: 0.09, seed: 41}
+  camera:
+    kind: PlantCamera
+    group: loop
+    params: {every: 8, camera_xyz_m: "0.05 0.05 0.55", camera_quat_wxyz: "0 1 0 0",
+             noise_sigma: 2, supersample: 2, marker_id: 7, marker_size_m: 0.03,
+             marker_z_m: 0.05}
+  marker:
+    kind: MarkerPose
+    group: loop
+    params: {dictionary: DICT_APRILTAG_36h11, detector: aruco, marker_size_m: 0.03,
+             marker_ids: "7", marker_offsets: "0,0,0.05,0,0,0",
+             X_WC: "0.05,0.05,0.55,3.141592653589793,0,0", tracking: true}
   vservo:
     kind: VisualServo
     group: loop
@@ -73,7 +89,7 @@ publish:
   - {from: fusion.twist, topic: vtp/twist, ros2: true}
 record:                    # for `vtpipe plot runs/seed_visuotactile_manipulation.vtlog --out runs/seed_visuotactile_manipulation`
   path: runs/seed_visuotactile_manipulation.vtlog
-  streams: [plant.truth, supervisor.phase_events, supervisor.gripper, supervisor.state, left_slip.contacts, right_slip.contacts, fusion.twist]
+  streams: [marker.poses, plant.truth, supervisor.phase_events, supervisor.gripper, supervisor.state, left_slip.contacts, right_slip.contacts, fusion.twist]
 connections:
   - {from: plant.tactile_left, to: left_calib.raw, capacity: 64, overflow: block}
   - {from: left_calib.frames, to: left_contacts.frames, capacity: 64, overflow: block}
@@ -86,7 +102,9 @@ connections:
   - {from: left_slip.events, to: supervisor.events, capacity: 64, overflow: block}
   - {from: right_slip.events, to: supervisor.events2, capacity: 64, overflow: block}
   - {from: left_slip.contacts, to: vservo.contacts, capacity: 64, overflow: block}
-  - {from: plant.object_pose, to: vservo.object, capacity: 8, overflow: drop_oldest}
+  - {from: plant.truth, to: camera.truth, capacity: 64, overflow: block}
+  - {from: camera.frames, to: marker.frames, capacity: 4, overflow: block}
+  - {from: marker.poses, to: vservo.object, capacity: 8, overflow: drop_oldest}
   - {from: plant.sensor_pose_left, to: vservo.sensor_pose, capacity: 8, overflow: drop_oldest}
   - {from: supervisor.state, to: vservo.state, capacity: 8, overflow: drop_oldest}
   - {from: vservo.status, to: supervisor.servo, capacity: 8, overflow: drop_oldest}

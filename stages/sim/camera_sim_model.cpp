@@ -92,7 +92,8 @@ CameraSimModel::CameraSimModel(const CameraSimParams& params) : params_(params) 
   cv::aruco::PREDEFINED_DICTIONARY_NAME dict;
   VTP_CHECK(ParseArucoDictionary(params.marker_dictionary, &dict));
   const int cells = MarkerCells(dict);
-  const auto add_marker = [&](int id, double size_m, double x_m, double y_m, double yaw_rad) {
+  const auto add_marker = [&](int id, double size_m, double x_m, double y_m, double z_m,
+                              double yaw_rad) {
     ScenePlane plane;
     plane.name = "marker_" + std::to_string(id);
     plane.texture = MarkerTexture(dict, id, params.marker_quiet_zone_cells);
@@ -100,7 +101,7 @@ CameraSimModel::CameraSimModel(const CameraSimParams& params) : params_(params) 
     plane.nearest = true;
     planes_.push_back(plane);
     Eigen::Isometry3d X_OM = Eigen::Isometry3d::Identity();
-    X_OM.translation() = Eigen::Vector3d(x_m, y_m, 0);
+    X_OM.translation() = Eigen::Vector3d(x_m, y_m, z_m);
     X_OM.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     X_OM_.push_back(X_OM);
     marker_ids_.push_back(id);
@@ -108,10 +109,10 @@ CameraSimModel::CameraSimModel(const CameraSimParams& params) : params_(params) 
     marker_plane_sizes_m_.push_back(plane.width_m);
   };
   add_marker(params.marker_id, params.marker_size_m, params.marker_x_m, params.marker_y_m,
-             params.marker_yaw_rad);
+             params.marker_z_m, params.marker_yaw_rad);
   if (params.marker_2.id >= 0) {
     add_marker(params.marker_2.id, params.marker_2.size_m, params.marker_2.x_m, params.marker_2.y_m,
-               params.marker_2.yaw_rad);
+               params.marker_2.z_m, params.marker_2.yaw_rad);
   }
 
   // Patches.

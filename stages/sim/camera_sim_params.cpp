@@ -73,6 +73,7 @@ void CameraSimParams::Validate() const {
           marker_quiet_zone_cells, "must be 0..20");
   RequireFinite(marker_x_m, "marker_x_m");
   RequireFinite(marker_y_m, "marker_y_m");
+  RequireFinite(marker_z_m, "marker_z_m");
   RequireFinite(marker_yaw_rad, "marker_yaw_rad");
   if (marker_2.id >= 0) {
     RequireMarkerId(dict, marker_dictionary, marker_2.id, "marker_2_id");
@@ -81,6 +82,7 @@ void CameraSimParams::Validate() const {
             "marker_2_size_m", marker_2.size_m, "must be in (0, 10) m");
     RequireFinite(marker_2.x_m, "marker_2_x_m");
     RequireFinite(marker_2.y_m, "marker_2_y_m");
+    RequireFinite(marker_2.z_m, "marker_2_z_m");
     RequireFinite(marker_2.yaw_rad, "marker_2_yaw_rad");
   }
   for (std::size_t k = 0; k < patches.size(); ++k) {

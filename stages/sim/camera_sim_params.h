@@ -18,6 +18,7 @@ struct ExtraMarkerParams {
   double size_m = 0.04;
   double x_m = 0.06;  ///< centre in the object frame, on the object's plane
   double y_m = 0;
+  double z_m = 0;      ///< height above the object's z = 0 plane (e.g. a top cap)
   double yaw_rad = 0;  ///< about the object's z axis
 };
 
@@ -72,6 +73,7 @@ struct CameraSimParams {
   int marker_quiet_zone_cells = 2;
   double marker_x_m = 0;
   double marker_y_m = 0;
+  double marker_z_m = 0;
   double marker_yaw_rad = 0;
   ExtraMarkerParams marker_2;
   // ---- patches ----
@@ -125,11 +127,13 @@ struct CameraSimParams {
     v("marker_quiet_zone_cells", marker_quiet_zone_cells, "white margin around it, in cells");
     v("marker_x_m", marker_x_m, "marker centre in the object frame, x");
     v("marker_y_m", marker_y_m, "marker centre in the object frame, y");
+    v("marker_z_m", marker_z_m, "marker centre in the object frame, z (its plane is z = this)");
     v("marker_yaw_rad", marker_yaw_rad, "marker rotation about the object's z axis");
     v("marker_2_id", marker_2.id, "a second marker on the object; -1: none");
     v("marker_2_size_m", marker_2.size_m, "second marker: side");
     v("marker_2_x_m", marker_2.x_m, "second marker: centre in the object frame, x");
     v("marker_2_y_m", marker_2.y_m, "second marker: centre in the object frame, y");
+    v("marker_2_z_m", marker_2.z_m, "second marker: centre in the object frame, z");
     v("marker_2_yaw_rad", marker_2.yaw_rad, "second marker: rotation about the object's z");
     for (std::size_t k = 0; k < patches.size(); ++k) {
       const std::string prefix = "patch_" + std::to_string(k + 1) + "_";

@@ -84,6 +84,34 @@ TEST(CameraSimModel, DetectedMarkerCornersMatchTruthAtHalfMetre) {
   }
 }
 
+TEST(CameraSimModel, MarkerAboveTheObjectPlaneIsRenderedAndReportedThere) {
+  // A tag on a top cap: marker_z_m lifts its plane 50 mm along z_O (toward the camera for
+  // this tilted object, so it appears larger and shifted); truth and pixels agree.
+  CameraSimParams p = MarkerScene();
+  p.object.pitch_rad = 0.3;
+  p.marker_size_m = 0.03;
+  p.marker_x_m = 0.01;
+  p.marker_z_m = 0.05;
+  CameraSimModel model(p);
+  cv::Mat image;
+  CameraTruth truth;
+  model.Render(0, model.PosesAt(0), 0, 0, image, truth);
+  ASSERT_EQ(truth.marker_count, 1);
+  const Eigen::Isometry3d X_CO = truth.X_CO.ToIsometry();
+  const Eigen::Vector3d expected = X_CO * Eigen::Vector3d(0.01, 0, 0.05);
+  EXPECT_LT((truth.markers[0].X_CM.ToIsometry().translation() - expected).norm(), 1e-12);
+  std::vector<int> ids;
+  std::vector<std::vector<cv::Point2f>> corners;
+  Detect(image, cv::aruco::DICT_APRILTAG_36h11, cv::aruco::CORNER_REFINE_SUBPIX, ids, corners);
+  ASSERT_EQ(ids.size(), 1u);
+  EXPECT_LT(CornerRms(corners[0], truth.markers[0]), 0.35);
+  // The same marker on O's own plane lands elsewhere in the image (the offset is real).
+  p.marker_z_m = 0;
+  CameraTruth flat;
+  CameraSimModel(p).Render(0, model.PosesAt(0), 0, 0, image, flat);
+  EXPECT_GT((flat.markers[0].corners_px[0] - truth.markers[0].corners_px[0]).norm(), 5.0);
+}
+
 /// The crossing of a straight dark/bright edge with row (or column) `line` of the image,
 /// from area integration alone: the dark fraction summed over a window across the edge
 /// is the dark length inside the window, exact for a straight edge rendered by area
