@@ -15,6 +15,7 @@ name: seed_exploration
 clock: simulated
 groups:
   loop: {wait: park}
+  vision: {wait: park}     # camera rendering and marker detection off the control thread
 stages:
   plant:
     kind: PlantSim
@@ -24,13 +25,13 @@ stages:
              tool_z_m: 0.05, friction_coefficient: 0.3, contact_stiffness_n_m: 5000, seed: 31}
   camera:
     kind: PlantCamera
-    group: loop
+    group: vision
     params: {every: 8, camera_xyz_m: "0.05 0.05 0.55", camera_quat_wxyz: "0 1 0 0",
              noise_sigma: 2, supersample: 2, marker_id: 7, marker_size_m: 0.03,
              marker_z_m: 0.05}
   marker:
     kind: MarkerPose
-    group: loop
+    group: vision
     params: {dictionary: DICT_APRILTAG_36h11, detector: aruco, marker_size_m: 0.03,
              marker_ids: "7", marker_offsets: "0,0,0.05,0,0,0",
              X_WC: "0.05,0.05,0.55,3.141592653589793,0,0", tracking: true}
@@ -74,7 +75,7 @@ connections:
   - {from: left_contacts.contacts, to: tservo.contacts, capacity: 64, overflow: block}
   - {from: left_contacts.contacts, to: vservo.contacts, capacity: 64, overflow: block}
   - {from: left_contacts.contacts, to: cloud.contacts, capacity: 64, overflow: block}
-  - {from: plant.truth, to: camera.truth, capacity: 64, overflow: block}
+  - {from: plant.truth, to: camera.truth, capacity: 64, overflow: drop_oldest}
   - {from: camera.frames, to: marker.frames, capacity: 4, overflow: block}
   - {from: marker.poses, to: vservo.object, capacity: 8, overflow: drop_oldest}
   - {from: plant.sensor_pose_left, to: vservo.sensor_pose, capacity: 8, overflow: drop_oldest}

@@ -18,6 +18,7 @@ name: seed_visuotactile_manipulation
 clock: simulated
 groups:
   loop: {wait: park}
+  vision: {wait: park}     # camera rendering and marker detection off the control thread
 stages:
   plant:
     kind: PlantSim
@@ -27,13 +28,13 @@ stages:
              tool_x_m: -0.08, tool_y_m: 0.0, tool_z_m: 0.09, seed: 41}
   camera:
     kind: PlantCamera
-    group: loop
+    group: vision
     params: {every: 8, camera_xyz_m: "0.05 0.05 0.55", camera_quat_wxyz: "0 1 0 0",
              noise_sigma: 2, supersample: 2, marker_id: 7, marker_size_m: 0.03,
              marker_z_m: 0.05}
   marker:
     kind: MarkerPose
-    group: loop
+    group: vision
     params: {dictionary: DICT_APRILTAG_36h11, detector: aruco, marker_size_m: 0.03,
              marker_ids: "7", marker_offsets: "0,0,0.05,0,0,0",
              X_WC: "0.05,0.05,0.55,3.141592653589793,0,0", tracking: true}
@@ -102,7 +103,7 @@ connections:
   - {from: left_slip.events, to: supervisor.events, capacity: 64, overflow: block}
   - {from: right_slip.events, to: supervisor.events2, capacity: 64, overflow: block}
   - {from: left_slip.contacts, to: vservo.contacts, capacity: 64, overflow: block}
-  - {from: plant.truth, to: camera.truth, capacity: 64, overflow: block}
+  - {from: plant.truth, to: camera.truth, capacity: 64, overflow: drop_oldest}
   - {from: camera.frames, to: marker.frames, capacity: 4, overflow: block}
   - {from: marker.poses, to: vservo.object, capacity: 8, overflow: drop_oldest}
   - {from: plant.sensor_pose_left, to: vservo.sensor_pose, capacity: 8, overflow: drop_oldest}
