@@ -2,6 +2,8 @@
 vtp_add_library(NAME plant_sim
                 SOURCES ${CMAKE_CURRENT_LIST_DIR}/plant_params.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_model.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/prism_contact.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/convex_polygon.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_command.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/plant_sim.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/tool_script.cpp

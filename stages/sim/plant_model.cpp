@@ -14,6 +14,10 @@ PlantParams Validated(const PlantParams& p) {
   return p;
 }
 
+PrismShape PrismOf(const PlantParams& p) {
+  return {p.object_radius_m, p.object_height_m, p.prism_taper_rad};
+}
+
 /// Mass at time `t_s`: the object's, the fixed added mass and the schedule's additions so
 /// far (each a step, or a linear ramp over pour_s from its time).
 double MassKg(const PlantParams& p, double t_s) {
@@ -27,6 +31,9 @@ double MassKg(const PlantParams& p, double t_s) {
     added_kg += fraction * p.added_mass_schedule[i + 1];
   }
   if (shape == PlantObjectShape::kCup) return p.cup_mass_kg + added_kg;
+  if (shape == PlantObjectShape::kPrism) {
+    return p.object_density_kg_m3 * PrismOf(p).VolumeM3() + added_kg;
+  }
   const double r = p.object_radius_m;
   double area_m2 = M_PI * r * r;
   if (shape == PlantObjectShape::kTube) {
@@ -85,6 +92,7 @@ PlantModel::PlantModel(const PlantParams& p)
       opening_m_(p_.opening_m) {
   VTP_CHECK(ParseFingertip(p_.fingertip, fingertip_));
   VTP_CHECK(ParsePlantObject(p_.object, object_));
+  prism_ = PrismOf(p_);
   normal_stiffness_n_m_ = p_.contact_stiffness_n_m;
   if (object_ == PlantObjectShape::kCup) {  // pad and wall in series
     normal_stiffness_n_m_ = p_.contact_stiffness_n_m * p_.cup_wall_stiffness_n_m /
@@ -150,7 +158,9 @@ void PlantModel::MoveObject(double /*tool_v_z_m_s*/) {
   if (state_ == PlantObjectState::kSliding) {
     X_WO_.translation().z() += slide_velocity_m_s_ * dt_s_;
   }
-  const double lowest_m = LowestZ(X_WO_, p_.object_radius_m, p_.object_height_m);
+  const double lowest_m = object_ == PlantObjectShape::kPrism
+                              ? prism_.LowestZ(X_WO_)
+                              : LowestZ(X_WO_, p_.object_radius_m, p_.object_height_m);
   if (lowest_m <= 0) {  // landed (or pushed down) on the mount
     X_WO_.translation().z() -= lowest_m;
     state_ = PlantObjectState::kOnMount;
@@ -176,7 +186,22 @@ void PlantModel::UpdateContact(int finger) {
   bool overlap = ClipAxis(axis_c.y(), a.y(), half_y_m, s0, s1);
   Eigen::Vector3d point_S, normal_S, tx_S, ty_S = Eigen::Vector3d::UnitY();
   double penetration_m = 0;
-  if (fingertip_ == FingertipShape::kFlat) {
+  double force_n = -1;  // < 0: normal_stiffness_n_m_ × penetration
+  if (object_ == PlantObjectShape::kPrism) {
+    PrismFaceContact& face = faces_[finger];
+    face =
+        FaceContactOnPad(prism_, X_SO, p_.rows, p_.cols, p_.pitch_m, p_.prism_face_stiffness_pa_m);
+    if (!face.in_contact) return;
+    penetration_m = face.max_penetration_m;
+    force_n = face.force_n;
+    point_S = Eigen::Vector3d(face.centroid_m.x() - x0_m, face.centroid_m.y() - y0_m, 0);
+    normal_S = Eigen::Vector3d::UnitZ();
+    tx_S = Eigen::Vector3d::UnitX();
+    c.x_m = face.centroid_m.x();
+    c.y_m = face.centroid_m.y();
+    c.orientation_rad = face.orientation_rad;
+    c.line_length_m = face.length_m;
+  } else if (fingertip_ == FingertipShape::kFlat) {
     overlap = overlap && ClipAxis(axis_c.x(), a.x(), half_x_m, s0, s1) &&
               std::hypot(a.x(), a.y()) > 1e-9;  // an end face on the pad is not modelled
     if (!overlap) return;
@@ -210,7 +235,7 @@ void PlantModel::UpdateContact(int finger) {
   }
   c.in_contact = true;
   c.penetration_m = penetration_m;
-  c.normal_force_n = normal_stiffness_n_m_ * penetration_m;
+  c.normal_force_n = force_n >= 0 ? force_n : normal_stiffness_n_m_ * penetration_m;
   if (object_ == PlantObjectShape::kCup) {
     c.wall_deflection_m = c.normal_force_n / p_.cup_wall_stiffness_n_m;
     crushed_ = crushed_ || c.wall_deflection_m > p_.cup_crush_deflection_m;

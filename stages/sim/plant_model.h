@@ -31,7 +31,9 @@
 ///
 /// A cup is the cylinder's geometry with a compliant wall: its stiffness is in series
 /// with the pad's, so F = k_c·k_w/(k_c + k_w)·penetration and the wall gives F/k_w; a
-/// deflection beyond cup_crush_deflection_m latches `crushed`. Its mass is the empty
+/// deflection beyond cup_crush_deflection_m latches `crushed`. A tapered prism (flat pads
+/// only) touches a pad with a face: a linear pressure field over a polygon, its force the
+/// exact integral (stages/sim/prism_contact.h). Its mass is the empty
 /// cup's plus added_mass_kg plus the added_mass_schedule's steps (water poured in).
 
 #include <array>
@@ -41,6 +43,7 @@
 
 #include "stages/sim/plant_params.h"
 #include "stages/sim/plant_types.h"
+#include "stages/sim/prism_contact.h"
 
 namespace vtp {
 
@@ -77,6 +80,8 @@ class PlantModel {
   double fingertip_radius_m() const { return fingertip_radius_m_; }
   FingertipShape fingertip() const { return fingertip_; }
   const PlantParams& params() const { return p_; }
+  /// Finger `finger`'s face contact after the last Step (object: prism; otherwise empty).
+  const PrismFaceContact& face_contact(int finger) const { return faces_[finger]; }
 
  private:
   struct Anchor {
@@ -110,6 +115,8 @@ class PlantModel {
   double slide_velocity_m_s_ = 0;  ///< object's velocity relative to the tool along z_W
   PlantObjectState state_ = PlantObjectState::kOnMount;
   std::array<PlantContactTruth, 2> contacts_{};
+  PrismShape prism_;
+  std::array<PrismFaceContact, 2> faces_{};
   std::array<Anchor, 2> anchors_{};
   std::array<Eigen::Vector3d, 2> tangent_x_W_{};  ///< sensor-surface axes at the contact
   std::array<Eigen::Vector3d, 2> tangent_y_W_{};

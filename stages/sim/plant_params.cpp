@@ -15,6 +15,8 @@ bool ParsePlantObject(std::string_view name, PlantObjectShape& out) {
     out = PlantObjectShape::kTube;
   } else if (name == "cup") {
     out = PlantObjectShape::kCup;
+  } else if (name == "prism") {
+    out = PlantObjectShape::kPrism;
   } else {
     return false;
   }
@@ -48,6 +50,18 @@ void PlantParams::Validate() const {
   if (shape == PlantObjectShape::kTube) {
     Require(pos(tube_wall_m) && tube_wall_m <= object_radius_m, "tube_wall_m", tube_wall_m,
             "must be > 0 and at most object_radius_m");
+  }
+  if (shape == PlantObjectShape::kPrism) {
+    Require(std::isfinite(prism_taper_rad) &&
+                std::abs(std::tan(prism_taper_rad)) * object_height_m < 2 * object_radius_m &&
+                std::abs(prism_taper_rad) < 1.0,
+            "prism_taper_rad", prism_taper_rad,
+            "must keep both end faces wider than 0 (|tan| · height < 2 · object_radius_m)");
+    Require(pos(prism_face_stiffness_pa_m), "prism_face_stiffness_pa_m", prism_face_stiffness_pa_m,
+            positive);
+    Require(fingertip == "flat", "fingertip", fingertip,
+            "must be flat with object: prism (face contacts on a cylindrical fingertip are not "
+            "modelled)");
   }
   Require(pos(object_density_kg_m3), "object_density_kg_m3", object_density_kg_m3, positive);
   Require(nonneg(added_mass_kg), "added_mass_kg", added_mass_kg, non_negative);

@@ -15,6 +15,7 @@ enum class PlantObjectShape : std::uint8_t {
   kCylinder,  ///< solid cylinder
   kTube,      ///< thin-walled tube: the cylinder's geometry, a shell's mass
   kCup,       ///< paper cup: a compliant wall in series with the pad, a light shell
+  kPrism,     ///< tapered square prism: face contacts (stages/sim/prism_contact.h)
 };
 
 /// The fingertip carrying each tactile array.
@@ -23,7 +24,7 @@ enum class FingertipShape : std::uint8_t {
   kCylinder,  ///< cylindrical fingertip, axis along the array's rows (the grasping paper)
 };
 
-inline constexpr std::string_view kPlantObjectNames = "cylinder, tube, cup";
+inline constexpr std::string_view kPlantObjectNames = "cylinder, tube, cup, prism";
 inline constexpr std::string_view kFingertipNames = "flat, cylinder";
 bool ParsePlantObject(std::string_view name, PlantObjectShape& out);
 bool ParseFingertip(std::string_view name, FingertipShape& out);
@@ -38,6 +39,8 @@ struct PlantParams {
   double object_radius_m = 0.02;
   double object_height_m = 0.1;
   double tube_wall_m = 0.001;
+  double prism_taper_rad = 0.05;
+  double prism_face_stiffness_pa_m = 3e5;
   double object_density_kg_m3 = 700;
   double added_mass_kg = 0;
   std::vector<double> added_mass_schedule;
@@ -79,10 +82,17 @@ struct PlantParams {
     v("object_pose_every", object_pose_every,
       "publish the exact object pose (object_pose) every n-th step (8: ≈ a 30 Hz camera)");
     v("object", object,
-      "grasped object: cylinder | tube (shell mass) | cup (compliant wall, light)");
-    v("object_radius_m", object_radius_m, "object's outer radius");
+      "grasped object: cylinder | tube (shell mass) | cup (compliant wall, light) | prism "
+      "(tapered square prism, flat pads)");
+    v("object_radius_m", object_radius_m,
+      "object's outer radius (prism: half its side at mid-height)");
     v("object_height_m", object_height_m, "object's height (its axis is its z)");
     v("tube_wall_m", tube_wall_m, "tube: wall thickness");
+    v("prism_taper_rad", prism_taper_rad,
+      "prism: each side face's inclination to the axis (> 0: wider at the base)");
+    v("prism_face_stiffness_pa_m", prism_face_stiffness_pa_m,
+      "prism: pad pressure per metre of face penetration (at 3e5, 1 N over a 40 × 80 mm "
+      "face sinks 1 mm, like the line contact at 1000 N/m)");
     v("object_density_kg_m3", object_density_kg_m3, "density of the object's material");
     v("added_mass_kg", added_mass_kg, "mass added to the object (payload, water)");
     v("added_mass_schedule", added_mass_schedule,

@@ -37,7 +37,42 @@ PlantSim::PlantSim(const Params& p)
                TactileSimModel(PlantTactileParams(p, PlantModel::kRight))},
       period_ns_(static_cast<std::int64_t>(std::llround(1e9 / p.control_rate_hz))) {}
 
+void PlantSim::RenderFace(int finger, double t_s) {
+  const PlantContactTruth& c = model_.truth().contacts[finger];
+  const PrismFaceContact& face = model_.face_contact(finger);
+  const TaxelGeometry& grid = tactile_[finger].geometry();
+  const auto n = static_cast<std::size_t>(grid.rows * grid.cols);
+  std::fill(face_forces_n_.begin(), face_forces_n_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+  ContactTruth& truth = contact_truth_[finger];
+  truth.count = 0;
+  if (c.in_contact && face.in_contact) {
+    AddLinearTaxelForces(face.region, face.pressure, grid,
+                         std::span<double>(face_forces_n_.data(), n));
+    ContactTruth::Contact& t = truth.contacts[0];
+    t = ContactTruth::Contact{};
+    t.x_m = face.centroid_m.x();
+    t.y_m = face.centroid_m.y();
+    t.force_n = face.force_n;
+    t.orientation_rad = face.orientation_rad;
+    t.area_m2 = face.area_m2;
+    t.slipping = c.slipping;
+    const Eigen::Vector2d v = model_.SensorVelocityMS(finger);
+    const Eigen::Vector2d shear = model_.SensorShearN(finger);
+    t.velocity_x_m_s = v.x();
+    t.velocity_y_m_s = v.y();
+    t.shear_x_n = shear.x();
+    t.shear_y_n = shear.y();
+    truth.count = 1;
+  }
+  tactile_[finger].RenderTaxelForces(t_s, std::span<const double>(face_forces_n_.data(), n),
+                                     frames_[finger]);
+}
+
 void PlantSim::RenderTactile(int finger, double t_s) {
+  if (model_.params().object == "prism") {
+    RenderFace(finger, t_s);
+    return;
+  }
   const PlantContactTruth& c = model_.truth().contacts[finger];
   IndenterContact contact;
   int count = 0;

@@ -82,6 +82,7 @@ class PlantSim final : public Stage {
 
  private:
   void RenderTactile(int finger, double t_s);
+  void RenderFace(int finger, double t_s);  ///< object: prism (exact face integrals)
 
   PlantModel model_;
   std::array<TactileSimModel, 2> tactile_;
@@ -89,6 +90,7 @@ class PlantSim final : public Stage {
   std::int64_t steps_ = -1;  ///< −1 before the first call
   std::array<TactileFrame, 2> frames_{};
   std::array<ContactTruth, 2> contact_truth_{};
+  std::array<double, kMaxTaxels> face_forces_n_{};  ///< a prism face's taxel forces
   PlantTruth truth_;
   MarkerPose object_pose_;
   std::uint64_t last_bad_twist_seq_ = ~0ull;

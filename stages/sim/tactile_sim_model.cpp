@@ -157,6 +157,14 @@ void TactileSimModel::RenderContacts(double t_s, std::span<const IndenterContact
   FinishFrame(t_s, frame);
 }
 
+void TactileSimModel::RenderTaxelForces(double t_s, std::span<const double> taxel_force_n,
+                                        TactileFrame& frame) {
+  const auto n = static_cast<std::size_t>(geometry_.rows * geometry_.cols);
+  VTP_CHECK(taxel_force_n.size() == n);
+  std::copy(taxel_force_n.begin(), taxel_force_n.end(), force_n_.begin());
+  FinishFrame(t_s, frame);
+}
+
 void TactileSimModel::FinishFrame(double t_s, TactileFrame& frame) {
   const int n = geometry_.rows * geometry_.cols;
   const double inv_area = 1 / (geometry_.pitch_m * geometry_.pitch_m);

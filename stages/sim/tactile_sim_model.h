@@ -58,6 +58,11 @@ class TactileSimModel {
   void RenderContacts(double t_s, std::span<const IndenterContact> contacts, TactileFrame& frame,
                       ContactTruth& truth);
 
+  /// Fills `frame` at time `t_s` from noiseless taxel forces the caller integrated itself
+  /// (N, row-major rows × cols; e.g. a face contact's pressure field), with the same
+  /// non-idealities as Render. The caller fills the truth. Allocates nothing.
+  void RenderTaxelForces(double t_s, std::span<const double> taxel_force_n, TactileFrame& frame);
+
   /// The calibration the frames are made with (see tactile_nonidealities.h).
   const TactileSimCalibration& TrueCalibration() const { return calibration_; }
   /// Noiseless force on each taxel (N, row-major) in the last Render: the pressure

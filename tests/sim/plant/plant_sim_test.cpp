@@ -232,5 +232,48 @@ TEST(PlantSim, TactileAndObjectPoseEveryNthStep) {
   EXPECT_NEAR(poses[1].payload.X_WO.translation_m.z(), 0.05, 1e-15);
 }
 
+TEST(PlantSim, PrismFaceIsRenderedWithItsExactForceAndFoundByContactFeatures) {
+  PlantParams p = IdealParams();
+  p.object = "prism";  // 40 mm square at mid-height, faces inclined 0.05 rad: a wedge contact
+  PlantRun r(p);
+  PlantCommand close;
+  close.v_gripper_m_s = -0.01;
+  r.h.Feed("gripper", close);
+  r.Steps(525);  // 2.1 s: the pads reach the wider base after 1.6 s
+  const PlantTruth plant = r.h.Drain<PlantTruth>("truth").back().payload;
+  const PlantContactTruth& c = plant.contacts[0];
+  ASSERT_TRUE(c.in_contact);
+  EXPECT_GT(c.normal_force_n, 0.3);
+  EXPECT_NEAR(plant.contacts[1].normal_force_n, c.normal_force_n, 1e-9);
+  // The tactile truth is the face's exact integral, and the taxels hold all of it.
+  const ContactTruth& tt = r.h.Drain<ContactTruth>("contact_truth_left").back().payload;
+  ASSERT_EQ(tt.count, 1);
+  EXPECT_NEAR(tt.contacts[0].force_n, c.normal_force_n, 1e-12);
+  double on_taxels = 0;
+  for (double f : r.sim.tactile_model(0).TaxelForces()) on_taxels += f;
+  EXPECT_NEAR(on_taxels, c.normal_force_n, 1e-9);
+  // Through the real segmentation of the ideal array's counts (10 Pa per count).
+  const TactileFrame raw = r.h.Drain<TactileFrame>("tactile_left").back().payload;
+  TactileFrame pressure = raw;
+  pressure.unit = TactileUnit::kPressurePa;
+  for (int i = 0; i < raw.size(); ++i) {
+    pressure.values[static_cast<std::size_t>(i)] =
+        (raw.values[static_cast<std::size_t>(i)] - 100) * 10;
+  }
+  ContactFeaturesParams fp;
+  fp.threshold_pa = 50;
+  fp.noise_frames = 0;
+  ContactFeatureExtractor extractor(fp, kMaxTaxels);
+  ContactSet set;
+  ContactEventBuffer events;
+  ASSERT_EQ(extractor.Update(TaxelGrid::Of(pressure), 0, set, events),
+            ContactFeatureExtractor::Result::kOk);
+  ASSERT_EQ(set.count, 1);
+  EXPECT_NEAR(set.contacts[0].force_n, c.normal_force_n, 0.03 * c.normal_force_n);
+  EXPECT_NEAR(set.contacts[0].x_m, c.x_m, 0.3e-3);
+  EXPECT_NEAR(set.contacts[0].y_m, c.y_m, 0.5e-3);
+  EXPECT_LT(c.y_m, 0.0375);  // pressed at the base, below the pad's centre
+}
+
 }  // namespace
 }  // namespace vtp
