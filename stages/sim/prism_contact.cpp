@@ -20,16 +20,19 @@ struct FaceAxes {
   Eigen::Vector3d d, e;
 };
 const std::array<FaceAxes, 4>& Faces() {
-  static const std::array<FaceAxes, 4> faces = {{{Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()},
-                                                 {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()},
-                                                 {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()},
-                                                 {-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()}}};
+  static const std::array<FaceAxes, 4> faces = {
+      {{Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()},
+       {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()},
+       {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()},
+       {-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()}}};
   return faces;
 }
 
 }  // namespace
 
-double PrismShape::HalfWidthAt(double s_m) const { return half_width_m - s_m * std::tan(taper_rad); }
+double PrismShape::HalfWidthAt(double s_m) const {
+  return half_width_m - s_m * std::tan(taper_rad);
+}
 
 double PrismShape::VolumeM3() const {
   // ∫ (2 w(s))² ds over [−H/2, H/2] = 4 (w0² H + tan²θ H³ / 12).
@@ -50,8 +53,8 @@ double PrismShape::LowestZ(const Eigen::Isometry3d& X_WO) const {
   return lowest;
 }
 
-PrismFaceContact FaceContactOnPad(const PrismShape& prism, const Eigen::Isometry3d& X_SO,
-                                  int rows, int cols, double pitch_m, double stiffness_pa_m) {
+PrismFaceContact FaceContactOnPad(const PrismShape& prism, const Eigen::Isometry3d& X_SO, int rows,
+                                  int cols, double pitch_m, double stiffness_pa_m) {
   PrismFaceContact out;
   const Eigen::Matrix3d& R_SO = X_SO.linear();
   const double t = std::tan(prism.taper_rad);
@@ -81,15 +84,15 @@ PrismFaceContact FaceContactOnPad(const PrismShape& prism, const Eigen::Isometry
   // The face's trapezoid, projected on the pad, in surface coordinates.
   const double s0 = -0.5 * prism.height_m, s1 = 0.5 * prism.height_m;
   const double w0 = prism.HalfWidthAt(s0), w1 = prism.HalfWidthAt(s1);
-  const Eigen::Vector3d corners_O[4] = {s0 * z_O + w0 * (face.d - face.e),
-                                        s0 * z_O + w0 * (face.d + face.e),
-                                        s1 * z_O + w1 * (face.d + face.e),
-                                        s1 * z_O + w1 * (face.d - face.e)};
+  const Eigen::Vector3d corners_O[4] = {
+      s0 * z_O + w0 * (face.d - face.e), s0 * z_O + w0 * (face.d + face.e),
+      s1 * z_O + w1 * (face.d + face.e), s1 * z_O + w1 * (face.d - face.e)};
   for (const Eigen::Vector3d& c : corners_O) {
     const Eigen::Vector3d p = X_SO * c;
     out.region.Add(Eigen::Vector2d(p.x() + x0, p.y() + y0));
   }
-  out.region.ClipBox(-0.5 * pitch_m, (cols - 0.5) * pitch_m, -0.5 * pitch_m, (rows - 0.5) * pitch_m);
+  out.region.ClipBox(-0.5 * pitch_m, (cols - 0.5) * pitch_m, -0.5 * pitch_m,
+                     (rows - 0.5) * pitch_m);
   out.region.ClipHalfPlane(pen.cx, pen.cy, pen.c0);
   if (out.region.empty()) return out;
   out.pressure = {stiffness_pa_m * pen.c0, stiffness_pa_m * pen.cx, stiffness_pa_m * pen.cy};

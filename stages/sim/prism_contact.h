@@ -37,9 +37,9 @@ struct PrismShape {
 /// taxel (0, 0), as ContactTruth).
 struct PrismFaceContact {
   bool in_contact = false;
-  ConvexPolygon region;   ///< where the face presses the array
-  LinearField pressure;   ///< Pa over the surface coordinates
-  double force_n = 0;     ///< ∫ pressure over region
+  ConvexPolygon region;  ///< where the face presses the array
+  LinearField pressure;  ///< Pa over the surface coordinates
+  double force_n = 0;    ///< ∫ pressure over region
   Eigen::Vector2d centroid_m = Eigen::Vector2d::Zero();
   double area_m2 = 0;
   double max_penetration_m = 0;
@@ -49,7 +49,7 @@ struct PrismFaceContact {
 
 /// The face contact for the prism at X_SO (object in the sensor frame S: origin at the
 /// array's centre, z_S toward the object) on a flat array of rows × cols at `pitch_m`.
-PrismFaceContact FaceContactOnPad(const PrismShape& prism, const Eigen::Isometry3d& X_SO,
-                                  int rows, int cols, double pitch_m, double stiffness_pa_m);
+PrismFaceContact FaceContactOnPad(const PrismShape& prism, const Eigen::Isometry3d& X_SO, int rows,
+                                  int cols, double pitch_m, double stiffness_pa_m);
 
 }  // namespace vtp

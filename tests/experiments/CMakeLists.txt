@@ -6,3 +6,4 @@ vtp_add_test(NAME optical_cup_test SOURCES optical_cup_test.cpp LIBS vtp_experim
 vtp_add_test(NAME grasp_vision_touch_test SOURCES grasp_vision_touch_test.cpp LIBS vtp_experiment_run)
 vtp_add_test(NAME exploration_test SOURCES exploration_test.cpp LIBS vtp_experiment_run)
 vtp_add_test(NAME manipulation_test SOURCES manipulation_test.cpp LIBS vtp_experiment_run)
+vtp_add_test(NAME prism_align_test SOURCES prism_align_test.cpp LIBS vtp_experiment_run)

@@ -82,8 +82,8 @@ TEST(ConvexPolygon, HalfPlaneClipKeepsTheRightSideAndTaxelForcesSumToTheWhole) {
 TEST(PrismShape, VolumeLowestCornerAndHalfWidth) {
   const PrismShape prism{0.02, 0.1, 0.05};
   EXPECT_NEAR(prism.HalfWidthAt(-0.05), 0.02 + 0.05 * std::tan(0.05), 1e-15);
-  const double volume = Simpson([&](double s) { return 4 * std::pow(prism.HalfWidthAt(s), 2); },
-                                -0.05, 0.05);
+  const double volume =
+      Simpson([&](double s) { return 4 * std::pow(prism.HalfWidthAt(s), 2); }, -0.05, 0.05);
   EXPECT_NEAR(prism.VolumeM3(), volume, 1e-12);
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation() = Eigen::Vector3d(0, 0, 0.05);
