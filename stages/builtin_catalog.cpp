@@ -14,11 +14,13 @@
 #include "stages/sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/plant_camera.h"
+#include "stages/sim/plant_optical.h"
 #include "stages/sim/plant_sim.h"
 #include "stages/sim/servo_float.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/sim/tool_script.h"
 #include "stages/tactile/contact_features.h"
+#include "stages/tactile/optical_contacts.h"
 #include "stages/tactile/optical_forces_sink.h"
 #include "stages/tactile/optical_three_axis.h"
 #include "stages/tactile/shear_slip.h"
@@ -43,9 +45,11 @@ const Catalog& BuiltinCatalog() {
     c.Add<OpticalThreeAxis>();
     c.Add<OpticalSim>();
     c.Add<OpticalForcesSink>();
+    c.Add<OpticalContacts>();
     c.Add<CameraSim>();
     c.Add<PlantSim>();
     c.Add<PlantCamera>();
+    c.Add<PlantOptical>();
     c.Add<ToolScript>();
     c.Add<ServoFloatGrasp>();
     c.Add<MarkerPoseStage>();

@@ -8,4 +8,5 @@ vtp_add_library(NAME plant_sim
                         ${CMAKE_CURRENT_LIST_DIR}/plant_sim.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/tool_script.cpp
                         ${CMAKE_CURRENT_LIST_DIR}/servo_float.cpp
+                        ${CMAKE_CURRENT_LIST_DIR}/plant_optical.cpp
                 PUBLIC_LIBS vtp::sim vtp::pipeline vtp::tactile Eigen3::Eigen)

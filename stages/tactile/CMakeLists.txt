@@ -29,6 +29,7 @@ vtp_add_library(NAME tactile
     optical_sensor.cpp
     optical_three_axis.cpp
     optical_forces_sink.cpp
+    optical_contacts.cpp
   PUBLIC_LIBS vtp::pipeline Eigen3::Eigen
   PRIVATE_LIBS ${VTP_SPQR} ${VTP_CHOLMOD} ${VTP_SUITESPARSECONFIG})
 target_include_directories(vtp_tactile SYSTEM PRIVATE ${VTP_SUITESPARSE_INCLUDE})

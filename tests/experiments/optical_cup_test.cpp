@@ -26,14 +26,19 @@ struct CupOutcome {
   int slips_holding = 0, slips_80 = 0, slips_20 = 0, repushes = 0;
 };
 
-CupOutcome RunCup(const std::map<std::string, std::string>& overrides) {
+/// `events`: the stage whose `events` port carries each finger's SLIP (ShearSlip on the
+/// arrays, OpticalContacts on the optical sensor).
+CupOutcome RunCup(const std::map<std::string, std::string>& overrides,
+                  const std::string& graph = "graphs/seed_optical_cup.yaml",
+                  const std::string& events_left = "left_slip",
+                  const std::string& events_right = "right_slip") {
   CupOutcome o;
-  const ExperimentRun run = RunExperiment("graphs/seed_optical_cup.yaml", 85, overrides,
+  const ExperimentRun run = RunExperiment(graph, 85, overrides,
                                           {{"plant.truth", "truth"},
                                            {"supervisor.phase_events", "phases"},
                                            {"supervisor.gripper", "command"},
-                                           {"left_slip.events", "events_left"},
-                                           {"right_slip.events", "events_right"}});
+                                           {events_left + ".events", "events_left"},
+                                           {events_right + ".events", "events_right"}});
   EXPECT_TRUE(run.failure.empty()) << run.failure;
   if (run.probe == nullptr || run.probe->truths.size() < 20000) {
     ADD_FAILURE() << "the run did not produce 85 s of plant truth";
@@ -120,6 +125,16 @@ TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithRealisticArrays) 
   ExpectTheCupHeld(o);
   // Measured 2 false SLIPs in the 33 s hold before the pours (each a short re-push of
   // ~0.1 s); the bound leaves one spare.
+  EXPECT_LE(o.slips_holding, 3);
+}
+
+// graphs/seed_optical_cup_sensor.yaml: the optical three-axis sensor itself on each
+// finger (PlantOptical images → OpticalThreeAxis → OpticalContacts), the flags from the
+// images alone.
+TEST(SeedOpticalCup, SlipsAreCorrectedByRepushWithTheOpticalSensorInTheLoop) {
+  const CupOutcome o =
+      RunCup({}, "graphs/seed_optical_cup_sensor.yaml", "left_contacts", "right_contacts");
+  ExpectTheCupHeld(o);
   EXPECT_LE(o.slips_holding, 3);
 }
 

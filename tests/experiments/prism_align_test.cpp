@@ -30,17 +30,17 @@ struct Alignment {
 /// Pad normal against the +y_O face's inward normal. The face's outward normal is
 /// (y_O + tan θ·z_O)/√(1 + tan²θ) in O; the left pad's normal toward the object is −y_T.
 double PadFaceAngleDeg(const PlantTruth& t) {
-  const Eigen::Vector3d n_face = (t.X_WO.rotation.toRotationMatrix() *
-                                  Eigen::Vector3d(0, 1, std::tan(kTaperRad)))
-                                     .normalized();
+  const Eigen::Vector3d n_face =
+      (t.X_WO.rotation.toRotationMatrix() * Eigen::Vector3d(0, 1, std::tan(kTaperRad)))
+          .normalized();
   const Eigen::Vector3d pad = -(t.X_WT.rotation.toRotationMatrix() * Eigen::Vector3d::UnitY());
   return std::acos(std::clamp(-pad.dot(n_face), -1.0, 1.0)) * 180 / M_PI;
 }
 
 Alignment RunAlign(const std::map<std::string, std::string>& overrides) {
   Alignment a;
-  const testing::ExperimentRun run = testing::RunExperiment(
-      "graphs/prism_align.yaml", 8, overrides, {{"plant.truth", "truth"}});
+  const testing::ExperimentRun run =
+      testing::RunExperiment("graphs/prism_align.yaml", 8, overrides, {{"plant.truth", "truth"}});
   a.failure = run.failure;
   if (!a.failure.empty() || run.probe == nullptr || run.probe->truths.empty()) return a;
   for (const PlantTruth& t : run.probe->truths) {
@@ -69,7 +69,7 @@ TEST(PrismAlign, RollingRowsTurnThePadOntoTheTaperedFace) {
 
 TEST(PrismAlign, WithoutTheRollingRowsThePadStaysAtTheTaper) {
   const Alignment a = RunAlign({{"tservo.projector_diagonal", "[0, 0, 1, 0, 0, 0]"},
-                           {"fusion.p_tact_diagonal", "[0, 0, 1, 0, 0, 0]"}});
+                                {"fusion.p_tact_diagonal", "[0, 0, 1, 0, 0, 0]"}});
   ASSERT_TRUE(a.failure.empty()) << a.failure;
   std::printf("prism align, force only: pad vs face %.3f deg, force %.3f N\n", a.angle_deg,
               a.force_n);

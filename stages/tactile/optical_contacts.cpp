@@ -1,0 +1,89 @@
+#include "stages/tactile/optical_contacts.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/config_error.h"
+
+namespace vtp {
+
+void OpticalContactsParams::Validate() const {
+  sensor.Validate();
+  Require(std::isfinite(min_element_force_n) && min_element_force_n > 0, "min_element_force_n",
+          min_element_force_n, "must be > 0");
+}
+
+OpticalContactBuilder::OpticalContactBuilder(const OpticalContactsParams& p)
+    : p_((p.Validate(), p)), layout_(p_.sensor) {}
+
+int OpticalContactBuilder::Update(const OpticalForces& in, ContactSet& out,
+                                  TactileEvent (&events)[4]) {
+  out.sensor_id = in.sensor_id;
+  out.count = 0;
+  double force = 0, x = 0, y = 0, sx = 0, sy = 0, vx = 0, vy = 0, best = -1, phi = 0;
+  int elements = 0;
+  const int n = std::min<int>(in.count, layout_.count());
+  for (int i = 0; i < n; ++i) {
+    const OpticalForces::Element& e = in.elements[static_cast<std::size_t>(i)];
+    const double f = e.force_n.z();
+    if (!std::isfinite(f) || f < p_.min_element_force_n) continue;
+    ++elements;
+    force += f;
+    x += f * e.centroid_x_px;
+    y += f * e.centroid_y_px;
+    sx += f * e.displacement_x_m;
+    sy += f * e.displacement_y_m;
+    vx += f * e.velocity_x_m_s;
+    vy += f * e.velocity_y_m_s;
+    if (f > best) {
+      best = f;
+      phi = std::acos(std::clamp(layout_.normal_S(i).z(), -1.0, 1.0));
+    }
+  }
+  const bool contact = elements > 0;
+  if (contact) {
+    ContactSet::Contact& c = out.contacts[0];
+    c = ContactSet::Contact{};
+    c.id = 0;
+    c.force_n = force;
+    c.x_m = p_.sensor.pixel_size_m * x / force;
+    c.y_m = p_.sensor.pixel_size_m * y / force;
+    c.shear_x_m = sx / force;
+    c.shear_y_m = sy / force;
+    c.velocity_x_m_s = vx / force;
+    c.velocity_y_m_s = vy / force;
+    c.phi_rad = phi;
+    c.taxels = elements;
+    out.count = 1;
+  }
+  int count = 0;
+  const auto add = [&](TactileEvent::Kind kind) {
+    TactileEvent& e = events[count++];
+    e = TactileEvent{};
+    e.sensor_id = in.sensor_id;
+    e.kind = kind;
+    e.flags = in.flags;
+    e.force_n = force;
+  };
+  if (contact && !last_contact_) add(TactileEvent::Kind::kContactMade);
+  if ((in.flags & kFlagSlip) && !(last_flags_ & kFlagSlip)) add(TactileEvent::Kind::kSlipStarted);
+  if (!(in.flags & kFlagSlip) && (last_flags_ & kFlagSlip)) add(TactileEvent::Kind::kSlipEnded);
+  if ((in.flags & kFlagOver) && !(last_flags_ & kFlagOver)) add(TactileEvent::Kind::kOver);
+  if (!contact && last_contact_ && count < 4) add(TactileEvent::Kind::kContactBroken);
+  last_flags_ = in.flags;
+  last_contact_ = contact;
+  return count;
+}
+
+OpticalContacts::OpticalContacts(const Params& p) : builder_(p) {}
+
+void OpticalContacts::Process() {
+  while (forces.Read(in_)) {
+    TactileEvent buffer[4];
+    const int n = builder_.Update(in_.payload, out_, buffer);
+    contacts.Emit(out_, in_.origin_ns);
+    for (int i = 0; i < n; ++i) events.Emit(buffer[i], in_.origin_ns);
+  }
+}
+
+}  // namespace vtp
