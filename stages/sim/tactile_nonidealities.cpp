@@ -55,7 +55,9 @@ void TactileSimCalibration::Couple(std::span<const double> pressure_pa,
       } else if (wraps_columns && cols > 2) {
         neighbours += at(r, 0);
       }
-      coupled_pa[static_cast<std::size_t>(r * cols + c)] = at(r, c) + coupling_ratio * neighbours;
+      const double ghost = c > 0 ? scan_ghost_ratio * at(r, c - 1) : 0.0;
+      coupled_pa[static_cast<std::size_t>(r * cols + c)] =
+          at(r, c) + coupling_ratio * neighbours + ghost;
     }
   }
 }
@@ -69,6 +71,7 @@ TactileSimCalibration DrawCalibration(const TactileSimParams& p, bool wraps_colu
   cal.counts_per_n = p.counts_per_n;
   cal.saturation_pressure_pa = p.saturation_pressure_pa;
   cal.coupling_ratio = p.coupling_ratio;
+  cal.scan_ghost_ratio = p.scan_ghost_ratio;
   cal.noise_counts = p.noise_counts;
   cal.inverted = p.inverted;
   const int n = cal.size();
@@ -114,7 +117,7 @@ void RenderRawCounts(const TactileSimCalibration& cal, std::span<const double> p
   const int n = cal.size();
   VTP_CHECK(raw.size() >= static_cast<std::size_t>(n));
   std::span<const double> field = pressure_pa;
-  if (cal.coupling_ratio > 0) {
+  if (cal.has_coupling()) {
     cal.Couple(pressure_pa, coupled_pa);
     field = coupled_pa;
   }

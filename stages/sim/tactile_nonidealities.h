@@ -6,14 +6,19 @@
 ///
 /// For P_i, the pressure on taxel i averaged over its square (Pa), the raw reading is
 ///   P'_i  = P_i + coupling_ratio · Σ_{4-neighbours j} P_j                  crosstalk
+///               + scan_ghost_ratio · P_{i−1}     (i − 1: column − 1, same row; none at 0)
 ///   R(P') = p_sat · (1 − exp(−P'/p_sat))       (R = P' when p_sat = 0)     nonlinearity
 ///   c_i   = offset_i + drift_i · t + gain_i · counts_per_n · pitch² · R(P'_i)
 ///   raw_i = clip(round(c_i + noise_counts · N(0, 1)), 0, 4095)             12-bit ADC
 ///   raw_i = 4095 − raw_i                        when inverted (Myrmex-style)
 /// and a dead or stuck taxel reads fault_counts[i] whatever the load. Neighbours are the
 /// taxels up, down, left and right; on a cylinder whose columns go all the way round,
-/// the first and last columns are neighbours. counts_per_n is counts per newton on one
-/// taxel at low load: pitch² · P_i is the taxel's force.
+/// the first and last columns are neighbours. The scan ghost is the one-sided crosstalk of
+/// a row-by-row multiplexed array read through one ADC (as on the Myrmex): the sample-and-
+/// hold and the multiplexer's capacitance keep a fraction of the taxel read just before, so
+/// each reading carries some of its predecessor along the row. The first column has no
+/// predecessor in its row (the row change settles longer) and the ghost does not wrap. counts_per_n
+/// is counts per newton on one taxel at low load: pitch² · P_i is the taxel's force.
 
 #include <array>
 #include <cstdint>
@@ -43,6 +48,7 @@ struct TactileSimCalibration {
   double counts_per_n = 0;
   double saturation_pressure_pa = 0;  ///< p_sat; 0 = linear
   double coupling_ratio = 0;
+  double scan_ghost_ratio = 0;  ///< taxel (r, c) reads this × taxel (r, c − 1)
   double noise_counts = 0;
   bool inverted = false;
   std::array<double, kMaxTaxels> gain{};           ///< relative, mean 1
@@ -62,7 +68,8 @@ struct TactileSimCalibration {
   double Counts(int taxel, double coupled_pressure_pa, double t_s) const;
   /// The noiseless raw reading for a coupled pressure P'_i, faults included.
   float NoiselessRaw(int taxel, double coupled_pressure_pa, double t_s) const;
-  /// Applies the coupling matrix: coupled[i] = P_i + ratio · Σ neighbours.
+  bool has_coupling() const { return coupling_ratio > 0 || scan_ghost_ratio > 0; }
+  /// Applies the coupling matrix: coupled[i] = P_i + ratio · Σ neighbours + ghost · P_{i−1}.
   void Couple(std::span<const double> pressure_pa, std::span<double> coupled_pa) const;
 };
 

@@ -69,6 +69,7 @@ void TactileSimParams::SwitchOffNonidealities() {
   offset_spread_counts = 0;
   saturation_pressure_pa = 0;
   coupling_ratio = 0;
+  scan_ghost_ratio = 0;
   noise_counts = 0;
   drift_counts_per_s = 0;
   dead_taxels = 0;
@@ -148,6 +149,11 @@ void TactileSimParams::Validate() const {
           offset_spread_counts, "must be in [0, 1000]");
   Require(coupling_ratio >= 0 && coupling_ratio < 0.25, "coupling_ratio", coupling_ratio,
           "must be in [0, 0.25): a taxel cannot take more from its 4 neighbours than itself");
+  Require(scan_ghost_ratio >= 0 && scan_ghost_ratio < 0.25, "scan_ghost_ratio", scan_ghost_ratio,
+          "must be in [0, 0.25)");
+  Require(4 * coupling_ratio + scan_ghost_ratio < 1, "scan_ghost_ratio", scan_ghost_ratio,
+          "with 4 × coupling_ratio must stay below 1: a taxel cannot take more from its "
+          "neighbours than itself");
   Require(noise_counts >= 0 && noise_counts <= 1000, "noise_counts", noise_counts,
           "must be in [0, 1000]");
   Require(drift_counts_per_s >= 0 && drift_counts_per_s <= 1000, "drift_counts_per_s",

@@ -98,6 +98,7 @@ struct TactileSimParams {
   double gain_spread = 0.05;
   double offset_spread_counts = 10;
   double coupling_ratio = 0.03;
+  double scan_ghost_ratio = 0;
   double noise_counts = 2.0;
   double drift_counts_per_s = 0.5;
   int dead_taxels = 1;
@@ -155,6 +156,9 @@ struct TactileSimParams {
     v("offset_spread_counts", offset_spread_counts, "standard deviation of per-taxel offsets");
     v("coupling_ratio", coupling_ratio,
       "crosstalk: each taxel receives this × its 4 neighbours' pressure");
+    v("scan_ghost_ratio", scan_ghost_ratio,
+      "crosstalk of a row-scanned array: each taxel also receives this × the pressure of the "
+      "taxel read just before it, one column back in its row (one-sided)");
     v("noise_counts", noise_counts, "standard deviation of additive noise, in ADC counts");
     v("drift_counts_per_s", drift_counts_per_s,
       "baseline drift in counts per second, random sign per taxel");

@@ -158,11 +158,20 @@ void ReadCrosstalk(const Reader& reader, const YAML::Node& node, CalibrationData
   if (!node.IsMap()) {
     reader.Fail(node, "crosstalk must be a map with 'ratio' or 'triplets'");
   }
-  reader.CheckKeys(node, {"ratio", "triplets"}, "crosstalk");
+  reader.CheckKeys(node, {"ratio", "triplets", "symmetric"}, "crosstalk");
   const YAML::Node ratio = node["ratio"];
   const YAML::Node triplets = node["triplets"];
+  const YAML::Node symmetric = node["symmetric"];
   if (ratio.IsDefined() == triplets.IsDefined()) {
     reader.Fail(node, "crosstalk needs exactly one of 'ratio' and 'triplets'");
+  }
+  if (symmetric.IsDefined()) {
+    if (!triplets.IsDefined()) reader.Fail(symmetric, "crosstalk symmetric applies to triplets");
+    bool value = true;
+    if (!symmetric.IsScalar() || !YAML::convert<bool>::decode(symmetric, value)) {
+      reader.Fail(symmetric, "crosstalk symmetric must be true or false");
+    }
+    data.crosstalk_symmetric = value;
   }
   if (ratio.IsDefined()) {
     data.crosstalk_ratio = reader.Number(ratio, "crosstalk ratio");
@@ -183,9 +192,12 @@ void ReadCrosstalk(const Reader& reader, const YAML::Node& node, CalibrationData
     e.i = static_cast<int>(reader.Integer(t[0], what + " i", 0, last));
     e.j = static_cast<int>(reader.Integer(t[1], what + " j", 0, last));
     e.value = reader.Number(t[2], what + " value");
-    if (!seen.insert({std::min(e.i, e.j), std::max(e.i, e.j)}).second) {
+    const bool sym = data.crosstalk_symmetric;
+    if (!seen.insert(sym ? std::pair{std::min(e.i, e.j), std::max(e.i, e.j)} : std::pair{e.i, e.j})
+             .second) {
       reader.Fail(t, what + " couples taxels " + std::to_string(e.i) + " and " +
-                         std::to_string(e.j) + " again (one entry per pair: it is symmetric)");
+                         std::to_string(e.j) + " again" +
+                         (sym ? " (one entry per pair: it is symmetric)" : ""));
     }
     data.crosstalk_triplets.push_back(e);
   }
@@ -310,7 +322,9 @@ bool AllFinite(const std::vector<double>& values) {
 }  // namespace
 
 CouplingMatrix CalibrationData::Coupling() const {
-  if (!crosstalk_triplets.empty()) return CouplingMatrix::FromEntries(taxels(), crosstalk_triplets);
+  if (!crosstalk_triplets.empty()) {
+    return CouplingMatrix::FromEntries(taxels(), crosstalk_triplets, crosstalk_symmetric);
+  }
   return CouplingMatrix::Neighbour(rows, cols, crosstalk_ratio);
 }
 
@@ -350,6 +364,9 @@ void WriteCalibrationFile(const std::string& path, const CalibrationData& data) 
   if (data.pwl.size() == 1 && !data.pwl[0]) fail("a shared pwl cannot be empty");
   if (data.crosstalk_ratio != 0 && !data.crosstalk_triplets.empty()) {
     fail("crosstalk has both a ratio and triplets");
+  }
+  if (!data.crosstalk_symmetric && data.crosstalk_triplets.empty()) {
+    fail("a non-symmetric crosstalk needs triplets");
   }
   if (!AllFinite(data.gain_pa_per_count) || !AllFinite(data.offset_counts) ||
       !std::isfinite(data.crosstalk_ratio) ||
@@ -395,6 +412,7 @@ void WriteCalibrationFile(const std::string& path, const CalibrationData& data) 
     if (data.crosstalk_triplets.empty()) {
       out << YAML::Key << "ratio" << YAML::Value << Shortest(data.crosstalk_ratio);
     } else {
+      if (!data.crosstalk_symmetric) out << YAML::Key << "symmetric" << YAML::Value << false;
       out << YAML::Key << "triplets" << YAML::Value << YAML::BeginSeq;
       for (const CouplingEntry& e : data.crosstalk_triplets) {
         out << YAML::Flow << YAML::BeginSeq << e.i << e.j << Shortest(e.value) << YAML::EndSeq;

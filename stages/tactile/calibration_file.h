@@ -17,6 +17,8 @@
 ///   dead: [[0, 2]]                  # optional [row, col] of taxels known dead
 ///   crosstalk: {ratio: 0.03}        # optional: C = I + ratio·(4-neighbour adjacency), or
 ///   # crosstalk: {triplets: [[0, 1, 0.03], [0, 3, 0.02]]}  # [i, j, c_ij], i = row·cols+col
+///   # crosstalk: {symmetric: false, triplets: [[1, 0, 0.03], ...]}  # C_ij alone: taxel i
+///   #   reads c × taxel j (a scanned array's ghosting); C must be nonsingular
 ///
 /// A taxel's pressure is pwl(gain·(counts − baseline)) with pwl the identity when absent
 /// (so gain is Pa per count without a curve, and counts-to-curve-input with one); then
@@ -53,6 +55,8 @@ struct CalibrationData {
   std::vector<int> dead;  ///< taxel indices row·cols + col, ascending
   double crosstalk_ratio = 0;
   std::vector<CouplingEntry> crosstalk_triplets;  ///< used instead of the ratio if any
+  /// Each triplet stands for C_ij and C_ji (the default), else for C_ij alone.
+  bool crosstalk_symmetric = true;
 
   int taxels() const { return rows * cols; }
   bool has_crosstalk() const { return crosstalk_ratio != 0 || !crosstalk_triplets.empty(); }

@@ -504,7 +504,27 @@ CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFi
     data.offset_counts[i] = fit.inverted ? options.adc_max_counts - o : o;
   }
   data.dead = fit.dead;
-  if (fit.coupling_ratio != 0) {
+  if (fit.scan_ghost_ratio != 0) {
+    // Non-symmetric: every entry C_ij listed, the ghost added to the left neighbour's.
+    data.crosstalk_symmetric = false;
+    const bool wraps = fit.wraps_columns && fit.cols > 2;
+    for (int r = 0; r < fit.rows; ++r) {
+      for (int c = 0; c < fit.cols; ++c) {
+        const int i = r * fit.cols + c;
+        const double left = fit.coupling_ratio + fit.scan_ghost_ratio;
+        if (c > 0) data.crosstalk_triplets.push_back({i, i - 1, left});
+        if (fit.coupling_ratio == 0) continue;
+        if (c == 0 && wraps)
+          data.crosstalk_triplets.push_back({i, i + fit.cols - 1, fit.coupling_ratio});
+        if (c + 1 < fit.cols) data.crosstalk_triplets.push_back({i, i + 1, fit.coupling_ratio});
+        if (c + 1 == fit.cols && wraps)
+          data.crosstalk_triplets.push_back({i, i - c, fit.coupling_ratio});
+        if (r > 0) data.crosstalk_triplets.push_back({i, i - fit.cols, fit.coupling_ratio});
+        if (r + 1 < fit.rows)
+          data.crosstalk_triplets.push_back({i, i + fit.cols, fit.coupling_ratio});
+      }
+    }
+  } else if (fit.coupling_ratio != 0) {
     if (fit.wraps_columns && fit.cols > 2) {
       for (int r = 0; r < fit.rows; ++r) {
         for (int c = 0; c < fit.cols; ++c) {

@@ -75,6 +75,10 @@ struct CalibrationFit {
   std::vector<double> offset_counts;       ///< unloaded counts at t = 0 (not inverted)
   std::vector<double> drift_counts_per_s;
   double coupling_ratio = 0;
+  /// One-sided coupling to the taxel one column back in the row (a scanned array's ghost,
+  /// tactile_nonidealities.h). Not fitted: FitCalibration leaves it 0; set it from a known
+  /// sensor model (TrueCalibrationFit does).
+  double scan_ghost_ratio = 0;
   /// p_sat = 1/κ; 0 = linear (also when κ ≤ 0, or p_sat > 10⁴ × the largest load, where
   /// the curve bends by under 0.005 %).
   double saturation_pressure_pa = 0;
@@ -99,7 +103,8 @@ CalibrationFit FitCalibration(const CalibrationRecording& recording,
 double SaturationResponse(double pressure_pa, double saturation_pressure_pa);
 
 /// The calibration file for a fit: gain_pa_per_count = ±1/gain (negative when inverted),
-/// offset in raw counts, dead taxels, the crosstalk ratio (triplets on a cylinder) and,
+/// offset in raw counts, dead taxels, the crosstalk ratio (triplets on a cylinder;
+/// non-symmetric triplets with a scan ghost) and,
 /// when saturating, one shared PWL curve R⁻¹ over [−5 %, pwl_range] × the largest coupled
 /// load in the recording.
 CalibrationData ToCalibrationData(const CalibrationFit& fit,

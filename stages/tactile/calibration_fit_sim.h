@@ -94,6 +94,7 @@ inline CalibrationFit TrueCalibrationFit(const TactileSimCalibration& cal) {
     fit.drift_counts_per_s[i] = cal.drift_counts_per_s[i];
   }
   fit.coupling_ratio = cal.coupling_ratio;
+  fit.scan_ghost_ratio = cal.scan_ghost_ratio;
   fit.saturation_pressure_pa = cal.saturation_pressure_pa;
   for (int k = 0; k < cal.dead_count; ++k)
     fit.dead.push_back(cal.dead_taxels[static_cast<std::size_t>(k)]);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pipeline/check.h"
 
@@ -46,7 +48,8 @@ CouplingMatrix CouplingMatrix::Neighbour(int rows, int cols, double ratio) {
   return FromDense(n, std::move(entries));
 }
 
-CouplingMatrix CouplingMatrix::FromEntries(int taxels, std::span<const CouplingEntry> entries) {
+CouplingMatrix CouplingMatrix::FromEntries(int taxels, std::span<const CouplingEntry> entries,
+                                           bool symmetric) {
   VTP_CHECK(taxels >= 1);
   std::vector<std::vector<std::pair<int, double>>> rows(static_cast<std::size_t>(taxels));
   std::vector<bool> diagonal_set(static_cast<std::size_t>(taxels), false);
@@ -61,12 +64,14 @@ CouplingMatrix CouplingMatrix::FromEntries(int taxels, std::span<const CouplingE
     auto& row = rows[static_cast<std::size_t>(e.i)];
     const bool duplicate = std::any_of(
         row.begin(), row.end(), [&](const std::pair<int, double>& p) { return p.first == e.j; });
-    if (duplicate)
-      throw std::invalid_argument(where + ": given twice (or as both (i, j) and (j, i))");
+    if (duplicate) {
+      throw std::invalid_argument(
+          where + (symmetric ? ": given twice (or as both (i, j) and (j, i))" : ": given twice"));
+    }
     row.emplace_back(e.j, e.value);
     if (e.i == e.j) {
       diagonal_set[static_cast<std::size_t>(e.i)] = true;
-    } else {
+    } else if (symmetric) {
       rows[static_cast<std::size_t>(e.j)].emplace_back(e.i, e.value);
     }
   }
@@ -75,6 +80,24 @@ CouplingMatrix CouplingMatrix::FromEntries(int taxels, std::span<const CouplingE
       rows[static_cast<std::size_t>(i)].emplace_back(i, 1.0);
   }
   return FromDense(taxels, std::move(rows));
+}
+
+bool CouplingMatrix::symmetric() const {
+  for (int r = 0; r < n_; ++r) {
+    for (int k = row_start_[static_cast<std::size_t>(r)];
+         k < row_start_[static_cast<std::size_t>(r) + 1]; ++k) {
+      const int c = columns_[static_cast<std::size_t>(k)];
+      const auto begin = columns_.begin() + row_start_[static_cast<std::size_t>(c)];
+      const auto end = columns_.begin() + row_start_[static_cast<std::size_t>(c) + 1];
+      const auto at = std::lower_bound(begin, end, r);  // rows hold sorted columns
+      if (at == end || *at != r ||
+          values_[static_cast<std::size_t>(at - columns_.begin())] !=
+              values_[static_cast<std::size_t>(k)]) {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 void CouplingMatrix::Multiply(std::span<const float> x, std::span<float> y) const {
@@ -111,6 +134,24 @@ struct CrosstalkSolver::Impl {
   std::vector<double> back_value, back_link;
   std::vector<double> y;  // n + 1: y[n] stays 0
   long nonzeros = 0;
+  // A non-symmetric C: the factor is of CᵀC, and the right-hand side Cᵀ·b is formed from
+  // Cᵀ in compressed rows into normal_rhs.
+  bool normal = false;
+  std::vector<int> transpose_start, transpose_index;
+  std::vector<double> transpose_value;
+  std::vector<double> normal_rhs;
+
+  /// normal_rhs = Cᵀ·b.
+  void MultiplyTranspose(std::span<const float> b) {
+    for (std::size_t r = 0; r + 1 < transpose_start.size(); ++r) {
+      double sum = 0;
+      for (int k = transpose_start[r]; k < transpose_start[r + 1]; ++k) {
+        sum += transpose_value[static_cast<std::size_t>(k)] *
+               b[static_cast<std::size_t>(transpose_index[static_cast<std::size_t>(k)])];
+      }
+      normal_rhs[r] = sum;
+    }
+  }
 
   Impl() {
     cholmod_start(&common);
@@ -149,16 +190,87 @@ struct CrosstalkSolver::Impl {
   }
 };
 
+namespace {
+
+using SparseRows = std::vector<std::vector<std::pair<int, double>>>;
+
+/// The rows of C.
+SparseRows RowsOf(const CouplingMatrix& c) {
+  SparseRows rows(static_cast<std::size_t>(c.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (int k = c.row_start()[r]; k < c.row_start()[r + 1]; ++k) {
+      rows[r].emplace_back(c.columns()[static_cast<std::size_t>(k)],
+                           c.values()[static_cast<std::size_t>(k)]);
+    }
+  }
+  return rows;
+}
+
+/// The rows of Cᵀ (the columns of C), each sorted by column.
+SparseRows TransposeRows(const CouplingMatrix& c) {
+  SparseRows rows(static_cast<std::size_t>(c.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (int k = c.row_start()[r]; k < c.row_start()[r + 1]; ++k) {
+      rows[static_cast<std::size_t>(c.columns()[static_cast<std::size_t>(k)])].emplace_back(
+          static_cast<int>(r), c.values()[static_cast<std::size_t>(k)]);
+    }
+  }
+  return rows;
+}
+
+/// The rows of CᵀC: (CᵀC)_ij = Σ_k C_ki·C_kj, summed over the rows k of C.
+SparseRows NormalRows(const CouplingMatrix& c) {
+  SparseRows rows(static_cast<std::size_t>(c.size()));
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    for (int a = c.row_start()[k]; a < c.row_start()[k + 1]; ++a) {
+      for (int b = c.row_start()[k]; b < c.row_start()[k + 1]; ++b) {
+        rows[static_cast<std::size_t>(c.columns()[static_cast<std::size_t>(a)])].emplace_back(
+            c.columns()[static_cast<std::size_t>(b)],
+            c.values()[static_cast<std::size_t>(a)] * c.values()[static_cast<std::size_t>(b)]);
+      }
+    }
+  }
+  for (auto& row : rows) {  // merge the products that land on one entry
+    std::sort(row.begin(), row.end());
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (out > 0 && row[out - 1].first == row[i].first) {
+        row[out - 1].second += row[i].second;
+      } else {
+        row[out++] = row[i];
+      }
+    }
+    row.resize(out);
+  }
+  return rows;
+}
+
+}  // namespace
+
 CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.n = c.size();
   const auto n = static_cast<std::size_t>(s.n);
-  // CHOLMOD reads the upper triangle (stype 1) in compressed columns; C is symmetric, so
-  // column j of the upper triangle is row j's entries with column <= j.
+  s.normal = !c.symmetric();
+  const SparseRows m = s.normal ? NormalRows(c) : RowsOf(c);
+  if (s.normal) {
+    const SparseRows t = TransposeRows(c);
+    s.transpose_start.assign(1, 0);
+    for (const auto& row : t) {
+      for (const auto& [col, value] : row) {
+        s.transpose_index.push_back(col);
+        s.transpose_value.push_back(value);
+      }
+      s.transpose_start.push_back(static_cast<int>(s.transpose_index.size()));
+    }
+    s.normal_rhs.assign(n, 0.0);
+  }
+  // CHOLMOD reads the upper triangle (stype 1) in compressed columns; the matrix is
+  // symmetric, so column j of the upper triangle is row j's entries with column <= j.
   std::size_t upper = 0;
   for (std::size_t r = 0; r < n; ++r) {
-    for (int k = c.row_start()[r]; k < c.row_start()[r + 1]; ++k) {
-      if (static_cast<std::size_t>(c.columns()[static_cast<std::size_t>(k)]) <= r) ++upper;
+    for (const auto& entry : m[r]) {
+      if (static_cast<std::size_t>(entry.first) <= r) ++upper;
     }
   }
   cholmod_sparse* a = cholmod_allocate_sparse(n, n, upper, 1, 1, 1, CHOLMOD_REAL, &s.common);
@@ -169,11 +281,10 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
   std::size_t p = 0;
   for (std::size_t j = 0; j < n; ++j) {
     ap[j] = static_cast<int>(p);
-    for (int k = c.row_start()[j]; k < c.row_start()[j + 1]; ++k) {
-      const int row = c.columns()[static_cast<std::size_t>(k)];
+    for (const auto& [row, value] : m[j]) {
       if (static_cast<std::size_t>(row) > j) continue;
       ai[p] = row;
-      ax[p] = c.values()[static_cast<std::size_t>(k)];
+      ax[p] = value;
       ++p;
     }
   }
@@ -187,8 +298,10 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
   cholmod_free_sparse(&a, &s.common);
   if (!factorized) {
     throw std::invalid_argument(
-        "the crosstalk matrix is not symmetric positive definite (the Cholesky factorization "
-        "fails at taxel " +
+        std::string(s.normal ? "the crosstalk matrix is singular (the Cholesky factorization of "
+                               "CᵀC fails at taxel "
+                             : "the crosstalk matrix is not symmetric positive definite (the "
+                               "Cholesky factorization fails at taxel ") +
         std::to_string(minor) + ")");
   }
   s.rhs = cholmod_zeros(n, 1, CHOLMOD_REAL, &s.common);
@@ -253,6 +366,8 @@ int CrosstalkSolver::size() const { return impl_->n; }
 
 long CrosstalkSolver::factor_nonzeros() const { return impl_->nonzeros; }
 
+bool CrosstalkSolver::normal_equations() const { return impl_->normal; }
+
 namespace {
 /// Σ value[k]·y[index[k]] over [begin, end), an even range, in two independent sums.
 double Dot2(int begin, int end, const int* __restrict index, const double* __restrict value,
@@ -273,8 +388,15 @@ void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> 
   double* y = s.y.data();
   const int* perm = s.perm.data();
   const double* inv_diagonal = s.inv_diagonal.data();
-  for (std::size_t k = 0; k < n; ++k) {
-    y[k] = p_measured[static_cast<std::size_t>(perm[k])] * inv_diagonal[k];
+  if (s.normal) {
+    s.MultiplyTranspose(p_measured);
+    for (std::size_t k = 0; k < n; ++k) {
+      y[k] = s.normal_rhs[static_cast<std::size_t>(perm[k])] * inv_diagonal[k];
+    }
+  } else {
+    for (std::size_t k = 0; k < n; ++k) {
+      y[k] = p_measured[static_cast<std::size_t>(perm[k])] * inv_diagonal[k];
+    }
   }
   // Bound by latency more than arithmetic: unknown i often needs unknown i − 1 (the
   // elimination tree is postordered), so that one comes from a register, last.
@@ -302,7 +424,8 @@ void CrosstalkSolver::SolveCholmod(std::span<const float> p_measured, std::span<
   const auto n = static_cast<std::size_t>(s.n);
   VTP_CHECK(p_measured.size() == n && p_true.size() == n);
   auto* b = static_cast<double*>(s.rhs->x);
-  for (std::size_t i = 0; i < n; ++i) b[i] = p_measured[i];
+  if (s.normal) s.MultiplyTranspose(p_measured);
+  for (std::size_t i = 0; i < n; ++i) b[i] = s.normal ? s.normal_rhs[i] : p_measured[i];
   s.SolveInPlace();
   const auto* x = static_cast<const double*>(s.solution->x);
   for (std::size_t i = 0; i < n; ++i) p_true[i] = static_cast<float>(x[i]);

@@ -1,10 +1,15 @@
 #pragma once
 /// @file
 /// Crosstalk between taxels: a reading is the taxel's own pressure plus a fraction of its
-/// neighbours', p_measured = C·p_true, with C sparse, symmetric and positive definite.
-/// CrosstalkSolver has CHOLMOD order (AMD) and factorize C = Pᵀ·L·Lᵀ·P once (simplicial);
-/// per frame it recovers p_true with one forward and one back substitution on a copy of
-/// that factor, into preallocated buffers: no dense inverse, no allocation.
+/// neighbours', p_measured = C·p_true, with C sparse. When C is symmetric (the usual
+/// neighbour coupling) it must be positive definite, and CrosstalkSolver has CHOLMOD order
+/// (AMD) and factorize C = Pᵀ·L·Lᵀ·P once (simplicial). When it is not (a scanned array's
+/// ghosting along its scan lines) it must be nonsingular, and the solver factorizes the
+/// normal matrix CᵀC (symmetric positive definite) the same way and solves
+/// CᵀC·p_true = Cᵀ·p_measured: one more sparse product per frame, the condition number
+/// squared (1.2 → 1.4 for the simulator's couplings, harmless in double). Per frame it
+/// recovers p_true with one forward and one back substitution on a copy of that factor,
+/// into preallocated buffers: no dense inverse, no allocation.
 ///
 /// Why not cholmod_solve2 per frame: it allocates nothing once its workspace is warm (see
 /// SolveCholmod), but on a 16 × 16 array it takes about 3.7 µs against about 2.2 µs for the
@@ -19,8 +24,9 @@
 
 namespace vtp {
 
-/// One entry of C: taxel indices (row·cols + col) and the coupling. An off-diagonal
-/// entry (i, j) stands for (j, i) too; a diagonal entry replaces the default 1.
+/// One entry of C: taxel indices (row·cols + col) and the coupling: taxel i reads `value` ×
+/// taxel j's pressure. In a symmetric matrix an off-diagonal entry (i, j) stands for (j, i)
+/// too; a diagonal entry replaces the default 1.
 struct CouplingEntry {
   int i = 0;
   int j = 0;
@@ -35,12 +41,17 @@ class CouplingMatrix {
   /// C = I + ratio·(4-neighbour adjacency) on a rows × cols grid. Positive definite for
   /// |ratio| < 0.25 (diagonal dominance).
   static CouplingMatrix Neighbour(int rows, int cols, double ratio);
-  /// C = I with `entries` set; throws std::invalid_argument naming the entry when an index
-  /// is out of range, a value is not finite, or (i, j) and (j, i) are both given.
-  static CouplingMatrix FromEntries(int taxels, std::span<const CouplingEntry> entries);
+  /// C = I with `entries` set; `symmetric`: each off-diagonal entry sets (i, j) and (j, i),
+  /// else (i, j) alone. Throws std::invalid_argument naming the entry when an index is out
+  /// of range, a value is not finite, or an entry is given twice (symmetric: (i, j) and
+  /// (j, i) both).
+  static CouplingMatrix FromEntries(int taxels, std::span<const CouplingEntry> entries,
+                                    bool symmetric = true);
 
   int size() const { return n_; }
   int nonzeros() const { return static_cast<int>(values_.size()); }
+  /// C = Cᵀ exactly.
+  bool symmetric() const;
   /// y = C·x (x and y of size(), distinct).
   void Multiply(std::span<const float> x, std::span<float> y) const;
 
@@ -61,8 +72,9 @@ class CouplingMatrix {
 /// Solves C·p_true = p_measured for a fixed C.
 class CrosstalkSolver {
  public:
-  /// Analyses and factorizes C (allocates). Throws std::invalid_argument when C is not
-  /// symmetric positive definite.
+  /// Analyses and factorizes C, or CᵀC when C is not symmetric (allocates). Throws
+  /// std::invalid_argument when a symmetric C is not positive definite, or a general one
+  /// is singular.
   explicit CrosstalkSolver(const CouplingMatrix& c);
   ~CrosstalkSolver();
   CrosstalkSolver(CrosstalkSolver&&) noexcept;
@@ -71,6 +83,8 @@ class CrosstalkSolver {
   int size() const;
   /// Nonzeros of the Cholesky factor L (a measure of the per-frame cost).
   long factor_nonzeros() const;
+  /// True when C was not symmetric and the normal equations are solved.
+  bool normal_equations() const;
   /// p_true = C⁻¹·p_measured. The spans have size() elements and may be the same.
   /// Does not allocate.
   void Solve(std::span<const float> p_measured, std::span<float> p_true);

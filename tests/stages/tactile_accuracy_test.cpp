@@ -22,6 +22,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "stages/sim/tactile_sim_model.h"
@@ -57,11 +58,15 @@ TactileSimParams SimParams(std::int64_t seed) {
 }
 
 /// The simulator's true calibration as a calibration file would hold it. `ratio` < 0:
-/// the true coupling ratio, else this one (0: no deconvolution).
+/// the true coupling (ratio and scan ghost), else this ratio and no ghost (0: no
+/// deconvolution).
 CalibrationData TrueData(const TactileSimModel& model, double ratio = -1) {
   CalibrationFit fit = TrueCalibrationFit(model.TrueCalibration());
   fit.max_coupled_pressure_pa = 50e3;  // the PWL covers R⁻¹ up to 2 × this
-  if (ratio >= 0) fit.coupling_ratio = ratio;
+  if (ratio >= 0) {
+    fit.coupling_ratio = ratio;
+    fit.scan_ghost_ratio = 0;
+  }
   return ToCalibrationData(fit);
 }
 
@@ -328,37 +333,72 @@ TEST(TactileAccuracy, OrientationOfLineContacts) {
 
 // ---- (d): crosstalk deconvolution ----------------------------------------------------------
 
+/// Pressure-weighted centroid (m) of the taxels of `frame` in `mask`.
+std::pair<double, double> MaskedCentroid(const TactileFrame& frame, const std::vector<bool>& mask) {
+  double s = 0, sx = 0, sy = 0;
+  for (int r = 0; r < frame.rows; ++r) {
+    for (int c = 0; c < frame.cols; ++c) {
+      const auto i = static_cast<std::size_t>(r * frame.cols + c);
+      if (!mask[i]) continue;
+      s += frame.values[i];
+      sx += frame.values[i] * c;
+      sy += frame.values[i] * r;
+    }
+  }
+  return {sx / s * frame.pitch_m, sy / s * frame.pitch_m};
+}
+
+struct CouplingErrors {
+  double centroid_with_m = 0, centroid_without_m = 0;  // RMS, against the uncoupled chain
+  double force_with = 0, force_without = 0;            // RMS, relative to the truth's force
+  double same_taxels_with_m = 0;  // centroid error over the reference's taxels (no rim change)
+  double vs_truth_centroid_m[2] = {0, 0}, vs_truth_force[2] = {0, 0};
+};
+
 /// Centroid and force error caused by coupling: the same scene rendered with the sim's
-/// coupling (calibrated with its ratio, or with 0) against the same scene, same seed, with
-/// no coupling (calibrated with 0) — so noise, sampling and threshold effects common to both
-/// cancel and what remains is the coupling's. Contacts near the array's edge are included:
-/// there, coupling is one-sided and shifts the centroid.
-TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
-  const auto t0 = std::chrono::steady_clock::now();
-  double sq_c[2] = {0, 0}, sq_f[2] = {0, 0}, vs_truth_f[2] = {0, 0}, vs_truth_c[2] = {0, 0};
+/// coupling (calibrated with it, or with none) against the same scene, same seed, with
+/// no coupling (calibrated with none) — so noise, sampling and threshold effects common to
+/// both cancel and what remains is the coupling's. Contacts near the array's edge are
+/// included: there, coupling is one-sided and shifts the centroid. `ghost`: the scan ghost
+/// of a row-scanned array on top of the symmetric coupling. The deconvolved frame's error
+/// is also taken over a fixed set of taxels, those of the reference's contact (taxels above
+/// its break threshold within 4 pitch of the truth): what remains there is the solver's
+/// gain on noise (and rounding), the rest of the error is the threshold cutting another rim.
+/// `noise`, `dead_taxel`: off to see what those contribute.
+CouplingErrors MeasureCouplingError(double ghost, bool noise = true, bool dead_taxel = true) {
+  CouplingErrors out;
+  double sq_c[2] = {0, 0}, sq_f[2] = {0, 0}, vs_c[2] = {0, 0}, vs_f[2] = {0, 0}, sq_same = 0;
   int n = 0;
   for (int trial = 0; trial < kSphereTrials; ++trial) {
     TactileSimParams p = SphereTrial(trial);
+    p.scan_ghost_ratio = ghost;
+    if (!noise) p.noise_counts = 0;
+    if (!dead_taxel) p.dead_taxels = 0;
     // Half the trials close to an edge (the contact still fully on the array).
     if (trial % 2 == 1) p.start_x_m = 0.0375 - 0.0095 - 0.0007 * trial;
     TactileSimParams uncoupled = p;
     uncoupled.coupling_ratio = 0;
+    uncoupled.scan_ghost_ratio = 0;
     Chain ref(uncoupled, std::nullopt, 0);
-    Chain with(p, std::nullopt, -1);    // deconvolved with the true ratio
+    Chain with(p, std::nullopt, -1);    // deconvolved with the true coupling
     Chain without(p, std::nullopt, 0);  // not deconvolved
     ref.Prime();
     with.Prime();
     without.Prime();
+    std::vector<bool> mask(static_cast<std::size_t>(p.rows * p.cols));
     for (int k = 0; k < kHoldFrames; ++k) {
       const double t = 0.05 + k / p.rate_hz;
       ContactSet sr, sw, so;
-      ASSERT_TRUE(ref.Step(t, sr));
-      ASSERT_TRUE(with.Step(t, sw));
-      ASSERT_TRUE(without.Step(t, so));
+      EXPECT_TRUE(ref.Step(t, sr));
+      EXPECT_TRUE(with.Step(t, sw));
+      EXPECT_TRUE(without.Step(t, so));
       const auto& truth = ref.truth().contacts[0];
       const auto* cr = Nearest(sr, truth);
       const ContactSet::Contact* cs[2] = {Nearest(sw, truth), Nearest(so, truth)};
-      ASSERT_TRUE(cr && cs[0] && cs[1]);
+      if (!(cr && cs[0] && cs[1])) {
+        ADD_FAILURE() << "no contact, trial " << trial;
+        return out;
+      }
       for (int m = 0; m < 2; ++m) {
         const double dc = std::hypot(cs[m]->x_m - cr->x_m, cs[m]->y_m - cr->y_m);
         const double df = (cs[m]->force_n - cr->force_n) / truth.force_n;
@@ -366,33 +406,95 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
         sq_f[m] += df * df;
         const double tc = std::hypot(cs[m]->x_m - truth.x_m, cs[m]->y_m - truth.y_m);
         const double tf = (cs[m]->force_n - truth.force_n) / truth.force_n;
-        vs_truth_c[m] += tc * tc;
-        vs_truth_f[m] += tf * tf;
+        vs_c[m] += tc * tc;
+        vs_f[m] += tf * tf;
       }
+      const TactileFrame& pr = ref.pressure();
+      const double brk = ref.features().break_threshold_pa();
+      for (int r = 0; r < pr.rows; ++r) {
+        for (int c = 0; c < pr.cols; ++c) {
+          const auto i = static_cast<std::size_t>(r * pr.cols + c);
+          mask[i] = pr.values[i] > brk &&
+                    std::hypot(c * kPitch - truth.x_m, r * kPitch - truth.y_m) < 4 * kPitch;
+        }
+      }
+      const auto [xr, yr] = MaskedCentroid(pr, mask);
+      const auto [xw, yw] = MaskedCentroid(with.pressure(), mask);
+      sq_same += (xw - xr) * (xw - xr) + (yw - yr) * (yw - yr);
       ++n;
     }
   }
   auto rms = [n](double s) { return std::sqrt(s / n); };
-  const double c_with = rms(sq_c[0]), c_without = rms(sq_c[1]);
-  const double f_with = rms(sq_f[0]), f_without = rms(sq_f[1]);
-  Report("d_coupling_centroid_err_deconv_pitch", c_with / kPitch);
-  Report("d_coupling_centroid_err_none_pitch", c_without / kPitch);
-  Report("d_coupling_centroid_reduction_x", c_without / c_with);
-  Report("d_coupling_force_err_deconv_percent", 100 * f_with);
-  Report("d_coupling_force_err_none_percent", 100 * f_without);
-  Report("d_coupling_force_reduction_x", f_without / f_with);
-  Report("d_vs_truth_centroid_deconv_pitch", rms(vs_truth_c[0]) / kPitch);
-  Report("d_vs_truth_centroid_none_pitch", rms(vs_truth_c[1]) / kPitch);
-  Report("d_vs_truth_force_deconv_percent", 100 * rms(vs_truth_f[0]));
-  Report("d_vs_truth_force_none_percent", 100 * rms(vs_truth_f[1]));
+  out.centroid_with_m = rms(sq_c[0]);
+  out.centroid_without_m = rms(sq_c[1]);
+  out.force_with = rms(sq_f[0]);
+  out.force_without = rms(sq_f[1]);
+  out.same_taxels_with_m = rms(sq_same);
+  for (int m = 0; m < 2; ++m) {
+    out.vs_truth_centroid_m[m] = rms(vs_c[m]);
+    out.vs_truth_force[m] = rms(vs_f[m]);
+  }
+  return out;
+}
+
+void ReportCoupling(const std::string& prefix, const CouplingErrors& e) {
+  auto report = [&prefix](const char* key, double v) { Report((prefix + key).c_str(), v); };
+  report("centroid_err_deconv_pitch", e.centroid_with_m / kPitch);
+  report("centroid_err_none_pitch", e.centroid_without_m / kPitch);
+  report("centroid_reduction_x", e.centroid_without_m / e.centroid_with_m);
+  report("centroid_err_deconv_same_taxels_pitch", e.same_taxels_with_m / kPitch);
+  report("force_err_deconv_percent", 100 * e.force_with);
+  report("force_err_none_percent", 100 * e.force_without);
+  report("force_reduction_x", e.force_without / e.force_with);
+  report("vs_truth_centroid_deconv_pitch", e.vs_truth_centroid_m[0] / kPitch);
+  report("vs_truth_centroid_none_pitch", e.vs_truth_centroid_m[1] / kPitch);
+  report("vs_truth_force_deconv_percent", 100 * e.vs_truth_force[0]);
+  report("vs_truth_force_none_percent", 100 * e.vs_truth_force[1]);
+}
+
+TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
+  // The simulator's default coupling: symmetric, 3 % to each of the 4 neighbours.
+  const auto t0 = std::chrono::steady_clock::now();
+  const CouplingErrors e = MeasureCouplingError(0);
+  ReportCoupling("d_coupling_", e);
+  // What the deconvolved residual is made of: the same without sensor noise, and without
+  // the dead taxel (the seeds put it under trial 0's contact).
+  const CouplingErrors quiet = MeasureCouplingError(0, false, true);
+  const CouplingErrors alive = MeasureCouplingError(0, true, false);
+  Report("d_coupling_noiseless_centroid_err_deconv_pitch", quiet.centroid_with_m / kPitch);
+  Report("d_coupling_noiseless_centroid_err_none_pitch", quiet.centroid_without_m / kPitch);
+  Report("d_coupling_no_dead_centroid_err_deconv_pitch", alive.centroid_with_m / kPitch);
+  Report("d_coupling_no_dead_centroid_err_deconv_same_taxels_pitch",
+         alive.same_taxels_with_m / kPitch);
+  Report("d_coupling_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_seconds", Seconds(t0));
-  EXPECT_GE(f_without, 5 * f_with);  // measured 186×
-  // GAP: coupling barely moves the centroid (a symmetric blur keeps it; measured 0.0034
-  // pitch without deconvolution, 0.0017 with, i.e. only 2×, the rest is the solver's noise
-  // gain), so the 5× cut is not met for the centroid; both are under 1 % of the 0.05-pitch
-  // budget. This asserts the best bound achieved.
-  EXPECT_LE(c_with, 0.005 * kPitch);
-  EXPECT_GE(c_without, 1.5 * c_with);
+  EXPECT_GE(e.force_without, 5 * e.force_with);  // measured 165×
+  // GAP: a symmetric blur barely moves a centroid (measured 0.0033 pitch without
+  // deconvolution, 0.0017 with: 1.9×), so the 5× cut is not met for the centroid here; both
+  // are under 1 % of the 0.05-pitch budget. The residual is neither the solver's noise gain
+  // (noiseless: 0.0016) nor mostly the rim (over the reference's own taxels: 0.0016): it is
+  // the dead taxel under trial 0's contact, filled from its neighbours in the coupled field
+  // before the solve and in the uncoupled one in the reference (without it: 0.00075, of
+  // which 0.0005 on the same taxels). This asserts the best bound achieved.
+  EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
+  EXPECT_GE(e.centroid_without_m, 1.5 * e.centroid_with_m);
+  EXPECT_GE(quiet.centroid_with_m, 0.5 * e.centroid_with_m);  // not the noise gain
+  EXPECT_LE(alive.centroid_with_m, 0.6 * e.centroid_with_m);  // the dead taxel's fill
+}
+
+TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
+  // A row-scanned array: the symmetric 3 % plus a one-sided 3 % ghost of the taxel read
+  // before (one column back, tactile_nonidealities.h), deconvolved through the normal
+  // equations of the non-symmetric C. The ghost shifts the centroid by ~0.03 pitch along
+  // the rows, well above the floor of the symmetric case: here the 5× cut holds
+  // for the centroid as well as the force.
+  const auto t0 = std::chrono::steady_clock::now();
+  const CouplingErrors e = MeasureCouplingError(0.03);
+  ReportCoupling("d_ghost_", e);
+  Report("d_ghost_seconds", Seconds(t0));
+  EXPECT_GE(e.force_without, 5 * e.force_with);
+  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);
+  EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
 }
 
 // ---- (e): slip ------------------------------------------------------------------------------
