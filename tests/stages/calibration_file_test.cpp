@@ -112,6 +112,12 @@ TEST(CalibrationFile, StructureErrorsNameTheLine) {
   ExpectError("crosstalk:\n  triplets:\n    - [0, 1, 0.1]\n    - [1, 0, 0.1]\n", 9, "again");
   ExpectError("crosstalk:\n  triplets:\n    - [0, 6, 0.1]\n", 8, "must be in 0..5");
   ExpectError("crosstalk:\n  triplets: [[0, 1, 2.0]]\n", 7, "not symmetric positive definite");
+  ExpectError("crosstalk: {ratio: 0.1, symmetric: false}\n", 6, "applies to triplets");
+  ExpectError("crosstalk: {symmetric: maybe, triplets: [[0, 1, 0.1]]}\n", 6, "true or false");
+  ExpectError("crosstalk:\n  symmetric: false\n  triplets:\n    - [0, 1, 0.1]\n    - [0, 1, 0.1]\n",
+              10, "again");
+  ExpectError("crosstalk:\n  symmetric: false\n  triplets: [[1, 1, 0], [1, 0, 1]]\n", 7,
+              "singular");
 
   const std::string missing =
       Write("missing.yaml", "format: vtpipe-taxel-calibration\nversion: 1\n");
@@ -159,6 +165,13 @@ TEST(CalibrationFile, WriteThenReadGivesItBack) {
   const std::string path = vtp::testing::TempPath("round_trip.yaml");
   WriteCalibrationFile(path, d);
   EXPECT_EQ(ReadCalibrationFile(path), d);
+
+  CalibrationData ghost = d;  // one-sided entries: (0, 1) and (1, 0) differ
+  ghost.crosstalk_symmetric = false;
+  ghost.crosstalk_triplets = {{1, 0, 0.06}, {0, 1, 0.03}, {4, 5, 0.02}};
+  WriteCalibrationFile(path, ghost);
+  EXPECT_EQ(ReadCalibrationFile(path), ghost);
+  EXPECT_FALSE(ghost.Coupling().symmetric());
 
   CalibrationData shared = IdentityCalibration(2, 2, 1);
   shared.pwl = {PiecewiseLinear({0, 100}, {0, 1})};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace vtp {
@@ -69,6 +70,65 @@ TEST(CrosstalkSolver, RecoversTruePressureGeneralCoupling) {
   ExpectRecovered(CouplingMatrix::FromEntries(n, entries), TruePressure(rows, cols));
 }
 
+/// 4-neighbour coupling plus a one-sided ghost of the taxel one column back (a row-scanned
+/// array), as non-symmetric entries.
+CouplingMatrix ScanGhost(int rows, int cols, double ratio, double ghost) {
+  std::vector<CouplingEntry> entries;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int i = r * cols + c;
+      if (c > 0) entries.push_back({i, i - 1, ratio + ghost});
+      if (c + 1 < cols) entries.push_back({i, i + 1, ratio});
+      if (r > 0) entries.push_back({i, i - cols, ratio});
+      if (r + 1 < rows) entries.push_back({i, i + cols, ratio});
+    }
+  }
+  return CouplingMatrix::FromEntries(rows * cols, entries, false);
+}
+
+TEST(CrosstalkSolver, RecoversTruePressureNonSymmetricCoupling) {
+  for (const auto& [rows, cols] : {std::pair{16, 16}, std::pair{5, 9}}) {
+    const CouplingMatrix c = ScanGhost(rows, cols, 0.03, 0.05);
+    EXPECT_FALSE(c.symmetric());
+    EXPECT_TRUE(CrosstalkSolver(c).normal_equations());
+    ExpectRecovered(c, TruePressure(rows, cols));
+  }
+  EXPECT_TRUE(CouplingMatrix::Neighbour(4, 4, 0.1).symmetric());
+  EXPECT_FALSE(CrosstalkSolver(CouplingMatrix::Neighbour(4, 4, 0.1)).normal_equations());
+  // The same entries given one-sided both ways make a symmetric matrix: solved by Cholesky.
+  const std::vector<CouplingEntry> both = {{0, 1, 0.1}, {1, 0, 0.1}};
+  EXPECT_FALSE(CrosstalkSolver(CouplingMatrix::FromEntries(3, both, false)).normal_equations());
+}
+
+TEST(CrosstalkSolver, NonSymmetricSolveAgreesWithCholmodAndIsInPlace) {
+  const CouplingMatrix c = ScanGhost(12, 20, 0.05, 0.1);
+  CrosstalkSolver solver(c);
+  const std::vector<float> truth = TruePressure(12, 20);
+  std::vector<float> measured(truth.size()), ours(truth.size()), cholmod(truth.size());
+  c.Multiply(truth, measured);
+  for (int k = 0; k < 3; ++k) {
+    solver.Solve(measured, ours);
+    solver.SolveCholmod(measured, cholmod);
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      EXPECT_NEAR(ours[i], cholmod[i], 1e-6 * std::abs(cholmod[i]));
+    }
+  }
+  std::vector<float> p = measured;
+  solver.Solve(p, p);
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p[i], truth[i], 1e-4 * truth[i]);
+}
+
+TEST(CrosstalkSolver, RejectsSingularNonSymmetricMatrices) {
+  // Taxel 1 reads exactly taxel 0 (and not itself): C is singular.
+  const std::vector<CouplingEntry> singular = {{1, 1, 0.0}, {1, 0, 1.0}};
+  try {
+    CrosstalkSolver solver(CouplingMatrix::FromEntries(3, singular, false));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CrosstalkSolver, SolvesInPlaceAndRepeatedly) {
   const CouplingMatrix c = CouplingMatrix::Neighbour(16, 16, 0.1);
   CrosstalkSolver solver(c);
@@ -109,6 +169,9 @@ TEST(CouplingMatrix, RejectsBadEntries) {
   EXPECT_THROW(CouplingMatrix::FromEntries(4, out_of_range), std::invalid_argument);
   const std::vector<CouplingEntry> twice = {{0, 1, 0.1}, {1, 0, 0.1}};
   EXPECT_THROW(CouplingMatrix::FromEntries(4, twice), std::invalid_argument);
+  const std::vector<CouplingEntry> one_sided_twice = {{0, 1, 0.1}, {0, 1, 0.2}};
+  EXPECT_THROW(CouplingMatrix::FromEntries(4, one_sided_twice, false), std::invalid_argument);
+  EXPECT_NO_THROW(CouplingMatrix::FromEntries(4, twice, false));  // (0, 1) and (1, 0) apart
   const std::vector<CouplingEntry> nan = {{0, 1, std::nan("")}};
   EXPECT_THROW(CouplingMatrix::FromEntries(4, nan), std::invalid_argument);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "pipeline/config_error.h"
 #include "stages/sim/tactile_sim_model.h"
 
 namespace vtp {
@@ -178,6 +179,30 @@ TEST(TactileSimNonideal, CrosstalkGivesEachNeighbourTheRatioOfTheSignal) {
     EXPECT_NEAR(at(r, c) / signal, p.coupling_ratio, 0.5 / signal) << r << "," << c;
   }
   for (const auto& [r, c] : {std::pair{6, 7}, {8, 9}, {5, 8}, {7, 10}}) EXPECT_EQ(at(r, c), 0);
+}
+
+TEST(TactileSimNonideal, ScanGhostGivesTheNextTaxelInTheRowItsRatio) {
+  TactileSimParams p = Clean();
+  p.scan_ghost_ratio = 0.04;  // no symmetric coupling: the ghost alone
+  p.indenter = "punch";
+  p.punch_radius_m = 0.001;  // inside one taxel
+  p.peak_force_n = 0.5;
+  p.start_x_m = 0.5 * p.pitch_m;  // the centre of taxel (7, 8)
+  p.start_y_m = -0.5 * p.pitch_m;
+  TactileSimModel model(p);
+  EXPECT_EQ(model.TrueCalibration().scan_ghost_ratio, 0.04);
+  const Output o = Render(model, 1.0);
+  const auto at = [&](int r, int c) {
+    return o.frame.values[static_cast<std::size_t>(r * p.cols + c)] - p.baseline_counts;
+  };
+  const double signal = at(7, 8);
+  EXPECT_NEAR(signal, p.counts_per_n * p.peak_force_n, 0.5);
+  // Read just after (7, 8): the one-sided ghost; nothing before it or in other rows.
+  EXPECT_NEAR(at(7, 9) / signal, p.scan_ghost_ratio, 0.5 / signal);
+  for (const auto& [r, c] : {std::pair{7, 7}, {6, 8}, {8, 8}, {7, 10}}) EXPECT_EQ(at(r, c), 0);
+  p.coupling_ratio = 0.2;  // 4 × 0.2 + 0.25: a taxel would take more than itself
+  p.scan_ghost_ratio = 0.24;
+  EXPECT_THROW(TactileSimModel model(p), ConfigError);
 }
 
 TEST(TactileSimNonideal, CrosstalkCouplesAcrossTheSeamOfAFullCylinder) {
