@@ -491,10 +491,14 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
   const auto t0 = std::chrono::steady_clock::now();
   const CouplingErrors e = MeasureCouplingError(0.03);
   ReportCoupling("d_ghost_", e);
+  const CouplingErrors alive = MeasureCouplingError(0.03, true, false);  // no dead taxel
+  Report("d_ghost_no_dead_centroid_err_deconv_pitch", alive.centroid_with_m / kPitch);
+  Report("d_ghost_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_ghost_seconds", Seconds(t0));
   EXPECT_GE(e.force_without, 5 * e.force_with);
-  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);
+  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);  // measured 8.8×
   EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
+  EXPECT_GE(alive.centroid_without_m, 5 * alive.centroid_with_m);
 }
 
 // ---- (e): slip ------------------------------------------------------------------------------
