@@ -411,25 +411,34 @@ TEST(TaxelCalibrator, CalibrateDoesNotAllocate) {
 #ifndef VTP_COUNTS_ALLOCATIONS
   GTEST_SKIP() << "allocation counting is off under sanitizers";
 #else
-  FakeArray array(32, 32, 2.0);
-  CalibrationData data = IdentityCalibration(32, 32);
-  data.crosstalk_ratio = 0.1;
-  data.pwl = {PiecewiseLinear({-100, 0, 1000}, {-100, 0, 3000})};
-  data.dead = {5, 77};
-  TaxelCalibrator cal(data, Options(10, 1.0));
-  std::vector<float> out(1024);
-  for (int k = 0; k < 10; ++k) cal.Calibrate(array.Read(), kDt, out);
-  std::vector<float> raw = array.Read();
-  raw[3] = 4095;
-  raw[9] = std::nanf("");
-  cal.Calibrate(raw, kDt, out);  // warm
-  const long before = g_allocations.load();
-  for (int k = 0; k < 100; ++k) {
-    raw[500] = k % 2 ? 4095 : std::nanf("");
-    raw[501] = 400;
-    cal.Calibrate(raw, kDt * (1 + k % 3), out);
+  for (const bool ghost : {false, true}) {  // symmetric C, and a one-sided one (CᵀC)
+    FakeArray array(32, 32, 2.0);
+    CalibrationData data = IdentityCalibration(32, 32);
+    if (ghost) {
+      data.crosstalk_symmetric = false;
+      for (int i = 0; i < 1024; ++i) {
+        if (i % 32 > 0) data.crosstalk_triplets.push_back({i, i - 1, 0.05});
+      }
+    } else {
+      data.crosstalk_ratio = 0.1;
+    }
+    data.pwl = {PiecewiseLinear({-100, 0, 1000}, {-100, 0, 3000})};
+    data.dead = {5, 77};
+    TaxelCalibrator cal(data, Options(10, 1.0));
+    std::vector<float> out(1024);
+    for (int k = 0; k < 10; ++k) cal.Calibrate(array.Read(), kDt, out);
+    std::vector<float> raw = array.Read();
+    raw[3] = 4095;
+    raw[9] = std::nanf("");
+    cal.Calibrate(raw, kDt, out);  // warm
+    const long before = g_allocations.load();
+    for (int k = 0; k < 100; ++k) {
+      raw[500] = k % 2 ? 4095 : std::nanf("");
+      raw[501] = 400;
+      cal.Calibrate(raw, kDt * (1 + k % 3), out);
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << (ghost ? "non-symmetric" : "symmetric");
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
 #endif
 }
 
