@@ -331,6 +331,37 @@ TEST(TactileAccuracy, OrientationOfLineContacts) {
   EXPECT_LE(worst[1][5], 2) << cases[5].name;
 }
 
+/// How far apart (in noise σ, summed over every taxel: ‖F(θ) − F(0)‖ / σ) the noiseless
+/// frames of a line at `angle_rad` and at 0° are, the line centred on a row.
+double AngleSignalInNoiseSigmas(double length_m, double half_width_m, double angle_rad) {
+  const TactileSimParams p = SimParams(1);
+  const TaxelGeometry g{p.rows, p.cols, kPitch, 0, p.subsamples};
+  const double x = 7.5 * kPitch, y = 7 * kPitch;  // between two columns, on row 7
+  std::vector<double> f0(static_cast<std::size_t>(p.rows * p.cols), 0.0), f1 = f0;
+  AddTaxelForces(MakeLinePatch(p.peak_force_n, half_width_m, length_m, 0), x, y, g, f0);
+  AddTaxelForces(MakeLinePatch(p.peak_force_n, half_width_m, length_m, angle_rad), x, y, g, f1);
+  const double sigma_n = p.noise_counts / p.counts_per_n;  // noise of one taxel, in newtons
+  double sum = 0;
+  for (std::size_t i = 0; i < f0.size(); ++i) sum += (f1[i] - f0[i]) * (f1[i] - f0[i]);
+  return std::sqrt(sum) / sigma_n;
+}
+
+TEST(TactileAccuracy, NarrowLineAngleNearAnAxisIsBelowTheNoise) {
+  // Why no estimator can give ≤ 2° in every frame for a line narrower than a taxel: centred
+  // on a row, its frames at 0° and at 2° differ by about 1σ of the sensor noise in total,
+  // at any length up to 60 mm (the tapered ends spill almost nothing into the next rows).
+  // A line 1.6 taxels wide shows the same 2° far above the noise.
+  for (const double length_m : {0.02, 0.04, 0.06}) {
+    const double narrow = AngleSignalInNoiseSigmas(length_m, 0.002, 2 * kDeg);
+    const double wide = AngleSignalInNoiseSigmas(length_m, 0.004, 2 * kDeg);
+    const std::string mm = std::to_string(static_cast<int>(std::lround(length_m * 1e3)));
+    Report(("c_2deg_signal_sigma_" + mm + "x4mm").c_str(), narrow);
+    Report(("c_2deg_signal_sigma_" + mm + "x8mm").c_str(), wide);
+    EXPECT_LT(narrow, 2) << mm << " mm";
+    EXPECT_GT(wide, 10 * narrow) << mm << " mm";
+  }
+}
+
 // ---- (d): crosstalk deconvolution ----------------------------------------------------------
 
 /// Pressure-weighted centroid (m) of the taxels of `frame` in `mask`.
