@@ -13,6 +13,8 @@ vtp_add_library(NAME tactile
     calibration_fit_csv.cpp
     piecewise_linear.cpp
     crosstalk.cpp
+    crosstalk_lu.cpp
+    crosstalk_matrix.cpp
     calibration_file.cpp
     calibration_core.cpp
     calibration_drift.cpp

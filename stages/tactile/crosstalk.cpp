@@ -10,108 +10,9 @@
 #include <vector>
 
 #include "pipeline/check.h"
+#include "stages/tactile/crosstalk_lu.h"
 
 namespace vtp {
-
-CouplingMatrix CouplingMatrix::FromDense(int n,
-                                         std::vector<std::vector<std::pair<int, double>>> rows) {
-  CouplingMatrix m;
-  m.n_ = n;
-  m.row_start_.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (int r = 0; r < n; ++r) {
-    auto& row = rows[static_cast<std::size_t>(r)];
-    std::sort(row.begin(), row.end());
-    for (const auto& [col, value] : row) {
-      m.columns_.push_back(col);
-      m.values_.push_back(value);
-    }
-    m.row_start_[static_cast<std::size_t>(r) + 1] = static_cast<int>(m.columns_.size());
-  }
-  return m;
-}
-
-CouplingMatrix CouplingMatrix::Neighbour(int rows, int cols, double ratio) {
-  VTP_CHECK(rows >= 1 && cols >= 1);
-  const int n = rows * cols;
-  std::vector<std::vector<std::pair<int, double>>> entries(static_cast<std::size_t>(n));
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      auto& row = entries[static_cast<std::size_t>(r * cols + c)];
-      row.emplace_back(r * cols + c, 1.0);
-      if (ratio == 0) continue;
-      if (r > 0) row.emplace_back((r - 1) * cols + c, ratio);
-      if (r + 1 < rows) row.emplace_back((r + 1) * cols + c, ratio);
-      if (c > 0) row.emplace_back(r * cols + c - 1, ratio);
-      if (c + 1 < cols) row.emplace_back(r * cols + c + 1, ratio);
-    }
-  }
-  return FromDense(n, std::move(entries));
-}
-
-CouplingMatrix CouplingMatrix::FromEntries(int taxels, std::span<const CouplingEntry> entries,
-                                           bool symmetric) {
-  VTP_CHECK(taxels >= 1);
-  std::vector<std::vector<std::pair<int, double>>> rows(static_cast<std::size_t>(taxels));
-  std::vector<bool> diagonal_set(static_cast<std::size_t>(taxels), false);
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    const CouplingEntry& e = entries[k];
-    const std::string where = "crosstalk entry " + std::to_string(k) + " (" + std::to_string(e.i) +
-                              ", " + std::to_string(e.j) + ")";
-    if (e.i < 0 || e.i >= taxels || e.j < 0 || e.j >= taxels) {
-      throw std::invalid_argument(where + ": taxel index outside 0.." + std::to_string(taxels - 1));
-    }
-    if (!std::isfinite(e.value)) throw std::invalid_argument(where + ": value is not finite");
-    auto& row = rows[static_cast<std::size_t>(e.i)];
-    const bool duplicate = std::any_of(
-        row.begin(), row.end(), [&](const std::pair<int, double>& p) { return p.first == e.j; });
-    if (duplicate) {
-      throw std::invalid_argument(
-          where + (symmetric ? ": given twice (or as both (i, j) and (j, i))" : ": given twice"));
-    }
-    row.emplace_back(e.j, e.value);
-    if (e.i == e.j) {
-      diagonal_set[static_cast<std::size_t>(e.i)] = true;
-    } else if (symmetric) {
-      rows[static_cast<std::size_t>(e.j)].emplace_back(e.i, e.value);
-    }
-  }
-  for (int i = 0; i < taxels; ++i) {
-    if (!diagonal_set[static_cast<std::size_t>(i)])
-      rows[static_cast<std::size_t>(i)].emplace_back(i, 1.0);
-  }
-  return FromDense(taxels, std::move(rows));
-}
-
-bool CouplingMatrix::symmetric() const {
-  for (int r = 0; r < n_; ++r) {
-    for (int k = row_start_[static_cast<std::size_t>(r)];
-         k < row_start_[static_cast<std::size_t>(r) + 1]; ++k) {
-      const int c = columns_[static_cast<std::size_t>(k)];
-      const auto begin = columns_.begin() + row_start_[static_cast<std::size_t>(c)];
-      const auto end = columns_.begin() + row_start_[static_cast<std::size_t>(c) + 1];
-      const auto at = std::lower_bound(begin, end, r);  // rows hold sorted columns
-      if (at == end || *at != r ||
-          values_[static_cast<std::size_t>(at - columns_.begin())] !=
-              values_[static_cast<std::size_t>(k)]) {
-        return false;
-      }
-    }
-  }
-  return true;
-}
-
-void CouplingMatrix::Multiply(std::span<const float> x, std::span<float> y) const {
-  VTP_CHECK(static_cast<int>(x.size()) == n_ && static_cast<int>(y.size()) == n_);
-  for (int r = 0; r < n_; ++r) {
-    double sum = 0;
-    for (int k = row_start_[static_cast<std::size_t>(r)];
-         k < row_start_[static_cast<std::size_t>(r) + 1]; ++k) {
-      sum += values_[static_cast<std::size_t>(k)] *
-             x[static_cast<std::size_t>(columns_[static_cast<std::size_t>(k)])];
-    }
-    y[static_cast<std::size_t>(r)] = static_cast<float>(sum);
-  }
-}
 
 struct CrosstalkSolver::Impl {
   int n = 0;
@@ -127,16 +28,19 @@ struct CrosstalkSolver::Impl {
   // there is one) apart in `*_link`, and the rest padded with zeros to an even length
   // (index n reads y[n] = 0), so that the loop over a row has no remainder.
   std::vector<int> perm;
-  std::vector<double> inv_diagonal;
+  std::vector<double> forward_scale;  // 1 / the diagonal of L (1 for LU's unit L)
+  std::vector<double> back_scale;     // 1 / the diagonal of Lᵀ, or of U
   std::vector<int> forward_start, forward_index;
   std::vector<double> forward_value, forward_link;
   std::vector<int> back_start, back_index;
   std::vector<double> back_value, back_link;
   std::vector<double> y;  // n + 1: y[n] stays 0
   long nonzeros = 0;
-  // A non-symmetric C: the factor is of CᵀC, and the right-hand side Cᵀ·b is formed from
-  // Cᵀ in compressed rows into normal_rhs.
-  bool normal = false;
+  // A non-symmetric C: CHOLMOD's factor is of CᵀC (SolveCholmod's reference, and Solve's
+  // too when LU without pivoting fails), with the right-hand side Cᵀ·b formed from Cᵀ in
+  // compressed rows into normal_rhs.
+  CrosstalkSolver::Method method = CrosstalkSolver::Method::kCholesky;
+  bool normal = false;  // CHOLMOD's factor is of CᵀC
   std::vector<int> transpose_start, transpose_index;
   std::vector<double> transpose_value;
   std::vector<double> normal_rhs;
@@ -245,6 +149,60 @@ SparseRows NormalRows(const CouplingMatrix& c) {
   return rows;
 }
 
+/// The upper triangle of the symmetric matrix `m` (rows = columns) as CHOLMOD reads it
+/// (stype 1, compressed columns); nullptr when CHOLMOD cannot allocate.
+cholmod_sparse* UpperTriangle(const SparseRows& m, cholmod_common& common) {
+  const std::size_t n = m.size();
+  std::size_t upper = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    for (const auto& entry : m[r]) {
+      if (static_cast<std::size_t>(entry.first) <= r) ++upper;
+    }
+  }
+  cholmod_sparse* a = cholmod_allocate_sparse(n, n, upper, 1, 1, 1, CHOLMOD_REAL, &common);
+  if (a == nullptr) return nullptr;
+  auto* ap = static_cast<int*>(a->p);
+  auto* ai = static_cast<int*>(a->i);
+  auto* ax = static_cast<double*>(a->x);
+  std::size_t p = 0;
+  for (std::size_t j = 0; j < n; ++j) {  // column j of the upper triangle: row j, col <= j
+    ap[j] = static_cast<int>(p);
+    for (const auto& [row, value] : m[j]) {
+      if (static_cast<std::size_t>(row) > j) continue;
+      ai[p] = row;
+      ax[p] = value;
+      ++p;
+    }
+  }
+  ap[n] = static_cast<int>(p);
+  return a;
+}
+
+/// A fill-reducing order (CHOLMOD's analysis) for the pattern of C + Cᵀ: what an LU
+/// without pivoting fills, for a matrix with a symmetric pattern.
+std::vector<int> SymmetricOrdering(const CouplingMatrix& c, cholmod_common& common) {
+  SparseRows pattern = RowsOf(c);
+  const SparseRows transpose = TransposeRows(c);
+  for (std::size_t r = 0; r < pattern.size(); ++r) {
+    auto& row = pattern[r];
+    row.insert(row.end(), transpose[r].begin(), transpose[r].end());
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end(),
+                          [](const auto& a, const auto& b) { return a.first == b.first; }),
+              row.end());
+    for (auto& entry : row) entry.second = 1;
+  }
+  cholmod_sparse* a = UpperTriangle(pattern, common);
+  VTP_CHECK(a != nullptr);
+  cholmod_factor* f = cholmod_analyze(a, &common);
+  cholmod_free_sparse(&a, &common);
+  VTP_CHECK(f != nullptr);
+  const auto* perm = static_cast<const int*>(f->Perm);
+  std::vector<int> order(perm, perm + pattern.size());
+  cholmod_free_factor(&f, &common);
+  return order;
+}
+
 }  // namespace
 
 CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_unique<Impl>()) {
@@ -265,30 +223,8 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
     }
     s.normal_rhs.assign(n, 0.0);
   }
-  // CHOLMOD reads the upper triangle (stype 1) in compressed columns; the matrix is
-  // symmetric, so column j of the upper triangle is row j's entries with column <= j.
-  std::size_t upper = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    for (const auto& entry : m[r]) {
-      if (static_cast<std::size_t>(entry.first) <= r) ++upper;
-    }
-  }
-  cholmod_sparse* a = cholmod_allocate_sparse(n, n, upper, 1, 1, 1, CHOLMOD_REAL, &s.common);
+  cholmod_sparse* a = UpperTriangle(m, s.common);
   VTP_CHECK(a != nullptr);
-  auto* ap = static_cast<int*>(a->p);
-  auto* ai = static_cast<int*>(a->i);
-  auto* ax = static_cast<double*>(a->x);
-  std::size_t p = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    ap[j] = static_cast<int>(p);
-    for (const auto& [row, value] : m[j]) {
-      if (static_cast<std::size_t>(row) > j) continue;
-      ai[p] = row;
-      ax[p] = value;
-      ++p;
-    }
-  }
-  ap[n] = static_cast<int>(p);
 
   s.factor = cholmod_analyze(a, &s.common);
   const bool analysed = s.factor != nullptr;
@@ -316,21 +252,41 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
   const auto* lx = static_cast<const double*>(l->x);
   const auto* lnz = static_cast<const int*>(l->nz);
   const auto* lperm = static_cast<const int*>(l->Perm);
-  s.perm.assign(lperm, lperm + n);
-  s.inv_diagonal.resize(n);
+  SparseLu lu;
+  int failed_at = 0;
+  if (s.normal) {
+    s.perm = SymmetricOrdering(c, s.common);
+    s.method = FactorLuWithoutPivoting(c, s.perm, 1e-8, lu, failed_at) ? Method::kLu
+                                                                       : Method::kNormalEquations;
+  }
   std::vector<std::vector<std::pair<int, double>>> forward(n), back(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const int first = lp[j];
-    VTP_CHECK(lnz[j] >= 1 && static_cast<std::size_t>(li[first]) == j);
-    s.inv_diagonal[j] = 1.0 / lx[first];
-    for (int k = first + 1; k < first + lnz[j]; ++k) {
-      forward[static_cast<std::size_t>(li[k])].emplace_back(static_cast<int>(j), lx[k]);
-      back[j].emplace_back(li[k], lx[k]);
+  if (s.method == Method::kLu) {
+    s.forward_scale.assign(n, 1.0);
+    s.back_scale.resize(n);
+    for (std::size_t j = 0; j < n; ++j) s.back_scale[j] = 1.0 / lu.pivot[j];
+    s.nonzeros = lu.nonzeros();
+    forward = std::move(lu.lower);
+    back = std::move(lu.upper);
+  } else {
+    s.perm.assign(lperm, lperm + n);
+    s.forward_scale.resize(n);
+    s.nonzeros = static_cast<long>(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const int first = lp[j];
+      VTP_CHECK(lnz[j] >= 1 && static_cast<std::size_t>(li[first]) == j);
+      s.forward_scale[j] = 1.0 / lx[first];
+      for (int k = first + 1; k < first + lnz[j]; ++k) {
+        forward[static_cast<std::size_t>(li[k])].emplace_back(static_cast<int>(j), lx[k]);
+        back[j].emplace_back(li[k], lx[k]);
+      }
+      s.nonzeros += lnz[j] - 1;
     }
+    s.back_scale = s.forward_scale;
   }
   const auto pack = [&](const std::vector<std::vector<std::pair<int, double>>>& rows,
                         bool forward_rows, std::vector<int>& start, std::vector<int>& index,
                         std::vector<double>& value, std::vector<double>& link) {
+    const std::vector<double>& scale = forward_rows ? s.forward_scale : s.back_scale;
     start.assign(1, 0);
     link.assign(n, 0.0);
     for (std::size_t r = 0; r < n; ++r) {
@@ -338,11 +294,11 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
         const bool adjacent = forward_rows ? static_cast<std::size_t>(other) + 1 == r
                                            : static_cast<std::size_t>(other) == r + 1;
         if (adjacent) {
-          link[r] = v * s.inv_diagonal[r];
+          link[r] = v * scale[r];
           continue;
         }
         index.push_back(other);
-        value.push_back(v * s.inv_diagonal[r]);
+        value.push_back(v * scale[r]);
       }
       while (index.size() % 2 != 0) {
         index.push_back(static_cast<int>(n));
@@ -354,8 +310,6 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
   pack(forward, true, s.forward_start, s.forward_index, s.forward_value, s.forward_link);
   pack(back, false, s.back_start, s.back_index, s.back_value, s.back_link);
   s.y.assign(n + 1, 0.0);
-  s.nonzeros = static_cast<long>(n);
-  for (std::size_t j = 0; j < n; ++j) s.nonzeros += lnz[j] - 1;
 }
 
 CrosstalkSolver::~CrosstalkSolver() = default;
@@ -366,7 +320,7 @@ int CrosstalkSolver::size() const { return impl_->n; }
 
 long CrosstalkSolver::factor_nonzeros() const { return impl_->nonzeros; }
 
-bool CrosstalkSolver::normal_equations() const { return impl_->normal; }
+CrosstalkSolver::Method CrosstalkSolver::method() const { return impl_->method; }
 
 namespace {
 /// Σ value[k]·y[index[k]] over [begin, end), an even range, in two independent sums.
@@ -387,15 +341,16 @@ void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> 
   VTP_CHECK(p_measured.size() == n && p_true.size() == n);
   double* y = s.y.data();
   const int* perm = s.perm.data();
-  const double* inv_diagonal = s.inv_diagonal.data();
-  if (s.normal) {
+  const double* forward_scale = s.forward_scale.data();
+  const double* back_scale = s.back_scale.data();
+  if (s.method == Method::kNormalEquations) {
     s.MultiplyTranspose(p_measured);
     for (std::size_t k = 0; k < n; ++k) {
-      y[k] = s.normal_rhs[static_cast<std::size_t>(perm[k])] * inv_diagonal[k];
+      y[k] = s.normal_rhs[static_cast<std::size_t>(perm[k])] * forward_scale[k];
     }
   } else {
     for (std::size_t k = 0; k < n; ++k) {
-      y[k] = p_measured[static_cast<std::size_t>(perm[k])] * inv_diagonal[k];
+      y[k] = p_measured[static_cast<std::size_t>(perm[k])] * forward_scale[k];
     }
   }
   // Bound by latency more than arithmetic: unknown i often needs unknown i − 1 (the
@@ -411,7 +366,7 @@ void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> 
   const int* bs = s.back_start.data();
   for (std::size_t j = n; j-- > 0;) {  // Lᵀ·w = z
     const double rest = Dot2(bs[j], bs[j + 1], s.back_index.data(), s.back_value.data(), y);
-    previous = (y[j] * inv_diagonal[j] - rest) - s.back_link[j] * previous;
+    previous = (y[j] * back_scale[j] - rest) - s.back_link[j] * previous;
     y[j] = previous;
   }
   for (std::size_t k = 0; k < n; ++k) {

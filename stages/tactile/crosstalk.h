@@ -4,12 +4,15 @@
 /// neighbours', p_measured = C·p_true, with C sparse. When C is symmetric (the usual
 /// neighbour coupling) it must be positive definite, and CrosstalkSolver has CHOLMOD order
 /// (AMD) and factorize C = Pᵀ·L·Lᵀ·P once (simplicial). When it is not (a scanned array's
-/// ghosting along its scan lines) it must be nonsingular, and the solver factorizes the
-/// normal matrix CᵀC (symmetric positive definite) the same way and solves
-/// CᵀC·p_true = Cᵀ·p_measured: one more sparse product per frame, the condition number
-/// squared (1.2 → 1.4 for the simulator's couplings, harmless in double). Per frame it
-/// recovers p_true with one forward and one back substitution on a copy of that factor,
-/// into preallocated buffers: no dense inverse, no allocation.
+/// ghost along its scan lines) it must be nonsingular: it is ordered by CHOLMOD's analysis
+/// of the pattern of C + Cᵀ and factorized P·C·Pᵀ = L·U without pivoting (crosstalk_lu.h;
+/// a coupling matrix is diagonally dominant, so the diagonal pivots are safe), which keeps
+/// the factor the size of the symmetric one. Should a pivot fall below 1e-8 of its row,
+/// the normal matrix CᵀC (symmetric positive definite) is factorized by CHOLMOD instead
+/// and CᵀC·p_true = Cᵀ·p_measured solved: one more sparse product per frame, about twice
+/// the factor, the condition number squared. Per frame it recovers p_true with one
+/// forward and one back substitution on a copy of the factor, into preallocated buffers:
+/// no dense inverse, no allocation.
 ///
 /// Why not cholmod_solve2 per frame: it allocates nothing once its workspace is warm (see
 /// SolveCholmod), but on a 16 × 16 array it takes about 3.7 µs against about 2.2 µs for the
@@ -72,24 +75,32 @@ class CouplingMatrix {
 /// Solves C·p_true = p_measured for a fixed C.
 class CrosstalkSolver {
  public:
-  /// Analyses and factorizes C, or CᵀC when C is not symmetric (allocates). Throws
-  /// std::invalid_argument when a symmetric C is not positive definite, or a general one
-  /// is singular.
+  /// How Solve solves.
+  enum class Method {
+    kCholesky,         ///< C symmetric: C = Pᵀ·L·Lᵀ·P
+    kLu,               ///< C not symmetric: P·C·Pᵀ = L·U without pivoting
+    kNormalEquations,  ///< C not symmetric, a diagonal pivot too small: CᵀC = Pᵀ·L·Lᵀ·P
+  };
+
+  /// Analyses and factorizes C (allocates); for a non-symmetric C also CᵀC (CHOLMOD), the
+  /// reference SolveCholmod solves with. Throws std::invalid_argument when a symmetric C
+  /// is not positive definite, or a general one is singular.
   explicit CrosstalkSolver(const CouplingMatrix& c);
   ~CrosstalkSolver();
   CrosstalkSolver(CrosstalkSolver&&) noexcept;
   CrosstalkSolver& operator=(CrosstalkSolver&&) noexcept;
 
   int size() const;
-  /// Nonzeros of the Cholesky factor L (a measure of the per-frame cost).
+  /// Nonzeros of the factor Solve reads, L (Cholesky) or L and U (a measure of the
+  /// per-frame cost).
   long factor_nonzeros() const;
-  /// True when C was not symmetric and the normal equations are solved.
-  bool normal_equations() const;
+  Method method() const;
   /// p_true = C⁻¹·p_measured. The spans have size() elements and may be the same.
   /// Does not allocate.
   void Solve(std::span<const float> p_measured, std::span<float> p_true);
   /// The same through cholmod_solve2 with its workspace kept between calls (no allocation
-  /// either, but slower): the reference for Solve.
+  /// either, but slower): the reference for Solve (for a non-symmetric C through CᵀC, so
+  /// independent of the LU).
   void SolveCholmod(std::span<const float> p_measured, std::span<float> p_true);
 
  private:

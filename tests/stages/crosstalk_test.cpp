@@ -90,14 +90,35 @@ TEST(CrosstalkSolver, RecoversTruePressureNonSymmetricCoupling) {
   for (const auto& [rows, cols] : {std::pair{16, 16}, std::pair{5, 9}}) {
     const CouplingMatrix c = ScanGhost(rows, cols, 0.03, 0.05);
     EXPECT_FALSE(c.symmetric());
-    EXPECT_TRUE(CrosstalkSolver(c).normal_equations());
+    const CrosstalkSolver solver(c);
+    EXPECT_EQ(solver.method(), CrosstalkSolver::Method::kLu);
+    // The LU keeps the factor near the size of the symmetric coupling's Cholesky factor.
+    const CrosstalkSolver symmetric(CouplingMatrix::Neighbour(rows, cols, 0.03));
+    EXPECT_LE(solver.factor_nonzeros(), 2 * symmetric.factor_nonzeros());
     ExpectRecovered(c, TruePressure(rows, cols));
   }
+  using Method = CrosstalkSolver::Method;
   EXPECT_TRUE(CouplingMatrix::Neighbour(4, 4, 0.1).symmetric());
-  EXPECT_FALSE(CrosstalkSolver(CouplingMatrix::Neighbour(4, 4, 0.1)).normal_equations());
+  EXPECT_EQ(CrosstalkSolver(CouplingMatrix::Neighbour(4, 4, 0.1)).method(), Method::kCholesky);
   // The same entries given one-sided both ways make a symmetric matrix: solved by Cholesky.
   const std::vector<CouplingEntry> both = {{0, 1, 0.1}, {1, 0, 0.1}};
-  EXPECT_FALSE(CrosstalkSolver(CouplingMatrix::FromEntries(3, both, false)).normal_equations());
+  EXPECT_EQ(CrosstalkSolver(CouplingMatrix::FromEntries(3, both, false)).method(),
+            Method::kCholesky);
+}
+
+TEST(CrosstalkSolver, FallsBackToNormalEquationsWithoutADiagonalPivot) {
+  // Nonsingular but with a zero diagonal: [[0, 1, 0], [1, 0, 0.5], [0, 0.2, 1]] needs
+  // pivoting, so the solver takes the normal equations, and still recovers x.
+  const std::vector<CouplingEntry> entries = {{0, 0, 0.0}, {0, 1, 1.0}, {1, 0, 1.0},
+                                              {1, 1, 0.0}, {1, 2, 0.5}, {2, 1, 0.2}};
+  const CouplingMatrix c = CouplingMatrix::FromEntries(3, entries, false);
+  CrosstalkSolver solver(c);
+  EXPECT_EQ(solver.method(), CrosstalkSolver::Method::kNormalEquations);
+  const std::vector<float> truth = {100, 250, 40};
+  std::vector<float> measured(3), recovered(3);
+  c.Multiply(truth, measured);
+  solver.Solve(measured, recovered);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(recovered[i], truth[i], 1e-4 * truth[i]);
 }
 
 TEST(CrosstalkSolver, NonSymmetricSolveAgreesWithCholmodAndIsInPlace) {

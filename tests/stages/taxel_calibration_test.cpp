@@ -411,7 +411,7 @@ TEST(TaxelCalibrator, CalibrateDoesNotAllocate) {
 #ifndef VTP_COUNTS_ALLOCATIONS
   GTEST_SKIP() << "allocation counting is off under sanitizers";
 #else
-  for (const bool ghost : {false, true}) {  // symmetric C, and a one-sided one (CᵀC)
+  for (const bool ghost : {false, true}) {  // symmetric C, and a one-sided one (LU)
     FakeArray array(32, 32, 2.0);
     CalibrationData data = IdentityCalibration(32, 32);
     if (ghost) {
