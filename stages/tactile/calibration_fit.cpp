@@ -2,6 +2,7 @@
 
 #include <SuiteSparseQR.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -64,21 +65,33 @@ void NeighbourSums(const std::vector<double>& p, int rows, int cols, bool wraps,
   }
 }
 
-/// One usable reading, scaled: counts, own and neighbour pressure / P, time / T.
+/// One usable reading, scaled: counts, own, neighbours' and the previous taxel's (one
+/// column back: the scan ghost's source, 0 in column 0) pressure / P, time / T.
 struct Reading {
   int taxel = 0;
   double counts = 0;
   double pressure = 0;
   double neighbours = 0;
+  double previous = 0;
   double time = 0;
 };
 
-/// The scaled unknowns: per active taxel (offset, drift·T, gain·P), then ratio and κ·P.
+/// The scaled unknowns: per active taxel (offset, drift·T, gain·P), then ratio, κ·P and
+/// the scan ghost.
 struct Params {
   std::vector<double> offset, drift, gain;
   double ratio = 0;
   double kappa = 0;
+  double ghost = 0;
+
+  /// q: the coupled pressure of a reading.
+  double Coupled(const Reading& r) const {
+    return r.pressure + ratio * r.neighbours + ghost * r.previous;
+  }
 };
+
+/// The global unknowns, in their fixed order after the 3 per taxel.
+enum Global { kRatio, kKappa, kGhost, kGlobals };
 
 /// Owns a cholmod_common for the SPQR solves.
 class SparseLeastSquares {
@@ -134,13 +147,12 @@ class SparseLeastSquares {
 class Fitter {
  public:
   Fitter(std::vector<Reading> readings, std::vector<int> active, int taxels, bool fit_drift,
-         bool fit_ratio, bool fit_kappa)
+         bool fit_ratio, bool fit_kappa, bool fit_ghost)
       : readings_(std::move(readings)),
         active_(std::move(active)),
         slot_(static_cast<std::size_t>(taxels), -1),
         fit_drift_(fit_drift),
-        fit_ratio_(fit_ratio),
-        fit_kappa_(fit_kappa) {
+        fitted_{fit_ratio, fit_kappa, fit_ghost} {
     for (std::size_t a = 0; a < active_.size(); ++a) {
       slot_[static_cast<std::size_t>(active_[a])] = static_cast<int>(a);
     }
@@ -155,7 +167,7 @@ class Fitter {
     converged = false;
     Step(/*linear_only=*/true);
     double cost = Cost(params_);
-    if (!fit_ratio_ && !fit_kappa_) {
+    if (!fitted_[kRatio] && !fitted_[kKappa] && !fitted_[kGhost]) {
       converged = true;
       return 1;
     }
@@ -192,14 +204,16 @@ class Fitter {
 
   double Predict(const Params& p, const Reading& r) const {
     const auto a = static_cast<std::size_t>(Slot(r.taxel));
-    const Response resp = EvaluateResponse(r.pressure + p.ratio * r.neighbours, p.kappa);
+    const Response resp = EvaluateResponse(p.Coupled(r), p.kappa);
     return p.offset[a] + p.drift[a] * r.time + p.gain[a] * resp.value;
   }
 
  private:
   int Columns(bool linear_only) const {
     int n = static_cast<int>(active_.size()) * 3;
-    if (!linear_only) n += (fit_ratio_ ? 1 : 0) + (fit_kappa_ ? 1 : 0);
+    if (!linear_only) {
+      for (const bool f : fitted_) n += f ? 1 : 0;
+    }
     return n;
   }
 
@@ -208,8 +222,12 @@ class Fitter {
   std::vector<double> Delta(bool linear_only) {
     const long m = static_cast<long>(readings_.size());
     const int n_cols = Columns(linear_only);
-    const long ratio_col = static_cast<long>(active_.size()) * 3;
-    const long kappa_col = ratio_col + (fit_ratio_ ? 1 : 0);
+    const long first_global = static_cast<long>(active_.size()) * 3;
+    // The fitted globals take the columns after the taxels', in their order.
+    std::array<long, kGlobals> column{};
+    long next = first_global;
+    for (int g = 0; g < kGlobals; ++g)
+      column[static_cast<std::size_t>(g)] = fitted_[static_cast<std::size_t>(g)] ? next++ : -1;
     std::vector<long> ti, tj;
     std::vector<double> tx, b(static_cast<std::size_t>(m));
     ti.reserve(static_cast<std::size_t>(m) * 5);
@@ -224,27 +242,30 @@ class Fitter {
       const Reading& r = readings_[static_cast<std::size_t>(k)];
       const auto a = static_cast<std::size_t>(Slot(r.taxel));
       const long base = static_cast<long>(a) * 3;
-      const Response resp =
-          EvaluateResponse(r.pressure + params_.ratio * r.neighbours, params_.kappa);
+      const Response resp = EvaluateResponse(params_.Coupled(r), params_.kappa);
       b[static_cast<std::size_t>(k)] = r.counts - Predict(params_, r);
       add(k, base, 1.0);
       // Without drift the column is kept (zero) so the layout does not change.
       if (fit_drift_) add(k, base + 1, r.time);
       add(k, base + 2, resp.value);
       if (!linear_only) {
-        if (fit_ratio_) add(k, ratio_col, params_.gain[a] * resp.d_pressure * r.neighbours);
-        if (fit_kappa_) add(k, kappa_col, params_.gain[a] * resp.d_kappa);
+        const double slope = params_.gain[a] * resp.d_pressure;
+        if (column[kRatio] >= 0) add(k, column[kRatio], slope * r.neighbours);
+        if (column[kKappa] >= 0) add(k, column[kKappa], params_.gain[a] * resp.d_kappa);
+        if (column[kGhost] >= 0 && r.previous != 0) add(k, column[kGhost], slope * r.previous);
       }
     }
-    std::vector<double> delta = solver_.Solve(m, n_cols, ti, tj, tx, b);
-    delta.resize(static_cast<std::size_t>(ratio_col) + 2, 0.0);
-    if (!linear_only && fit_kappa_ && !fit_ratio_) {
-      delta[static_cast<std::size_t>(ratio_col) + 1] = delta[static_cast<std::size_t>(ratio_col)];
-      delta[static_cast<std::size_t>(ratio_col)] = 0;
-    }
-    if (linear_only) {
-      delta[static_cast<std::size_t>(ratio_col)] = 0;
-      delta[static_cast<std::size_t>(ratio_col) + 1] = 0;
+    const std::vector<double> solved = solver_.Solve(m, n_cols, ti, tj, tx, b);
+    // Back to the fixed layout: the taxels' 3 each, then every global (0 when not fitted).
+    std::vector<double> delta(static_cast<std::size_t>(first_global) + kGlobals, 0.0);
+    std::copy_n(solved.begin(), first_global, delta.begin());
+    if (!linear_only) {
+      for (int g = 0; g < kGlobals; ++g) {
+        const long c = column[static_cast<std::size_t>(g)];
+        if (c >= 0) {
+          delta[static_cast<std::size_t>(first_global + g)] = solved[static_cast<std::size_t>(c)];
+        }
+      }
     }
     return delta;
   }
@@ -256,8 +277,9 @@ class Fitter {
       out.drift[a] += step * delta[3 * a + 1];
       out.gain[a] += step * delta[3 * a + 2];
     }
-    out.ratio += step * delta[3 * active_.size()];
-    out.kappa += step * delta[3 * active_.size() + 1];
+    out.ratio += step * delta[3 * active_.size() + kRatio];
+    out.kappa += step * delta[3 * active_.size() + kKappa];
+    out.ghost += step * delta[3 * active_.size() + kGhost];
     return out;
   }
 
@@ -273,7 +295,8 @@ class Fitter {
   std::vector<Reading> readings_;
   std::vector<int> active_;
   std::vector<int> slot_;
-  bool fit_drift_, fit_ratio_, fit_kappa_;
+  bool fit_drift_;
+  std::array<bool, kGlobals> fitted_;
   Params params_;
   SparseLeastSquares solver_;
 };
@@ -365,6 +388,7 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
   all.reserve(rec.samples.size() * nz);
   double max_q = 0;
   std::vector<double> sums;
+  const auto cols = static_cast<std::size_t>(rec.cols);
   for (const CalibrationSample& s : rec.samples) {
     NeighbourSums(s.pressure_pa, rec.rows, rec.cols, rec.wraps_columns, sums);
     for (std::size_t i = 0; i < nz; ++i) {
@@ -375,6 +399,7 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
       r.counts = rec.inverted ? options.adc_max_counts - raw : raw;
       r.pressure = s.pressure_pa[i] / p_scale;
       r.neighbours = sums[i] / p_scale;
+      r.previous = i % cols > 0 ? s.pressure_pa[i - 1] / p_scale : 0.0;
       r.time = s.t_s / t_scale;
       all.push_back(r);
     }
@@ -411,7 +436,7 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
     if (active.empty()) throw std::invalid_argument("calibration recording: every taxel is dead");
 
     Fitter fitter(std::move(used), active, n, fit_drift, options.fit_coupling,
-                  options.fit_saturation);
+                  options.fit_saturation, options.fit_scan_ghost);
     fit.iterations = fitter.Run(options.max_iterations, fit.converged);
     const Params& p = fitter.params();
 
@@ -450,6 +475,7 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
       fit.drift_counts_per_s[k] = p.drift[ak] / t_scale;
     }
     fit.coupling_ratio = p.ratio;
+    fit.scan_ghost_ratio = p.ghost;
     const double kappa = p.kappa / p_scale;
     fit.saturation_pressure_pa = kappa > 1e-12 / p_scale ? 1 / kappa : 0;
     double sum_sq = 0, max_abs = 0;
@@ -461,7 +487,7 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
       ++fit.readings[k];
       sum_sq += e * e;
       max_abs = std::max(max_abs, std::abs(e));
-      max_q = std::max(max_q, (r.pressure + p.ratio * r.neighbours) * p_scale);
+      max_q = std::max(max_q, p.Coupled(r) * p_scale);
     }
     for (std::size_t k = 0; k < nz; ++k) {
       if (fit.readings[k] > 0) fit.rms_counts[k] = std::sqrt(taxel_sq[k] / fit.readings[k]);

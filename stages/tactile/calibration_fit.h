@@ -8,15 +8,16 @@
 ///
 /// Model, for taxel i, frame f at time t_f (p the known pressure, s_f,i = Σ of the
 /// 4-neighbours' p, columns wrapping on a cylinder):
-///   q_f,i = p_f,i + ratio · s_f,i                          crosstalk, C = I + ratio·adjacency
+///   q_f,i = p_f,i + ratio · s_f,i (+ ghost · p_f,i−1)      crosstalk, C = I + ratio·adjacency
+///           (the scan ghost, p_f,i−1 the taxel one column back, only with fit_scan_ghost)
 ///   R(q)  = (1 − exp(−κ·q)) / κ,  κ = 1 / p_sat           saturation (R = q when κ = 0)
 ///   c_f,i = offset_i + drift_i · t_f + gain_i · R(q_f,i)     counts (4095 − raw if inverted)
 /// This is TactileSim's forward model (stages/sim/tactile_nonidealities.h) with
 /// gain_i = gain · counts_per_n · pitch² in counts per Pa.
 ///
 /// Method: Gauss–Newton on all unknowns at once — offset, drift, gain per taxel (3 per
-/// taxel) plus the global ratio and κ — started from ratio = κ = 0. Each step solves one
-/// sparse least-squares problem over every taxel and frame, J·δ = residual, with SPQR
+/// taxel) plus the global ratio and κ (and ghost) — started from ratio = κ = 0. Each step solves
+/// one sparse least-squares problem over every taxel and frame, J·δ = residual, with SPQR
 /// (SuiteSparseQR): one row per (frame, taxel) reading, nonzeros in that taxel's three
 /// columns and the two global columns. Pressures, times and gains are scaled to order 1
 /// first. A step that does not lower the cost is halved (up to 20 times); the iteration
@@ -54,7 +55,11 @@ struct CalibrationRecording {
 };
 
 struct CalibrationFitOptions {
-  bool fit_coupling = true;    ///< fit the crosstalk ratio (else 0)
+  bool fit_coupling = true;  ///< fit the crosstalk ratio (else 0)
+  /// Fit a scan ghost too (else 0): q gains ghost · p of the taxel one column back. Off by
+  /// default: uniform steps cannot tell it from the ratio (only presses can), and a fitted
+  /// ghost makes the file's crosstalk non-symmetric triplets.
+  bool fit_scan_ghost = false;
   bool fit_saturation = true;  ///< fit κ = 1/p_sat (else linear)
   bool fit_drift = true;       ///< fit a per-taxel drift (else 0)
   int max_iterations = 30;
@@ -76,8 +81,8 @@ struct CalibrationFit {
   std::vector<double> drift_counts_per_s;
   double coupling_ratio = 0;
   /// One-sided coupling to the taxel one column back in the row (a scanned array's ghost,
-  /// tactile_nonidealities.h). Not fitted: FitCalibration leaves it 0; set it from a known
-  /// sensor model (TrueCalibrationFit does).
+  /// tactile_nonidealities.h). Fitted only with CalibrationFitOptions::fit_scan_ghost
+  /// (`vtpipe calibrate` does not set it); TrueCalibrationFit copies the simulator's.
   double scan_ghost_ratio = 0;
   /// p_sat = 1/κ; 0 = linear (also when κ ≤ 0, or p_sat > 10⁴ × the largest load, where
   /// the curve bends by under 0.005 %).

@@ -70,6 +70,35 @@ TEST(CalibrationFit, RecoversTheSimulatorsTrueParameters) {
   EXPECT_NEAR(fit.rms_counts_all, std::sqrt(4 + 1.0 / 12), 0.1);
 }
 
+TEST(CalibrationFit, RecoversAScanGhostWhenAsked) {
+  // A row-scanned array: the 3 % neighbour coupling plus a 3 % one-sided ghost.
+  TactileSimParams params = DefaultSim();
+  params.scan_ghost_ratio = 0.03;
+  TactileSimModel model(params);
+  const CalibrationRecording rec = RecordSimCalibration(model, SimCalibrationSession{});
+  CalibrationFitOptions options;
+  options.fit_scan_ghost = true;
+  const CalibrationFit fit = FitCalibration(rec, options);
+  const CalibrationFit truth = TrueCalibrationFit(model.TrueCalibration());
+  EXPECT_TRUE(fit.converged);
+  const Errors e = Compare(fit, truth);
+  std::printf("ghost %.6f (%.6f), ratio %.6f (%.6f), gain %.4f %%, rms %.3f counts\n",
+              fit.scan_ghost_ratio, truth.scan_ghost_ratio, fit.coupling_ratio,
+              truth.coupling_ratio, 100 * e.gain_rel, fit.rms_counts_all);
+  EXPECT_NEAR(fit.scan_ghost_ratio, 0.03, 0.001);
+  EXPECT_NEAR(fit.coupling_ratio, 0.03, 0.001);
+  EXPECT_LT(e.gain_rel, 0.002);
+  EXPECT_NEAR(fit.rms_counts_all, std::sqrt(4 + 1.0 / 12), 0.1);
+  // Its file holds non-symmetric triplets, C_i,i−1 = ratio + ghost.
+  const CalibrationData data = ToCalibrationData(fit);
+  EXPECT_FALSE(data.crosstalk_symmetric);
+  EXPECT_FALSE(data.Coupling().symmetric());
+  // Without the option the ghost is not fitted, and the ratio absorbs part of it.
+  const CalibrationFit plain = FitCalibration(rec);
+  EXPECT_EQ(plain.scan_ghost_ratio, 0);
+  EXPECT_TRUE(ToCalibrationData(plain).crosstalk_symmetric);
+}
+
 TEST(CalibrationFit, WrittenFileReproducesTheTruePressureOnNewFrames) {
   TactileSimParams params = DefaultSim();
   TactileSimModel model(params);
