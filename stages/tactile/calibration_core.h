@@ -65,7 +65,7 @@ enum class CalibrationStatus {
 class TaxelCalibrator {
  public:
   /// Throws std::invalid_argument when `data` is inconsistent or its crosstalk matrix is
-  /// not positive definite.
+  /// not positive definite (symmetric) or singular (not symmetric).
   TaxelCalibrator(const CalibrationData& data, const TaxelCalibratorOptions& options);
 
   /// Calibrates one frame: `raw_counts` and `pressure_pa` hold rows·cols values, row-major.
