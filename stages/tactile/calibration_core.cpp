@@ -312,8 +312,14 @@ CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double 
   report_.filled += static_cast<int>(dead_.size());
   report_.in_contact = in_contact;
 
-  // 3. Crosstalk.
-  if (crosstalk_) crosstalk_->Solve(work_, pressure_pa);
+  // 3. Crosstalk. The solve needs a value on dead taxels (step 2's, in the coupled field);
+  // they are then filled again from their deconvolved neighbours, as without crosstalk.
+  if (crosstalk_) {
+    crosstalk_->Solve(work_, pressure_pa);
+    const std::span<const float> deconvolved(pressure_pa.data(), n);
+    for (int i : dead_) work_[At(i)] = NeighbourFill(deconvolved, i);
+    for (int i : dead_) pressure_pa[At(i)] = work_[At(i)];
+  }
 
   // 4. Drift, held around contacts; invalid taxels keep their baseline.
   if (options_.drift_tau_s > 0 && dt_s > 0) {

@@ -11,7 +11,9 @@
 ///     array's edge or next to another invalid taxel); a
 ///     saturated taxel keeps its own value when that is larger (its reading is a lower
 ///     bound on the load).
-///  3. Crosstalk: p_true solves C·p_true = p (CrosstalkSolver), when the file has coupling.
+///  3. Crosstalk: p_true solves C·p_true = p (CrosstalkSolver), when the file has coupling;
+///     dead taxels are then filled again, from their deconvolved neighbours (step 2's fill
+///     came from the coupled field, and only served the solve).
 ///  4. Drift (BaselineDrift, calibration_drift.h): bᵢ follows a level and a rate with time
 ///     constant τ, except where the taxel or one of its 8-neighbours is in contact
 ///     (sign(gᵢ)·d above k·σᵢ, σᵢ the noise measured during the tare): there it is

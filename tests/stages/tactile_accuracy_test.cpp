@@ -240,11 +240,12 @@ TEST(TactileAccuracy, CentroidAndForceWithTrueCalibration) {
   Report("ab_min_taxels", e.min_taxels);
   Report("ab_seconds", Seconds(t0));
   EXPECT_GE(e.min_taxels, 9);
-  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0077 pitch
-  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.28 %
-  // (b) per frame: measured 0.83 %. It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when
-  // dead taxels were filled with their neighbours' mean: trial 0's dead taxel sits on the
-  // contact's shoulder, where the mean missed 30 % of its load.
+  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0073 pitch
+  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.27 %
+  // (b) per frame: measured 0.91 % (0.83 % when dead taxels kept their fill from the coupled
+  // field). It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when dead taxels were filled with
+  // their neighbours' mean: trial 0's dead taxel sits on the contact's shoulder, where the mean
+  // missed 30 % of its load.
   EXPECT_LE(e.max_force, 0.02);
 }
 
@@ -499,24 +500,25 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
          alive.same_taxels_with_m / kPitch);
   Report("d_coupling_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_seconds", Seconds(t0));
-  EXPECT_GE(e.force_without, 5 * e.force_with);  // measured 165×
+  EXPECT_GE(e.force_without, 5 * e.force_with);  // measured 287×
   // GAP: a symmetric blur barely moves a centroid (measured 0.0033 pitch without
-  // deconvolution, 0.0017 with: 1.9×), so the 5× cut is not met for the centroid here; both
-  // are under 1 % of the 0.05-pitch budget. The residual is neither the solver's noise gain
-  // (noiseless: 0.0016) nor mostly the rim (over the reference's own taxels: 0.0016): it is
-  // the dead taxel under trial 0's contact, filled from its neighbours in the coupled field
-  // before the solve and in the uncoupled one in the reference (without it: 0.00075, of
-  // which 0.0005 on the same taxels). This asserts the best bound achieved.
-  EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
-  EXPECT_GE(e.centroid_without_m, 1.5 * e.centroid_with_m);
+  // deconvolution, 0.00075 with: 4.3×), so the 5× cut is not met for the centroid here;
+  // both are under 1 % of the 0.05-pitch budget. The residual is not the solver's noise
+  // gain (noiseless: 0.00067) nor the dead taxel any more (without it: 0.00075; it was
+  // 0.0017 when the dead taxel kept its fill from the coupled field). 0.0005 of it is on
+  // the reference's own taxels (the two frames' independent 12-bit rounding, √2 × 0.29
+  // counts a taxel, against 6 % of the shared noise), the rest the break threshold cutting
+  // a different rim (docs/tactile.md). This asserts the best bound achieved.
+  EXPECT_LE(e.centroid_with_m, 0.002 * kPitch);
+  EXPECT_GE(e.centroid_without_m, 3 * e.centroid_with_m);
   EXPECT_GE(quiet.centroid_with_m, 0.5 * e.centroid_with_m);  // not the noise gain
-  EXPECT_LE(alive.centroid_with_m, 0.6 * e.centroid_with_m);  // the dead taxel's fill
+  EXPECT_GE(alive.centroid_with_m, 0.8 * e.centroid_with_m);  // nor the dead taxel
 }
 
 TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
   // A row-scanned array: the symmetric 3 % plus a one-sided 3 % ghost of the taxel read
-  // before (one column back, tactile_nonidealities.h), deconvolved through the normal
-  // equations of the non-symmetric C. The ghost shifts the centroid by ~0.03 pitch along
+  // before (one column back, tactile_nonidealities.h), deconvolved with the LU of the
+  // non-symmetric C. The ghost shifts the centroid by ~0.03 pitch along
   // the rows, well above the floor of the symmetric case: here the 5× cut holds
   // for the centroid as well as the force.
   const auto t0 = std::chrono::steady_clock::now();
@@ -527,7 +529,7 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
   Report("d_ghost_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_ghost_seconds", Seconds(t0));
   EXPECT_GE(e.force_without, 5 * e.force_with);
-  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);  // measured 8.8×
+  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);  // measured 35×
   EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
   EXPECT_GE(alive.centroid_without_m, 5 * alive.centroid_with_m);
 }
@@ -677,7 +679,7 @@ TEST(TactileAccuracy, CentroidAndForceWithFittedCalibration) {
   Report("f_seconds", Seconds(t0));
   EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);
   EXPECT_LE(e.rms_force(), 0.02);
-  EXPECT_LE(e.max_force, 0.02);  // measured 0.74 % (2.84 % with the mean fill, as in (b))
+  EXPECT_LE(e.max_force, 0.02);  // measured 0.82 % (2.84 % with the mean fill, as in (b))
 }
 
 }  // namespace
