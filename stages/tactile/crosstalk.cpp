@@ -22,11 +22,12 @@ struct CrosstalkSolver::Impl {
   cholmod_dense* solution = nullptr;
   cholmod_dense* workspace_y = nullptr;
   cholmod_dense* workspace_e = nullptr;
-  // The factor, copied out once: L·Lᵀ = P·C·Pᵀ, as the two substitutions read it. Each
-  // row of L (forward) and of Lᵀ (back) is a dot product over earlier unknowns, stored
-  // divided by the row's diagonal, with the coupling to the unknown just before (when
-  // there is one) apart in `*_link`, and the rest padded with zeros to an even length
-  // (index n reads y[n] = 0), so that the loop over a row has no remainder.
+  // The factor, copied out once, as the two substitutions read it: L·Lᵀ = P·C·Pᵀ
+  // (kCholesky), L·U = P·C·Pᵀ (kLu) or L·Lᵀ = P·CᵀC·Pᵀ (kNormalEquations). Each row of L
+  // (forward) and of Lᵀ or U (back) is a dot product over earlier unknowns, stored divided
+  // by the row's diagonal, with the coupling to the unknown just before (when there is
+  // one) apart in `*_link`, and the rest padded with zeros to an even length (index n reads
+  // y[n] = 0), so that the loop over a row has no remainder.
   std::vector<int> perm;
   std::vector<double> forward_scale;  // 1 / the diagonal of L (1 for LU's unit L)
   std::vector<double> back_scale;     // 1 / the diagonal of Lᵀ, or of U
@@ -364,7 +365,7 @@ void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> 
   }
   previous = 0;
   const int* bs = s.back_start.data();
-  for (std::size_t j = n; j-- > 0;) {  // Lᵀ·w = z
+  for (std::size_t j = n; j-- > 0;) {  // Lᵀ·w = z, or U·w = z
     const double rest = Dot2(bs[j], bs[j + 1], s.back_index.data(), s.back_value.data(), y);
     previous = (y[j] * back_scale[j] - rest) - s.back_link[j] * previous;
     y[j] = previous;
