@@ -538,6 +538,29 @@ TEST(TaxelCalibrationStage, UsesTheCalibrationFile) {
   EXPECT_EQ(stage.dead_taxels(), 1u);
 }
 
+TEST(TaxelCalibrationStage, RemovesANonSymmetricCrosstalkFromTheFile) {
+  // A scan ghost: taxel c reads 10 % of taxel c − 1 (and c − 1 nothing of c).
+  const std::string path = vtp::testing::TempPath("stage_ghost_calibration.yaml");
+  CalibrationData data = IdentityCalibration(1, 3, 4);
+  data.offset_counts.assign(3, 100);
+  data.crosstalk_symmetric = false;
+  data.crosstalk_triplets = {{1, 0, 0.1}, {2, 1, 0.1}};
+  WriteCalibrationFile(path, data);
+  TaxelCalibrationParams p;
+  p.calibration = path;
+  p.tare_frames = 0;
+  TaxelCalibration stage(p);
+  testing::StageHarness h(stage);
+  h.Watch<TactileFrame>("frames");
+  h.Feed("raw", RawFrame({110, 121, 132}, 1, 3));  // 100 + C·(10, 20, 30)
+  h.ProcessAll();
+  const auto out = h.Drain<TactileFrame>("frames");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].payload.values[0], 10, 1e-4);
+  EXPECT_NEAR(out[0].payload.values[1], 20, 1e-4);
+  EXPECT_NEAR(out[0].payload.values[2], 30, 1e-4);
+}
+
 TEST(TaxelCalibrationStage, ConflictingConfigurationIsAConfigError) {
   const std::string path = vtp::testing::TempPath("stage_conflict.yaml");
   CalibrationData data = IdentityCalibration(2, 2);
