@@ -11,7 +11,9 @@
 ///     array's edge or next to another invalid taxel); a
 ///     saturated taxel keeps its own value when that is larger (its reading is a lower
 ///     bound on the load).
-///  3. Crosstalk: p_true solves C·p_true = p (CrosstalkSolver), when the file has coupling.
+///  3. Crosstalk: p_true solves C·p_true = p (CrosstalkSolver), when the file has coupling;
+///     dead taxels are then filled again, from their deconvolved neighbours (step 2's fill
+///     came from the coupled field, and only served the solve).
 ///  4. Drift (BaselineDrift, calibration_drift.h): bᵢ follows a level and a rate with time
 ///     constant τ, except where the taxel or one of its 8-neighbours is in contact
 ///     (sign(gᵢ)·d above k·σᵢ, σᵢ the noise measured during the tare): there it is
@@ -65,7 +67,7 @@ enum class CalibrationStatus {
 class TaxelCalibrator {
  public:
   /// Throws std::invalid_argument when `data` is inconsistent or its crosstalk matrix is
-  /// not positive definite.
+  /// not positive definite (symmetric) or singular (not symmetric).
   TaxelCalibrator(const CalibrationData& data, const TaxelCalibratorOptions& options);
 
   /// Calibrates one frame: `raw_counts` and `pressure_pa` hold rows·cols values, row-major.

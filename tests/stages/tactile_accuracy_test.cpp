@@ -22,6 +22,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "stages/sim/tactile_sim_model.h"
@@ -57,11 +58,15 @@ TactileSimParams SimParams(std::int64_t seed) {
 }
 
 /// The simulator's true calibration as a calibration file would hold it. `ratio` < 0:
-/// the true coupling ratio, else this one (0: no deconvolution).
+/// the true coupling (ratio and scan ghost), else this ratio and no ghost (0: no
+/// deconvolution).
 CalibrationData TrueData(const TactileSimModel& model, double ratio = -1) {
   CalibrationFit fit = TrueCalibrationFit(model.TrueCalibration());
   fit.max_coupled_pressure_pa = 50e3;  // the PWL covers R⁻¹ up to 2 × this
-  if (ratio >= 0) fit.coupling_ratio = ratio;
+  if (ratio >= 0) {
+    fit.coupling_ratio = ratio;
+    fit.scan_ghost_ratio = 0;
+  }
   return ToCalibrationData(fit);
 }
 
@@ -171,10 +176,10 @@ double AxisError(double a, double b) {
 }
 
 /// A static contact, held from t = 0 (load_steps with one step): `frames` frames from
-/// t = 0.05 s, each compared with its truth. Contacts covering fewer than 3×3 taxels are
-/// not counted.
+/// t = 0.05 s, each compared with its truth. Contacts covering fewer than `min_taxels`
+/// taxels (by default 3×3) are not counted.
 void MeasureHold(const TactileSimParams& p, const std::optional<CalibrationData>& data,
-                 double ratio, int frames, Errors& e) {
+                 double ratio, int frames, Errors& e, int min_taxels = 9) {
   Chain chain(p, data, ratio);
   chain.Prime();
   for (int k = 0; k < frames; ++k) {
@@ -184,7 +189,7 @@ void MeasureHold(const TactileSimParams& p, const std::optional<CalibrationData>
     ASSERT_EQ(truth.count, 1);
     const ContactSet::Contact* c = Nearest(set, truth.contacts[0]);
     ASSERT_NE(c, nullptr) << "no contact at t = " << 0.05 + k / p.rate_hz;
-    if (c->taxels < 9) continue;
+    if (c->taxels < min_taxels) continue;
     e.min_taxels = std::min(e.min_taxels, c->taxels);
     const auto& t = truth.contacts[0];
     const double dc = std::hypot(c->x_m - t.x_m, c->y_m - t.y_m);
@@ -235,78 +240,197 @@ TEST(TactileAccuracy, CentroidAndForceWithTrueCalibration) {
   Report("ab_min_taxels", e.min_taxels);
   Report("ab_seconds", Seconds(t0));
   EXPECT_GE(e.min_taxels, 9);
-  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0077 pitch
-  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.28 %
-  // (b) per frame: measured 0.83 %. It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when
-  // dead taxels were filled with their neighbours' mean: trial 0's dead taxel sits on the
-  // contact's shoulder, where the mean missed 30 % of its load.
+  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0073 pitch
+  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.27 %
+  // (b) per frame: measured 0.91 % (0.83 % when dead taxels kept their fill from the coupled
+  // field). It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when dead taxels were filled with
+  // their neighbours' mean: trial 0's dead taxel sits on the contact's shoulder, where the mean
+  // missed 30 % of its load.
   EXPECT_LE(e.max_force, 0.02);
 }
 
 // ---- (c): orientation of line contacts -----------------------------------------------------
 
-TEST(TactileAccuracy, OrientationOfLineContacts) {
-  const auto t0 = std::chrono::steady_clock::now();
+/// The i-th point (i ≥ 1) of the van der Corput sequence in `base`: a fixed, evenly spread
+/// set in [0, 1), not tuned to anything.
+double Spread(int i, int base) {
+  double f = 1, r = 0;
+  for (; i > 0; i /= base) {
+    f /= base;
+    r += f * (i % base);
+  }
+  return r;
+}
+
+/// Line contacts `length_m` long and 2 × `half_width_m` wide, held at `trials` angles
+/// spread over (−90°, 90°) and sub-taxel offsets spread over ±½ pitch (Halton points,
+/// bases 2, 3, 5); `frames` frames each. `ideal`: every non-ideality off (noiseless but for
+/// the 12-bit rounding).
+Errors MeasureLines(double length_m, double half_width_m, bool ideal, int trials, int frames) {
   Errors e;
-  const double angles_deg[] = {0, 10, 22.5, 30, 45, 60, 75, 90, -15, -40, -67.5, 33.3};
-  int k = 0;
-  for (const double a : angles_deg) {
+  for (int k = 1; k <= trials; ++k) {
     TactileSimParams p = SimParams(200 + k);
+    p.ideal = ideal;
     p.indenter = "line";
+    p.line_length_m = length_m;
+    p.line_half_width_m = half_width_m;
     p.motion = "load_steps";
     p.step_count = 1;
     p.onset_s = 0;
-    p.orientation_rad = a * kDeg;
-    p.start_x_m = 0.0011 * (k % 5) - 0.002;
-    p.start_y_m = -0.0017 * (k % 3) + 0.001;
-    MeasureHold(p, std::nullopt, -1, 50, e);
-    ++k;
+    p.orientation_rad = (Spread(k, 2) - 0.5) * std::numbers::pi;
+    p.start_x_m = (Spread(k, 3) - 0.5) * kPitch;
+    p.start_y_m = (Spread(k, 5) - 0.5) * kPitch;
+    MeasureHold(p, std::nullopt, -1, frames, e, 1);  // every frame counts
   }
-  ASSERT_GT(e.frames, 0);
-  Report("c_orientation_rms_deg", e.rms_orientation() / kDeg);
-  Report("c_orientation_max_deg", e.max_orientation / kDeg);
+  return e;
+}
+
+TEST(TactileAccuracy, OrientationOfLineContacts) {
+  // The issue's bound, "≤ 2° for elongated contacts", against the contact's size. The
+  // second moments of a contact narrower than a taxel alias its angle: within ~15° of a
+  // grid axis the line crosses few row (or column) boundaries, and where it crosses them
+  // against the taxel grid sets the error (signed mean over offsets ≈ 0, spread up to ±10°
+  // for the default line, so no correction by the measured angle alone can remove it; see
+  // docs/tactile.md). The error falls with length (more crossings) and with width (a
+  // profile wider than a taxel is sampled, not stepped).
+  const auto t0 = std::chrono::steady_clock::now();
+  struct Case {
+    const char* name;
+    double length_m, half_width_m;
+  };
+  const Case cases[] = {
+      {"20x4mm", 0.020, 0.002}, {"30x4mm", 0.030, 0.002}, {"40x4mm", 0.040, 0.002},
+      {"60x4mm", 0.060, 0.002}, {"30x8mm", 0.030, 0.004}, {"40x8mm", 0.040, 0.004},
+  };
+  constexpr int kTrials = 128, kFrames = 4;
+  double rms[2][std::size(cases)], worst[2][std::size(cases)];
+  for (int noisy = 0; noisy < 2; ++noisy) {
+    for (std::size_t c = 0; c < std::size(cases); ++c) {
+      const Errors e =
+          MeasureLines(cases[c].length_m, cases[c].half_width_m, noisy == 0, kTrials, kFrames);
+      ASSERT_EQ(e.frames, kTrials * kFrames) << cases[c].name;
+      rms[noisy][c] = e.rms_orientation() / kDeg;
+      worst[noisy][c] = e.max_orientation / kDeg;
+      const std::string key = std::string("c_") + cases[c].name + (noisy ? "_noisy" : "_ideal");
+      Report((key + "_rms_deg").c_str(), rms[noisy][c]);
+      Report((key + "_max_deg").c_str(), worst[noisy][c]);
+    }
+  }
   Report("c_seconds", Seconds(t0));
-  // GAP: the issue asks ≤ 2°. Measured with the default line (20 mm × 4 mm on a 5 mm
-  // pitch): RMS 3.9°, worst 8.4° — the taxel sampling of a contact one taxel wide biases
-  // the second moments toward the grid axes (noiseless and unthresholded: worst 9.8°; 5–20°
-  // off an axis the line lies within one row). Model-based refinements tried are listed in
-  // docs/tactile.md; none reached 2°. This asserts the best bound achieved.
-  EXPECT_LE(e.max_orientation, 9 * kDeg);
+  // The default line, 20 mm × 4 mm (4 × 0.8 taxels), does NOT meet 2°: measured noisy
+  // RMS 3.3°, worst 8.7° (noiseless: the same). Asserted as a regression bound only.
+  EXPECT_LE(rms[1][0], 4.5);
+  EXPECT_LE(worst[1][0], 12);
+  // The class where 2° holds, with noise and every non-ideality:
+  //  - as an RMS, lines at least 6 taxels long (30 mm on the 5 mm pitch), even when
+  //    narrower than a taxel;
+  for (std::size_t c = 1; c < std::size(cases); ++c) {
+    EXPECT_LE(rms[1][c], 2) << cases[c].name;
+  }
+  //  - for every frame, lines at least 6 taxels long and 1.6 taxels wide.
+  EXPECT_LE(worst[1][4], 2) << cases[4].name;
+  EXPECT_LE(worst[1][5], 2) << cases[5].name;
+}
+
+/// How far apart (in noise σ, summed over every taxel: ‖F(θ) − F(0)‖ / σ) the noiseless
+/// frames of a line at `angle_rad` and at 0° are, the line centred on a row.
+double AngleSignalInNoiseSigmas(double length_m, double half_width_m, double angle_rad) {
+  const TactileSimParams p = SimParams(1);
+  const TaxelGeometry g{p.rows, p.cols, kPitch, 0, p.subsamples};
+  const double x = 7.5 * kPitch, y = 7 * kPitch;  // between two columns, on row 7
+  std::vector<double> f0(static_cast<std::size_t>(p.rows * p.cols), 0.0), f1 = f0;
+  AddTaxelForces(MakeLinePatch(p.peak_force_n, half_width_m, length_m, 0), x, y, g, f0);
+  AddTaxelForces(MakeLinePatch(p.peak_force_n, half_width_m, length_m, angle_rad), x, y, g, f1);
+  const double sigma_n = p.noise_counts / p.counts_per_n;  // noise of one taxel, in newtons
+  double sum = 0;
+  for (std::size_t i = 0; i < f0.size(); ++i) sum += (f1[i] - f0[i]) * (f1[i] - f0[i]);
+  return std::sqrt(sum) / sigma_n;
+}
+
+TEST(TactileAccuracy, NarrowLineAngleNearAnAxisIsBelowTheNoise) {
+  // Why no estimator can give ≤ 2° in every frame for a line narrower than a taxel: centred
+  // on a row, its frames at 0° and at 2° differ by about 1σ of the sensor noise in total,
+  // at any length up to 60 mm (the tapered ends spill almost nothing into the next rows).
+  // A line 1.6 taxels wide shows the same 2° far above the noise.
+  for (const double length_m : {0.02, 0.04, 0.06}) {
+    const double narrow = AngleSignalInNoiseSigmas(length_m, 0.002, 2 * kDeg);
+    const double wide = AngleSignalInNoiseSigmas(length_m, 0.004, 2 * kDeg);
+    const std::string mm = std::to_string(static_cast<int>(std::lround(length_m * 1e3)));
+    Report(("c_2deg_signal_sigma_" + mm + "x4mm").c_str(), narrow);
+    Report(("c_2deg_signal_sigma_" + mm + "x8mm").c_str(), wide);
+    EXPECT_LT(narrow, 2) << mm << " mm";
+    EXPECT_GT(wide, 10 * narrow) << mm << " mm";
+  }
 }
 
 // ---- (d): crosstalk deconvolution ----------------------------------------------------------
 
+/// Pressure-weighted centroid (m) of the taxels of `frame` in `mask`.
+std::pair<double, double> MaskedCentroid(const TactileFrame& frame, const std::vector<bool>& mask) {
+  double s = 0, sx = 0, sy = 0;
+  for (int r = 0; r < frame.rows; ++r) {
+    for (int c = 0; c < frame.cols; ++c) {
+      const auto i = static_cast<std::size_t>(r * frame.cols + c);
+      if (!mask[i]) continue;
+      s += frame.values[i];
+      sx += frame.values[i] * c;
+      sy += frame.values[i] * r;
+    }
+  }
+  return {sx / s * frame.pitch_m, sy / s * frame.pitch_m};
+}
+
+struct CouplingErrors {
+  double centroid_with_m = 0, centroid_without_m = 0;  // RMS, against the uncoupled chain
+  double force_with = 0, force_without = 0;            // RMS, relative to the truth's force
+  double same_taxels_with_m = 0;  // centroid error over the reference's taxels (no rim change)
+  double vs_truth_centroid_m[2] = {0, 0}, vs_truth_force[2] = {0, 0};
+};
+
 /// Centroid and force error caused by coupling: the same scene rendered with the sim's
-/// coupling (calibrated with its ratio, or with 0) against the same scene, same seed, with
-/// no coupling (calibrated with 0) — so noise, sampling and threshold effects common to both
-/// cancel and what remains is the coupling's. Contacts near the array's edge are included:
-/// there, coupling is one-sided and shifts the centroid.
-TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
-  const auto t0 = std::chrono::steady_clock::now();
-  double sq_c[2] = {0, 0}, sq_f[2] = {0, 0}, vs_truth_f[2] = {0, 0}, vs_truth_c[2] = {0, 0};
+/// coupling (calibrated with it, or with none) against the same scene, same seed, with
+/// no coupling (calibrated with none) — so noise, sampling and threshold effects common to
+/// both cancel and what remains is the coupling's. Contacts near the array's edge are
+/// included: there, coupling is one-sided and shifts the centroid. `ghost`: the scan ghost
+/// of a row-scanned array on top of the symmetric coupling. The deconvolved frame's error
+/// is also taken over a fixed set of taxels, those of the reference's contact (taxels above
+/// its break threshold within 4 pitch of the truth): what remains there is the solver's
+/// gain on noise (and rounding), the rest of the error is the threshold cutting another rim.
+/// `noise`, `dead_taxel`: off to see what those contribute.
+CouplingErrors MeasureCouplingError(double ghost, bool noise = true, bool dead_taxel = true) {
+  CouplingErrors out;
+  double sq_c[2] = {0, 0}, sq_f[2] = {0, 0}, vs_c[2] = {0, 0}, vs_f[2] = {0, 0}, sq_same = 0;
   int n = 0;
   for (int trial = 0; trial < kSphereTrials; ++trial) {
     TactileSimParams p = SphereTrial(trial);
+    p.scan_ghost_ratio = ghost;
+    if (!noise) p.noise_counts = 0;
+    if (!dead_taxel) p.dead_taxels = 0;
     // Half the trials close to an edge (the contact still fully on the array).
     if (trial % 2 == 1) p.start_x_m = 0.0375 - 0.0095 - 0.0007 * trial;
     TactileSimParams uncoupled = p;
     uncoupled.coupling_ratio = 0;
+    uncoupled.scan_ghost_ratio = 0;
     Chain ref(uncoupled, std::nullopt, 0);
-    Chain with(p, std::nullopt, -1);    // deconvolved with the true ratio
+    Chain with(p, std::nullopt, -1);    // deconvolved with the true coupling
     Chain without(p, std::nullopt, 0);  // not deconvolved
     ref.Prime();
     with.Prime();
     without.Prime();
+    std::vector<bool> mask(static_cast<std::size_t>(p.rows * p.cols));
     for (int k = 0; k < kHoldFrames; ++k) {
       const double t = 0.05 + k / p.rate_hz;
       ContactSet sr, sw, so;
-      ASSERT_TRUE(ref.Step(t, sr));
-      ASSERT_TRUE(with.Step(t, sw));
-      ASSERT_TRUE(without.Step(t, so));
+      EXPECT_TRUE(ref.Step(t, sr));
+      EXPECT_TRUE(with.Step(t, sw));
+      EXPECT_TRUE(without.Step(t, so));
       const auto& truth = ref.truth().contacts[0];
       const auto* cr = Nearest(sr, truth);
       const ContactSet::Contact* cs[2] = {Nearest(sw, truth), Nearest(so, truth)};
-      ASSERT_TRUE(cr && cs[0] && cs[1]);
+      if (!(cr && cs[0] && cs[1])) {
+        ADD_FAILURE() << "no contact, trial " << trial;
+        return out;
+      }
       for (int m = 0; m < 2; ++m) {
         const double dc = std::hypot(cs[m]->x_m - cr->x_m, cs[m]->y_m - cr->y_m);
         const double df = (cs[m]->force_n - cr->force_n) / truth.force_n;
@@ -314,33 +438,100 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
         sq_f[m] += df * df;
         const double tc = std::hypot(cs[m]->x_m - truth.x_m, cs[m]->y_m - truth.y_m);
         const double tf = (cs[m]->force_n - truth.force_n) / truth.force_n;
-        vs_truth_c[m] += tc * tc;
-        vs_truth_f[m] += tf * tf;
+        vs_c[m] += tc * tc;
+        vs_f[m] += tf * tf;
       }
+      const TactileFrame& pr = ref.pressure();
+      const double brk = ref.features().break_threshold_pa();
+      for (int r = 0; r < pr.rows; ++r) {
+        for (int c = 0; c < pr.cols; ++c) {
+          const auto i = static_cast<std::size_t>(r * pr.cols + c);
+          mask[i] = pr.values[i] > brk &&
+                    std::hypot(c * kPitch - truth.x_m, r * kPitch - truth.y_m) < 4 * kPitch;
+        }
+      }
+      const auto [xr, yr] = MaskedCentroid(pr, mask);
+      const auto [xw, yw] = MaskedCentroid(with.pressure(), mask);
+      sq_same += (xw - xr) * (xw - xr) + (yw - yr) * (yw - yr);
       ++n;
     }
   }
   auto rms = [n](double s) { return std::sqrt(s / n); };
-  const double c_with = rms(sq_c[0]), c_without = rms(sq_c[1]);
-  const double f_with = rms(sq_f[0]), f_without = rms(sq_f[1]);
-  Report("d_coupling_centroid_err_deconv_pitch", c_with / kPitch);
-  Report("d_coupling_centroid_err_none_pitch", c_without / kPitch);
-  Report("d_coupling_centroid_reduction_x", c_without / c_with);
-  Report("d_coupling_force_err_deconv_percent", 100 * f_with);
-  Report("d_coupling_force_err_none_percent", 100 * f_without);
-  Report("d_coupling_force_reduction_x", f_without / f_with);
-  Report("d_vs_truth_centroid_deconv_pitch", rms(vs_truth_c[0]) / kPitch);
-  Report("d_vs_truth_centroid_none_pitch", rms(vs_truth_c[1]) / kPitch);
-  Report("d_vs_truth_force_deconv_percent", 100 * rms(vs_truth_f[0]));
-  Report("d_vs_truth_force_none_percent", 100 * rms(vs_truth_f[1]));
+  out.centroid_with_m = rms(sq_c[0]);
+  out.centroid_without_m = rms(sq_c[1]);
+  out.force_with = rms(sq_f[0]);
+  out.force_without = rms(sq_f[1]);
+  out.same_taxels_with_m = rms(sq_same);
+  for (int m = 0; m < 2; ++m) {
+    out.vs_truth_centroid_m[m] = rms(vs_c[m]);
+    out.vs_truth_force[m] = rms(vs_f[m]);
+  }
+  return out;
+}
+
+void ReportCoupling(const std::string& prefix, const CouplingErrors& e) {
+  auto report = [&prefix](const char* key, double v) { Report((prefix + key).c_str(), v); };
+  report("centroid_err_deconv_pitch", e.centroid_with_m / kPitch);
+  report("centroid_err_none_pitch", e.centroid_without_m / kPitch);
+  report("centroid_reduction_x", e.centroid_without_m / e.centroid_with_m);
+  report("centroid_err_deconv_same_taxels_pitch", e.same_taxels_with_m / kPitch);
+  report("force_err_deconv_percent", 100 * e.force_with);
+  report("force_err_none_percent", 100 * e.force_without);
+  report("force_reduction_x", e.force_without / e.force_with);
+  report("vs_truth_centroid_deconv_pitch", e.vs_truth_centroid_m[0] / kPitch);
+  report("vs_truth_centroid_none_pitch", e.vs_truth_centroid_m[1] / kPitch);
+  report("vs_truth_force_deconv_percent", 100 * e.vs_truth_force[0]);
+  report("vs_truth_force_none_percent", 100 * e.vs_truth_force[1]);
+}
+
+TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
+  // The simulator's default coupling: symmetric, 3 % to each of the 4 neighbours.
+  const auto t0 = std::chrono::steady_clock::now();
+  const CouplingErrors e = MeasureCouplingError(0);
+  ReportCoupling("d_coupling_", e);
+  // What the deconvolved residual is made of: the same without sensor noise, and without
+  // the dead taxel (the seeds put it under trial 0's contact).
+  const CouplingErrors quiet = MeasureCouplingError(0, false, true);
+  const CouplingErrors alive = MeasureCouplingError(0, true, false);
+  Report("d_coupling_noiseless_centroid_err_deconv_pitch", quiet.centroid_with_m / kPitch);
+  Report("d_coupling_noiseless_centroid_err_none_pitch", quiet.centroid_without_m / kPitch);
+  Report("d_coupling_no_dead_centroid_err_deconv_pitch", alive.centroid_with_m / kPitch);
+  Report("d_coupling_no_dead_centroid_err_deconv_same_taxels_pitch",
+         alive.same_taxels_with_m / kPitch);
+  Report("d_coupling_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_seconds", Seconds(t0));
-  EXPECT_GE(f_without, 5 * f_with);  // measured 186×
-  // GAP: coupling barely moves the centroid (a symmetric blur keeps it; measured 0.0034
-  // pitch without deconvolution, 0.0017 with, i.e. only 2×, the rest is the solver's noise
-  // gain), so the 5× cut is not met for the centroid; both are under 1 % of the 0.05-pitch
-  // budget. This asserts the best bound achieved.
-  EXPECT_LE(c_with, 0.005 * kPitch);
-  EXPECT_GE(c_without, 1.5 * c_with);
+  EXPECT_GE(e.force_without, 5 * e.force_with);  // measured 287×
+  // GAP: a symmetric blur barely moves a centroid (measured 0.0033 pitch without
+  // deconvolution, 0.00075 with: 4.3×), so the 5× cut is not met for the centroid here;
+  // both are under 1 % of the 0.05-pitch budget. The residual is not the solver's noise
+  // gain (noiseless: 0.00067) nor the dead taxel any more (without it: 0.00075; it was
+  // 0.0017 when the dead taxel kept its fill from the coupled field). 0.0005 of it is on
+  // the reference's own taxels (the two frames' independent 12-bit rounding, √2 × 0.29
+  // counts a taxel, against 6 % of the shared noise), the rest the break threshold cutting
+  // a different rim (docs/tactile.md). This asserts the best bound achieved.
+  EXPECT_LE(e.centroid_with_m, 0.002 * kPitch);
+  EXPECT_GE(e.centroid_without_m, 3 * e.centroid_with_m);
+  EXPECT_GE(quiet.centroid_with_m, 0.5 * e.centroid_with_m);  // not the noise gain
+  EXPECT_GE(alive.centroid_with_m, 0.8 * e.centroid_with_m);  // nor the dead taxel
+}
+
+TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
+  // A row-scanned array: the symmetric 3 % plus a one-sided 3 % ghost of the taxel read
+  // before (one column back, tactile_nonidealities.h), deconvolved with the LU of the
+  // non-symmetric C. The ghost shifts the centroid by ~0.03 pitch along
+  // the rows, well above the floor of the symmetric case: here the issue's 5× cut holds
+  // for the centroid as well as the force.
+  const auto t0 = std::chrono::steady_clock::now();
+  const CouplingErrors e = MeasureCouplingError(0.03);
+  ReportCoupling("d_ghost_", e);
+  const CouplingErrors alive = MeasureCouplingError(0.03, true, false);  // no dead taxel
+  Report("d_ghost_no_dead_centroid_err_deconv_pitch", alive.centroid_with_m / kPitch);
+  Report("d_ghost_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
+  Report("d_ghost_seconds", Seconds(t0));
+  EXPECT_GE(e.force_without, 5 * e.force_with);
+  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);  // measured 35×
+  EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
+  EXPECT_GE(alive.centroid_without_m, 5 * alive.centroid_with_m);
 }
 
 // ---- (e): slip ------------------------------------------------------------------------------
@@ -488,7 +679,7 @@ TEST(TactileAccuracy, CentroidAndForceWithFittedCalibration) {
   Report("f_seconds", Seconds(t0));
   EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);
   EXPECT_LE(e.rms_force(), 0.02);
-  EXPECT_LE(e.max_force, 0.02);  // measured 0.74 % (2.84 % with the mean fill, as in (b))
+  EXPECT_LE(e.max_force, 0.02);  // measured 0.82 % (2.84 % with the mean fill, as in (b))
 }
 
 }  // namespace

@@ -411,25 +411,34 @@ TEST(TaxelCalibrator, CalibrateDoesNotAllocate) {
 #ifndef VTP_COUNTS_ALLOCATIONS
   GTEST_SKIP() << "allocation counting is off under sanitizers";
 #else
-  FakeArray array(32, 32, 2.0);
-  CalibrationData data = IdentityCalibration(32, 32);
-  data.crosstalk_ratio = 0.1;
-  data.pwl = {PiecewiseLinear({-100, 0, 1000}, {-100, 0, 3000})};
-  data.dead = {5, 77};
-  TaxelCalibrator cal(data, Options(10, 1.0));
-  std::vector<float> out(1024);
-  for (int k = 0; k < 10; ++k) cal.Calibrate(array.Read(), kDt, out);
-  std::vector<float> raw = array.Read();
-  raw[3] = 4095;
-  raw[9] = std::nanf("");
-  cal.Calibrate(raw, kDt, out);  // warm
-  const long before = g_allocations.load();
-  for (int k = 0; k < 100; ++k) {
-    raw[500] = k % 2 ? 4095 : std::nanf("");
-    raw[501] = 400;
-    cal.Calibrate(raw, kDt * (1 + k % 3), out);
+  for (const bool ghost : {false, true}) {  // symmetric C, and a one-sided one (LU)
+    FakeArray array(32, 32, 2.0);
+    CalibrationData data = IdentityCalibration(32, 32);
+    if (ghost) {
+      data.crosstalk_symmetric = false;
+      for (int i = 0; i < 1024; ++i) {
+        if (i % 32 > 0) data.crosstalk_triplets.push_back({i, i - 1, 0.05});
+      }
+    } else {
+      data.crosstalk_ratio = 0.1;
+    }
+    data.pwl = {PiecewiseLinear({-100, 0, 1000}, {-100, 0, 3000})};
+    data.dead = {5, 77};
+    TaxelCalibrator cal(data, Options(10, 1.0));
+    std::vector<float> out(1024);
+    for (int k = 0; k < 10; ++k) cal.Calibrate(array.Read(), kDt, out);
+    std::vector<float> raw = array.Read();
+    raw[3] = 4095;
+    raw[9] = std::nanf("");
+    cal.Calibrate(raw, kDt, out);  // warm
+    const long before = g_allocations.load();
+    for (int k = 0; k < 100; ++k) {
+      raw[500] = k % 2 ? 4095 : std::nanf("");
+      raw[501] = 400;
+      cal.Calibrate(raw, kDt * (1 + k % 3), out);
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << (ghost ? "non-symmetric" : "symmetric");
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
 #endif
 }
 
@@ -527,6 +536,29 @@ TEST(TaxelCalibrationStage, UsesTheCalibrationFile) {
   EXPECT_FLOAT_EQ(out[0].payload.values[2], 30);
   EXPECT_FLOAT_EQ(out[0].payload.values[3], 20);  // dead: mean of its three neighbours
   EXPECT_EQ(stage.dead_taxels(), 1u);
+}
+
+TEST(TaxelCalibrationStage, RemovesANonSymmetricCrosstalkFromTheFile) {
+  // A scan ghost: taxel c reads 10 % of taxel c − 1 (and c − 1 nothing of c).
+  const std::string path = vtp::testing::TempPath("stage_ghost_calibration.yaml");
+  CalibrationData data = IdentityCalibration(1, 3, 4);
+  data.offset_counts.assign(3, 100);
+  data.crosstalk_symmetric = false;
+  data.crosstalk_triplets = {{1, 0, 0.1}, {2, 1, 0.1}};
+  WriteCalibrationFile(path, data);
+  TaxelCalibrationParams p;
+  p.calibration = path;
+  p.tare_frames = 0;
+  TaxelCalibration stage(p);
+  testing::StageHarness h(stage);
+  h.Watch<TactileFrame>("frames");
+  h.Feed("raw", RawFrame({110, 121, 132}, 1, 3));  // 100 + C·(10, 20, 30)
+  h.ProcessAll();
+  const auto out = h.Drain<TactileFrame>("frames");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].payload.values[0], 10, 1e-4);
+  EXPECT_NEAR(out[0].payload.values[1], 20, 1e-4);
+  EXPECT_NEAR(out[0].payload.values[2], 30, 1e-4);
 }
 
 TEST(TaxelCalibrationStage, ConflictingConfigurationIsAConfigError) {
