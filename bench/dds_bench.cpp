@@ -30,6 +30,7 @@
 // calls into each side (send: encode + write; receive: the listener's work per sample).
 
 #include <signal.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -89,7 +90,8 @@ using namespace std::chrono_literals;
 
 constexpr int kPings = 2000;
 constexpr int kWindow = 32;
-constexpr int kWindows = 300;
+constexpr int kWarmupPairs = 20;  // throughput window pairs run first and discarded
+constexpr int kPairs = 600;       // measured throughput window pairs
 constexpr int kDepth = 64;
 
 bool g_profile = false;
@@ -439,21 +441,28 @@ class RawType final : public fdds::TopicDataType {
 
 class RawLink final : public Link, private fdds::DataReaderListener {
  public:
-  RawLink(int domain, vtp::dds::Transport transport, const std::string& out, const std::string& in,
+  /// On `shared` (vtpipe's participant of this process: same transport threads) when
+  /// given, else on a participant of its own on `domain`, made here with the same QoS.
+  RawLink(std::shared_ptr<vtp::dds::Participant> shared, int domain,
+          vtp::dds::Transport transport, const std::string& out, const std::string& in,
           Bytes bytes, OnSample on_sample)
-      : on_sample_(std::move(on_sample)) {
+      : on_sample_(std::move(on_sample)), shared_(std::move(shared)) {
     send_sample_.bytes = std::move(bytes);
-    fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
-    pqos.transport().use_builtin_transports = false;
-    if (transport == vtp::dds::Transport::kShm) {
-      pqos.transport().user_transports.push_back(
-          std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    if (shared_) {
+      participant_ = shared_->native();
     } else {
-      pqos.transport().user_transports.push_back(
-          std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+      fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
+      pqos.transport().use_builtin_transports = false;
+      if (transport == vtp::dds::Transport::kShm) {
+        pqos.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+      } else {
+        pqos.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+      }
+      participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+          static_cast<fdds::DomainId_t>(domain), pqos);
     }
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pqos);
     fdds::TypeSupport type(new RawType());
     type.register_type(participant_);
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -483,8 +492,13 @@ class RawLink final : public Link, private fdds::DataReaderListener {
   ~RawLink() override {
     reader_->set_listener(nullptr);
     writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    publisher_->delete_datawriter(writer_);
+    subscriber_->delete_datareader(reader_);
+    participant_->delete_publisher(publisher_);
+    participant_->delete_subscriber(subscriber_);
+    participant_->delete_topic(out_topic_);
+    participant_->delete_topic(in_topic_);
+    if (!shared_) fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
   void SendNew(std::uint32_t /*seq*/) override {
     send_.Time([&] { writer_->write(&send_sample_); });
@@ -528,6 +542,7 @@ class RawLink final : public Link, private fdds::DataReaderListener {
   }
 
   OnSample on_sample_;
+  std::shared_ptr<vtp::dds::Participant> shared_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -548,33 +563,54 @@ struct Config {
   vtp::dds::Transport transport;
   Payload payload;
   bool sides[kSides] = {true, true};
+  bool own_participants = false;  // --own-participants: raw on a participant of its own
   std::string Name() const {
     return std::string(PayloadName(payload)) + "/" +
            std::string(vtp::dds::TransportName(transport));
   }
 };
 
-// Per side: warm-up pings, measured pings, then the throughput windows.
+// Per side: warm-up pings, measured pings, then the throughput windows (warm-up pairs
+// first, discarded).
 constexpr int kWarmup = 200;
 constexpr int kBlock = 50;  // pings per turn before the other side's turn
+constexpr int kWindows = kWarmupPairs + kPairs;
 constexpr std::uint64_t kTotalSamples =
     kWarmup + kPings + static_cast<std::uint64_t>(kWindow) * kWindows;
 
-/// A side's link; the two sides live in the same processes (raw on `domain`, vtpipe on
-/// `domain + 1`) and take turns, so both meet the same load on the machine.
+/// A side's link; the two sides live in the same processes and take turns, so both meet
+/// the same load on the machine. Both use vtpipe's participant of the process (the raw
+/// side makes its own publisher, subscriber, topics and endpoints on it), so the same
+/// transport threads receive both sides' samples; --own-participants gives raw a
+/// participant of its own on `domain + 1`.
 std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool parent,
                                OnSample on_sample) {
-  const std::string ping = "bench/ping", pong = "bench/pong";
+  const std::string prefix = side == kVtp ? "bench/vtp/" : "bench/raw/";
+  const std::string ping = prefix + "ping", pong = prefix + "pong";
   const std::string& out = parent ? ping : pong;
   const std::string& in = parent ? pong : ping;
   const bool contacts = c.payload == Payload::kContactSet;
   if (side == kVtp && contacts)
-    return std::make_unique<VtpLink<vtp::ContactSet>>(domain + 1, c.transport, out, in, on_sample);
+    return std::make_unique<VtpLink<vtp::ContactSet>>(domain, c.transport, out, in, on_sample);
   if (side == kVtp)
-    return std::make_unique<VtpLink<vtp::Twist>>(domain + 1, c.transport, out, in, on_sample);
+    return std::make_unique<VtpLink<vtp::Twist>>(domain, c.transport, out, in, on_sample);
   Bytes bytes = contacts ? SerializedOnce<vtp::ContactSet>() : SerializedOnce<vtp::Twist>();
-  return std::make_unique<RawLink>(domain, c.transport, out, in, std::move(bytes), on_sample);
+  std::shared_ptr<vtp::dds::Participant> shared;
+  if (!c.own_participants)
+    shared = vtp::dds::SharedParticipant({.domain_id = domain, .transport = c.transport});
+  return std::make_unique<RawLink>(std::move(shared), domain + 1, c.transport, out, in,
+                                   std::move(bytes), on_sample);
 }
+
+/// On which of the first two CPUs a thread runs, counted per side (--profile).
+struct CpuCount {
+  std::atomic<std::uint64_t> on[2] = {0, 0};
+  void Note() { ++on[::sched_getcpu() == 0 ? 0 : 1]; }
+  double FirstShare() const {
+    const double n = static_cast<double>(on[0] + on[1]);
+    return n > 0 ? static_cast<double>(on[0]) / n : 0.0;
+  }
+};
 
 // --- Echo process ------------------------------------------------------------------------
 
@@ -586,11 +622,13 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
   std::atomic<std::uint64_t> received[kSides] = {0, 0};
   std::atomic<Link*> links[kSides] = {nullptr, nullptr};
   std::unique_ptr<Link> owned[kSides];
+  CpuCount cpu[kSides];
   constexpr std::uint64_t kPingsPerSide = kWarmup + kPings;
   for (int side = 0; side < kSides; ++side) {
     if (!c.sides[side]) continue;
     owned[side] = MakeLink(c, side, domain, false, [&, side] {
       const std::uint64_t n = received[side].fetch_add(1) + 1;
+      if (g_profile && n > kPingsPerSide) cpu[side].Note();
       Link* link = links[side].load();
       if (link != nullptr && (n <= kPingsPerSide || (n - kPingsPerSide) % kWindow == 0))
         link->EchoLast();
@@ -615,10 +653,13 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
     cv.wait_for(lock, 60s, done);
   }
   bool bad = false;
-  for (auto& link : owned) {
-    if (!link) continue;
-    bad = bad || link->bad();
-    if (g_profile) link->PrintProfile("echo");
+  for (int side = 0; side < kSides; ++side) {
+    if (!owned[side]) continue;
+    bad = bad || owned[side]->bad();
+    if (!g_profile) continue;
+    owned[side]->PrintProfile("echo");
+    std::fprintf(stderr, "  [echo %s] receive thread on cpu 0 in %.0f%% of window samples\n",
+                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare());
   }
   for (auto& link : owned) link.reset();  // each waits for its last acks (reliable)
   std::_Exit(bad ? 3 : 0);
@@ -629,12 +670,16 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
 struct Result {
   double p50_us = 0;
   double p99_us = 0;
-  double samples_per_s = 0;
+  double samples_per_s = 0;           // kWindow / median window time
   double allocations_per_sample = 0;  // measuring process, throughput phase (--profile)
 };
 
 struct RunResult {
   Result sides[kSides];
+  double thr_ratio = 0;         // median over window pairs of raw time / vtp time
+  double thr_ratio_p25 = 0;     // their quartiles (how much the pairs scatter)
+  double thr_ratio_p75 = 0;
+  double thr_ratio_totals = 0;  // the old estimate: total raw time / total vtp time
   bool ok = false;
 };
 
@@ -644,9 +689,15 @@ struct MeasuredSide {
   std::uint64_t replies = 0;  // guarded by the mutex of RunParent
   std::uint32_t seq = 0;
   std::vector<double> one_way_us;
-  double window_s = 0;
+  std::vector<double> window_s;  // measured windows (after the warm-up pairs), in order
   std::uint64_t window_allocations = 0;
 };
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
 
 RunResult RunParent(const Config& c, int domain) {
   RunResult r;
@@ -703,13 +754,18 @@ RunResult RunParent(const Config& c, int domain) {
       }
     }
   }
+  CpuCount cpu[kSides];
+  for (int side : active) sides[side].window_s.reserve(kPairs);
   for (int w = 0; w < kWindows; ++w) {
     for (int side : turn_order(w)) {
       MeasuredSide& s = sides[side];
+      if (g_profile) cpu[side].Note();
       const std::uint64_t allocations = AllocationCount();
       const auto t0 = Clock::now();
       if (!send_and_wait(s, kWindow, s.replies + 1)) return r;
-      s.window_s += std::chrono::duration<double>(Clock::now() - t0).count();
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (w < kWarmupPairs) continue;
+      s.window_s.push_back(seconds);
       s.window_allocations += AllocationCount() - allocations;
     }
   }
@@ -721,11 +777,29 @@ RunResult RunParent(const Config& c, int domain) {
     Result& out = r.sides[side];
     out.p50_us = s.one_way_us[s.one_way_us.size() / 2];
     out.p99_us = s.one_way_us[s.one_way_us.size() * 99 / 100];
-    out.samples_per_s = kWindow * kWindows / s.window_s;
+    out.samples_per_s = kWindow / Quantile(s.window_s, 0.5);
     out.allocations_per_sample =
-        static_cast<double>(s.window_allocations) / (kWindow * static_cast<double>(kWindows));
+        static_cast<double>(s.window_allocations) / (kWindow * static_cast<double>(kPairs));
     r.ok = r.ok && !s.link->bad();
-    if (g_profile) s.link->PrintProfile("measure");
+    if (!g_profile) continue;
+    s.link->PrintProfile("measure");
+    std::fprintf(stderr, "  [measure %s] sending thread on cpu 0 in %.0f%% of windows\n",
+                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare());
+  }
+  if (active.size() == kSides) {
+    // Pair w: the two sides' windows w, run back to back (the order alternates).
+    const std::vector<double>&raw = sides[kRaw].window_s, &vtp = sides[kVtp].window_s;
+    std::vector<double> ratios(raw.size());
+    double raw_total = 0, vtp_total = 0;
+    for (std::size_t w = 0; w < raw.size(); ++w) {
+      ratios[w] = raw[w] / vtp[w];
+      raw_total += raw[w];
+      vtp_total += vtp[w];
+    }
+    r.thr_ratio = Quantile(ratios, 0.5);
+    r.thr_ratio_p25 = Quantile(ratios, 0.25);
+    r.thr_ratio_p75 = Quantile(ratios, 0.75);
+    r.thr_ratio_totals = raw_total / vtp_total;
   }
   for (int side : active) sides[side].link.reset();
   return r;
@@ -792,6 +866,8 @@ struct Options {
   std::string only;  // substring of "ContactSet/shm"; empty: all
   std::string side;  // "raw" or "vtp": only that side (profiling); empty: both
   bool codec = false;
+  bool own_participants = false;
+  bool pairs = false;  // print each run's window-pair ratio quartiles and the old estimate
 };
 
 Options ParseOptions(int argc, char** argv) {
@@ -810,10 +886,14 @@ Options ParseOptions(int argc, char** argv) {
       g_profile = true;
     } else if (arg == "--codec") {
       o.codec = true;
+    } else if (arg == "--own-participants") {
+      o.own_participants = true;
+    } else if (arg == "--pairs") {
+      o.pairs = true;
     } else {
       std::fprintf(stderr,
                    "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
-                   "[--profile] [--codec]\n");
+                   "[--profile] [--codec] [--own-participants] [--pairs]\n");
       std::exit(2);
     }
   }
@@ -849,7 +929,8 @@ int main(int argc, char** argv) {
       if (config.Name().find(options.only) == std::string::npos) continue;
       config.sides[kRaw] = options.side != "vtp";
       config.sides[kVtp] = options.side != "raw";
-      std::vector<double> values[kSides][4], x_p50, x_p99, x_thr;
+      config.own_participants = options.own_participants;
+      std::vector<double> values[kSides][4], x_p50, x_p99, x_thr, x_thr_totals;
       bool ok = true;
       for (int rep = 0; rep < options.reps; ++rep) {
         const RunResult run = Run(config, next_domain());
@@ -866,7 +947,13 @@ int main(int argc, char** argv) {
           const Result &raw = run.sides[kRaw], &vtp = run.sides[kVtp];
           x_p50.push_back(vtp.p50_us / raw.p50_us);
           x_p99.push_back(vtp.p99_us / raw.p99_us);
-          x_thr.push_back(vtp.samples_per_s / raw.samples_per_s);
+          x_thr.push_back(run.thr_ratio);
+          x_thr_totals.push_back(run.thr_ratio_totals);
+          if (options.pairs) {
+            std::printf("  %s run %d: thr x pairs p25 %.2f p50 %.2f p75 %.2f | totals %.2f\n",
+                        config.Name().c_str(), rep, run.thr_ratio_p25, run.thr_ratio,
+                        run.thr_ratio_p75, run.thr_ratio_totals);
+          }
         }
       }
       all_ok = all_ok && ok;
@@ -879,6 +966,10 @@ int main(int argc, char** argv) {
           Median(values[kRaw][2]), Median(values[kVtp][0]), Median(values[kVtp][1]),
           Median(values[kVtp][2]), RatioText(x_p50).c_str(), RatioText(x_p99).c_str(),
           RatioText(x_thr).c_str(), ok ? "" : "  (FAILED runs)");
+      if (options.pairs) {
+        std::printf("  %s thr x from total window times (the old estimate): %s\n",
+                    config.Name().c_str(), RatioText(x_thr_totals).c_str());
+      }
       if (g_profile) {
         std::printf("  allocations per sample in the measuring process: raw %.2f, vtp %.2f\n",
                     Median(values[kRaw][3]), Median(values[kVtp][3]));
