@@ -196,12 +196,19 @@ struct StepTimer {
 
 // --- Codec profile (--codec): the per-sample CPU steps of vtpipe's path, no DDS -----------
 
-/// Mean nanoseconds of `step` over `n` calls.
+/// Nanoseconds per call of `step`: the mean of the fastest of 10 blocks of n / 10 calls,
+/// so that time slices lost to other load on the shared machine do not count.
 template <class F>
 double NsPer(int n, F&& step) {
-  const auto t0 = Clock::now();
-  for (int i = 0; i < n; ++i) step(i);
-  return std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / n;
+  constexpr int kBlocks = 10;
+  const int per_block = std::max(1, n / kBlocks);
+  double best = 1e300;
+  for (int b = 0; b < kBlocks; ++b) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < per_block; ++i) step(i);
+    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
+  }
+  return best / per_block;
 }
 
 /// Serializes a protobuf message straight into a buffer (as DdsPublish's encoder does).
@@ -612,6 +619,24 @@ struct CpuCount {
   }
 };
 
+/// CPU time of the calling thread (not wall time: load on the machine does not count).
+double ThreadCpuUs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) / 1e3;
+}
+
+/// CPU time a thread spends per sample, over spans of samples (--profile).
+struct CpuPerSample {
+  double start_us = 0, total_us = 0, samples = 0;
+  void Begin() { start_us = ThreadCpuUs(); }
+  void End(int n) {
+    total_us += ThreadCpuUs() - start_us;
+    samples += n;
+  }
+  double Us() const { return samples > 0 ? total_us / samples : 0.0; }
+};
+
 // --- Echo process ------------------------------------------------------------------------
 
 // Per side: echoes every ping (warm-up and measured), then acks the last sample of each
@@ -623,12 +648,19 @@ struct CpuCount {
   std::atomic<Link*> links[kSides] = {nullptr, nullptr};
   std::unique_ptr<Link> owned[kSides];
   CpuCount cpu[kSides];
+  CpuPerSample receive_cpu[kSides];
   constexpr std::uint64_t kPingsPerSide = kWarmup + kPings;
   for (int side = 0; side < kSides; ++side) {
     if (!c.sides[side]) continue;
     owned[side] = MakeLink(c, side, domain, false, [&, side] {
       const std::uint64_t n = received[side].fetch_add(1) + 1;
-      if (g_profile && n > kPingsPerSide) cpu[side].Note();
+      if (g_profile && n > kPingsPerSide) {
+        cpu[side].Note();
+        // Samples 2..kWindow of each window: the receive thread's CPU time between them.
+        const std::uint64_t k = (n - kPingsPerSide - 1) % kWindow;
+        if (k == 0) receive_cpu[side].Begin();
+        if (k == kWindow - 1) receive_cpu[side].End(kWindow - 1);
+      }
       Link* link = links[side].load();
       if (link != nullptr && (n <= kPingsPerSide || (n - kPingsPerSide) % kWindow == 0))
         link->EchoLast();
@@ -658,8 +690,11 @@ struct CpuCount {
     bad = bad || owned[side]->bad();
     if (!g_profile) continue;
     owned[side]->PrintProfile("echo");
-    std::fprintf(stderr, "  [echo %s] receive thread on cpu 0 in %.0f%% of window samples\n",
-                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare());
+    std::fprintf(stderr,
+                 "  [echo %s] receive thread on cpu 0 in %.0f%% of window samples, "
+                 "%.2f us CPU per sample\n",
+                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare(),
+                 receive_cpu[side].Us());
   }
   for (auto& link : owned) link.reset();  // each waits for its last acks (reliable)
   std::_Exit(bad ? 3 : 0);
@@ -755,14 +790,19 @@ RunResult RunParent(const Config& c, int domain) {
     }
   }
   CpuCount cpu[kSides];
+  CpuPerSample send_cpu[kSides];
   for (int side : active) sides[side].window_s.reserve(kPairs);
   for (int w = 0; w < kWindows; ++w) {
     for (int side : turn_order(w)) {
       MeasuredSide& s = sides[side];
-      if (g_profile) cpu[side].Note();
+      if (g_profile) {
+        cpu[side].Note();
+        send_cpu[side].Begin();
+      }
       const std::uint64_t allocations = AllocationCount();
       const auto t0 = Clock::now();
       if (!send_and_wait(s, kWindow, s.replies + 1)) return r;
+      if (g_profile) send_cpu[side].End(kWindow);
       const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       if (w < kWarmupPairs) continue;
       s.window_s.push_back(seconds);
@@ -783,8 +823,10 @@ RunResult RunParent(const Config& c, int domain) {
     r.ok = r.ok && !s.link->bad();
     if (!g_profile) continue;
     s.link->PrintProfile("measure");
-    std::fprintf(stderr, "  [measure %s] sending thread on cpu 0 in %.0f%% of windows\n",
-                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare());
+    std::fprintf(stderr,
+                 "  [measure %s] sending thread on cpu 0 in %.0f%% of windows, %.2f us CPU per "
+                 "sample\n",
+                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare(), send_cpu[side].Us());
   }
   if (active.size() == kSides) {
     // Pair w: the two sides' windows w, run back to back (the order alternates).

@@ -28,8 +28,7 @@ bool CheckName(const std::string& name, std::size_t capacity, std::string_view w
                     std::to_string(capacity));
 }
 
-bool CheckFinite(double value, std::string_view where, std::string* why) {
-  if (std::isfinite(value)) return true;
+bool RejectNotFinite(double value, std::string_view where, std::string* why) {
   return Reject(why, where, "is " + std::to_string(value) + ", must be finite");
 }
 
@@ -42,7 +41,7 @@ EntryField::EntryField(std::string_view list, int index, std::string_view field)
 bool CheckFiniteFields(std::initializer_list<std::pair<std::string_view, double>> fields,
                        std::string_view list, int index, std::string* why) {
   for (const auto& [name, value] : fields) {
-    if (!std::isfinite(value)) return CheckFinite(value, EntryField(list, index, name), why);
+    if (!std::isfinite(value)) return RejectNotFinite(value, EntryField(list, index, name), why);
   }
   return true;
 }

@@ -32,8 +32,13 @@ bool CheckCount(int count, int capacity, std::string_view where, std::string* wh
 /// Checks that a name fits a FixedString of `capacity` characters.
 bool CheckName(const std::string& name, std::size_t capacity, std::string_view where,
                std::string* why);
-/// Checks that `value` is finite.
-bool CheckFinite(double value, std::string_view where, std::string* why);
+/// Reports a value that is not finite (the rare half of CheckFinite, out of line).
+bool RejectNotFinite(double value, std::string_view where, std::string* why);
+/// Checks that `value` is finite. Inline: it runs for every number of every message a
+/// subscriber reads (96 times per ContactSet), so the finite case must cost no call.
+inline bool CheckFinite(double value, std::string_view where, std::string* why) {
+  return std::isfinite(value) || RejectNotFinite(value, where, why);
+}
 
 /// "list[index].field" (e.g. "PlantTruth.contacts[1].force_w_n") in a fixed buffer, so
 /// the `where` of a check on one entry of a repeated field costs no allocation on the
