@@ -95,6 +95,7 @@ constexpr int kPairs = 600;       // measured throughput window pairs
 constexpr int kDepth = 64;
 
 bool g_profile = false;
+bool g_handoff = false;  // --handoff: vtpipe parses on a graph thread (see VtpLink)
 
 // --- Payloads ----------------------------------------------------------------------------
 
@@ -317,12 +318,27 @@ class VtpLink final : public Link {
     publish_edge_ = vtp::ConnectPorts(feeder_out_, publish_.in(), 4, vtp::Overflow::kBlock);
     decoded_edge_ = vtp::ConnectPorts(decoded_out_, decoded_in_, 4, vtp::Overflow::kDropOldest);
     publish_.Start();
+    if (g_handoff) graph_thread_ = std::thread([this] { GraphThread(); });
     reader_ = std::make_unique<vtp::dds::BytesReader>(
         *participant_, in, wire_.dds_type_name(), vtp::dds::QosProfileByName("state", kDepth),
-        [this](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) { Receive(b); });
+        [this](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) {
+          if (g_handoff) {
+            Queue(b);
+          } else {
+            Receive(b);
+          }
+        });
   }
   ~VtpLink() override {
     reader_.reset();
+    if (graph_thread_.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(queue_mutex_);
+        stop_ = true;
+      }
+      queue_changed_.notify_one();
+      graph_thread_.join();
+    }
     publish_.Stop();
   }
 
@@ -383,6 +399,35 @@ class VtpLink final : public Link {
     });
     on_sample_();
   }
+  // --handoff: the listener only queues a copy of the octets, as DdsSubscribe::OnSample
+  // does, and a thread of the link's own (the graph's) parses, emits and runs on_sample.
+  void Queue(std::span<const std::uint8_t> b) {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      Bytes buffer;
+      if (!spare_.empty()) {
+        buffer = std::move(spare_.back());
+        spare_.pop_back();
+      }
+      buffer.assign(b.begin(), b.end());
+      pending_.push_back(std::move(buffer));
+    }
+    queue_changed_.notify_one();
+  }
+  void GraphThread() {
+    std::vector<Bytes> batch;
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    for (;;) {
+      queue_changed_.wait(lock, [&] { return stop_ || !pending_.empty(); });
+      if (pending_.empty()) return;
+      std::swap(batch, pending_);
+      lock.unlock();
+      for (const Bytes& b : batch) Receive(b);
+      lock.lock();
+      for (Bytes& b : batch) spare_.push_back(std::move(b));
+      batch.clear();
+    }
+  }
 
   const vtp::io::WireType& wire_;
   OnSample on_sample_;
@@ -400,6 +445,11 @@ class VtpLink final : public Link {
   std::unique_ptr<vtp::dds::BytesReader> reader_;
   bool bad_ = false;
   StepTimer send_, echo_, receive_;
+  std::mutex queue_mutex_;
+  std::condition_variable queue_changed_;
+  std::vector<Bytes> pending_, spare_;  // guarded by queue_mutex_
+  bool stop_ = false;                   // guarded by queue_mutex_
+  std::thread graph_thread_;
 };
 
 // The raw side: a minimal sequence<octet> type and plain Fast DDS entities.
@@ -930,12 +980,14 @@ Options ParseOptions(int argc, char** argv) {
       o.codec = true;
     } else if (arg == "--own-participants") {
       o.own_participants = true;
+    } else if (arg == "--handoff") {
+      g_handoff = true;
     } else if (arg == "--pairs") {
       o.pairs = true;
     } else {
       std::fprintf(stderr,
                    "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
-                   "[--profile] [--codec] [--own-participants] [--pairs]\n");
+                   "[--profile] [--codec] [--own-participants] [--pairs] [--handoff]\n");
       std::exit(2);
     }
   }
