@@ -76,7 +76,10 @@
 #include "pipeline/dds/qos_profile.h"
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
+#include "schemas/fusion_convert.h"
+#include "schemas/tactile_convert.h"
 #include "stages/io/dds_publish.h"
+#include "stages/io/proto_wire_type.h"
 #include "stages/io/wire_type.h"
 #include "stages/tactile/tactile_frame.h"
 
@@ -226,6 +229,17 @@ class BenchProtoEncoder final : public vtp::dds::OctetEncoder {
 };
 
 template <class T>
+struct ProtoOf;
+template <>
+struct ProtoOf<vtp::ContactSet> {
+  using type = vtp::v1::ContactSet;
+};
+template <>
+struct ProtoOf<vtp::Twist> {
+  using type = vtp::v1::Twist;
+};
+
+template <class T>
 void ProfileCodec() {
   constexpr int kN = 100000;
   const vtp::io::WireType& wire = *vtp::io::FindWireType(T::kTypeName);
@@ -276,12 +290,24 @@ void ProfileCodec() {
     wire.EmitParsed(decoded_out, view, envelope);
     decoded_in.Read(m);
   });
+  // The two halves of the decode: the protobuf parse (on a reused arena message, as the
+  // wire type parses) and FromProto's checks and copy.
+  using Proto = typename ProtoOf<T>::type;
+  vtp::io::internal::ParseArena<Proto> arena;
+  Proto* parsed = nullptr;
+  const double parse_ns = NsPer(kN, [&](int) {
+    parsed = &arena.Fresh();
+    (void)parsed->ParseFromArray(view.data(), static_cast<int>(view.size()));
+  });
+  T converted;
+  const double from_proto_ns = NsPer(kN, [&](int) { (void)vtp::FromProto(*parsed, &converted); });
   std::printf(
       "%-10s %4zu B | ring %5.0f | ToProto+header %5.0f | ByteSize %4.0f | serialize into "
       "payload %5.0f (old: string + vector + copy %5.0f) | deserialize %4.0f | "
-      "parse+FromProto+emit %5.0f | ns/sample\n",
+      "parse+FromProto+emit %5.0f (parse %4.0f, FromProto %4.0f) | ns/sample\n",
       std::string(T::kTypeName).c_str(), taken.bytes.size(), emit_ns, to_proto_ns - emit_ns,
-      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns);
+      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns, parse_ns,
+      from_proto_ns);
 }
 
 // --- Links: send one way, receive the other way ------------------------------------------
