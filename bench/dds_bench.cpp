@@ -99,6 +99,15 @@ constexpr int kDepth = 64;
 
 bool g_profile = false;
 bool g_handoff = false;  // --handoff: vtpipe parses on a graph thread (see VtpLink)
+bool g_pin = false;      // --pin: sender on CPU 0, the echo's receive thread on CPU 1
+
+/// Pins the calling thread to `cpu` (--pin); both sides' threads are the same ones.
+void PinThisThread(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  (void)::sched_setaffinity(0, sizeof set, &set);
+}
 
 // --- Payloads ----------------------------------------------------------------------------
 
@@ -342,7 +351,7 @@ class VtpLink final : public Link {
     publish_.set_name("publish:" + out);
     publish_.set_clock(&BenchClock());
     publish_edge_ = vtp::ConnectPorts(feeder_out_, publish_.in(), 4, vtp::Overflow::kBlock);
-    decoded_edge_ = vtp::ConnectPorts(decoded_out_, decoded_in_, 4, vtp::Overflow::kDropOldest);
+    decoded_edge_ = vtp::ConnectPorts(decoded_out_, decoded_in_, 4, vtp::Overflow::kBlock);
     publish_.Start();
     if (g_handoff) graph_thread_ = std::thread([this] { GraphThread(); });
     reader_ = std::make_unique<vtp::dds::BytesReader>(
@@ -730,6 +739,11 @@ struct CpuPerSample {
     if (!c.sides[side]) continue;
     owned[side] = MakeLink(c, side, domain, false, [&, side] {
       const std::uint64_t n = received[side].fetch_add(1) + 1;
+      static thread_local bool pinned = false;
+      if (g_pin && !pinned) {
+        PinThisThread(1);
+        pinned = true;
+      }
       if (g_profile && n > kPingsPerSide) {
         cpu[side].Note();
         // Samples 2..kWindow of each window: the receive thread's CPU time between them.
@@ -829,6 +843,7 @@ RunResult RunParent(const Config& c, int domain) {
     if (!sides[side].link->WaitMatched()) return r;
   }
   std::this_thread::sleep_for(100ms);
+  if (g_pin) PinThisThread(0);  // after Fast DDS made its threads, which would inherit it
   // Sends n samples on `side`, then waits until its reply count reaches `replies`.
   const auto send_and_wait = [&](MeasuredSide& s, int n, std::uint64_t replies) {
     for (int i = 0; i < n; ++i) s.link->SendNew(s.seq++);
@@ -1006,6 +1021,8 @@ Options ParseOptions(int argc, char** argv) {
       o.codec = true;
     } else if (arg == "--own-participants") {
       o.own_participants = true;
+    } else if (arg == "--pin") {
+      g_pin = true;
     } else if (arg == "--handoff") {
       g_handoff = true;
     } else if (arg == "--pairs") {
@@ -1013,7 +1030,7 @@ Options ParseOptions(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
-                   "[--profile] [--codec] [--own-participants] [--pairs] [--handoff]\n");
+                   "[--profile] [--codec] [--own-participants] [--pairs] [--handoff] [--pin]\n");
       std::exit(2);
     }
   }
