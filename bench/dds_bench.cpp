@@ -3,7 +3,9 @@
 //
 //   vtpipe: a graph publisher (a feeder stage's port -> edge -> the DdsPublish stage:
 //           ToProto, protobuf straight into the DDS payload, DataWriter) ... BytesReader
-//           -> the wire type's EmitParsed (parse + FromProto onto a port, as DdsSubscribe)
+//           -> the wire type's EmitParsed (parse + FromProto onto a port) on the listener
+//           thread (DdsSubscribe itself only copies the octets there and parses in its
+//           Process; --handoff measures that hand-off to a graph thread)
 //   raw:    the same bytes, serialized once up front, through a DataWriter/DataReader of
 //           a minimal sequence<octet> TopicDataType written here, no parsing: what a
 //           user would write to move opaque bytes with Fast DDS.
@@ -11,26 +13,42 @@
 // Latency: ping-pong. The echo process answers from its listener thread: raw writes back
 // the sample it took; vtpipe decodes it into the in-process struct and publishes that
 // through its own DdsPublish (a subscribe -> publish relay), so each one-way trip
-// (= round trip / 2) pays one encode and one decode. p50 and p99 over kPings.
-// Throughput: windows of kWindow samples, the echo process decodes every sample and
-// acks the last of each window; samples/s over kWindows windows.
+// (= round trip / 2) pays one encode and one decode. p50 and p99 over kPings, taken in
+// kBlock-ping turns that alternate between the sides.
+// Throughput: windows of kWindow samples sent back to back; the echo process decodes
+// every sample and acks the last of each window. Windows alternate raw / vtpipe (the
+// side that goes first alternates too); the first kWarmupPairs pairs are discarded, then
+// each of kPairs adjacent pairs gives a ratio raw window time / vtpipe window time, and
+// the run's throughput ratio is the MEDIAN of those: a time slice lost to other load
+// hits one window of one pair, not a side's total (the old estimate, total time over
+// all windows, swung 0.68-1.11 between runs on this machine). The samples/s columns
+// are kWindow / the median window time of each side.
 // Both sides: reliable, transient local, keep last 64, data sharing off (every sample
-// crosses the chosen transport), listeners, one participant per process. Payloads: a
-// ContactSet with 8 contacts (~1 KB) and a Twist (~100 B).
+// crosses the chosen transport), listeners, and ONE participant per process: the raw
+// endpoints (its own publisher, subscriber, topics, type) live on vtpipe's participant,
+// so the same transport threads receive both sides' samples and the scheduler places
+// them alike (with a participant each, one side's receive thread could share a CPU
+// with the sender while the other's did not, for a whole run; --own-participants brings
+// that back for comparison). Payloads: a ContactSet with 8 contacts (~1 KB) and a Twist
+// (~100 B).
 //
-// Method, for a noisy shared machine: each configuration runs --reps times (default 5),
-// raw and vtpipe alternating (raw first on even repetitions, vtpipe first on odd ones),
-// each run in fresh processes on a fresh domain. The table gives medians of each side
-// and the median (and range) of the per-repetition ratios vtpipe / raw. Goals: latency
-// ratio <= 1.2, throughput ratio >= 0.9.
+// Each configuration runs --reps times (default 5), each run in fresh processes on a
+// fresh domain. The table gives medians over runs of each side's numbers and the median
+// [min-max] over runs of the per-run ratios vtpipe / raw. Goals: latency ratio <= 1.2,
+// throughput ratio >= 0.9.
 //
-//   dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] [--profile]
+//   dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] [--profile] [--codec]
+//             [--pairs] [--own-participants] [--handoff] [--pin]
 //
-// --profile prints, from every process, the mean time per sample spent in the bench's
-// calls into each side (send: encode + write; receive: the listener's work per sample).
+// --profile prints, from every process, the mean wall time per call of the bench's calls
+// into each side, and per side the thread CPU time per window sample of the sender and
+// of the echo's receive thread and on which CPU they ran. --codec times vtpipe's
+// per-sample CPU steps without DDS (fastest of 10 blocks). --pairs prints each run's
+// pair-ratio quartiles and the old total-time estimate. --pin puts the sender on CPU 0
+// and the echo's receive thread on CPU 1 (the same threads serve both sides).
 
-#include <signal.h>
 #include <sched.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -75,9 +93,9 @@
 #include "pipeline/dds/participant_cache.h"
 #include "pipeline/dds/qos_profile.h"
 #include "pipeline/stage.h"
-#include "stages/fusion/fusion_types.h"
 #include "schemas/fusion_convert.h"
 #include "schemas/tactile_convert.h"
+#include "stages/fusion/fusion_types.h"
 #include "stages/io/dds_publish.h"
 #include "stages/io/proto_wire_type.h"
 #include "stages/io/wire_type.h"
@@ -315,8 +333,7 @@ void ProfileCodec() {
       "payload %5.0f (old: string + vector + copy %5.0f) | deserialize %4.0f | "
       "parse+FromProto+emit %5.0f (parse %4.0f, FromProto %4.0f) | ns/sample\n",
       std::string(T::kTypeName).c_str(), taken.bytes.size(), emit_ns, to_proto_ns - emit_ns,
-      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns, parse_ns,
-      from_proto_ns);
+      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns, parse_ns, from_proto_ns);
 }
 
 // --- Links: send one way, receive the other way ------------------------------------------
@@ -535,9 +552,8 @@ class RawLink final : public Link, private fdds::DataReaderListener {
  public:
   /// On `shared` (vtpipe's participant of this process: same transport threads) when
   /// given, else on a participant of its own on `domain`, made here with the same QoS.
-  RawLink(std::shared_ptr<vtp::dds::Participant> shared, int domain,
-          vtp::dds::Transport transport, const std::string& out, const std::string& in,
-          Bytes bytes, OnSample on_sample)
+  RawLink(std::shared_ptr<vtp::dds::Participant> shared, int domain, vtp::dds::Transport transport,
+          const std::string& out, const std::string& in, Bytes bytes, OnSample on_sample)
       : on_sample_(std::move(on_sample)), shared_(std::move(shared)) {
     send_sample_.bytes = std::move(bytes);
     if (shared_) {
@@ -801,8 +817,8 @@ struct Result {
 
 struct RunResult {
   Result sides[kSides];
-  double thr_ratio = 0;         // median over window pairs of raw time / vtp time
-  double thr_ratio_p25 = 0;     // their quartiles (how much the pairs scatter)
+  double thr_ratio = 0;      // median over window pairs of raw time / vtp time
+  double thr_ratio_p25 = 0;  // their quartiles (how much the pairs scatter)
   double thr_ratio_p75 = 0;
   double thr_ratio_totals = 0;  // the old estimate: total raw time / total vtp time
   bool ok = false;
@@ -1052,10 +1068,13 @@ int main(int argc, char** argv) {
     return 100 + 2 * static_cast<int>((::getpid() + run_index++) % 60);
   };
   std::printf(
-      "dds_bench: two processes; raw and vtpipe share them and take turns (%d-ping blocks, "
-      "single windows); one-way latency = RTT/2; %d runs in fresh processes.\n"
-      "Absolute values: medians over runs. Ratios vtp/raw: median [min-max] over runs.\n",
-      kBlock, options.reps);
+      "dds_bench: two processes, one participant each, shared by raw and vtpipe, which take "
+      "turns (%d-ping blocks; %d-sample throughput windows, %d pairs after %d warm-up pairs); "
+      "one-way latency = RTT/2; %d runs in fresh processes.\n"
+      "Absolute values: medians over runs (samples/s: window size / median window time). "
+      "Ratios vtp/raw: median [min-max] over runs; a run's thr x is the median of its "
+      "window-pair ratios.\n",
+      kBlock, kWindow, kPairs, kWarmupPairs, options.reps);
   std::printf("%-14s %5s | %8s %8s %8s | %8s %8s %8s | %-17s %-17s %-17s\n", "config", "bytes",
               "raw p50", "raw p99", "raw /s", "vtp p50", "vtp p99", "vtp /s", "p50 x", "p99 x",
               "thr x");
