@@ -672,6 +672,7 @@ struct Config {
   Payload payload;
   bool sides[kSides] = {true, true};
   bool own_participants = false;  // --own-participants: raw on a participant of its own
+  bool raw_vs_raw = false;        // --raw-vs-raw: the vtp side is a second raw side (A/A)
   std::string Name() const {
     return std::string(PayloadName(payload)) + "/" +
            std::string(vtp::dds::TransportName(transport));
@@ -698,9 +699,9 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
   const std::string& out = parent ? ping : pong;
   const std::string& in = parent ? pong : ping;
   const bool contacts = c.payload == Payload::kContactSet;
-  if (side == kVtp && contacts)
+  if (side == kVtp && contacts && !c.raw_vs_raw)
     return std::make_unique<VtpLink<vtp::ContactSet>>(domain, c.transport, out, in, on_sample);
-  if (side == kVtp)
+  if (side == kVtp && !c.raw_vs_raw)
     return std::make_unique<VtpLink<vtp::Twist>>(domain, c.transport, out, in, on_sample);
   Bytes bytes = contacts ? SerializedOnce<vtp::ContactSet>() : SerializedOnce<vtp::Twist>();
   std::shared_ptr<vtp::dds::Participant> shared;
@@ -1016,6 +1017,7 @@ struct Options {
   std::string side;  // "raw" or "vtp": only that side (profiling); empty: both
   bool codec = false;
   bool own_participants = false;
+  bool raw_vs_raw = false;
   bool pairs = false;  // print each run's window-pair ratio quartiles and the old estimate
 };
 
@@ -1041,12 +1043,15 @@ Options ParseOptions(int argc, char** argv) {
       g_pin = true;
     } else if (arg == "--handoff") {
       g_handoff = true;
+    } else if (arg == "--raw-vs-raw") {
+      o.raw_vs_raw = true;
     } else if (arg == "--pairs") {
       o.pairs = true;
     } else {
       std::fprintf(stderr,
                    "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
-                   "[--profile] [--codec] [--own-participants] [--pairs] [--handoff] [--pin]\n");
+                   "[--profile] [--codec] [--own-participants] [--pairs] [--handoff] [--pin] "
+                   "[--raw-vs-raw]\n");
       std::exit(2);
     }
   }
@@ -1086,6 +1091,7 @@ int main(int argc, char** argv) {
       config.sides[kRaw] = options.side != "vtp";
       config.sides[kVtp] = options.side != "raw";
       config.own_participants = options.own_participants;
+      config.raw_vs_raw = options.raw_vs_raw;
       std::vector<double> values[kSides][4], x_p50, x_p99, x_thr, x_thr_totals;
       bool ok = true;
       for (int rep = 0; rep < options.reps; ++rep) {
