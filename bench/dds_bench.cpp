@@ -88,6 +88,7 @@
 #include "bench/allocation_count.h"
 #include "pipeline/clock.h"
 #include "pipeline/dds/bytes_reader.h"
+#include "pipeline/dds/bytes_writer.h"
 #include "pipeline/dds/octet_topic_type.h"
 #include "pipeline/dds/participant.h"
 #include "pipeline/dds/participant_cache.h"
@@ -504,6 +505,40 @@ class VtpLink final : public Link {
   std::thread graph_thread_;
 };
 
+/// --vtp-bytes: vtpipe's DDS layer alone (BytesWriter / BytesReader of the bytes
+/// serialized once, no ToProto, parse or ports), to tell that layer's cost from the
+/// codec's.
+class BytesLink final : public Link {
+ public:
+  BytesLink(int domain, vtp::dds::Transport transport, const std::string& out,
+            const std::string& in, const std::string& type, Bytes bytes, OnSample on_sample)
+      : on_sample_(std::move(on_sample)),
+        bytes_(std::move(bytes)),
+        participant_(vtp::dds::SharedParticipant({.domain_id = domain, .transport = transport})),
+        writer_(*participant_, out, type, vtp::dds::QosProfileByName("state", kDepth)),
+        reader_(*participant_, in, type, vtp::dds::QosProfileByName("state", kDepth),
+                [this](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) {
+                  last_.assign(b.begin(), b.end());
+                  on_sample_();
+                }) {}
+  ~BytesLink() override { writer_.WaitForAcknowledgments(2s); }
+  void SendNew(std::uint32_t /*seq*/) override { failed_ = !writer_.Write(bytes_) || failed_; }
+  void EchoLast() override { failed_ = !writer_.Write(last_) || failed_; }
+  bool WaitMatched() override {
+    return writer_.WaitForReaders(1, 10s) && reader_.WaitForWriters(1, 10s);
+  }
+  bool bad() const override { return failed_; }
+  void PrintProfile(const char*) const override {}
+
+ private:
+  OnSample on_sample_;
+  Bytes bytes_, last_;
+  std::shared_ptr<vtp::dds::Participant> participant_;
+  vtp::dds::BytesWriter writer_;
+  vtp::dds::BytesReader reader_;
+  bool failed_ = false;
+};
+
 // The raw side: a minimal sequence<octet> type and plain Fast DDS entities.
 struct RawSample {
   Bytes bytes;
@@ -673,6 +708,7 @@ struct Config {
   bool sides[kSides] = {true, true};
   bool own_participants = false;  // --own-participants: raw on a participant of its own
   bool raw_vs_raw = false;        // --raw-vs-raw: the vtp side is a second raw side (A/A)
+  bool vtp_bytes = false;         // --vtp-bytes: the vtp side is BytesLink
   std::string Name() const {
     return std::string(PayloadName(payload)) + "/" +
            std::string(vtp::dds::TransportName(transport));
@@ -699,11 +735,16 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
   const std::string& out = parent ? ping : pong;
   const std::string& in = parent ? pong : ping;
   const bool contacts = c.payload == Payload::kContactSet;
+  Bytes bytes = contacts ? SerializedOnce<vtp::ContactSet>() : SerializedOnce<vtp::Twist>();
+  if (side == kVtp && c.vtp_bytes) {
+    const std::string type = contacts ? "vtp::ContactSet" : "vtp::Twist";
+    return std::make_unique<BytesLink>(domain, c.transport, out, in, type, std::move(bytes),
+                                       on_sample);
+  }
   if (side == kVtp && contacts && !c.raw_vs_raw)
     return std::make_unique<VtpLink<vtp::ContactSet>>(domain, c.transport, out, in, on_sample);
   if (side == kVtp && !c.raw_vs_raw)
     return std::make_unique<VtpLink<vtp::Twist>>(domain, c.transport, out, in, on_sample);
-  Bytes bytes = contacts ? SerializedOnce<vtp::ContactSet>() : SerializedOnce<vtp::Twist>();
   std::shared_ptr<vtp::dds::Participant> shared;
   if (!c.own_participants)
     shared = vtp::dds::SharedParticipant({.domain_id = domain, .transport = c.transport});
@@ -1018,6 +1059,7 @@ struct Options {
   bool codec = false;
   bool own_participants = false;
   bool raw_vs_raw = false;
+  bool vtp_bytes = false;
   bool pairs = false;  // print each run's window-pair ratio quartiles and the old estimate
 };
 
@@ -1043,6 +1085,8 @@ Options ParseOptions(int argc, char** argv) {
       g_pin = true;
     } else if (arg == "--handoff") {
       g_handoff = true;
+    } else if (arg == "--vtp-bytes") {
+      o.vtp_bytes = true;
     } else if (arg == "--raw-vs-raw") {
       o.raw_vs_raw = true;
     } else if (arg == "--pairs") {
@@ -1051,7 +1095,7 @@ Options ParseOptions(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
                    "[--profile] [--codec] [--own-participants] [--pairs] [--handoff] [--pin] "
-                   "[--raw-vs-raw]\n");
+                   "[--raw-vs-raw] [--vtp-bytes]\n");
       std::exit(2);
     }
   }
@@ -1092,6 +1136,7 @@ int main(int argc, char** argv) {
       config.sides[kVtp] = options.side != "raw";
       config.own_participants = options.own_participants;
       config.raw_vs_raw = options.raw_vs_raw;
+      config.vtp_bytes = options.vtp_bytes;
       std::vector<double> values[kSides][4], x_p50, x_p99, x_thr, x_thr_totals;
       bool ok = true;
       for (int rep = 0; rep < options.reps; ++rep) {
