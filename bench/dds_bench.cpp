@@ -20,17 +20,17 @@
 // side that goes first alternates too); the first kWarmupPairs pairs are discarded, then
 // each of kPairs adjacent pairs gives a ratio raw window time / vtpipe window time, and
 // the run's throughput ratio is the MEDIAN of those: a time slice lost to other load
-// hits one window of one pair, not a side's total (the old estimate, total time over
-// all windows, swung 0.68-1.11 between runs on this machine). The samples/s columns
-// are kWindow / the median window time of each side.
+// hits one window of one pair, not a side's total. The samples/s columns are kWindow /
+// the median window time of each side.
 // Both sides: reliable, transient local, keep last 64, data sharing off (every sample
 // crosses the chosen transport), listeners, and ONE participant per process: the raw
 // endpoints (its own publisher, subscriber, topics, type) live on vtpipe's participant,
 // so the same transport threads receive both sides' samples and the scheduler places
-// them alike (with a participant each, one side's receive thread could share a CPU
-// with the sender while the other's did not, for a whole run; --own-participants brings
-// that back for comparison). Payloads: a ContactSet with 8 contacts (~1 KB) and a Twist
-// (~100 B).
+// them alike. With a participant each (--own-participants), where each side's receive
+// thread ran relative to the sender was settled once per run and differed between the
+// sides: an A/A run (--raw-vs-raw, both sides raw) then gave ratios of 0.73-2.19 between
+// identical sides, and 0.99-1.03 with one participant and pair medians. Payloads: a
+// ContactSet with 8 contacts (~1 KB) and a Twist (~100 B).
 //
 // Each configuration runs --reps times (default 5), each run in fresh processes on a
 // fresh domain. The table gives medians over runs of each side's numbers and the median
@@ -38,7 +38,7 @@
 // throughput ratio >= 0.9.
 //
 //   dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] [--profile] [--codec]
-//             [--pairs] [--own-participants] [--handoff] [--pin]
+//             [--pairs] [--own-participants] [--handoff] [--pin] [--vtp-bytes] [--raw-vs-raw]
 //
 // --profile prints, from every process, the mean wall time per call of the bench's calls
 // into each side, and per side the thread CPU time per window sample of the sender and
@@ -46,6 +46,8 @@
 // per-sample CPU steps without DDS (fastest of 10 blocks). --pairs prints each run's
 // pair-ratio quartiles and the old total-time estimate. --pin puts the sender on CPU 0
 // and the echo's receive thread on CPU 1 (the same threads serve both sides).
+// --vtp-bytes replaces vtpipe's side by BytesWriter / BytesReader of the same bytes
+// (vtpipe's DDS layer without codec or ports); --raw-vs-raw by a second raw side.
 
 #include <sched.h>
 #include <signal.h>
