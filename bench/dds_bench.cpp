@@ -3,7 +3,9 @@
 //
 //   vtpipe: a graph publisher (a feeder stage's port -> edge -> the DdsPublish stage:
 //           ToProto, protobuf straight into the DDS payload, DataWriter) ... BytesReader
-//           -> the wire type's EmitParsed (parse + FromProto onto a port, as DdsSubscribe)
+//           -> the wire type's EmitParsed (parse + FromProto onto a port) on the listener
+//           thread (DdsSubscribe itself only copies the octets there and parses in its
+//           Process; --handoff measures that hand-off to a graph thread)
 //   raw:    the same bytes, serialized once up front, through a DataWriter/DataReader of
 //           a minimal sequence<octet> TopicDataType written here, no parsing: what a
 //           user would write to move opaque bytes with Fast DDS.
@@ -11,24 +13,43 @@
 // Latency: ping-pong. The echo process answers from its listener thread: raw writes back
 // the sample it took; vtpipe decodes it into the in-process struct and publishes that
 // through its own DdsPublish (a subscribe -> publish relay), so each one-way trip
-// (= round trip / 2) pays one encode and one decode. p50 and p99 over kPings.
-// Throughput: windows of kWindow samples, the echo process decodes every sample and
-// acks the last of each window; samples/s over kWindows windows.
+// (= round trip / 2) pays one encode and one decode. p50 and p99 over kPings, taken in
+// kBlock-ping turns that alternate between the sides.
+// Throughput: windows of kWindow samples sent back to back; the echo process decodes
+// every sample and acks the last of each window. Windows alternate raw / vtpipe (the
+// side that goes first alternates too); the first kWarmupPairs pairs are discarded, then
+// each of kPairs adjacent pairs gives a ratio raw window time / vtpipe window time, and
+// the run's throughput ratio is the MEDIAN of those: a time slice lost to other load
+// hits one window of one pair, not a side's total. The samples/s columns are kWindow /
+// the median window time of each side.
 // Both sides: reliable, transient local, keep last 64, data sharing off (every sample
-// crosses the chosen transport), listeners, one participant per process. Payloads: a
+// crosses the chosen transport), listeners, and ONE participant per process: the raw
+// endpoints (its own publisher, subscriber, topics, type) live on vtpipe's participant,
+// so the same transport threads receive both sides' samples and the scheduler places
+// them alike. With a participant each (--own-participants), where each side's receive
+// thread ran relative to the sender was settled once per run and differed between the
+// sides: an A/A run (--raw-vs-raw, both sides raw) then gave ratios of 0.73-2.19 between
+// identical sides, and 0.99-1.03 with one participant and pair medians. Payloads: a
 // ContactSet with 8 contacts (~1 KB) and a Twist (~100 B).
 //
-// Method, for a noisy shared machine: each configuration runs --reps times (default 5),
-// raw and vtpipe alternating (raw first on even repetitions, vtpipe first on odd ones),
-// each run in fresh processes on a fresh domain. The table gives medians of each side
-// and the median (and range) of the per-repetition ratios vtpipe / raw. Goals: latency
-// ratio <= 1.2, throughput ratio >= 0.9.
+// Each configuration runs --reps times (default 5), each run in fresh processes on a
+// fresh domain. The table gives medians over runs of each side's numbers and the median
+// [min-max] over runs of the per-run ratios vtpipe / raw. Goals: latency ratio <= 1.2,
+// throughput ratio >= 0.9.
 //
-//   dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] [--profile]
+//   dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] [--profile] [--codec]
+//             [--pairs] [--own-participants] [--handoff] [--pin] [--vtp-bytes] [--raw-vs-raw]
 //
-// --profile prints, from every process, the mean time per sample spent in the bench's
-// calls into each side (send: encode + write; receive: the listener's work per sample).
+// --profile prints, from every process, the mean wall time per call of the bench's calls
+// into each side, and per side the thread CPU time per window sample of the sender and
+// of the echo's receive thread and on which CPU they ran. --codec times vtpipe's
+// per-sample CPU steps without DDS (fastest of 10 blocks). --pairs prints each run's
+// pair-ratio quartiles and the old total-time estimate. --pin puts the sender on CPU 0
+// and the echo's receive thread on CPU 1 (the same threads serve both sides).
+// --vtp-bytes replaces vtpipe's side by BytesWriter / BytesReader of the same bytes
+// (vtpipe's DDS layer without codec or ports); --raw-vs-raw by a second raw side.
 
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -69,13 +90,17 @@
 #include "bench/allocation_count.h"
 #include "pipeline/clock.h"
 #include "pipeline/dds/bytes_reader.h"
+#include "pipeline/dds/bytes_writer.h"
 #include "pipeline/dds/octet_topic_type.h"
 #include "pipeline/dds/participant.h"
 #include "pipeline/dds/participant_cache.h"
 #include "pipeline/dds/qos_profile.h"
 #include "pipeline/stage.h"
+#include "schemas/fusion_convert.h"
+#include "schemas/tactile_convert.h"
 #include "stages/fusion/fusion_types.h"
 #include "stages/io/dds_publish.h"
+#include "stages/io/proto_wire_type.h"
 #include "stages/io/wire_type.h"
 #include "stages/tactile/tactile_frame.h"
 
@@ -89,10 +114,21 @@ using namespace std::chrono_literals;
 
 constexpr int kPings = 2000;
 constexpr int kWindow = 32;
-constexpr int kWindows = 300;
+constexpr int kWarmupPairs = 20;  // throughput window pairs run first and discarded
+constexpr int kPairs = 600;       // measured throughput window pairs
 constexpr int kDepth = 64;
 
 bool g_profile = false;
+bool g_handoff = false;  // --handoff: vtpipe parses on a graph thread (see VtpLink)
+bool g_pin = false;      // --pin: sender on CPU 0, the echo's receive thread on CPU 1
+
+/// Pins the calling thread to `cpu` (--pin); both sides' threads are the same ones.
+void PinThisThread(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  (void)::sched_setaffinity(0, sizeof set, &set);
+}
 
 // --- Payloads ----------------------------------------------------------------------------
 
@@ -194,12 +230,19 @@ struct StepTimer {
 
 // --- Codec profile (--codec): the per-sample CPU steps of vtpipe's path, no DDS -----------
 
-/// Mean nanoseconds of `step` over `n` calls.
+/// Nanoseconds per call of `step`: the mean of the fastest of 10 blocks of n / 10 calls,
+/// so that time slices lost to other load on the shared machine do not count.
 template <class F>
 double NsPer(int n, F&& step) {
-  const auto t0 = Clock::now();
-  for (int i = 0; i < n; ++i) step(i);
-  return std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / n;
+  constexpr int kBlocks = 10;
+  const int per_block = std::max(1, n / kBlocks);
+  double best = 1e300;
+  for (int b = 0; b < kBlocks; ++b) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < per_block; ++i) step(i);
+    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
+  }
+  return best / per_block;
 }
 
 /// Serializes a protobuf message straight into a buffer (as DdsPublish's encoder does).
@@ -213,6 +256,17 @@ class BenchProtoEncoder final : public vtp::dds::OctetEncoder {
  private:
   const google::protobuf::MessageLite& m_;
   std::size_t size_;
+};
+
+template <class T>
+struct ProtoOf;
+template <>
+struct ProtoOf<vtp::ContactSet> {
+  using type = vtp::v1::ContactSet;
+};
+template <>
+struct ProtoOf<vtp::Twist> {
+  using type = vtp::v1::Twist;
 };
 
 template <class T>
@@ -266,12 +320,23 @@ void ProfileCodec() {
     wire.EmitParsed(decoded_out, view, envelope);
     decoded_in.Read(m);
   });
+  // The two halves of the decode: the protobuf parse (on a reused arena message, as the
+  // wire type parses) and FromProto's checks and copy.
+  using Proto = typename ProtoOf<T>::type;
+  vtp::io::internal::ParseArena<Proto> arena;
+  Proto* parsed = nullptr;
+  const double parse_ns = NsPer(kN, [&](int) {
+    parsed = &arena.Fresh();
+    (void)parsed->ParseFromArray(view.data(), static_cast<int>(view.size()));
+  });
+  T converted;
+  const double from_proto_ns = NsPer(kN, [&](int) { (void)vtp::FromProto(*parsed, &converted); });
   std::printf(
       "%-10s %4zu B | ring %5.0f | ToProto+header %5.0f | ByteSize %4.0f | serialize into "
       "payload %5.0f (old: string + vector + copy %5.0f) | deserialize %4.0f | "
-      "parse+FromProto+emit %5.0f | ns/sample\n",
+      "parse+FromProto+emit %5.0f (parse %4.0f, FromProto %4.0f) | ns/sample\n",
       std::string(T::kTypeName).c_str(), taken.bytes.size(), emit_ns, to_proto_ns - emit_ns,
-      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns);
+      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns, parse_ns, from_proto_ns);
 }
 
 // --- Links: send one way, receive the other way ------------------------------------------
@@ -306,14 +371,29 @@ class VtpLink final : public Link {
     publish_.set_name("publish:" + out);
     publish_.set_clock(&BenchClock());
     publish_edge_ = vtp::ConnectPorts(feeder_out_, publish_.in(), 4, vtp::Overflow::kBlock);
-    decoded_edge_ = vtp::ConnectPorts(decoded_out_, decoded_in_, 4, vtp::Overflow::kDropOldest);
+    decoded_edge_ = vtp::ConnectPorts(decoded_out_, decoded_in_, 4, vtp::Overflow::kBlock);
     publish_.Start();
+    if (g_handoff) graph_thread_ = std::thread([this] { GraphThread(); });
     reader_ = std::make_unique<vtp::dds::BytesReader>(
         *participant_, in, wire_.dds_type_name(), vtp::dds::QosProfileByName("state", kDepth),
-        [this](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) { Receive(b); });
+        [this](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) {
+          if (g_handoff) {
+            Queue(b);
+          } else {
+            Receive(b);
+          }
+        });
   }
   ~VtpLink() override {
     reader_.reset();
+    if (graph_thread_.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(queue_mutex_);
+        stop_ = true;
+      }
+      queue_changed_.notify_one();
+      graph_thread_.join();
+    }
     publish_.Stop();
   }
 
@@ -374,6 +454,35 @@ class VtpLink final : public Link {
     });
     on_sample_();
   }
+  // --handoff: the listener only queues a copy of the octets, as DdsSubscribe::OnSample
+  // does, and a thread of the link's own (the graph's) parses, emits and runs on_sample.
+  void Queue(std::span<const std::uint8_t> b) {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      Bytes buffer;
+      if (!spare_.empty()) {
+        buffer = std::move(spare_.back());
+        spare_.pop_back();
+      }
+      buffer.assign(b.begin(), b.end());
+      pending_.push_back(std::move(buffer));
+    }
+    queue_changed_.notify_one();
+  }
+  void GraphThread() {
+    std::vector<Bytes> batch;
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    for (;;) {
+      queue_changed_.wait(lock, [&] { return stop_ || !pending_.empty(); });
+      if (pending_.empty()) return;
+      std::swap(batch, pending_);
+      lock.unlock();
+      for (const Bytes& b : batch) Receive(b);
+      lock.lock();
+      for (Bytes& b : batch) spare_.push_back(std::move(b));
+      batch.clear();
+    }
+  }
 
   const vtp::io::WireType& wire_;
   OnSample on_sample_;
@@ -391,6 +500,45 @@ class VtpLink final : public Link {
   std::unique_ptr<vtp::dds::BytesReader> reader_;
   bool bad_ = false;
   StepTimer send_, echo_, receive_;
+  std::mutex queue_mutex_;
+  std::condition_variable queue_changed_;
+  std::vector<Bytes> pending_, spare_;  // guarded by queue_mutex_
+  bool stop_ = false;                   // guarded by queue_mutex_
+  std::thread graph_thread_;
+};
+
+/// --vtp-bytes: vtpipe's DDS layer alone (BytesWriter / BytesReader of the bytes
+/// serialized once, no ToProto, parse or ports), to tell that layer's cost from the
+/// codec's.
+class BytesLink final : public Link {
+ public:
+  BytesLink(int domain, vtp::dds::Transport transport, const std::string& out,
+            const std::string& in, const std::string& type, Bytes bytes, OnSample on_sample)
+      : on_sample_(std::move(on_sample)),
+        bytes_(std::move(bytes)),
+        participant_(vtp::dds::SharedParticipant({.domain_id = domain, .transport = transport})),
+        writer_(*participant_, out, type, vtp::dds::QosProfileByName("state", kDepth)),
+        reader_(*participant_, in, type, vtp::dds::QosProfileByName("state", kDepth),
+                [this](std::span<const std::uint8_t> b, const vtp::dds::SampleMeta&) {
+                  last_.assign(b.begin(), b.end());
+                  on_sample_();
+                }) {}
+  ~BytesLink() override { writer_.WaitForAcknowledgments(2s); }
+  void SendNew(std::uint32_t /*seq*/) override { failed_ = !writer_.Write(bytes_) || failed_; }
+  void EchoLast() override { failed_ = !writer_.Write(last_) || failed_; }
+  bool WaitMatched() override {
+    return writer_.WaitForReaders(1, 10s) && reader_.WaitForWriters(1, 10s);
+  }
+  bool bad() const override { return failed_; }
+  void PrintProfile(const char*) const override {}
+
+ private:
+  OnSample on_sample_;
+  Bytes bytes_, last_;
+  std::shared_ptr<vtp::dds::Participant> participant_;
+  vtp::dds::BytesWriter writer_;
+  vtp::dds::BytesReader reader_;
+  bool failed_ = false;
 };
 
 // The raw side: a minimal sequence<octet> type and plain Fast DDS entities.
@@ -439,21 +587,27 @@ class RawType final : public fdds::TopicDataType {
 
 class RawLink final : public Link, private fdds::DataReaderListener {
  public:
-  RawLink(int domain, vtp::dds::Transport transport, const std::string& out, const std::string& in,
-          Bytes bytes, OnSample on_sample)
-      : on_sample_(std::move(on_sample)) {
+  /// On `shared` (vtpipe's participant of this process: same transport threads) when
+  /// given, else on a participant of its own on `domain`, made here with the same QoS.
+  RawLink(std::shared_ptr<vtp::dds::Participant> shared, int domain, vtp::dds::Transport transport,
+          const std::string& out, const std::string& in, Bytes bytes, OnSample on_sample)
+      : on_sample_(std::move(on_sample)), shared_(std::move(shared)) {
     send_sample_.bytes = std::move(bytes);
-    fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
-    pqos.transport().use_builtin_transports = false;
-    if (transport == vtp::dds::Transport::kShm) {
-      pqos.transport().user_transports.push_back(
-          std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    if (shared_) {
+      participant_ = shared_->native();
     } else {
-      pqos.transport().user_transports.push_back(
-          std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+      fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
+      pqos.transport().use_builtin_transports = false;
+      if (transport == vtp::dds::Transport::kShm) {
+        pqos.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+      } else {
+        pqos.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+      }
+      participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+          static_cast<fdds::DomainId_t>(domain), pqos);
     }
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pqos);
     fdds::TypeSupport type(new RawType());
     type.register_type(participant_);
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -483,8 +637,13 @@ class RawLink final : public Link, private fdds::DataReaderListener {
   ~RawLink() override {
     reader_->set_listener(nullptr);
     writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    publisher_->delete_datawriter(writer_);
+    subscriber_->delete_datareader(reader_);
+    participant_->delete_publisher(publisher_);
+    participant_->delete_subscriber(subscriber_);
+    participant_->delete_topic(out_topic_);
+    participant_->delete_topic(in_topic_);
+    if (!shared_) fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
   void SendNew(std::uint32_t /*seq*/) override {
     send_.Time([&] { writer_->write(&send_sample_); });
@@ -528,6 +687,7 @@ class RawLink final : public Link, private fdds::DataReaderListener {
   }
 
   OnSample on_sample_;
+  std::shared_ptr<vtp::dds::Participant> shared_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -548,33 +708,79 @@ struct Config {
   vtp::dds::Transport transport;
   Payload payload;
   bool sides[kSides] = {true, true};
+  bool own_participants = false;  // --own-participants: raw on a participant of its own
+  bool raw_vs_raw = false;        // --raw-vs-raw: the vtp side is a second raw side (A/A)
+  bool vtp_bytes = false;         // --vtp-bytes: the vtp side is BytesLink
   std::string Name() const {
     return std::string(PayloadName(payload)) + "/" +
            std::string(vtp::dds::TransportName(transport));
   }
 };
 
-// Per side: warm-up pings, measured pings, then the throughput windows.
+// Per side: warm-up pings, measured pings, then the throughput windows (warm-up pairs
+// first, discarded).
 constexpr int kWarmup = 200;
 constexpr int kBlock = 50;  // pings per turn before the other side's turn
+constexpr int kWindows = kWarmupPairs + kPairs;
 constexpr std::uint64_t kTotalSamples =
     kWarmup + kPings + static_cast<std::uint64_t>(kWindow) * kWindows;
 
-/// A side's link; the two sides live in the same processes (raw on `domain`, vtpipe on
-/// `domain + 1`) and take turns, so both meet the same load on the machine.
+/// A side's link; the two sides live in the same processes and take turns, so both meet
+/// the same load on the machine. Both use vtpipe's participant of the process (the raw
+/// side makes its own publisher, subscriber, topics and endpoints on it), so the same
+/// transport threads receive both sides' samples; --own-participants gives raw a
+/// participant of its own on `domain + 1`.
 std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool parent,
                                OnSample on_sample) {
-  const std::string ping = "bench/ping", pong = "bench/pong";
+  const std::string prefix = side == kVtp ? "bench/vtp/" : "bench/raw/";
+  const std::string ping = prefix + "ping", pong = prefix + "pong";
   const std::string& out = parent ? ping : pong;
   const std::string& in = parent ? pong : ping;
   const bool contacts = c.payload == Payload::kContactSet;
-  if (side == kVtp && contacts)
-    return std::make_unique<VtpLink<vtp::ContactSet>>(domain + 1, c.transport, out, in, on_sample);
-  if (side == kVtp)
-    return std::make_unique<VtpLink<vtp::Twist>>(domain + 1, c.transport, out, in, on_sample);
   Bytes bytes = contacts ? SerializedOnce<vtp::ContactSet>() : SerializedOnce<vtp::Twist>();
-  return std::make_unique<RawLink>(domain, c.transport, out, in, std::move(bytes), on_sample);
+  if (side == kVtp && c.vtp_bytes) {
+    const std::string type = contacts ? "vtp::ContactSet" : "vtp::Twist";
+    return std::make_unique<BytesLink>(domain, c.transport, out, in, type, std::move(bytes),
+                                       on_sample);
+  }
+  if (side == kVtp && contacts && !c.raw_vs_raw)
+    return std::make_unique<VtpLink<vtp::ContactSet>>(domain, c.transport, out, in, on_sample);
+  if (side == kVtp && !c.raw_vs_raw)
+    return std::make_unique<VtpLink<vtp::Twist>>(domain, c.transport, out, in, on_sample);
+  std::shared_ptr<vtp::dds::Participant> shared;
+  if (!c.own_participants)
+    shared = vtp::dds::SharedParticipant({.domain_id = domain, .transport = c.transport});
+  return std::make_unique<RawLink>(std::move(shared), domain + 1, c.transport, out, in,
+                                   std::move(bytes), on_sample);
 }
+
+/// On which of the first two CPUs a thread runs, counted per side (--profile).
+struct CpuCount {
+  std::atomic<std::uint64_t> on[2] = {0, 0};
+  void Note() { ++on[::sched_getcpu() == 0 ? 0 : 1]; }
+  double FirstShare() const {
+    const double n = static_cast<double>(on[0] + on[1]);
+    return n > 0 ? static_cast<double>(on[0]) / n : 0.0;
+  }
+};
+
+/// CPU time of the calling thread (not wall time: load on the machine does not count).
+double ThreadCpuUs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) / 1e3;
+}
+
+/// CPU time a thread spends per sample, over spans of samples (--profile).
+struct CpuPerSample {
+  double start_us = 0, total_us = 0, samples = 0;
+  void Begin() { start_us = ThreadCpuUs(); }
+  void End(int n) {
+    total_us += ThreadCpuUs() - start_us;
+    samples += n;
+  }
+  double Us() const { return samples > 0 ? total_us / samples : 0.0; }
+};
 
 // --- Echo process ------------------------------------------------------------------------
 
@@ -586,11 +792,25 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
   std::atomic<std::uint64_t> received[kSides] = {0, 0};
   std::atomic<Link*> links[kSides] = {nullptr, nullptr};
   std::unique_ptr<Link> owned[kSides];
+  CpuCount cpu[kSides];
+  CpuPerSample receive_cpu[kSides];
   constexpr std::uint64_t kPingsPerSide = kWarmup + kPings;
   for (int side = 0; side < kSides; ++side) {
     if (!c.sides[side]) continue;
     owned[side] = MakeLink(c, side, domain, false, [&, side] {
       const std::uint64_t n = received[side].fetch_add(1) + 1;
+      static thread_local bool pinned = false;
+      if (g_pin && !pinned) {
+        PinThisThread(1);
+        pinned = true;
+      }
+      if (g_profile && n > kPingsPerSide) {
+        cpu[side].Note();
+        // Samples 2..kWindow of each window: the receive thread's CPU time between them.
+        const std::uint64_t k = (n - kPingsPerSide - 1) % kWindow;
+        if (k == 0) receive_cpu[side].Begin();
+        if (k == kWindow - 1) receive_cpu[side].End(kWindow - 1);
+      }
       Link* link = links[side].load();
       if (link != nullptr && (n <= kPingsPerSide || (n - kPingsPerSide) % kWindow == 0))
         link->EchoLast();
@@ -615,10 +835,16 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
     cv.wait_for(lock, 60s, done);
   }
   bool bad = false;
-  for (auto& link : owned) {
-    if (!link) continue;
-    bad = bad || link->bad();
-    if (g_profile) link->PrintProfile("echo");
+  for (int side = 0; side < kSides; ++side) {
+    if (!owned[side]) continue;
+    bad = bad || owned[side]->bad();
+    if (!g_profile) continue;
+    owned[side]->PrintProfile("echo");
+    std::fprintf(stderr,
+                 "  [echo %s] receive thread on cpu 0 in %.0f%% of window samples, "
+                 "%.2f us CPU per sample\n",
+                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare(),
+                 receive_cpu[side].Us());
   }
   for (auto& link : owned) link.reset();  // each waits for its last acks (reliable)
   std::_Exit(bad ? 3 : 0);
@@ -629,12 +855,16 @@ std::unique_ptr<Link> MakeLink(const Config& c, int side, int domain, bool paren
 struct Result {
   double p50_us = 0;
   double p99_us = 0;
-  double samples_per_s = 0;
+  double samples_per_s = 0;           // kWindow / median window time
   double allocations_per_sample = 0;  // measuring process, throughput phase (--profile)
 };
 
 struct RunResult {
   Result sides[kSides];
+  double thr_ratio = 0;      // median over window pairs of raw time / vtp time
+  double thr_ratio_p25 = 0;  // their quartiles (how much the pairs scatter)
+  double thr_ratio_p75 = 0;
+  double thr_ratio_totals = 0;  // the old estimate: total raw time / total vtp time
   bool ok = false;
 };
 
@@ -644,9 +874,15 @@ struct MeasuredSide {
   std::uint64_t replies = 0;  // guarded by the mutex of RunParent
   std::uint32_t seq = 0;
   std::vector<double> one_way_us;
-  double window_s = 0;
+  std::vector<double> window_s;  // measured windows (after the warm-up pairs), in order
   std::uint64_t window_allocations = 0;
 };
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
 
 RunResult RunParent(const Config& c, int domain) {
   RunResult r;
@@ -667,6 +903,7 @@ RunResult RunParent(const Config& c, int domain) {
     if (!sides[side].link->WaitMatched()) return r;
   }
   std::this_thread::sleep_for(100ms);
+  if (g_pin) PinThisThread(0);  // after Fast DDS made its threads, which would inherit it
   // Sends n samples on `side`, then waits until its reply count reaches `replies`.
   const auto send_and_wait = [&](MeasuredSide& s, int n, std::uint64_t replies) {
     for (int i = 0; i < n; ++i) s.link->SendNew(s.seq++);
@@ -703,13 +940,23 @@ RunResult RunParent(const Config& c, int domain) {
       }
     }
   }
+  CpuCount cpu[kSides];
+  CpuPerSample send_cpu[kSides];
+  for (int side : active) sides[side].window_s.reserve(kPairs);
   for (int w = 0; w < kWindows; ++w) {
     for (int side : turn_order(w)) {
       MeasuredSide& s = sides[side];
+      if (g_profile) {
+        cpu[side].Note();
+        send_cpu[side].Begin();
+      }
       const std::uint64_t allocations = AllocationCount();
       const auto t0 = Clock::now();
       if (!send_and_wait(s, kWindow, s.replies + 1)) return r;
-      s.window_s += std::chrono::duration<double>(Clock::now() - t0).count();
+      if (g_profile) send_cpu[side].End(kWindow);
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (w < kWarmupPairs) continue;
+      s.window_s.push_back(seconds);
       s.window_allocations += AllocationCount() - allocations;
     }
   }
@@ -721,11 +968,31 @@ RunResult RunParent(const Config& c, int domain) {
     Result& out = r.sides[side];
     out.p50_us = s.one_way_us[s.one_way_us.size() / 2];
     out.p99_us = s.one_way_us[s.one_way_us.size() * 99 / 100];
-    out.samples_per_s = kWindow * kWindows / s.window_s;
+    out.samples_per_s = kWindow / Quantile(s.window_s, 0.5);
     out.allocations_per_sample =
-        static_cast<double>(s.window_allocations) / (kWindow * static_cast<double>(kWindows));
+        static_cast<double>(s.window_allocations) / (kWindow * static_cast<double>(kPairs));
     r.ok = r.ok && !s.link->bad();
-    if (g_profile) s.link->PrintProfile("measure");
+    if (!g_profile) continue;
+    s.link->PrintProfile("measure");
+    std::fprintf(stderr,
+                 "  [measure %s] sending thread on cpu 0 in %.0f%% of windows, %.2f us CPU per "
+                 "sample\n",
+                 side == kRaw ? "raw" : "vtp", 100 * cpu[side].FirstShare(), send_cpu[side].Us());
+  }
+  if (active.size() == kSides) {
+    // Pair w: the two sides' windows w, run back to back (the order alternates).
+    const std::vector<double>&raw = sides[kRaw].window_s, &vtp = sides[kVtp].window_s;
+    std::vector<double> ratios(raw.size());
+    double raw_total = 0, vtp_total = 0;
+    for (std::size_t w = 0; w < raw.size(); ++w) {
+      ratios[w] = raw[w] / vtp[w];
+      raw_total += raw[w];
+      vtp_total += vtp[w];
+    }
+    r.thr_ratio = Quantile(ratios, 0.5);
+    r.thr_ratio_p25 = Quantile(ratios, 0.25);
+    r.thr_ratio_p75 = Quantile(ratios, 0.75);
+    r.thr_ratio_totals = raw_total / vtp_total;
   }
   for (int side : active) sides[side].link.reset();
   return r;
@@ -792,6 +1059,10 @@ struct Options {
   std::string only;  // substring of "ContactSet/shm"; empty: all
   std::string side;  // "raw" or "vtp": only that side (profiling); empty: both
   bool codec = false;
+  bool own_participants = false;
+  bool raw_vs_raw = false;
+  bool vtp_bytes = false;
+  bool pairs = false;  // print each run's window-pair ratio quartiles and the old estimate
 };
 
 Options ParseOptions(int argc, char** argv) {
@@ -810,10 +1081,23 @@ Options ParseOptions(int argc, char** argv) {
       g_profile = true;
     } else if (arg == "--codec") {
       o.codec = true;
+    } else if (arg == "--own-participants") {
+      o.own_participants = true;
+    } else if (arg == "--pin") {
+      g_pin = true;
+    } else if (arg == "--handoff") {
+      g_handoff = true;
+    } else if (arg == "--vtp-bytes") {
+      o.vtp_bytes = true;
+    } else if (arg == "--raw-vs-raw") {
+      o.raw_vs_raw = true;
+    } else if (arg == "--pairs") {
+      o.pairs = true;
     } else {
       std::fprintf(stderr,
                    "usage: dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] "
-                   "[--profile] [--codec]\n");
+                   "[--profile] [--codec] [--own-participants] [--pairs] [--handoff] [--pin] "
+                   "[--raw-vs-raw] [--vtp-bytes]\n");
       std::exit(2);
     }
   }
@@ -835,10 +1119,13 @@ int main(int argc, char** argv) {
     return 100 + 2 * static_cast<int>((::getpid() + run_index++) % 60);
   };
   std::printf(
-      "dds_bench: two processes; raw and vtpipe share them and take turns (%d-ping blocks, "
-      "single windows); one-way latency = RTT/2; %d runs in fresh processes.\n"
-      "Absolute values: medians over runs. Ratios vtp/raw: median [min-max] over runs.\n",
-      kBlock, options.reps);
+      "dds_bench: two processes, one participant each, shared by raw and vtpipe, which take "
+      "turns (%d-ping blocks; %d-sample throughput windows, %d pairs after %d warm-up pairs); "
+      "one-way latency = RTT/2; %d runs in fresh processes.\n"
+      "Absolute values: medians over runs (samples/s: window size / median window time). "
+      "Ratios vtp/raw: median [min-max] over runs; a run's thr x is the median of its "
+      "window-pair ratios.\n",
+      kBlock, kWindow, kPairs, kWarmupPairs, options.reps);
   std::printf("%-14s %5s | %8s %8s %8s | %8s %8s %8s | %-17s %-17s %-17s\n", "config", "bytes",
               "raw p50", "raw p99", "raw /s", "vtp p50", "vtp p99", "vtp /s", "p50 x", "p99 x",
               "thr x");
@@ -849,7 +1136,10 @@ int main(int argc, char** argv) {
       if (config.Name().find(options.only) == std::string::npos) continue;
       config.sides[kRaw] = options.side != "vtp";
       config.sides[kVtp] = options.side != "raw";
-      std::vector<double> values[kSides][4], x_p50, x_p99, x_thr;
+      config.own_participants = options.own_participants;
+      config.raw_vs_raw = options.raw_vs_raw;
+      config.vtp_bytes = options.vtp_bytes;
+      std::vector<double> values[kSides][4], x_p50, x_p99, x_thr, x_thr_totals;
       bool ok = true;
       for (int rep = 0; rep < options.reps; ++rep) {
         const RunResult run = Run(config, next_domain());
@@ -866,7 +1156,13 @@ int main(int argc, char** argv) {
           const Result &raw = run.sides[kRaw], &vtp = run.sides[kVtp];
           x_p50.push_back(vtp.p50_us / raw.p50_us);
           x_p99.push_back(vtp.p99_us / raw.p99_us);
-          x_thr.push_back(vtp.samples_per_s / raw.samples_per_s);
+          x_thr.push_back(run.thr_ratio);
+          x_thr_totals.push_back(run.thr_ratio_totals);
+          if (options.pairs) {
+            std::printf("  %s run %d: thr x pairs p25 %.2f p50 %.2f p75 %.2f | totals %.2f\n",
+                        config.Name().c_str(), rep, run.thr_ratio_p25, run.thr_ratio,
+                        run.thr_ratio_p75, run.thr_ratio_totals);
+          }
         }
       }
       all_ok = all_ok && ok;
@@ -879,6 +1175,10 @@ int main(int argc, char** argv) {
           Median(values[kRaw][2]), Median(values[kVtp][0]), Median(values[kVtp][1]),
           Median(values[kVtp][2]), RatioText(x_p50).c_str(), RatioText(x_p99).c_str(),
           RatioText(x_thr).c_str(), ok ? "" : "  (FAILED runs)");
+      if (options.pairs) {
+        std::printf("  %s thr x from total window times (the old estimate): %s\n",
+                    config.Name().c_str(), RatioText(x_thr_totals).c_str());
+      }
       if (g_profile) {
         std::printf("  allocations per sample in the measuring process: raw %.2f, vtp %.2f\n",
                     Median(values[kRaw][3]), Median(values[kVtp][3]));
