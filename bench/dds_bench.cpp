@@ -258,6 +258,17 @@ class BenchProtoEncoder final : public vtp::dds::OctetEncoder {
   std::size_t size_;
 };
 
+/// Writes a wire type's encoding into a buffer (as DdsPublish's encoder does).
+class BenchWireEncoder final : public vtp::dds::OctetEncoder {
+ public:
+  explicit BenchWireEncoder(const vtp::io::WireEncoding& e) : e_(e) {}
+  std::size_t size() const override { return e_.size(); }
+  void EncodeTo(std::uint8_t* out) const override { e_.EncodeTo(out); }
+
+ private:
+  const vtp::io::WireEncoding& e_;
+};
+
 template <class T>
 struct ProtoOf;
 template <>
@@ -289,28 +300,34 @@ void ProfileCodec() {
     vtp::Message<T> m;
     in.Read(m);
   });
+  // vtpipe's send path: the wire type's encoding read off the port (ContactSet and Twist:
+  // the hand-written codec measures the payload), written straight into the DDS payload.
+  const vtp::io::WireEncoding* encoding = nullptr;
+  const double read_encoding_ns = NsPer(kN, [&](int) {
+    out.Emit(payload, 0);
+    encoding = wire.ReadEncoding(in, "feeder.out", "", envelope);
+  });
+  vtp::dds::OctetTopicType type(std::string(wire.dds_type_name()));
+  SerializedPayload_t dds_payload(1 << 16);
+  vtp::dds::OctetSample sample;
+  const double encode_ns = NsPer(kN, [&](int) {
+    const BenchWireEncoder encoder(*encoding);
+    sample.encoder = &encoder;
+    type.serialize(&sample, &dds_payload);
+  });
+  // The generic protobuf path of the same message, for comparison (what every other
+  // wire type does, and what ContactSet and Twist did before their codecs).
   const double to_proto_ns = NsPer(kN, [&](int) {
     out.Emit(payload, 0);
     message = wire.ReadMessage(in, "feeder.out", "", envelope);
   });
   const double size_ns = NsPer(kN, [&](int) { (void)message->ByteSizeLong(); });
-  vtp::dds::OctetTopicType type(std::string(wire.dds_type_name()));
-  SerializedPayload_t dds_payload(1 << 16);
-  vtp::dds::OctetSample sample;
-  const double encode_ns = NsPer(kN, [&](int) {
+  const double proto_encode_ns = NsPer(kN, [&](int) {
     const BenchProtoEncoder encoder(*message);
     sample.encoder = &encoder;
     type.serialize(&sample, &dds_payload);
   });
   sample.encoder = nullptr;
-  std::string bytes;
-  std::vector<std::uint8_t> copy;
-  const double old_encode_ns = NsPer(kN, [&](int) {
-    message->SerializeToString(&bytes);
-    copy.assign(bytes.begin(), bytes.end());  // BytesWriter's OctetSample
-    sample.bytes = copy;
-    type.serialize(&sample, &dds_payload);
-  });
   vtp::dds::OctetSample taken;
   const double take_ns = NsPer(kN, [&](int) { type.deserialize(&dds_payload, &taken); });
   const std::string_view view(reinterpret_cast<const char*>(taken.bytes.data()),
@@ -320,8 +337,8 @@ void ProfileCodec() {
     wire.EmitParsed(decoded_out, view, envelope);
     decoded_in.Read(m);
   });
-  // The two halves of the decode: the protobuf parse (on a reused arena message, as the
-  // wire type parses) and FromProto's checks and copy.
+  // The generic path's two halves: the protobuf parse (on a reused arena message, as
+  // the wire type parses) and FromProto's checks and copy.
   using Proto = typename ProtoOf<T>::type;
   vtp::io::internal::ParseArena<Proto> arena;
   Proto* parsed = nullptr;
@@ -332,11 +349,13 @@ void ProfileCodec() {
   T converted;
   const double from_proto_ns = NsPer(kN, [&](int) { (void)vtp::FromProto(*parsed, &converted); });
   std::printf(
-      "%-10s %4zu B | ring %5.0f | ToProto+header %5.0f | ByteSize %4.0f | serialize into "
-      "payload %5.0f (old: string + vector + copy %5.0f) | deserialize %4.0f | "
-      "parse+FromProto+emit %5.0f (parse %4.0f, FromProto %4.0f) | ns/sample\n",
-      std::string(T::kTypeName).c_str(), taken.bytes.size(), emit_ns, to_proto_ns - emit_ns,
-      size_ns, encode_ns, old_encode_ns, take_ns, decode_ns - emit_ns, parse_ns, from_proto_ns);
+      "%-10s %4zu B | ring %4.0f | send: read+measure %4.0f, encode into payload %4.0f "
+      "(protobuf: ToProto+header %4.0f, ByteSize %4.0f, serialize %4.0f) | receive: "
+      "deserialize %3.0f, decode+emit %4.0f (protobuf: parse %4.0f, FromProto %3.0f) | "
+      "ns/sample\n",
+      std::string(T::kTypeName).c_str(), taken.bytes.size(), emit_ns, read_encoding_ns - emit_ns,
+      encode_ns, to_proto_ns - emit_ns, size_ns, proto_encode_ns, take_ns, decode_ns - emit_ns,
+      parse_ns, from_proto_ns);
 }
 
 // --- Links: send one way, receive the other way ------------------------------------------

@@ -5,8 +5,6 @@
 #include <cstdint>
 #include <sstream>
 
-#include <google/protobuf/message_lite.h>
-
 #include "pipeline/config_error.h"
 #include "pipeline/dds/participant_cache.h"
 
@@ -24,20 +22,15 @@ bool IsRos2Mappable(const std::string& type) {
   return false;
 }
 
-/// Serializes a protobuf message straight into the DDS payload: no buffer, no copy.
-class ProtoEncoder final : public dds::OctetEncoder {
+/// Writes a message's encoding straight into the DDS payload: no buffer, no copy.
+class PayloadEncoder final : public dds::OctetEncoder {
  public:
-  explicit ProtoEncoder(const google::protobuf::MessageLite& message)
-      : message_(message), size_(message.ByteSizeLong()) {}
-  std::size_t size() const override { return size_; }
-  void EncodeTo(std::uint8_t* out) const override {
-    // ByteSizeLong (above) cached the sizes this relies on.
-    message_.SerializeWithCachedSizesToArray(out);
-  }
+  explicit PayloadEncoder(const WireEncoding& encoding) : encoding_(encoding) {}
+  std::size_t size() const override { return encoding_.size(); }
+  void EncodeTo(std::uint8_t* out) const override { encoding_.EncodeTo(out); }
 
  private:
-  const google::protobuf::MessageLite& message_;
-  std::size_t size_;
+  const WireEncoding& encoding_;
 };
 
 }  // namespace
@@ -99,10 +92,9 @@ void DdsPublish::Process() {
     if (ros2_->PublishNext(*in_)) published_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  const google::protobuf::MessageLite* message =
-      wire_->ReadMessage(*in_, source_, p_.frame_id, envelope_);
-  if (message == nullptr) return;
-  if (writer_->Write(ProtoEncoder(*message))) {
+  const WireEncoding* encoding = wire_->ReadEncoding(*in_, source_, p_.frame_id, envelope_);
+  if (encoding == nullptr) return;
+  if (writer_->Write(PayloadEncoder(*encoding))) {
     published_.fetch_add(1, std::memory_order_relaxed);
   } else {
     write_failures_.fetch_add(1, std::memory_order_relaxed);

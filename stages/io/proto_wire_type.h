@@ -12,11 +12,18 @@
 /// SerializeToString reuses `bytes` (ReadMessage hands the proto itself to a caller that
 /// serializes into its own buffer), and a parse reuses a per-thread arena message
 /// (internal::ParseArena).
+///
+/// A third parameter `Fast` (ContactSetWire, TwistWire) gives a type a hand-written
+/// codec of the same bytes: ReadEncoding and ReadSerialized then encode straight from the
+/// payload, and a parse tries Fast::Decode first and goes the protobuf way only when it
+/// declines (a reject, whose reason protobuf and FromProto then give, or a rare form).
 
 #include <climits>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <typeinfo>
 
 #include <google/protobuf/arena.h>
@@ -62,10 +69,33 @@ class ParseArena {
   google::protobuf::Arena arena_;  // destroyed before block_
   Proto* proto_ = nullptr;
 };
+
+/// The encoding of a filled protobuf message (the types without a hand-written codec).
+class ProtoEncoding final : public WireEncoding {
+ public:
+  void Set(const google::protobuf::MessageLite& message) {
+    message_ = &message;
+    size_ = message.ByteSizeLong();
+  }
+  std::size_t size() const override { return size_; }
+  void EncodeTo(std::uint8_t* out) const override {
+    // ByteSizeLong (in Set) cached the sizes this relies on.
+    message_->SerializeWithCachedSizesToArray(out);
+  }
+
+ private:
+  const google::protobuf::MessageLite* message_ = nullptr;
+  std::size_t size_ = 0;
+};
 }  // namespace internal
 
-template <Payload T, class Proto>
+/// ProtoWireType's third parameter for types without a hand-written codec.
+struct NoFastWire {};
+
+template <Payload T, class Proto, class Fast = NoFastWire>
 class ProtoWireType final : public WireType {
+  static constexpr bool kFast = !std::is_same_v<Fast, NoFastWire>;
+
  public:
   std::string_view type_name() const override { return T::kTypeName; }
   const google::protobuf::Descriptor& descriptor() const override { return *Proto::descriptor(); }
@@ -80,11 +110,38 @@ class ProtoWireType final : public WireType {
 
   bool ReadSerialized(InputPortBase& input, std::string_view source, std::string_view frame_id,
                       std::string& bytes, WireEnvelope& envelope) const override {
-    const Proto* proto = ReadProto(input, source, frame_id, envelope);
-    if (proto == nullptr) return false;
-    // Cannot fail for these messages (no required fields, far below 2 GiB).
-    VTP_CHECK(proto->SerializeToString(&bytes));
+    if constexpr (kFast) {
+      const WireEncoding* encoding = ReadEncoding(input, source, frame_id, envelope);
+      if (encoding == nullptr) return false;
+      bytes.resize(encoding->size());
+      encoding->EncodeTo(reinterpret_cast<std::uint8_t*>(bytes.data()));
+    } else {
+      const Proto* proto = ReadProto(input, source, frame_id, envelope);
+      if (proto == nullptr) return false;
+      // Cannot fail for these messages (no required fields, far below 2 GiB).
+      VTP_CHECK(proto->SerializeToString(&bytes));
+    }
     return true;
+  }
+
+  const WireEncoding* ReadEncoding(InputPortBase& input, std::string_view source,
+                                   std::string_view frame_id,
+                                   WireEnvelope& envelope) const override {
+    if constexpr (kFast) {
+      VTP_CHECK(input.type() == typeid(T));
+      static thread_local Message<T> message;
+      static thread_local typename Fast::Encoding encoding;
+      if (!static_cast<InputPort<T>&>(input).Read(message)) return nullptr;
+      envelope = {message.seq, message.stamp_ns, message.origin_ns};
+      encoding.Set(message, source, frame_id);
+      return &encoding;
+    } else {
+      const Proto* proto = ReadProto(input, source, frame_id, envelope);
+      if (proto == nullptr) return nullptr;
+      static thread_local internal::ProtoEncoding encoding;
+      encoding.Set(*proto);
+      return &encoding;
+    }
   }
 
   const google::protobuf::MessageLite* ReadMessage(InputPortBase& input, std::string_view source,
@@ -135,6 +192,10 @@ class ProtoWireType final : public WireType {
   // Parse does not nest for one type on one thread (FromProto parses nothing); should it
   // ever, the inner call parses into a message of its own on the heap.
   static bool Parse(std::string_view bytes, T& payload, WireEnvelope* envelope, std::string* why) {
+    if constexpr (kFast) {
+      WireEnvelope ignored;
+      if (Fast::Decode(bytes, payload, envelope != nullptr ? *envelope : ignored)) return true;
+    }
     static thread_local internal::ParseArena<Proto> scratch;
     static thread_local bool busy = false;
     if (busy) {

@@ -11,6 +11,7 @@
 /// first field is `vtp.v1.Header header = 1` carrying seq, stamp_ns, origin_ns,
 /// frame_id and source.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -31,6 +32,20 @@ struct WireEnvelope {
   std::uint64_t seq = 0;
   std::int64_t stamp_ns = 0;
   std::int64_t origin_ns = 0;
+};
+
+/// The protobuf bytes of one message read off a port, of a size known before they are
+/// written, so that a writer can put them straight into its own buffer (DdsPublish into
+/// the DDS payload).
+class WireEncoding {
+ public:
+  /// Bytes EncodeTo writes.
+  virtual std::size_t size() const = 0;
+  /// Writes exactly size() bytes to `out`.
+  virtual void EncodeTo(std::uint8_t* out) const = 0;
+
+ protected:
+  ~WireEncoding() = default;
 };
 
 class WireType {
@@ -64,6 +79,16 @@ class WireType {
                                                            std::string_view source,
                                                            std::string_view frame_id,
                                                            WireEnvelope& envelope) const = 0;
+
+  /// As ReadSerialized, but returns the message's encoding for the caller to write into
+  /// its own buffer. ContactSet and Twist encode straight from the payload
+  /// (contact_set_wire.h, twist_wire.h; the same bytes as protobuf's), the other types
+  /// through their protobuf message. This thread's reused object of this type: valid
+  /// until this thread's next ReadEncoding, ReadSerialized or ReadMessage of this type,
+  /// and while `source` and `frame_id` are. nullptr when nothing waits.
+  virtual const WireEncoding* ReadEncoding(InputPortBase& input, std::string_view source,
+                                           std::string_view frame_id,
+                                           WireEnvelope& envelope) const = 0;
 
   /// Reads and drops the oldest message waiting on `input` (rate decimation). False
   /// when nothing waits.

@@ -1,5 +1,6 @@
 // The registered wire types: one per in-process payload that has a vtp.v1 message.
 // Adding a type: write its ToProto/FromProto in schemas/, then add one line below.
+// ContactSet and Twist also have hand-written codecs of the same bytes (*_wire.h).
 
 #include "schemas/camera_truth_convert.h"
 #include "schemas/fusion_convert.h"
@@ -10,18 +11,20 @@
 #include "schemas/servo_convert.h"
 #include "schemas/tactile_convert.h"
 #include "schemas/vision_convert.h"
+#include "stages/io/contact_set_wire.h"
 #include "stages/io/proto_wire_type.h"
+#include "stages/io/twist_wire.h"
 
 namespace vtp::io {
 
 const std::vector<const WireType*>& AllWireTypes() {
   static const ProtoWireType<TactileFrame, v1::TactileFrame> tactile_frame;
-  static const ProtoWireType<ContactSet, v1::ContactSet> contact_set;
+  static const ProtoWireType<ContactSet, v1::ContactSet, ContactSetWire> contact_set;
   static const ProtoWireType<ContactTruth, v1::ContactTruth> contact_truth;
   static const ProtoWireType<TactileEvent, v1::TactileEvent> tactile_event;
   static const ProtoWireType<MarkerPose, v1::MarkerPose> marker_pose;
   static const ProtoWireType<TrackedPatches, v1::TrackedPatches> tracked_patches;
-  static const ProtoWireType<Twist, v1::Twist> twist;
+  static const ProtoWireType<Twist, v1::Twist, TwistWire> twist;
   static const ProtoWireType<FusionState, v1::FusionState> fusion_state;
   static const ProtoWireType<PointCloud, v1::PointCloud> point_cloud;
   static const ProtoWireType<GripperCommand, v1::GripperCommand> gripper_command;
