@@ -14,6 +14,8 @@
 #include "pipeline/clock.h"
 #include "schemas/fusion_convert.h"
 #include "schemas/tactile_convert.h"
+#include "stages/io/contact_set_wire.h"
+#include "stages/io/twist_wire.h"
 #include "stages/io/wire_type.h"
 
 namespace {
@@ -96,6 +98,46 @@ TEST(WireAllocation, FullPointCloudAllocatesNothingOnceWarm) {
   cloud->count = PointCloud::kMaxPoints;
   for (auto& p : cloud->points_m) p = Eigen::Vector3f(1, 2, 3);
   EXPECT_EQ(AllocationsPerLoop(*cloud, 20), 0);
+}
+
+// The hand-written codecs decode, and reject truncated or broken bytes, without
+// allocating; so does the registered type's verdict (codec, then protobuf's arena path).
+template <class T>
+long DecodeAllocations(const T& payload, bool (*decode)(std::string_view, T&, WireEnvelope&)) {
+  const WireType& type = *FindWireType(T::kTypeName);
+  SimulatedClock clock;
+  Holder producer, reader;
+  producer.set_clock(&clock);
+  reader.set_clock(&clock);
+  OutputPort<T> out{producer, "out"};
+  auto wire_in = type.MakeInput(reader, "in");
+  const auto edge = ConnectPorts(out, *wire_in, 4, Overflow::kBlock);
+  out.Emit(payload, 1);
+  std::string bytes;
+  WireEnvelope env;
+  EXPECT_TRUE(type.ReadSerialized(*wire_in, "producer.out", "left_sensor", bytes, env));
+  bytes += std::string("\x1a\x05\x11\x00", 4);  // a broken tail: every prefix is tried
+  auto decoded = std::make_unique<T>();
+  for (std::size_t n = 0; n <= bytes.size(); ++n) type.Validate({bytes.data(), n});  // warm
+  const long before = g_allocations.load();
+  int accepted = 0;
+  for (std::size_t n = 0; n <= bytes.size(); ++n) {
+    accepted += decode({bytes.data(), n}, *decoded, env);
+    type.Validate({bytes.data(), n});
+  }
+  EXPECT_GT(accepted, 0);
+  return g_allocations.load() - before;
+}
+
+TEST(WireAllocation, CodecDecodeAndRejectAllocateNothing) {
+  ContactSet s;
+  s.count = ContactSet::kMaxContacts;
+  for (int i = 0; i < s.count; ++i) s.contacts[static_cast<std::size_t>(i)].force_n = i + 0.5;
+  EXPECT_EQ(DecodeAllocations(s, &DecodeContactSet), 0);
+  Twist t;
+  t.body.assign("tool");
+  t.linear_m_s = {1, 2, 3};
+  EXPECT_EQ(DecodeAllocations(t, &DecodeTwist), 0);
 }
 
 }  // namespace
