@@ -32,6 +32,9 @@ std::uint8_t* WriteVectorField(std::uint8_t tag, const Eigen::Vector3d& v, std::
 // Merges a Vector3's bytes into `v`.
 bool DecodeVector(std::string_view body, Eigen::Vector3d& v) {
   wire::Reader r(body);
+  r.TryDouble(Tag(1, kFixed64), v[0]);  // protobuf's order first, then any order
+  r.TryDouble(Tag(2, kFixed64), v[1]);
+  r.TryDouble(Tag(3, kFixed64), v[2]);
   while (!r.done()) {
     std::uint32_t tag = 0;
     if (!r.ReadTag(tag)) return false;
