@@ -2,8 +2,9 @@
 // bytes, between two PROCESSES (fork), over shared memory and over UDP (loopback).
 //
 //   vtpipe: a graph publisher (a feeder stage's port -> edge -> the DdsPublish stage:
-//           ToProto, protobuf straight into the DDS payload, DataWriter) ... BytesReader
-//           -> the wire type's EmitParsed (parse + FromProto onto a port) on the listener
+//           the wire type's encoding, for ContactSet and Twist the hand-written codec,
+//           straight into the DDS payload, DataWriter) ... BytesReader -> the wire
+//           type's EmitParsed (decode with FromProto's checks onto a port) on the listener
 //           thread (DdsSubscribe itself only copies the octets there and parses in its
 //           Process; --handoff measures that hand-off to a graph thread)
 //   raw:    the same bytes, serialized once up front, through a DataWriter/DataReader of
@@ -40,6 +41,7 @@
 //   dds_bench [--reps N] [--only ContactSet/shm] [--side raw|vtp] [--profile] [--codec]
 //             [--pairs] [--own-participants] [--handoff] [--pin] [--vtp-bytes] [--raw-vs-raw]
 //
+// --codec lives in dds_bench_codec.cpp; the payloads and port owner in dds_bench_payloads.h.
 // --profile prints, from every process, the mean wall time per call of the bench's calls
 // into each side, and per side the thread CPU time per window sample of the sender and
 // of the echo's receive thread and on which CPU they ran. --codec times vtpipe's
@@ -88,6 +90,8 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "bench/allocation_count.h"
+#include "bench/dds_bench_codec.h"
+#include "bench/dds_bench_payloads.h"
 #include "pipeline/clock.h"
 #include "pipeline/dds/bytes_reader.h"
 #include "pipeline/dds/bytes_writer.h"
@@ -106,6 +110,9 @@
 
 namespace {
 
+using dds_bench::BenchClock;
+using dds_bench::MakePayload;
+using dds_bench::PortOwner;
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 using Bytes = std::vector<std::uint8_t>;
@@ -134,66 +141,7 @@ void PinThisThread(int cpu) {
 
 enum class Payload { kContactSet, kTwist };
 
-vtp::ContactSet MakeContactSet() {
-  vtp::ContactSet set;
-  set.sensor_id = 1;
-  set.count = vtp::ContactSet::kMaxContacts;
-  for (int i = 0; i < set.count; ++i) {
-    auto& c = set.contacts[static_cast<std::size_t>(i)];
-    c.id = i + 1;
-    c.x_m = 0.001 * (i + 1.37);
-    c.y_m = -0.0021 * (i + 0.71);
-    c.force_n = 0.31 * (i + 1);
-    c.orientation_rad = 0.1 * i - 0.3;
-    c.eccentricity = 0.05 * i + 0.013;
-    c.area_m2 = 2.5e-5 * (i + 1);
-    c.peak_pressure_pa = 1234.5 * (i + 1);
-    c.phi_rad = 0.0;
-    c.taxels = 3 + i;
-    c.shear_x_m = 1e-5 * (i + 0.3);
-    c.shear_y_m = -2e-5 * (i + 0.7);
-    c.velocity_x_m_s = 0.001 * (i + 0.1);
-    c.velocity_y_m_s = -0.0007 * (i + 0.9);
-  }
-  return set;
-}
-
-vtp::Twist MakeTwist() {
-  vtp::Twist t;
-  t.body = vtp::FixedString<32>("tool");
-  t.base = vtp::FixedString<32>("world");
-  t.expressed_in = vtp::FixedString<32>("world");
-  t.linear_m_s = {0.011, -0.022, 0.033};
-  t.angular_rad_s = {0.1, 0.2, -0.3};
-  return t;
-}
-
-template <class T>
-T MakePayload() {
-  if constexpr (std::is_same_v<T, vtp::ContactSet>) {
-    return MakeContactSet();
-  } else {
-    return MakeTwist();
-  }
-}
-
 const char* PayloadName(Payload p) { return p == Payload::kContactSet ? "ContactSet" : "Twist"; }
-
-/// A stage that only owns ports (the bench plays the graph around DdsPublish).
-class PortOwner final : public vtp::Stage {
- public:
-  explicit PortOwner(std::string name, const vtp::Clock& clock) {
-    set_name(std::move(name));
-    set_clock(&clock);
-  }
-  std::string_view kind() const override { return "BenchPorts"; }
-  void Process() override {}
-};
-
-const vtp::SteadyClock& BenchClock() {
-  static const vtp::SteadyClock clock;
-  return clock;
-}
 
 /// The bytes vtpipe puts on the wire for the payload, as the raw side sends them: the
 /// wire type's serialization of one message read off an edge (no DDS involved).
@@ -227,136 +175,6 @@ struct StepTimer {
   }
   double MeanUs() const { return calls ? total_ns / 1e3 / static_cast<double>(calls) : 0.0; }
 };
-
-// --- Codec profile (--codec): the per-sample CPU steps of vtpipe's path, no DDS -----------
-
-/// Nanoseconds per call of `step`: the mean of the fastest of 10 blocks of n / 10 calls,
-/// so that time slices lost to other load on the shared machine do not count.
-template <class F>
-double NsPer(int n, F&& step) {
-  constexpr int kBlocks = 10;
-  const int per_block = std::max(1, n / kBlocks);
-  double best = 1e300;
-  for (int b = 0; b < kBlocks; ++b) {
-    const auto t0 = Clock::now();
-    for (int i = 0; i < per_block; ++i) step(i);
-    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
-  }
-  return best / per_block;
-}
-
-/// Serializes a protobuf message straight into a buffer (as DdsPublish's encoder does).
-class BenchProtoEncoder final : public vtp::dds::OctetEncoder {
- public:
-  explicit BenchProtoEncoder(const google::protobuf::MessageLite& m)
-      : m_(m), size_(m.ByteSizeLong()) {}
-  std::size_t size() const override { return size_; }
-  void EncodeTo(std::uint8_t* out) const override { m_.SerializeWithCachedSizesToArray(out); }
-
- private:
-  const google::protobuf::MessageLite& m_;
-  std::size_t size_;
-};
-
-/// Writes a wire type's encoding into a buffer (as DdsPublish's encoder does).
-class BenchWireEncoder final : public vtp::dds::OctetEncoder {
- public:
-  explicit BenchWireEncoder(const vtp::io::WireEncoding& e) : e_(e) {}
-  std::size_t size() const override { return e_.size(); }
-  void EncodeTo(std::uint8_t* out) const override { e_.EncodeTo(out); }
-
- private:
-  const vtp::io::WireEncoding& e_;
-};
-
-template <class T>
-struct ProtoOf;
-template <>
-struct ProtoOf<vtp::ContactSet> {
-  using type = vtp::v1::ContactSet;
-};
-template <>
-struct ProtoOf<vtp::Twist> {
-  using type = vtp::v1::Twist;
-};
-
-template <class T>
-void ProfileCodec() {
-  constexpr int kN = 100000;
-  const vtp::io::WireType& wire = *vtp::io::FindWireType(T::kTypeName);
-  PortOwner feeder("feeder", BenchClock()), publish("publish", BenchClock());
-  vtp::OutputPort<T> out(feeder, "out");
-  vtp::InputPort<T> in(publish, "in");
-  vtp::OutputPort<T> decoded_out(publish, "decoded");
-  vtp::InputPort<T> decoded_in(feeder, "decoded");
-  const auto edge = vtp::ConnectPorts(out, in, 4, vtp::Overflow::kBlock);
-  const auto decoded_edge = vtp::ConnectPorts(decoded_out, decoded_in, 4, vtp::Overflow::kBlock);
-  const T payload = MakePayload<T>();
-  vtp::io::WireEnvelope envelope;
-  const google::protobuf::MessageLite* message = nullptr;
-
-  const double emit_ns = NsPer(kN, [&](int) {
-    out.Emit(payload, 0);
-    vtp::Message<T> m;
-    in.Read(m);
-  });
-  // vtpipe's send path: the wire type's encoding read off the port (ContactSet and Twist:
-  // the hand-written codec measures the payload), written straight into the DDS payload.
-  const vtp::io::WireEncoding* encoding = nullptr;
-  const double read_encoding_ns = NsPer(kN, [&](int) {
-    out.Emit(payload, 0);
-    encoding = wire.ReadEncoding(in, "feeder.out", "", envelope);
-  });
-  vtp::dds::OctetTopicType type(std::string(wire.dds_type_name()));
-  SerializedPayload_t dds_payload(1 << 16);
-  vtp::dds::OctetSample sample;
-  const double encode_ns = NsPer(kN, [&](int) {
-    const BenchWireEncoder encoder(*encoding);
-    sample.encoder = &encoder;
-    type.serialize(&sample, &dds_payload);
-  });
-  // The generic protobuf path of the same message, for comparison (what every other
-  // wire type does, and what ContactSet and Twist did before their codecs).
-  const double to_proto_ns = NsPer(kN, [&](int) {
-    out.Emit(payload, 0);
-    message = wire.ReadMessage(in, "feeder.out", "", envelope);
-  });
-  const double size_ns = NsPer(kN, [&](int) { (void)message->ByteSizeLong(); });
-  const double proto_encode_ns = NsPer(kN, [&](int) {
-    const BenchProtoEncoder encoder(*message);
-    sample.encoder = &encoder;
-    type.serialize(&sample, &dds_payload);
-  });
-  sample.encoder = nullptr;
-  vtp::dds::OctetSample taken;
-  const double take_ns = NsPer(kN, [&](int) { type.deserialize(&dds_payload, &taken); });
-  const std::string_view view(reinterpret_cast<const char*>(taken.bytes.data()),
-                              taken.bytes.size());
-  const double decode_ns = NsPer(kN, [&](int) {
-    vtp::Message<T> m;
-    wire.EmitParsed(decoded_out, view, envelope);
-    decoded_in.Read(m);
-  });
-  // The generic path's two halves: the protobuf parse (on a reused arena message, as
-  // the wire type parses) and FromProto's checks and copy.
-  using Proto = typename ProtoOf<T>::type;
-  vtp::io::internal::ParseArena<Proto> arena;
-  Proto* parsed = nullptr;
-  const double parse_ns = NsPer(kN, [&](int) {
-    parsed = &arena.Fresh();
-    (void)parsed->ParseFromArray(view.data(), static_cast<int>(view.size()));
-  });
-  T converted;
-  const double from_proto_ns = NsPer(kN, [&](int) { (void)vtp::FromProto(*parsed, &converted); });
-  std::printf(
-      "%-10s %4zu B | ring %4.0f | send: read+measure %4.0f, encode into payload %4.0f "
-      "(protobuf: ToProto+header %4.0f, ByteSize %4.0f, serialize %4.0f) | receive: "
-      "deserialize %3.0f, decode+emit %4.0f (protobuf: parse %4.0f, FromProto %3.0f) | "
-      "ns/sample\n",
-      std::string(T::kTypeName).c_str(), taken.bytes.size(), emit_ns, read_encoding_ns - emit_ns,
-      encode_ns, to_proto_ns - emit_ns, size_ns, proto_encode_ns, take_ns, decode_ns - emit_ns,
-      parse_ns, from_proto_ns);
-}
 
 // --- Links: send one way, receive the other way ------------------------------------------
 
@@ -1128,8 +946,7 @@ Options ParseOptions(int argc, char** argv) {
 int main(int argc, char** argv) {
   const Options options = ParseOptions(argc, argv);
   if (options.codec) {
-    ProfileCodec<vtp::ContactSet>();
-    ProfileCodec<vtp::Twist>();
+    dds_bench::ProfileCodecs();
     return 0;
   }
   // A fresh pair of domains per run (no stale announcements from the previous run).

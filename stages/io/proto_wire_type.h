@@ -9,8 +9,8 @@
 /// thread_local (one set per thread and type), and parsing happens on a per-thread,
 /// per-type arena. Once warm, a call allocates nothing: ToProto overwrites every
 /// field of the reused proto (strings and repeated fields keep their capacity),
-/// SerializeToString reuses `bytes` (ReadMessage hands the proto itself to a caller that
-/// serializes into its own buffer), and a parse reuses a per-thread arena message
+/// SerializeToString reuses `bytes` (ReadEncoding and ReadMessage let a caller serialize
+/// into its own buffer), and a parse reuses a per-thread arena message
 /// (internal::ParseArena).
 ///
 /// A third parameter `Fast` (ContactSetWire, TwistWire) gives a type a hand-written
