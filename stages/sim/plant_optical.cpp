@@ -39,17 +39,21 @@ void PlantOptical::LoadFor(const PlantContactTruth& c, const Eigen::Vector2d& sh
   for (auto& e : load.elements) e = OpticalLoad::Element{};
   if (!c.in_contact || !(c.normal_force_n > 0)) return;
   const OpticalSensorParams& s = p_.optical.sensor;
-  const Eigen::Vector2d pad_centre(0.5 * static_cast<double>(p_.cols - 1) * p_.pitch_m + p_.offset_x_m,
-                                   0.5 * static_cast<double>(p_.rows - 1) * p_.pitch_m + p_.offset_y_m);
+  const Eigen::Vector2d pad_centre(
+      0.5 * static_cast<double>(p_.cols - 1) * p_.pitch_m + p_.offset_x_m,
+      0.5 * static_cast<double>(p_.rows - 1) * p_.pitch_m + p_.offset_y_m);
   const Eigen::Vector2d along(std::cos(c.orientation_rad), std::sin(c.orientation_rad));
   const Eigen::Vector2d across(-along.y(), along.x());
   const double l = std::max(0.5 * c.line_length_m, 1e-6);
-  const double b = std::max(p_.line_half_width_m * std::sqrt(c.normal_force_n / p_.reference_force_n),
-                            p_.min_half_width_m);
+  const double b =
+      std::max(p_.line_half_width_m * std::sqrt(c.normal_force_n / p_.reference_force_n),
+               p_.min_half_width_m);
   double sum = 0;
   for (int i = 0; i < layout.count(); ++i) {
-    const Eigen::Vector2d offset_px = layout.centre_px(i) - Eigen::Vector2d(s.centre_x_px, s.centre_y_px);
-    const Eigen::Vector2d d = pad_centre + s.pixel_size_m * offset_px - Eigen::Vector2d(c.x_m, c.y_m);
+    const Eigen::Vector2d offset_px =
+        layout.centre_px(i) - Eigen::Vector2d(s.centre_x_px, s.centre_y_px);
+    const Eigen::Vector2d d =
+        pad_centre + s.pixel_size_m * offset_px - Eigen::Vector2d(c.x_m, c.y_m);
     const double u = d.dot(along) / l, v = d.dot(across) / b;
     const double w = std::sqrt(std::max(0.0, 1 - u * u - v * v));
     load.elements[static_cast<std::size_t>(i)].normal_n = w;

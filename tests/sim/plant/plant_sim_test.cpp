@@ -246,7 +246,7 @@ TEST(PlantSim, PrismFaceIsRenderedWithItsExactForceAndFoundByContactFeatures) {
   EXPECT_GT(c.normal_force_n, 0.3);
   EXPECT_NEAR(plant.contacts[1].normal_force_n, c.normal_force_n, 1e-9);
   // The tactile truth is the face's exact integral, and the taxels hold all of it.
-  const ContactTruth& tt = r.h.Drain<ContactTruth>("contact_truth_left").back().payload;
+  const ContactTruth tt = r.h.Drain<ContactTruth>("contact_truth_left").back().payload;
   ASSERT_EQ(tt.count, 1);
   EXPECT_NEAR(tt.contacts[0].force_n, c.normal_force_n, 1e-12);
   double on_taxels = 0;
