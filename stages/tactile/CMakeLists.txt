@@ -14,6 +14,7 @@ vtp_add_library(NAME tactile
     piecewise_linear.cpp
     crosstalk.cpp
     crosstalk_lu.cpp
+    crosstalk_substitution.cpp
     crosstalk_matrix.cpp
     calibration_file.cpp
     calibration_core.cpp

@@ -11,6 +11,7 @@
 
 #include "pipeline/check.h"
 #include "stages/tactile/crosstalk_lu.h"
+#include "stages/tactile/crosstalk_substitution.h"
 
 namespace vtp {
 
@@ -23,18 +24,12 @@ struct CrosstalkSolver::Impl {
   cholmod_dense* workspace_y = nullptr;
   cholmod_dense* workspace_e = nullptr;
   // The factor, copied out once, as the two substitutions read it: L·Lᵀ = P·C·Pᵀ
-  // (kCholesky), L·U = P·C·Pᵀ (kLu) or L·Lᵀ = P·CᵀC·Pᵀ (kNormalEquations). Each row of L
-  // (forward) and of Lᵀ or U (back) is a dot product over earlier unknowns, stored divided
-  // by the row's diagonal, with the coupling to the unknown just before (when there is
-  // one) apart in `*_link`, and the rest padded with zeros to an even length (index n reads
-  // y[n] = 0), so that the loop over a row has no remainder.
+  // (kCholesky), L·U = P·C·Pᵀ (kLu) or L·Lᵀ = P·CᵀC·Pᵀ (kNormalEquations); rows of L
+  // (forward) and of Lᵀ or U (back), divided by their diagonal (crosstalk_substitution.h).
   std::vector<int> perm;
   std::vector<double> forward_scale;  // 1 / the diagonal of L (1 for LU's unit L)
   std::vector<double> back_scale;     // 1 / the diagonal of Lᵀ, or of U
-  std::vector<int> forward_start, forward_index;
-  std::vector<double> forward_value, forward_link;
-  std::vector<int> back_start, back_index;
-  std::vector<double> back_value, back_link;
+  TriangularSubstitution forward, back;
   std::vector<double> y;  // n + 1: y[n] stays 0
   long nonzeros = 0;
   // A non-symmetric C: CHOLMOD's factor is of CᵀC (SolveCholmod's reference, and Solve's
@@ -284,32 +279,8 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
     }
     s.back_scale = s.forward_scale;
   }
-  const auto pack = [&](const std::vector<std::vector<std::pair<int, double>>>& rows,
-                        bool forward_rows, std::vector<int>& start, std::vector<int>& index,
-                        std::vector<double>& value, std::vector<double>& link) {
-    const std::vector<double>& scale = forward_rows ? s.forward_scale : s.back_scale;
-    start.assign(1, 0);
-    link.assign(n, 0.0);
-    for (std::size_t r = 0; r < n; ++r) {
-      for (const auto& [other, v] : rows[r]) {
-        const bool adjacent = forward_rows ? static_cast<std::size_t>(other) + 1 == r
-                                           : static_cast<std::size_t>(other) == r + 1;
-        if (adjacent) {
-          link[r] = v * scale[r];
-          continue;
-        }
-        index.push_back(other);
-        value.push_back(v * scale[r]);
-      }
-      while (index.size() % 2 != 0) {
-        index.push_back(static_cast<int>(n));
-        value.push_back(0.0);
-      }
-      start.push_back(static_cast<int>(index.size()));
-    }
-  };
-  pack(forward, true, s.forward_start, s.forward_index, s.forward_value, s.forward_link);
-  pack(back, false, s.back_start, s.back_index, s.back_value, s.back_link);
+  s.forward = TriangularSubstitution(forward, s.forward_scale, true, false);
+  s.back = TriangularSubstitution(back, s.back_scale, false, true);
   s.y.assign(n + 1, 0.0);
 }
 
@@ -323,19 +294,6 @@ long CrosstalkSolver::factor_nonzeros() const { return impl_->nonzeros; }
 
 CrosstalkSolver::Method CrosstalkSolver::method() const { return impl_->method; }
 
-namespace {
-/// Σ value[k]·y[index[k]] over [begin, end), an even range, in two independent sums.
-double Dot2(int begin, int end, const int* __restrict index, const double* __restrict value,
-            const double* __restrict y) {
-  double s0 = 0, s1 = 0;
-  for (int k = begin; k < end; k += 2) {
-    s0 += value[k] * y[index[k]];
-    s1 += value[k + 1] * y[index[k + 1]];
-  }
-  return s0 + s1;
-}
-}  // namespace
-
 void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> p_true) {
   Impl& s = *impl_;
   const auto n = static_cast<std::size_t>(s.n);
@@ -343,7 +301,6 @@ void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> 
   double* y = s.y.data();
   const int* perm = s.perm.data();
   const double* forward_scale = s.forward_scale.data();
-  const double* back_scale = s.back_scale.data();
   if (s.method == Method::kNormalEquations) {
     s.MultiplyTranspose(p_measured);
     for (std::size_t k = 0; k < n; ++k) {
@@ -354,22 +311,8 @@ void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> 
       y[k] = p_measured[static_cast<std::size_t>(perm[k])] * forward_scale[k];
     }
   }
-  // Bound by latency more than arithmetic: unknown i often needs unknown i − 1 (the
-  // elimination tree is postordered), so that one comes from a register, last.
-  double previous = 0;
-  const int* fs = s.forward_start.data();
-  for (std::size_t i = 0; i < n; ++i) {  // L·z = P·b
-    const double rest = Dot2(fs[i], fs[i + 1], s.forward_index.data(), s.forward_value.data(), y);
-    previous = (y[i] - rest) - s.forward_link[i] * previous;
-    y[i] = previous;
-  }
-  previous = 0;
-  const int* bs = s.back_start.data();
-  for (std::size_t j = n; j-- > 0;) {  // Lᵀ·w = z, or U·w = z
-    const double rest = Dot2(bs[j], bs[j + 1], s.back_index.data(), s.back_value.data(), y);
-    previous = (y[j] * back_scale[j] - rest) - s.back_link[j] * previous;
-    y[j] = previous;
-  }
+  s.forward.Run(y);  // L·z = P·b
+  s.back.Run(y);     // Lᵀ·w = z, or U·w = z
   for (std::size_t k = 0; k < n; ++k) {
     p_true[static_cast<std::size_t>(perm[k])] = static_cast<float>(y[k]);
   }
