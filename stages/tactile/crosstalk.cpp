@@ -279,8 +279,8 @@ CrosstalkSolver::CrosstalkSolver(const CouplingMatrix& c) : impl_(std::make_uniq
     }
     s.back_scale = s.forward_scale;
   }
-  s.forward = TriangularSubstitution(forward, s.forward_scale, true, false);
-  s.back = TriangularSubstitution(back, s.back_scale, false, true);
+  s.forward = TriangularSubstitution(forward, s.forward_scale, true);
+  s.back = TriangularSubstitution(back, s.back_scale, false);
   s.y.assign(n + 1, 0.0);
 }
 
@@ -298,24 +298,16 @@ void CrosstalkSolver::Solve(std::span<const float> p_measured, std::span<float> 
   Impl& s = *impl_;
   const auto n = static_cast<std::size_t>(s.n);
   VTP_CHECK(p_measured.size() == n && p_true.size() == n);
+  // The permutations are folded into the passes: the forward pass gathers P·b, the back
+  // pass scatters Pᵀ·w (p_true may be p_measured: it is written only after b is read).
   double* y = s.y.data();
-  const int* perm = s.perm.data();
-  const double* forward_scale = s.forward_scale.data();
   if (s.method == Method::kNormalEquations) {
     s.MultiplyTranspose(p_measured);
-    for (std::size_t k = 0; k < n; ++k) {
-      y[k] = s.normal_rhs[static_cast<std::size_t>(perm[k])] * forward_scale[k];
-    }
+    s.forward.Forward(std::span<const double>(s.normal_rhs), s.perm.data(), y);  // L·z = P·b
   } else {
-    for (std::size_t k = 0; k < n; ++k) {
-      y[k] = p_measured[static_cast<std::size_t>(perm[k])] * forward_scale[k];
-    }
+    s.forward.Forward(p_measured, s.perm.data(), y);
   }
-  s.forward.Run(y);  // L·z = P·b
-  s.back.Run(y);     // Lᵀ·w = z, or U·w = z
-  for (std::size_t k = 0; k < n; ++k) {
-    p_true[static_cast<std::size_t>(perm[k])] = static_cast<float>(y[k]);
-  }
+  s.back.Backward(y, s.perm.data(), p_true);  // Lᵀ·w = z, or U·w = z
 }
 
 void CrosstalkSolver::SolveCholmod(std::span<const float> p_measured, std::span<float> p_true) {

@@ -13,8 +13,8 @@ std::size_t At(int i) { return static_cast<std::size_t>(i); }
 }  // namespace
 
 TriangularSubstitution::TriangularSubstitution(const Rows& rows, const std::vector<double>& scale,
-                                               bool forward, bool scale_own)
-    : n_(static_cast<int>(rows.size())), forward_(forward), scale_own_(scale_own) {
+                                               bool forward)
+    : n_(static_cast<int>(rows.size())), forward_(forward) {
   const std::size_t n = rows.size();
   VTP_CHECK(scale.size() == n);
   std::vector<std::pair<int, double>> row;
@@ -23,7 +23,7 @@ TriangularSubstitution::TriangularSubstitution(const Rows& rows, const std::vect
   for (std::size_t k = 0; k < n; ++k) {
     const int r = forward ? static_cast<int>(k) : static_cast<int>(n - 1 - k);
     const double s = scale[At(r)];
-    own_scale_.push_back(scale_own ? s : 1.0);
+    own_scale_.push_back(s);
     row = rows[At(r)];
     std::sort(row.begin(), row.end());
     if (!forward) std::reverse(row.begin(), row.end());  // the earliest unknowns first
@@ -69,8 +69,11 @@ inline double Dot2(int begin, int end, const int* __restrict index, const double
 }
 }  // namespace
 
-template <bool kScaleOwn>
-void TriangularSubstitution::RunRows(double* __restrict y) const {
+/// kScatter: the backward pass (y[r] holds the forward result; results scattered to out);
+/// else the forward pass (y[r] gathered from in).
+template <class In, bool kScatter>
+void TriangularSubstitution::RunRows(const In* in, const int* perm, double* __restrict y,
+                                     float* out) const {
   static_assert(kWindow == 3);
   const double* own_scale = own_scale_.data();
   const int* start = start_.data();
@@ -82,22 +85,36 @@ void TriangularSubstitution::RunRows(double* __restrict y) const {
   for (std::size_t k = 0; k < n; ++k) {
     const double rest = Dot2(start[k], start[k + 1], index, value, y);
     const std::size_t r = forward_ ? k : n - 1 - k;
-    const double own = kScaleOwn ? y[r] * own_scale[k] : y[r];
+    // Forward, y[r] is gathered from the input; backward, it holds the forward result.
+    double own = 0;
+    if constexpr (kScatter) {
+      own = y[r] * own_scale[k];
+    } else {
+      own = static_cast<double>(in[perm[r]]) * own_scale[k];
+    }
     const double* l = link + kWindow * k;
     const double x = (((own - rest) - l[2] * p3) - l[1] * p2) - l[0] * p1;
     y[r] = x;
+    if constexpr (kScatter) out[perm[r]] = static_cast<float>(x);
     p3 = p2;
     p2 = p1;
     p1 = x;
   }
 }
 
-void TriangularSubstitution::Run(double* y) const {
-  if (scale_own_) {
-    RunRows<true>(y);
-  } else {
-    RunRows<false>(y);
-  }
+void TriangularSubstitution::Forward(std::span<const float> b, const int* perm, double* y) const {
+  VTP_CHECK(forward_ && b.size() == At(n_));
+  RunRows<float, false>(b.data(), perm, y, nullptr);
+}
+
+void TriangularSubstitution::Forward(std::span<const double> b, const int* perm, double* y) const {
+  VTP_CHECK(forward_ && b.size() == At(n_));
+  RunRows<double, false>(b.data(), perm, y, nullptr);
+}
+
+void TriangularSubstitution::Backward(double* y, const int* perm, std::span<float> x) const {
+  VTP_CHECK(!forward_ && x.size() == At(n_));
+  RunRows<double, true>(static_cast<const double*>(nullptr), perm, y, x.data());
 }
 
 }  // namespace vtp

@@ -20,7 +20,7 @@
 /// float the solver returns shows (on the tests' and the bench's matrices every output is
 /// the same to the bit as before this layout).
 
-#include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -33,23 +33,26 @@ class TriangularSubstitution {
   TriangularSubstitution() = default;
   /// `rows[r]`: (other unknown, coefficient) of row r, each other unknown before r in the
   /// pass's order (`forward`: smaller indices, the rows run upward; else larger, the rows
-  /// run downward). Coefficients are multiplied by `scale[r]`, and y[r] too when
-  /// `scale_own`.
-  TriangularSubstitution(const Rows& rows, const std::vector<double>& scale, bool forward,
-                         bool scale_own);
+  /// run downward). Row r's coefficients and its own value are multiplied by `scale[r]`.
+  TriangularSubstitution(const Rows& rows, const std::vector<double>& scale, bool forward);
 
-  /// Substitutes in place: `y` has n + 1 values, y[n] = 0 (and stays 0).
-  void Run(double* y) const;
+  /// Forward pass, its right-hand side gathered: y[r] starts as b[perm[r]]·scale[r].
+  /// `y` has n + 1 values, y[n] = 0 (and stays 0).
+  void Forward(std::span<const float> b, const int* perm, double* y) const;
+  void Forward(std::span<const double> b, const int* perm, double* y) const;
+  /// Backward pass in place on y (the forward result), each result also scattered to
+  /// x[perm[r]] as float.
+  void Backward(double* y, const int* perm, std::span<float> x) const;
+
   /// Unknowns kept in registers between rows.
   static constexpr int kWindow = 3;
 
  private:
-  template <bool kScaleOwn>
-  void RunRows(double* y) const;
+  template <class In, bool kScatter>
+  void RunRows(const In* in, const int* perm, double* y, float* out) const;
 
   int n_ = 0;
   bool forward_ = true;
-  bool scale_own_ = false;
   // By row in the pass's order (r = k forward, n − 1 − k backward): its own scale, its
   // coefficients on the kWindow unknowns before it, and its other entries.
   std::vector<double> own_scale_;
