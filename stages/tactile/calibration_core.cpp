@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -14,17 +15,17 @@ std::size_t At(int i) { return static_cast<std::size_t>(i); }
 // The per-taxel passes are written over restrict pointers in plain float so that they
 // vectorize.
 
-/// At the ADC limit in the loaded direction, or not finite (x − x is 0 only when finite;
-/// NaN fails every comparison).
-inline bool Bad(float raw, float sign, float rail) {
-  return !(sign * (raw - rail) < 0) | !(raw - raw == 0);
-}
+/// At the ADC limit in the loaded direction, or not finite: outside the open interval
+/// (low, high), which is (−∞, rail) for a positive gain and (rail, ∞) for a negative one.
+/// The same test as sign·(raw − rail) < 0 and raw finite (a float difference is negative
+/// exactly when raw < rail), in two compares; NaN fails both.
+inline bool Bad(float raw, float low, float high) { return !((low < raw) & (raw < high)); }
 
 /// Counts above baseline, contact and pressure; returns the taxels in contact and sets
 /// `bad` to the number at the ADC limit or non-finite (NaN fails the comparison).
 int Measure(std::size_t n, const float* __restrict raw, const float* __restrict baseline,
             const float* __restrict sign, const float* __restrict threshold,
-            const float* __restrict gain, const float* __restrict rail,
+            const float* __restrict gain, const float* __restrict low, const float* __restrict high,
             std::uint8_t* __restrict contact, float* __restrict p, int& bad) {
   int in_contact = 0;
   int outside = 0;
@@ -34,7 +35,7 @@ int Measure(std::size_t n, const float* __restrict raw, const float* __restrict 
     contact[i] = touching;
     in_contact += touching;
     p[i] = gain[i] * d;
-    outside += Bad(raw[i], sign[i], rail[i]);
+    outside += Bad(raw[i], low[i], high[i]);
   }
   bad = outside;
   return in_contact;
@@ -58,12 +59,17 @@ TaxelCalibrator::TaxelCalibrator(const CalibrationData& data, const TaxelCalibra
   }
   gain_.resize(n);
   sign_.resize(n);
-  rail_.resize(n);
+  valid_low_.resize(n);
+  valid_high_.resize(n);
   offset_ = data.offset_counts;
   for (std::size_t i = 0; i < n; ++i) {
     gain_[i] = static_cast<float>(data.gain_pa_per_count[i]);
     sign_[i] = gain_[i] < 0 ? -1.0f : 1.0f;
-    rail_[i] = static_cast<float>(gain_[i] < 0 ? options_.adc_min_counts : options_.adc_max_counts);
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    const auto rail =
+        static_cast<float>(gain_[i] < 0 ? options_.adc_min_counts : options_.adc_max_counts);
+    valid_low_[i] = gain_[i] < 0 ? rail : -kInf;
+    valid_high_[i] = gain_[i] < 0 ? kInf : rail;
   }
 
   // Curves in one pool; a shared curve is stored once.
@@ -274,11 +280,11 @@ CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double 
   int bad_count = 0;
   int in_contact =
       Measure(n, raw.data(), drift_.baseline_f().data(), sign_.data(), threshold_.data(),
-              gain_.data(), rail_.data(), contact_.data(), p, bad_count);
+              gain_.data(), valid_low_.data(), valid_high_.data(), contact_.data(), p, bad_count);
   bad_.clear();
   if (bad_count > 0) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (Bad(raw[i], sign_[i], rail_[i])) {
+      if (Bad(raw[i], valid_low_[i], valid_high_[i])) {
         bad_.push_back(static_cast<int>(i));  // capacity n: no allocation
       }
     }

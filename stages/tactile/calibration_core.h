@@ -109,10 +109,11 @@ class TaxelCalibrator {
 
   // Per-taxel constants.
   std::vector<float> gain_;
-  std::vector<float> sign_;     // sign of the gain: the loaded direction
-  std::vector<float> rail_;     // ADC limit in the loaded direction
-  std::vector<double> offset_;  // the baseline before a tare
-  std::vector<int> pwl_begin_;  // into pwl_x_/pwl_y_; pwl_size_ 0: identity
+  std::vector<float> sign_;        // sign of the gain: the loaded direction
+  std::vector<float> valid_low_;   // a reading is valid in (low, high): the ADC limit
+  std::vector<float> valid_high_;  //   in the loaded direction excluded, and ±∞
+  std::vector<double> offset_;     // the baseline before a tare
+  std::vector<int> pwl_begin_;     // into pwl_x_/pwl_y_; pwl_size_ 0: identity
   std::vector<int> pwl_size_;
   std::vector<float> pwl_x_;
   std::vector<float> pwl_y_;

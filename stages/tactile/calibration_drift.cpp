@@ -126,7 +126,12 @@ void BaselineDrift::Update(std::span<const float> raw, std::span<const std::uint
   chunk_frames_[chunk] = 0;
   if (hi == lo) return;
   for (std::size_t i = lo; i < hi; ++i) mean_counts_[i] = sum_counts_[i] / frames;
-  const double a = -std::expm1(-step_s / tau_s);
+  if (step_s != gain_step_s_ || tau_s != gain_tau_s_) {  // constant at a steady frame rate
+    gain_step_s_ = step_s;
+    gain_tau_s_ = tau_s;
+    gain_alpha_ = -std::expm1(-step_s / tau_s);
+  }
+  const double a = gain_alpha_;
   const Gains g{step_s, a * (2 - a), a * a / step_s, now_s_};
   const std::size_t m = hi - lo;
   Step(m, mean_counts_.data() + lo, hold_any_.data() + lo, skip_any_.data() + lo, g,

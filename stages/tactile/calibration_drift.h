@@ -75,6 +75,7 @@ class BaselineDrift {
   std::vector<double> chunk_dt_s_;  // time since each chunk's last step
   std::vector<int> chunk_frames_;
   std::uint64_t frame_ = 0;
+  double gain_step_s_ = -1, gain_tau_s_ = -1, gain_alpha_ = 0;  // α for the last step and τ
 };
 
 }  // namespace vtp
