@@ -125,7 +125,10 @@ void BaselineDrift::Update(std::span<const float> raw, std::span<const std::uint
   chunk_dt_s_[chunk] = 0;
   chunk_frames_[chunk] = 0;
   if (hi == lo) return;
-  for (std::size_t i = lo; i < hi; ++i) mean_counts_[i] = sum_counts_[i] / frames;
+  for (std::size_t i = lo; i < hi; ++i) {
+    mean_counts_[i] = sum_counts_[i] / frames;
+    sum_counts_[i] = 0;
+  }
   if (step_s != gain_step_s_ || tau_s != gain_tau_s_) {  // constant at a steady frame rate
     gain_step_s_ = step_s;
     gain_tau_s_ = tau_s;
@@ -137,16 +140,12 @@ void BaselineDrift::Update(std::span<const float> raw, std::span<const std::uint
   Step(m, mean_counts_.data() + lo, hold_any_.data() + lo, skip_any_.data() + lo, g,
        level_.data() + lo, rate_.data() + lo, hold_start_s_.data() + lo,
        correction_rate_.data() + lo, holding_.data() + lo, baseline_f_.data() + lo);
+  // The chunk's masks are cleared as they are read (not by std::fill: four small memset
+  // calls a frame).
   for (std::size_t i = lo; i < hi; ++i) {
-    if (hold_any_[i] && !core_any_[i] && !skip_any_[i]) {
-      FitRim(i, mean_counts_[i], frames, sign[i], threshold[i], tau_s);
-    }
-  }
-  std::fill(sum_counts_.begin() + static_cast<std::ptrdiff_t>(lo),
-            sum_counts_.begin() + static_cast<std::ptrdiff_t>(hi), 0.0f);
-  for (auto* mask : {&hold_any_, &core_any_, &skip_any_}) {
-    std::fill(mask->begin() + static_cast<std::ptrdiff_t>(lo),
-              mask->begin() + static_cast<std::ptrdiff_t>(hi), std::uint8_t{0});
+    const bool rim = hold_any_[i] && !core_any_[i] && !skip_any_[i];
+    hold_any_[i] = core_any_[i] = skip_any_[i] = 0;
+    if (rim) FitRim(i, mean_counts_[i], frames, sign[i], threshold[i], tau_s);
   }
 }
 

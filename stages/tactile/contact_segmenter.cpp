@@ -112,7 +112,16 @@ int ContactSegmenter::Segment(const TaxelGrid& grid, float threshold_pa,
     std::int32_t* labels = labels_.data();  // a local: the stores cannot alias it
     for (int i = 0; i < run_count_; ++i) {
       const TaxelRun& run = runs_[static_cast<std::size_t>(i)];
+#if defined(__SSE2__)
+      // Four labels a store, inline (fill_n is a memset call per run): the last store may
+      // clear up to 3 cells past the run, old labels or the zero padding, never past the
+      // grid (the padded row below is at least 3 wide).
+      for (int q = 0; q < run.length; q += 4) {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(labels + run.padded + q), _mm_setzero_si128());
+      }
+#else
       std::fill_n(labels + run.padded, run.length, 0);
+#endif
     }
   }
   // A run of taxels above threshold in a row is one region so far; it joins the regions
