@@ -15,7 +15,9 @@
 /// (hysteresis_ratio 1, fixed threshold_pa, no noise estimate) so that OpenCV's single
 /// cv::threshold matches it; the overlap matching of contacts to the previous frame still
 /// runs and is timed. ShearSlip is timed on the ContactSets of the same sequence at
-/// 1.9 kHz stamps. After the runs, a table of ns/frame and the OpenCV/vtp ratio.
+/// 1.9 kHz stamps. After the runs, a table of ns/frame and the OpenCV/vtp ratio, and one
+/// of the calibration's ns/frame with and without the crosstalk solve and features (the
+/// solve also alone).
 
 #include <algorithm>
 #include <array>
@@ -36,6 +38,7 @@
 #include "stages/tactile/calibration_file.h"
 #include "stages/tactile/contact_blob.h"
 #include "stages/tactile/contact_features.h"
+#include "stages/tactile/crosstalk.h"
 #include "stages/tactile/shear_slip.h"
 
 namespace vtp {
@@ -307,6 +310,22 @@ void BM_Calibration(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+/// The crosstalk solve alone (CrosstalkSolver::Solve on the calibrated frames' pressures,
+/// the same 4-neighbour coupling): the part of calib+xtalk the factor's substitutions take.
+void BM_CrosstalkSolve(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Scene& scene = SceneOf(n);
+  CrosstalkSolver solver(CouplingMatrix::Neighbour(n, n, kCouplingRatio));
+  std::vector<float> out(static_cast<std::size_t>(n * n));
+  int k = 0;
+  for (auto _ : state) {
+    solver.Solve(scene.frames[static_cast<std::size_t>(k)], out);
+    benchmark::DoNotOptimize(out.data());
+    k = k + 1 == kFrames ? 0 : k + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 /// Console output as usual, plus each run's time per frame for the table.
 class CapturingReporter : public benchmark::ConsoleReporter {
  public:
@@ -348,14 +367,15 @@ void PrintTable(const CapturingReporter& reporter) {
   std::printf(
       "\nCPU ns per frame: calibration, and calibration + features (goal for 16x16: "
       "1000 without crosstalk, 3000 with)\n");
-  std::printf("%-8s %12s %12s %14s %14s\n", "size", "calib", "calib+xtalk", "calib+feat",
-              "calib+xt+feat");
+  std::printf("%-8s %12s %12s %14s %14s %12s\n", "size", "calib", "calib+xtalk", "calib+feat",
+              "calib+xt+feat", "xtalk solve");
   for (const int n : kSizes) {
     const std::string arg = "/" + std::to_string(n);
-    std::printf(
-        "%2dx%-5d %12.1f %12.1f %14.1f %14.1f\n", n, n, reporter.Ns("Calibration" + arg + "/0/0"),
-        reporter.Ns("Calibration" + arg + "/1/0"), reporter.Ns("Calibration" + arg + "/0/1"),
-        reporter.Ns("Calibration" + arg + "/1/1"));
+    std::printf("%2dx%-5d %12.1f %12.1f %14.1f %14.1f %12.1f\n", n, n,
+                reporter.Ns("Calibration" + arg + "/0/0"),
+                reporter.Ns("Calibration" + arg + "/1/0"),
+                reporter.Ns("Calibration" + arg + "/0/1"),
+                reporter.Ns("Calibration" + arg + "/1/1"), reporter.Ns("CrosstalkSolve" + arg));
   }
 }
 
@@ -380,6 +400,7 @@ int main(int argc, char** argv) {
             ->Args({n, crosstalk, features});
       }
     }
+    benchmark::RegisterBenchmark("CrosstalkSolve", &vtp::BM_CrosstalkSolve)->Arg(n);
   }
   const bool color = isatty(fileno(stdout)) != 0;
   vtp::CapturingReporter reporter(color ? benchmark::ConsoleReporter::OO_ColorTabular

@@ -1,4 +1,5 @@
 #include "stages/tactile/crosstalk.h"
+#include "stages/tactile/crosstalk_substitution.h"
 
 #include <gtest/gtest.h>
 
@@ -195,6 +196,56 @@ TEST(CouplingMatrix, RejectsBadEntries) {
   EXPECT_NO_THROW(CouplingMatrix::FromEntries(4, twice, false));  // (0, 1) and (1, 0) apart
   const std::vector<CouplingEntry> nan = {{0, 1, std::nan("")}};
   EXPECT_THROW(CouplingMatrix::FromEntries(4, nan), std::invalid_argument);
+}
+
+/// Random sparse triangular rows (dense near the diagonal, where the substitution keeps
+/// results in registers, sparse with gaps further away) against the textbook loop.
+TEST(TriangularSubstitution, MatchesPlainSubstitutionBothWays) {
+  constexpr int n = 60;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coefficient(-0.05, 0.05), scale_of(0.5, 1.5);
+  std::bernoulli_distribution near(0.7), far(0.15);
+  std::vector<int> perm(n);
+  for (int i = 0; i < n; ++i) perm[static_cast<std::size_t>(i)] = (i * 7) % n;  // 7 ⟂ 60
+  std::vector<float> b(n);
+  for (auto& v : b) v = static_cast<float>(coefficient(rng) * 1e4);
+  for (const bool forward : {true, false}) {
+    TriangularSubstitution::Rows rows(n);
+    std::vector<double> scale(n);
+    for (int r = 0; r < n; ++r) {
+      scale[static_cast<std::size_t>(r)] = scale_of(rng);
+      for (int o = 0; o < n; ++o) {
+        const int distance = forward ? r - o : o - r;
+        if (distance <= 0 || !(distance <= 3 ? near(rng) : far(rng))) continue;
+        rows[static_cast<std::size_t>(r)].emplace_back(o, coefficient(rng));
+      }
+    }
+    const TriangularSubstitution pass(rows, scale, forward);
+    std::vector<double> y(n + 1, 0.0), expected(n);
+    std::vector<float> x(n);
+    if (forward) {
+      pass.Forward(b, perm.data(), y.data());
+    } else {
+      for (int r = 0; r < n; ++r) y[static_cast<std::size_t>(r)] = b[static_cast<std::size_t>(r)];
+      pass.Backward(y.data(), perm.data(), x);
+    }
+    for (int k = 0; k < n; ++k) {
+      const int r = forward ? k : n - 1 - k;
+      const auto ur = static_cast<std::size_t>(r);
+      double sum = (forward ? b[static_cast<std::size_t>(perm[ur])] : b[ur]) * scale[ur];
+      for (const auto& [o, v] : rows[ur])
+        sum -= v * scale[ur] * expected[static_cast<std::size_t>(o)];
+      expected[ur] = sum;
+    }
+    for (int r = 0; r < n; ++r) {
+      const auto ur = static_cast<std::size_t>(r);
+      EXPECT_NEAR(y[ur], expected[ur], 1e-9 * std::abs(expected[ur]) + 1e-9) << "row " << r;
+      if (!forward) {
+        EXPECT_EQ(x[static_cast<std::size_t>(perm[ur])], static_cast<float>(y[ur]));
+      }
+    }
+    EXPECT_EQ(y[n], 0.0);
+  }
 }
 
 }  // namespace
