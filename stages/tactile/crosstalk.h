@@ -15,9 +15,10 @@
 /// no dense inverse, no allocation.
 ///
 /// Why not cholmod_solve2 per frame: it allocates nothing once its workspace is warm (see
-/// SolveCholmod), but on a 16 × 16 array it takes about 3.7 µs against about 2.2 µs for the
+/// SolveCholmod), but on a 16 × 16 array it takes about 3.7 µs against about 1.8 µs for the
 /// two substitutions here on the same factor (nnz(L) = 2118, AMD; measured on the 2-vCPU
-/// development VM). SolveCholmod stays as the reference the tests compare with.
+/// development VM; crosstalk_substitution.h says how they are laid out). SolveCholmod stays
+/// as the reference the tests compare with.
 ///
 /// CHOLMOD stays out of this header (it is a private dependency of vtp::tactile).
 
