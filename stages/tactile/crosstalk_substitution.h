@@ -1,24 +1,29 @@
 #pragma once
 /// @file
-/// TriangularSubstitution: one of CrosstalkSolver's two substitutions (crosstalk.h), with
-/// each row's coefficients stored as runs over consecutive unknowns.
+/// TriangularSubstitution: one of CrosstalkSolver's two substitutions (crosstalk.h), laid
+/// out for the per-frame solve.
 ///
 /// Row r computes y[r] = y[r]·s_r − Σ v·y[other], its coefficients already divided by the
-/// row's diagonal. The solve is bound by latency: a row of a postordered factor very
-/// often reads the rows just before it (the elimination tree's chains, and the dense
-/// triangles of its supernodes), and a value read back from memory right after it was
-/// stored costs the store-to-load forwarding on top of the arithmetic (16 × 16: about 11
-/// cycles a row, y[r − 2] through memory to y[r]). So the last three results stay in
-/// registers: the coefficients on the three unknowns just before r in the pass's order
-/// (r − 1, r − 2, r − 3 forward; r + 1, r + 2, r + 3 backward) are kept apart, zero when
-/// the row does not read them, and subtracted last, r − 1's last of all; the rest is a
-/// dot product over (index, value) entries, padded with zeros to an even length (index n
-/// reads y[n] = 0) and summed in two interleaved sums, earliest unknowns first.
+/// row's diagonal. A row of a postordered factor very often reads the rows just before it
+/// (the elimination tree's chains, and the dense triangles of its supernodes), and a
+/// value read back from memory right after it was stored pays the store-to-load
+/// forwarding on top of the arithmetic. So the last three results stay in registers: the
+/// coefficients on the three unknowns just before r in the pass's order (r − 1, r − 2,
+/// r − 3 forward; r + 1, r + 2, r + 3 backward) are kept apart, zero when the row does not
+/// read them, and subtracted last, r − 1's last of all. The rest is a dot product over
+/// (index, value) entries, padded with zeros to an even length (index n reads y[n] = 0),
+/// earliest unknowns first, in two sums: the two lanes of an SSE2 register, y gathered
+/// into them by two 8-byte loads (one 16-byte load of two consecutive unknowns would be
+/// fewer instructions, but cannot take its value from two recent 8-byte stores: tried, it
+/// was twice as slow). The forward pass gathers its right-hand side through the
+/// permutation, the backward pass scatters its results: no separate permutation loops.
+/// 16 × 16 with the default coupling: 1.8 µs a solve against 2.1 µs with only r − 1 in a
+/// register (development VM); what remains is bound by the instructions of the gathers.
 ///
 /// The order of the subtractions differs from one dot product over every entry: the
-/// result agrees with it to a few units in the last place of double, below what the
-/// float the solver returns shows (on the tests' and the bench's matrices every output is
-/// the same to the bit as before this layout).
+/// result agrees with it to a few units in the last place of double, below what the float
+/// the solver returns shows (on the tests' and the bench's matrices every output is the
+/// same to the bit as before this layout).
 
 #include <span>
 #include <utility>
