@@ -229,7 +229,7 @@ void Executor::Invoke(StageState& s, std::int64_t steady_start_ns) {
   m.processed.Add();
   m.process_ns.Record(t1 - t0);
   if (stage.outputs().empty() && stage.last_read_origin_ns() >= 0) {
-    m.latency_ns.Record((sim_clock_ ? sim_clock_->NowNs() : t1) - stage.last_read_origin_ns());
+    m.latency_ns.RecordSince(sim_clock_ ? sim_clock_->NowNs() : t1, stage.last_read_origin_ns());
   }
 }
 

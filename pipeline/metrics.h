@@ -9,6 +9,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace vtp {
@@ -46,6 +47,15 @@ class LatencyHistogram {
 
   /// Records one value; negative values (clock skew across sources) count as 0.
   void Record(std::int64_t value_ns);
+  /// Records now − origin without overflow: an origin from outside the process (a DDS
+  /// sample's header, a recording) may be anything; a difference beyond int64 saturates.
+  void RecordSince(std::int64_t now_ns, std::int64_t origin_ns) {
+    std::int64_t d = 0;
+    if (__builtin_sub_overflow(now_ns, origin_ns, &d)) {
+      d = now_ns > origin_ns ? std::numeric_limits<std::int64_t>::max() : 0;
+    }
+    Record(d);
+  }
 
   /// Percentiles from a snapshot of the counts.
   LatencySummary Summarize() const;

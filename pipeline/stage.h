@@ -191,7 +191,7 @@ class InputPort final : public InputPortBase {
     if (edge_ == nullptr || !typed().Pop(out)) return false;
     const std::int64_t started = owner().process_start_ns();
     const std::int64_t now = started >= 0 ? started : owner().NowNs();
-    typed().metrics().latency_ns.Record(now - out.origin_ns);
+    typed().metrics().latency_ns.RecordSince(now, out.origin_ns);
     owner().last_read_origin_ns_ = out.origin_ns;
     return true;
   }
@@ -236,7 +236,7 @@ class OutputPort final : public OutputPortBase {
 
  private:
   void Send(Message<T>&& message) {
-    owner().metrics().latency_ns.Record(message.stamp_ns - message.origin_ns);
+    owner().metrics().latency_ns.RecordSince(message.stamp_ns, message.origin_ns);
     const std::size_t n = edges_.size();
     for (std::size_t i = 0; i + 1 < n; ++i) static_cast<Edge<T>*>(edges_[i])->Push(message);
     if (n) static_cast<Edge<T>*>(edges_[n - 1])->Push(std::move(message));

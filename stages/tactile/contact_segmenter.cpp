@@ -154,7 +154,8 @@ int ContactSegmenter::Segment(const TaxelGrid& grid, float threshold_pa,
         const __m128d two = _mm_set1_pd(2);
         __m128 vpeak = _mm_set1_ps(row[c]);
         for (; k + 1 < end; k += 2) {
-          const __m128 v2 = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(row + k)));
+          const __m128 v2 =
+              _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + k)));
           const __m128d v = _mm_cvtps_pd(v2);
           const __m128d vx = _mm_mul_pd(v, x);
           vs = _mm_add_pd(vs, v);
