@@ -46,6 +46,27 @@ struct PlantRun {
   std::int64_t t_ns = 0;
 };
 
+/// Contacts found by the real segmentation in an ideal array's raw frame: calibrated
+/// pressure from its counts (baseline 100 counts, 4000 counts/N on a 5 mm taxel = 10 Pa
+/// per count), ContactFeatures with a fixed threshold.
+ContactSet SegmentIdealFrame(const TactileFrame& raw, double threshold_pa) {
+  TactileFrame pressure = raw;
+  pressure.unit = TactileUnit::kPressurePa;
+  for (int i = 0; i < raw.size(); ++i) {
+    pressure.values[static_cast<std::size_t>(i)] =
+        (raw.values[static_cast<std::size_t>(i)] - 100) * 10;
+  }
+  ContactFeaturesParams fp;
+  fp.threshold_pa = threshold_pa;
+  fp.noise_frames = 0;
+  ContactFeatureExtractor extractor(fp, kMaxTaxels);
+  ContactSet set;
+  ContactEventBuffer events;
+  EXPECT_EQ(extractor.Update(TaxelGrid::Of(pressure), 0, set, events),
+            ContactFeatureExtractor::Result::kOk);
+  return set;
+}
+
 TEST(PlantSim, PublishesEveryOutputEachStepFromTheInitialState) {
   PlantRun r(IdealParams());
   r.Steps(3);
@@ -175,23 +196,8 @@ TEST(PlantSim, TactileFramesRenderThePlantsContact) {
   EXPECT_NEAR(tt.contacts[0].y_m, c.y_m, 1e-9);
   EXPECT_GT(plant.contacts[0].area_m2, 0);
 
-  // Through the real segmentation: calibrated pressure from the raw counts of the ideal
-  // array (baseline 100 counts, 4000 counts/N on a 5 mm taxel = 10 Pa per count).
-  const TactileFrame& raw = frames.back().payload;
-  TactileFrame pressure = raw;
-  pressure.unit = TactileUnit::kPressurePa;
-  for (int i = 0; i < raw.size(); ++i) {
-    pressure.values[static_cast<std::size_t>(i)] =
-        (raw.values[static_cast<std::size_t>(i)] - 100) * 10;
-  }
-  ContactFeaturesParams fp;
-  fp.threshold_pa = 150;
-  fp.noise_frames = 0;
-  ContactFeatureExtractor extractor(fp, kMaxTaxels);
-  ContactSet set;
-  ContactEventBuffer events;
-  ASSERT_EQ(extractor.Update(TaxelGrid::Of(pressure), 0, set, events),
-            ContactFeatureExtractor::Result::kOk);
+  // Through the real segmentation.
+  const ContactSet set = SegmentIdealFrame(frames.back().payload, 150);
   ASSERT_EQ(set.count, 1);
   EXPECT_NEAR(set.contacts[0].force_n, c.normal_force_n, 0.03 * c.normal_force_n);
   EXPECT_NEAR(set.contacts[0].x_m, c.x_m, 0.3e-3);
@@ -252,22 +258,9 @@ TEST(PlantSim, PrismFaceIsRenderedWithItsExactForceAndFoundByContactFeatures) {
   double on_taxels = 0;
   for (double f : r.sim.tactile_model(0).TaxelForces()) on_taxels += f;
   EXPECT_NEAR(on_taxels, c.normal_force_n, 1e-9);
-  // Through the real segmentation of the ideal array's counts (10 Pa per count).
-  const TactileFrame raw = r.h.Drain<TactileFrame>("tactile_left").back().payload;
-  TactileFrame pressure = raw;
-  pressure.unit = TactileUnit::kPressurePa;
-  for (int i = 0; i < raw.size(); ++i) {
-    pressure.values[static_cast<std::size_t>(i)] =
-        (raw.values[static_cast<std::size_t>(i)] - 100) * 10;
-  }
-  ContactFeaturesParams fp;
-  fp.threshold_pa = 50;
-  fp.noise_frames = 0;
-  ContactFeatureExtractor extractor(fp, kMaxTaxels);
-  ContactSet set;
-  ContactEventBuffer events;
-  ASSERT_EQ(extractor.Update(TaxelGrid::Of(pressure), 0, set, events),
-            ContactFeatureExtractor::Result::kOk);
+  // Through the real segmentation.
+  const ContactSet set =
+      SegmentIdealFrame(r.h.Drain<TactileFrame>("tactile_left").back().payload, 50);
   ASSERT_EQ(set.count, 1);
   EXPECT_NEAR(set.contacts[0].force_n, c.normal_force_n, 0.03 * c.normal_force_n);
   EXPECT_NEAR(set.contacts[0].x_m, c.x_m, 0.3e-3);
