@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "pipeline/check.h"
+#include "stages/sim/axis_angle.h"
 
 namespace vtp {
 namespace {
@@ -41,13 +42,6 @@ double MassKg(const PlantParams& p, double t_s) {
     area_m2 -= M_PI * inner * inner;
   }
   return p.object_density_kg_m3 * area_m2 * p.object_height_m + added_kg;
-}
-
-/// Axis angle folded into (−π/2, π/2].
-double FoldAxis(double angle_rad) {
-  double a = std::remainder(angle_rad, M_PI);
-  if (a <= -M_PI / 2) a += M_PI;
-  return a;
 }
 
 /// Narrows [s0, s1] to the s where |c + s·a| ≤ limit; false when nothing is left.

@@ -5,15 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include "stages/sim/axis_angle.h"
+
 namespace vtp {
 namespace {
-
-/// Axis angle folded into (−π/2, π/2].
-double FoldAxis(double angle_rad) {
-  double a = std::remainder(angle_rad, M_PI);
-  if (a <= -M_PI / 2) a += M_PI;
-  return a;
-}
 
 /// The four side-face directions d and their in-face perpendiculars e (in O).
 struct FaceAxes {

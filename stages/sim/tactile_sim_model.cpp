@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/check.h"
+#include "stages/sim/axis_angle.h"
 
 namespace vtp {
 namespace {
@@ -26,13 +27,6 @@ TactileLayout LayoutOf(const TactileSimParams& p) {
   TactileLayout layout = TactileLayout::kFlat;
   VTP_CHECK(ParseLayout(p.layout, layout));
   return layout;
-}
-
-/// Angle of an axis, folded into (−π/2, π/2].
-double FoldAxis(double angle_rad) {
-  double a = std::remainder(angle_rad, M_PI);  // [−π/2, π/2]
-  if (a <= -M_PI / 2) a += M_PI;
-  return a;
 }
 
 }  // namespace
