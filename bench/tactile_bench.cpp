@@ -36,9 +36,11 @@
 
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/calibration_file.h"
+#include "stages/tactile/calibration_fit.h"
 #include "stages/tactile/contact_blob.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/crosstalk.h"
+#include "stages/tactile/piecewise_linear.h"
 #include "stages/tactile/shear_slip.h"
 
 namespace vtp {
@@ -277,23 +279,39 @@ std::vector<std::vector<float>> RawFrames(const Scene& scene) {
   return raw;
 }
 
-TaxelCalibrator MakeCalibrator(int n, bool crosstalk) {
+/// The inverse-saturation curve `vtpipe calibrate` writes (ToCalibrationData's form):
+/// `points` breakpoints, uniform in pressure over [−2.5, 100] kPa, for p_sat = 50 kPa.
+PiecewiseLinear SaturationCurve(int points) {
+  std::vector<float> xs, ys;
+  for (int k = 0; k < points; ++k) {
+    const double q = -2.5e3 + 102.5e3 * k / (points - 1);
+    xs.push_back(static_cast<float>(SaturationResponse(q, 50e3)));
+    ys.push_back(static_cast<float>(q));
+  }
+  return PiecewiseLinear(std::move(xs), std::move(ys));
+}
+
+/// `pwl_points` > 0: with a shared saturation curve of that many breakpoints.
+TaxelCalibrator MakeCalibrator(int n, bool crosstalk, int pwl_points = 0) {
   CalibrationData data = IdentityCalibration(n, n);
   data.gain_pa_per_count.assign(static_cast<std::size_t>(n * n), kGainPaPerCount);
   data.offset_counts.assign(static_cast<std::size_t>(n * n), kOffsetCounts);
   if (crosstalk) data.crosstalk_ratio = kCouplingRatio;
+  if (pwl_points > 0) data.pwl.emplace_back(SaturationCurve(pwl_points));
   TaxelCalibratorOptions options;
   options.tare_frames = 0;
   options.detect_stuck = false;
   return TaxelCalibrator(data, options);
 }
 
-/// range(0): side; range(1): 1 with crosstalk; range(2): 1 to run ContactFeatures too.
+/// range(0): side; range(1): 1 with crosstalk; range(2): 1 to run ContactFeatures too;
+/// range(3): breakpoints of a shared saturation curve (0: none).
 void BM_Calibration(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Scene& scene = SceneOf(n);
   const std::vector<std::vector<float>> raw = RawFrames(scene);
-  TaxelCalibrator calibrator = MakeCalibrator(n, state.range(1) != 0);
+  TaxelCalibrator calibrator =
+      MakeCalibrator(n, state.range(1) != 0, static_cast<int>(state.range(3)));
   const bool features = state.range(2) != 0;
   ContactFeatureExtractor extractor(BenchParams(), n * n);
   std::vector<float> pressure(static_cast<std::size_t>(n * n));
@@ -373,15 +391,16 @@ void PrintTable(const CapturingReporter& reporter) {
   std::printf(
       "\nCPU ns per frame: calibration, and calibration + features (goal for 16x16: "
       "1000 without crosstalk, 3000 with)\n");
-  std::printf("%-8s %12s %12s %14s %14s %12s\n", "size", "calib", "calib+xtalk", "calib+feat",
-              "calib+xt+feat", "xtalk solve");
+  std::printf("%-8s %12s %12s %14s %14s %12s %12s %12s\n", "size", "calib", "calib+xtalk",
+              "calib+feat", "calib+xt+feat", "xtalk solve", "calib+pwl41", "calib+pwl161");
   for (const int n : kSizes) {
     const std::string arg = "/" + std::to_string(n);
-    std::printf("%2dx%-5d %12.1f %12.1f %14.1f %14.1f %12.1f\n", n, n,
-                reporter.Ns("Calibration" + arg + "/0/0"),
-                reporter.Ns("Calibration" + arg + "/1/0"),
-                reporter.Ns("Calibration" + arg + "/0/1"),
-                reporter.Ns("Calibration" + arg + "/1/1"), reporter.Ns("CrosstalkSolve" + arg));
+    std::printf(
+        "%2dx%-5d %12.1f %12.1f %14.1f %14.1f %12.1f %12.1f %12.1f\n", n, n,
+        reporter.Ns("Calibration" + arg + "/0/0/0"), reporter.Ns("Calibration" + arg + "/1/0/0"),
+        reporter.Ns("Calibration" + arg + "/0/1/0"), reporter.Ns("Calibration" + arg + "/1/1/0"),
+        reporter.Ns("CrosstalkSolve" + arg), reporter.Ns("Calibration" + arg + "/0/0/41"),
+        reporter.Ns("Calibration" + arg + "/0/0/161"));
   }
 }
 
@@ -404,8 +423,11 @@ int main(int argc, char** argv) {
     for (const int crosstalk : {0, 1}) {
       for (const int features : {0, 1}) {
         benchmark::RegisterBenchmark("Calibration", &vtp::BM_Calibration)
-            ->Args({n, crosstalk, features});
+            ->Args({n, crosstalk, features, 0});
       }
+    }
+    for (const int points : {41, 161}) {
+      benchmark::RegisterBenchmark("Calibration", &vtp::BM_Calibration)->Args({n, 0, 0, points});
     }
     benchmark::RegisterBenchmark("CrosstalkSolve", &vtp::BM_CrosstalkSolve)->Arg(n);
   }

@@ -94,6 +94,7 @@ TaxelCalibrator::TaxelCalibrator(const CalibrationData& data, const TaxelCalibra
   }
   any_pwl_ = !pwl_x_.empty();
   shared_pwl_ = data.pwl.size() == 1 && data.pwl[0];
+  if (shared_pwl_) pwl_index_ = PiecewiseLinearIndex(pwl_x_);
 
   for (int i : data.dead) {
     if (i < 0 || i >= n_) throw std::invalid_argument("dead taxel index out of range");
@@ -291,7 +292,7 @@ CalibrationStatus TaxelCalibrator::Calibrate(std::span<const float> raw, double 
   }
   if (shared_pwl_) {
     const std::span<const float> xs(pwl_x_), ys(pwl_y_);
-    for (std::size_t i = 0; i < n; ++i) p[i] = MapPiecewiseLinear(xs, ys, p[i]);
+    for (std::size_t i = 0; i < n; ++i) p[i] = pwl_index_.Map(xs, ys, p[i]);
   } else if (any_pwl_) {
     for (std::size_t i = 0; i < n; ++i) {
       const auto size = At(pwl_size_[i]);

@@ -36,6 +36,7 @@
 #include "stages/tactile/calibration_drift.h"
 #include "stages/tactile/calibration_file.h"
 #include "stages/tactile/crosstalk.h"
+#include "stages/tactile/piecewise_linear.h"
 
 namespace vtp {
 
@@ -118,7 +119,8 @@ class TaxelCalibrator {
   std::vector<float> pwl_x_;
   std::vector<float> pwl_y_;
   bool any_pwl_ = false;
-  bool shared_pwl_ = false;  // one curve for every taxel
+  bool shared_pwl_ = false;         // one curve for every taxel
+  PiecewiseLinearIndex pwl_index_;  // the shared curve's breakpoint lookup
   std::vector<int> file_dead_;
 
   // Tare.

@@ -65,7 +65,7 @@ struct CalibrationFitOptions {
   int max_iterations = 30;
   double adc_max_counts = 4095;  ///< readings at 0 or here are clipped: left out
   double dead_gain_ratio = 0.2;  ///< gain below this × the median gain: dead
-  int pwl_points = 41;           ///< breakpoints of the inverse-saturation curve
+  int pwl_points = 161;          ///< breakpoints of the inverse-saturation curve
   double pwl_range = 2.0;        ///< the curve covers this × the largest coupled load
 };
 

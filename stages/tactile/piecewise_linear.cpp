@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace vtp {
 
@@ -28,6 +29,40 @@ PiecewiseLinear::PiecewiseLinear(std::vector<float> xs, std::vector<float> ys)
     : xs_(std::move(xs)), ys_(std::move(ys)) {
   const std::string problem = PiecewiseLinearProblem(xs_, ys_);
   if (!problem.empty()) throw std::invalid_argument(problem);
+}
+
+std::size_t PiecewiseLinearIndex::CellOf(float x) const {
+  const float t = (x - x0_) * scale_;
+  return t < last_cell_ ? static_cast<std::size_t>(t) : last_cell_int_;
+}
+
+PiecewiseLinearIndex::PiecewiseLinearIndex(std::span<const float> xs) {
+  if (xs.size() < 2 || xs.size() > 65535) return;  // no index: Map is never called on it
+  x0_ = xs.front();
+  const double range = static_cast<double>(xs.back()) - xs.front();
+  // Cells of the narrowest gap's width, as a power of two from 2 per breakpoint up.
+  double narrowest = range;
+  for (std::size_t k = 1; k < xs.size(); ++k) {
+    narrowest = std::min(narrowest, static_cast<double>(xs[k]) - xs[k - 1]);
+  }
+  std::size_t cells = 1;
+  while (cells < 2 * xs.size() && cells < kMaxCells) cells *= 2;
+  while (cells < kMaxCells && range / static_cast<double>(cells) > narrowest) cells *= 2;
+  scale_ = static_cast<float>(static_cast<double>(cells) / range);
+  if (!std::isfinite(scale_)) cells = 1, scale_ = 0;  // a curve too narrow for float cells
+  last_cell_ = static_cast<float>(cells - 1);
+  last_cell_int_ = cells - 1;
+  // before_[c]: breakpoints whose cell (by the same CellOf Map uses) is below c. CellOf is
+  // monotone, so for x in cell c they are all < x and every later one past c is > x.
+  before_.assign(cells, 0);
+  std::vector<int> per_cell(cells, 0);
+  for (const float b : xs) ++per_cell[CellOf(b)];
+  int running = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    before_[c] = static_cast<std::uint16_t>(running);
+    running += per_cell[c];
+    max_per_cell_ = std::max(max_per_cell_, per_cell[c]);
+  }
 }
 
 float PiecewiseLinear::output_min() const { return *std::min_element(ys_.begin(), ys_.end()); }

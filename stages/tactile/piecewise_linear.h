@@ -8,6 +8,7 @@
 /// does, in float, so its published expectations hold with EXPECT_FLOAT_EQ.
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -39,6 +40,51 @@ inline float MapPiecewiseLinear(std::span<const float> xs, std::span<const float
   const std::size_t prev = next - 1;
   return ys[prev] + (x - xs[prev]) / (xs[next] - xs[prev]) * (ys[next] - ys[prev]);
 }
+
+/// A constant-time way to MapPiecewiseLinear's breakpoint search, for long curves (the
+/// inverse-saturation curve `vtpipe calibrate` writes has 161 points): the range of x split
+/// into equal cells, each holding how many breakpoints lie in the cells before it; a value
+/// then looks at the breakpoints of its own cell only. Same `next`, so the same value to
+/// the bit as MapPiecewiseLinear. The cells (a power of two, at most kMaxCells) are made
+/// fine enough for one breakpoint a cell where the curve's spacing allows.
+class PiecewiseLinearIndex {
+ public:
+  static constexpr int kMaxCells = 4096;
+
+  PiecewiseLinearIndex() = default;
+  /// For a valid curve's `xs` (see PiecewiseLinearProblem); the index keeps no reference.
+  explicit PiecewiseLinearIndex(std::span<const float> xs);
+
+  /// MapPiecewiseLinear(xs, ys, x), with `xs` the breakpoints the index was made for.
+  float Map(std::span<const float> xs, std::span<const float> ys, float x) const {
+    std::size_t next = 0;
+    if (x >= x0_) {  // false for NaN, which maps to the first breakpoint as there
+      const float t = (x - x0_) * scale_;
+      const std::size_t cell = t < last_cell_ ? static_cast<std::size_t>(t) : last_cell_int_;
+      next = before_[cell];
+      while (next < xs.size() && xs[next] <= x) ++next;
+    }
+    if (next == 0) return ys.front();
+    if (next == xs.size()) return ys.back();
+    const std::size_t prev = next - 1;
+    return ys[prev] + (x - xs[prev]) / (xs[next] - xs[prev]) * (ys[next] - ys[prev]);
+  }
+
+  int cells() const { return static_cast<int>(before_.size()); }
+  /// The most breakpoints one cell holds (what Map may step over).
+  int max_per_cell() const { return max_per_cell_; }
+
+ private:
+  /// Cell of `x` ≥ x0: ⌊(x − x0)·scale⌋, clamped to the last; monotone in x.
+  std::size_t CellOf(float x) const;
+
+  float x0_ = 0;
+  float scale_ = 0;
+  float last_cell_ = 0;
+  std::size_t last_cell_int_ = 0;
+  std::vector<std::uint16_t> before_;  ///< breakpoints in the cells before each cell
+  int max_per_cell_ = 0;
+};
 
 /// Why `xs`/`ys` cannot be a curve ("" when they can): fewer than two points, sizes that
 /// differ, a non-finite coordinate, or x not strictly increasing (naming the index).

@@ -4,14 +4,18 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pipeline/config_error.h"
 #include "stages/tactile/calibration_file.h"
+#include "stages/tactile/calibration_fit.h"
 #include "tests/testing/temp_path.h"
 
 namespace vtp {
@@ -54,6 +58,8 @@ TEST(PiecewiseLinear, ReproducesTactileFiltersExpectedMaps) {
     const float expected = std::strtof(line.substr(second + 1).c_str(), nullptr);
     const PiecewiseLinear curve = calib == "trapez.yaml" ? trapez : ParseInline(calib);
     EXPECT_FLOAT_EQ(curve.Map(input), expected) << line;
+    const PiecewiseLinearIndex index(curve.xs());
+    EXPECT_EQ(index.Map(curve.xs(), curve.ys(), input), curve.Map(input)) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 26);
@@ -124,6 +130,66 @@ TEST(PiecewiseLinear, TactileFiltersFileErrorsNameTheLine) {
     FAIL() << "one breakpoint accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("at least 2"), std::string::npos) << e.what();
+  }
+}
+
+/// The inverse-saturation curve ToCalibrationData writes: `points` breakpoints uniform in
+/// pressure, x = R(q) bunched towards saturation.
+PiecewiseLinear SaturationInverse(int points) {
+  std::vector<float> xs, ys;
+  for (int k = 0; k < points; ++k) {
+    const double q = -2.5e3 + 102.5e3 * k / (points - 1);
+    xs.push_back(static_cast<float>(SaturationResponse(q, 50e3)));
+    ys.push_back(static_cast<float>(q));
+  }
+  return PiecewiseLinear(xs, ys);
+}
+
+/// Every value `index` maps equals MapPiecewiseLinear's to the bit: each breakpoint and the
+/// floats either side of it, 20000 values spread over the range and 10 % beyond, the
+/// non-finite ones and huge ones.
+void ExpectSameAsSearch(const PiecewiseLinear& c) {
+  const PiecewiseLinearIndex index(c.xs());
+  const auto same = [&](float x) {
+    const float want = MapPiecewiseLinear(c.xs(), c.ys(), x);
+    const float got = index.Map(c.xs(), c.ys(), x);
+    EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "x = " << x;
+  };
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (const float b : c.xs()) {
+    same(b);
+    same(std::nextafter(b, -kInf));
+    same(std::nextafter(b, kInf));
+  }
+  const float lo = c.input_min(), hi = c.input_max(), span = hi - lo;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> spread(lo - 0.1f * span, hi + 0.1f * span);
+  for (int k = 0; k < 20000; ++k) same(spread(rng));
+  for (const float x : {std::nanf(""), kInf, -kInf, 1e30f, -1e30f, 0.0f, -0.0f}) same(x);
+}
+
+TEST(PiecewiseLinearIndex, MapsLikeTheSearch) {
+  for (const int points : {2, 41, 161, 1001}) {
+    SCOPED_TRACE(points);
+    ExpectSameAsSearch(SaturationInverse(points));
+  }
+  ExpectSameAsSearch(PiecewiseLinear({-10, 0, 50}, {3, 7, -5}));
+  // Gaps from 1e-3 to 1e6: more breakpoints to a cell than one, even at kMaxCells.
+  const PiecewiseLinear clustered({0, 1e-3f, 2e-3f, 3e-3f, 1000, 1e6f}, {0, 1, 2, 3, 4, 5});
+  EXPECT_EQ(PiecewiseLinearIndex(clustered.xs()).cells(), PiecewiseLinearIndex::kMaxCells);
+  EXPECT_GE(PiecewiseLinearIndex(clustered.xs()).max_per_cell(), 4);
+  ExpectSameAsSearch(clustered);
+  // A range too narrow for float cells: one cell, a plain scan.
+  const PiecewiseLinear tiny({1e-38f, 1.0000001e-38f, 1.0000002e-38f}, {0, 1, 2});
+  ExpectSameAsSearch(tiny);
+}
+
+TEST(PiecewiseLinearIndex, SaturationCurveHasOneBreakpointACell) {
+  // What keeps the calibration's shared curve at constant time per taxel.
+  for (const int points : {41, 161}) {
+    const PiecewiseLinearIndex index(SaturationInverse(points).xs());
+    EXPECT_LE(index.max_per_cell(), 2) << points;
+    EXPECT_LE(index.cells(), PiecewiseLinearIndex::kMaxCells) << points;
   }
 }
 

@@ -237,9 +237,10 @@ TEST(TactileAccuracy, CentroidAndForceWithTrueCalibration) {
   Report("ab_min_taxels", e.min_taxels);
   Report("ab_seconds", Seconds(t0));
   EXPECT_GE(e.min_taxels, 9);
-  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0073 pitch
-  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.27 %
-  // (b) per frame: measured 0.91 % (0.83 % when dead taxels kept their fill from the coupled
+  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0078 pitch
+  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.15 %
+  // (b) per frame: measured 0.60 % (0.91 % with a 41-point saturation curve, whose linear
+  // interpolation was up to 16 Pa off; 0.83 % when dead taxels kept their fill from the coupled
   // field). It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when dead taxels were filled with
   // their neighbours' mean: trial 0's dead taxel sits on the contact's shoulder, where the mean
   // missed 30 % of its load.
@@ -320,13 +321,13 @@ TEST(TactileAccuracy, OrientationOfLineContacts) {
     }
   }
   Report("c_seconds", Seconds(t0));
-  // The fit lowers the RMS of every case (measured, noisy: 20×4 3.31° → 2.88°, 30×4
-  // 1.81 → 1.49, 40×4 1.21 → 0.93, 60×4 0.64 → 0.50, 30×8 0.53 → 0.25, 40×8 0.29 → 0.13).
+  // The fit lowers the RMS of every case (measured, noisy: 20×4 3.33° → 2.91°, 30×4
+  // 1.82 → 1.50, 40×4 1.21 → 0.93, 60×4 0.64 → 0.50, 30×8 0.54 → 0.25, 40×8 0.30 → 0.13).
   for (std::size_t c = 0; c < std::size(cases); ++c) {
     EXPECT_LT(rms[2][c], rms[0][c]) << cases[c].name;
   }
   // The default line, 20 mm × 4 mm (4 × 0.8 taxels), does NOT meet 2° even with the fit:
-  // measured noisy RMS 2.88°, worst 10.4° (noiseless 2.7°, so not the noise: the data do
+  // measured noisy RMS 2.91°, worst 10.5° (noiseless 2.7°, so not the noise: the data do
   // not fix the angle, NarrowLineAngleIsAmbiguous). Asserted as a regression bound only.
   EXPECT_LE(rms[2][0], 3.2);
   EXPECT_LE(worst[2][0], 12);
@@ -338,7 +339,7 @@ TEST(TactileAccuracy, OrientationOfLineContacts) {
     EXPECT_LE(rms[0][c], 2) << cases[c].name;
   }
   //  - for every frame, lines at least 6 taxels long and 1.6 taxels wide (measured with
-  //    the fit 1.95° and 0.96°; moments 1.59° and 0.96°).
+  //    the fit 1.95° and 0.95°; moments 1.61° and 0.95°).
   EXPECT_LE(worst[2][4], 2) << cases[4].name;
   EXPECT_LE(worst[2][5], 2) << cases[5].name;
   EXPECT_LE(worst[0][4], 2) << cases[4].name;
@@ -580,17 +581,18 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
          alive.same_taxels_with_m / kPitch);
   Report("d_coupling_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_seconds", Seconds(t0));
-  EXPECT_GE(e.force_without, 5 * e.force_with);  // measured 287×
+  EXPECT_GE(e.force_without, 5 * e.force_with);  // measured 322×
   // GAP: a symmetric blur barely moves a centroid (measured 0.0033 pitch without
-  // deconvolution, 0.00075 with: 4.3×), so the 5× cut is not met for the centroid here;
+  // deconvolution, 0.00068 with: 4.8×), so the 5× cut is not met for the centroid here;
   // both are under 1 % of the 0.05-pitch budget. The residual is not the solver's noise
-  // gain (noiseless: 0.00067) nor the dead taxel any more (without it: 0.00075; it was
-  // 0.0017 when the dead taxel kept its fill from the coupled field). 0.0005 of it is on
-  // the reference's own taxels (the two frames' independent 12-bit rounding, √2 × 0.29
-  // counts a taxel, against 6 % of the shared noise), the rest the break threshold cutting
-  // a different rim (docs/tactile.md). This asserts the best bound achieved.
+  // gain (noiseless: 0.00052) nor the dead taxel any more (without it: 0.00066; it was
+  // 0.0017 when the dead taxel kept its fill from the coupled field), nor now the
+  // saturation curve's interpolation (0.00075 with 41 breakpoints). 0.0004 of it is on the
+  // reference's own taxels (the two frames' independent 12-bit rounding, √2 × 0.29 counts
+  // a taxel, against 6 % of the shared noise), the rest the break threshold cutting a
+  // different rim (docs/tactile.md). This asserts the best bound achieved.
   EXPECT_LE(e.centroid_with_m, 0.002 * kPitch);
-  EXPECT_GE(e.centroid_without_m, 3 * e.centroid_with_m);
+  EXPECT_GE(e.centroid_without_m, 4 * e.centroid_with_m);
   EXPECT_GE(quiet.centroid_with_m, 0.5 * e.centroid_with_m);  // not the noise gain
   EXPECT_GE(alive.centroid_with_m, 0.8 * e.centroid_with_m);  // nor the dead taxel
 }
@@ -759,7 +761,7 @@ TEST(TactileAccuracy, CentroidAndForceWithFittedCalibration) {
   Report("f_seconds", Seconds(t0));
   EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);
   EXPECT_LE(e.rms_force(), 0.02);
-  EXPECT_LE(e.max_force, 0.02);  // measured 0.82 % (2.84 % with the mean fill, as in (b))
+  EXPECT_LE(e.max_force, 0.02);  // measured 0.59 % (2.84 % with the mean fill, as in (b))
 }
 
 }  // namespace
