@@ -478,13 +478,15 @@ struct CouplingErrors {
 /// its break threshold within 4 pitch of the truth): what remains there is the solver's
 /// gain on noise (and rounding), the rest of the error is the threshold cutting another rim.
 /// `noise`, `dead_taxel`: off to see what those contribute.
-CouplingErrors MeasureCouplingError(double ghost, bool noise = true, bool dead_taxel = true) {
+CouplingErrors MeasureCouplingError(double ghost, bool noise = true, bool dead_taxel = true,
+                                    double ratio = TactileSimParams{}.coupling_ratio) {
   CouplingErrors out;
   double sq_c[2] = {0, 0}, sq_f[2] = {0, 0}, vs_c[2] = {0, 0}, vs_f[2] = {0, 0}, sq_same = 0;
   int n = 0;
   for (int trial = 0; trial < kSphereTrials; ++trial) {
     TactileSimParams p = SphereTrial(trial);
     p.scan_ghost_ratio = ghost;
+    p.coupling_ratio = ratio;
     if (!noise) p.noise_counts = 0;
     if (!dead_taxel) p.dead_taxels = 0;
     // Half the trials close to an edge (the contact still fully on the array).
@@ -597,6 +599,26 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
   EXPECT_GE(alive.centroid_with_m, 0.8 * e.centroid_with_m);  // nor the dead taxel
 }
 
+TEST(TactileAccuracy, CrosstalkCutAgainstTheCouplingsStrength) {
+  // The symmetric case at other strengths than the sim's 3 %. Without deconvolution the
+  // centroid error hardly grows with the coupling (measured 0.0037, 0.0033, 0.0034, 0.0040
+  // pitch at 2, 3, 5, 8 %: a symmetric blur keeps an interior contact's centroid; what it
+  // moves is the rim the threshold cuts, and the edge contacts), while the deconvolved
+  // residual grows at 8 % (0.00069, 0.00068, 0.00073, 0.00096: the solver's gain on the
+  // noise moves rim taxels across the threshold). So the cut is 5.4×, 4.8×, 4.6×, 4.2×:
+  // the 5× holds at 2 % only. The force cut grows with the coupling (219× to 579×).
+  for (const double ratio : {0.02, 0.03, 0.05, 0.08}) {
+    const CouplingErrors e = MeasureCouplingError(0, true, true, ratio);
+    EXPECT_GE(e.force_without, 100 * e.force_with) << ratio;
+    EXPECT_GE(e.centroid_without_m, 4 * e.centroid_with_m) << ratio;
+    const std::string key = "d_sweep_" + std::to_string(static_cast<int>(std::lround(ratio * 100)));
+    Report((key + "pct_centroid_err_deconv_pitch").c_str(), e.centroid_with_m / kPitch);
+    Report((key + "pct_centroid_err_none_pitch").c_str(), e.centroid_without_m / kPitch);
+    Report((key + "pct_centroid_reduction_x").c_str(), e.centroid_without_m / e.centroid_with_m);
+    Report((key + "pct_force_reduction_x").c_str(), e.force_without / e.force_with);
+  }
+}
+
 TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
   // A row-scanned array: the symmetric 3 % plus a one-sided 3 % ghost of the taxel read
   // before (one column back, tactile_nonidealities.h), deconvolved with the LU of the
@@ -611,7 +633,7 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
   Report("d_ghost_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_ghost_seconds", Seconds(t0));
   EXPECT_GE(e.force_without, 5 * e.force_with);
-  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);  // measured 35×
+  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);  // measured 36×
   EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
   EXPECT_GE(alive.centroid_without_m, 5 * alive.centroid_with_m);
 }
