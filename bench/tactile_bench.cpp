@@ -40,7 +40,6 @@
 #include "stages/tactile/contact_blob.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/crosstalk.h"
-#include "stages/tactile/piecewise_linear.h"
 #include "stages/tactile/shear_slip.h"
 
 namespace vtp {
@@ -279,25 +278,15 @@ std::vector<std::vector<float>> RawFrames(const Scene& scene) {
   return raw;
 }
 
-/// The inverse-saturation curve `vtpipe calibrate` writes (ToCalibrationData's form):
-/// `points` breakpoints, uniform in pressure over [−2.5, 100] kPa, for p_sat = 50 kPa.
-PiecewiseLinear SaturationCurve(int points) {
-  std::vector<float> xs, ys;
-  for (int k = 0; k < points; ++k) {
-    const double q = -2.5e3 + 102.5e3 * k / (points - 1);
-    xs.push_back(static_cast<float>(SaturationResponse(q, 50e3)));
-    ys.push_back(static_cast<float>(q));
-  }
-  return PiecewiseLinear(std::move(xs), std::move(ys));
-}
-
-/// `pwl_points` > 0: with a shared saturation curve of that many breakpoints.
+/// `pwl_points` > 0: with a shared saturation curve of that many breakpoints, the form
+/// `vtpipe calibrate` writes (p_sat 50 kPa, loads up to 50 kPa).
 TaxelCalibrator MakeCalibrator(int n, bool crosstalk, int pwl_points = 0) {
   CalibrationData data = IdentityCalibration(n, n);
   data.gain_pa_per_count.assign(static_cast<std::size_t>(n * n), kGainPaPerCount);
   data.offset_counts.assign(static_cast<std::size_t>(n * n), kOffsetCounts);
   if (crosstalk) data.crosstalk_ratio = kCouplingRatio;
-  if (pwl_points > 0) data.pwl.emplace_back(SaturationCurve(pwl_points));
+  if (pwl_points > 0)
+    data.pwl.emplace_back(SaturationInverseCurve(50e3, -2.5e3, 100e3, pwl_points));
   TaxelCalibratorOptions options;
   options.tare_frames = 0;
   options.detect_stuck = false;

@@ -567,21 +567,26 @@ CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFi
     }
   }
   if (fit.saturation_pressure_pa > 0) {
-    const double p_sat = fit.saturation_pressure_pa;
     const double q_max = options.pwl_range * std::max(fit.max_coupled_pressure_pa, 1.0);
     const double q_min = -0.05 * std::max(fit.max_coupled_pressure_pa, 1.0);
-    const int points = std::max(options.pwl_points, 2);
-    std::vector<float> xs, ys;
-    for (int k = 0; k < points; ++k) {
-      const double q = q_min + (q_max - q_min) * k / (points - 1);
-      const auto x = static_cast<float>(SaturationResponse(q, p_sat));
-      if (!xs.empty() && !(x > xs.back())) continue;  // float resolution near saturation
-      xs.push_back(x);
-      ys.push_back(static_cast<float>(q));
-    }
-    data.pwl.emplace_back(PiecewiseLinear(std::move(xs), std::move(ys)));
+    data.pwl.emplace_back(
+        SaturationInverseCurve(fit.saturation_pressure_pa, q_min, q_max, options.pwl_points));
   }
   return data;
+}
+
+PiecewiseLinear SaturationInverseCurve(double saturation_pressure_pa, double q_min_pa,
+                                       double q_max_pa, int points) {
+  points = std::max(points, 2);
+  std::vector<float> xs, ys;
+  for (int k = 0; k < points; ++k) {
+    const double q = q_min_pa + (q_max_pa - q_min_pa) * k / (points - 1);
+    const auto x = static_cast<float>(SaturationResponse(q, saturation_pressure_pa));
+    if (!xs.empty() && !(x > xs.back())) continue;  // float resolution near saturation
+    xs.push_back(x);
+    ys.push_back(static_cast<float>(q));
+  }
+  return PiecewiseLinear(std::move(xs), std::move(ys));
 }
 
 }  // namespace vtp

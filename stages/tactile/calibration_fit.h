@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "stages/tactile/calibration_file.h"
+#include "stages/tactile/piecewise_linear.h"
 
 namespace vtp {
 
@@ -106,6 +107,13 @@ CalibrationFit FitCalibration(const CalibrationRecording& recording,
 
 /// R(q) for a saturation pressure p_sat (0 = linear).
 double SaturationResponse(double pressure_pa, double saturation_pressure_pa);
+
+/// R⁻¹ as a curve: `points` (≥ 2) breakpoints (R(q), q) for q uniform over [q_min, q_max]
+/// (linear interpolation is then off by about ((q_max − q_min)/(points − 1))² / (8·p_sat)
+/// everywhere), dropping any whose R(q) does not exceed the last in float. p_sat > 0 and
+/// q_min < q_max (R must stay below p_sat: q_max finite).
+PiecewiseLinear SaturationInverseCurve(double saturation_pressure_pa, double q_min_pa,
+                                       double q_max_pa, int points);
 
 /// The calibration file for a fit: gain_pa_per_count = ±1/gain (negative when inverted),
 /// offset in raw counts, dead taxels, the crosstalk ratio (triplets on a cylinder;

@@ -133,16 +133,9 @@ TEST(PiecewiseLinear, TactileFiltersFileErrorsNameTheLine) {
   }
 }
 
-/// The inverse-saturation curve ToCalibrationData writes: `points` breakpoints uniform in
-/// pressure, x = R(q) bunched towards saturation.
+/// The inverse-saturation curve ToCalibrationData writes (p_sat 50 kPa, loads to 50 kPa).
 PiecewiseLinear SaturationInverse(int points) {
-  std::vector<float> xs, ys;
-  for (int k = 0; k < points; ++k) {
-    const double q = -2.5e3 + 102.5e3 * k / (points - 1);
-    xs.push_back(static_cast<float>(SaturationResponse(q, 50e3)));
-    ys.push_back(static_cast<float>(q));
-  }
-  return PiecewiseLinear(xs, ys);
+  return SaturationInverseCurve(50e3, -2.5e3, 100e3, points);
 }
 
 /// Every value `index` maps equals MapPiecewiseLinear's to the bit: each breakpoint and the
