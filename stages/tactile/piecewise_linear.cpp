@@ -37,7 +37,7 @@ std::size_t PiecewiseLinearIndex::CellOf(float x) const {
 }
 
 PiecewiseLinearIndex::PiecewiseLinearIndex(std::span<const float> xs) {
-  if (xs.size() < 2 || xs.size() > 65535) return;  // no index: Map is never called on it
+  if (xs.size() < 2) return;  // not a curve: Map is never called on it
   x0_ = xs.front();
   const double range = static_cast<double>(xs.back()) - xs.front();
   // Cells of the narrowest gap's width, as a power of two from 2 per breakpoint up.
@@ -59,7 +59,7 @@ PiecewiseLinearIndex::PiecewiseLinearIndex(std::span<const float> xs) {
   for (const float b : xs) ++per_cell[CellOf(b)];
   int running = 0;
   for (std::size_t c = 0; c < cells; ++c) {
-    before_[c] = static_cast<std::uint16_t>(running);
+    before_[c] = static_cast<std::uint32_t>(running);
     running += per_cell[c];
     max_per_cell_ = std::max(max_per_cell_, per_cell[c]);
   }

@@ -82,7 +82,7 @@ class PiecewiseLinearIndex {
   float scale_ = 0;
   float last_cell_ = 0;
   std::size_t last_cell_int_ = 0;
-  std::vector<std::uint16_t> before_;  ///< breakpoints in the cells before each cell
+  std::vector<std::uint32_t> before_;  ///< breakpoints in the cells before each cell
   int max_per_cell_ = 0;
 };
 

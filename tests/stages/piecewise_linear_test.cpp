@@ -162,7 +162,7 @@ void ExpectSameAsSearch(const PiecewiseLinear& c) {
 }
 
 TEST(PiecewiseLinearIndex, MapsLikeTheSearch) {
-  for (const int points : {2, 41, 161, 1001}) {
+  for (const int points : {2, 41, 161, 1001, 70000}) {
     SCOPED_TRACE(points);
     ExpectSameAsSearch(SaturationInverse(points));
   }
