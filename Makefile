@@ -49,16 +49,21 @@ asan: setup
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=new_delete_type_mismatch=0 \
 	  OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0 ctest --test-dir build-asan --output-on-failure -j $(JOBS)
 
-# The .vtlog reader under libFuzzer (clang), ~60 s from a seed corpus the seeds tool writes.
+# Under libFuzzer (clang), ~60 s each: the .vtlog reader from a seed corpus the seeds tool
+# writes, and the graph and calibration file parsers from the graphs and shared data.
 FUZZ_SECONDS ?= 60
 fuzz: setup
 	@cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DVTP_BUILD_BENCH=OFF > /dev/null
-	@cmake --build build-fuzz -j $(JOBS) --target vtlog_reader_fuzz vtlog_fuzz_seeds
-	@mkdir -p build-fuzz/corpus/vtlog
+	@cmake --build build-fuzz -j $(JOBS) --target vtlog_reader_fuzz vtlog_fuzz_seeds config_fuzz
+	@mkdir -p build-fuzz/corpus/vtlog build-fuzz/corpus/config
 	build-fuzz/tests/fuzz/vtlog_fuzz_seeds build-fuzz/corpus/vtlog
 	build-fuzz/tests/fuzz/vtlog_reader_fuzz -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=1024 \
 	  -max_len=65536 build-fuzz/corpus/vtlog
+	cp graphs/*.yaml tests/fuzz/seeds/*.yaml build-fuzz/corpus/config/
+	-cp ../shared/data/tactile-pwl-calib/*.yaml build-fuzz/corpus/config/ 2>/dev/null
+	build-fuzz/tests/fuzz/config_fuzz -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 \
+	  -max_len=16384 -timeout=10 -dict=tests/fuzz/config.dict build-fuzz/corpus/config
 
 format:
 	clang-format -i $(SOURCES)
