@@ -154,7 +154,7 @@ void ContactFeatureExtractor::FillContact(const ContactSegment& s, const TaxelGr
   out.x_m = s.x * pitch;
   out.y_m = s.y * pitch;
   out.force_n = s.sum_pa * area;
-  double orientation = 0.5 * std::atan2(2 * s.mu11, s.mu20 - s.mu02);
+  double orientation = s.major_axis_rad();
   if (orientation <= -M_PI / 2) orientation += M_PI;  // atan2(-0, x < 0) = -π
   out.orientation_rad = orientation;
   const double major = s.major_moment(), minor = s.minor_moment();

@@ -38,6 +38,8 @@ struct ContactSegment {
   /// Eigenvalues of the central second moments, major ≥ minor ≥ 0 (taxel²).
   double major_moment() const { return 0.5 * (mu20 + mu02) + half_moment_gap(); }
   double minor_moment() const { return std::max(0.0, 0.5 * (mu20 + mu02) - half_moment_gap()); }
+  /// Direction of the major axis from +x, in [−π/2, π/2] (rad).
+  double major_axis_rad() const { return 0.5 * std::atan2(2 * mu11, mu20 - mu02); }
   /// Half the difference of those eigenvalues.
   double half_moment_gap() const {
     const double half_diff = 0.5 * (mu20 - mu02);

@@ -252,7 +252,7 @@ HertzEllipse HertzStartFromMoments(const ContactSegment& segment) {
   HertzEllipse e;
   e.x = segment.x;
   e.y = segment.y;
-  e.angle_rad = 0.5 * std::atan2(2 * segment.mu11, segment.mu20 - segment.mu02);
+  e.angle_rad = segment.major_axis_rad();
   e.a = std::max(a, b);
   e.b = b;
   e.peak_pa = 3 * segment.sum_pa / (2 * kPi * e.a * e.b);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <vector>
 
 namespace vtp {
 
@@ -31,11 +30,6 @@ PiecewiseLinear::PiecewiseLinear(std::vector<float> xs, std::vector<float> ys)
   if (!problem.empty()) throw std::invalid_argument(problem);
 }
 
-std::size_t PiecewiseLinearIndex::CellOf(float x) const {
-  const float t = (x - x0_) * scale_;
-  return t < last_cell_ ? static_cast<std::size_t>(t) : last_cell_int_;
-}
-
 PiecewiseLinearIndex::PiecewiseLinearIndex(std::span<const float> xs) {
   if (xs.size() < 2) return;  // not a curve: Map is never called on it
   x0_ = xs.front();
@@ -51,17 +45,17 @@ PiecewiseLinearIndex::PiecewiseLinearIndex(std::span<const float> xs) {
   scale_ = static_cast<float>(static_cast<double>(cells) / range);
   if (!std::isfinite(scale_)) cells = 1, scale_ = 0;  // a curve too narrow for float cells
   last_cell_ = static_cast<float>(cells - 1);
-  last_cell_int_ = cells - 1;
   // before_[c]: breakpoints whose cell (by the same CellOf Map uses) is below c. CellOf is
   // monotone, so for x in cell c they are all < x and every later one past c is > x.
+  // Counted a cell, then summed in place.
   before_.assign(cells, 0);
-  std::vector<int> per_cell(cells, 0);
-  for (const float b : xs) ++per_cell[CellOf(b)];
-  int running = 0;
-  for (std::size_t c = 0; c < cells; ++c) {
-    before_[c] = static_cast<std::uint32_t>(running);
-    running += per_cell[c];
-    max_per_cell_ = std::max(max_per_cell_, per_cell[c]);
+  for (const float b : xs) ++before_[CellOf(b)];
+  std::uint32_t running = 0;
+  for (std::uint32_t& c : before_) {
+    const std::uint32_t count = c;
+    c = running;
+    running += count;
+    max_per_cell_ = std::max(max_per_cell_, static_cast<int>(count));
   }
 }
 

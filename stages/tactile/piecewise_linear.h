@@ -15,6 +15,17 @@
 
 namespace vtp {
 
+/// The curve's value at `x`, given `next`, the first breakpoint strictly greater than x
+/// (0: below the first breakpoint, or NaN; xs.size(): at or past the last): tactile_filters'
+/// arithmetic, in float.
+inline float InterpolateBefore(std::span<const float> xs, std::span<const float> ys,
+                               std::size_t next, float x) {
+  if (next == 0) return ys.front();
+  if (next == xs.size()) return ys.back();
+  const std::size_t prev = next - 1;
+  return ys[prev] + (x - xs[prev]) / (xs[next] - xs[prev]) * (ys[next] - ys[prev]);
+}
+
 /// Maps `x` through the curve with breakpoints (`xs[k]`, `ys[k]`). `xs` is strictly
 /// increasing and holds at least two points (not checked here: this is the hot path, and
 /// inline for it). At a breakpoint the value is that breakpoint's; NaN maps to the first.
@@ -35,10 +46,7 @@ inline float MapPiecewiseLinear(std::span<const float> xs, std::span<const float
     }
     next = static_cast<std::size_t>(base - xs.data()) + (*base <= x);
   }
-  if (next == 0) return ys.front();  // below the first breakpoint, or NaN
-  if (next == xs.size()) return ys.back();
-  const std::size_t prev = next - 1;
-  return ys[prev] + (x - xs[prev]) / (xs[next] - xs[prev]) * (ys[next] - ys[prev]);
+  return InterpolateBefore(xs, ys, next, x);
 }
 
 /// A constant-time way to MapPiecewiseLinear's breakpoint search, for long curves (the
@@ -59,15 +67,10 @@ class PiecewiseLinearIndex {
   float Map(std::span<const float> xs, std::span<const float> ys, float x) const {
     std::size_t next = 0;
     if (x >= x0_) {  // false for NaN, which maps to the first breakpoint as there
-      const float t = (x - x0_) * scale_;
-      const std::size_t cell = t < last_cell_ ? static_cast<std::size_t>(t) : last_cell_int_;
-      next = before_[cell];
+      next = before_[CellOf(x)];
       while (next < xs.size() && xs[next] <= x) ++next;
     }
-    if (next == 0) return ys.front();
-    if (next == xs.size()) return ys.back();
-    const std::size_t prev = next - 1;
-    return ys[prev] + (x - xs[prev]) / (xs[next] - xs[prev]) * (ys[next] - ys[prev]);
+    return InterpolateBefore(xs, ys, next, x);
   }
 
   int cells() const { return static_cast<int>(before_.size()); }
@@ -76,12 +79,14 @@ class PiecewiseLinearIndex {
 
  private:
   /// Cell of `x` ≥ x0: ⌊(x − x0)·scale⌋, clamped to the last; monotone in x.
-  std::size_t CellOf(float x) const;
+  std::size_t CellOf(float x) const {
+    const float t = (x - x0_) * scale_;
+    return t < last_cell_ ? static_cast<std::size_t>(t) : before_.size() - 1;
+  }
 
   float x0_ = 0;
   float scale_ = 0;
-  float last_cell_ = 0;
-  std::size_t last_cell_int_ = 0;
+  float last_cell_ = 0;                ///< before_.size() − 1, as a float
   std::vector<std::uint32_t> before_;  ///< breakpoints in the cells before each cell
   int max_per_cell_ = 0;
 };

@@ -13,9 +13,7 @@ target_include_directories(vtlog_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
 
 # libFuzzer target for graph and calibration files: the parsers' own sources, built with
 # the fuzzer's instrumentation so it is guided by their branches.
-find_path(VTP_FUZZ_SUITESPARSE_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(VTP_FUZZ_CHOLMOD cholmod REQUIRED)
-find_library(VTP_FUZZ_SUITESPARSECONFIG suitesparseconfig REQUIRED)
+# SuiteSparse as stages/tactile found it (VTP_SUITESPARSE_INCLUDE, VTP_CHOLMOD, ...).
 set(config_fuzz_sources
     ${PROJECT_SOURCE_DIR}/pipeline/config_error.cpp
     ${PROJECT_SOURCE_DIR}/pipeline/event_count.cpp
@@ -30,9 +28,9 @@ set(config_fuzz_sources
     ${PROJECT_SOURCE_DIR}/stages/tactile/crosstalk_matrix.cpp
     ${PROJECT_SOURCE_DIR}/stages/tactile/crosstalk_substitution.cpp)
 add_executable(config_fuzz config_fuzz.cpp ${config_fuzz_sources})
-target_include_directories(config_fuzz PRIVATE ${PROJECT_SOURCE_DIR} ${VTP_FUZZ_SUITESPARSE_INCLUDE})
+target_include_directories(config_fuzz PRIVATE ${PROJECT_SOURCE_DIR} ${VTP_SUITESPARSE_INCLUDE})
 target_compile_options(config_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -g -O1
                                            -Wall -Wextra -Werror)
 target_link_options(config_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(config_fuzz PRIVATE yaml-cpp Eigen3::Eigen ${VTP_FUZZ_CHOLMOD}
-                                          ${VTP_FUZZ_SUITESPARSECONFIG})
+target_link_libraries(config_fuzz PRIVATE yaml-cpp Eigen3::Eigen ${VTP_CHOLMOD}
+                                          ${VTP_SUITESPARSECONFIG})
