@@ -16,7 +16,9 @@ set(VTP_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
 
 find_program(VTP_CCACHE ccache)
 if(VTP_CCACHE)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${VTP_CCACHE})
+  # Paths relative to the checkout, so another clone of the tree (CI's) hits the same cache.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+                                  ${VTP_CCACHE})
 endif()
 
 include(cmake/VtpTargets.cmake)
@@ -26,13 +28,30 @@ find_package(yaml-cpp REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-add_subdirectory(pipeline)
-add_subdirectory(pipeline/record)
-add_subdirectory(schemas)
-add_subdirectory(pipeline/dds)
-add_subdirectory(stages)
-add_subdirectory(tools/plot)
-add_subdirectory(pipeline/cli)
+# The layers, bottom first: a folder may use only the folders listed before it
+# (docs/design.md). Each library's include path holds nothing else, and
+# .ci/check_layering checks the sources against the same order.
+add_subdirectory(pipeline)              # the runtime: rings, stages, graph, executor
+add_subdirectory(record)                # the .vtlog format (protobuf only)
+add_subdirectory(dds)                   # the Fast DDS bridge; dds/ros2: ROS 2 types
+add_subdirectory(stages/tactile)        # calibration, contact features, shear/slip, optical
+add_subdirectory(stages/sim)            # the tactile and optical sensor simulators
+add_subdirectory(stages/io)             # FrameSink, ContactSink
+add_subdirectory(stages/vision)         # camera sources, camera model, pooled images
+add_subdirectory(stages/fusion)         # feature PID, tactile servo, twist fusion
+add_subdirectory(stages/marker)         # fiducial markers: detection, pose, tracking
+add_subdirectory(stages/ssd)            # the SSD template tracker
+add_subdirectory(stages/supervisor)     # the grasp phase machine
+add_subdirectory(stages/visual_servo)   # VisualServo, PointCloud
+add_subdirectory(stages/image_servo)    # the image-based visual servo
+add_subdirectory(stages/plant)          # the closed-loop plant
+add_subdirectory(stages/camera_sim)     # CameraSim and the plant's camera
+add_subdirectory(schemas)               # protobuf schemas and the payloads' conversions
+add_subdirectory(wire)                  # the wire-type registry: payload <-> bytes
+add_subdirectory(stages/record)         # Record, Replay and the `record:` section
+add_subdirectory(stages/dds)            # DdsPublish, DdsSubscribe and the `publish:` section
+add_subdirectory(stages)                # vtp::stages: the built-in catalog of every kind
+add_subdirectory(apps)                  # the plot tool and the vtpipe command
 
 if(VTP_BUILD_TESTS)
   enable_testing()

@@ -21,7 +21,7 @@ build: configure
 # The closed-loop visuo-tactile manipulation experiment, live (30 s at 250 Hz), its twist
 # published over DDS as geometry_msgs/TwistStamped on rt/vtp/twist.
 demo: build
-	$(BUILD)/pipeline/cli/vtpipe run graphs/seed_visuotactile_manipulation.yaml \
+	$(BUILD)/apps/vtpipe/vtpipe run graphs/seed_visuotactile_manipulation.yaml \
 	  --set clock=realtime --duration 30
 
 test: build

@@ -14,13 +14,13 @@
 #include <google/protobuf/message_lite.h>
 
 #include "bench/dds_bench_payloads.h"
-#include "pipeline/dds/octet_topic_type.h"
+#include "dds/octet_topic_type.h"
 #include "schemas/fusion_convert.h"
 #include "schemas/tactile_convert.h"
-#include "stages/io/contact_set_wire.h"
-#include "stages/io/proto_wire_type.h"
-#include "stages/io/twist_wire.h"
-#include "stages/io/wire_type.h"
+#include "wire/contact_set_wire.h"
+#include "wire/proto_wire_type.h"
+#include "wire/twist_wire.h"
+#include "wire/wire_type.h"
 
 namespace dds_bench {
 namespace {
@@ -54,7 +54,7 @@ class BenchWireEncoder final : public vtp::dds::OctetEncoder {
   const vtp::io::WireEncoding& e_;
 };
 
-/// The parameters of a type's registered ProtoWireType (stages/io/wire_types.cpp).
+/// The parameters of a type's registered ProtoWireType (wire/wire_types.cpp).
 template <class T>
 struct WireOf;
 template <>

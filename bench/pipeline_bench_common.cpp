@@ -14,7 +14,7 @@
 #include "pipeline/param_visitors.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
-#include "stages/fusion/visual_servo.h"
+#include "stages/visual_servo/visual_servo.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/taxel_calibration.h"
 

@@ -3,13 +3,13 @@
 #include <span>
 
 #include "pipeline/check.h"
-#include "pipeline/dds/participant_cache.h"
+#include "dds/participant_cache.h"
 #include "schemas/fusion_convert.h"
 #include "stages/fusion/fusion_params.h"
 #include "stages/fusion/twist_fusion.h"
-#include "stages/fusion/visual_params.h"
-#include "stages/fusion/visual_servo_law.h"
-#include "stages/io/dds_endpoint.h"
+#include "stages/visual_servo/visual_params.h"
+#include "stages/visual_servo/visual_servo_law.h"
+#include "stages/dds/dds_endpoint.h"
 
 namespace vtp::bench {
 

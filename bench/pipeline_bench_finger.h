@@ -13,12 +13,12 @@
 #include <string>
 
 #include "bench/pipeline_bench_common.h"
-#include "pipeline/dds/bytes_writer.h"
-#include "pipeline/dds/participant.h"
+#include "dds/bytes_writer.h"
+#include "dds/participant.h"
 #include "pipeline/message.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
-#include "stages/fusion/visual_servo.h"
+#include "stages/visual_servo/visual_servo.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/taxel_calibration.h"

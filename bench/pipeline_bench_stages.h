@@ -42,13 +42,12 @@ struct TactileReplayParams {
 };
 
 /// Replays a finger's TactileSim frames: frame k is rendered frame k mod their count.
-class TactileReplay final : public Stage {
+class TactileReplay final : public StageOf<TactileReplay> {
  public:
   using Params = TactileReplayParams;
   static constexpr std::string_view kKind = "BenchTactileReplay";
   static constexpr std::string_view kDoc = "replays pre-rendered TactileSim frames";
   explicit TactileReplay(const Params& p);
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override;
 
@@ -75,13 +74,12 @@ struct PoseReplayParams {
 };
 
 /// Replays the pre-rendered CameraSim → MarkerPose object poses at the camera's rate.
-class PoseReplay final : public Stage {
+class PoseReplay final : public StageOf<PoseReplay> {
  public:
   using Params = PoseReplayParams;
   static constexpr std::string_view kKind = "BenchPoseReplay";
   static constexpr std::string_view kDoc = "replays pre-rendered MarkerPoses";
   explicit PoseReplay(const Params& p);
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override;
 
@@ -108,13 +106,12 @@ struct KinematicsParams {
 };
 
 /// The kinematics of a fixed finger: FingerSensorPose(finger) at a rate.
-class Kinematics final : public Stage {
+class Kinematics final : public StageOf<Kinematics> {
  public:
   using Params = KinematicsParams;
   static constexpr std::string_view kKind = "BenchKinematics";
   static constexpr std::string_view kDoc = "a finger's constant sensor pose";
   explicit Kinematics(const Params& p);
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override { pose.Emit(pose_, NowNs()); }
 
@@ -126,13 +123,12 @@ class Kinematics final : public Stage {
 };
 
 /// Keeps every MarkerPose it reads (read it after Executor::Join).
-class PoseCollector final : public Stage {
+class PoseCollector final : public StageOf<PoseCollector> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "BenchPoseCollector";
   static constexpr std::string_view kDoc = "keeps MarkerPoses";
   explicit PoseCollector(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override;
   const std::vector<MarkerPose>& poses() const { return poses_; }
 

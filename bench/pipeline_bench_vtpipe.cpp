@@ -10,7 +10,7 @@
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
 #include "stages/fusion/twist_fusion_stage.h"
-#include "stages/io/dds_publish.h"
+#include "stages/dds/dds_publish.h"
 
 namespace vtp::bench {
 

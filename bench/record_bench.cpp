@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/record/log_writer.h"
+#include "record/log_writer.h"
 #include "schemas/tactile_convert.h"
-#include "stages/io/record.h"
+#include "stages/record/record.h"
 #include "stages/tactile/tactile_frame.h"
 #include "tests/testing/stage_harness.h"
 #include "vtp/tactile.pb.h"

@@ -141,14 +141,13 @@ struct TickSourceParams {
 };
 
 /// Emits 0, 1, 2, … on `out`, stamped with the time of emission as origin.
-class TickSource final : public Stage {
+class TickSource final : public StageOf<TickSource> {
  public:
   using Params = TickSourceParams;
   static constexpr std::string_view kKind = "BenchTickSource";
   static constexpr std::string_view kDoc = "emits consecutive integers";
   explicit TickSource(const Params& p)
       : period_ns_(p.rate_hz > 0 ? std::llround(1e9 / p.rate_hz) : 0) {}
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override { out.Emit(BenchTick{next_++}, NowNs()); }
 
@@ -160,13 +159,12 @@ class TickSource final : public Stage {
 };
 
 /// Applies PassThrough to each tick.
-class PassStage final : public Stage {
+class PassStage final : public StageOf<PassStage> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "BenchPass";
   static constexpr std::string_view kDoc = "forwards ticks, plus one";
   explicit PassStage(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     if (!in.Read(message_)) return;
     out.Emit(PassThrough(message_.payload), message_.origin_ns);
@@ -180,13 +178,12 @@ class PassStage final : public Stage {
 };
 
 /// Counts and sums what arrives; stores nothing. Read after Executor::Join.
-class CountSink final : public Stage {
+class CountSink final : public StageOf<CountSink> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "BenchCountSink";
   static constexpr std::string_view kDoc = "counts ticks";
   explicit CountSink(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     if (!in.Read(message_)) return;
     ++count_;

@@ -36,8 +36,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
-#include "stages/vision/ssd_patch_tracker.h"
-#include "stages/vision/ssd_warp.h"
+#include "stages/ssd/ssd_patch_tracker.h"
+#include "stages/ssd/ssd_warp.h"
 
 #ifdef VTP_HAVE_VISP
 #include "bench/ssd_bench_visp.h"

@@ -27,9 +27,9 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/core/eigen.hpp>
 
-#include "stages/sim/camera_sim_model.h"
+#include "stages/camera_sim/camera_sim_model.h"
 #include "stages/vision/image_pool.h"
-#include "stages/vision/marker_pose.h"
+#include "stages/marker/marker_pose.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {

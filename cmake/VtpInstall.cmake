@@ -8,8 +8,8 @@ install(TARGETS ${vtp_exported} EXPORT vtpipeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION include/vtpipe)
-install(DIRECTORY pipeline stages DESTINATION include/vtpipe
-        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+install(DIRECTORY pipeline record dds wire stages DESTINATION include/vtpipe
+        FILES_MATCHING PATTERN "*.h")
 install(EXPORT vtpipeTargets NAMESPACE vtp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtpipe)
 configure_package_config_file(cmake/vtpipeConfig.cmake.in
   ${PROJECT_BINARY_DIR}/vtpipeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtpipe)

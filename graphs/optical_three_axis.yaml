@@ -4,7 +4,7 @@
 # SEARCH/MOVE/TOUCH/SLIP/OVER flags. Sensor parameters (layout, C_v, material function,
 # shear stiffness) are the defaults on both stages, so the estimate matches the sim's
 # truth; if you change one, set the same value on the other.
-#   build/pipeline/cli/vtpipe run graphs/optical_three_axis.yaml --duration 4
+#   build/apps/vtpipe/vtpipe run graphs/optical_three_axis.yaml --duration 4
 name: optical_three_axis
 clock: realtime
 groups:

@@ -13,7 +13,7 @@
 # geometry_msgs/TwistStamped on rt/vtp/twist.
 #
 # The baseline (the paper's "servo float"): tests/experiments runs the same scene with
-# `supervisor` replaced by ServoFloatGrasp (stages/sim/servo_float.h).
+# `supervisor` replaced by ServoFloatGrasp (stages/plant/servo_float.h).
 name: seed_grasp_vision_touch
 clock: simulated
 groups:

@@ -2,7 +2,7 @@
 # supervisor as graphs/seed_optical_cup.yaml, but each finger carries the camera-read
 # optical three-axis sensor (41 feelers in rings, flat, 10 mm across, at the pad's
 # centre): PlantOptical renders each finger's grey image from the plant's contact
-# (stages/sim/plant_optical.h) at 62.5 Hz, OpticalThreeAxis estimates per-element
+# (stages/plant/plant_optical.h) at 62.5 Hz, OpticalThreeAxis estimates per-element
 # three-axis forces and the TOUCH / SLIP / OVER flags from the images alone, and
 # OpticalContacts hands the supervisor one contact per finger (the elements' sum) and the
 # flag changes as events. The supervisor, thresholds and re-push are unchanged.

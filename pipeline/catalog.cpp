@@ -22,6 +22,15 @@ void Catalog::AddKind(KindInfo info) {
   kinds_.push_back(std::move(info));
 }
 
+void Catalog::AddSection(GraphSection section) {
+  static constexpr std::string_view kRuntimeKeys[] = {"name", "clock", "groups", "stages",
+                                                      "connections"};
+  for (std::string_view key : kRuntimeKeys) VTP_CHECK(section.key != key);
+  for (const GraphSection& s : sections_) VTP_CHECK(s.key != section.key);
+  VTP_CHECK(static_cast<bool>(section.expand));
+  sections_.push_back(std::move(section));
+}
+
 const KindInfo* Catalog::Find(std::string_view kind) const {
   for (const KindInfo& k : kinds_) {
     if (k.kind == kind) return &k;

@@ -3,11 +3,13 @@
 /// The catalog: stage kind name → factory, with the ports and parameters of each kind.
 ///
 /// It is one explicit list (see stages/builtin_catalog.cpp), never filled by static
-/// initialisers. A stage type S registers with Add<S>() when it has
+/// initialisers. A stage type S (derived from StageOf<S>) registers with Add<S>() when it
+/// has
 ///   static constexpr std::string_view kKind, kDoc;
-///   using Params = SParams;          // with Visit and Validate (pipeline/params.h)
+///   using Params = SParams;          // with Visit, its rules, maybe Check (pipeline/params.h)
 ///   explicit S(const Params&);       // cheap: files are opened in Start()
 /// and, when its ports depend on its parameters, static constexpr bool kDynamicPorts = true.
+/// Every problem of a stage's parameters is reported at once, each at its place in the file.
 
 #include <functional>
 #include <memory>
@@ -18,6 +20,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "pipeline/config_error.h"
+#include "pipeline/graph_section.h"
 #include "pipeline/param_visitors.h"
 #include "pipeline/stage.h"
 
@@ -30,6 +33,7 @@ struct ParamInfo {
   std::string unit;
   std::string doc;
   bool required = false;
+  std::vector<std::string> rules;  ///< what a value must be, e.g. "> 0 m" (params.h)
 };
 
 struct PortInfo {
@@ -70,9 +74,16 @@ class Catalog {
   /// Known kind names closest to `kind`, for "did you mean" hints.
   std::string Suggest(std::string_view kind) const;
 
+  /// A top-level graph file section a stage library defines (graph_section.h); sections
+  /// expand in the order they were added. A key used twice (or one of the runtime's
+  /// own: name, clock, groups, stages, connections) is a programming error.
+  void AddSection(GraphSection section);
+  const std::vector<GraphSection>& sections() const { return sections_; }
+
  private:
   void AddKind(KindInfo info);
   std::vector<KindInfo> kinds_;
+  std::vector<GraphSection> sections_;
 };
 
 /// Ports of a constructed stage, as the catalog lists them.
@@ -87,9 +98,10 @@ void Catalog::Add() {
   Params defaults;
   ParamDescriber describer;
   defaults.Visit(describer);
+  describer.CollectRules();
   for (ParamDescriber::Entry& e : describer.entries) {
     info.params.push_back({std::move(e.name), std::move(e.type), std::move(e.default_value),
-                           std::move(e.unit), std::move(e.doc), e.required});
+                           std::move(e.unit), std::move(e.doc), e.required, std::move(e.rules)});
   }
   const S prototype(defaults);
   info.is_source = prototype.is_source();
@@ -102,12 +114,18 @@ void Catalog::Add() {
     const std::size_t before = problems.size();
     params.Visit(reader);
     reader.ReportUnknownKeys();
+    reader.CheckRules();
+    if constexpr (requires(const Params& p, ParamCheck& c) { p.Check(c); }) {
+      ParamCheck check;
+      params.Check(check);
+      for (const ParamFault& f : check.faults) reader.Fault(f);
+    }
     if (problems.size() > before) return nullptr;
     try {
-      params.Validate();
+      if constexpr (requires(const Params& p) { p.Validate(); }) params.Validate();  // MIGRATION
       return std::make_unique<S>(params);
     } catch (const ConfigError& e) {
-      problems.push_back({e.field(), e.what(), reader.PositionOf(e.field())});
+      reader.Fault({e.field(), e.what()});
       return nullptr;
     }
   };

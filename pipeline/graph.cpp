@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace vtp {
 
@@ -48,10 +49,21 @@ std::unique_ptr<Graph> Graph::FromText(const std::string& text, const std::strin
                                        const std::vector<std::string>& overrides) {
   std::unique_ptr<Graph> graph(new Graph());
   std::vector<Diagnostic> diagnostics;
-  graph->config_ = ParseGraphConfig(text, file, diagnostics);
+  graph->config_ = ParseGraphConfig(text, file, diagnostics, &catalog.sections());
   ApplyOverrides(graph->config_, overrides, diagnostics);
   graph->Build(diagnostics, catalog);
-  if (!diagnostics.empty()) throw GraphError(std::move(diagnostics));
+  if (!diagnostics.empty()) {
+    // In file order (line, then column); problems with no place in the file (a --set
+    // override) last, each group in the order found.
+    std::stable_sort(diagnostics.begin(), diagnostics.end(),
+                     [](const Diagnostic& a, const Diagnostic& b) {
+                       const auto key = [](const Diagnostic& d) {
+                         return std::make_tuple(d.line == 0, d.line, d.column);
+                       };
+                       return key(a) < key(b);
+                     });
+    throw GraphError(std::move(diagnostics));
+  }
   graph->Connect();
   graph->Order();
   return graph;

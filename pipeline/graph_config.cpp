@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 
+#include "pipeline/graph_section.h"
 #include "pipeline/ring_buffer.h"
 
 namespace vtp {
@@ -66,25 +67,9 @@ const GroupConfig* GraphConfig::FindGroup(std::string_view name) const {
 
 namespace {
 
-/// Collects problems with the file name filled in.
-class Reporter {
- public:
-  Reporter(const std::string& file, std::vector<Diagnostic>& out) : file_(file), out_(out) {}
-  void At(SourcePosition p, std::string message, std::string stage = "") {
-    out_.push_back({file_, p.line, p.column, std::move(stage), std::move(message)});
-  }
-  void At(const YAML::Node& node, std::string message, std::string stage = "") {
-    At(PositionOf(node), std::move(message), std::move(stage));
-  }
-
- private:
-  const std::string& file_;
-  std::vector<Diagnostic>& out_;
-};
-
 /// Checks that every key of `map` is in `allowed`, reporting the others.
-void CheckKeys(const YAML::Node& map, std::initializer_list<std::string_view> allowed,
-               std::string_view where, Reporter& report, const std::string& stage = "") {
+void CheckKeys(const YAML::Node& map, const std::vector<std::string_view>& allowed,
+               std::string_view where, GraphReporter& report, const std::string& stage = "") {
   std::string list;
   for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
   for (const auto& entry : map) {
@@ -109,7 +94,7 @@ bool ParseInt(const std::string& text, long long& out) {
   return r.ec == std::errc() && r.ptr == end;
 }
 
-void ParseGroups(const YAML::Node& node, GraphConfig& config, Reporter& report) {
+void ParseGroups(const YAML::Node& node, GraphConfig& config, GraphReporter& report) {
   if (!node.IsMap()) {
     report.At(node, "'groups' must be a map of group name: {cpu, wait}");
     return;
@@ -154,7 +139,7 @@ void ParseGroups(const YAML::Node& node, GraphConfig& config, Reporter& report) 
   }
 }
 
-void ParseStages(const YAML::Node& node, GraphConfig& config, Reporter& report) {
+void ParseStages(const YAML::Node& node, GraphConfig& config, GraphReporter& report) {
   if (!node.IsMap()) {
     report.At(node, "'stages' must be a map of stage name: {kind, group, params}");
     return;
@@ -196,7 +181,7 @@ void ParseStages(const YAML::Node& node, GraphConfig& config, Reporter& report) 
   }
 }
 
-bool ParsePortRef(const YAML::Node& node, PortRef& out, std::string_view key, Reporter& report) {
+bool ParsePortRef(const YAML::Node& node, PortRef& out, std::string_view key, GraphReporter& report) {
   std::string text;
   out.position = PositionOf(node);
   const std::size_t dot = ScalarOf(node, text) ? text.find('.') : std::string::npos;
@@ -210,7 +195,7 @@ bool ParsePortRef(const YAML::Node& node, PortRef& out, std::string_view key, Re
 }
 
 /// The `capacity` and `overflow` keys of a connection (or publish/record entry).
-void ParseEdgeOptions(const YAML::Node& entry, ConnectionConfig& c, Reporter& report) {
+void ParseEdgeOptions(const YAML::Node& entry, ConnectionConfig& c, GraphReporter& report) {
   if (const YAML::Node cap = entry["capacity"]) {
     long long v = 0;
     if (!cap.IsScalar() || !ParseInt(cap.Scalar(), v) || v < 2 || v > (1LL << 24) ||
@@ -239,7 +224,7 @@ void ParseEdgeOptions(const YAML::Node& entry, ConnectionConfig& c, Reporter& re
   }
 }
 
-void ParseConnections(const YAML::Node& node, GraphConfig& config, Reporter& report) {
+void ParseConnections(const YAML::Node& node, GraphConfig& config, GraphReporter& report) {
   if (!node.IsSequence()) {
     report.At(node, "'connections' must be a list of {from, to, capacity, overflow}");
     return;
@@ -267,129 +252,54 @@ void ParseConnections(const YAML::Node& node, GraphConfig& config, Reporter& rep
   }
 }
 
-/// The group a publish or record stage runs in: the entry's `group`, else `fallback`,
-/// made (parked, unpinned) when the file does not define it.
-std::string OutputGroup(const YAML::Node& entry, std::string_view fallback, GraphConfig& config,
-                        Reporter& report, SourcePosition& position) {
+}  // namespace
+
+bool SectionContext::Scalar(const YAML::Node& node, std::string& out) {
+  return ScalarOf(node, out);
+}
+
+bool SectionContext::PortRef(const YAML::Node& node, vtp::PortRef& out, std::string_view what) {
+  return ParsePortRef(node, out, what, report_);
+}
+
+void SectionContext::EdgeOptions(const YAML::Node& entry, ConnectionConfig& c) {
+  ParseEdgeOptions(entry, c, report_);
+}
+
+std::string SectionContext::Group(const YAML::Node& entry, std::string_view fallback,
+                                  SourcePosition& position) {
   std::string group(fallback);
   position = PositionOf(entry);
   if (const YAML::Node g = entry["group"]) {
-    if (!ScalarOf(g, group)) report.At(g, "'group' must be a group name");
+    if (!ScalarOf(g, group)) report_.At(g, "'group' must be a group name");
     position = PositionOf(g);
     return group;
   }
-  if (!config.FindGroup(group)) config.groups.push_back({group, -1, WaitStrategy::kPark, {}});
+  if (!config_.FindGroup(group)) config_.groups.push_back({group, -1, WaitStrategy::kPark, {}});
   return group;
 }
 
-/// The entry's keys other than `consumed`, as the synthesized stage's params (the nodes
-/// keep their positions, so a bad value is reported where it is written). `domain` is
-/// accepted for DdsPublish's `domain_id`.
-YAML::Node PassThroughParams(const YAML::Node& entry,
-                             std::initializer_list<std::string_view> consumed) {
+YAML::Node SectionContext::PassThroughParams(
+    const YAML::Node& entry, std::initializer_list<std::string_view> consumed,
+    std::initializer_list<std::pair<std::string_view, std::string_view>> renames) {
   YAML::Node params(YAML::NodeType::Map);
   for (const auto& kv : entry) {
-    const std::string key = kv.first.Scalar();
+    std::string key = kv.first.Scalar();
     if (std::find(consumed.begin(), consumed.end(), key) != consumed.end()) continue;
-    params[key == "domain" ? std::string("domain_id") : key] = kv.second;
+    for (const auto& [from, to] : renames) {
+      if (key == from) key = std::string(to);
+    }
+    params[key] = kv.second;
   }
   return params;
 }
 
-/// `publish:` — each entry becomes a DdsPublish stage "publish:<topic>" reading the
-/// port named by `from`; its other keys are DdsPublish's parameters.
-void ParsePublish(const YAML::Node& node, GraphConfig& config, Reporter& report) {
-  if (!node.IsSequence()) {
-    report.At(node, "'publish' must be a list of {from, topic, qos, ...}");
-    return;
-  }
-  for (const YAML::Node& entry : node) {
-    if (!entry.IsMap()) {
-      report.At(entry, "a publish entry must be a map {from, topic, qos, ...}");
-      continue;
-    }
-    std::string topic;
-    const YAML::Node topic_node = entry["topic"];
-    if (!topic_node || !ScalarOf(topic_node, topic) || topic.empty()) {
-      report.At(topic_node ? topic_node : entry, "a publish entry needs a 'topic'");
-      continue;
-    }
-    ConnectionConfig c;
-    c.position = PositionOf(entry);
-    c.overflow = Overflow::kDropOldest;  // a slow network never stalls the sensor path
-    c.overflow_set = true;
-    const YAML::Node from = entry["from"];
-    if (!from) {
-      report.At(entry, "publish entry '" + topic + "' is missing 'from' (stage.port)");
-      continue;
-    }
-    if (!ParsePortRef(from, c.from, "from", report)) continue;
-    ParseEdgeOptions(entry, c, report);
-    StageConfig s;
-    s.name = "publish:" + topic;
-    if (config.FindStage(s.name)) {
-      report.At(topic_node, "topic '" + topic + "' is published twice", s.name);
-      continue;
-    }
-    s.kind = "DdsPublish";
-    s.position = s.kind_position = PositionOf(entry);
-    s.group = OutputGroup(entry, "dds", config, report, s.group_position);
-    s.params = PassThroughParams(entry, {"from", "group", "capacity", "overflow"});
-    s.type_sources = {c.from};
-    s.type_param = "type";
-    c.to = {s.name, "in", c.position};
-    config.stages.push_back(std::move(s));
-    config.connections.push_back(std::move(c));
-  }
-}
-
-/// `record:` — one Record stage "record" with an input per stream, named like the
-/// stream ("stage.port"); lossless (`block`) unless the section says otherwise.
-void ParseRecord(const YAML::Node& node, GraphConfig& config, Reporter& report) {
-  if (!node.IsMap()) {
-    report.At(node, "'record' must be a map {path, streams, ...}");
-    return;
-  }
-  const YAML::Node streams = node["streams"];
-  if (!streams || !streams.IsSequence() || streams.size() == 0) {
-    report.At(streams ? streams : node, "'record' needs 'streams', a list of stage.port");
-    return;
-  }
-  StageConfig s;
-  s.name = "record";
-  if (config.FindStage(s.name)) {
-    report.At(node, "the record section makes a stage 'record', which the file also defines");
-    return;
-  }
-  ConnectionConfig edge;
-  edge.capacity = 1024;
-  edge.overflow = Overflow::kBlock;
-  edge.overflow_set = true;
-  ParseEdgeOptions(node, edge, report);
-  s.kind = "Record";
-  s.position = s.kind_position = PositionOf(node);
-  s.group = OutputGroup(node, "record", config, report, s.group_position);
-  s.params = PassThroughParams(node, {"group", "capacity", "overflow"});
-  s.type_param = "types";
-  s.type_param_is_list = true;
-  for (const YAML::Node& stream : streams) {
-    ConnectionConfig c = edge;
-    c.position = PositionOf(stream);
-    if (!ParsePortRef(stream, c.from, "record stream", report)) continue;
-    c.to = {s.name, c.from.ToString(), c.position};
-    s.type_sources.push_back(c.from);
-    config.connections.push_back(std::move(c));
-  }
-  config.stages.push_back(std::move(s));
-}
-
-}  // namespace
-
 GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
-                             std::vector<Diagnostic>& diagnostics) {
+                             std::vector<Diagnostic>& diagnostics,
+                             const std::vector<GraphSection>* sections) {
   GraphConfig config;
   config.file = file;
-  Reporter report(file, diagnostics);
+  GraphReporter report(file, diagnostics);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -401,8 +311,11 @@ GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
     report.At(root, "a graph file must be a map with name, clock, groups, stages, connections");
     return config;
   }
-  CheckKeys(root, {"name", "clock", "groups", "stages", "connections", "publish", "record"},
-            "the graph", report);
+  std::vector<std::string_view> keys = {"name", "clock", "groups", "stages", "connections"};
+  if (sections) {
+    for (const GraphSection& section : *sections) keys.push_back(section.key);
+  }
+  CheckKeys(root, keys, "the graph", report);
   if (const YAML::Node name = root["name"]) ScalarOf(name, config.name);
   if (const YAML::Node clock = root["clock"]) {
     std::string c;
@@ -421,9 +334,14 @@ GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
   if (const YAML::Node connections = root["connections"]) {
     ParseConnections(connections, config, report);
   }
-  // After the stages, so that the loader has built every port they read.
-  if (const YAML::Node publish = root["publish"]) ParsePublish(publish, config, report);
-  if (const YAML::Node record = root["record"]) ParseRecord(record, config, report);
+  // After the stages and connections, in the catalog's order, so that a section sees
+  // every stage of the file (and the port types the loader infers later are there).
+  if (sections) {
+    SectionContext context(config, report);
+    for (const GraphSection& section : *sections) {
+      if (const YAML::Node node = root[section.key]) section.expand(node, context);
+    }
+  }
   for (const StageConfig& s : config.stages) {
     if (!config.FindGroup(s.group)) {
       std::string names;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The graph file (DESIGN §4) parsed into a GraphConfig. This layer checks the file's
+/// The graph file (docs/design.md) parsed into a GraphConfig. This layer checks the file's
 /// structure; graph.h checks it against the catalog. Both report every problem at once.
 
 #include <cstddef>
@@ -49,8 +49,8 @@ struct StageConfig {
   SourcePosition position;
   SourcePosition kind_position;
   SourcePosition group_position;
-  /// Stages made from the `publish:` and `record:` sections read ports whose types the
-  /// loader fills in: param `type_param` becomes the in-process type name of the one
+  /// Stages made from sections (graph_section.h: `publish:`, `record:`) read ports whose
+  /// types the loader fills in: param `type_param` becomes the in-process type name of the one
   /// port (a scalar) or of each port (a list, `type_param_is_list`).
   std::vector<PortRef> type_sources;
   std::string type_param;
@@ -78,10 +78,15 @@ struct GraphConfig {
   const GroupConfig* FindGroup(std::string_view name) const;
 };
 
+struct GraphSection;
+
 /// Parses graph text; `file` labels messages. Problems are appended to `diagnostics`;
-/// what could be parsed is returned regardless, so later checks still run.
+/// what could be parsed is returned regardless, so later checks still run. `sections`
+/// are the top-level sections besides the runtime's own (the catalog's, e.g. publish:),
+/// expanded in their order after the stages and connections.
 GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
-                             std::vector<Diagnostic>& diagnostics);
+                             std::vector<Diagnostic>& diagnostics,
+                             const std::vector<GraphSection>* sections = nullptr);
 
 /// Applies `stage.param=value` overrides (the value parsed as YAML) to the parameters.
 void ApplyOverrides(GraphConfig& config, const std::vector<std::string>& overrides,

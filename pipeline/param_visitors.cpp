@@ -1,6 +1,9 @@
 #include "pipeline/param_visitors.h"
 
 #include <algorithm>
+#include <optional>
+
+#include "pipeline/config_error.h"
 
 namespace vtp {
 
@@ -27,7 +30,32 @@ YamlParamReader::YamlParamReader(const YAML::Node& node, std::vector<ParamProble
 void YamlParamReader::Problem(std::string_view field, std::string message,
                               SourcePosition position) {
   problems_.push_back({std::string(field), std::move(message), position});
+  unread_.emplace_back(field);
 }
+
+void YamlParamReader::CheckRules() {
+  for (const ParamRule& rule : rules_) {
+    if (std::find(unread_.begin(), unread_.end(), rule.field) != unread_.end()) continue;
+    if (std::optional<std::string> broken = rule.check()) {
+      problems_.push_back({rule.field, std::move(*broken), PositionOf(rule.field)});
+    }
+  }
+}
+
+void YamlParamReader::Fault(const ParamFault& fault) {
+  problems_.push_back({fault.field, fault.message, PositionOf(fault.field)});
+}
+
+void ParamDescriber::CollectRules() {
+  for (Entry& e : entries) {
+    e.rules.clear();
+    for (const ParamRule& rule : rules_) {
+      if (rule.field == e.name) e.rules.push_back(rule.text);
+    }
+  }
+}
+
+
 
 void YamlParamReader::ReportUnknownKeys() {
   if (!is_map_) return;

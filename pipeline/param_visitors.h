@@ -31,47 +31,28 @@ struct ParamProblem {
   SourcePosition position;
 };
 
-/// Formats a value as YAML would spell it.
-template <class T>
-std::string FormatParam(const T& value);
-
-template <class T>
-struct IsParamList : std::false_type {};
-template <class E>
-struct IsParamList<std::vector<E>> : std::true_type {};
-
-template <class T>
-std::string FormatParam(const T& value) {
-  if constexpr (IsParamList<T>::value) {
-    std::string out = "[";
-    for (const auto& e : value) out += (out.size() > 1 ? ", " : "") + FormatParam(e);
-    return out + "]";
-  } else if constexpr (std::is_same_v<T, bool>) {
-    return value ? "true" : "false";
-  } else if constexpr (std::is_arithmetic_v<T>) {
-    char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-    return std::string(buffer, result.ptr);
-  } else {
-    return "\"" + value + "\"";
-  }
-}
-
-/// Lists name, type, default, unit and doc of each parameter.
+/// Lists name, type, default, unit, doc and rules of each parameter.
 class ParamDescriber {
  public:
   struct Entry {
     std::string name, type, default_value, unit, doc;
     bool required = false;
+    std::vector<std::string> rules;  ///< e.g. "> 0 m", "one of: a, b"
   };
   template <class T>
-  void operator()(std::string_view name, T& field, std::string_view doc,
-                  ParamFlag flag = ParamFlag::kOptional) {
+  ParamRules<T> operator()(std::string_view name, T& field, std::string_view doc,
+                           ParamFlag flag = ParamFlag::kOptional) {
     entries.push_back({std::string(name), std::string(ParamTypeName<T>()), FormatParam(field),
                        std::string(UnitFromName(name)), std::string(doc),
-                       flag == ParamFlag::kRequired});
+                       flag == ParamFlag::kRequired, {}});
+    return ParamRules<T>(name, field, &rules_);
   }
+  /// Fills each entry's rules from what Visit attached; call after Visit.
+  void CollectRules();
   std::vector<Entry> entries;
+
+ private:
+  std::vector<ParamRule> rules_;
 };
 
 /// Reads parameters from a YAML map, collecting every problem instead of stopping at
@@ -81,8 +62,26 @@ class YamlParamReader {
   YamlParamReader(const YAML::Node& node, std::vector<ParamProblem>& problems);
 
   template <class T>
-  void operator()(std::string_view name, T& field, std::string_view doc,
-                  ParamFlag flag = ParamFlag::kOptional) {
+  ParamRules<T> operator()(std::string_view name, T& field, std::string_view doc,
+                           ParamFlag flag = ParamFlag::kOptional) {
+    Read(name, field, doc, flag);
+    return ParamRules<T>(name, field, &rules_);
+  }
+
+  /// Every key of the map that no parameter claimed is a problem.
+  void ReportUnknownKeys();
+  /// Checks the rules Visit attached, now that every field has its value, and adds each
+  /// broken one at its field's position. Fields that could not be read are skipped (their
+  /// problem is already there).
+  void CheckRules();
+  /// Adds a fault (from Check or a constructor) at its field's position.
+  void Fault(const ParamFault& fault);
+  /// Where `field` is set in the file, or where the map is when it is not.
+  SourcePosition PositionOf(const std::string& field) const;
+
+ private:
+  template <class T>
+  void Read(std::string_view name, T& field, std::string_view doc, ParamFlag flag) {
     known_.emplace_back(name);
     const bool present = is_map_ && node_[std::string(name)].IsDefined();
     if (!present) {
@@ -120,12 +119,6 @@ class YamlParamReader {
     }
   }
 
-  /// Every key of the map that no parameter claimed is a problem.
-  void ReportUnknownKeys();
-  /// Where `field` is set in the file, or where the map is when it is not.
-  SourcePosition PositionOf(const std::string& field) const;
-
- private:
   template <class T>
   static std::string Article() {
     if constexpr (std::is_same_v<T, bool>) {
@@ -200,6 +193,8 @@ class YamlParamReader {
   bool absent_ = false;  // no params at all (missing, or `params:` with nothing)
   std::vector<ParamProblem>& problems_;
   std::vector<std::string> known_;
+  std::vector<std::string> unread_;  // fields with a problem already (no rule checks)
+  std::vector<ParamRule> rules_;
 };
 
 }  // namespace vtp

@@ -3,6 +3,8 @@
 #include <array>
 #include <utility>
 
+#include "pipeline/config_error.h"
+
 namespace vtp {
 
 std::string_view UnitFromName(std::string_view name) {
@@ -31,6 +33,23 @@ std::string_view UnitFromName(std::string_view name) {
     if (name.size() > suffix.size() && name.ends_with(suffix)) return unit;
   }
   return "";
+}
+
+std::vector<ParamFault> ParamChecker::Check() const {
+  std::vector<ParamFault> faults;
+  for (const ParamRule& rule : rules_) {
+    if (std::optional<std::string> broken = rule.check()) {
+      faults.push_back({rule.field, std::move(*broken)});
+    }
+  }
+  return faults;
+}
+
+void ThrowParamFaults(const std::vector<ParamFault>& faults) {
+  if (faults.empty()) return;
+  std::string message;
+  for (const ParamFault& f : faults) message += (message.empty() ? "" : "; ") + f.message;
+  throw ConfigError(faults.front().field, message);
 }
 
 }  // namespace vtp

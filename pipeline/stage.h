@@ -178,6 +178,14 @@ class Stage {
   std::int64_t process_start_ns_ = -1;
 };
 
+/// The base of a stage kind S: supplies kind() from S::kKind, so a stage names its kind
+/// once (`class ShearSlip final : public StageOf<ShearSlip>`).
+template <class S>
+class StageOf : public Stage {
+ public:
+  std::string_view kind() const final { return S::kKind; }
+};
+
 /// A typed input. `queue` inputs Read() every message; `latest` inputs give the newest.
 template <Payload T>
 class InputPort final : public InputPortBase {

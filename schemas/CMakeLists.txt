@@ -16,22 +16,18 @@ list(APPEND vtp_protos ${CMAKE_CURRENT_SOURCE_DIR}/vtp/plant.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/vtp/optical.proto)
 list(APPEND vtp_schema_converters fusion_payloads_convert.cpp servo_convert.cpp
   camera_truth_convert.cpp optical_convert.cpp plant_convert.cpp)
-add_library(vtp_schemas ${vtp_protos} ${vtp_schema_converters})
-add_library(vtp::schemas ALIAS vtp_schemas)
-set_target_properties(vtp_schemas PROPERTIES EXPORT_NAME schemas)
+vtp_add_library(NAME schemas SOURCES ${vtp_protos} ${vtp_schema_converters}
+  PUBLIC_LIBS protobuf::libprotobuf vtp::pipeline Eigen3::Eigen
+  HEADERS_OF tactile sim fusion vision supervisor fusion_visual plant_sim vision_sim)
 protobuf_generate(TARGET vtp_schemas LANGUAGE cpp IMPORT_DIRS ${PROJECT_SOURCE_DIR}/schemas
                   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/schemas)
 target_include_directories(vtp_schemas PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/schemas> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/vtpipe/schemas> $<INSTALL_INTERFACE:include/vtpipe>)
-target_link_libraries(vtp_schemas PUBLIC protobuf::libprotobuf vtp::pipeline Eigen3::Eigen
-                      PRIVATE $<BUILD_INTERFACE:vtp_build_flags>)
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/schemas> $<INSTALL_INTERFACE:include/vtpipe/schemas>)
 install(FILES header_convert.h convert_checks.h tactile_convert.h vision_convert.h
         fusion_convert.h stats_convert.h DESTINATION include/vtpipe/schemas)
 install(FILES grasp_convert.h DESTINATION include/vtpipe/schemas)
 install(FILES vector_convert.h fusion_payloads_convert.h servo_convert.h camera_truth_convert.h
         optical_convert.h plant_convert.h DESTINATION include/vtpipe/schemas)
-set_property(GLOBAL APPEND PROPERTY VTP_EXPORTED_TARGETS vtp_schemas)
 install(DIRECTORY ${PROJECT_BINARY_DIR}/schemas/vtp DESTINATION include/vtpipe/schemas
         FILES_MATCHING PATTERN "*.pb.h")
 install(FILES ${vtp_protos} DESTINATION share/vtpipe/schemas/vtp)

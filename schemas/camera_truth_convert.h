@@ -1,13 +1,13 @@
 #pragma once
 /// @file
-/// CameraSim's ground truth (stages/sim/camera_truth.h) to and from vtp.v1.CameraTruth
+/// CameraSim's ground truth (stages/camera_sim/camera_truth.h) to and from vtp.v1.CameraTruth
 /// (schemas/vtp/vision.proto). Same contract as vision_convert.h: ToProto sets everything
 /// but `header`; FromProto checks first and returns false with the reason, leaving `out`
 /// untouched; entries past the message's counts are reset to their defaults.
 
 #include <string>
 
-#include "stages/sim/camera_truth.h"
+#include "stages/camera_sim/camera_truth.h"
 #include "vtp/vision.pb.h"
 
 namespace vtp {

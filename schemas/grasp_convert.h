@@ -1,13 +1,13 @@
 #pragma once
 /// @file
-/// The grasp supervisor's payloads (stages/fusion/grasp_types.h) to and from their
+/// The grasp supervisor's payloads (stages/supervisor/grasp_types.h) to and from their
 /// protobuf messages (schemas/vtp/grasp.proto). Same contract as fusion_convert.h:
 /// ToProto sets everything but `header`; FromProto checks first and returns false with
 /// the reason, leaving `out` untouched.
 
 #include <string>
 
-#include "stages/fusion/grasp_types.h"
+#include "stages/supervisor/grasp_types.h"
 #include "vtp/grasp.pb.h"
 
 namespace vtp {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The closed-loop plant's command and ground truth (stages/sim/plant_types.h) to and from
+/// The closed-loop plant's command and ground truth (stages/plant/plant_types.h) to and from
 /// their protobuf messages (schemas/vtp/plant.proto). Same contract as fusion_convert.h:
 /// ToProto sets everything but `header`; FromProto checks first and returns false with the
 /// reason, leaving `out` untouched.
@@ -10,7 +10,7 @@
 
 #include <string>
 
-#include "stages/sim/plant_types.h"
+#include "stages/plant/plant_types.h"
 #include "vtp/plant.pb.h"
 
 namespace vtp {

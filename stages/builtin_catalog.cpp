@@ -1,34 +1,36 @@
 #include "stages/builtin_catalog.h"
 
-#include "stages/fusion/grasp_supervisor.h"
-#include "stages/fusion/point_cloud.h"
+#include "stages/supervisor/grasp_supervisor.h"
+#include "stages/visual_servo/point_cloud.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
-#include "stages/fusion/visual_servo.h"
+#include "stages/visual_servo/visual_servo.h"
 #include "stages/io/contact_sink.h"
-#include "stages/io/dds_publish.h"
-#include "stages/io/dds_subscribe.h"
+#include "stages/dds/dds_publish.h"
+#include "stages/dds/publish_section.h"
+#include "stages/dds/dds_subscribe.h"
 #include "stages/io/frame_sink.h"
-#include "stages/io/record.h"
-#include "stages/io/replay.h"
-#include "stages/sim/camera_sim.h"
+#include "stages/record/record.h"
+#include "stages/record/record_section.h"
+#include "stages/record/replay.h"
+#include "stages/camera_sim/camera_sim.h"
 #include "stages/sim/optical_sim.h"
-#include "stages/sim/plant_camera.h"
-#include "stages/sim/plant_optical.h"
-#include "stages/sim/plant_sim.h"
-#include "stages/sim/servo_float.h"
+#include "stages/camera_sim/plant_camera.h"
+#include "stages/plant/plant_optical.h"
+#include "stages/plant/plant_sim.h"
+#include "stages/plant/servo_float.h"
 #include "stages/sim/tactile_sim.h"
-#include "stages/sim/tool_script.h"
+#include "stages/plant/tool_script.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/optical_contacts.h"
 #include "stages/tactile/optical_forces_sink.h"
 #include "stages/tactile/optical_three_axis.h"
 #include "stages/tactile/shear_slip.h"
 #include "stages/tactile/taxel_calibration.h"
-#include "stages/vision/image_servo.h"
-#include "stages/vision/marker_pose.h"
-#include "stages/vision/marker_pose_sink.h"
-#include "stages/vision/ssd_tracker.h"
+#include "stages/image_servo/image_servo.h"
+#include "stages/marker/marker_pose.h"
+#include "stages/marker/marker_pose_sink.h"
+#include "stages/ssd/ssd_tracker.h"
 #include "stages/vision/video_source.h"
 
 namespace vtp {
@@ -66,6 +68,8 @@ const Catalog& BuiltinCatalog() {
     c.Add<TwistFusion>();
     c.Add<VisualServo>();
     c.Add<PointCloudStage>();
+    c.AddSection(io::PublishSection());
+    c.AddSection(RecordSection());
     return c;
   }();
   return catalog;

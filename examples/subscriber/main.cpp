@@ -9,7 +9,7 @@
 #include <mutex>
 #include <string>
 
-#include "pipeline/dds/subscriber.h"
+#include "dds/subscriber.h"
 #include "vtp/tactile.pb.h"
 
 int main(int argc, char** argv) {

@@ -7,4 +7,5 @@ vtp_add_library(NAME fusion
     tactile_servo.cpp
     twist_fusion.cpp
     twist_fusion_stage.cpp
-  PUBLIC_LIBS vtp::pipeline Eigen3::Eigen)
+  PUBLIC_LIBS vtp::pipeline Eigen3::Eigen
+  HEADERS_OF tactile vision)

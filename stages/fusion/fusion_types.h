@@ -14,7 +14,7 @@
 namespace vtp {
 
 /// A twist V_AB_E: the velocity of frame `body` (B) relative to `base` (A), expressed in
-/// `expressed_in` (E) — DESIGN §7. Linear m/s, angular rad/s.
+/// `expressed_in` (E), monogram notation (docs/design.md). Linear m/s, angular rad/s.
 struct Twist {
   static constexpr std::string_view kTypeName = "Twist";
   FixedString<32> body;

@@ -85,7 +85,7 @@ struct TactileServoParams {
   TactileServoLawParams ToLaw() const;
 };
 
-class TactileServo final : public Stage {
+class TactileServo final : public StageOf<TactileServo> {
  public:
   using Params = TactileServoParams;
   static constexpr std::string_view kKind = "TactileServo";
@@ -94,7 +94,6 @@ class TactileServo final : public Stage {
       "a sensor-frame twist";
 
   explicit TactileServo(const Params& p);
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   const TactileServoLaw& law() const { return law_; }

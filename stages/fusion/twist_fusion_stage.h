@@ -83,7 +83,7 @@ struct TwistFusionParams {
 /// "tactile" | "visual" | "none". @throws ConfigError naming `field`.
 FusionPriority ParseFusionPriority(const std::string& text, const std::string& field);
 
-class TwistFusion final : public Stage {
+class TwistFusion final : public StageOf<TwistFusion> {
  public:
   using Params = TwistFusionParams;
   static constexpr std::string_view kKind = "TwistFusion";
@@ -92,7 +92,6 @@ class TwistFusion final : public Stage {
       "world frame by X_WS";
 
   explicit TwistFusion(const Params& p);
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   /// Visual twists used / treated as zero because they were older than the timeout.

@@ -34,7 +34,7 @@ struct ContactSinkParams {
   void Validate() const;
 };
 
-class ContactSink final : public Stage {
+class ContactSink final : public StageOf<ContactSink> {
  public:
   using Params = ContactSinkParams;
   static constexpr std::string_view kKind = "ContactSink";
@@ -43,7 +43,6 @@ class ContactSink final : public Stage {
       "sets and every event, keeps a checksum";
 
   explicit ContactSink(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   /// Contact sets received (empty ones included).

@@ -39,7 +39,7 @@ class FrameChecksum {
   std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
-class FrameSink final : public Stage {
+class FrameSink final : public StageOf<FrameSink> {
  public:
   using Params = FrameSinkParams;
   static constexpr std::string_view kKind = "FrameSink";
@@ -47,7 +47,6 @@ class FrameSink final : public Stage {
       "consumes tactile frames; prints a summary every N frames and keeps a checksum";
 
   explicit FrameSink(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   std::uint64_t checksum() const { return checksum_.value(); }

@@ -157,7 +157,7 @@ class OpticalSimModel {
   std::vector<float> kernel_;   ///< blur kernel, 2·radius + 1 taps
 };
 
-class OpticalSim final : public Stage {
+class OpticalSim final : public StageOf<OpticalSim> {
  public:
   using Params = OpticalSimParams;
   static constexpr std::string_view kKind = "OpticalSim";
@@ -166,7 +166,6 @@ class OpticalSim final : public Stage {
       "ground truth";
 
   explicit OpticalSim(const Params& p);
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override;
 

@@ -41,7 +41,7 @@
 
 namespace vtp {
 
-class TactileSim final : public Stage {
+class TactileSim final : public StageOf<TactileSim> {
  public:
   using Params = TactileSimParams;
   static constexpr std::string_view kKind = "TactileSim";
@@ -50,7 +50,6 @@ class TactileSim final : public Stage {
       "realistic non-idealities), with exact ground truth";
 
   explicit TactileSim(const Params& p);
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override;
 

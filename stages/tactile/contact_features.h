@@ -190,7 +190,7 @@ class ContactFeatureExtractor {
   std::array<std::uint8_t, kMaxWindowTaxels> fit_use_{};  // one contact's fit window
 };
 
-class ContactFeatures final : public Stage {
+class ContactFeatures final : public StageOf<ContactFeatures> {
  public:
   using Params = ContactFeaturesParams;
   static constexpr std::string_view kKind = "ContactFeatures";
@@ -199,7 +199,6 @@ class ContactFeatures final : public Stage {
       "with noise threshold, hysteresis and make/break events";
 
   explicit ContactFeatures(const Params& p);
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   const ContactFeatureExtractor& extractor() const { return extractor_; }

@@ -57,7 +57,7 @@ class OpticalContactBuilder {
   bool last_contact_ = false;
 };
 
-class OpticalContacts final : public Stage {
+class OpticalContacts final : public StageOf<OpticalContacts> {
  public:
   using Params = OpticalContactsParams;
   static constexpr std::string_view kKind = "OpticalContacts";
@@ -65,7 +65,6 @@ class OpticalContacts final : public Stage {
       "optical sensor forces and flags as a ContactSet and TactileEvents (for GraspSupervisor)";
 
   explicit OpticalContacts(const Params& p);
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   InputPort<OpticalForces> forces{*this, "forces"};

@@ -28,7 +28,7 @@ struct OpticalForcesSinkParams {
   void Validate() const;
 };
 
-class OpticalForcesSink final : public Stage {
+class OpticalForcesSink final : public StageOf<OpticalForcesSink> {
  public:
   using Params = OpticalForcesSinkParams;
   static constexpr std::string_view kKind = "OpticalForcesSink";
@@ -36,7 +36,6 @@ class OpticalForcesSink final : public Stage {
       "consumes optical three-axis forces; counts frames and flags, prints every N frames";
 
   explicit OpticalForcesSink(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   std::uint64_t received() const { return received_; }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// OpticalThreeAxis: three-axis force per sensing element of an optical tactile sensor,
-/// from the camera image of its rubber elements (DESIGN §1, the optical paper).
+/// from the camera image of its rubber elements (the optical paper; optical_three_axis.md).
 ///
 /// Each element is a circular region of interest (ROI) around its nominal image centre.
 /// The first `baseline_frames` images, taken with nothing touching, are averaged into a
@@ -185,7 +185,7 @@ class OpticalThreeAxisEstimator {
   StiffnessClass stiffness_ = StiffnessClass::kUnknown;
 };
 
-class OpticalThreeAxis final : public Stage {
+class OpticalThreeAxis final : public StageOf<OpticalThreeAxis> {
  public:
   using Params = OpticalThreeAxisParams;
   static constexpr std::string_view kKind = "OpticalThreeAxis";
@@ -193,7 +193,6 @@ class OpticalThreeAxis final : public Stage {
       "three-axis force, slip and flags per element of an optical tactile sensor";
 
   explicit OpticalThreeAxis(const Params& p) : estimator_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   const OpticalThreeAxisEstimator& estimator() const { return estimator_; }

@@ -2,42 +2,12 @@
 
 #include <cmath>
 
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
 
-void ShearSlipParams::Validate() const {
-  Require(gate_m > 0 && std::isfinite(gate_m), "gate_m", gate_m, "must be finite and > 0 m");
-  Require(velocity_frames >= 2 && velocity_frames <= SlipVelocityEstimator::kMaxFrames,
-          "velocity_frames", velocity_frames, "must be 2..64");
-  Require(slip_dr_m > 0 && std::isfinite(slip_dr_m), "slip_dr_m", slip_dr_m,
-          "must be finite and > 0 m");
-  Require(slip_step_s >= 0 && std::isfinite(slip_step_s), "slip_step_s", slip_step_s,
-          "must be finite and >= 0 s (0: one frame interval)");
-  Require(slip_end_ratio > 0 && slip_end_ratio <= 1, "slip_end_ratio", slip_end_ratio,
-          "must be in (0, 1]");
-  Require(slip_confirm_s >= 0 && std::isfinite(slip_confirm_s), "slip_confirm_s", slip_confirm_s,
-          "must be finite and >= 0 s");
-  Require(slip_min_duration_s >= 0 && std::isfinite(slip_min_duration_s), "slip_min_duration_s",
-          slip_min_duration_s, "must be finite and >= 0 s");
-  Require(touch_force_n >= 0 && std::isfinite(touch_force_n), "touch_force_n", touch_force_n,
-          "must be finite and >= 0 N");
-  Require(over_force_n > touch_force_n && std::isfinite(over_force_n), "over_force_n", over_force_n,
-          "must be finite and > touch_force_n");
-  Require(force_hysteresis_n >= 0 && force_hysteresis_n < over_force_n - touch_force_n,
-          "force_hysteresis_n", force_hysteresis_n,
-          "must be >= 0 N and below over_force_n - touch_force_n");
-  Require(stiffness_dt_s > 0 && std::isfinite(stiffness_dt_s), "stiffness_dt_s", stiffness_dt_s,
-          "must be finite and > 0 s");
-  Require(soft_df_n >= 0 && std::isfinite(soft_df_n), "soft_df_n", soft_df_n,
-          "must be finite and >= 0 N");
-  Require(slip_max_load_rate_per_s >= 0 && std::isfinite(slip_max_load_rate_per_s),
-          "slip_max_load_rate_per_s", slip_max_load_rate_per_s,
-          "must be finite and >= 0 /s (0: no limit)");
-}
-
 ShearSlipTracker::ShearSlipTracker(const ShearSlipParams& p) : p_(p) {
-  p_.Validate();
+  ValidateParams(p_);
   for (Track& t : tracks_) {
     t.velocity = SlipVelocityEstimator(p_.velocity_frames);
     t.load = SlipVelocityEstimator(p_.velocity_frames);

@@ -86,22 +86,32 @@ struct ShearSlipParams {
 
   template <class V>
   void Visit(V& v) {
-    v("gate_m", gate_m, "largest centroid distance from a track's prediction to match it");
-    v("velocity_frames", velocity_frames, "frames in the least-squares velocity (2..64)");
-    v("slip_dr_m", slip_dr_m, "dr: centroid displacement per derivative step that is slip");
-    v("slip_step_s", slip_step_s, "derivative step of dr; 0: one frame interval (stamps)");
-    v("slip_end_ratio", slip_end_ratio, "slip ends below this fraction of dr");
-    v("slip_confirm_s", slip_confirm_s, "slip must exceed (or stay below) its limit this long");
-    v("slip_min_duration_s", slip_min_duration_s, "shortest SLIP episode");
-    v("touch_force_n", touch_force_n, "F_L: TOUCH above this force");
-    v("over_force_n", over_force_n, "F_H: OVER above this force");
-    v("force_hysteresis_n", force_hysteresis_n, "TOUCH and OVER clear this far below");
-    v("stiffness_dt_s", stiffness_dt_s, "Δt after TOUCH at which ΔF classifies stiffness");
-    v("soft_df_n", soft_df_n, "soft if the force rose less than this within Δt");
+    v("gate_m", gate_m, "largest centroid distance from a track's prediction to match it")
+        .Positive();
+    v("velocity_frames", velocity_frames, "frames in the least-squares velocity (2..64)")
+        .InRange(2, SlipVelocityEstimator::kMaxFrames);
+    v("slip_dr_m", slip_dr_m, "dr: centroid displacement per derivative step that is slip")
+        .Positive();
+    v("slip_step_s", slip_step_s, "derivative step of dr; 0: one frame interval (stamps)")
+        .NonNegative();
+    v("slip_end_ratio", slip_end_ratio, "slip ends below this fraction of dr").Above(0).AtMost(1);
+    v("slip_confirm_s", slip_confirm_s, "slip must exceed (or stay below) its limit this long")
+        .NonNegative();
+    v("slip_min_duration_s", slip_min_duration_s, "shortest SLIP episode").NonNegative();
+    v("touch_force_n", touch_force_n, "F_L: TOUCH above this force").NonNegative();
+    v("over_force_n", over_force_n, "F_H: OVER above this force")
+        .AboveField(touch_force_n, "touch_force_n");
+    v("force_hysteresis_n", force_hysteresis_n, "TOUCH and OVER clear this far below")
+        .NonNegative()
+        .Satisfies("below over_force_n - touch_force_n",
+                   [this](double h) { return h < over_force_n - touch_force_n; });
+    v("stiffness_dt_s", stiffness_dt_s, "Δt after TOUCH at which ΔF classifies stiffness")
+        .Positive();
+    v("soft_df_n", soft_df_n, "soft if the force rose less than this within Δt").NonNegative();
     v("slip_max_load_rate_per_s", slip_max_load_rate_per_s,
-      "no slip starts while |dF/dt| / F exceeds this (the contact is growing); 0: no limit");
+      "no slip starts while |dF/dt| / F exceeds this (the contact is growing); 0: no limit")
+        .NonNegative();
   }
-  void Validate() const;
 };
 
 /// Events of one ShearSlip frame (worst case: every track ends slipping, every contact
@@ -173,7 +183,7 @@ class ShearSlipTracker {
   std::uint32_t flags_ = kFlagSearch;
 };
 
-class ShearSlip final : public Stage {
+class ShearSlip final : public StageOf<ShearSlip> {
  public:
   using Params = ShearSlipParams;
   static constexpr std::string_view kKind = "ShearSlip";
@@ -182,7 +192,6 @@ class ShearSlip final : public Stage {
       "stiffness class";
 
   explicit ShearSlip(const Params& p) : tracker_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   const ShearSlipTracker& tracker() const { return tracker_; }

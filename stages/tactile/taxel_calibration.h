@@ -73,7 +73,7 @@ struct TaxelCalibrationParams {
   TaxelCalibratorOptions Options() const;
 };
 
-class TaxelCalibration final : public Stage {
+class TaxelCalibration final : public StageOf<TaxelCalibration> {
  public:
   using Params = TaxelCalibrationParams;
   static constexpr std::string_view kKind = "TaxelCalibration";
@@ -81,7 +81,6 @@ class TaxelCalibration final : public Stage {
       "raw taxel counts to pressure: tare, drift tracking, gain, curves, dead taxels, crosstalk";
 
   explicit TaxelCalibration(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   /// Reads the files and builds the calibrator (when the dimensions are known).
   void Start() override;
   void Process() override;

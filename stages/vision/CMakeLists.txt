@@ -1,5 +1,5 @@
-# vtp::vision: camera sources, camera model, pooled images (and the vision stages:
-# marker pose, SSD tracking, image servo — add their sources here).
+# vtp::vision: camera sources, camera model, pooled images, and the vision payload types
+# (vision_types.h, servo_types.h) that the fusion side reads.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs aruco)
 
 vtp_add_library(NAME vision
@@ -8,8 +8,5 @@ vtp_add_library(NAME vision
     image_pool.cpp
     camera_model.cpp
     aruco_dictionary.cpp
-    # image servo (add sources here)
-    image_servo_law.cpp
-    image_servo.cpp
     video_source.cpp
   PUBLIC_LIBS vtp::pipeline Eigen3::Eigen ${OpenCV_LIBS})

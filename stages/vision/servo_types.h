@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Payloads of the image servo (stages/vision/image_servo.h) besides the Twist it
+/// Payloads of the image servo (stages/image_servo/image_servo.h) besides the Twist it
 /// commands: its status every frame and its events (convergence, the paper's switch from
 /// vision to touch). Fixed size, no allocation in a ring.
 

@@ -73,7 +73,7 @@ struct VideoSourceParams {
 /// tif, tiff, pgm, ppm, pbm, webp; case-insensitive). Empty when none match.
 std::vector<std::string> ListImageSequence(const std::string& folder_or_glob);
 
-class VideoSource final : public Stage {
+class VideoSource final : public StageOf<VideoSource> {
  public:
   using Params = VideoSourceParams;
   static constexpr std::string_view kKind = "VideoSource";
@@ -82,7 +82,6 @@ class VideoSource final : public Stage {
       "pooled; finishes at the end of the stream";
 
   explicit VideoSource(const Params& p);
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   /// Opens the input and reads its first frame. @throws ConfigError naming the path.
   void Start() override;

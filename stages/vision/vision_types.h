@@ -2,8 +2,8 @@
 /// @file
 /// In-process payloads of the vision path that leave the process (schemas/vtp): marker
 /// poses and tracked patches. Fixed capacity, no allocation in a ring. Camera images
-/// travel as pooled buffers (stages/vision/image_pool.h). Poses follow DESIGN §7's
-/// monogram notation: X_CO is the pose of the object frame O in the camera frame C.
+/// travel as pooled buffers (stages/vision/image_pool.h). Poses follow the monogram
+/// notation (docs/design.md): X_CO is the pose of the object frame O in the camera frame C.
 
 #include <array>
 #include <cstdint>

@@ -21,13 +21,13 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/config_error.h"
-#include "pipeline/dds/bytes_writer.h"
-#include "pipeline/dds/participant_cache.h"
-#include "pipeline/dds/topic_discovery.h"
+#include "dds/bytes_writer.h"
+#include "dds/participant_cache.h"
+#include "dds/topic_discovery.h"
 #include "stages/builtin_catalog.h"
-#include "stages/io/dds_publish.h"
-#include "stages/io/dds_subscribe.h"
-#include "stages/io/ros2_publisher.h"
+#include "stages/dds/dds_publish.h"
+#include "stages/dds/dds_subscribe.h"
+#include "stages/dds/ros2_publisher.h"
 #include "tests/dds/dds_test_util.h"
 #include "tests/dds/wire_test_rig.h"
 

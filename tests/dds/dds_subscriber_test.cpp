@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/config_error.h"
-#include "pipeline/dds/bytes_writer.h"
-#include "pipeline/dds/participant_cache.h"
-#include "pipeline/dds/subscriber.h"
+#include "dds/bytes_writer.h"
+#include "dds/participant_cache.h"
+#include "dds/subscriber.h"
 #include "tests/dds/dds_test_util.h"
 #include "vtp/header.pb.h"
 

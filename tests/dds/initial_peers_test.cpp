@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/config_error.h"
-#include "pipeline/dds/initial_peers.h"
-#include "pipeline/dds/participant.h"
+#include "dds/initial_peers.h"
+#include "dds/participant.h"
 
 namespace vtp::dds {
 namespace {

@@ -16,7 +16,7 @@
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
 #include "stages/builtin_catalog.h"
-#include "stages/io/dds_publish.h"
+#include "stages/dds/dds_publish.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

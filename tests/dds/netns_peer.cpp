@@ -25,10 +25,10 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/dds/bytes_reader.h"
-#include "pipeline/dds/bytes_writer.h"
-#include "pipeline/dds/participant.h"
-#include "pipeline/dds/qos_profile.h"
+#include "dds/bytes_reader.h"
+#include "dds/bytes_writer.h"
+#include "dds/participant.h"
+#include "dds/qos_profile.h"
 #include "vtp/tactile.pb.h"
 
 namespace {

@@ -4,7 +4,7 @@
 # talking UDP only. Asserts that every sample crossed and that the traffic went over the
 # veth pair (its packet counters). Runs twice: on one link with multicast discovery,
 # then on two subnets joined by a router namespace, where multicast cannot cross and
-# discovery goes through unicast initial peers ($VTP_DDS_PEERS, pipeline/dds/README.md).
+# discovery goes through unicast initial peers ($VTP_DDS_PEERS, dds/README.md).
 #
 #   netns_test.sh NETNS_PEER [NETNS_GRAPH]
 #

@@ -18,7 +18,7 @@
 
 #include "pipeline/clock.h"
 #include "pipeline/stage.h"
-#include "stages/io/wire_type.h"
+#include "wire/wire_type.h"
 
 namespace vtp::io::testing {
 

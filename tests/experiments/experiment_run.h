@@ -16,8 +16,8 @@
 #include "pipeline/graph.h"
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
-#include "stages/fusion/grasp_types.h"
-#include "stages/sim/plant_types.h"
+#include "stages/supervisor/grasp_types.h"
+#include "stages/plant/plant_types.h"
 #include "stages/tactile/tactile_frame.h"
 
 namespace vtp::testing {
@@ -29,13 +29,12 @@ struct ProbeParams {
 };
 
 /// Keeps every message it is given, in order, with its origin time.
-class ExperimentProbe final : public Stage {
+class ExperimentProbe final : public StageOf<ExperimentProbe> {
  public:
   using Params = ProbeParams;
   static constexpr std::string_view kKind = "ExperimentProbe";
   static constexpr std::string_view kDoc = "test: keeps what the acceptance test judges";
   explicit ExperimentProbe(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override;
 
   InputPort<PlantTruth> truth{*this, "truth", InputMode::kQueue, true};

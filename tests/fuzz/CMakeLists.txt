@@ -1,14 +1,14 @@
 # libFuzzer target for the .vtlog reader (clang only; `make fuzz` builds and runs it).
-set(vtlog_fuzz_sources ${PROJECT_SOURCE_DIR}/pipeline/record/crc32c.cpp
-                       ${PROJECT_SOURCE_DIR}/pipeline/record/log_reader.cpp)
+set(vtlog_fuzz_sources ${PROJECT_SOURCE_DIR}/record/crc32c.cpp
+                       ${PROJECT_SOURCE_DIR}/record/log_reader.cpp)
 add_executable(vtlog_reader_fuzz vtlog_reader_fuzz.cpp ${vtlog_fuzz_sources})
 target_include_directories(vtlog_reader_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(vtlog_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -g -O1
                                                  -Wall -Wextra -Werror)
 target_link_options(vtlog_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 add_executable(vtlog_fuzz_seeds vtlog_fuzz_seeds.cpp
-               ${PROJECT_SOURCE_DIR}/pipeline/record/crc32c.cpp
-               ${PROJECT_SOURCE_DIR}/pipeline/record/log_writer.cpp)
+               ${PROJECT_SOURCE_DIR}/record/crc32c.cpp
+               ${PROJECT_SOURCE_DIR}/record/log_writer.cpp)
 target_include_directories(vtlog_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
 
 # libFuzzer target for graph and calibration files: the parsers' own sources, built with
@@ -19,6 +19,8 @@ set(config_fuzz_sources
     ${PROJECT_SOURCE_DIR}/pipeline/event_count.cpp
     ${PROJECT_SOURCE_DIR}/pipeline/graph_config.cpp
     ${PROJECT_SOURCE_DIR}/pipeline/param_visitors.cpp
+    ${PROJECT_SOURCE_DIR}/stages/dds/publish_section.cpp
+    ${PROJECT_SOURCE_DIR}/stages/record/record_section.cpp
     ${PROJECT_SOURCE_DIR}/stages/tactile/calibration_core.cpp
     ${PROJECT_SOURCE_DIR}/stages/tactile/calibration_drift.cpp
     ${PROJECT_SOURCE_DIR}/stages/tactile/calibration_file.cpp

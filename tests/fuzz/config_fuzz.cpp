@@ -17,6 +17,9 @@
 
 #include "pipeline/config_error.h"
 #include "pipeline/graph_config.h"
+#include "pipeline/graph_section.h"
+#include "stages/dds/publish_section.h"
+#include "stages/record/record_section.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/calibration_file.h"
 
@@ -72,7 +75,9 @@ void CheckCalibrationFile(const std::string& text) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::vector<vtp::Diagnostic> diagnostics;
-  (void)vtp::ParseGraphConfig(text, "fuzz.yaml", diagnostics);
+  static const std::vector<vtp::GraphSection> sections = {vtp::io::PublishSection(),
+                                                          vtp::RecordSection()};
+  (void)vtp::ParseGraphConfig(text, "fuzz.yaml", diagnostics, &sections);
   CheckCalibrationFile(text);
   return 0;
 }

@@ -6,7 +6,7 @@
 #include <iterator>
 #include <string>
 
-#include "pipeline/record/log_writer.h"
+#include "record/log_writer.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -1,5 +1,5 @@
 // The `vtpipe` command as a user runs it: a child process, its exit status, stdout and
-// stderr (DESIGN §4-§5). Exit codes: 0 ok (also after SIGINT/SIGTERM), 1 a stage failed,
+// stderr (README, docs/runtime.md). Exit codes: 0 ok (also after SIGINT/SIGTERM), 1 a stage failed,
 // 2 a bad graph, parameter or command line.
 
 #include <fcntl.h>

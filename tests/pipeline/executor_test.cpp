@@ -1,4 +1,4 @@
-// Whole-graph tests of the executor (DESIGN §5): ordering and losslessness under
+// Whole-graph tests of the executor (docs/runtime.md): ordering and losslessness under
 // backpressure across thread groups and wait strategies, counted drops, latest inputs and
 // cycles through them, shutdown, stage failures, run bounds and the simulated clock's
 // reproducibility. Assertions are on counts, order and equality, never on wall-clock
@@ -65,13 +65,12 @@ constexpr std::int64_t kHangNs = 20 * kSecondNs;
 
 /// A sink that holds its first message until the test opens the gate, so that the edge in
 /// front of it overflows deterministically; then it keeps every value like CollectSink.
-class GateSink final : public Stage {
+class GateSink final : public StageOf<GateSink> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "GateSink";
   static constexpr std::string_view kDoc = "waits for the test, then keeps every tick";
   explicit GateSink(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     // Bounded, so that a broken test cannot hang the binary.
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
@@ -96,13 +95,12 @@ struct SlowSinkParams {
 };
 
 /// A consumer slower than a free-running source: sleeps on every message.
-class SlowSink final : public Stage {
+class SlowSink final : public StageOf<SlowSink> {
  public:
   using Params = SlowSinkParams;
   static constexpr std::string_view kKind = "SlowSink";
   static constexpr std::string_view kDoc = "sleeps on each tick, keeps every tick";
   explicit SlowSink(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     Message<Tick> m;
     if (!in.Read(m)) return;
@@ -134,14 +132,13 @@ struct TestSourceParams {
 };
 
 /// A CounterSource that can be late (sleep inside Process) or throw.
-class TestSource final : public Stage {
+class TestSource final : public StageOf<TestSource> {
  public:
   using Params = TestSourceParams;
   static constexpr std::string_view kKind = "TestSource";
   static constexpr std::string_view kDoc = "counter that can be late or throw";
   explicit TestSource(const Params& p)
       : p_(p), period_ns_(p.rate_hz > 0 ? static_cast<std::int64_t>(1e9 / p.rate_hz) : 0) {}
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override {
     if (next_ == p_.throw_at)
@@ -159,13 +156,12 @@ class TestSource final : public Stage {
 };
 
 /// A stage whose Start fails, as one opening a missing file would.
-class BadStart final : public Stage {
+class BadStart final : public StageOf<BadStart> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "BadStart";
   static constexpr std::string_view kDoc = "Start throws ConfigError";
   explicit BadStart(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Start() override { throw ConfigError("path", "path = missing.bin: cannot open"); }
   void Process() override {
     Message<Tick> m;
@@ -184,13 +180,12 @@ struct BurstParams {
   void Validate() const { Require(copies >= 1, "copies", copies, "must be >= 1"); }
 };
 
-class Burst final : public Stage {
+class Burst final : public StageOf<Burst> {
  public:
   using Params = BurstParams;
   static constexpr std::string_view kKind = "Burst";
   static constexpr std::string_view kDoc = "emits copies * value + i for i < copies";
   explicit Burst(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     Message<Tick> m;
     if (!in.Read(m)) return;
@@ -215,13 +210,12 @@ struct SlowPassParams {
   void Validate() const { Require(sleep_us >= 0, "sleep_us", sleep_us, "must be >= 0"); }
 };
 
-class SlowPass final : public Stage {
+class SlowPass final : public StageOf<SlowPass> {
  public:
   using Params = SlowPassParams;
   static constexpr std::string_view kKind = "SlowPass";
   static constexpr std::string_view kDoc = "forwards ticks, sleeping on each";
   explicit SlowPass(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     Message<Tick> m;
     if (!in.Read(m)) return;
@@ -236,13 +230,12 @@ class SlowPass final : public Stage {
 };
 
 /// A sink whose Stop fails, as a flush to a full disk would.
-class BadStop final : public Stage {
+class BadStop final : public StageOf<BadStop> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "BadStop";
   static constexpr std::string_view kDoc = "Stop throws";
   explicit BadStop(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     Message<Tick> m;
     in.Read(m);
@@ -1036,7 +1029,7 @@ double ProcessCpuSeconds() {
 TEST(Shutdown, DrainAfterStopParksIdleGroups) {
   // After RequestStop the graph drains a full queue through a slow stage (~130 ms). The
   // sink's `park` group has nothing to do but wait: it must park, as it did before the
-  // stop, not busy-spin (DESIGN §5: never busy-spin more threads than cores). This
+  // stop, not busy-spin (docs/runtime.md: never busy-spin more threads than cores). This
   // compares CPU time with elapsed time, a ratio near 0 when parked and near 1 when
   // spinning; a loaded machine can only lower it.
   std::unique_ptr<Graph> graph = Load(

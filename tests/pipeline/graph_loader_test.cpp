@@ -1,5 +1,5 @@
 /// @file
-/// The graph loader (DESIGN §4): one test per rule, each checking the message, where it
+/// The graph loader (docs/runtime.md): one test per rule, each checking the message, where it
 /// points (line and column of the offending text) and the stage it names. Graph texts
 /// start on the line after `R"yaml(`, so line 1 is the first line of each literal.
 
@@ -44,13 +44,12 @@ struct PathSourceParams {
   void Validate() const {}
 };
 
-class PathSource final : public Stage {
+class PathSource final : public StageOf<PathSource> {
  public:
   using Params = PathSourceParams;
   static constexpr std::string_view kKind = "PathSource";
   static constexpr std::string_view kDoc = "a source that must be given a path";
   explicit PathSource(const Params& p) : path_(p.path) {}
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return 0; }
   void Process() override {}
   const std::string& path() const { return path_; }
@@ -61,13 +60,12 @@ class PathSource final : public Stage {
 };
 
 /// An input and an output that share a name, as a tracking stage's `contacts` in and out.
-class Relay final : public Stage {
+class Relay final : public StageOf<Relay> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "Relay";
   static constexpr std::string_view kDoc = "forwards ticks; in and out are both named 'ticks'";
   explicit Relay(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {}
   InputPort<Tick> in{*this, "ticks"};
   OutputPort<Tick> out{*this, "ticks"};

@@ -1,5 +1,5 @@
 /// @file
-/// The graph file's `publish:` and `record:` sections (DESIGN §4) and `clock: replay`:
+/// The graph file's `publish:` and `record:` sections (docs/runtime.md) and `clock: replay`:
 /// each publish entry becomes a DdsPublish stage and the record section one Record
 /// stage, whose input types the loader infers from the ports they read. The stages here
 /// stand in for the real DdsPublish and Record (stages/io) with the same parameter
@@ -51,14 +51,13 @@ struct PublishParams {
   void Validate() const { RequireKnownType(type, "type"); }
 };
 
-class FakePublish final : public Stage {
+class FakePublish final : public StageOf<FakePublish> {
  public:
   using Params = PublishParams;
   static constexpr std::string_view kKind = "DdsPublish";
   static constexpr std::string_view kDoc = "stands in for DdsPublish";
   static constexpr bool kDynamicPorts = true;
   explicit FakePublish(const Params& p) : params(p), in_(MakeTypedInput(*this, "in", p.type)) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {}
   Params params;
 
@@ -82,7 +81,7 @@ struct RecordParams {
   }
 };
 
-class FakeRecord final : public Stage {
+class FakeRecord final : public StageOf<FakeRecord> {
  public:
   using Params = RecordParams;
   static constexpr std::string_view kKind = "Record";
@@ -93,7 +92,6 @@ class FakeRecord final : public Stage {
       inputs_.push_back(MakeTypedInput(*this, p.streams[i], p.types[i]));
     }
   }
-  std::string_view kind() const override { return kKind; }
   void Process() override {}
   Params params;
 
@@ -102,13 +100,12 @@ class FakeRecord final : public Stage {
 };
 
 /// Emits Tick on `ticks` and Other on `others`.
-class TwoOutputs final : public Stage {
+class TwoOutputs final : public StageOf<TwoOutputs> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "TwoOutputs";
   static constexpr std::string_view kDoc = "a source with a Tick and an Other output";
   explicit TwoOutputs(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return 1'000'000; }
   void Process() override {}
   OutputPort<Tick> ticks{*this, "ticks"};

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "stages/io/record.h"
+#include "stages/record/record.h"
 #include "stages/tactile/tactile_frame.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"

@@ -13,10 +13,10 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/record/crc32c.h"
-#include "pipeline/record/log_reader.h"
-#include "pipeline/record/log_writer.h"
-#include "pipeline/record/schema_set.h"
+#include "record/crc32c.h"
+#include "record/log_reader.h"
+#include "record/log_writer.h"
+#include "record/schema_set.h"
 #include "tests/testing/temp_path.h"
 #include "vtp/header.pb.h"
 

@@ -43,7 +43,7 @@ struct CounterSourceParams {
 };
 
 /// Emits start, start+1, ... on `out`.
-class CounterSource final : public Stage {
+class CounterSource final : public StageOf<CounterSource> {
  public:
   using Params = CounterSourceParams;
   static constexpr std::string_view kKind = "CounterSource";
@@ -52,7 +52,6 @@ class CounterSource final : public Stage {
       : p_(p),
         period_ns_(p.rate_hz > 0 ? static_cast<std::int64_t>(1e9 / p.rate_hz) : 0),
         next_(p.start) {}
-  std::string_view kind() const override { return kKind; }
   std::int64_t period_ns() const override { return period_ns_; }
   void Process() override {
     out.Emit(Tick{next_++}, NowNs());
@@ -78,13 +77,12 @@ struct PassParams {
 };
 
 /// Forwards each tick, adding `add`; throws on `throw_at`.
-class Pass final : public Stage {
+class Pass final : public StageOf<Pass> {
  public:
   using Params = PassParams;
   static constexpr std::string_view kKind = "Pass";
   static constexpr std::string_view kDoc = "forwards ticks";
   explicit Pass(const Params& p) : p_(p) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     if (!in.Read(message_)) return;
     if (message_.payload.value == p_.throw_at) {
@@ -102,13 +100,12 @@ class Pass final : public Stage {
 };
 
 /// Keeps every value received (tests read them after the run).
-class CollectSink final : public Stage {
+class CollectSink final : public StageOf<CollectSink> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "CollectSink";
   static constexpr std::string_view kDoc = "keeps every tick";
   explicit CollectSink(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Start() override { values.reserve(1 << 16); }
   void Process() override {
     Message<Tick> m;
@@ -119,13 +116,12 @@ class CollectSink final : public Stage {
 };
 
 /// Triggered by `fast` (queue); samples `slow` (latest); emits fast + slow.
-class SampleAndHold final : public Stage {
+class SampleAndHold final : public StageOf<SampleAndHold> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "SampleAndHold";
   static constexpr std::string_view kDoc = "adds the newest slow value to each fast one";
   explicit SampleAndHold(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     if (!fast.Read(message_)) return;
     const Message<Tick>* held = slow.Latest();
@@ -140,13 +136,12 @@ class SampleAndHold final : public Stage {
 };
 
 /// Takes `Other`: for port type mismatch tests.
-class OtherSink final : public Stage {
+class OtherSink final : public StageOf<OtherSink> {
  public:
   using Params = NoParams;
   static constexpr std::string_view kKind = "OtherSink";
   static constexpr std::string_view kDoc = "consumes Other";
   explicit OtherSink(const Params&) {}
-  std::string_view kind() const override { return kKind; }
   void Process() override {
     Message<Other> m;
     in.Read(m);

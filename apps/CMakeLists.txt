@@ -1,0 +1,3 @@
+# The applications over every library: the plot tool's library, then the vtpipe command.
+add_subdirectory(plot)
+add_subdirectory(vtpipe)

@@ -1,0 +1,211 @@
+// `vtpipe calibrate`: fits a taxel calibration from a recording of known loads (see
+// stages/tactile/calibration_fit.h for the model and method, calibration_fit_csv.h for the
+// CSV layout) and writes the calibration file.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "apps/vtpipe/commands.h"
+#include "pipeline/config_error.h"
+#include "pipeline/param_visitors.h"
+#include "stages/sim/tactile_sim_model.h"
+#include "stages/tactile/calibration_file.h"
+#include "stages/tactile/calibration_fit.h"
+#include "stages/tactile/calibration_fit_csv.h"
+#include "stages/sim/calibration_fit_sim.h"
+
+namespace vtp::cli {
+
+namespace {
+
+/// TactileSim parameters from `--set name=value`; false (problems printed) when bad.
+bool SimParams(const std::vector<std::string>& overrides, TactileSimParams& params) {
+  YAML::Node node(YAML::NodeType::Map);
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::cerr << "vtpipe calibrate: --set " << o << ": expected param=value\n";
+      return false;
+    }
+    node[o.substr(0, eq)] = o.substr(eq + 1);
+  }
+  std::vector<ParamProblem> problems;
+  YamlParamReader reader(node, problems);
+  params.Visit(reader);
+  reader.ReportUnknownKeys();
+  for (const ParamProblem& p : problems)
+    std::cerr << "vtpipe calibrate: --set: " << p.message << "\n";
+  return problems.empty();
+}
+
+std::string Num(double v, const char* format = "%.6g") {
+  if (!std::isfinite(v)) return "null";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+void PrintText(const CalibrationFit& fit, const CalibrationFit* truth) {
+  std::printf("sensor %u: %d x %d taxels, %zu dead, %d iterations%s\n", fit.sensor_id, fit.rows,
+              fit.cols, fit.dead.size(), fit.iterations, fit.converged ? "" : " (not converged)");
+  std::printf(
+      "coupling ratio %.5f, scan ghost %.5f, p_sat %s, residual rms %.3f counts, max "
+      "%.2f counts\n",
+      fit.coupling_ratio, fit.scan_ghost_ratio,
+      fit.saturation_pressure_pa > 0 ? Num(fit.saturation_pressure_pa, "%.0f Pa").c_str()
+                                     : "linear",
+      fit.rms_counts_all, fit.max_abs_residual_counts);
+  double gain_min = INFINITY, gain_max = 0, gain_sum = 0;
+  int live = 0;
+  for (double g : fit.gain_counts_per_pa) {
+    if (!(g > 0)) continue;
+    gain_min = std::min(gain_min, g);
+    gain_max = std::max(gain_max, g);
+    gain_sum += g;
+    ++live;
+  }
+  if (live > 0) {
+    std::printf("gain %.5g .. %.5g counts/Pa (mean %.5g)\n", gain_min, gain_max, gain_sum / live);
+  }
+  std::printf("residual rms per taxel (counts; row 0 first, '-' dead):\n");
+  for (int r = 0; r < fit.rows; ++r) {
+    for (int c = 0; c < fit.cols; ++c) {
+      const auto i = static_cast<std::size_t>(r * fit.cols + c);
+      if (fit.readings[i] == 0) {
+        std::printf("%6s", "-");
+      } else {
+        std::printf("%6.2f", fit.rms_counts[i]);
+      }
+    }
+    std::printf("\n");
+  }
+  if (truth == nullptr) return;
+  double gain_err = 0, offset_err = 0;
+  for (int i = 0; i < fit.taxels(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!(fit.gain_counts_per_pa[k] > 0) || !(truth->gain_counts_per_pa[k] > 0)) continue;
+    gain_err =
+        std::max(gain_err, std::abs(fit.gain_counts_per_pa[k] / truth->gain_counts_per_pa[k] - 1));
+    offset_err = std::max(offset_err, std::abs(fit.offset_counts[k] - truth->offset_counts[k]));
+  }
+  std::printf(
+      "against the simulator's truth: gain max error %.3f %%, offset max error %.3f "
+      "counts, ratio %.5f (true %.5f), scan ghost %.5f (true %.5f), p_sat %s (true %s) Pa, "
+      "dead %s\n",
+      100 * gain_err, offset_err, fit.coupling_ratio, truth->coupling_ratio, fit.scan_ghost_ratio,
+      truth->scan_ghost_ratio, Num(fit.saturation_pressure_pa, "%.0f").c_str(),
+      Num(truth->saturation_pressure_pa, "%.0f").c_str(),
+      fit.dead == truth->dead ? "as true" : "differ");
+}
+
+void PrintJson(const CalibrationFit& fit, const CalibrationFit* truth) {
+  std::cout << "{\"sensor_id\":" << fit.sensor_id << ",\"rows\":" << fit.rows
+            << ",\"cols\":" << fit.cols << ",\"coupling_ratio\":" << Num(fit.coupling_ratio, "%.9g")
+            << ",\"scan_ghost_ratio\":" << Num(fit.scan_ghost_ratio, "%.9g")
+            << ",\"saturation_pressure_pa\":" << Num(fit.saturation_pressure_pa, "%.9g")
+            << ",\"rms_counts\":" << Num(fit.rms_counts_all)
+            << ",\"max_abs_residual_counts\":" << Num(fit.max_abs_residual_counts)
+            << ",\"iterations\":" << fit.iterations
+            << ",\"converged\":" << (fit.converged ? "true" : "false") << ",\"dead\":[";
+  for (std::size_t k = 0; k < fit.dead.size(); ++k) std::cout << (k ? "," : "") << fit.dead[k];
+  std::cout << "],\"taxels\":[";
+  for (int i = 0; i < fit.taxels(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    std::cout << (i ? "," : "") << "\n {\"index\":" << i << ",\"row\":" << i / fit.cols
+              << ",\"col\":" << i % fit.cols
+              << ",\"gain_counts_per_pa\":" << Num(fit.gain_counts_per_pa[k], "%.9g")
+              << ",\"offset_counts\":" << Num(fit.offset_counts[k], "%.9g")
+              << ",\"drift_counts_per_s\":" << Num(fit.drift_counts_per_s[k], "%.6g")
+              << ",\"rms_counts\":" << Num(fit.rms_counts[k])
+              << ",\"readings\":" << fit.readings[k];
+    if (truth != nullptr) {
+      std::cout << ",\"true_gain_counts_per_pa\":" << Num(truth->gain_counts_per_pa[k], "%.9g")
+                << ",\"true_offset_counts\":" << Num(truth->offset_counts[k], "%.9g");
+    }
+    std::cout << "}";
+  }
+  std::cout << "]";
+  if (truth != nullptr) {
+    std::cout << ",\"true_coupling_ratio\":" << Num(truth->coupling_ratio, "%.9g")
+              << ",\"true_scan_ghost_ratio\":" << Num(truth->scan_ghost_ratio, "%.9g")
+              << ",\"true_saturation_pressure_pa\":" << Num(truth->saturation_pressure_pa, "%.9g");
+  }
+  std::cout << "}\n";
+}
+
+}  // namespace
+
+int Calibrate(const CalibrateArgs& args) {
+  if (args.sim == !args.csv.empty()) {
+    std::cerr << "vtpipe calibrate: give exactly one of --sim and --csv\n";
+    return kExitBadConfig;
+  }
+  CalibrationRecording recording;
+  CalibrationFit truth;
+  bool has_truth = false;
+  try {
+    if (args.sim) {
+      TactileSimParams params;
+      if (!SimParams(args.overrides, params)) return kExitBadConfig;
+      TactileSimModel model(params);
+      SimCalibrationSession session;
+      session.uniform_levels = args.levels;
+      session.uniform_max_pa = args.max_pa;
+      session.frames_per_level = args.frames_per_level;
+      session.press_frames = args.press_frames;
+      recording = RecordSimCalibration(model, session);
+      truth = TrueCalibrationFit(model.TrueCalibration());
+      has_truth = true;
+      if (!args.write_csv.empty()) {
+        WriteCalibrationCsv(args.write_csv, args.write_pressure, recording);
+      }
+    } else {
+      if (args.rows <= 0 || args.cols <= 0) {
+        std::cerr << "vtpipe calibrate: --csv needs --rows and --cols\n";
+        return kExitBadConfig;
+      }
+      recording = ReadCalibrationCsv(args.csv, args.pressure_csv, args.rows, args.cols);
+      recording.sensor_id = static_cast<std::uint32_t>(args.sensor_id);
+      recording.wraps_columns = args.wrap_columns;
+      recording.inverted = args.inverted;
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << "vtpipe calibrate: " << e.what() << "\n";
+    return kExitBadConfig;
+  }
+
+  CalibrationFitOptions options;
+  options.fit_coupling = !args.no_coupling;
+  options.fit_saturation = !args.no_saturation;
+  options.fit_drift = !args.no_drift;
+  options.fit_scan_ghost = args.scan_ghost;
+  CalibrationFit fit;
+  try {
+    fit = FitCalibration(recording, options);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "vtpipe calibrate: " << (args.sim ? "--sim" : args.csv) << ": " << e.what()
+              << "\n";
+    return kExitBadConfig;
+  }
+  if (args.json) {
+    PrintJson(fit, has_truth ? &truth : nullptr);
+  } else {
+    PrintText(fit, has_truth ? &truth : nullptr);
+  }
+  if (!args.out.empty()) {
+    try {
+      WriteCalibrationFile(args.out, ToCalibrationData(fit, options));
+    } catch (const std::exception& e) {
+      std::cerr << "vtpipe calibrate: " << args.out << ": " << e.what() << "\n";
+      return kExitBadConfig;
+    }
+    if (!args.json) std::printf("wrote %s\n", args.out.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace vtp::cli

@@ -1,0 +1,162 @@
+// `vtpipe markers`: marker detection and pose on image files (markers_command.h).
+#include "apps/vtpipe/markers_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "apps/vtpipe/commands.h"
+#include "pipeline/config_error.h"
+#include "stages/vision/camera_model.h"
+#include "stages/marker/marker_detector.h"
+#include "stages/marker/marker_pose_estimator.h"
+
+namespace vtp::cli {
+
+namespace {
+
+struct MarkersArgs {
+  std::vector<std::string> images;
+  std::string camera;
+  std::string dictionary = "DICT_APRILTAG_36h11";
+  double size_m = 0;
+  std::string detector = "aruco";
+  std::string refinement = "edges";
+  bool json = false;
+};
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+int Markers(const MarkersArgs& args) {
+  CameraModel camera;
+  std::unique_ptr<MarkerDetector> detector;
+  try {
+    camera = LoadCameraModel(args.camera);
+    MarkerDetectorOptions options;
+    options.backend =
+        args.detector == "apriltag" ? MarkerBackend::kAprilTag : MarkerBackend::kAruco;
+    options.dictionary = args.dictionary;
+    options.refinement.method = args.refinement == "none"     ? CornerRefinement::kNone
+                                : args.refinement == "subpix" ? CornerRefinement::kSubpix
+                                                              : CornerRefinement::kEdges;
+    options.apriltag_quad_decimate = 1;
+    detector = std::make_unique<MarkerDetector>(options);
+    RefinerCamera refiner;
+    refiner.camera_matrix = cv::Matx33d(camera.CameraMatrix());
+    if (camera.has_distortion()) refiner.distortion = camera.DistortionCoefficients();
+    detector->SetCamera(refiner);
+  } catch (const ConfigError& e) {
+    std::cerr << "vtpipe markers: " << (e.field().empty() ? args.camera + ": " : "") << e.what()
+              << "\n";
+    return kExitBadConfig;
+  }
+  if (!camera.valid()) {
+    std::cerr << "vtpipe markers: " << args.camera
+              << ": camera_matrix has no positive focal length\n";
+    return kExitBadConfig;
+  }
+  int status = kExitOk;
+  std::vector<DetectedMarker> found;
+  for (const std::string& path : args.images) {
+    const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) {
+      std::cerr << "vtpipe markers: " << path << ": not a readable image\n";
+      status = kExitBadConfig;
+      continue;
+    }
+    found.clear();
+    detector->Detect(gray, cv::Rect(), found);
+    if (!args.json)
+      std::printf("%s: %zu marker%s\n", path.c_str(), found.size(), found.size() == 1 ? "" : "s");
+    for (const DetectedMarker& m : found) {
+      MarkerPoseEstimatorOptions options;
+      options.max_reprojection_error_px = 1e9;  // report the error, reject nothing
+      MarkerPoseEstimator estimator(
+          camera.CameraMatrix(), camera.DistortionCoefficients(),
+          {ObjectMarker{m.id, args.size_m, Eigen::Isometry3d::Identity()}}, args.size_m, options);
+      MarkerPose pose;
+      const bool ok = estimator.Estimate({m}, pose);
+      const Eigen::Quaterniond& q = pose.X_CO.rotation;
+      const Eigen::Vector3d& t = pose.X_CO.translation_m;
+      if (args.json) {
+        std::cout << "{\"image\":" << JsonString(path) << ",\"id\":" << m.id << ",\"corners_px\":[";
+        for (std::size_t k = 0; k < 4; ++k) {
+          std::cout << (k ? "," : "") << "[" << Num(m.corners[k].x) << "," << Num(m.corners[k].y)
+                    << "]";
+        }
+        std::cout << "],\"pose_valid\":" << (ok ? "true" : "false");
+        if (ok) {
+          std::cout << ",\"quaternion_wxyz\":[" << Num(q.w()) << "," << Num(q.x()) << ","
+                    << Num(q.y()) << "," << Num(q.z()) << "],\"translation_m\":[" << Num(t.x())
+                    << "," << Num(t.y()) << "," << Num(t.z())
+                    << "],\"reprojection_error_px\":" << Num(pose.reprojection_error_px);
+        }
+        std::cout << "}\n";
+      } else {
+        std::printf("  id %d  corners", m.id);
+        for (const cv::Point2f& c : m.corners) std::printf(" (%.2f, %.2f)", c.x, c.y);
+        if (ok) {
+          std::printf(
+              "\n    q (w %.5f, x %.5f, y %.5f, z %.5f)  t (%.4f, %.4f, %.4f) m  reproj %.3f px\n",
+              q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z(), pose.reprojection_error_px);
+        } else {
+          std::printf("\n    no pose (degenerate corners)\n");
+        }
+      }
+    }
+  }
+  std::cout.flush();
+  return status;
+}
+
+}  // namespace
+
+void RegisterMarkersCommand(CLI::App& app, CommandList& commands) {
+  auto args = std::make_shared<MarkersArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "markers",
+      "detect fiducial markers in images; print id, corners, pose (X_CM: quaternion w,x,y,z\n"
+      "and translation, m) and RMS reprojection error per marker. Exit 2 on a bad image or\n"
+      "camera file (the other images are still processed).");
+  cmd->add_option("images", args->images, "image files")->required();
+  cmd->add_option("--camera", args->camera, "OpenCV calibration YAML")->required();
+  cmd->add_option("--dict", args->dictionary, "DICT_* name or dictionary YAML file");
+  cmd->add_option("--size-m", args->size_m, "marker side (black square), metres")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--detector", args->detector, "aruco | apriltag")
+      ->check(CLI::IsMember({"aruco", "apriltag"}));
+  cmd->add_option("--refine", args->refinement, "corner refinement: edges | subpix | none")
+      ->check(CLI::IsMember({"edges", "subpix", "none"}));
+  cmd->add_flag("--json", args->json, "one JSON object per marker and line");
+  commands.emplace_back(cmd, [args] { return Markers(*args); });
+}
+
+}  // namespace vtp::cli

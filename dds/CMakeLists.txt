@@ -1,0 +1,17 @@
+# vtp::dds: the Fast DDS bridge. It and the libraries above it are the only ones that link
+# Fast DDS; vtp::pipeline stays free of it (docs/design.md).
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+
+vtp_add_library(NAME dds
+  SOURCES
+    bytes_reader.cpp
+    bytes_writer.cpp
+    initial_peers.cpp
+    octet_topic_type.cpp
+    participant.cpp
+    participant_cache.cpp
+    topic_discovery.cpp
+    qos_profile.cpp
+  PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)
+add_subdirectory(ros2)

@@ -1,0 +1,88 @@
+#include "stages/dds/dds_subscribe.h"
+
+#include <cmath>
+#include <string_view>
+#include <utility>
+
+#include "pipeline/config_error.h"
+#include "dds/participant_cache.h"
+
+namespace vtp::io {
+
+void DdsSubscribeParams::Validate() const {
+  ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport);
+  Require(std::isfinite(poll_period_ms) && poll_period_ms > 0 && poll_period_ms <= 60000,
+          "poll_period_ms", poll_period_ms, "must be in (0, 60000] ms");
+  Require(backlog >= 1 && backlog <= 1'000'000, "backlog", backlog, "must be in 1..1000000");
+}
+
+DdsSubscribe::DdsSubscribe(const Params& p)
+    : p_(p),
+      wire_(&WireTypeOrThrow(p.type)),
+      period_ns_(std::max<std::int64_t>(1, std::llround(p.poll_period_ms * 1e6))) {
+  out_ = wire_->MakeOutput(*this, "out");
+}
+
+DdsSubscribe::~DdsSubscribe() { CloseReader(); }
+
+void DdsSubscribe::CloseReader() {
+  reader_.reset();  // waits for a running callback; none runs after this
+  participant_.reset();
+}
+
+void DdsSubscribe::Start() {
+  const DdsEndpoint endpoint =
+      ResolveDdsEndpoint(p_.topic, p_.type, p_.qos, p_.depth, p_.domain_id, p_.transport);
+  {
+    std::lock_guard lock(mutex_);
+    spare_.reserve(static_cast<std::size_t>(p_.backlog));
+  }
+  participant_ = dds::SharedParticipant(endpoint.participant);
+  reader_ = std::make_unique<dds::BytesReader>(
+      *participant_, p_.topic, wire_->dds_type_name(), endpoint.qos,
+      [this](std::span<const std::uint8_t> bytes, const dds::SampleMeta&) { OnSample(bytes); });
+}
+
+void DdsSubscribe::OnSample(std::span<const std::uint8_t> bytes) {
+  std::lock_guard lock(mutex_);
+  std::string buffer;
+  if (!spare_.empty()) {
+    buffer = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  buffer.assign(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  pending_.push_back(std::move(buffer));
+  if (pending_.size() > static_cast<std::size_t>(p_.backlog)) {
+    spare_.push_back(std::move(pending_.front()));
+    pending_.pop_front();
+    backlog_drops_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void DdsSubscribe::Process() {
+  if (reader_ == nullptr) return;
+  // Samples whose CDR envelope Fast DDS could not decode never reached OnSample.
+  const std::uint64_t undecodable = reader_->undecodable();
+  for (; undecodable_seen_ < undecodable; ++undecodable_seen_) CountBadInput();
+  {
+    std::lock_guard lock(mutex_);
+    if (pending_.empty()) return;
+    std::swap(pending_, batch_);
+  }
+  for (const std::string& bytes : batch_) {
+    if (wire_->EmitParsed(*out_, bytes, envelope_)) {
+      emitted_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      CountBadInput();
+    }
+  }
+  std::lock_guard lock(mutex_);
+  for (std::string& bytes : batch_) {
+    if (spare_.size() < static_cast<std::size_t>(p_.backlog)) spare_.push_back(std::move(bytes));
+  }
+  batch_.clear();
+}
+
+void DdsSubscribe::Stop() { CloseReader(); }
+
+}  // namespace vtp::io

@@ -1,0 +1,142 @@
+// `vtpipe markers` and graphs/marker_pose.yaml as a user runs them: exit status, stdout,
+// stderr of a child process.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "stages/camera_sim/camera_sim_model.h"
+#include "stages/vision/camera_model.h"
+#include "tests/testing/temp_path.h"
+
+#ifndef VTPIPE_BINARY
+#error "VTPIPE_BINARY must name the vtpipe executable"
+#endif
+
+namespace vtp {
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Result Vtpipe(const std::string& args) {
+  const std::string out = testing::TempPath("out.txt"), err = testing::TempPath("err.txt");
+  const int raw =
+      std::system((std::string(VTPIPE_BINARY) + " " + args + " >" + out + " 2>" + err).c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = Read(out);
+  r.err = Read(err);
+  return r;
+}
+
+int Lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+/// One CameraSim frame as a PNG and its camera as OpenCV YAML; returns the true X_CM.
+Eigen::Isometry3d WriteSimImage(const std::string& image, const std::string& camera) {
+  CameraSimParams p;
+  p.marker_id = 7;
+  p.object.z_m = 0.5;
+  p.object.roll_rad = 0.3;
+  for (PatchParams& patch : p.patches) patch.name.clear();
+  p.Validate();
+  CameraSimModel model(p);
+  cv::Mat pixels;
+  CameraTruth truth;
+  model.Render(0, model.PosesAt(0), 0, 0, pixels, truth);
+  EXPECT_TRUE(cv::imwrite(image, pixels));
+  SaveCameraModel(model.camera(0), camera);
+  return truth.markers[0].X_CM.ToIsometry();
+}
+
+TEST(MarkersCommand, PrintsIdCornersPoseAndErrorAsJson) {
+  const std::string image = testing::TempPath("tag.png"), camera = testing::TempPath("cam.yml");
+  const Eigen::Isometry3d X_CM = WriteSimImage(image, camera);
+  const Result r = Vtpipe("markers " + image + " --camera " + camera +
+                          " --dict DICT_APRILTAG_36h11 --size-m 0.04 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Lines(r.out), 1) << r.out;
+  EXPECT_NE(r.out.find("\"id\":7"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"corners_px\":[["), std::string::npos);
+  EXPECT_NE(r.out.find("\"quaternion_wxyz\":["), std::string::npos);
+  const auto at = r.out.find("\"translation_m\":[");
+  ASSERT_NE(at, std::string::npos);
+  double t[3];
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at + 17, "%lf,%lf,%lf", &t[0], &t[1], &t[2]), 3);
+  EXPECT_NEAR(t[0], X_CM.translation().x(), 1e-3);
+  EXPECT_NEAR(t[1], X_CM.translation().y(), 1e-3);
+  EXPECT_NEAR(t[2], X_CM.translation().z(), 2e-3);
+
+  const Result text = Vtpipe("markers " + image + " --camera " + camera +
+                             " --dict DICT_APRILTAG_36h11 --size-m 0.04 --detector apriltag");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("1 marker"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("id 7"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("reproj"), std::string::npos) << text.out;
+}
+
+TEST(MarkersCommand, TutorialPhotoGivesItsSixMarkers) {
+  const std::string data = "../shared/data/aruco-tutorial/";
+  if (!std::filesystem::exists(data + "singlemarkersoriginal.jpg")) {
+    GTEST_SKIP() << "no " << data << " (the shared data set is absent)";
+  }
+  const Result r = Vtpipe("markers " + data + "singlemarkersoriginal.jpg --camera " + data +
+                          "tutorial_camera_params.yml --dict DICT_6X6_250 --size-m 0.05 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Lines(r.out), 6) << r.out;
+  for (const char* id : {"40", "98", "62", "23", "124", "203"}) {
+    EXPECT_NE(r.out.find(std::string("\"id\":") + id + ","), std::string::npos) << id;
+  }
+}
+
+TEST(MarkersCommand, BadImageOrCameraFileIsAClearErrorWithExit2) {
+  const std::string image = testing::TempPath("tag.png"), camera = testing::TempPath("cam.yml");
+  WriteSimImage(image, camera);
+  const std::string junk = testing::TempPath("junk.png");
+  std::ofstream(junk) << "not a png";
+  Result r = Vtpipe("markers " + junk + " --camera " + camera + " --size-m 0.04");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(junk), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not a readable image"), std::string::npos) << r.err;
+  r = Vtpipe("markers " + image + " --camera " + junk + " --size-m 0.04");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(junk), std::string::npos) << r.err;
+  r = Vtpipe("markers " + image + " --camera " + camera + " --size-m 0.04 --dict DICT_NOPE");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("DICT_NOPE"), std::string::npos) << r.err;
+  r = Vtpipe("markers " + image + " --camera " + camera);  // no --size-m
+  EXPECT_EQ(r.status, 2);
+}
+
+TEST(MarkerPoseGraph, ValidatesAndRuns) {
+  const std::string graph = std::filesystem::exists("graphs/marker_pose.yaml")
+                                ? "graphs/marker_pose.yaml"
+                                : std::string(VTP_SOURCE_DIR) + "/graphs/marker_pose.yaml";
+  Result r = Vtpipe("validate " + graph);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  r = Vtpipe("run " + graph + " --frames 31 --refresh 10");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("sink: pose 29 valid tracked"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace vtp

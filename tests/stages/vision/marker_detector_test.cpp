@@ -1,0 +1,180 @@
+// Marker detection: OpenCV's own tutorial expectations on real photos, and the corner
+// convention of both backends on a synthetic tag whose corners are known exactly.
+#include "stages/marker/marker_detector.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/config_error.h"
+#include "stages/marker/marker_dictionary.h"
+
+namespace vtp {
+namespace {
+
+const std::string kData = "../shared/data/aruco-tutorial/";
+
+struct Expected {
+  std::string dictionary;
+  std::map<int, std::array<cv::Point2f, 4>> corners;
+};
+
+/// expected_corners.csv: image,dictionary,id,x0,y0,..,x3,y3 (diamond rows skipped).
+std::map<std::string, Expected> ReadExpected() {
+  std::map<std::string, Expected> out;
+  std::ifstream in(kData + "expected_corners.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.find("DIAMOND") != std::string::npos) continue;
+    std::stringstream s(line);
+    std::string image, dictionary, field;
+    std::getline(s, image, ',');
+    std::getline(s, dictionary, ',');
+    std::getline(s, field, ',');
+    const int id = std::stoi(field);
+    std::array<cv::Point2f, 4> c;
+    for (auto& p : c) {
+      std::getline(s, field, ',');
+      p.x = std::stof(field);
+      std::getline(s, field, ',');
+      p.y = std::stof(field);
+    }
+    out[image].dictionary = dictionary == "tutorial_dict.yml" ? kData + dictionary : dictionary;
+    out[image].corners[id] = c;
+  }
+  return out;
+}
+
+void CheckTutorialPhotos(CornerRefinement refinement, double tolerance_px) {
+  if (!std::filesystem::exists(kData + "expected_corners.csv")) {
+    GTEST_SKIP() << "no " << kData << " (the shared data set is absent)";
+  }
+  const auto expected = ReadExpected();
+  ASSERT_EQ(expected.size(), 4u);
+  for (const auto& [image_name, want] : expected) {
+    SCOPED_TRACE(image_name);
+    const cv::Mat gray = cv::imread(kData + image_name, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(gray.empty());
+    MarkerDetectorOptions options;
+    options.dictionary = want.dictionary;
+    options.refinement.method = refinement;
+    MarkerDetector detector(options);
+    std::vector<DetectedMarker> found;
+    detector.Detect(gray, cv::Rect(), found);
+    std::multiset<int> ids;
+    for (const DetectedMarker& m : found) ids.insert(m.id);
+    std::multiset<int> want_ids;
+    for (const auto& [id, c] : want.corners) want_ids.insert(id);
+    EXPECT_EQ(ids, want_ids);
+    for (const DetectedMarker& m : found) {
+      auto it = want.corners.find(m.id);
+      if (it == want.corners.end()) continue;
+      for (std::size_t k = 0; k < 4; ++k) {
+        EXPECT_NEAR(m.corners[k].x, it->second[k].x, tolerance_px)
+            << "id " << m.id << " corner " << k;
+        EXPECT_NEAR(m.corners[k].y, it->second[k].y, tolerance_px)
+            << "id " << m.id << " corner " << k;
+      }
+    }
+  }
+}
+
+TEST(MarkerDetector, TutorialPhotosMatchOpenCvTestExpectations) {
+  // OpenCV's test runs default parameters, without corner refinement.
+  CheckTutorialPhotos(CornerRefinement::kNone, 1.0);
+}
+
+TEST(MarkerDetector, TutorialPhotosWithEdgeRefinementStayNearTheGold) {
+  // The gold corners are OpenCV's unrefined contour corners, integer and up to a pixel
+  // inside the true edges (and up to 1 px off on gboriginal.png, a PNG of the test's
+  // JPEG); refined corners move outward onto the edges.
+  CheckTutorialPhotos(CornerRefinement::kEdges, 2.0);
+}
+
+TEST(MarkerDetector, TutorialPhotosWithScaledSubpixStayNearTheGold) {
+  CheckTutorialPhotos(CornerRefinement::kSubpix, 2.0);
+}
+
+/// A 36h11 tag, `cell_px` per cell, its black square's top-left pixel at (x0, y0), in a
+/// white image, lightly blurred: its corners are at (x0 - 0.5, y0 - 0.5) and so on.
+cv::Mat SyntheticTag(int id, int cell_px, int x0, int y0, std::array<cv::Point2f, 4>& corners) {
+  const auto dictionary = LoadMarkerDictionary("DICT_APRILTAG_36h11");
+  cv::Mat tag;
+  cv::aruco::drawMarker(dictionary, id, 8 * cell_px, tag, 1);
+  cv::Mat image(480, 640, CV_8UC1, cv::Scalar(230));
+  cv::Mat dark;
+  tag.convertTo(dark, CV_8U, 200.0 / 255.0, 30);  // black 30, white 230
+  dark.copyTo(image(cv::Rect(x0, y0, tag.cols, tag.rows)));
+  cv::GaussianBlur(image, image, cv::Size(5, 5), 0.8);
+  const float s = static_cast<float>(tag.cols);
+  const cv::Point2f tl(static_cast<float>(x0) - 0.5f, static_cast<float>(y0) - 0.5f);
+  corners = {tl, tl + cv::Point2f(s, 0), tl + cv::Point2f(s, s), tl + cv::Point2f(0, s)};
+  return image;
+}
+
+void ExpectCorners(const std::vector<DetectedMarker>& found, int id,
+                   const std::array<cv::Point2f, 4>& want, double tolerance_px) {
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].id, id);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_NEAR(found[0].corners[k].x, want[k].x, tolerance_px) << "corner " << k;
+    EXPECT_NEAR(found[0].corners[k].y, want[k].y, tolerance_px) << "corner " << k;
+  }
+}
+
+TEST(MarkerDetector, BothBackendsUseOpenCvCornerOrderAndPixelConvention) {
+  std::array<cv::Point2f, 4> want;
+  const cv::Mat image = SyntheticTag(7, 6, 200, 150, want);
+  for (MarkerBackend backend : {MarkerBackend::kAruco, MarkerBackend::kAprilTag}) {
+    SCOPED_TRACE(backend == MarkerBackend::kAruco ? "aruco" : "apriltag");
+    MarkerDetectorOptions options;
+    options.backend = backend;
+    options.apriltag_quad_decimate = 1;
+    options.refinement.method = CornerRefinement::kNone;
+    std::vector<DetectedMarker> found;
+    MarkerDetector(options).Detect(image, cv::Rect(), found);
+    // Unrefined: aruco's contour corners sit up to a pixel inside; libapriltag's own
+    // edge refinement is within a few tenths once shifted by -0.5.
+    ExpectCorners(found, 7, want, backend == MarkerBackend::kAruco ? 1.0 : 0.3);
+    options.refinement.method = CornerRefinement::kEdges;
+    found.clear();
+    MarkerDetector(options).Detect(image, cv::Rect(), found);
+    ExpectCorners(found, 7, want, 0.05);
+  }
+}
+
+TEST(MarkerDetector, RegionOfInterestGivesFullImageCoordinates) {
+  std::array<cv::Point2f, 4> want;
+  const cv::Mat image = SyntheticTag(3, 6, 300, 200, want);
+  MarkerDetector detector(MarkerDetectorOptions{});
+  std::vector<DetectedMarker> found;
+  detector.Detect(image, cv::Rect(270, 170, 110, 110), found);
+  ExpectCorners(found, 3, want, 0.05);
+  found.clear();
+  detector.Detect(image, cv::Rect(0, 0, 200, 200), found);  // the tag is elsewhere
+  EXPECT_TRUE(found.empty());
+}
+
+TEST(MarkerDetector, UnknownDictionaryAndUndecodableFamilyAreConfigErrors) {
+  MarkerDetectorOptions options;
+  options.dictionary = "DICT_9X9_1";
+  EXPECT_THROW(MarkerDetector{options}, ConfigError);
+  options.dictionary = "DICT_6X6_250";
+  options.backend = MarkerBackend::kAprilTag;
+  EXPECT_THROW(MarkerDetector{options}, ConfigError);
+  options.backend = MarkerBackend::kAruco;
+  options.dictionary = kData + "detector_params.yml";  // a file, but not a dictionary
+  if (std::filesystem::exists(options.dictionary)) {
+    EXPECT_THROW(MarkerDetector{options}, ConfigError);
+  }
+}
+
+}  // namespace
+}  // namespace vtp

@@ -1,5 +1,0 @@
-vtp_add_test(NAME plot_ticks_test SOURCES ticks_test.cpp LIBS vtp_plot)
-vtp_add_test(NAME plot_log_test SOURCES plot_log_test.cpp LIBS vtp_plot vtp::schemas)
-target_compile_definitions(plot_log_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
-add_dependencies(plot_log_test vtpipe)
-vtp_add_test(NAME plot_graph_test SOURCES plot_graph_test.cpp LIBS vtp_plot vtp::stages)

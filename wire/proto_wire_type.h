@@ -1,0 +1,240 @@
+#pragma once
+/// @file
+/// ProtoWireType<T, Proto>: the WireType of an in-process payload T whose protobuf
+/// message is Proto, through the converters `void ToProto(const T&, Proto*)` and
+/// `bool FromProto(const Proto&, T*, std::string*)` of schemas/*_convert.h.
+///
+/// Wire types are shared singletons used from any executor thread at once, so they hold
+/// no mutable state: the scratch Message<T>, payload and Proto each call needs are
+/// thread_local (one set per thread and type), and parsing happens on a per-thread,
+/// per-type arena. Once warm, a call allocates nothing: ToProto overwrites every
+/// field of the reused proto (strings and repeated fields keep their capacity),
+/// ReadSerialized reuses the capacity of `bytes` (ReadEncoding lets a caller write into
+/// its own buffer), and a parse reuses a per-thread arena message (internal::ParseArena).
+///
+/// A third parameter `Fast` (ContactSetWire, TwistWire) gives a type a hand-written
+/// codec of the same bytes: ReadEncoding and ReadSerialized then encode straight from the
+/// payload, and a parse tries Fast::Decode first and goes the protobuf way only when it
+/// declines (a reject, whose reason protobuf and FromProto then give, or a rare form).
+
+#include <climits>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <typeinfo>
+
+#include <google/protobuf/arena.h>
+#include <google/protobuf/message_lite.h>
+
+#include "pipeline/check.h"
+#include "pipeline/stage.h"
+#include "wire/wire_type.h"
+#include "vtp/header.pb.h"
+
+namespace vtp::io {
+
+namespace internal {
+/// This thread's parse arena for one message type: a reused message on an arena whose
+/// first block (kBlockBytes, made on first use) is owned here. Parsing into the reused
+/// message only bump-allocates (protobuf's Clear() on an arena message drops sub-messages
+/// without freeing them), and the arena is reset once half the block is used, so a parse
+/// of a message up to kBlockBytes / 2 allocates nothing and costs no arena set-up.
+template <class Proto>
+class ParseArena {
+ public:
+  static constexpr std::size_t kBlockBytes = 256 * 1024;
+  ParseArena() : arena_(Options(block_.get())) {}
+  ParseArena(const ParseArena&) = delete;
+  ParseArena& operator=(const ParseArena&) = delete;
+
+  /// A message to parse into; its previous content is garbage.
+  Proto& Fresh() {
+    if (proto_ == nullptr || arena_.SpaceUsed() > kBlockBytes / 2) {
+      arena_.Reset();
+      proto_ = google::protobuf::Arena::CreateMessage<Proto>(&arena_);
+    }
+    return *proto_;
+  }
+
+ private:
+  static google::protobuf::ArenaOptions Options(char* block) {
+    google::protobuf::ArenaOptions options;
+    options.initial_block = block;
+    options.initial_block_size = kBlockBytes;
+    return options;
+  }
+  std::unique_ptr<char[]> block_ = std::make_unique<char[]>(kBlockBytes);
+  google::protobuf::Arena arena_;  // destroyed before block_
+  Proto* proto_ = nullptr;
+};
+
+/// The encoding of a filled protobuf message (the types without a hand-written codec):
+/// the bytes SerializeToString writes, which sizes and serializes the same way. No size
+/// check: the wire types' messages are far below protobuf's 2 GiB limit.
+class ProtoEncoding final : public WireEncoding {
+ public:
+  void Set(const google::protobuf::MessageLite& message) {
+    message_ = &message;
+    size_ = message.ByteSizeLong();
+  }
+  std::size_t size() const override { return size_; }
+  void EncodeTo(std::uint8_t* out) const override {
+    // ByteSizeLong (in Set) cached the sizes this relies on.
+    message_->SerializeWithCachedSizesToArray(out);
+  }
+
+ private:
+  const google::protobuf::MessageLite* message_ = nullptr;
+  std::size_t size_ = 0;
+};
+}  // namespace internal
+
+/// ProtoWireType's third parameter for types without a hand-written codec.
+struct NoFastWire {};
+
+template <Payload T, class Proto, class Fast = NoFastWire>
+class ProtoWireType final : public WireType {
+  static constexpr bool kFast = !std::is_same_v<Fast, NoFastWire>;
+
+ public:
+  std::string_view type_name() const override { return T::kTypeName; }
+  const google::protobuf::Descriptor& descriptor() const override { return *Proto::descriptor(); }
+
+  std::unique_ptr<InputPortBase> MakeInput(Stage& owner, std::string_view name,
+                                           InputMode mode = InputMode::kQueue) const override {
+    return std::make_unique<InputPort<T>>(owner, name, mode);
+  }
+  std::unique_ptr<OutputPortBase> MakeOutput(Stage& owner, std::string_view name) const override {
+    return std::make_unique<OutputPort<T>>(owner, name);
+  }
+
+  bool ReadSerialized(InputPortBase& input, std::string_view source, std::string_view frame_id,
+                      std::string& bytes, WireEnvelope& envelope) const override {
+    const WireEncoding* encoding = ReadEncoding(input, source, frame_id, envelope);
+    if (encoding == nullptr) return false;
+    bytes.resize(encoding->size());  // keeps the capacity
+    encoding->EncodeTo(reinterpret_cast<std::uint8_t*>(bytes.data()));
+    return true;
+  }
+
+  const WireEncoding* ReadEncoding(InputPortBase& input, std::string_view source,
+                                   std::string_view frame_id,
+                                   WireEnvelope& envelope) const override {
+    if constexpr (kFast) {
+      const Message<T>* message = ReadOne(input, envelope);
+      if (message == nullptr) return nullptr;
+      static thread_local typename Fast::Encoding encoding;
+      encoding.Set(*message, source, frame_id);
+      return &encoding;
+    } else {
+      const Proto* proto = ReadProto(input, source, frame_id, envelope);
+      if (proto == nullptr) return nullptr;
+      static thread_local internal::ProtoEncoding encoding;
+      encoding.Set(*proto);
+      return &encoding;
+    }
+  }
+
+  /// As ReadSerialized, but returns the filled protobuf message (ToProto and the header)
+  /// instead of its bytes, for comparing the generic path with a codec (dds_bench
+  /// --codec). This thread's reused message of this type: valid until this thread's next
+  /// Read* (ReadMessage, ReadEncoding, ReadSerialized) of this type, and, as those, it
+  /// ends what an earlier one returned. nullptr when nothing waits.
+  const google::protobuf::MessageLite* ReadMessage(InputPortBase& input, std::string_view source,
+                                                   std::string_view frame_id,
+                                                   WireEnvelope& envelope) const {
+    return ReadProto(input, source, frame_id, envelope);
+  }
+
+  bool Discard(InputPortBase& input) const override {
+    VTP_CHECK(input.type() == typeid(T));
+    static thread_local Message<T> message;
+    return static_cast<InputPort<T>&>(input).Read(message);
+  }
+
+  bool EmitParsed(OutputPortBase& output, std::string_view bytes,
+                  WireEnvelope& envelope) const override {
+    VTP_CHECK(output.type() == typeid(T));
+    static thread_local T payload;
+    if (!Parse(bytes, payload, &envelope, nullptr)) return false;
+    static_cast<OutputPort<T>&>(output).Emit(payload, envelope.origin_ns);
+    return true;
+  }
+
+  bool Validate(std::string_view bytes, std::string* why) const override {
+    static thread_local T payload;
+    return Parse(bytes, payload, nullptr, why);
+  }
+
+ private:
+  // Reads the oldest message waiting on `input` into this thread's reused Message<T> of
+  // the type (valid until the next Read* of this type) and copies its envelope. nullptr
+  // when nothing waits.
+  static const Message<T>* ReadOne(InputPortBase& input, WireEnvelope& envelope) {
+    VTP_CHECK(input.type() == typeid(T));
+    static thread_local Message<T> message;
+    if (!static_cast<InputPort<T>&>(input).Read(message)) return nullptr;
+    envelope = {message.seq, message.stamp_ns, message.origin_ns};
+    return &message;
+  }
+
+  // ReadOne, then ToProto and the header into this thread's reused Proto of the type.
+  static const Proto* ReadProto(InputPortBase& input, std::string_view source,
+                                std::string_view frame_id, WireEnvelope& envelope) {
+    const Message<T>* message = ReadOne(input, envelope);
+    if (message == nullptr) return nullptr;
+    static thread_local Proto proto;
+    ToProto(message->payload, &proto);
+    v1::Header* header = proto.mutable_header();
+    header->set_seq(message->seq);
+    header->set_stamp_ns(message->stamp_ns);
+    header->set_origin_ns(message->origin_ns);
+    header->set_frame_id(frame_id.data(), frame_id.size());
+    header->set_source(source.data(), source.size());
+    return &proto;
+  }
+
+  // Parses into this thread's reused arena message of the type (internal::ParseArena).
+  // Parse does not nest for one type on one thread (FromProto parses nothing); should it
+  // ever, the inner call parses into a message of its own on the heap.
+  static bool Parse(std::string_view bytes, T& payload, WireEnvelope* envelope, std::string* why) {
+    if constexpr (kFast) {
+      WireEnvelope ignored;
+      if (Fast::Decode(bytes, payload, envelope != nullptr ? *envelope : ignored)) return true;
+    }
+    static thread_local internal::ParseArena<Proto> scratch;
+    static thread_local bool busy = false;
+    if (busy) {
+      Proto own;
+      return ParseInto(own, bytes, payload, envelope, why);
+    }
+    struct Busy {
+      Busy() { busy = true; }
+      ~Busy() { busy = false; }
+    } guard;
+    return ParseInto(scratch.Fresh(), bytes, payload, envelope, why);
+  }
+
+  static bool ParseInto(Proto& message, std::string_view bytes, T& payload, WireEnvelope* envelope,
+                        std::string* why) {
+    Proto* proto = &message;
+    if (bytes.size() > static_cast<std::size_t>(INT_MAX) ||
+        !proto->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+      if (why != nullptr) {
+        *why = std::to_string(bytes.size()) + " bytes are not a valid " +
+               Proto::descriptor()->full_name();
+      }
+      return false;
+    }
+    if (!FromProto(*proto, &payload, why)) return false;
+    if (envelope != nullptr) {
+      const v1::Header& header = proto->header();
+      *envelope = {header.seq(), header.stamp_ns(), header.origin_ns()};
+    }
+    return true;
+  }
+};
+
+}  // namespace vtp::io
