@@ -1,4 +1,4 @@
-# The optical three-axis tactile sensor (DESIGN §1): a simulated camera views 41 rubber
+# The optical three-axis tactile sensor (docs/design.md#the-science): a simulated camera views 41 rubber
 # sensing elements under a scripted press, shear ramp and slip (2 s per cycle, 100 Hz);
 # OpticalThreeAxis turns each image into per-element three-axis forces and the
 # SEARCH/MOVE/TOUCH/SLIP/OVER flags. Sensor parameters (layout, C_v, material function,
