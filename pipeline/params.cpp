@@ -9,7 +9,8 @@ namespace vtp {
 
 std::string_view UnitFromName(std::string_view name) {
   // Longest suffixes first, so "_ns" is not read as "_s".
-  static constexpr std::array<std::pair<std::string_view, std::string_view>, 18> kSuffixes{{
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 19> kSuffixes{{
+      {"_m_s_per_n", "m/s/N"},
       {"_per_n", "1/N"},
       {"_per_s", "1/s"},
       {"_rad_s", "rad/s"},
