@@ -120,6 +120,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
   // when a stage's parameters were wrong.
   std::map<std::string, const ConnectionConfig*> input_connected_by;
   std::set<std::string> latest_inputs;
+  std::vector<const ConnectionConfig*> accepted;  // the connections that will be wired
   for (ConnectionConfig& c : config_.connections) {
     bool ok = true;
     const PortInfo* ports[2] = {nullptr, nullptr};
@@ -176,6 +177,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       continue;
     }
     input_connected_by[key] = &c;
+    accepted.push_back(&c);
     if (to.mode == InputMode::kLatest) {
       latest_inputs.insert(key);
       if (c.overflow_set && c.overflow == Overflow::kBlock) {
@@ -198,7 +200,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       }
     }
   }
-  CheckCycles(latest_inputs, diagnostics);
+  CheckCycles(accepted, latest_inputs, diagnostics);
 }
 
 bool Graph::InferPortTypes(const StageConfig& s, YAML::Node& params) const {
@@ -220,18 +222,19 @@ bool Graph::InferPortTypes(const StageConfig& s, YAML::Node& params) const {
   return true;
 }
 
-void Graph::CheckCycles(const std::set<std::string>& latest_inputs,
+void Graph::CheckCycles(const std::vector<const ConnectionConfig*>& connections,
+                        const std::set<std::string>& latest_inputs,
                         std::vector<Diagnostic>& diagnostics) {
   // Adjacency over queue connections only: a latest input breaks a cycle legally.
   const std::size_t n = config_.stages.size();
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < n; ++i) index[config_.stages[i].name] = i;
   std::vector<std::vector<std::size_t>> next(n);
-  for (const ConnectionConfig& c : config_.connections) {
-    auto from = index.find(c.from.stage);
-    auto to = index.find(c.to.stage);
+  for (const ConnectionConfig* c : connections) {
+    auto from = index.find(c->from.stage);
+    auto to = index.find(c->to.stage);
     if (from == index.end() || to == index.end()) continue;
-    if (!latest_inputs.count(c.to.ToString())) next[from->second].push_back(to->second);
+    if (!latest_inputs.count(c->to.ToString())) next[from->second].push_back(to->second);
   }
   std::vector<int> color(n, 0);  // 0 new, 1 on stack, 2 done
   std::vector<std::size_t> stack;

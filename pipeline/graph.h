@@ -54,7 +54,10 @@ class Graph {
   /// Fills `params[s.type_param]` with the types of the ports `s` reads (publish and
   /// record entries). False when one of them does not exist (yet).
   bool InferPortTypes(const StageConfig& s, YAML::Node& params) const;
-  void CheckCycles(const std::set<std::string>& latest_inputs,
+  /// Cycles through queue inputs among the accepted `connections` (a rejected one is
+  /// reported already and wires nothing).
+  void CheckCycles(const std::vector<const ConnectionConfig*>& connections,
+                   const std::set<std::string>& latest_inputs,
                    std::vector<Diagnostic>& diagnostics);
   void Order();
 
