@@ -27,6 +27,9 @@ find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Header-only; every JSON the tree writes goes through it. Linked privately (in the
+# build tree only), so the installed package does not depend on it.
+find_package(nlohmann_json 3 REQUIRED)
 
 # The layers, bottom first: a folder may use only the folders listed before it
 # (docs/design.md). Each library's include path holds nothing else, and

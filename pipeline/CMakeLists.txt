@@ -13,4 +13,6 @@ vtp_add_library(NAME pipeline
     params.cpp
     stage.cpp
     stats_report.cpp
-  PUBLIC_LIBS yaml-cpp Threads::Threads)
+  PUBLIC_LIBS yaml-cpp Threads::Threads
+  # Header-only, used in stats_report.cpp only: not part of the installed interface.
+  PRIVATE_LIBS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

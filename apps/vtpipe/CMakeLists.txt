@@ -4,7 +4,7 @@ add_executable(vtpipe main.cpp run_command.cpp calibrate_command.cpp stages_comm
                markers_command.cpp log_command.cpp dds_commands.cpp track_command.cpp
                plot_command.cpp)
 target_link_libraries(vtpipe PRIVATE vtp_build_flags vtp::stages vtp::plot CLI11::CLI11
-                      opencv_imgcodecs)
+                      nlohmann_json::nlohmann_json opencv_imgcodecs)
 vtp_include_root(vtpipe apps/vtpipe vtpipe_root)
 target_include_directories(vtpipe PRIVATE ${vtpipe_root})
 install(TARGETS vtpipe RUNTIME DESTINATION bin)
