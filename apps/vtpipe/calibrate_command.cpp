@@ -6,17 +6,19 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
 #include "apps/vtpipe/commands.h"
+#include "apps/vtpipe/json_output.h"
 #include "pipeline/config_error.h"
 #include "pipeline/param_visitors.h"
+#include "stages/sim/calibration_fit_sim.h"
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/calibration_file.h"
 #include "stages/tactile/calibration_fit.h"
 #include "stages/tactile/calibration_fit_csv.h"
-#include "stages/sim/calibration_fit_sim.h"
 
 namespace vtp::cli {
 
@@ -103,38 +105,43 @@ void PrintText(const CalibrationFit& fit, const CalibrationFit* truth) {
 }
 
 void PrintJson(const CalibrationFit& fit, const CalibrationFit* truth) {
-  std::cout << "{\"sensor_id\":" << fit.sensor_id << ",\"rows\":" << fit.rows
-            << ",\"cols\":" << fit.cols << ",\"coupling_ratio\":" << Num(fit.coupling_ratio, "%.9g")
-            << ",\"scan_ghost_ratio\":" << Num(fit.scan_ghost_ratio, "%.9g")
-            << ",\"saturation_pressure_pa\":" << Num(fit.saturation_pressure_pa, "%.9g")
-            << ",\"rms_counts\":" << Num(fit.rms_counts_all)
-            << ",\"max_abs_residual_counts\":" << Num(fit.max_abs_residual_counts)
-            << ",\"iterations\":" << fit.iterations
-            << ",\"converged\":" << (fit.converged ? "true" : "false") << ",\"dead\":[";
-  for (std::size_t k = 0; k < fit.dead.size(); ++k) std::cout << (k ? "," : "") << fit.dead[k];
-  std::cout << "],\"taxels\":[";
+  const auto g6 = [](double v) { return Rounded(v, "%.6g"); };
+  const auto g9 = [](double v) { return Rounded(v, "%.9g"); };
+  Json out = {{"sensor_id", fit.sensor_id},
+              {"rows", fit.rows},
+              {"cols", fit.cols},
+              {"coupling_ratio", g9(fit.coupling_ratio)},
+              {"scan_ghost_ratio", g9(fit.scan_ghost_ratio)},
+              {"saturation_pressure_pa", g9(fit.saturation_pressure_pa)},
+              {"rms_counts", g6(fit.rms_counts_all)},
+              {"max_abs_residual_counts", g6(fit.max_abs_residual_counts)},
+              {"iterations", fit.iterations},
+              {"converged", fit.converged},
+              {"dead", fit.dead}};
+  Json taxels = Json::array();
   for (int i = 0; i < fit.taxels(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    std::cout << (i ? "," : "") << "\n {\"index\":" << i << ",\"row\":" << i / fit.cols
-              << ",\"col\":" << i % fit.cols
-              << ",\"gain_counts_per_pa\":" << Num(fit.gain_counts_per_pa[k], "%.9g")
-              << ",\"offset_counts\":" << Num(fit.offset_counts[k], "%.9g")
-              << ",\"drift_counts_per_s\":" << Num(fit.drift_counts_per_s[k], "%.6g")
-              << ",\"rms_counts\":" << Num(fit.rms_counts[k])
-              << ",\"readings\":" << fit.readings[k];
+    Json taxel = {{"index", i},
+                  {"row", i / fit.cols},
+                  {"col", i % fit.cols},
+                  {"gain_counts_per_pa", g9(fit.gain_counts_per_pa[k])},
+                  {"offset_counts", g9(fit.offset_counts[k])},
+                  {"drift_counts_per_s", g6(fit.drift_counts_per_s[k])},
+                  {"rms_counts", g6(fit.rms_counts[k])},
+                  {"readings", fit.readings[k]}};
     if (truth != nullptr) {
-      std::cout << ",\"true_gain_counts_per_pa\":" << Num(truth->gain_counts_per_pa[k], "%.9g")
-                << ",\"true_offset_counts\":" << Num(truth->offset_counts[k], "%.9g");
+      taxel["true_gain_counts_per_pa"] = g9(truth->gain_counts_per_pa[k]);
+      taxel["true_offset_counts"] = g9(truth->offset_counts[k]);
     }
-    std::cout << "}";
+    taxels.push_back(std::move(taxel));
   }
-  std::cout << "]";
+  out["taxels"] = std::move(taxels);
   if (truth != nullptr) {
-    std::cout << ",\"true_coupling_ratio\":" << Num(truth->coupling_ratio, "%.9g")
-              << ",\"true_scan_ghost_ratio\":" << Num(truth->scan_ghost_ratio, "%.9g")
-              << ",\"true_saturation_pressure_pa\":" << Num(truth->saturation_pressure_pa, "%.9g");
+    out["true_coupling_ratio"] = g9(truth->coupling_ratio);
+    out["true_scan_ghost_ratio"] = g9(truth->scan_ghost_ratio);
+    out["true_saturation_pressure_pa"] = g9(truth->saturation_pressure_pa);
   }
-  std::cout << "}\n";
+  PrintJsonLine(std::cout, out);
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // `vtpipe stages [--json]`: every kind with its ports and parameters, from the catalog.
 #include <iostream>
+#include <utility>
 
 #include "apps/vtpipe/commands.h"
-#include "pipeline/stats_report.h"
+#include "apps/vtpipe/json_output.h"
 #include "stages/builtin_catalog.h"
 
 namespace vtp::cli {
@@ -32,36 +33,37 @@ void PrintText(const Catalog& catalog) {
 }
 
 void PrintJson(const Catalog& catalog) {
-  std::cout << "[";
-  bool first_kind = true;
+  Json kinds = Json::array();
   for (const KindInfo& k : catalog.kinds()) {
-    std::cout << (first_kind ? "" : ",") << "\n {\"kind\":" << JsonString(k.kind)
-              << ",\"doc\":" << JsonString(k.doc)
-              << ",\"source\":" << (k.is_source ? "true" : "false") << ",\"ports\":[";
-    bool first = true;
+    Json ports = Json::array();
     for (const PortInfo& p : k.ports) {
-      std::cout << (first ? "" : ",") << "{\"name\":" << JsonString(p.name)
-                << ",\"type\":" << JsonString(p.type)
-                << ",\"direction\":" << (p.is_input ? "\"in\"" : "\"out\"");
+      Json port = {{"name", p.name}, {"type", p.type}, {"direction", p.is_input ? "in" : "out"}};
       if (p.is_input) {
-        std::cout << ",\"mode\":" << (p.mode == InputMode::kLatest ? "\"latest\"" : "\"queue\"")
-                  << ",\"optional\":" << (p.optional ? "true" : "false");
+        port["mode"] = p.mode == InputMode::kLatest ? "latest" : "queue";
+        port["optional"] = p.optional;
       }
-      std::cout << "}";
-      first = false;
+      ports.push_back(std::move(port));
     }
-    std::cout << "],\"params\":[";
-    first = true;
+    Json params = Json::array();
     for (const ParamInfo& p : k.params) {
-      std::cout << (first ? "" : ",") << "{\"name\":" << JsonString(p.name)
-                << ",\"type\":" << JsonString(p.type)
-                << ",\"default\":" << JsonString(p.default_value)
-                << ",\"unit\":" << JsonString(p.unit) << ",\"doc\":" << JsonString(p.doc)
-                << ",\"required\":" << (p.required ? "true" : "false") << "}";
-      first = false;
+      params.push_back({{"name", p.name},
+                        {"type", p.type},
+                        {"default", p.default_value},
+                        {"unit", p.unit},
+                        {"doc", p.doc},
+                        {"required", p.required}});
     }
-    std::cout << "]}";
-    first_kind = false;
+    kinds.push_back({{"kind", k.kind},
+                     {"doc", k.doc},
+                     {"source", k.is_source},
+                     {"ports", std::move(ports)},
+                     {"params", std::move(params)}});
+  }
+  // One kind a line, as before: `[`, the kinds, `]`.
+  std::cout << "[";
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    std::cout << (i ? "," : "") << "\n "
+              << kinds[i].dump(-1, ' ', false, Json::error_handler_t::replace);
   }
   std::cout << "\n]\n";
 }

@@ -8,7 +8,7 @@ vtp_add_test(NAME graph_outputs_test SOURCES graph_outputs_test.cpp LIBS vtp::pi
 vtp_add_test(NAME executor_test SOURCES executor_test.cpp LIBS vtp::stages
              LABELS concurrency)
 vtp_add_test(NAME metrics_test SOURCES metrics_test.cpp LIBS vtp::pipeline)
-vtp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS vtp::stages nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(cli_test vtpipe)
 # libstdc++ 12's <regex> trips -Wmaybe-uninitialized inside std::function under

@@ -24,6 +24,10 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "stages/builtin_catalog.h"
+
 #ifndef VTPIPE_BINARY
 #error "VTPIPE_BINARY must name the vtpipe executable"
 #endif
@@ -325,6 +329,45 @@ TEST_F(VtpipeTest, StagesJsonListsEveryKindWithParams) {
   EXPECT_EQ(o.out.find_first_not_of(" \n"), o.out.find('['));
 }
 
+TEST_F(VtpipeTest, StagesJsonParsesAndEveryStringRoundTrips) {
+  const Outcome o = Run({"stages", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o;
+  const nlohmann::json kinds = nlohmann::json::parse(o.out);
+  const vtp::Catalog& catalog = vtp::BuiltinCatalog();
+  ASSERT_TRUE(kinds.is_array());
+  ASSERT_EQ(kinds.size(), catalog.kinds().size());
+  std::size_t i = 0;
+  for (const vtp::KindInfo& k : catalog.kinds()) {
+    const nlohmann::json& j = kinds[i++];
+    EXPECT_EQ(j["kind"], k.kind);
+    EXPECT_EQ(j["doc"], k.doc) << k.kind;
+    EXPECT_EQ(j["source"], k.is_source) << k.kind;
+    ASSERT_EQ(j["ports"].size(), k.ports.size()) << k.kind;
+    for (std::size_t p = 0; p < k.ports.size(); ++p) {
+      const nlohmann::json& port = j["ports"][p];
+      EXPECT_EQ(port["name"], k.ports[p].name);
+      EXPECT_EQ(port["type"], k.ports[p].type);
+      EXPECT_EQ(port["direction"], k.ports[p].is_input ? "in" : "out");
+      EXPECT_EQ(port.contains("mode"), k.ports[p].is_input);
+      if (k.ports[p].is_input) {
+        EXPECT_EQ(port["optional"], k.ports[p].optional);
+      }
+    }
+    ASSERT_EQ(j["params"].size(), k.params.size()) << k.kind;
+    for (std::size_t p = 0; p < k.params.size(); ++p) {
+      const nlohmann::json& param = j["params"][p];
+      const vtp::ParamInfo& info = k.params[p];
+      EXPECT_EQ(param, (nlohmann::json{{"name", info.name},
+                                       {"type", info.type},
+                                       {"default", info.default_value},
+                                       {"unit", info.unit},
+                                       {"doc", info.doc},
+                                       {"required", info.required}}))
+          << k.kind;
+    }
+  }
+}
+
 // ---- run -------------------------------------------------------------------------------
 
 TEST_F(VtpipeTest, RunDemoForHalfASecondWritesStatsJson) {
@@ -474,6 +517,22 @@ TEST_F(VtpipeTest, CalibrateSimFitsTheScanGhostOnlyWhenAsked) {
   EXPECT_NEAR(JsonNumber(with.out, "scan_ghost_ratio"), 0.03, 0.002) << with.out.substr(0, 300);
   EXPECT_NEAR(JsonNumber(with.out, "coupling_ratio"), 0.03, 0.002);
   EXPECT_EQ(JsonNumber(with.out, "true_scan_ghost_ratio"), 0.03);
+  const nlohmann::json fit = nlohmann::json::parse(with.out);
+  EXPECT_EQ(fit["true_scan_ghost_ratio"], 0.03);
+  EXPECT_EQ(fit["scan_ghost_ratio"], JsonNumber(with.out, "scan_ghost_ratio"));
+  EXPECT_TRUE(fit["sensor_id"].is_number_unsigned());
+  EXPECT_TRUE(fit["converged"].is_boolean());
+  EXPECT_TRUE(fit["dead"].is_array());
+  const int rows = fit["rows"], cols = fit["cols"];
+  ASSERT_EQ(fit["taxels"].size(), static_cast<std::size_t>(rows * cols));
+  const nlohmann::json& last = fit["taxels"].back();
+  EXPECT_EQ(last["index"], rows * cols - 1);
+  EXPECT_EQ(last["row"], rows - 1);
+  EXPECT_EQ(last["col"], cols - 1);
+  for (const char* key : {"gain_counts_per_pa", "offset_counts", "drift_counts_per_s", "rms_counts",
+                          "true_gain_counts_per_pa", "true_offset_counts"}) {
+    EXPECT_TRUE(last[key].is_number()) << key << ": " << last;
+  }
   std::ifstream in(file);
   const std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_TRUE(Contains(yaml, "symmetric: false")) << yaml.substr(0, 400);
