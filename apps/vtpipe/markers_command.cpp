@@ -1,20 +1,21 @@
 // `vtpipe markers`: marker detection and pose on image files (markers_command.h).
 #include "apps/vtpipe/markers_command.h"
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "apps/vtpipe/commands.h"
+#include "apps/vtpipe/json_output.h"
 #include "pipeline/config_error.h"
-#include "stages/vision/camera_model.h"
 #include "stages/marker/marker_detector.h"
 #include "stages/marker/marker_pose_estimator.h"
+#include "stages/vision/camera_model.h"
 
 namespace vtp::cli {
 
@@ -30,29 +31,7 @@ struct MarkersArgs {
   bool json = false;
 };
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out += buffer;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
+double Num(double v) { return Rounded(v, "%.6g"); }
 
 int Markers(const MarkersArgs& args) {
   CameraModel camera;
@@ -106,19 +85,16 @@ int Markers(const MarkersArgs& args) {
       const Eigen::Quaterniond& q = pose.X_CO.rotation;
       const Eigen::Vector3d& t = pose.X_CO.translation_m;
       if (args.json) {
-        std::cout << "{\"image\":" << JsonString(path) << ",\"id\":" << m.id << ",\"corners_px\":[";
-        for (std::size_t k = 0; k < 4; ++k) {
-          std::cout << (k ? "," : "") << "[" << Num(m.corners[k].x) << "," << Num(m.corners[k].y)
-                    << "]";
-        }
-        std::cout << "],\"pose_valid\":" << (ok ? "true" : "false");
+        Json corners = Json::array();
+        for (const cv::Point2f& c : m.corners) corners.push_back({Num(c.x), Num(c.y)});
+        Json line = {
+            {"image", path}, {"id", m.id}, {"corners_px", std::move(corners)}, {"pose_valid", ok}};
         if (ok) {
-          std::cout << ",\"quaternion_wxyz\":[" << Num(q.w()) << "," << Num(q.x()) << ","
-                    << Num(q.y()) << "," << Num(q.z()) << "],\"translation_m\":[" << Num(t.x())
-                    << "," << Num(t.y()) << "," << Num(t.z())
-                    << "],\"reprojection_error_px\":" << Num(pose.reprojection_error_px);
+          line["quaternion_wxyz"] = {Num(q.w()), Num(q.x()), Num(q.y()), Num(q.z())};
+          line["translation_m"] = {Num(t.x()), Num(t.y()), Num(t.z())};
+          line["reprojection_error_px"] = Num(pose.reprojection_error_px);
         }
-        std::cout << "}\n";
+        PrintJsonLine(std::cout, line);
       } else {
         std::printf("  id %d  corners", m.id);
         for (const cv::Point2f& c : m.corners) std::printf(" (%.2f, %.2f)", c.x, c.y);

@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "stages/camera_sim/camera_sim_model.h"
@@ -92,6 +95,34 @@ TEST(MarkersCommand, PrintsIdCornersPoseAndErrorAsJson) {
   EXPECT_NE(text.out.find("1 marker"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("id 7"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("reproj"), std::string::npos) << text.out;
+}
+
+TEST(MarkersCommand, JsonParsesAndAnImageNameNeedingEscapesRoundTrips) {
+  // A quote, a backslash, a tab and non-ASCII in the file name (quoted for the shell).
+  const std::string image = testing::TempPath("ta\"g\\ \t\xc3\xa9.png");
+  const std::string camera = testing::TempPath("cam.yml");
+  const Eigen::Isometry3d X_CM = WriteSimImage(image, camera);
+  const Result r = Vtpipe("markers '" + image + "' --camera " + camera +
+                          " --dict DICT_APRILTAG_36h11 --size-m 0.04 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(Lines(r.out), 1) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["image"], image);
+  EXPECT_EQ(j["id"], 7);
+  ASSERT_EQ(j["corners_px"].size(), 4u);
+  for (const nlohmann::json& c : j["corners_px"]) {
+    ASSERT_EQ(c.size(), 2u);
+    EXPECT_TRUE(c[0].is_number() && c[1].is_number()) << c;
+  }
+  ASSERT_EQ(j["pose_valid"], true);
+  ASSERT_EQ(j["quaternion_wxyz"].size(), 4u);
+  EXPECT_TRUE(j["reprojection_error_px"].is_number());
+  const std::vector<double> t = j["translation_m"];
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_NEAR(t[0], X_CM.translation().x(), 1e-3);
+  EXPECT_NEAR(t[1], X_CM.translation().y(), 1e-3);
+  EXPECT_NEAR(t[2], X_CM.translation().z(), 2e-3);
+  std::remove(image.c_str());
 }
 
 TEST(MarkersCommand, TutorialPhotoGivesItsSixMarkers) {
