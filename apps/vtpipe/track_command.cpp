@@ -12,11 +12,13 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "apps/vtpipe/commands.h"
+#include "apps/vtpipe/json_output.h"
 #include "stages/ssd/ssd_patch_spec.h"
 #include "stages/ssd/ssd_patch_tracker.h"
 #include "stages/ssd/ssd_warp.h"
@@ -36,53 +38,36 @@ struct TrackArgs {
   bool json = false;
 };
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 void PrintResult(const TrackArgs& args, std::size_t frame, const std::string& image,
                  const std::string& name, WarpKind kind, const ssd::SsdPatchResult& r) {
   const int n = ssd::ParameterCount(kind);
+  if (args.json) {
+    Json parameters = Json::array();
+    for (int i = 0; i < n; ++i) parameters.push_back(Rounded(r.parameters[i], "%.6g"));
+    PrintJsonLine(
+        std::cout,
+        {{"frame", frame},
+         {"image", image},
+         {"patch", name},
+         {"warp", ssd::WarpKindName(kind)},
+         {"parameters", std::move(parameters)},
+         {"center_px", {Rounded(r.center_px.x(), "%.4f"), Rounded(r.center_px.y(), "%.4f")}},
+         {"residual", Rounded(r.residual, "%.4f")},
+         {"converged", r.converged},
+         {"reacquired", r.reacquired},
+         {"iterations", r.iterations}});
+    return;
+  }
   char buf[64];
   std::ostringstream out;
-  if (args.json) {
-    out << "{\"frame\":" << frame << ",\"image\":" << JsonString(image)
-        << ",\"patch\":" << JsonString(name) << ",\"warp\":\"" << ssd::WarpKindName(kind)
-        << "\",\"parameters\":[";
-    for (int i = 0; i < n; ++i) {
-      std::snprintf(buf, sizeof buf, "%.6g", r.parameters[i]);
-      out << (i ? "," : "") << buf;
-    }
-    std::snprintf(buf, sizeof buf, "[%.4f,%.4f]", r.center_px.x(), r.center_px.y());
-    out << "],\"center_px\":" << buf;
-    std::snprintf(buf, sizeof buf, "%.4f", r.residual);
-    out << ",\"residual\":" << buf << ",\"converged\":" << (r.converged ? "true" : "false")
-        << ",\"reacquired\":" << (r.reacquired ? "true" : "false")
-        << ",\"iterations\":" << r.iterations << "}";
-  } else {
-    std::snprintf(buf, sizeof buf, "%.3f %.3f", r.center_px.x(), r.center_px.y());
-    out << frame << " " << image << " " << name << " center " << buf << " residual ";
-    std::snprintf(buf, sizeof buf, "%.3f", r.residual);
-    out << buf << " converged " << (r.converged ? "yes" : "no")
-        << (r.reacquired ? " reacquired" : "") << " iterations " << r.iterations << " "
-        << ssd::WarpKindName(kind);
-    for (int i = 0; i < n; ++i) {
-      std::snprintf(buf, sizeof buf, " %.6g", r.parameters[i]);
-      out << buf;
-    }
+  std::snprintf(buf, sizeof buf, "%.3f %.3f", r.center_px.x(), r.center_px.y());
+  out << frame << " " << image << " " << name << " center " << buf << " residual ";
+  std::snprintf(buf, sizeof buf, "%.3f", r.residual);
+  out << buf << " converged " << (r.converged ? "yes" : "no") << (r.reacquired ? " reacquired" : "")
+      << " iterations " << r.iterations << " " << ssd::WarpKindName(kind);
+  for (int i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, " %.6g", r.parameters[i]);
+    out << buf;
   }
   std::cout << out.str() << "\n";
 }

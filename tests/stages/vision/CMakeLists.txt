@@ -15,6 +15,7 @@ vtp_add_test(NAME ssd_convergence_test SOURCES ssd_convergence_test.cpp LIBS vtp
 vtp_add_test(NAME video_source_test SOURCES video_source_test.cpp LIBS vtp::vision)
 vtp_add_test(NAME ssd_camsim_test SOURCES ssd_camsim_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME ssd_tracker_stage_test SOURCES ssd_tracker_stage_test.cpp LIBS vtp::stages)
-vtp_add_test(NAME ssd_track_cli_test SOURCES ssd_track_cli_test.cpp LIBS vtp::ssd)
+vtp_add_test(NAME ssd_track_cli_test SOURCES ssd_track_cli_test.cpp
+             LIBS vtp::ssd nlohmann_json::nlohmann_json)
 target_compile_definitions(ssd_track_cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(ssd_track_cli_test vtpipe)

@@ -7,11 +7,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "stages/ssd/ssd_warp.h"
-#include "tests/testing/temp_path.h"
 #include "tests/stages/vision/ssd_test_images.h"
+#include "tests/testing/temp_path.h"
 
 #ifndef VTPIPE_BINARY
 #error "VTPIPE_BINARY must name the vtpipe executable"
@@ -121,6 +122,31 @@ TEST_F(TrackCli, JsonLinesPerImageAndPatchFollowTheMotion) {
         ssd::ApplyWarp(motions_[static_cast<std::size_t>(frame)], start[patch]);
     EXPECT_LT((centre - truth).norm(), 0.15) << lines[i];
   }
+}
+
+TEST_F(TrackCli, JsonParsesAndAnImageNameNeedingEscapesRoundTrips) {
+  // A quote, a backslash, a tab and non-ASCII in the file name (quoted for the shell).
+  const std::string odd = testing::TempPath("fr\"ame\\ \t\xc3\xa9.png");
+  ASSERT_TRUE(cv::imwrite(odd, cv::imread(paths_[1], cv::IMREAD_UNCHANGED)));
+  const Result r = RunVtpipe("track " + paths_[0] + " '" + odd +
+                             "' --init 'tip:368,314,32,32' --warp similarity --json");
+  std::remove(odd.c_str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> lines = Lines(r.output);
+  ASSERT_EQ(lines.size(), 2u) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(lines[1]);
+  EXPECT_EQ(j["frame"], 1);
+  EXPECT_EQ(j["image"], odd);
+  EXPECT_EQ(j["patch"], "tip");
+  EXPECT_EQ(j["warp"], "similarity");
+  EXPECT_EQ(j["parameters"].size(), 4u) << j;
+  ASSERT_EQ(j["center_px"].size(), 2u);
+  const Eigen::Vector2d centre(j["center_px"][0].get<double>(), j["center_px"][1].get<double>());
+  EXPECT_LT((centre - ssd::ApplyWarp(motions_[1], {383.5, 329.5})).norm(), 0.15) << j;
+  EXPECT_TRUE(j["residual"].is_number());
+  EXPECT_TRUE(j["converged"].is_boolean());
+  EXPECT_TRUE(j["reacquired"].is_boolean());
+  EXPECT_TRUE(j["iterations"].is_number_integer());
 }
 
 TEST_F(TrackCli, TextOutputNamesEachPatch) {
