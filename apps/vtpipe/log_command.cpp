@@ -8,11 +8,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "apps/vtpipe/commands.h"
+#include "apps/vtpipe/json_output.h"
 #include "record/log_reader.h"
 #include "record/schema_set.h"
-#include "pipeline/stats_report.h"
 
 namespace vtp::cli {
 
@@ -171,12 +172,20 @@ int Dump(const LogArgs& args) {
     }
     if (!decoded) ++undecodable;
     if (args.json) {
-      std::cout << "{\"offset\":" << rec.offset << ",\"stream\":" << JsonString(stream)
-                << ",\"type\":" << JsonString(c ? c->type : "") << ",\"stamp_ns\":" << rec.stamp_ns
-                << ",\"bytes\":" << rec.payload.size()
-                << ",\"message\":" << (decoded ? json : "null");
-      if (!decoded) std::cout << ",\"error\":" << JsonString(message_error);
-      std::cout << "}\n";
+      // The message is protobuf's JSON (the file's own schema), parsed so that the line
+      // is one document written by one serializer.
+      Json message = decoded ? Json::parse(json, nullptr, false) : Json(nullptr);
+      if (message.is_discarded()) {
+        message = nullptr;
+        message_error = "protobuf JSON of " + c->type + " does not parse";
+        decoded = false;
+        ++undecodable;
+      }
+      Json line = {{"offset", rec.offset},        {"stream", stream},
+                   {"type", c ? c->type : ""},    {"stamp_ns", rec.stamp_ns},
+                   {"bytes", rec.payload.size()}, {"message", std::move(message)}};
+      if (!decoded) line["error"] = message_error;
+      PrintJsonLine(std::cout, line);
     } else {
       std::cout << Seconds(rec.stamp_ns) << "  " << stream << "  " << rec.payload.size()
                 << " bytes  " << (decoded ? m->ShortDebugString() : "(" + message_error + ")")

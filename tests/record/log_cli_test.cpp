@@ -8,6 +8,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "stages/record/record.h"
 #include "stages/tactile/tactile_frame.h"
@@ -121,6 +124,52 @@ TEST(LogCli, DumpPrintsEveryRecordAsJsonWithTheFilesOwnSchemas) {
   const Result text = Vtpipe("log dump '" + path + "' --stream left_array.frames");
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_EQ(Count(text.out, "left_array.frames"), 60) << text.out;  // stream + header.source
+}
+
+TEST(LogCli, DumpJsonLinesParseAndAStreamNameNeedingEscapesRoundTrips) {
+  // A quote, a backslash, a tab, a control character and non-ASCII in the stream name.
+  const std::string odd = "we\"ird\\ \t\x01 \xc3\xa9.frames";
+  const std::string path = testing::TempPath("odd.vtlog");
+  {
+    RecordParams p;
+    p.path = path;
+    p.streams = {odd};
+    p.types = {"TactileFrame"};
+    Record record(p);
+    testing::StageHarness h(record);
+    for (int i = 0; i < 3; ++i) {
+      h.SetTimeNs(1'000'000LL * i);
+      TactileFrame f;
+      f.rows = 1;
+      f.cols = 2;
+      f.values[1] = 0.25f * float(i);
+      h.Feed<TactileFrame>(odd, f, 1'000'000LL * i);
+      h.ProcessAll();
+    }
+    record.Stop();
+  }
+  const Result r = Vtpipe("log dump '" + path + "' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(line);
+    std::vector<std::string> keys;
+    for (const auto& item : j.items()) keys.push_back(item.key());
+    EXPECT_EQ(keys, (std::vector<std::string>{"offset", "stream", "type", "stamp_ns", "bytes",
+                                              "message"}))
+        << line;
+    EXPECT_EQ(j["stream"], odd) << line;
+    EXPECT_EQ(j["type"], "vtp.v1.TactileFrame");
+    EXPECT_EQ(j["stamp_ns"], 1'000'000LL * n);
+    EXPECT_TRUE(j["offset"].is_number_unsigned());
+    EXPECT_TRUE(j["bytes"].is_number_unsigned());
+    ASSERT_TRUE(j["message"].is_object()) << line;
+    EXPECT_EQ(j["message"]["header"]["source"], odd) << line;  // protobuf JSON, parsed
+    ++n;
+  }
+  EXPECT_EQ(n, 3) << r.out;
 }
 
 TEST(LogCli, BadFilesAndStreamsAreClearErrors) {
