@@ -2,6 +2,9 @@
 
 #include <cstdio>
 #include <sstream>
+#include <utility>
+
+#include <nlohmann/json.hpp>
 
 namespace vtp {
 
@@ -19,10 +22,9 @@ std::string FormatNs(std::uint64_t ns) {
   return buffer;
 }
 
-void AppendSummary(std::ostringstream& out, const char* key, const LatencySummary& s) {
-  out << JsonString(key) << ":{\"count\":" << s.count << ",\"mean_ns\":" << s.mean_ns
-      << ",\"p50_ns\":" << s.p50_ns << ",\"p99_ns\":" << s.p99_ns << ",\"p999_ns\":" << s.p999_ns
-      << ",\"max_ns\":" << s.max_ns << "}";
+nlohmann::ordered_json Summary(const LatencySummary& s) {
+  return {{"count", s.count},   {"mean_ns", s.mean_ns}, {"p50_ns", s.p50_ns},
+          {"p99_ns", s.p99_ns}, {"p999_ns", s.p999_ns}, {"max_ns", s.max_ns}};
 }
 
 double Rate(std::uint64_t now, std::uint64_t before, std::int64_t interval_ns) {
@@ -32,35 +34,6 @@ double Rate(std::uint64_t now, std::uint64_t before, std::int64_t interval_ns) {
 }
 
 }  // namespace
-
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 StatsReporter::StatsReporter(const Graph& graph)
     : graph_(&graph),
@@ -119,59 +92,55 @@ std::string StatsReporter::Table(std::int64_t elapsed_ns) {
 
 std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& failure_stage,
                                 const std::string& failure_message) const {
-  std::ostringstream out;
+  using nlohmann::ordered_json;
   const double seconds = static_cast<double>(elapsed_ns) / 1e9;
-  out << "{\"graph\":" << JsonString(graph_->name())
-      << ",\"clock\":" << JsonString(std::string(ClockModeName(graph_->clock_mode())))
-      << ",\"elapsed_s\":" << seconds << ",\"failure\":";
-  if (failure_stage.empty()) {
-    out << "null";
-  } else {
-    out << "{\"stage\":" << JsonString(failure_stage)
-        << ",\"message\":" << JsonString(failure_message) << "}";
-  }
-  out << ",\"stages\":[";
-  bool first = true;
+  const auto rate = [seconds](std::uint64_t n) {
+    return seconds > 0 ? static_cast<double>(n) / seconds : 0.0;
+  };
+  ordered_json out;
+  out["graph"] = graph_->name();
+  out["clock"] = ClockModeName(graph_->clock_mode());
+  out["elapsed_s"] = seconds;
+  out["failure"] = failure_stage.empty()
+                       ? ordered_json(nullptr)
+                       : ordered_json{{"stage", failure_stage}, {"message", failure_message}};
+  ordered_json& stages = out["stages"] = ordered_json::array();
   for (const Stage* s : graph_->stages()) {
     const StageMetrics& m = s->metrics();
-    out << (first ? "" : ",") << "{\"name\":" << JsonString(s->name())
-        << ",\"kind\":" << JsonString(std::string(s->kind()))
-        << ",\"processed\":" << m.processed.Get()
-        << ",\"rate_hz\":" << (seconds > 0 ? static_cast<double>(m.processed.Get()) / seconds : 0)
-        << ",\"bad_inputs\":" << m.bad_inputs.Get() << ",\"late_frames\":" << m.late_frames.Get()
-        << ",";
+    ordered_json stage;
+    stage["name"] = s->name();
+    stage["kind"] = s->kind();
+    stage["processed"] = m.processed.Get();
+    stage["rate_hz"] = rate(m.processed.Get());
+    stage["bad_inputs"] = m.bad_inputs.Get();
+    stage["late_frames"] = m.late_frames.Get();
     const std::vector<Stage::NamedCount> extra = s->ExtraCounters();
     if (!extra.empty()) {
-      out << "\"counters\":{";
-      for (std::size_t k = 0; k < extra.size(); ++k) {
-        out << (k ? "," : "") << JsonString(std::string(extra[k].name)) << ":" << extra[k].value;
-      }
-      out << "},";
+      ordered_json& counters = stage["counters"] = ordered_json::object();
+      for (const Stage::NamedCount& c : extra) counters[std::string(c.name)] = c.value;
     }
-    AppendSummary(out, "process_ns", m.process_ns.Summarize());
-    out << ",";
-    AppendSummary(out, "latency_ns", m.latency_ns.Summarize());
-    out << "}";
-    first = false;
+    stage["process_ns"] = Summary(m.process_ns.Summarize());
+    stage["latency_ns"] = Summary(m.latency_ns.Summarize());
+    stages.push_back(std::move(stage));
   }
-  out << "],\"edges\":[";
-  first = true;
+  ordered_json& edges = out["edges"] = ordered_json::array();
   for (const auto& e : graph_->edges()) {
     const EdgeMetrics& m = e->metrics();
-    out << (first ? "" : ",") << "{\"name\":" << JsonString(e->name())
-        << ",\"overflow\":" << JsonString(std::string(OverflowName(e->overflow())))
-        << ",\"capacity\":" << e->capacity() << ",\"pushed\":" << m.pushed.Get()
-        << ",\"popped\":" << m.popped.Get()
-        << ",\"rate_hz\":" << (seconds > 0 ? static_cast<double>(m.popped.Get()) / seconds : 0)
-        << ",\"depth_high_water\":" << m.depth_high_water.Get()
-        << ",\"dropped_oldest\":" << m.dropped_oldest.Get()
-        << ",\"dropped_newest\":" << m.dropped_newest.Get() << ",";
-    AppendSummary(out, "latency_ns", m.latency_ns.Summarize());
-    out << "}";
-    first = false;
+    ordered_json edge;
+    edge["name"] = e->name();
+    edge["overflow"] = OverflowName(e->overflow());
+    edge["capacity"] = e->capacity();
+    edge["pushed"] = m.pushed.Get();
+    edge["popped"] = m.popped.Get();
+    edge["rate_hz"] = rate(m.popped.Get());
+    edge["depth_high_water"] = m.depth_high_water.Get();
+    edge["dropped_oldest"] = m.dropped_oldest.Get();
+    edge["dropped_newest"] = m.dropped_newest.Get();
+    edge["latency_ns"] = Summary(m.latency_ns.Summarize());
+    edges.push_back(std::move(edge));
   }
-  out << "]}\n";
-  return out.str();
+  // Invalid UTF-8 in a name (YAML accepts any bytes) is written as U+FFFD, not thrown.
+  return out.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace vtp

@@ -19,7 +19,8 @@ class StatsReporter {
   /// previous call (the whole run on the first).
   std::string Table(std::int64_t elapsed_ns);
 
-  /// The whole run's metrics as one JSON document.
+  /// The whole run's metrics as one JSON document (compact, one line and a newline).
+  /// Numbers are JSON numbers, written to round trip; a non-finite double is null.
   std::string Json(std::int64_t elapsed_ns, const std::string& failure_stage = "",
                    const std::string& failure_message = "") const;
 
@@ -29,8 +30,5 @@ class StatsReporter {
   std::vector<std::uint64_t> previous_processed_;
   std::vector<std::uint64_t> previous_popped_;
 };
-
-/// A JSON string literal for `text`.
-std::string JsonString(const std::string& text);
 
 }  // namespace vtp

@@ -8,6 +8,8 @@ vtp_add_test(NAME graph_outputs_test SOURCES graph_outputs_test.cpp LIBS vtp::pi
 vtp_add_test(NAME executor_test SOURCES executor_test.cpp LIBS vtp::stages
              LABELS concurrency)
 vtp_add_test(NAME metrics_test SOURCES metrics_test.cpp LIBS vtp::pipeline)
+vtp_add_test(NAME stats_report_test SOURCES stats_report_test.cpp
+             LIBS vtp::pipeline nlohmann_json::nlohmann_json)
 vtp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS vtp::stages nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(cli_test vtpipe)

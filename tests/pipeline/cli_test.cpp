@@ -385,6 +385,29 @@ TEST_F(VtpipeTest, RunDemoForHalfASecondWritesStatsJson) {
   EXPECT_TRUE(Contains(o.out, "left_array")) << o;  // the final table
 }
 
+TEST_F(VtpipeTest, RunStatsJsonParsesAndKeepsNamesThatNeedEscaping) {
+  // A quote, a backslash, a tab and non-ASCII in the graph's and a stage's name.
+  const std::string g = Graph("odd.yaml",
+                              "name: \"odd \\\"graph\\\" \\\\ \\t \\u00e9\"\n"
+                              "clock: simulated\n"
+                              "stages:\n"
+                              "  \"ar\\\"ray\\\\\": {kind: TactileSim, params: {rate_hz: 500}}\n"
+                              "  sink: {kind: FrameSink}\n"
+                              "connections:\n"
+                              "  - {from: \"ar\\\"ray\\\\.frames\", to: sink.frames}\n");
+  const fs::path stats = Path("stats.json");
+  const Outcome o = Run({"run", g, "--frames", "20", "--stats-json", stats.string()});
+  ASSERT_EQ(o.exit_code, 0) << o;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(stats));
+  EXPECT_EQ(j["graph"], "odd \"graph\" \\ \t \xc3\xa9");
+  ASSERT_EQ(j["stages"].size(), 2u) << j;
+  EXPECT_EQ(j["stages"][0]["name"], "ar\"ray\\");
+  EXPECT_EQ(j["stages"][0]["processed"], 20) << j;
+  EXPECT_TRUE(j["failure"].is_null());
+  ASSERT_EQ(j["edges"].size(), 1u) << j;
+  EXPECT_NE(j["edges"][0]["name"].get<std::string>().find("ar\"ray\\"), std::string::npos) << j;
+}
+
 TEST_F(VtpipeTest, RunFramesBoundsTheRun) {
   const std::string g = Graph("endless.yaml", kEndlessGraph);
   const fs::path stats = Path("stats.json");
