@@ -5,7 +5,8 @@ vtp_add_test(NAME camera_model_test SOURCES camera_model_test.cpp LIBS vtp::visi
 vtp_add_test(NAME camera_sim_test SOURCES camera_sim_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME marker_detector_test SOURCES marker_detector_test.cpp LIBS vtp::marker opencv_imgcodecs)
 vtp_add_test(NAME marker_pose_test SOURCES marker_pose_test.cpp LIBS vtp::stages)
-vtp_add_test(NAME marker_cli_test SOURCES marker_cli_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME marker_cli_test SOURCES marker_cli_test.cpp
+             LIBS vtp::stages nlohmann_json::nlohmann_json)
 target_compile_definitions(marker_cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>"
                            VTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(marker_cli_test vtpipe)
@@ -14,6 +15,7 @@ vtp_add_test(NAME ssd_convergence_test SOURCES ssd_convergence_test.cpp LIBS vtp
 vtp_add_test(NAME video_source_test SOURCES video_source_test.cpp LIBS vtp::vision)
 vtp_add_test(NAME ssd_camsim_test SOURCES ssd_camsim_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME ssd_tracker_stage_test SOURCES ssd_tracker_stage_test.cpp LIBS vtp::stages)
-vtp_add_test(NAME ssd_track_cli_test SOURCES ssd_track_cli_test.cpp LIBS vtp::ssd)
+vtp_add_test(NAME ssd_track_cli_test SOURCES ssd_track_cli_test.cpp
+             LIBS vtp::ssd nlohmann_json::nlohmann_json)
 target_compile_definitions(ssd_track_cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(ssd_track_cli_test vtpipe)
