@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -61,9 +62,13 @@ std::string DemoGraph() {
 /// A running `vtpipe`, its stdout and stderr going to files.
 class Child {
  public:
-  Child(const std::vector<std::string>& args, const fs::path& out, const fs::path& err)
+  /// `launcher`, if given, is a command that runs vtpipe: it gets the vtpipe path and
+  /// `args` as its last arguments (e.g. a shell that sets a limit and execs "$0" "$@").
+  Child(const std::vector<std::string>& args, const fs::path& out, const fs::path& err,
+        const std::vector<std::string>& launcher = {})
       : out_(out), err_(err) {
-    std::vector<std::string> argv_strings{VTPIPE_BINARY};
+    std::vector<std::string> argv_strings = launcher;
+    argv_strings.push_back(VTPIPE_BINARY);
     argv_strings.insert(argv_strings.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (std::string& a : argv_strings) argv.push_back(a.data());
@@ -73,10 +78,11 @@ class Child {
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, VTPIPE_BINARY, &actions, nullptr, argv.data(), environ);
+    const char* program = launcher.empty() ? VTPIPE_BINARY : launcher.front().c_str();
+    const int rc = posix_spawn(&pid_, program, &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) {
-      ADD_FAILURE() << "cannot start " << VTPIPE_BINARY << ": " << std::strerror(rc);
+      ADD_FAILURE() << "cannot start " << program << ": " << std::strerror(rc);
       pid_ = -1;
     }
   }
@@ -161,9 +167,10 @@ class VtpipeTest : public ::testing::Test {
 
   /// Runs `vtpipe args...` to the end (or kills it after `timeout`).
   Outcome Run(const std::vector<std::string>& args,
-              std::chrono::duration<double> timeout = std::chrono::seconds(30)) {
+              std::chrono::duration<double> timeout = std::chrono::seconds(30),
+              const std::vector<std::string>& launcher = {}) {
     const std::string id = std::to_string(runs_++);
-    Child child(args, Path("out" + id), Path("err" + id));
+    Child child(args, Path("out" + id), Path("err" + id), launcher);
     Outcome o;
     const std::optional<int> status = child.Wait(timeout);
     o.ended = status.has_value();
@@ -419,10 +426,48 @@ TEST_F(VtpipeTest, RunGoodSetOverrideIsApplied) {
 }
 
 TEST_F(VtpipeTest, StageFailureAtRunTimeExits1) {
-  // Neither built-in kind (TactileSim, FrameSink) can throw at run time: FrameSink counts
-  // malformed frames, TactileSim's parameters are validated at load. The executor's
-  // failure path is covered by executor_test (StageFailure.*).
-  GTEST_SKIP() << "no built-in stage can be made to throw at run time";
+  // The disk fills up mid-run: vtpipe runs under a file-size limit of 128 KiB (`ulimit -f
+  // 256`, 512-byte blocks, with SIGXFSZ ignored so a write past it fails with EFBIG instead
+  // of killing the process). The graph validates and starts (Record's file is created and
+  // its header written), and ~2 MB of frames do not fit: the writer thread's write fails,
+  // Record's next Process throws, and the executor reports the stage as failed.
+  const fs::path log = Path("full.vtlog");
+  const std::string g = Graph("disk_full.yaml",
+                              "name: disk_full\n"
+                              "clock: simulated\n"
+                              "stages:\n"
+                              "  array:\n"
+                              "    kind: TactileSim\n"
+                              "    params: {rows: 16, cols: 16, rate_hz: 1000}\n"
+                              "  rec:\n"
+                              "    kind: Record\n"
+                              "    params: {path: " +
+                                  log.string() +
+                                  ", streams: [array.frames], types: [TactileFrame]}\n"
+                                  "connections:\n"
+                                  "  - {from: array.frames, to: rec.array.frames}\n");
+  // Without the limit the same graph runs clean, so the failure below is the disk's.
+  const Outcome ok = Run({"run", g, "--duration", "2"});
+  ASSERT_TRUE(ok.ended) << ok;
+  ASSERT_EQ(ok.exit_code, 0) << ok;
+  ASSERT_GT(fs::file_size(log), std::uintmax_t{256 * 512}) << "the run must outgrow the limit";
+
+  const fs::path stats = Path("stats.json");
+  const Outcome o =
+      Run({"run", g, "--duration", "2", "--stats-json", stats.string()}, std::chrono::seconds(30),
+          {"/bin/sh", "-c", "trap '' XFSZ; ulimit -f 256; exec \"$0\" \"$@\""});
+  ASSERT_TRUE(o.ended) << o;
+  EXPECT_EQ(o.exit_code, 1) << o;
+  EXPECT_EQ(o.signal, 0) << o;
+  // stderr names the stage and says what failed.
+  EXPECT_TRUE(
+      Contains(o.err, "vtpipe: stage 'rec' failed: recording to " + log.string() + " failed: "))
+      << o;
+  EXPECT_TRUE(Contains(o.err, "write failed: " + std::string(std::strerror(EFBIG)))) << o;
+  // The failure is in the stats too, and the file stopped at the limit.
+  const std::string json = ReadFile(stats);
+  EXPECT_TRUE(Contains(json, "\"failure\":{\"stage\":\"rec\",\"message\":\"recording to ")) << json;
+  EXPECT_LE(fs::file_size(log), std::uintmax_t{256 * 512});
 }
 
 // ---- the command line ------------------------------------------------------------------
