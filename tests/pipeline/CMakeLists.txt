@@ -18,3 +18,6 @@ target_compile_options(cli_test PRIVATE -Wno-maybe-uninitialized)
 add_test(NAME graphs_run COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline/graphs_run_test.sh
                                  $<TARGET_FILE:vtpipe> ${PROJECT_SOURCE_DIR})
 set_tests_properties(graphs_run PROPERTIES TIMEOUT 300)
+# The script's stats check on made-up stats: an idle `publish:vtp/twist` or `record` fails.
+add_test(NAME graphs_run_self_test
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline/graphs_run_test.sh --self-test)
