@@ -176,12 +176,15 @@ void ParseStages(const YAML::Node& node, GraphConfig& config, GraphReporter& rep
       if (!ScalarOf(group, s.group)) report.At(group, "'group' must be a group name", s.name);
       s.group_position = PositionOf(group);
     }
-    if (const YAML::Node params = body["params"]) s.params = params;
+    // `params:` with nothing after it is no params: a null node's position is the next
+    // token's (past the end of a stage that ends the file), not a place to point at.
+    if (const YAML::Node params = body["params"]; params && !params.IsNull()) s.params = params;
     config.stages.push_back(std::move(s));
   }
 }
 
-bool ParsePortRef(const YAML::Node& node, PortRef& out, std::string_view key, GraphReporter& report) {
+bool ParsePortRef(const YAML::Node& node, PortRef& out, std::string_view key,
+                  GraphReporter& report) {
   std::string text;
   out.position = PositionOf(node);
   const std::size_t dot = ScalarOf(node, text) ? text.find('.') : std::string::npos;
