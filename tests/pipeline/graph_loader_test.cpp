@@ -1,7 +1,10 @@
 /// @file
-/// The graph loader (docs/runtime.md): one test per rule, each checking the message, where it
-/// points (line and column of the offending text) and the stage it names. Graph texts
-/// start on the line after `R"yaml(`, so line 1 is the first line of each literal.
+/// The graph loader (docs/runtime.md). Its rules are one table (kErrorCases): each row a
+/// graph (or --set overrides) breaking one rule, and the diagnostic it must give: the
+/// message, where it points (file, line and column of the offending text) and the stage
+/// it names. Graph texts start on the line after `R"yaml(`, so line 1 is the first line
+/// of each literal. Then the loader as a whole: every problem at once, in file order,
+/// every broken parameter rule of a stage, and the sections stage libraries register.
 
 #include <algorithm>
 #include <cstdint>
@@ -9,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -17,6 +21,7 @@
 #include "pipeline/catalog.h"
 #include "pipeline/config_error.h"
 #include "pipeline/graph.h"
+#include "pipeline/graph_section.h"
 #include "pipeline/params.h"
 #include "pipeline/stage.h"
 #include "stages/builtin_catalog.h"
@@ -130,97 +135,483 @@ int Count(const std::vector<Diagnostic>& diagnostics, std::string_view text) {
   }));
 }
 
-// ---------------------------------------------------------------------------------------
-// Stages and parameters.
-
-TEST(GraphLoaderTest, UnknownStageKindSuggestsTheClosestKind) {
-  const auto diagnostics = Problems(R"yaml(name: t
+constexpr char kCounterGraph[] = R"yaml(name: t
 stages:
-  src: {kind: CounterSorce}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("unknown stage kind 'CounterSorce'"));
-  EXPECT_THAT(d.message, HasSubstr("did you mean 'CounterSource'?"));
-  EXPECT_EQ(d.file, kFile);
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.column, 15);
-  EXPECT_EQ(d.stage, "src");
+  src: {kind: CounterSource, params: {rate_hz: 1000}}
+  sink: {kind: CollectSink}
+connections:
+  - {from: src.out, to: sink.in}
+)yaml";
+
+/// Two stages and one connection with `setting` added to it (the value at line 6, col 44).
+std::string EdgeWith(const std::string& setting) {
+  return R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  sink: {kind: CollectSink}
+connections:
+  - {from: src.out, to: sink.in, )yaml" +
+         setting + "}\n";
 }
 
-TEST(GraphLoaderTest, UnknownStageKindFarFromAnyKindHasNoHint) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: Zqxwvjk}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  EXPECT_THAT(diagnostics[0].message, HasSubstr("unknown stage kind 'Zqxwvjk'"));
-  EXPECT_THAT(diagnostics[0].message, ::testing::Not(HasSubstr("did you mean")));
-}
+/// One rule broken, and the diagnostic that must say so.
+struct ErrorCase {
+  std::string name;  ///< the test's name (GraphLoader/LoaderError.<name>)
+  std::string text;  ///< the graph file
+  std::vector<std::string> overrides = {};
+  const Catalog& (*catalog)() = &TestCatalog;
+  /// How many diagnostics the graph gives; 0: not checked (only that `message` is one).
+  std::size_t count = 1;
+  // The diagnostic: the one whose message contains message.front(), and only one may.
+  std::vector<std::string> message;  ///< substrings of its message
+  std::string file = kFile;          ///< "--set ..." for a problem in an override
+  int line = 0;                      ///< 0 (and column 0): no place in the file
+  int column = 0;
+  std::string stage = "";                ///< the stage it names; "" for none
+  bool message_starts = false;           ///< message.front() is where the message starts
+  std::vector<std::string> absent = {};  ///< no diagnostic may contain these
+};
 
-TEST(GraphLoaderTest, UnknownParameter) {
-  const auto diagnostics = Problems(R"yaml(name: t
+std::ostream& operator<<(std::ostream& os, const ErrorCase& c) { return os << c.name; }
+
+const std::vector<ErrorCase>& ErrorCases() {
+  static const std::vector<ErrorCase> cases = [] {
+    std::vector<ErrorCase> c = {
+        // ---- stages and parameters -----------------------------------------------------
+        {.name = "UnknownStageKindSuggestsTheClosestKind",
+         .text = "name: t\nstages:\n  src: {kind: CounterSorce}\n",
+         .message = {"unknown stage kind 'CounterSorce'", "did you mean 'CounterSource'?"},
+         .line = 3,
+         .column = 15,
+         .stage = "src"},
+        {.name = "UnknownStageKindFarFromAnyKindHasNoHint",
+         .text = "name: t\nstages:\n  src: {kind: Zqxwvjk}\n",
+         .message = {"unknown stage kind 'Zqxwvjk'"},
+         .line = 3,
+         .column = 15,
+         .stage = "src",
+         .absent = {"did you mean"}},
+        {.name = "UnknownParameter",
+         .text = R"yaml(name: t
 stages:
   src:
     kind: CounterSource
     params:
       rate_hz: 10
       rat: 5
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("unknown parameter 'rat'"));
-  EXPECT_THAT(d.message, HasSubstr("rate_hz, count, start"));
-  EXPECT_EQ(d.line, 7);
-  EXPECT_EQ(d.column, 7);
-  EXPECT_EQ(d.stage, "src");
-}
-
-TEST(GraphLoaderTest, MissingRequiredParameterInAParamsMap) {
-  const auto diagnostics = Problems(R"yaml(name: t
+)yaml",
+         .message = {"unknown parameter 'rat'", "rate_hz, count, start"},
+         .line = 7,
+         .column = 7,
+         .stage = "src"},
+        {.name = "MissingRequiredParameterInAParamsMap",
+         .text = R"yaml(name: t
 stages:
   reader:
     kind: PathSource
     params: {rate_hz: 5}
 )yaml",
-                                    PathCatalog());
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("missing required parameter 'path'"));
-  EXPECT_THAT(d.message, HasSubstr("file to read"));
-  EXPECT_EQ(d.line, 5);
-  EXPECT_EQ(d.column, 13);  // the params map
-  EXPECT_EQ(d.stage, "reader");
-}
-
-TEST(GraphLoaderTest, MissingRequiredParameterWithNoParamsAtAll) {
-  // No `params:` key at all: the required parameter is just as missing, and the stage
-  // is the only place to point at.
-  const auto diagnostics = Problems(R"yaml(name: t
+         .catalog = &PathCatalog,
+         .message = {"missing required parameter 'path'", "file to read"},
+         .line = 5,
+         .column = 13,  // the params map
+         .stage = "reader"},
+        // No `params:` key at all: the required parameter is just as missing, and the
+        // stage is the only place to point at.
+        {.name = "MissingRequiredParameterWithNoParamsAtAll",
+         .text = "name: t\nstages:\n  reader: {kind: PathSource}\n",
+         .catalog = &PathCatalog,
+         .message = {"missing required parameter 'path'"},
+         .line = 3,
+         .column = 3,
+         .stage = "reader"},
+        // `params:` with nothing after it is null, which must not excuse a required
+        // parameter.
+        {.name = "MissingRequiredParameterWithEmptyParams",
+         .text = "name: t\nstages:\n  reader:\n    kind: PathSource\n    params:\n",
+         .catalog = &PathCatalog,
+         .message = {"missing required parameter 'path'"},
+         .line = 3,  // the stage, as with no params: (was 6:1, past the end of the file)
+         .column = 3,
+         .stage = "reader"},
+        {.name = "MistypedParameterStringForInteger",
+         .text = "name: t\nstages:\n  src: {kind: CounterSource, params: {count: ten}}\n",
+         .message = {"parameter 'count' expects an integer, got 'ten'"},
+         .line = 3,
+         .column = 46,
+         .stage = "src"},
+        {.name = "MistypedParameterFractionForInteger",
+         .text = "name: t\nstages:\n  src: {kind: CounterSource, params: {count: 1.5}}\n",
+         .message = {"parameter 'count' expects an integer, got '1.5'"},
+         .line = 3,
+         .column = 46,
+         .stage = "src"},
+        {.name = "MistypedParameterTextForDouble",
+         .text = "name: t\nstages:\n  src: {kind: CounterSource, params: {rate_hz: abc}}\n",
+         .message = {"parameter 'rate_hz' expects a number, got 'abc'"},
+         .line = 3,
+         .column = 48,
+         .stage = "src"},
+        {.name = "MistypedParameterMapForScalar",
+         .text = R"yaml(name: t
 stages:
-  reader: {kind: PathSource}
-)yaml",
-                                    PathCatalog());
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("missing required parameter 'path'"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.column, 3);
-  EXPECT_EQ(d.stage, "reader");
-}
-
-TEST(GraphLoaderTest, MissingRequiredParameterWithEmptyParams) {
-  // `params:` with nothing after it is null, which must not excuse a required parameter.
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  reader:
-    kind: PathSource
+  src:
+    kind: CounterSource
     params:
+      count: {value: 3}
 )yaml",
-                                    PathCatalog());
-  ASSERT_EQ(Count(diagnostics, "missing required parameter 'path'"), 1) << Dump(diagnostics);
-  EXPECT_EQ(Find(diagnostics, "missing required")->stage, "reader");
+         .message = {"parameter 'count' expects an integer, got a map"},
+         .line = 6,
+         .column = 14,
+         .stage = "src"},
+        {.name = "ValueOutOfRangePointsAtTheValue",
+         .text = R"yaml(name: t
+stages:
+  src:
+    kind: CounterSource
+    params:
+      count: 3
+      rate_hz: -1
+)yaml",
+         .message = {"rate_hz = -1: must be >= 0"},
+         .line = 7,
+         .column = 16,
+         .stage = "src"},
+        {.name = "DuplicateStageName",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  sink: {kind: CollectSink}
+  src: {kind: CounterSource}
+connections:
+  - {from: src.out, to: sink.in}
+)yaml",
+         .message = {"duplicate stage name (first defined at line 3)"},
+         .line = 5,
+         .column = 3,
+         .stage = "src"},
+        {.name = "UnknownGroup",
+         .text = R"yaml(name: t
+groups:
+  io: {wait: park}
+stages:
+  src: {kind: CounterSource, group: gpu}
+)yaml",
+         .message = {"unknown group 'gpu'", "(groups: io, main)"},
+         .line = 5,
+         .column = 37,
+         .stage = "src"},
+        // ---- connections ---------------------------------------------------------------
+        {.name = "UnknownPortOnTheFromSide",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  sink: {kind: CollectSink}
+connections:
+  - {from: src.output, to: sink.in}
+)yaml",
+         .count = 1,
+         .message = {"unknown port 'src.output'", "CounterSource outputs: out"},
+         .line = 6,
+         .column = 12,
+         .stage = "src"},
+        // Two problems: the misnamed port, and sink.in (the port meant) unconnected.
+        {.name = "UnknownPortOnTheToSide",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  sink: {kind: CollectSink}
+connections:
+  - {from: src.out, to: sink.input}
+)yaml",
+         .count = 2,
+         .message = {"unknown port 'sink.input'", "CollectSink inputs: in"},
+         .line = 6,
+         .column = 25,
+         .stage = "sink"},
+        {.name = "UnknownStageInAConnection",
+         .text = R"yaml(name: t
+stages:
+  sink: {kind: CollectSink}
+connections:
+  - {from: scr.out, to: sink.in}
+)yaml",
+         .count = 1,
+         .message = {"unknown stage 'scr' in 'scr.out'"},
+         .line = 5,
+         .column = 12,
+         .stage = "scr"},
+        {.name = "InputUsedAsFrom",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  p: {kind: Pass}
+  sink: {kind: CollectSink}
+connections:
+  - {from: src.out, to: p.in}
+  - {from: p.in, to: sink.in}
+)yaml",
+         .count = 1,
+         .message = {"'p.in' is not an output", "Pass outputs: out"},
+         .line = 8,
+         .column = 12,
+         .stage = "p"},
+        // Not checked: the count. The rejected connection p.out -> src.out still closes
+        // a cycle src -> p -> src in the cycle check, a second (spurious) diagnostic.
+        {.name = "OutputUsedAsTo",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  p: {kind: Pass}
+connections:
+  - {from: src.out, to: p.in}
+  - {from: p.out, to: src.out}
+)yaml",
+         .count = 0,
+         .message = {"'src.out' is not an input", "CounterSource inputs: none"},
+         .line = 7,
+         .column = 23,
+         .stage = "src"},
+        {.name = "PortTypeMismatch",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  other: {kind: OtherSink}
+connections:
+  - {from: src.out, to: other.in}
+)yaml",
+         .count = 1,
+         .message = {"port types differ", "'src.out' emits Tick but 'other.in' takes Other"},
+         .line = 6,
+         .column = 5,
+         .stage = "other"},
+        {.name = "InputNotConnected",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  p: {kind: Pass}
+  sink: {kind: CollectSink}
+connections:
+  - {from: src.out, to: sink.in}
+)yaml",
+         .message = {"input 'in' (Tick) is not connected, and it is not optional"},
+         .line = 4,
+         .column = 3,
+         .stage = "p"},
+        {.name = "InputConnectedTwice",
+         .text = R"yaml(name: t
+stages:
+  a: {kind: CounterSource}
+  b: {kind: CounterSource}
+  sink: {kind: CollectSink}
+connections:
+  - {from: a.out, to: sink.in}
+  - {from: b.out, to: sink.in}
+)yaml",
+         .message = {"input 'sink.in' is connected twice (first at line 7)"},
+         .line = 8,
+         .column = 5,
+         .stage = "sink"},
+        {.name = "CycleWithoutLatestInputIsRejected",
+         .text = R"yaml(name: t
+stages:
+  a: {kind: Pass}
+  b: {kind: Pass}
+connections:
+  - {from: a.out, to: b.in}
+  - {from: b.out, to: a.in}
+)yaml",
+         .message = {"cycle without a latest input: a -> b -> a"},
+         .line = 3,
+         .column = 3,
+         .stage = "a"},
+        {.name = "SelfLoopIsRejected",
+         .text = R"yaml(name: t
+stages:
+  a: {kind: Pass}
+connections:
+  - {from: a.out, to: a.in}
+)yaml",
+         .message = {"cycle without a latest input: a -> a"},
+         .line = 3,
+         .column = 3,
+         .stage = "a"},
+        {.name = "UnknownOverflowPolicy",
+         .text = EdgeWith("overflow: drop_all"),
+         .message = {"unknown overflow policy 'drop_all'",
+                     "(allowed: block, drop_oldest, drop_newest)"},
+         .line = 6,
+         .column = 44,
+         .stage = "",
+         // The connection names a real output and input; only its overflow is wrong.
+         // That is one problem, not two: the input is connected in the file.
+         .absent = {"is not connected"}},
+        {.name = "LatestInputWithBlockingOverflowIsRejected",
+         .text = R"yaml(name: t
+stages:
+  fast: {kind: CounterSource}
+  slow: {kind: CounterSource}
+  hold: {kind: SampleAndHold}
+connections:
+  - {from: fast.out, to: hold.fast}
+  - {from: slow.out, to: hold.slow, overflow: block}
+)yaml",
+         .message = {"'hold.slow' is a latest input",
+                     "overflow must be drop_oldest or drop_newest"},
+         .line = 8,
+         .column = 5,
+         .stage = "hold"},
+        // ---- the file's structure ------------------------------------------------------
+        {.name = "UnknownTopLevelKey",
+         .text = "name: t\nthreads: 4\nstages:\n  src: {kind: CounterSource}\n",
+         .message = {"unknown key 'threads' in the graph",
+                     "allowed: name, clock, groups, stages, connections)"},
+         .line = 2,
+         .column = 1},
+        {.name = "UnknownClock",
+         .text = "name: t\nclock: wallclock\nstages:\n  src: {kind: CounterSource}\n",
+         .message = {"unknown clock 'wallclock' (allowed: realtime, simulated"},
+         .line = 2,
+         .column = 8},
+        {.name = "BadWaitStrategy",
+         .text = R"yaml(name: t
+groups:
+  io: {cpu: 0, wait: sleep}
+stages:
+  src: {kind: CounterSource, group: io}
+)yaml",
+         .message = {"group 'io': unknown wait strategy 'sleep'",
+                     "(allowed: spin, spin_then_park, park)"},
+         .line = 3,
+         .column = 22},
+        {.name = "YamlSyntaxErrorReportsItsLine",
+         .text = R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+  sink: {kind: CollectSink]
+connections:
+  - {from: src.out, to: sink.in}
+)yaml",
+         .message = {"YAML syntax error: "},
+         .line = 4,
+         .column = 27,
+         .message_starts = true},
+        // ---- --set overrides: no place in the file, the override is the file -----------
+        {.name = "SetOverrideOfAnUnknownClock",
+         .text = kCounterGraph,
+         .overrides = {"clock=sundial"},
+         .message = {"unknown clock 'sundial'"},
+         .file = "--set clock=sundial"},
+        // The bad value came from the command line, not from line 1 of the file.
+        {.name = "SetOverrideValueIsValidated",
+         .text = kCounterGraph,
+         .overrides = {"src.rate_hz=-1"},
+         .message = {"rate_hz = -1: must be >= 0"},
+         .file = "--set src.rate_hz=-1",
+         .stage = "src"},
+        {.name = "SetOverrideOfAnUnknownParameterNamesTheOverride",
+         .text = kCounterGraph,
+         .overrides = {"src.rate=5"},
+         .message = {"unknown parameter 'rate'"},
+         .file = "--set src.rate=5",
+         .stage = "src"},
+        {.name = "SetOverrideOfAnUnknownStage",
+         .text = kCounterGraph,
+         .overrides = {"scr.rate_hz=5"},
+         .message = {"unknown stage 'scr'"},
+         .file = "--set scr.rate_hz=5"},
+        // `--set src.rate_hz=` says nothing about the value; silently keeping the file's
+        // value would hide a typo on the command line.
+        {.name = "SetOverrideWithoutAValueIsRejected",
+         .text = kCounterGraph,
+         .overrides = {"src.rate_hz="},
+         .message = {"missing value: expected --set stage.param=value"},
+         .file = "--set src.rate_hz="},
+        {.name = "SetOverrideValueThatIsNotYaml",
+         .text = kCounterGraph,
+         .overrides = {"src.rate_hz=[1"},
+         .message = {"value is not YAML"},
+         .file = "--set src.rate_hz=[1"},
+    };
+    // Capacities that are not a power of two from 2 to 2^24, or not an integer; each is
+    // one problem, not also "input not connected".
+    const std::vector<std::pair<std::string, std::string>> capacities = {
+        {"3", "3"}, {"0", "0"}, {"100", "100"}, {"1", "1"}};
+    for (const auto& [capacity, id] : capacities) {
+      c.push_back({.name = "CapacityNotAPowerOfTwo_" + id,
+                   .text = EdgeWith("capacity: " + capacity),
+                   .message = {"capacity must be a power of two from 2 to 16777216",
+                               "got '" + capacity + "'"},
+                   .line = 6,
+                   .column = 44,
+                   .stage = "",
+                   .absent = {"is not connected"}});
+    }
+    const std::vector<std::pair<std::string, std::string>> not_integers = {
+        {"6.4", "fraction"}, {"lots", "text"}, {"[64]", "list"}};
+    for (const auto& [capacity, id] : not_integers) {
+      c.push_back({.name = "CapacityNotAnInteger_" + id,
+                   .text = EdgeWith("capacity: " + capacity),
+                   .message = {"capacity must be a power of two"},
+                   .line = 6,
+                   .column = 44,
+                   .stage = "",
+                   .absent = {"is not connected"}});
+    }
+    const std::vector<std::pair<std::string, std::string>> malformed = {
+        {"src.rate_hz", "NoEquals"},
+        {"rate_hz=5", "NoStage"},
+        {".rate_hz=5", "EmptyStage"},
+        {"src.=5", "EmptyParam"},
+        {"src=a.b", "DotInTheValue"}};
+    for (const auto& [o, id] : malformed) {
+      c.push_back({.name = "MalformedSetOverride_" + id,
+                   .text = kCounterGraph,
+                   .overrides = {o},
+                   .message = {"expected --set stage.param=value"},
+                   .file = "--set " + o});
+    }
+    return c;
+  }();
+  return cases;
 }
+
+class LoaderError : public ::testing::TestWithParam<ErrorCase> {};
+
+TEST_P(LoaderError, NamesThePlaceTheStageAndTheRule) {
+  const ErrorCase& c = GetParam();
+  SCOPED_TRACE(c.text);
+  const std::vector<Diagnostic> diagnostics = Problems(c.text, c.catalog(), c.overrides);
+  if (c.count > 0) {
+    EXPECT_EQ(diagnostics.size(), c.count) << Dump(diagnostics);
+  }
+  ASSERT_FALSE(c.message.empty());
+  EXPECT_EQ(Count(diagnostics, c.message.front()), 1) << Dump(diagnostics);
+  const Diagnostic* d = Find(diagnostics, c.message.front());
+  ASSERT_NE(d, nullptr) << "no '" << c.message.front() << "' in\n" << Dump(diagnostics);
+  for (const std::string& part : c.message) EXPECT_THAT(d->message, HasSubstr(part));
+  if (c.message_starts) {
+    EXPECT_THAT(d->message, StartsWith(c.message.front()));
+  }
+  EXPECT_EQ(d->file, c.file) << d->ToString();
+  EXPECT_EQ(d->line, c.line) << d->ToString();
+  EXPECT_EQ(d->column, c.column) << d->ToString();
+  EXPECT_EQ(d->stage, c.stage) << d->ToString();
+  for (const std::string& part : c.absent)
+    EXPECT_EQ(Count(diagnostics, part), 0) << Dump(diagnostics);
+  // A problem in an override has no place in the file, and says it came from --set.
+  if (!c.overrides.empty() && c.line == 0) {
+    EXPECT_THAT(d->ToString(), HasSubstr("--set"));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(GraphLoader, LoaderError, ::testing::ValuesIn(ErrorCases()),
+                         [](const ::testing::TestParamInfo<ErrorCase>& info) {
+                           return info.param.name;
+                         });
+
+// ---------------------------------------------------------------------------------------
+// Graphs the rules accept.
 
 TEST(GraphLoaderTest, RequiredParameterGiven) {
   const auto graph = Loads(R"yaml(name: t
@@ -232,222 +623,6 @@ stages:
   const auto* reader = dynamic_cast<const PathSource*>(graph->FindStage("reader"));
   ASSERT_NE(reader, nullptr);
   EXPECT_EQ(reader->path(), "data/ticks.bin");
-}
-
-TEST(GraphLoaderTest, MistypedParameterStringForInteger) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource, params: {count: ten}}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("parameter 'count' expects an integer, got 'ten'"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.column, 46);
-  EXPECT_EQ(d.stage, "src");
-}
-
-TEST(GraphLoaderTest, MistypedParameterFractionForInteger) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource, params: {count: 1.5}}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("parameter 'count' expects an integer, got '1.5'"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.column, 46);
-  EXPECT_EQ(d.stage, "src");
-}
-
-TEST(GraphLoaderTest, MistypedParameterTextForDouble) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource, params: {rate_hz: abc}}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("parameter 'rate_hz' expects a number, got 'abc'"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.column, 48);
-  EXPECT_EQ(d.stage, "src");
-}
-
-TEST(GraphLoaderTest, MistypedParameterMapForScalar) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src:
-    kind: CounterSource
-    params:
-      count: {value: 3}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("parameter 'count' expects an integer, got a map"));
-  EXPECT_EQ(d.line, 6);
-  EXPECT_EQ(d.column, 14);
-  EXPECT_EQ(d.stage, "src");
-}
-
-TEST(GraphLoaderTest, ValueOutOfRangePointsAtTheValue) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src:
-    kind: CounterSource
-    params:
-      count: 3
-      rate_hz: -1
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("rate_hz = -1: must be >= 0"));
-  EXPECT_EQ(d.line, 7);
-  EXPECT_EQ(d.column, 16);
-  EXPECT_EQ(d.stage, "src");
-}
-
-TEST(GraphLoaderTest, DuplicateStageName) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink}
-  src: {kind: CounterSource}
-connections:
-  - {from: src.out, to: sink.in}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("duplicate stage name (first defined at line 3)"));
-  EXPECT_EQ(d.line, 5);
-  EXPECT_EQ(d.column, 3);
-  EXPECT_EQ(d.stage, "src");
-}
-
-TEST(GraphLoaderTest, UnknownGroup) {
-  const auto diagnostics = Problems(R"yaml(name: t
-groups:
-  io: {wait: park}
-stages:
-  src: {kind: CounterSource, group: gpu}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("unknown group 'gpu'"));
-  EXPECT_THAT(d.message, HasSubstr("(groups: io, main)"));
-  EXPECT_EQ(d.line, 5);
-  EXPECT_EQ(d.column, 37);
-  EXPECT_EQ(d.stage, "src");
-}
-
-// ---------------------------------------------------------------------------------------
-// Connections.
-
-TEST(GraphLoaderTest, UnknownPortOnTheFromSide) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.output, to: sink.in}
-)yaml");
-  const Diagnostic* d = Find(diagnostics, "unknown port 'src.output'");
-  ASSERT_NE(d, nullptr) << Dump(diagnostics);
-  EXPECT_THAT(d->message, HasSubstr("CounterSource outputs: out"));
-  EXPECT_EQ(d->line, 6);
-  EXPECT_EQ(d->column, 12);
-}
-
-TEST(GraphLoaderTest, UnknownPortOnTheToSide) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: sink.input}
-)yaml");
-  const Diagnostic* d = Find(diagnostics, "unknown port 'sink.input'");
-  ASSERT_NE(d, nullptr) << Dump(diagnostics);
-  EXPECT_THAT(d->message, HasSubstr("CollectSink inputs: in"));
-  EXPECT_EQ(d->line, 6);
-  EXPECT_EQ(d->column, 25);
-}
-
-TEST(GraphLoaderTest, UnknownStageInAConnection) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  sink: {kind: CollectSink}
-connections:
-  - {from: scr.out, to: sink.in}
-)yaml");
-  const Diagnostic* d = Find(diagnostics, "unknown stage 'scr' in 'scr.out'");
-  ASSERT_NE(d, nullptr) << Dump(diagnostics);
-  EXPECT_EQ(d->line, 5);
-  EXPECT_EQ(d->column, 12);
-}
-
-TEST(GraphLoaderTest, InputUsedAsFrom) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  p: {kind: Pass}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: p.in}
-  - {from: p.in, to: sink.in}
-)yaml");
-  const Diagnostic* d = Find(diagnostics, "'p.in' is not an output");
-  ASSERT_NE(d, nullptr) << Dump(diagnostics);
-  EXPECT_THAT(d->message, HasSubstr("Pass outputs: out"));
-  EXPECT_EQ(d->line, 8);
-  EXPECT_EQ(d->column, 12);
-}
-
-TEST(GraphLoaderTest, OutputUsedAsTo) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  p: {kind: Pass}
-connections:
-  - {from: src.out, to: p.in}
-  - {from: p.out, to: src.out}
-)yaml");
-  const Diagnostic* d = Find(diagnostics, "'src.out' is not an input");
-  ASSERT_NE(d, nullptr) << Dump(diagnostics);
-  EXPECT_THAT(d->message, HasSubstr("CounterSource inputs: none"));
-  EXPECT_EQ(d->line, 7);
-  EXPECT_EQ(d->column, 23);
-}
-
-TEST(GraphLoaderTest, PortTypeMismatch) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  other: {kind: OtherSink}
-connections:
-  - {from: src.out, to: other.in}
-)yaml");
-  const Diagnostic* d = Find(diagnostics, "port types differ");
-  ASSERT_NE(d, nullptr) << Dump(diagnostics);
-  EXPECT_THAT(d->message, HasSubstr("'src.out' emits Tick but 'other.in' takes Other"));
-  EXPECT_EQ(d->line, 6);
-  EXPECT_EQ(d->column, 5);
-}
-
-TEST(GraphLoaderTest, InputNotConnected) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  p: {kind: Pass}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: sink.in}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("input 'in' (Tick) is not connected, and it is not optional"));
-  EXPECT_EQ(d.line, 4);
-  EXPECT_EQ(d.column, 3);
-  EXPECT_EQ(d.stage, "p");
 }
 
 TEST(GraphLoaderTest, OptionalInputMayStayUnconnected) {
@@ -462,52 +637,6 @@ connections:
 )yaml");
   ASSERT_NE(graph, nullptr);
   EXPECT_EQ(graph->edges().size(), 2u);
-}
-
-TEST(GraphLoaderTest, InputConnectedTwice) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  a: {kind: CounterSource}
-  b: {kind: CounterSource}
-  sink: {kind: CollectSink}
-connections:
-  - {from: a.out, to: sink.in}
-  - {from: b.out, to: sink.in}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("input 'sink.in' is connected twice (first at line 7)"));
-  EXPECT_EQ(d.line, 8);
-  EXPECT_EQ(d.column, 5);
-}
-
-TEST(GraphLoaderTest, CycleWithoutLatestInputIsRejected) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  a: {kind: Pass}
-  b: {kind: Pass}
-connections:
-  - {from: a.out, to: b.in}
-  - {from: b.out, to: a.in}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("cycle without a latest input: a -> b -> a"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.column, 3);
-  EXPECT_EQ(d.stage, "a");
-}
-
-TEST(GraphLoaderTest, SelfLoopIsRejected) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  a: {kind: Pass}
-connections:
-  - {from: a.out, to: a.in}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  EXPECT_THAT(diagnostics[0].message, HasSubstr("cycle without a latest input: a -> a"));
-  EXPECT_EQ(diagnostics[0].stage, "a");
 }
 
 TEST(GraphLoaderTest, CycleClosedThroughALatestInputIsAccepted) {
@@ -534,41 +663,6 @@ connections:
   EXPECT_EQ((*feedback)->overflow(), Overflow::kDropOldest);
 }
 
-TEST(GraphLoaderTest, CapacityNotAPowerOfTwo) {
-  for (const std::string capacity : {"3", "0", "100", "1"}) {
-    SCOPED_TRACE("capacity: " + capacity);
-    const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: sink.in, capacity: )yaml" +
-                                      capacity + "}\n");
-    const Diagnostic* d = Find(diagnostics, "capacity must be a power of two from 2 to 16777216");
-    ASSERT_NE(d, nullptr) << Dump(diagnostics);
-    EXPECT_THAT(d->message, HasSubstr("got '" + capacity + "'"));
-    EXPECT_EQ(d->line, 6);
-    EXPECT_EQ(d->column, 44);
-  }
-}
-
-TEST(GraphLoaderTest, CapacityNotAnInteger) {
-  for (const std::string capacity : {"6.4", "lots", "[64]"}) {
-    SCOPED_TRACE("capacity: " + capacity);
-    const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: sink.in, capacity: )yaml" +
-                                      capacity + "}\n");
-    const Diagnostic* d = Find(diagnostics, "capacity must be a power of two");
-    ASSERT_NE(d, nullptr) << Dump(diagnostics);
-    EXPECT_EQ(d->line, 6);
-    EXPECT_EQ(d->column, 44);
-  }
-}
-
 TEST(GraphLoaderTest, ValidCapacityReachesTheEdge) {
   const auto graph = Loads(R"yaml(name: t
 stages:
@@ -581,56 +675,6 @@ connections:
   ASSERT_EQ(graph->edges().size(), 1u);
   EXPECT_EQ(graph->edges()[0]->capacity(), 1024u);
   EXPECT_EQ(graph->edges()[0]->overflow(), Overflow::kBlock);  // the queue default
-}
-
-TEST(GraphLoaderTest, BadEdgeSettingDoesNotAlsoReportTheInputUnconnected) {
-  // The connection names a real output and a real input; only its capacity or overflow
-  // is wrong. That is one problem, not two: the input is connected in the file.
-  for (const std::string setting : {"capacity: 3", "overflow: drop_all"}) {
-    SCOPED_TRACE(setting);
-    const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: sink.in, )yaml" +
-                                      setting + "}\n");
-    EXPECT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-    EXPECT_EQ(Count(diagnostics, "is not connected"), 0) << Dump(diagnostics);
-  }
-}
-
-TEST(GraphLoaderTest, UnknownOverflowPolicy) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: sink.in, overflow: drop_all}
-)yaml");
-  const Diagnostic* d = Find(diagnostics, "unknown overflow policy 'drop_all'");
-  ASSERT_NE(d, nullptr) << Dump(diagnostics);
-  EXPECT_THAT(d->message, HasSubstr("(allowed: block, drop_oldest, drop_newest)"));
-  EXPECT_EQ(d->line, 6);
-  EXPECT_EQ(d->column, 44);
-}
-
-TEST(GraphLoaderTest, LatestInputWithBlockingOverflowIsRejected) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  fast: {kind: CounterSource}
-  slow: {kind: CounterSource}
-  hold: {kind: SampleAndHold}
-connections:
-  - {from: fast.out, to: hold.fast}
-  - {from: slow.out, to: hold.slow, overflow: block}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("'hold.slow' is a latest input"));
-  EXPECT_THAT(d.message, HasSubstr("overflow must be drop_oldest or drop_newest"));
-  EXPECT_EQ(d.line, 8);
-  EXPECT_EQ(d.column, 5);
 }
 
 TEST(GraphLoaderTest, LatestInputWithDroppingOverflowIsAccepted) {
@@ -649,77 +693,7 @@ connections:
 }
 
 // ---------------------------------------------------------------------------------------
-// The file's structure.
-
-TEST(GraphLoaderTest, UnknownTopLevelKey) {
-  const auto diagnostics = Problems(R"yaml(name: t
-threads: 4
-stages:
-  src: {kind: CounterSource}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("unknown key 'threads' in the graph"));
-  EXPECT_THAT(d.message, HasSubstr("allowed: name, clock, groups, stages, connections"));
-  EXPECT_EQ(d.line, 2);
-  EXPECT_EQ(d.column, 1);
-  EXPECT_EQ(d.stage, "");
-}
-
-TEST(GraphLoaderTest, UnknownClock) {
-  const auto diagnostics = Problems(R"yaml(name: t
-clock: wallclock
-stages:
-  src: {kind: CounterSource}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("unknown clock 'wallclock' (allowed: realtime, simulated"));
-  EXPECT_EQ(d.line, 2);
-  EXPECT_EQ(d.column, 8);
-}
-
-TEST(GraphLoaderTest, BadWaitStrategy) {
-  const auto diagnostics = Problems(R"yaml(name: t
-groups:
-  io: {cpu: 0, wait: sleep}
-stages:
-  src: {kind: CounterSource, group: io}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("group 'io': unknown wait strategy 'sleep'"));
-  EXPECT_THAT(d.message, HasSubstr("(allowed: spin, spin_then_park, park)"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.column, 22);
-}
-
-TEST(GraphLoaderTest, YamlSyntaxErrorReportsItsLine) {
-  const auto diagnostics = Problems(R"yaml(name: t
-stages:
-  src: {kind: CounterSource}
-  sink: {kind: CollectSink]
-connections:
-  - {from: src.out, to: sink.in}
-)yaml");
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, StartsWith("YAML syntax error: "));
-  EXPECT_EQ(d.file, kFile);
-  EXPECT_EQ(d.line, 4);
-  EXPECT_EQ(d.column, 27);
-}
-
-// ---------------------------------------------------------------------------------------
-// --set overrides.
-
-constexpr char kCounterGraph[] = R"yaml(name: t
-stages:
-  src: {kind: CounterSource, params: {rate_hz: 1000}}
-  sink: {kind: CollectSink}
-connections:
-  - {from: src.out, to: sink.in}
-)yaml";
+// --set overrides that apply.
 
 TEST(GraphLoaderTest, SetOverrideChangesAParameter) {
   const auto plain = Loads(kCounterGraph);
@@ -731,7 +705,8 @@ TEST(GraphLoaderTest, SetOverrideChangesAParameter) {
   EXPECT_EQ(overridden->FindStage("src")->period_ns(), 10'000'000);
 }
 
-// --set clock=... runs a graph under another clock (e.g. a simulated experiment live).
+// --set clock=... runs a graph under another clock (e.g. a simulated experiment live);
+// an unknown clock is a row of kErrorCases.
 TEST(GraphLoaderTest, SetOverrideChangesTheClock) {
   const auto live = Loads(kCounterGraph, TestCatalog(), {"clock=simulated"});
   ASSERT_NE(live, nullptr);
@@ -739,9 +714,6 @@ TEST(GraphLoaderTest, SetOverrideChangesTheClock) {
   const auto back = Loads(kCounterGraph, TestCatalog(), {"clock=simulated", "clock=realtime"});
   ASSERT_NE(back, nullptr);
   EXPECT_EQ(back->clock_mode(), ClockMode::kRealtime);
-  const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"clock=sundial"});
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  EXPECT_THAT(diagnostics[0].message, HasSubstr("unknown clock 'sundial'"));
 }
 
 TEST(GraphLoaderTest, SetOverrideAddsAParameterTheFileOmits) {
@@ -754,62 +726,6 @@ stages:
   const auto* reader = dynamic_cast<const PathSource*>(graph->FindStage("reader"));
   ASSERT_NE(reader, nullptr);
   EXPECT_EQ(reader->path(), "runs/a.bin");
-}
-
-TEST(GraphLoaderTest, SetOverrideValueIsValidated) {
-  const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"src.rate_hz=-1"});
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("rate_hz = -1: must be >= 0"));
-  EXPECT_EQ(d.stage, "src");
-  // The bad value came from the command line, not from line 1 of the file.
-  EXPECT_EQ(d.line, 0) << d.ToString();
-  EXPECT_THAT(d.ToString(), HasSubstr("--set")) << d.ToString();
-}
-
-TEST(GraphLoaderTest, SetOverrideOfAnUnknownParameterNamesTheOverride) {
-  const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"src.rate=5"});
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("unknown parameter 'rate'"));
-  EXPECT_EQ(d.stage, "src");
-  EXPECT_THAT(d.ToString(), HasSubstr("--set")) << d.ToString();
-}
-
-TEST(GraphLoaderTest, SetOverrideOfAnUnknownStage) {
-  const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"scr.rate_hz=5"});
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("unknown stage 'scr'"));
-  EXPECT_EQ(d.file, "--set scr.rate_hz=5");
-  EXPECT_EQ(d.line, 0);
-}
-
-TEST(GraphLoaderTest, MalformedSetOverride) {
-  for (const std::string o : {"src.rate_hz", "rate_hz=5", ".rate_hz=5", "src.=5", "src=a.b"}) {
-    SCOPED_TRACE("--set " + o);
-    const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {o});
-    ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-    EXPECT_THAT(diagnostics[0].message, HasSubstr("expected --set stage.param=value"));
-    EXPECT_EQ(diagnostics[0].file, "--set " + o);
-    EXPECT_EQ(diagnostics[0].line, 0);
-  }
-}
-
-TEST(GraphLoaderTest, SetOverrideWithoutAValueIsRejected) {
-  // `--set src.rate_hz=` says nothing about the value; silently keeping the file's value
-  // would hide a typo on the command line.
-  const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"src.rate_hz="});
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  EXPECT_EQ(diagnostics[0].file, "--set src.rate_hz=");
-  EXPECT_EQ(diagnostics[0].line, 0);
-}
-
-TEST(GraphLoaderTest, SetOverrideValueThatIsNotYaml) {
-  const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"src.rate_hz=[1"});
-  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
-  EXPECT_THAT(diagnostics[0].message, HasSubstr("value is not YAML"));
-  EXPECT_EQ(diagnostics[0].file, "--set src.rate_hz=[1");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -859,6 +775,173 @@ connections:
     EXPECT_EQ(d->line, e.line) << d->ToString();
     EXPECT_EQ(d->stage, e.stage) << d->ToString();
   }
+}
+
+// Diagnostics come out in file order (line, then column), --set problems last, whatever
+// order the loader finds them in: here the clock (parsed first) is at the end of the
+// file, the connections (parsed after the stages) come first, the unknown group (checked
+// after every stage is parsed) and the parameter rule (checked when the stage is built)
+// share a line, and the --set problem is found before any stage is built.
+TEST(GraphLoaderTest, DiagnosticsAreSortedByPositionSetProblemsLast) {
+  const auto diagnostics = Problems(R"yaml(name: order
+connections:
+  - {from: src.out, to: sink.in, capacity: 3}
+stages:
+  src: {kind: CounterSource, params: {rate_hz: -1}, group: gpu}
+  sink: {kind: CollectSink}
+  p: {kind: Pas}
+clock: wallclock
+)yaml",
+                                    TestCatalog(), {"scr.rate_hz=5"});
+  struct Expected {
+    int line;
+    int column;
+    std::string text;
+  };
+  const std::vector<Expected> expected = {
+      {3, 44, "capacity must be a power of two"},
+      {5, 48, "rate_hz = -1: must be >= 0"},
+      {5, 60, "unknown group 'gpu'"},
+      {7, 13, "unknown stage kind 'Pas'"},
+      {8, 8, "unknown clock 'wallclock'"},
+      {0, 0, "unknown stage 'scr'"},
+  };
+  ASSERT_EQ(diagnostics.size(), expected.size()) << Dump(diagnostics);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    SCOPED_TRACE(diagnostics[i].ToString());
+    EXPECT_THAT(diagnostics[i].message, HasSubstr(expected[i].text));
+    EXPECT_EQ(diagnostics[i].line, expected[i].line);
+    EXPECT_EQ(diagnostics[i].column, expected[i].column);
+  }
+  EXPECT_EQ(diagnostics.back().file, "--set scr.rate_hz=5");
+}
+
+// One stage with several broken parameter rules reports every one in one load, each at
+// its own value and naming its field and rule (ShearSlip's params state their rules in
+// Visit, pipeline/params.h).
+TEST(GraphLoaderTest, EveryBrokenRuleOfAStageIsReportedAtOnce) {
+  const auto diagnostics = Problems(R"yaml(name: rules
+stages:
+  slip:
+    kind: ShearSlip
+    params:
+      gate_m: -1
+      velocity_frames: 1
+      slip_dr_m: 0
+)yaml",
+                                    BuiltinCatalog());
+  struct Expected {
+    int line;
+    int column;
+    std::string text;
+  };
+  const std::vector<Expected> expected = {
+      {6, 15, "gate_m = -1: must be finite and > 0 m"},
+      {7, 24, "velocity_frames = 1: must be in [2, 64]"},
+      {8, 18, "slip_dr_m = 0: must be finite and > 0 m"},
+  };
+  std::vector<Diagnostic> rules;
+  for (const Diagnostic& d : diagnostics) {
+    if (d.message.find("not connected") == std::string::npos) rules.push_back(d);
+  }
+  ASSERT_EQ(rules.size(), expected.size()) << Dump(diagnostics);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    SCOPED_TRACE(rules[i].ToString());
+    EXPECT_THAT(rules[i].message, HasSubstr(expected[i].text));
+    EXPECT_EQ(rules[i].line, expected[i].line);
+    EXPECT_EQ(rules[i].column, expected[i].column);
+    EXPECT_EQ(rules[i].stage, "slip");
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Sections: top-level keys that stage libraries register (pipeline/graph_section.h).
+
+/// TestCatalog's kinds and a section `taps: [stage.port, ...]` that hangs a CollectSink
+/// "tap:<stage.port>" on each listed port.
+const Catalog& TapCatalog() {
+  static const Catalog catalog = [] {
+    Catalog c;
+    c.Add<testing::CounterSource>();
+    c.Add<testing::CollectSink>();
+    c.AddSection({"taps", "[stage.port, ...] collects each port",
+                  [](const YAML::Node& node, SectionContext& context) {
+                    if (!node.IsSequence()) {
+                      context.Problem(node, "'taps' must be a list of stage.port");
+                      return;
+                    }
+                    for (const YAML::Node& entry : node) {
+                      ConnectionConfig edge;
+                      edge.position = PositionOf(entry);
+                      if (!context.PortRef(entry, edge.from, "tap")) continue;
+                      StageConfig s;
+                      s.name = "tap:" + edge.from.ToString();
+                      s.kind = "CollectSink";
+                      s.group = std::string(kDefaultGroup);
+                      s.position = s.kind_position = s.group_position = PositionOf(entry);
+                      edge.to = {s.name, "in", edge.position};
+                      context.config().stages.push_back(std::move(s));
+                      context.config().connections.push_back(std::move(edge));
+                    }
+                  }});
+    return c;
+  }();
+  return catalog;
+}
+
+TEST(GraphLoaderTest, ASectionTheCatalogRegistersExpandsIntoStages) {
+  const auto graph = Loads(R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+taps: [src.out]
+)yaml",
+                           TapCatalog());
+  ASSERT_NE(graph, nullptr);
+  const Stage* tap = graph->FindStage("tap:src.out");
+  ASSERT_NE(tap, nullptr);
+  EXPECT_EQ(tap->kind(), "CollectSink");
+  ASSERT_EQ(graph->edges().size(), 1u);
+  EXPECT_EQ(graph->edges()[0]->name(), "src.out->tap:src.out.in");
+
+  // The section's problems are diagnostics like any other, where they are written.
+  const auto diagnostics =
+      Problems("name: t\nstages:\n  src: {kind: CounterSource}\ntaps: 3\n", TapCatalog());
+  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
+  EXPECT_THAT(diagnostics[0].message, HasSubstr("'taps' must be a list of stage.port"));
+  EXPECT_EQ(diagnostics[0].line, 4);
+  EXPECT_EQ(diagnostics[0].column, 7);
+}
+
+TEST(GraphLoaderTest, UnknownTopLevelKeyListsTheCatalogsSections) {
+  const std::string text = "name: t\nthreads: 4\nstages:\n  src: {kind: CounterSource}\n";
+  const auto with_taps = Problems(text, TapCatalog());
+  ASSERT_EQ(with_taps.size(), 1u) << Dump(with_taps);
+  EXPECT_THAT(with_taps[0].message,
+              HasSubstr("(allowed: name, clock, groups, stages, connections, taps)"));
+  EXPECT_EQ(with_taps[0].line, 2);
+  EXPECT_EQ(with_taps[0].column, 1);
+  // The shipped catalog: the stage libraries' publish and record sections.
+  const auto shipped = Problems(text, BuiltinCatalog());
+  const Diagnostic* d = Find(shipped, "unknown key 'threads' in the graph");
+  ASSERT_NE(d, nullptr) << Dump(shipped);
+  EXPECT_THAT(d->message, HasSubstr("publish"));
+  EXPECT_THAT(d->message, HasSubstr("record"));
+}
+
+TEST(GraphLoaderTest, ACatalogWithoutSectionsRejectsPublish) {
+  ASSERT_TRUE(TestCatalog().sections().empty());
+  const auto diagnostics = Problems(R"yaml(name: t
+stages:
+  src: {kind: CounterSource}
+publish:
+  - {from: src.out, topic: vtp/ticks}
+)yaml");
+  ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
+  EXPECT_THAT(diagnostics[0].message, HasSubstr("unknown key 'publish' in the graph"));
+  EXPECT_THAT(diagnostics[0].message,
+              HasSubstr("(allowed: name, clock, groups, stages, connections)"));
+  EXPECT_EQ(diagnostics[0].line, 4);
+  EXPECT_EQ(diagnostics[0].column, 1);
 }
 
 TEST(GraphLoaderTest, GraphErrorSummarisesEveryDiagnostic) {
