@@ -34,6 +34,7 @@
 #include "stages/builtin_catalog.h"
 #include "stages/io/frame_sink.h"
 #include "stages/sim/tactile_sim.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/test_stages.h"
 
 namespace vtp {
@@ -1085,13 +1086,8 @@ TEST(Shutdown, StartErrorNamesTheStageAndStartsNoThread) {
       "  - {from: src.out, to: opener.in}\n");
   ASSERT_TRUE(graph);
   Executor executor(*graph, RunOptions{});
-  try {
-    executor.Start();
-    FAIL() << "Start did not throw";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("opener"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
-  }
+  // The executor names the stage and keeps the parameter the stage blamed.
+  EXPECT_CONFIG_ERROR(executor.Start(), "path", "stage 'opener': path = missing.bin: cannot open");
   EXPECT_TRUE(executor.finished());
   EXPECT_EQ(graph->FindStage("src")->metrics().processed.Get(), 0u);
 }
