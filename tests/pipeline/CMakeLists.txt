@@ -4,7 +4,8 @@ vtp_add_test(NAME ring_buffer_test SOURCES ring_buffer_test.cpp LIBS vtp::pipeli
 vtp_add_test(NAME event_count_test SOURCES event_count_test.cpp LIBS vtp::pipeline
              LABELS concurrency)
 vtp_add_test(NAME graph_loader_test SOURCES graph_loader_test.cpp LIBS vtp::stages)
-vtp_add_test(NAME graph_outputs_test SOURCES graph_outputs_test.cpp LIBS vtp::pipeline)
+# The publish: and record: sections come from their stage libraries.
+vtp_add_test(NAME graph_outputs_test SOURCES graph_outputs_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME executor_test SOURCES executor_test.cpp LIBS vtp::stages
              LABELS concurrency)
 vtp_add_test(NAME metrics_test SOURCES metrics_test.cpp LIBS vtp::pipeline)

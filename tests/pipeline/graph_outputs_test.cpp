@@ -16,6 +16,8 @@
 #include "pipeline/catalog.h"
 #include "pipeline/config_error.h"
 #include "pipeline/graph.h"
+#include "stages/dds/publish_section.h"
+#include "stages/record/record_section.h"
 #include "tests/testing/test_stages.h"
 
 namespace vtp {
@@ -118,6 +120,10 @@ const Catalog& OutputsCatalog() {
     c.Add<TwoOutputs>();
     c.Add<FakePublish>();
     c.Add<FakeRecord>();
+    // The sections the DDS and record stage libraries register (builtin_catalog.cpp);
+    // they expand into the kinds DdsPublish and Record, faked above.
+    c.AddSection(io::PublishSection());
+    c.AddSection(RecordSection());
     return c;
   }();
   return catalog;
@@ -175,16 +181,17 @@ publish:
   - {from: src.ticks, topic: b, colour: red}
   - {from: src.ticks, topic: b}
 )yaml");
+  // In file order (the loader sorts by position), whichever check found each.
   ASSERT_EQ(diagnostics.size(), 4u) << Dump(diagnostics);
   EXPECT_EQ(diagnostics[0].line, 5);
   EXPECT_THAT(diagnostics[0].message, HasSubstr("needs a 'topic'"));
-  EXPECT_EQ(diagnostics[1].line, 8);
-  EXPECT_THAT(diagnostics[1].message, HasSubstr("topic 'b' is published twice"));
+  EXPECT_EQ(diagnostics[1].line, 6);
+  EXPECT_THAT(diagnostics[1].message, HasSubstr("unknown port 'src.nope'"));
   EXPECT_EQ(diagnostics[2].line, 7);
   EXPECT_THAT(diagnostics[2].message, HasSubstr("colour"));
   EXPECT_EQ(diagnostics[2].stage, "publish:b");
-  EXPECT_EQ(diagnostics[3].line, 6);
-  EXPECT_THAT(diagnostics[3].message, HasSubstr("unknown port 'src.nope'"));
+  EXPECT_EQ(diagnostics[3].line, 8);
+  EXPECT_THAT(diagnostics[3].message, HasSubstr("topic 'b' is published twice"));
 }
 
 TEST(GraphOutputsTest, RecordSectionMakesOneLosslessInputPerStream) {
