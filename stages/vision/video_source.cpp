@@ -30,18 +30,6 @@ bool IsGlob(const std::string& path) { return path.find_first_of("*?[") != std::
 
 }  // namespace
 
-void VideoSourceParams::Validate() const {
-  Require(path.empty() || !path.starts_with(' '), "path", path, "must not start with a space");
-  Require(device >= 0 && device < 64, "device", device, "must be 0..63");
-  Require(std::isfinite(rate_hz) && rate_hz >= 0 && rate_hz <= 10000, "rate_hz", rate_hz,
-          "must be 0 (from the stream) or in (0, 10000] Hz");
-  Require(camera_name.size() <= 31, "camera_name", camera_name, "must be at most 31 characters");
-  Require(camera_id >= 0 && camera_id < 1'000'000, "camera_id", camera_id, "must be 0..999999");
-  Require(pool_slots >= 2 && pool_slots <= 1024, "pool_slots", pool_slots, "must be 2..1024");
-  Require(width_px >= 0 && width_px <= 8192, "width_px", width_px, "must be 0..8192");
-  Require(height_px >= 0 && height_px <= 8192, "height_px", height_px, "must be 0..8192");
-}
-
 std::vector<std::string> ListImageSequence(const std::string& folder_or_glob) {
   std::vector<std::string> files;
   std::error_code ec;

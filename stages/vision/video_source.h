@@ -53,20 +53,27 @@ struct VideoSourceParams {
   void Visit(V& v) {
     v("path", path,
       "video file, folder of images or glob (e.g. shots/*.png), sorted by name; "
-      "empty: open camera `device`");
-    v("device", device, "camera device index for cv::VideoCapture when path is empty");
+      "empty: open camera `device`")
+        .Satisfies("without a leading space",
+                   [](const std::string& s) { return s.empty() || !s.starts_with(' '); });
+    v("device", device, "camera device index for cv::VideoCapture when path is empty")
+        .InRange(0, 63);
     v("rate_hz", rate_hz,
       "pacing and timestamps index / rate; 0: container time (video), read time (device), "
-      "30 Hz stamps for image sequences, free-running");
+      "30 Hz stamps for image sequences, free-running")
+        .InRange(0, 10000);
     v("grey", grey, "convert frames to 8-bit grey (else BGR as read)");
     v("camera_file", camera_file, "OpenCV calibration YAML for CameraFrame.intrinsics (optional)");
-    v("camera_name", camera_name, "intrinsics name when there is no camera_file");
-    v("camera_id", camera_id, "CameraFrame.camera_id");
-    v("pool_slots", pool_slots, "pooled images: must cover every frame held downstream");
-    v("width_px", width_px, "device only: requested frame width; 0: the device's default");
-    v("height_px", height_px, "device only: requested frame height; 0: the device's default");
+    v("camera_name", camera_name, "intrinsics name when there is no camera_file")
+        .Satisfies("at most 31 characters", [](const std::string& s) { return s.size() <= 31; });
+    v("camera_id", camera_id, "CameraFrame.camera_id").InRange(0, 999'999);
+    v("pool_slots", pool_slots, "pooled images: must cover every frame held downstream")
+        .InRange(2, 1024);
+    v("width_px", width_px, "device only: requested frame width; 0: the device's default")
+        .InRange(0, 8192);
+    v("height_px", height_px, "device only: requested frame height; 0: the device's default")
+        .InRange(0, 8192);
   }
-  void Validate() const;
 };
 
 /// The sorted image files of a folder or a glob pattern (extensions jpg, jpeg, png, bmp,

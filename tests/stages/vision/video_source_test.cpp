@@ -12,6 +12,8 @@
 #include <opencv2/videoio.hpp>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"
 
@@ -172,12 +174,12 @@ TEST(VideoSource, UnreadableInputsAreConfigErrorsNamingThePath) {
 
 TEST(VideoSourceParams, Validate) {
   VideoSourceParams p;
-  EXPECT_NO_THROW(p.Validate());
+  EXPECT_NO_THROW(ValidateParams(p));
   p.rate_hz = -1;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rate_hz", "rate_hz = -1: must be in [0, 10000] Hz");
   p = VideoSourceParams();
   p.pool_slots = 1;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "pool_slots", "pool_slots = 1: must be in [2, 1024]");
 }
 
 }  // namespace
