@@ -103,28 +103,18 @@ std::vector<ObjectMarker> ObjectMarkersFromParams(const MarkerPoseParams& p) {
   return markers;
 }
 
-void MarkerPoseParams::Validate() const {
-  Require(detector == "aruco" || detector == "apriltag", "detector", detector,
-          "must be aruco or apriltag");
-  ParseRefinement(corner_refinement);
-  Require(subpix_window_cells > 0 && subpix_window_cells <= 1, "subpix_window_cells",
-          subpix_window_cells, "must be in (0, 1]");
-  Require(apriltag_quad_decimate >= 1, "apriltag_quad_decimate", apriltag_quad_decimate,
-          "must be >= 1");
-  Require(marker_size_m > 0, "marker_size_m", marker_size_m, "must be > 0");
-  ObjectMarkersFromParams(*this);
-  if (!X_WC.empty()) ParsePoseParam(X_WC, "X_WC");
-  Require(tracking_margin_sides > 0, "tracking_margin_sides", tracking_margin_sides, "must be > 0");
-  Require(full_frame_every >= 0, "full_frame_every", full_frame_every, "must be >= 0");
-  Require(max_reprojection_error_px > 0, "max_reprojection_error_px", max_reprojection_error_px,
-          "must be > 0");
-  Require(ambiguity_ratio >= 1, "ambiguity_ratio", ambiguity_ratio, "must be >= 1");
-  Require(dictionary.rfind("DICT_", 0) != 0 ||
-              std::find(PredefinedDictionaryNames().begin(), PredefinedDictionaryNames().end(),
-                        dictionary) != PredefinedDictionaryNames().end(),
-          "dictionary", dictionary, "unknown predefined dictionary");
-  Require(detector != "apriltag" || !AprilTagFamilyFor(dictionary).empty(), "dictionary",
-          dictionary, "detector apriltag decodes only DICT_APRILTAG_16h5, _25h9, _36h10, _36h11");
+void MarkerPoseParams::Check(ParamCheck& c) const {
+  // The parsers throw at their first fault; this collects it.
+  try {
+    ObjectMarkersFromParams(*this);
+  } catch (const ConfigError& e) {
+    c.faults.push_back({e.field(), e.what()});
+  }
+  try {
+    if (!X_WC.empty()) ParsePoseParam(X_WC, "X_WC");
+  } catch (const ConfigError& e) {
+    c.faults.push_back({e.field(), e.what()});
+  }
 }
 
 MarkerPoseStage::MarkerPoseStage(const Params& p) : p_(p) {

@@ -20,6 +20,7 @@
 /// Poses in parameters are "x,y,z,roll,pitch,yaw" (metres, radians; R = Rz·Ry·Rx).
 /// marker_offsets gives X_OM, each marker's centre and axes in the object frame.
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -27,11 +28,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "pipeline/params.h"
 #include "pipeline/stage.h"
-#include "stages/vision/camera_frame.h"
 #include "stages/marker/marker_detector.h"
+#include "stages/marker/marker_dictionary.h"
 #include "stages/marker/marker_pose_estimator.h"
 #include "stages/marker/marker_tracker.h"
+#include "stages/vision/camera_frame.h"
 #include "stages/vision/vision_types.h"
 
 namespace vtp {
@@ -58,14 +61,30 @@ struct MarkerPoseParams {
 
   template <class V>
   void Visit(V& v) {
-    v("detector", detector, "aruco (OpenCV contrib) | apriltag (libapriltag)");
+    v("detector", detector, "aruco (OpenCV contrib) | apriltag (libapriltag)")
+        .OneOf({"aruco", "apriltag"});
     v("dictionary", dictionary,
-      "DICT_* predefined dictionary, or a dictionary YAML file (aruco only)");
+      "DICT_* predefined dictionary, or a dictionary YAML file (aruco only)")
+        .Satisfies("a predefined dictionary when it starts with DICT_",
+                   [](const std::string& d) {
+                     const std::vector<std::string>& names = PredefinedDictionaryNames();
+                     return !d.starts_with("DICT_") ||
+                            std::find(names.begin(), names.end(), d) != names.end();
+                   })
+        .Satisfies("DICT_APRILTAG_16h5, _25h9, _36h10 or _36h11 with detector apriltag",
+                   [this](const std::string& d) {
+                     return detector != "apriltag" || !AprilTagFamilyFor(d).empty();
+                   });
     v("corner_refinement", corner_refinement,
-      "edges (line fit to the sides) | subpix (cornerSubPix, cell-scaled window) | none");
-    v("subpix_window_cells", subpix_window_cells, "subpix half-window, in marker cells");
-    v("apriltag_quad_decimate", apriltag_quad_decimate, "libapriltag quad_decimate (>= 1)");
-    v("marker_size_m", marker_size_m, "side of the black square (all markers by default)");
+      "edges (line fit to the sides) | subpix (cornerSubPix, cell-scaled window) | none")
+        .OneOf({"edges", "subpix", "none"});
+    v("subpix_window_cells", subpix_window_cells, "subpix half-window, in marker cells")
+        .Above(0)
+        .AtMost(1);
+    v("apriltag_quad_decimate", apriltag_quad_decimate, "libapriltag quad_decimate (>= 1)")
+        .AtLeast(1);
+    v("marker_size_m", marker_size_m, "side of the black square (all markers by default)")
+        .Positive();
     v("marker_ids", marker_ids,
       "ids of the object's markers, comma separated; empty: the lowest id seen");
     v("marker_sizes_m", marker_sizes_m, "per-marker sides, comma separated; empty: marker_size_m");
@@ -77,15 +96,21 @@ struct MarkerPoseParams {
     v("X_WC", X_WC, "camera pose in the world 'x,y,z,roll,pitch,yaw'; empty: no X_WO");
     v("tracking", tracking, "search a predicted region after a detection (full frame on loss)");
     v("tracking_margin_sides", tracking_margin_sides,
-      "region margin around the predicted corners, in marker sides");
-    v("full_frame_every", full_frame_every, "tracking: search the full frame every N; 0: on loss");
+      "region margin around the predicted corners, in marker sides")
+        .Positive();
+    v("full_frame_every", full_frame_every, "tracking: search the full frame every N; 0: on loss")
+        .NonNegative();
     v("max_reprojection_error_px", max_reprojection_error_px,
-      "reject a pose (or a marker) whose RMS reprojection error is above this");
+      "reject a pose (or a marker) whose RMS reprojection error is above this")
+        .Positive();
     v("ambiguity_ratio", ambiguity_ratio,
-      "IPPE solutions within this factor of the best are resolved by continuity");
+      "IPPE solutions within this factor of the best are resolved by continuity")
+        .AtLeast(1);
     v("refine_lm", refine_lm, "Levenberg-Marquardt refinement over all corners");
   }
-  void Validate() const;
+  /// The lists (marker_ids with marker_sizes_m and marker_offsets) and X_WC parse: the
+  /// faults ObjectMarkersFromParams and ParsePoseParam would throw.
+  void Check(ParamCheck& c) const;
 };
 
 /// "x,y,z,roll,pitch,yaw" → pose (R = Rz(yaw)·Ry(pitch)·Rx(roll)). @throws ConfigError.

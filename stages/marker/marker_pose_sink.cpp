@@ -6,10 +6,6 @@
 
 namespace vtp {
 
-void MarkerPoseSinkParams::Validate() const {
-  Require(print_every >= 0, "print_every", print_every, "must be >= 0");
-}
-
 void MarkerPoseSink::Add(const void* data, std::size_t n) {
   const auto* bytes = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < n; ++i) {

@@ -23,9 +23,8 @@ struct MarkerPoseSinkParams {
 
   template <class V>
   void Visit(V& v) {
-    v("print_every", print_every, "print a pose every N received; 0: silent");
+    v("print_every", print_every, "print a pose every N received; 0: silent").NonNegative();
   }
-  void Validate() const;
 };
 
 class MarkerPoseSink final : public StageOf<MarkerPoseSink> {

@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/camera_sim/camera_sim_model.h"
-#include "stages/vision/image_pool.h"
 #include "stages/marker/marker_detector.h"
 #include "stages/marker/marker_pose_estimator.h"
 #include "stages/marker/marker_tracker.h"
+#include "stages/vision/image_pool.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -53,7 +55,7 @@ struct Frame {
 };
 
 std::vector<Frame> Render(CameraSimParams params, int frames) {
-  params.Validate();
+  ValidateParams(params);
   CameraSimModel model(params);
   std::vector<Frame> out(static_cast<std::size_t>(frames));
   for (int i = 0; i < frames; ++i) {
@@ -228,7 +230,7 @@ TEST(MarkerPose, TwoMarkersOnOneObjectCombine) {
   p.marker_ids = "0,5";
   p.marker_sizes_m = "0.04,0.03";
   p.marker_offsets = "-0.03,0,0,0,0,0; 0.03,0,0,0,0,0.5";
-  p.Validate();
+  ValidateParams(p);
   MarkerDetector detector(MarkerDetectorOptions{});
   MarkerTracker tracker(detector, MarkerTrackerOptions{});
   MarkerPoseEstimator estimator(model.camera(0).CameraMatrix(),
@@ -259,7 +261,7 @@ TEST(MarkerPose, StageEmitsObjectAndWorldPoses) {
   p.marker_ids = "0";
   p.object = "tube";
   p.X_WC = "0.1,0,0,0,0,0";
-  p.Validate();
+  ValidateParams(p);
   MarkerPoseStage stage(p);
   testing::StageHarness h(stage);
   h.Watch<MarkerPose>("poses");
@@ -295,30 +297,65 @@ TEST(MarkerPose, StageEmitsObjectAndWorldPoses) {
 }
 
 TEST(MarkerPose, ParametersAreValidated) {
-  auto invalid = [](auto change) {
+  auto invalid = [](auto change, const char* field, const char* rule) {
+    SCOPED_TRACE(rule);
     MarkerPoseParams p;
     change(p);
-    EXPECT_THROW(p.Validate(), ConfigError);
+    EXPECT_CONFIG_ERROR(ValidateParams(p), field, rule);
   };
-  invalid([](MarkerPoseParams& p) { p.detector = "sift"; });
-  invalid([](MarkerPoseParams& p) { p.corner_refinement = "magic"; });
-  invalid([](MarkerPoseParams& p) { p.marker_size_m = 0; });
-  invalid([](MarkerPoseParams& p) { p.dictionary = "DICT_5X5_7"; });
-  invalid([](MarkerPoseParams& p) {
-    p.detector = "apriltag";
-    p.dictionary = "DICT_4X4_50";
-  });
-  invalid([](MarkerPoseParams& p) { p.X_WC = "1,2,3"; });
-  invalid([](MarkerPoseParams& p) { p.marker_ids = "0,x"; });
-  invalid([](MarkerPoseParams& p) { p.marker_ids = "1,1"; });
-  invalid([](MarkerPoseParams& p) {
-    p.marker_ids = "1,2";
-    p.marker_offsets = "0,0,0,0,0,0";
-  });
+  invalid([](MarkerPoseParams& p) { p.detector = "sift"; }, "detector",
+          "detector = \"sift\": must be one of: aruco, apriltag");
+  invalid([](MarkerPoseParams& p) { p.corner_refinement = "magic"; }, "corner_refinement",
+          "corner_refinement = \"magic\": must be one of: edges, subpix, none");
+  invalid([](MarkerPoseParams& p) { p.subpix_window_cells = 1.5; }, "subpix_window_cells",
+          "subpix_window_cells = 1.5: must be finite and <= 1");
+  invalid([](MarkerPoseParams& p) { p.apriltag_quad_decimate = 0.5; }, "apriltag_quad_decimate",
+          "apriltag_quad_decimate = 0.5: must be finite and >= 1");
+  invalid([](MarkerPoseParams& p) { p.marker_size_m = 0; }, "marker_size_m",
+          "marker_size_m = 0: must be finite and > 0 m");
+  invalid([](MarkerPoseParams& p) { p.tracking_margin_sides = 0; }, "tracking_margin_sides",
+          "tracking_margin_sides = 0: must be finite and > 0");
+  invalid([](MarkerPoseParams& p) { p.full_frame_every = -1; }, "full_frame_every",
+          "full_frame_every = -1: must be >= 0");
+  invalid([](MarkerPoseParams& p) { p.max_reprojection_error_px = 0; }, "max_reprojection_error_px",
+          "max_reprojection_error_px = 0: must be finite and > 0 px");
+  invalid([](MarkerPoseParams& p) { p.ambiguity_ratio = 0.5; }, "ambiguity_ratio",
+          "ambiguity_ratio = 0.5: must be finite and >= 1");
+  invalid([](MarkerPoseParams& p) { p.dictionary = "DICT_5X5_7"; }, "dictionary",
+          "must be a predefined dictionary when it starts with DICT_");
+  invalid(
+      [](MarkerPoseParams& p) {
+        p.detector = "apriltag";
+        p.dictionary = "DICT_4X4_50";
+      },
+      "dictionary", "must be DICT_APRILTAG_16h5, _25h9, _36h10 or _36h11 with detector apriltag");
+  invalid([](MarkerPoseParams& p) { p.X_WC = "1,2,3"; }, "X_WC",
+          "X_WC = '1,2,3': expected 6 numbers x,y,z,roll,pitch,yaw");
+  invalid([](MarkerPoseParams& p) { p.X_WC = "1,2,3,0,0,z"; }, "X_WC", "'z' is not a number");
+  invalid([](MarkerPoseParams& p) { p.marker_ids = "0,x"; }, "marker_ids",
+          "marker_ids = '0,x': 'x' is not a number");
+  invalid([](MarkerPoseParams& p) { p.marker_ids = "1,1"; }, "marker_ids",
+          "marker_ids = 1,1: lists an id twice");
+  invalid([](MarkerPoseParams& p) { p.marker_ids = "1.5"; }, "marker_ids",
+          "ids are non-negative integers");
+  invalid([](MarkerPoseParams& p) { p.marker_offsets = "0,0,0,0,0,0"; }, "marker_ids",
+          "marker_offsets and marker_sizes_m need marker_ids");
+  invalid(
+      [](MarkerPoseParams& p) {
+        p.marker_ids = "1,2";
+        p.marker_offsets = "0,0,0,0,0,0";
+      },
+      "marker_offsets", "needs one pose per marker id (2)");
+  invalid(
+      [](MarkerPoseParams& p) {
+        p.marker_ids = "1,2";
+        p.marker_sizes_m = "0.04,0";
+      },
+      "marker_sizes_m", "sizes must be > 0");
   MarkerPoseParams ok;
   ok.marker_ids = "1, 2";
   ok.marker_offsets = "0,0,0,0,0,0; 0.05,0,0,0,0,1.57";
-  EXPECT_NO_THROW(ok.Validate());
+  EXPECT_NO_THROW(ValidateParams(ok));
   EXPECT_EQ(ObjectMarkersFromParams(ok).size(), 2u);
 }
 
