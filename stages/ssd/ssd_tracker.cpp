@@ -9,45 +9,28 @@
 #include "stages/ssd/ssd_warp.h"
 
 namespace vtp {
-namespace {
-
-int PatchCount(const SsdTrackerParams& p) {
+void SsdTrackerParams::Check(ParamCheck& c) const {
+  c.Require(!patches.empty() || !template_files.empty(), "patches", patches,
+            "give at least one patch (or template_files)");
   std::string error;
-  int n = 0;
-  if (!p.patches.empty()) n += static_cast<int>(ssd::ParsePatchList(p.patches, error)->size());
-  if (!p.template_files.empty()) {
-    n += static_cast<int>(ssd::ParseTemplateList(p.template_files, error)->size());
-  }
-  return n;
-}
-
-}  // namespace
-
-void SsdTrackerParams::Validate() const {
-  std::string error;
-  Require(!patches.empty() || !template_files.empty(), "patches", "\"\"",
-          "give at least one patch (or template_files)");
+  bool parsed = true;
+  std::size_t count = 0;
   if (!patches.empty()) {
-    Require(ssd::ParsePatchList(patches, error).has_value(), "patches", patches, error);
+    const auto list = ssd::ParsePatchList(patches, error);
+    c.Require(list.has_value(), "patches", patches, error);
+    parsed = parsed && list.has_value();
+    if (list) count += list->size();
   }
   if (!template_files.empty()) {
-    Require(ssd::ParseTemplateList(template_files, error).has_value(), "template_files",
-            template_files, error);
+    const auto list = ssd::ParseTemplateList(template_files, error);
+    c.Require(list.has_value(), "template_files", template_files, error);
+    parsed = parsed && list.has_value();
+    if (list) count += list->size();
   }
-  Require(PatchCount(*this) <= TrackedPatches::kMaxPatches, "patches", patches,
-          "at most " + std::to_string(TrackedPatches::kMaxPatches) +
-              " patches in all (with template_files)");
-  Require(ssd::ParseWarpKind(warp).has_value(), "warp", warp,
-          "must be translation, similarity, affine or homography");
-  Require(pyramid_levels >= 1 && pyramid_levels <= ssd::RoiPyramid::kMaxLevels, "pyramid_levels",
-          pyramid_levels, "must be 1..6");
-  Require(max_iterations >= 1 && max_iterations <= 500, "max_iterations", max_iterations,
-          "must be 1..500");
-  Require(epsilon_px > 0 && epsilon_px < 10, "epsilon_px", epsilon_px, "must be in (0, 10) px");
-  Require(reacquire_residual > 0, "reacquire_residual", reacquire_residual, "must be > 0");
-  Require(search_radius_px >= 0 && search_radius_px <= 512, "search_radius_px", search_radius_px,
-          "must be 0..512 px");
-  Require(margin_px >= 0 && margin_px <= 512, "margin_px", margin_px, "must be 0..512 px");
+  c.Require(!parsed || count <= static_cast<std::size_t>(TrackedPatches::kMaxPatches), "patches",
+            patches,
+            "at most " + std::to_string(TrackedPatches::kMaxPatches) +
+                " patches in all (with template_files)");
 }
 
 ssd::SsdOptions SsdTrackerParams::Options() const {
@@ -77,7 +60,7 @@ void FillTrackedPatch(std::string_view name, WarpKind kind, const ssd::SsdPatchR
 }
 
 SsdTracker::SsdTracker(const Params& p) : params_(p) {
-  params_.Validate();
+  ValidateParams(params_);
   options_ = params_.Options();
   std::string error;
   if (!params_.patches.empty()) {

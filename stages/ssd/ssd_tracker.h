@@ -26,9 +26,12 @@
 
 #include <opencv2/core.hpp>
 
+#include "pipeline/params.h"
 #include "pipeline/stage.h"
-#include "stages/vision/camera_frame.h"
 #include "stages/ssd/ssd_patch_tracker.h"
+#include "stages/ssd/ssd_pyramid.h"
+#include "stages/ssd/ssd_warp.h"
+#include "stages/vision/camera_frame.h"
 #include "stages/vision/vision_types.h"
 
 namespace vtp {
@@ -52,19 +55,30 @@ struct SsdTrackerParams {
       "boxes in the first frame: [name:]x,y,w,h separated by ';' (empty: template_files only)");
     v("template_files", template_files,
       "template images, located in the first frame: [name:]path separated by ';'");
-    v("warp", warp, "translation | similarity | affine | homography");
-    v("pyramid_levels", pyramid_levels, "coarse-to-fine levels of each patch's region (1..6)");
-    v("max_iterations", max_iterations, "Gauss-Newton iterations per level (1..500)");
-    v("epsilon_px", epsilon_px, "converged when an update moves no template corner this far");
+    v("warp", warp, "translation | similarity | affine | homography")
+        .Satisfies("translation, similarity, affine or homography",
+                   [](const std::string& w) { return ssd::ParseWarpKind(w).has_value(); });
+    v("pyramid_levels", pyramid_levels, "coarse-to-fine levels of each patch's region (1..6)")
+        .InRange(1, ssd::RoiPyramid::kMaxLevels);
+    v("max_iterations", max_iterations, "Gauss-Newton iterations per level (1..500)")
+        .InRange(1, 500);
+    v("epsilon_px", epsilon_px, "converged when an update moves no template corner this far")
+        .Above(0)
+        .Below(10);
     v("reacquire_residual", reacquire_residual,
-      "RMS grey-level residual above which the patch is searched for (and not accepted)");
-    v("search_radius_px", search_radius_px, "re-acquisition search half-width; 0: none");
-    v("margin_px", margin_px, "added around the predicted box for the region's pyramid");
+      "RMS grey-level residual above which the patch is searched for (and not accepted)")
+        .Positive();
+    v("search_radius_px", search_radius_px, "re-acquisition search half-width; 0: none")
+        .InRange(0, 512);
+    v("margin_px", margin_px, "added around the predicted box for the region's pyramid")
+        .InRange(0, 512);
     v("normalize", normalize, "photometric normalization: zero mean and gain per patch");
     v("predict_motion", predict_motion, "start from a constant-velocity prediction");
   }
-  void Validate() const;
-  /// The tracker options these parameters give (after Validate).
+  /// patches and template_files: at least one patch, each list parses, at most
+  /// TrackedPatches::kMaxPatches in all (the parsers' messages say what is wrong).
+  void Check(ParamCheck& c) const;
+  /// The tracker options these parameters give (after ValidateParams).
   ssd::SsdOptions Options() const;
 };
 

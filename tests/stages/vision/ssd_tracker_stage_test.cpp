@@ -11,8 +11,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/camera_sim/camera_sim.h"
 #include "stages/ssd/ssd_warp.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"
 
@@ -153,26 +155,45 @@ TEST(SsdTrackerStage, WrongSizeFramesAreCountedAndSkipped) {
 }
 
 TEST(SsdTrackerStage, ConfigurationErrorsNameTheProblem) {
-  const auto message = [](const SsdTrackerParams& p) {
-    try {
-      p.Validate();
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   SsdTrackerParams p;
   p.warp = "projective";
-  EXPECT_NE(message(p).find("warp = projective"), std::string::npos) << message(p);
+  EXPECT_CONFIG_ERROR(
+      ValidateParams(p), "warp",
+      "warp = \"projective\": must be translation, similarity, affine or homography");
+  p = {};
+  p.pyramid_levels = 7;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "pyramid_levels", "pyramid_levels = 7: must be in [1, 6]");
+  p = {};
+  p.max_iterations = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "max_iterations",
+                      "max_iterations = 0: must be in [1, 500]");
+  p = {};
+  p.epsilon_px = 10;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "epsilon_px",
+                      "epsilon_px = 10: must be finite and < 10 px");
+  p = {};
+  p.reacquire_residual = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "reacquire_residual",
+                      "reacquire_residual = 0: must be finite and > 0");
+  p = {};
+  p.search_radius_px = 513;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "search_radius_px",
+                      "search_radius_px = 513: must be in [0, 512] px");
+  p = {};
+  p.margin_px = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "margin_px", "margin_px = -1: must be in [0, 512] px");
   p = {};
   p.patches = "a:1,2,3";
-  EXPECT_NE(message(p).find("entry 1 'a:1,2,3'"), std::string::npos) << message(p);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patches", "entry 1 'a:1,2,3'");
   p.patches = "a:1,2,32,32;a:5,5,32,32";
-  EXPECT_NE(message(p).find("used twice"), std::string::npos) << message(p);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patches", "used twice");
   p.patches = "";
-  EXPECT_NE(message(p).find("at least one patch"), std::string::npos) << message(p);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patches", "at least one patch");
   p.patches = "0,0,8,8;8,0,8,8;16,0,8,8;24,0,8,8;32,0,8,8;40,0,8,8;48,0,8,8;56,0,8,8;64,0,8,8";
-  EXPECT_NE(message(p).find("at most 8"), std::string::npos) << message(p);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patches", "at most 8");
+  p = {};
+  p.template_files = "t:";
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "template_files", "expected [name:]path");
 
   // A box outside the first frame: the graph stops with the patch's name.
   const Recording rec = Record(1);
