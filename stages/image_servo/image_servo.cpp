@@ -58,37 +58,35 @@ Eigen::Isometry3d ParseCameraPose(const std::string& xyz, const std::string& qua
   return X;
 }
 
-void ImageServoParams::Validate() const {
-  const std::vector<std::string> robot = ParsePatchNames(robot_patches, "robot_patches");
-  if (!target_patch.empty()) {
-    Require(target_patch.size() <= FixedString<32>::kCapacity, "target_patch", target_patch,
-            "must be at most 31 characters");
-    Require(std::find(robot.begin(), robot.end(), target_patch) == robot.end(), "target_patch",
-            target_patch, "must not be one of robot_patches");
+void ImageServoParams::Check(ParamCheck& c) const {
+  // The parsers throw at their first fault; this collects it.
+  const auto collect = [&c](auto parse) {
+    try {
+      parse();
+      return true;
+    } catch (const ConfigError& e) {
+      c.faults.push_back({e.field(), e.what()});
+      return false;
+    }
+  };
+  std::vector<std::string> robot;
+  if (collect([&] { robot = ParsePatchNames(robot_patches, "robot_patches"); })) {
+    c.Require(
+        target_patch.empty() || std::find(robot.begin(), robot.end(), target_patch) == robot.end(),
+        "target_patch", target_patch, "must not be one of robot_patches");
   }
-  ParsePixel(target1_px, "target1_px");
-  ParsePixel(target2_px, "target2_px");
-  Require(focal_length_px > 0 && std::isfinite(focal_length_px), "focal_length_px", focal_length_px,
-          "must be finite and > 0 px");
-  Require(width_px > 0, "width_px", width_px, "must be > 0");
-  Require(height_px > 0, "height_px", height_px, "must be > 0");
-  ParseCameraPose(camera1_xyz_m, camera1_quat_wxyz, "camera1_xyz_m", "camera1_quat_wxyz");
-  ParseCameraPose(camera2_xyz_m, camera2_quat_wxyz, "camera2_xyz_m", "camera2_quat_wxyz");
-  law.Validate();
-  Require(converge_speed_m_s > 0 && std::isfinite(converge_speed_m_s), "converge_speed_m_s",
-          converge_speed_m_s, "must be finite and > 0 m/s");
-  Require(converge_hold_s >= 0 && std::isfinite(converge_hold_s), "converge_hold_s",
-          converge_hold_s, "must be finite and >= 0 s");
-  Require(pair_tolerance_s >= 0 && pair_tolerance_s < 1, "pair_tolerance_s", pair_tolerance_s,
-          "must be in [0, 1) s");
-  Require(!body_frame.empty() && body_frame.size() <= FixedString<32>::kCapacity, "body_frame",
-          body_frame, "must be 1 to 31 characters");
-  Require(!world_frame.empty() && world_frame.size() <= FixedString<32>::kCapacity, "world_frame",
-          world_frame, "must be 1 to 31 characters");
+  collect([&] { ParsePixel(target1_px, "target1_px"); });
+  collect([&] { ParsePixel(target2_px, "target2_px"); });
+  collect([&] {
+    ParseCameraPose(camera1_xyz_m, camera1_quat_wxyz, "camera1_xyz_m", "camera1_quat_wxyz");
+  });
+  collect([&] {
+    ParseCameraPose(camera2_xyz_m, camera2_quat_wxyz, "camera2_xyz_m", "camera2_quat_wxyz");
+  });
 }
 
 ImageServo::ImageServo(const Params& p)
-    : p_((p.Validate(), p)),
+    : p_((ValidateParams(p), p)),
       robot_names_(ParsePatchNames(p.robot_patches, "robot_patches")),
       fixed_target_px_{ParsePixel(p.target1_px, "target1_px"),
                        ParsePixel(p.target2_px, "target2_px")},

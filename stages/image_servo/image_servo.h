@@ -44,10 +44,12 @@
 #include <string_view>
 #include <vector>
 
+#include "pipeline/fixed_string.h"
+#include "pipeline/params.h"
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
-#include "stages/vision/camera_model.h"
 #include "stages/image_servo/image_servo_law.h"
+#include "stages/vision/camera_model.h"
 #include "stages/vision/servo_types.h"
 #include "stages/vision/vision_types.h"
 
@@ -79,36 +81,43 @@ struct ImageServoParams {
   void Visit(V& v) {
     v("robot_patches", robot_patches,
       "patch names (space or comma separated) whose mean centre is the robot point r_i");
-    v("target_patch", target_patch, "patch whose centre is the target t_i; empty: target<i>_px");
+    v("target_patch", target_patch, "patch whose centre is the target t_i; empty: target<i>_px")
+        .Satisfies("at most 31 characters", [](const std::string& s) {
+          return s.size() <= FixedString<32>::kCapacity;
+        });  // and not one of robot_patches: Check
     v("target1_px", target1_px, "fixed target in camera 1, \"u v\" image pixels");
     v("target2_px", target2_px, "fixed target in camera 2, \"u v\" image pixels");
     v("require_converged", require_converged, "use a patch only when its tracker converged");
     v("camera1_file", camera1_file, "camera 1 OpenCV calibration YAML; empty: pinhole below");
     v("camera2_file", camera2_file, "camera 2 OpenCV calibration YAML; empty: pinhole below");
-    v("focal_length_px", focal_length_px, "pinhole fx = fy of a camera without a file");
-    v("width_px", width_px, "image width of a camera without a file (principal point centred)");
-    v("height_px", height_px, "image height of a camera without a file");
+    v("focal_length_px", focal_length_px, "pinhole fx = fy of a camera without a file").Positive();
+    v("width_px", width_px, "image width of a camera without a file (principal point centred)")
+        .Positive();
+    v("height_px", height_px, "image height of a camera without a file").Positive();
     v("camera1_xyz_m", camera1_xyz_m, "X_WC1 translation, \"x y z\"");
     v("camera1_quat_wxyz", camera1_quat_wxyz, "X_WC1 rotation, unit quaternion \"w x y z\"");
     v("camera2_xyz_m", camera2_xyz_m, "X_WC2 translation, \"x y z\"");
     v("camera2_quat_wxyz", camera2_quat_wxyz, "X_WC2 rotation, unit quaternion \"w x y z\"");
-    v("gain_per_s", law.gain_per_s, "lambda: v = -lambda J+ e");
-    v("singular_ratio", law.singular_ratio,
-      "damping starts when sigma_min / sigma_max of J falls below this; 0: never damp");
-    v("damping_ratio", law.damping_ratio, "damping mu / sigma_max at an exact singularity");
-    v("max_speed_m_s", law.max_speed_m_s, "|v| limit (the direction is kept)");
-    v("depth_m", law.depth_m, "fixed depth of the robot point in both cameras; 0: triangulate");
-    v("min_ray_angle_sin", law.min_ray_angle_sin,
-      "rays closer to parallel (sine of their angle) do not triangulate: the last depth holds");
+    law.Visit(v);
     v("converge_speed_m_s", converge_speed_m_s,
-      "converged when every axis of v stays below this (the paper's 0.5 mm/s)");
-    v("converge_hold_s", converge_hold_s, "... for this long");
+      "converged when every axis of v stays below this (the paper's 0.5 mm/s)")
+        .Positive();
+    v("converge_hold_s", converge_hold_s, "... for this long").NonNegative();
     v("pair_tolerance_s", pair_tolerance_s,
-      "messages of the two cameras pair when their origin times differ by at most this");
-    v("body_frame", body_frame, "Twist.body: the frame of the robot point");
-    v("world_frame", world_frame, "Twist.base and expressed_in: the cameras' world frame W");
+      "messages of the two cameras pair when their origin times differ by at most this")
+        .NonNegative()
+        .Below(1);
+    const auto frame_name = [](const std::string& s) {
+      return !s.empty() && s.size() <= FixedString<32>::kCapacity;
+    };
+    v("body_frame", body_frame, "Twist.body: the frame of the robot point")
+        .Satisfies("1 to 31 characters", frame_name);
+    v("world_frame", world_frame, "Twist.base and expressed_in: the cameras' world frame W")
+        .Satisfies("1 to 31 characters", frame_name);
   }
-  void Validate() const;
+  /// What the parsers below check (robot_patches, target<i>_px, camera<i>_xyz_m and
+  /// camera<i>_quat_wxyz), and target_patch not one of robot_patches.
+  void Check(ParamCheck& c) const;
 };
 
 /// Parsed, checked form of the per-camera parameters. @throws ConfigError.

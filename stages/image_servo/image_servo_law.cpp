@@ -5,24 +5,9 @@
 
 #include <Eigen/SVD>
 
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
-
-void ImageServoLawParams::Validate() const {
-  Require(gain_per_s > 0 && std::isfinite(gain_per_s), "gain_per_s", gain_per_s,
-          "must be finite and > 0 1/s");
-  Require(singular_ratio >= 0 && singular_ratio < 1, "singular_ratio", singular_ratio,
-          "must be in [0, 1) (0: never damp)");
-  Require(damping_ratio >= 0 && damping_ratio <= 1, "damping_ratio", damping_ratio,
-          "must be in [0, 1]");
-  Require(max_speed_m_s > 0 && std::isfinite(max_speed_m_s), "max_speed_m_s", max_speed_m_s,
-          "must be finite and > 0 m/s");
-  Require(depth_m >= 0 && std::isfinite(depth_m), "depth_m", depth_m,
-          "must be finite and >= 0 m (0: triangulate)");
-  Require(min_ray_angle_sin > 0 && min_ray_angle_sin < 1, "min_ray_angle_sin", min_ray_angle_sin,
-          "must be in (0, 1)");
-}
 
 namespace {
 
@@ -106,7 +91,7 @@ Eigen::Matrix<double, 3, 4> DampedPseudoInverse(const Eigen::Matrix<double, 4, 3
 ImageServoLaw::ImageServoLaw(const ImageServoLawParams& p,
                              const std::array<ServoCamera, 2>& cameras)
     : p_(p), cameras_(cameras) {
-  p_.Validate();
+  ValidateParams(p_);
 }
 
 ImageServoCommand ImageServoLaw::Compute(const StereoPoints& points) {

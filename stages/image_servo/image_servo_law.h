@@ -59,8 +59,24 @@ struct ImageServoLawParams {
   /// Rays closer to parallel than this (sine of the angle between them) do not triangulate.
   double min_ray_angle_sin = 1e-3;
 
-  /// Throws ConfigError naming the first bad field.
-  void Validate() const;
+  /// The fields and their rules; ImageServoParams visits them under these names.
+  template <class V>
+  void Visit(V& v) {
+    v("gain_per_s", gain_per_s, "lambda: v = -lambda J+ e").Positive();
+    v("singular_ratio", singular_ratio,
+      "damping starts when sigma_min / sigma_max of J falls below this; 0: never damp")
+        .NonNegative()
+        .Below(1);
+    v("damping_ratio", damping_ratio, "damping mu / sigma_max at an exact singularity")
+        .InRange(0, 1);
+    v("max_speed_m_s", max_speed_m_s, "|v| limit (the direction is kept)").Positive();
+    v("depth_m", depth_m, "fixed depth of the robot point in both cameras; 0: triangulate")
+        .NonNegative();
+    v("min_ray_angle_sin", min_ray_angle_sin,
+      "rays closer to parallel (sine of their angle) do not triangulate: the last depth holds")
+        .Above(0)
+        .Below(1);
+  }
 };
 
 /// One stereo measurement: robot point and target in each camera, ideal pixels.

@@ -8,7 +8,9 @@
 #include <Eigen/QR>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "tests/stages/image_servo/servo_scene.h"
+#include "tests/testing/expect_config_error.h"
 
 namespace vtp {
 namespace {
@@ -213,18 +215,33 @@ TEST(ConvergenceMonitor, FiresOnceAfterTheHoldAndResumesOnMotion) {
 }
 
 TEST(ImageServoLaw, RejectsBadParameters) {
+  EXPECT_NO_THROW(ValidateParams(ImageServoLawParams{}));
   ImageServoLawParams p;
   p.gain_per_s = 0;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "gain_per_s",
+                      "gain_per_s = 0: must be finite and > 0 1/s");
   p = {};
   p.max_speed_m_s = -1;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "max_speed_m_s",
+                      "max_speed_m_s = -1: must be finite and > 0 m/s");
   p = {};
   p.depth_m = std::nan("");
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "depth_m", "depth_m = nan: must be finite and >= 0 m");
   p = {};
   p.singular_ratio = 1;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "singular_ratio",
+                      "singular_ratio = 1: must be finite and < 1");
+  p = {};
+  p.damping_ratio = 1.5;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "damping_ratio", "damping_ratio = 1.5: must be in [0, 1]");
+  p = {};
+  p.min_ray_angle_sin = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "min_ray_angle_sin",
+                      "min_ray_angle_sin = 0: must be finite and > 0");
+  // The law's constructor checks them too.
+  p = {};
+  p.gain_per_s = 0;
+  EXPECT_CONFIG_ERROR(ImageServoLaw(p, {}), "gain_per_s", "must be finite and > 0 1/s");
 }
 
 }  // namespace

@@ -8,10 +8,12 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/vision/camera_model.h"
+#include "tests/stages/image_servo/servo_scene.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"
-#include "tests/stages/image_servo/servo_scene.h"
 
 namespace vtp {
 namespace {
@@ -283,36 +285,65 @@ TEST(ImageServo, LostPatchGivesAZeroTwistAndAnInvalidStatus) {
 }
 
 TEST(ImageServoParams, DefaultsValidateAndBadValuesNameTheirField) {
-  EXPECT_NO_THROW(ImageServoParams{}.Validate());
-  auto field_of = [](ImageServoParams p) {
-    try {
-      p.Validate();
-    } catch (const ConfigError& e) {
-      return e.field();
-    }
-    return std::string("(no error)");
-  };
+  EXPECT_NO_THROW(ValidateParams(ImageServoParams{}));
   ImageServoParams p;
   p.robot_patches = " , ";
-  EXPECT_EQ(field_of(p), "robot_patches");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "robot_patches", "must name 1 to 8 patches");
+  p = {};
+  p.robot_patches = std::string(32, 'r');
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "robot_patches", "is longer than 31 characters");
   p = {};
   p.target1_px = "320";
-  EXPECT_EQ(field_of(p), "target1_px");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "target1_px",
+                      "must be 2 numbers separated by spaces or commas");
+  p = {};
+  p.target2_px = "320 x";
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "target2_px", "'x' is not a finite number");
   p = {};
   p.camera2_quat_wxyz = "1 0 0 0.5";
-  EXPECT_EQ(field_of(p), "camera2_quat_wxyz");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "camera2_quat_wxyz", "must be a unit quaternion");
   p = {};
   p.camera1_xyz_m = "0 0 abc";
-  EXPECT_EQ(field_of(p), "camera1_xyz_m");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "camera1_xyz_m", "'abc' is not a finite number");
   p = {};
   p.target_patch = "robot";
-  EXPECT_EQ(field_of(p), "target_patch");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "target_patch",
+                      "target_patch = \"robot\": must not be one of robot_patches");
+  p = {};
+  p.target_patch = std::string(32, 't');
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "target_patch", "must be at most 31 characters");
+  p = {};
+  p.focal_length_px = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "focal_length_px",
+                      "focal_length_px = 0: must be finite and > 0 px");
+  p = {};
+  p.width_px = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "width_px", "width_px = 0: must be > 0 px");
+  p = {};
+  p.height_px = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "height_px", "height_px = -1: must be > 0 px");
   p = {};
   p.law.gain_per_s = -1;
-  EXPECT_EQ(field_of(p), "gain_per_s");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "gain_per_s",
+                      "gain_per_s = -1: must be finite and > 0 1/s");
   p = {};
   p.converge_speed_m_s = 0;
-  EXPECT_EQ(field_of(p), "converge_speed_m_s");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "converge_speed_m_s",
+                      "converge_speed_m_s = 0: must be finite and > 0 m/s");
+  p = {};
+  p.converge_hold_s = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "converge_hold_s",
+                      "converge_hold_s = -1: must be finite and >= 0 s");
+  p = {};
+  p.pair_tolerance_s = 1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "pair_tolerance_s",
+                      "pair_tolerance_s = 1: must be finite and < 1 s");
+  p = {};
+  p.body_frame = "";
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "body_frame", "must be 1 to 31 characters");
+  p = {};
+  p.world_frame = std::string(32, 'w');
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "world_frame", "must be 1 to 31 characters");
 }
 
 TEST(ImageServo, MissingCameraFileIsAConfigErrorAtStart) {
