@@ -33,7 +33,7 @@ class CameraSimModel {
     std::array<Eigen::Isometry3d, CameraTruth::kMaxPatches> X_WP{};
   };
 
-  /// Builds textures and renderers; reads camera_file. `params` must have passed Validate.
+  /// Builds textures and renderers; reads camera_file. `params` must have passed ValidateParams.
   /// @throws ConfigError for an unreadable camera file or a camera without an image size.
   explicit CameraSimModel(const CameraSimParams& params);
 

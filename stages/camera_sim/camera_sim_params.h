@@ -4,11 +4,16 @@
 /// `vtpipe stages` and the model read the same names, defaults and docs.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
+#include <opencv2/aruco.hpp>
+
+#include "pipeline/params.h"
 #include "stages/camera_sim/camera_truth.h"
 #include "stages/camera_sim/scene_trajectory.h"
+#include "stages/vision/aruco_dictionary.h"
 
 namespace vtp {
 
@@ -86,69 +91,127 @@ struct CameraSimParams {
 
   template <class V>
   void Visit(V& v) {
+    const auto finite = [](double x) { return std::isfinite(x); };
     v("camera_file", camera_file,
       "OpenCV calibration YAML (camera_matrix, distortion_coefficients, image_width, "
       "image_height); empty: width_px ... k3 below");
-    v("camera_name", camera_name, "intrinsics name in CameraFrame (the right camera adds _right)");
-    v("camera_id", camera_id, "CameraFrame.camera_id of the left camera (the right is + 1)");
-    v("width_px", width_px, "image width (without camera_file, or if the file has none)");
-    v("height_px", height_px, "image height");
-    v("focal_length_px", focal_length_px, "fx = fy (without camera_file)");
-    v("cx_px", cx_px, "principal point x; -1: (width - 1) / 2");
-    v("cy_px", cy_px, "principal point y; -1: (height - 1) / 2");
-    v("k1", k1, "radial distortion (OpenCV's model)");
-    v("k2", k2, "radial distortion");
-    v("p1", p1, "tangential distortion");
-    v("p2", p2, "tangential distortion");
-    v("k3", k3, "radial distortion");
+    v("camera_name", camera_name, "intrinsics name in CameraFrame (the right camera adds _right)")
+        .Satisfies("at most 24 characters", [](const std::string& s) { return s.size() <= 24; });
+    v("camera_id", camera_id, "CameraFrame.camera_id of the left camera (the right is + 1)")
+        .InRange(0, 999'999);
+    v("width_px", width_px, "image width (without camera_file, or if the file has none)")
+        .InRange(16, 8192);
+    v("height_px", height_px, "image height").InRange(16, 8192);
+    v("focal_length_px", focal_length_px, "fx = fy (without camera_file)").Positive();
+    v("cx_px", cx_px, "principal point x; -1: (width - 1) / 2")
+        .Satisfies("-1 (centre) or inside the image, in [0, width_px)", [this](double c) {
+          return c == -1 || (std::isfinite(c) && c >= 0 && c < width_px);
+        });
+    v("cy_px", cy_px, "principal point y; -1: (height - 1) / 2")
+        .Satisfies("-1 (centre) or inside the image, in [0, height_px)", [this](double c) {
+          return c == -1 || (std::isfinite(c) && c >= 0 && c < height_px);
+        });
+    v("k1", k1, "radial distortion (OpenCV's model)").Above(-10).Below(10);
+    v("k2", k2, "radial distortion").Above(-10).Below(10);
+    v("p1", p1, "tangential distortion").Above(-10).Below(10);
+    v("p2", p2, "tangential distortion").Above(-10).Below(10);
+    v("k3", k3, "radial distortion").Above(-10).Below(10);
     v("stereo", stereo, "render a second (right) camera on frames_right / truth_right");
-    v("stereo_baseline_m", stereo_baseline_m, "right camera's origin along the left camera's +x");
+    v("stereo_baseline_m", stereo_baseline_m, "right camera's origin along the left camera's +x")
+        .Finite()
+        .Satisfies("nonzero (|stereo_baseline_m| > 1e-6 m) with stereo: true",
+                   [this](double b) { return !stereo || std::abs(b) > 1e-6; });
     v("stereo_vergence_rad", stereo_vergence_rad,
-      "toe-in: the right camera turns about its y axis toward the left camera's axis");
-    v("rate_hz", rate_hz, "frame rate");
+      "toe-in: the right camera turns about its y axis toward the left camera's axis")
+        .Satisfies("in (-pi/2, pi/2) rad",
+                   [](double a) { return std::isfinite(a) && std::abs(a) < M_PI / 2; });
+    v("rate_hz", rate_hz, "frame rate").Positive().AtMost(10000);
     v("seed", seed, "random seed (textures, noise): the same seed gives the same frames");
-    v("supersample", supersample, "S x S subsamples per pixel (area integration)");
+    v("supersample", supersample, "S x S subsamples per pixel (area integration)").InRange(1, 16);
     v("color", color, "emit BGR images (grey replicated) instead of 8-bit grey");
     v("pool_slots", pool_slots,
-      "pooled images per camera: must cover every frame held in rings downstream");
-    v("background_level", background_level, "grey level where no plane is seen");
-    v("noise_sigma", noise_sigma, "standard deviation of Gaussian pixel noise, grey levels");
-    v("blur_sigma_px", blur_sigma_px, "Gaussian blur (defocus) sigma; 0: none");
-    v("gain", gain, "illumination gain on the rendered grey levels");
-    v("offset", offset, "illumination offset, grey levels");
-    v("gain_amplitude", gain_amplitude, "gain(t) = gain + gain_amplitude sin(2 pi t / period)");
-    v("offset_amplitude", offset_amplitude, "offset(t) likewise, grey levels");
-    v("illumination_period_s", illumination_period_s, "period of the illumination change");
+      "pooled images per camera: must cover every frame held in rings downstream")
+        .InRange(2, 1024);
+    v("background_level", background_level, "grey level where no plane is seen").InRange(0, 255);
+    v("noise_sigma", noise_sigma, "standard deviation of Gaussian pixel noise, grey levels")
+        .InRange(0, 100);
+    v("blur_sigma_px", blur_sigma_px, "Gaussian blur (defocus) sigma; 0: none").InRange(0, 20);
+    v("gain", gain, "illumination gain on the rendered grey levels").Positive().AtMost(10);
+    v("offset", offset, "illumination offset, grey levels").Finite();
+    v("gain_amplitude", gain_amplitude, "gain(t) = gain + gain_amplitude sin(2 pi t / period)")
+        .Finite()
+        .Satisfies("smaller than gain in magnitude (gain(t) stays > 0)",
+                   [this](double a) { return std::abs(a) < gain; });
+    v("offset_amplitude", offset_amplitude, "offset(t) likewise, grey levels").Finite();
+    v("illumination_period_s", illumination_period_s, "period of the illumination change")
+        .Positive();
     object.Visit(v, "object_", "object (in the left camera)");
     v("marker_dictionary", marker_dictionary,
-      "cv::aruco predefined dictionary, e.g. DICT_APRILTAG_36h11, DICT_4X4_50");
-    v("marker_id", marker_id, "id of the marker on the object");
-    v("marker_size_m", marker_size_m, "side of the marker's black square");
-    v("marker_quiet_zone_cells", marker_quiet_zone_cells, "white margin around it, in cells");
-    v("marker_x_m", marker_x_m, "marker centre in the object frame, x");
-    v("marker_y_m", marker_y_m, "marker centre in the object frame, y");
-    v("marker_z_m", marker_z_m, "marker centre in the object frame, z (its plane is z = this)");
-    v("marker_yaw_rad", marker_yaw_rad, "marker rotation about the object's z axis");
-    v("marker_2_id", marker_2.id, "a second marker on the object; -1: none");
-    v("marker_2_size_m", marker_2.size_m, "second marker: side");
-    v("marker_2_x_m", marker_2.x_m, "second marker: centre in the object frame, x");
-    v("marker_2_y_m", marker_2.y_m, "second marker: centre in the object frame, y");
-    v("marker_2_z_m", marker_2.z_m, "second marker: centre in the object frame, z");
-    v("marker_2_yaw_rad", marker_2.yaw_rad, "second marker: rotation about the object's z");
+      "cv::aruco predefined dictionary, e.g. DICT_APRILTAG_36h11, DICT_4X4_50")
+        .Satisfies("one of: " + ArucoDictionaryNames(), [](const std::string& d) {
+          cv::aruco::PREDEFINED_DICTIONARY_NAME dict;
+          return ParseArucoDictionary(d, &dict);
+        });
+    v("marker_id", marker_id, "id of the marker on the object");  // rule: Check
+    v("marker_size_m", marker_size_m, "side of the marker's black square").Positive().Below(10);
+    v("marker_quiet_zone_cells", marker_quiet_zone_cells, "white margin around it, in cells")
+        .InRange(0, 20);
+    v("marker_x_m", marker_x_m, "marker centre in the object frame, x").Finite();
+    v("marker_y_m", marker_y_m, "marker centre in the object frame, y").Finite();
+    v("marker_z_m", marker_z_m, "marker centre in the object frame, z (its plane is z = this)")
+        .Finite();
+    v("marker_yaw_rad", marker_yaw_rad, "marker rotation about the object's z axis").Finite();
+    // The second marker's rules hold only while it is on (marker_2_id >= 0).
+    const auto marker_2_on = [this](auto ok) {
+      return [this, ok](const auto& value) { return marker_2.id < 0 || ok(value); };
+    };
+    v("marker_2_id", marker_2.id, "a second marker on the object; -1: none")
+        .Satisfies("different from marker_id", marker_2_on([this](int id) {
+                     return id != marker_id;
+                   }));  // and an id of the dictionary: Check
+    v("marker_2_size_m", marker_2.size_m, "second marker: side")
+        .Satisfies("finite and in (0, 10) m while marker_2_id >= 0",
+                   marker_2_on([](double s) { return std::isfinite(s) && s > 0 && s < 10; }));
+    v("marker_2_x_m", marker_2.x_m, "second marker: centre in the object frame, x")
+        .Satisfies("finite while marker_2_id >= 0", marker_2_on(finite));
+    v("marker_2_y_m", marker_2.y_m, "second marker: centre in the object frame, y")
+        .Satisfies("finite while marker_2_id >= 0", marker_2_on(finite));
+    v("marker_2_z_m", marker_2.z_m, "second marker: centre in the object frame, z")
+        .Satisfies("finite while marker_2_id >= 0", marker_2_on(finite));
+    v("marker_2_yaw_rad", marker_2.yaw_rad, "second marker: rotation about the object's z")
+        .Satisfies("finite while marker_2_id >= 0", marker_2_on(finite));
     for (std::size_t k = 0; k < patches.size(); ++k) {
       const std::string prefix = "patch_" + std::to_string(k + 1) + "_";
       const std::string what = "patch " + std::to_string(k + 1);
       PatchParams& p = patches[k];
-      v(prefix + "name", p.name, what + ": name (empty: no patch)");
-      v(prefix + "texture", p.texture, what + ": random | checker");
-      v(prefix + "size_m", p.size_m, what + ": side of the square");
-      v(prefix + "texels", p.texels, what + ": random: texels across; checker: squares across");
+      // A patch's rules hold only while it has a name.
+      const auto named = [this, k] { return !patches[k].name.empty(); };
+      const auto when_named = [named](auto ok) {
+        return [named, ok](const auto& value) { return !named() || ok(value); };
+      };
+      v(prefix + "name", p.name, what + ": name (empty: no patch)")
+          .Satisfies("at most 31 characters",
+                     [](const std::string& s) { return s.size() <= 31; });  // unique: Check
+      v(prefix + "texture", p.texture, what + ": random | checker")
+          .Satisfies("one of: random, checker", when_named([](const std::string& t) {
+                       return t == "random" || t == "checker";
+                     }));
+      v(prefix + "size_m", p.size_m, what + ": side of the square")
+          .Satisfies("finite and in (0, 10) m",
+                     when_named([](double s) { return std::isfinite(s) && s > 0 && s < 10; }));
+      v(prefix + "texels", p.texels, what + ": random: texels across; checker: squares across")
+          .Satisfies("in [2, 1024]", when_named([](int t) { return t >= 2 && t <= 1024; }));
       v(prefix + "attach", p.attach,
-        what + ": object (pose in the object frame, angles 0 = coplanar) | camera");
-      p.trajectory.Visit(v, prefix, what);
+        what + ": object (pose in the object frame, angles 0 = coplanar) | camera")
+          .Satisfies("one of: object, camera", when_named([](const std::string& a) {
+                       return a == "object" || a == "camera";
+                     }));
+      p.trajectory.Visit(v, prefix, what, named);
     }
   }
-  void Validate() const;
+  /// The rules Visit cannot say: marker_id and marker_2_id are ids of marker_dictionary;
+  /// no two patches have the same name.
+  void Check(ParamCheck& c) const;
 };
 
 }  // namespace vtp

@@ -6,10 +6,13 @@
 
 namespace vtp {
 
-void PlantCameraParams::Validate() const {
-  camera.Validate();
-  Require(every >= 1, "every", every, "must be >= 1");
-  X_WC();
+void PlantCameraParams::Check(ParamCheck& c) const {
+  camera.Check(c);
+  try {
+    X_WC();
+  } catch (const ConfigError& e) {  // ParseCameraPose throws at its first fault
+    c.faults.push_back({e.field(), e.what()});
+  }
 }
 
 Eigen::Isometry3d PlantCameraParams::X_WC() const {
@@ -17,7 +20,7 @@ Eigen::Isometry3d PlantCameraParams::X_WC() const {
 }
 
 PlantCamera::PlantCamera(const Params& p) : p_(p) {
-  p_.Validate();
+  ValidateParams(p_);
   X_CW_ = p_.X_WC().inverse();
 }
 

@@ -25,6 +25,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pipeline/params.h"
 #include "pipeline/stage.h"
 #include "stages/camera_sim/camera_sim_model.h"
 #include "stages/camera_sim/camera_sim_params.h"
@@ -44,12 +45,12 @@ struct PlantCameraParams {
   template <class V>
   void Visit(V& v) {
     camera.Visit(v);
-    v("every", every, "render every N-th plant step (8 at 250 Hz: 31 Hz)");
+    v("every", every, "render every N-th plant step (8 at 250 Hz: 31 Hz)").AtLeast(1);
     v("camera_xyz_m", camera_xyz_m, "X_WC of the left camera in the plant's world, \"x y z\"");
     v("camera_quat_wxyz", camera_quat_wxyz, "its rotation, unit quaternion \"w x y z\"");
   }
-  /// Throws ConfigError naming the field.
-  void Validate() const;
+  /// The camera's Check, and X_WC parses (camera_xyz_m, camera_quat_wxyz).
+  void Check(ParamCheck& c) const;
   Eigen::Isometry3d X_WC() const;
 };
 

@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "pipeline/config_error.h"
-
 namespace vtp {
 
 bool ParseTrajectory(std::string_view name, TrajectoryKind* out) {
@@ -19,43 +17,6 @@ bool ParseTrajectory(std::string_view name, TrajectoryKind* out) {
     return false;
   }
   return true;
-}
-
-void TrajectoryParams::Validate(const std::string& prefix) const {
-  TrajectoryKind kind;
-  Require(ParseTrajectory(motion, &kind), prefix + "motion", motion,
-          "must be one of: " + std::string(kTrajectoryNames));
-  const double values[] = {x_m,
-                           y_m,
-                           z_m,
-                           roll_rad,
-                           pitch_rad,
-                           yaw_rad,
-                           velocity_x_m_s,
-                           velocity_y_m_s,
-                           velocity_z_m_s,
-                           roll_rate_rad_s,
-                           pitch_rate_rad_s,
-                           yaw_rate_rad_s,
-                           radius_m,
-                           period_s,
-                           amplitude_x_m,
-                           amplitude_y_m,
-                           amplitude_z_m,
-                           amplitude_roll_rad,
-                           amplitude_pitch_rad,
-                           amplitude_yaw_rad};
-  for (double value : values) {
-    Require(std::isfinite(value), prefix + "motion", motion,
-            "every " + prefix + "* value must be a finite number");
-  }
-  if (kind == TrajectoryKind::kCircular || kind == TrajectoryKind::kSinusoidal) {
-    Require(period_s > 0, prefix + "period_s", period_s,
-            "must be > 0 s for a " + motion + " motion");
-  }
-  if (kind == TrajectoryKind::kCircular) {
-    Require(radius_m >= 0, prefix + "radius_m", radius_m, "must be >= 0 m");
-  }
 }
 
 Eigen::Matrix3d FacingRotation(double roll_rad, double pitch_rad, double yaw_rad) {

@@ -13,6 +13,8 @@
 ///               parallel to the image plane through the start), angles + rates·t
 ///   sinusoidal  position + amplitude·sin ωt per axis, angles + amplitude·sin ωt
 
+#include <cmath>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -36,10 +38,13 @@ struct TrajectoryParams {
   double amplitude_roll_rad = 0, amplitude_pitch_rad = 0, amplitude_yaw_rad = 0;
 
   /// Visits every field as `<prefix><field>` (e.g. object_x_m); `what` names the body in docs.
+  /// Rules: motion is one of kTrajectoryNames, every number is finite, period_s > 0 for a
+  /// circular or sinusoidal motion, radius_m >= 0 for a circular one. They hold only
+  /// while `active()` is true (a patch without a name has no trajectory); no `active`:
+  /// always.
   template <class V>
-  void Visit(V& v, const std::string& prefix, const std::string& what);
-  /// @throws ConfigError naming `<prefix><field>`.
-  void Validate(const std::string& prefix) const;
+  void Visit(V& v, const std::string& prefix, const std::string& what,
+             std::function<bool()> active = nullptr);
 };
 
 /// The pose X_PB of the body B in its parent P at time t_s. With `facing` false the
@@ -50,29 +55,61 @@ Eigen::Isometry3d TrajectoryPose(const TrajectoryParams& p, double t_s, bool fac
 Eigen::Matrix3d FacingRotation(double roll_rad, double pitch_rad, double yaw_rad);
 
 template <class V>
-void TrajectoryParams::Visit(V& v, const std::string& prefix, const std::string& what) {
+void TrajectoryParams::Visit(V& v, const std::string& prefix, const std::string& what,
+                             std::function<bool()> active) {
   const auto n = [&](const char* field) { return prefix + field; };
-  v(n("motion"), motion, what + ": static | linear | circular | sinusoidal");
-  v(n("x_m"), x_m, what + ": start position x (right)");
-  v(n("y_m"), y_m, what + ": start position y (down)");
-  v(n("z_m"), z_m, what + ": start position z (along the optical axis)");
-  v(n("roll_rad"), roll_rad, what + ": start tilt about x (0: facing the camera)");
-  v(n("pitch_rad"), pitch_rad, what + ": start tilt about y");
-  v(n("yaw_rad"), yaw_rad, what + ": start rotation about the optical axis");
-  v(n("velocity_x_m_s"), velocity_x_m_s, what + ": linear: velocity along x");
-  v(n("velocity_y_m_s"), velocity_y_m_s, what + ": linear: velocity along y");
-  v(n("velocity_z_m_s"), velocity_z_m_s, what + ": linear: velocity along z");
-  v(n("roll_rate_rad_s"), roll_rate_rad_s, what + ": linear, circular: roll rate");
-  v(n("pitch_rate_rad_s"), pitch_rate_rad_s, what + ": linear, circular: pitch rate");
-  v(n("yaw_rate_rad_s"), yaw_rate_rad_s, what + ": linear, circular: yaw rate");
-  v(n("radius_m"), radius_m, what + ": circular: radius of the circle");
-  v(n("period_s"), period_s, what + ": circular, sinusoidal: period");
-  v(n("amplitude_x_m"), amplitude_x_m, what + ": sinusoidal: amplitude along x");
-  v(n("amplitude_y_m"), amplitude_y_m, what + ": sinusoidal: amplitude along y");
-  v(n("amplitude_z_m"), amplitude_z_m, what + ": sinusoidal: amplitude along z");
-  v(n("amplitude_roll_rad"), amplitude_roll_rad, what + ": sinusoidal: roll amplitude");
-  v(n("amplitude_pitch_rad"), amplitude_pitch_rad, what + ": sinusoidal: pitch amplitude");
-  v(n("amplitude_yaw_rad"), amplitude_yaw_rad, what + ": sinusoidal: yaw amplitude");
+  // `ok` must hold while the trajectory is active.
+  const auto when = [active](auto ok) {
+    return [active, ok](const auto& value) { return (active && !active()) || ok(value); };
+  };
+  const auto finite = when([](double x) { return std::isfinite(x); });
+  v(n("motion"), motion, what + ": static | linear | circular | sinusoidal")
+      .Satisfies("one of: " + std::string(kTrajectoryNames), when([](const std::string& m) {
+                   TrajectoryKind kind;
+                   return ParseTrajectory(m, &kind);
+                 }));
+  v(n("x_m"), x_m, what + ": start position x (right)").Satisfies("finite", finite);
+  v(n("y_m"), y_m, what + ": start position y (down)").Satisfies("finite", finite);
+  v(n("z_m"), z_m, what + ": start position z (along the optical axis)")
+      .Satisfies("finite", finite);
+  v(n("roll_rad"), roll_rad, what + ": start tilt about x (0: facing the camera)")
+      .Satisfies("finite", finite);
+  v(n("pitch_rad"), pitch_rad, what + ": start tilt about y").Satisfies("finite", finite);
+  v(n("yaw_rad"), yaw_rad, what + ": start rotation about the optical axis")
+      .Satisfies("finite", finite);
+  v(n("velocity_x_m_s"), velocity_x_m_s, what + ": linear: velocity along x")
+      .Satisfies("finite", finite);
+  v(n("velocity_y_m_s"), velocity_y_m_s, what + ": linear: velocity along y")
+      .Satisfies("finite", finite);
+  v(n("velocity_z_m_s"), velocity_z_m_s, what + ": linear: velocity along z")
+      .Satisfies("finite", finite);
+  v(n("roll_rate_rad_s"), roll_rate_rad_s, what + ": linear, circular: roll rate")
+      .Satisfies("finite", finite);
+  v(n("pitch_rate_rad_s"), pitch_rate_rad_s, what + ": linear, circular: pitch rate")
+      .Satisfies("finite", finite);
+  v(n("yaw_rate_rad_s"), yaw_rate_rad_s, what + ": linear, circular: yaw rate")
+      .Satisfies("finite", finite);
+  v(n("radius_m"), radius_m, what + ": circular: radius of the circle")
+      .Satisfies("finite", finite)
+      .Satisfies(">= 0 m for a circular motion",
+                 when([this](double r) { return motion != "circular" || r >= 0; }));
+  v(n("period_s"), period_s, what + ": circular, sinusoidal: period")
+      .Satisfies("finite", finite)
+      .Satisfies("> 0 s for a circular or sinusoidal motion", when([this](double p) {
+                   return (motion != "circular" && motion != "sinusoidal") || p > 0;
+                 }));
+  v(n("amplitude_x_m"), amplitude_x_m, what + ": sinusoidal: amplitude along x")
+      .Satisfies("finite", finite);
+  v(n("amplitude_y_m"), amplitude_y_m, what + ": sinusoidal: amplitude along y")
+      .Satisfies("finite", finite);
+  v(n("amplitude_z_m"), amplitude_z_m, what + ": sinusoidal: amplitude along z")
+      .Satisfies("finite", finite);
+  v(n("amplitude_roll_rad"), amplitude_roll_rad, what + ": sinusoidal: roll amplitude")
+      .Satisfies("finite", finite);
+  v(n("amplitude_pitch_rad"), amplitude_pitch_rad, what + ": sinusoidal: pitch amplitude")
+      .Satisfies("finite", finite);
+  v(n("amplitude_yaw_rad"), amplitude_yaw_rad, what + ": sinusoidal: yaw amplitude")
+      .Satisfies("finite", finite);
 }
 
 }  // namespace vtp

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "pipeline/params.h"
 #include "stages/camera_sim/camera_sim_model.h"
 #include "stages/camera_sim/scene_trajectory.h"
 #include "stages/image_servo/image_servo.h"
@@ -49,7 +50,7 @@ CameraSimParams SceneParams() {
     f.attach = "camera";  // poses in W; the test moves them
     f.trajectory.z_m = 0.5;
   }
-  p.Validate();
+  ValidateParams(p);
   return p;
 }
 

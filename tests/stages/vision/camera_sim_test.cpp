@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -13,8 +14,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/camera_sim/camera_sim_model.h"
 #include "stages/camera_sim/scene_textures.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -268,39 +271,116 @@ TEST(CameraSimModel, PatchTruthHomographyMapsFrameZeroCornersToTodaysCorners) {
 }
 
 TEST(CameraSimParams, ValidateNamesTheField) {
-  const auto field_of = [](const CameraSimParams& p) {
-    try {
-      p.Validate();
-    } catch (const ConfigError& e) {
-      return e.field();
-    }
-    return std::string("(valid)");
-  };
   CameraSimParams p;
-  EXPECT_EQ(field_of(p), "(valid)");
+  EXPECT_NO_THROW(ValidateParams(p));
   p.marker_dictionary = "DICT_9X9_1";
-  EXPECT_EQ(field_of(p), "marker_dictionary");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "marker_dictionary",
+                      "marker_dictionary = \"DICT_9X9_1\": must be one of: ");
   p = CameraSimParams();
   p.marker_dictionary = "DICT_4X4_50";
   p.marker_id = 50;
-  EXPECT_EQ(field_of(p), "marker_id");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "marker_id",
+                      "marker_id = 50: must be an id of DICT_4X4_50 (0..49)");
+  p = CameraSimParams();
+  p.marker_2.id = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "marker_2_id",
+                      "marker_2_id = 0: must be different from marker_id");
+  p.marker_2.id = 1000;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "marker_2_id", "must be an id of DICT_APRILTAG_36h11");
+  p.marker_2.id = 1;
+  p.marker_2.size_m = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "marker_2_size_m",
+                      "marker_2_size_m = 0: must be finite and in (0, 10) m");
+  p.marker_2.size_m = 0.04;
+  p.marker_2.yaw_rad = std::nan("");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "marker_2_yaw_rad", "must be finite while marker_2_id");
+  p.marker_2.id = -1;  // off: its other fields are not checked
+  p.marker_2.size_m = 0;
+  EXPECT_NO_THROW(ValidateParams(p));
   p = CameraSimParams();
   p.object.motion = "spiral";
-  EXPECT_EQ(field_of(p), "object_motion");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "object_motion",
+                      "must be one of: static, linear, circular, sinusoidal");
+  p = CameraSimParams();
+  p.object.velocity_y_m_s = std::numeric_limits<double>::infinity();
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "object_velocity_y_m_s",
+                      "object_velocity_y_m_s = inf: must be finite");
+  p = CameraSimParams();
+  p.object.motion = "sinusoidal";
+  p.object.period_s = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "object_period_s",
+                      "must be > 0 s for a circular or sinusoidal motion");
+  p.object.motion = "linear";  // the period is unused
+  EXPECT_NO_THROW(ValidateParams(p));
+  p.object.motion = "circular";
+  p.object.period_s = 1;
+  p.object.radius_m = -0.01;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "object_radius_m", "must be >= 0 m for a circular motion");
   p = CameraSimParams();
   p.patches[1].name = "left_tip";
   p.patches[1].attach = "gripper";
-  EXPECT_EQ(field_of(p), "patch_2_attach");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patch_2_attach", "must be one of: object, camera");
+  p.patches[1].attach = "camera";
+  p.patches[1].texture = "dots";
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patch_2_texture", "must be one of: random, checker");
+  p.patches[1].texture = "checker";
+  p.patches[1].texels = 1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patch_2_texels",
+                      "patch_2_texels = 1: must be in [2, 1024]");
+  p.patches[1].texels = 8;
+  p.patches[1].size_m = 10;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patch_2_size_m", "must be finite and in (0, 10) m");
+  p.patches[1].size_m = 0.02;
+  p.patches[1].trajectory.period_s = std::nan("");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patch_2_period_s", "must be finite");
+  p.patches[1].name.clear();  // no patch: its other fields are not checked
+  p.patches[1].size_m = 0;
+  EXPECT_NO_THROW(ValidateParams(p));
   p = CameraSimParams();
   p.patches[1].name = "object_end";
-  EXPECT_EQ(field_of(p), "patch_2_name");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patch_2_name", "must differ from patch_1_name");
+  p.patches[1].name = std::string(32, 'n');
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "patch_2_name", "must be at most 31 characters");
   p = CameraSimParams();
   p.stereo = true;
   p.stereo_baseline_m = 0;
-  EXPECT_EQ(field_of(p), "stereo_baseline_m");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "stereo_baseline_m", "must be nonzero");
+  p.stereo = false;  // the baseline is unused
+  EXPECT_NO_THROW(ValidateParams(p));
+  p = CameraSimParams();
+  p.stereo_vergence_rad = 2;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "stereo_vergence_rad",
+                      "stereo_vergence_rad = 2: must be in (-pi/2, pi/2) rad");
+  p = CameraSimParams();
+  p.cx_px = 640;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "cx_px", "must be -1 (centre) or inside the image");
+  p = CameraSimParams();
+  p.cy_px = -0.5;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "cy_px", "must be -1 (centre) or inside the image");
+  p = CameraSimParams();
+  p.k2 = -10;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "k2", "k2 = -10: must be finite and > -10");
+  p = CameraSimParams();
+  p.gain_amplitude = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "gain_amplitude",
+                      "must be smaller than gain in magnitude (gain(t) stays > 0)");
+  p = CameraSimParams();
+  p.width_px = 15;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "width_px", "width_px = 15: must be in [16, 8192] px");
+  p = CameraSimParams();
+  p.rate_hz = 10001;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rate_hz",
+                      "rate_hz = 10001: must be finite and <= 10000 Hz");
+  p = CameraSimParams();
+  p.camera_name = std::string(25, 'c');
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "camera_name", "must be at most 24 characters");
+  p = CameraSimParams();
+  p.marker_size_m = 10;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "marker_size_m",
+                      "marker_size_m = 10: must be finite and < 10 m");
   p = CameraSimParams();
   p.noise_sigma = -1;
-  EXPECT_EQ(field_of(p), "noise_sigma");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "noise_sigma", "noise_sigma = -1: must be in [0, 100]");
 }
 
 TEST(CameraSimModel, PatchFoundByTemplateMatchAtTruthCentre) {

@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "pipeline/params.h"
 #include "stages/camera_sim/camera_sim_model.h"
 #include "stages/vision/camera_model.h"
 #include "tests/testing/temp_path.h"
@@ -58,7 +59,7 @@ Eigen::Isometry3d WriteSimImage(const std::string& image, const std::string& cam
   p.object.z_m = 0.5;
   p.object.roll_rad = 0.3;
   for (PatchParams& patch : p.patches) patch.name.clear();
-  p.Validate();
+  ValidateParams(p);
   CameraSimModel model(p);
   cv::Mat pixels;
   CameraTruth truth;
