@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "pipeline/config_error.h"
-
 namespace vtp {
 
 namespace {
@@ -47,10 +45,6 @@ void FlagNames(std::uint32_t flags, char* out, std::size_t size) {
 }
 
 }  // namespace
-
-void ContactSinkParams::Validate() const {
-  Require(print_every >= 0, "print_every", print_every, "must be >= 0");
-}
 
 void ContactSink::Add(const void* data, std::size_t n) {
   const auto* bytes = static_cast<const unsigned char*>(data);

@@ -29,9 +29,9 @@ struct ContactSinkParams {
   template <class V>
   void Visit(V& v) {
     v("print_every", print_every,
-      "print a summary every N contact sets, and every event; 0: silent");
+      "print a summary every N contact sets, and every event; 0: silent")
+        .NonNegative();
   }
-  void Validate() const;
 };
 
 class ContactSink final : public StageOf<ContactSink> {

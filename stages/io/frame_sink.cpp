@@ -3,13 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "pipeline/config_error.h"
-
 namespace vtp {
-
-void FrameSinkParams::Validate() const {
-  Require(print_every >= 0, "print_every", print_every, "must be >= 0");
-}
 
 void FrameChecksum::AddBytes(const void* data, std::size_t n) {
   const auto* bytes = static_cast<const unsigned char*>(data);

@@ -23,9 +23,9 @@ struct FrameSinkParams {
 
   template <class V>
   void Visit(V& v) {
-    v("print_every", print_every, "print a one-line summary every N frames; 0: silent");
+    v("print_every", print_every, "print a one-line summary every N frames; 0: silent")
+        .NonNegative();
   }
-  void Validate() const;
 };
 
 /// FNV-1a over the bytes of each frame's values, sequence number and stamps.

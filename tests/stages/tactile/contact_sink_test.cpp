@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -94,7 +96,9 @@ TEST(ContactSink, PrintsWhenAsked) {
 }
 
 TEST(ContactSink, RejectsNegativePrintEvery) {
-  EXPECT_THROW(ContactSinkParams{-1}.Validate(), ConfigError);
+  EXPECT_NO_THROW(ValidateParams(ContactSinkParams{0}));
+  EXPECT_CONFIG_ERROR(ValidateParams(ContactSinkParams{-1}), "print_every",
+                      "print_every = -1: must be >= 0");
 }
 
 }  // namespace

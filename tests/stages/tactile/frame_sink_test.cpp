@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "pipeline/params.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -43,6 +45,12 @@ TEST(FrameSink, ChecksumDependsOnContent) {
   hc.ProcessAll();
   EXPECT_EQ(a.checksum(), b.checksum());
   EXPECT_NE(a.checksum(), c.checksum());
+}
+
+TEST(FrameSink, RejectsNegativePrintEvery) {
+  EXPECT_NO_THROW(ValidateParams(FrameSinkParams{0}));
+  EXPECT_CONFIG_ERROR(ValidateParams(FrameSinkParams{-1}), "print_every",
+                      "print_every = -1: must be >= 0");
 }
 
 }  // namespace
