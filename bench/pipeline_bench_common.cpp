@@ -14,9 +14,9 @@
 #include "pipeline/param_visitors.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
-#include "stages/visual_servo/visual_servo.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/taxel_calibration.h"
+#include "stages/visual_servo/visual_servo.h"
 
 namespace vtp::bench {
 
@@ -94,7 +94,7 @@ P ParseParams(const std::string& yaml, const std::string& what) {
     for (const ParamProblem& p : problems) message += " " + p.message + ";";
     throw ConfigError(problems.front().field, message);
   }
-  params.Validate();
+  ValidateParams(params);
   return params;
 }
 

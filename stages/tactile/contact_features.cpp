@@ -7,7 +7,7 @@
 #include <emmintrin.h>
 #endif
 
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
 
@@ -46,21 +46,6 @@ bool AllFinite(std::span<const float> values) {
 
 }  // namespace
 
-void ContactFeaturesParams::Validate() const {
-  Require(std::isfinite(threshold_pa) && threshold_pa >= 0, "threshold_pa", threshold_pa,
-          "must be finite and >= 0 Pa");
-  Require(noise_frames >= 0 && noise_frames <= 1'000'000, "noise_frames", noise_frames,
-          "must be 0..1000000");
-  Require(std::isfinite(noise_k) && noise_k >= 0, "noise_k", noise_k, "must be finite and >= 0");
-  Require(hysteresis_ratio > 0 && hysteresis_ratio <= 1, "hysteresis_ratio", hysteresis_ratio,
-          "must be in (0, 1]");
-  Require(connectivity == 4 || connectivity == 8, "connectivity", connectivity, "must be 4 or 8");
-  Require(window_frames >= 1 && window_frames <= 256, "window_frames", window_frames,
-          "must be 1..256");
-  Require(fit_min_eccentricity >= 0 && fit_min_eccentricity <= 1, "fit_min_eccentricity",
-          fit_min_eccentricity, "must be in [0, 1]");
-}
-
 ContactFeatureExtractor::ContactFeatureExtractor(const ContactFeaturesParams& p, int max_taxels)
     : p_(p),
       segmenter_(max_taxels),
@@ -72,7 +57,7 @@ ContactFeatureExtractor::ContactFeatureExtractor(const ContactFeaturesParams& p,
       claim_overlap_(static_cast<std::size_t>(max_taxels), 0),
       slot_of_(static_cast<std::size_t>(max_taxels), -1),
       order_(static_cast<std::size_t>(max_taxels)) {
-  p_.Validate();
+  ValidateParams(p_);
 }
 
 double ContactFeatureExtractor::make_threshold_pa() const {

@@ -94,23 +94,28 @@ struct ContactFeaturesParams {
 
   template <class V>
   void Visit(V& v) {
-    v("threshold_pa", threshold_pa, "floor of the make threshold (taxel pressure)");
+    v("threshold_pa", threshold_pa, "floor of the make threshold (taxel pressure)").NonNegative();
     v("noise_frames", noise_frames,
-      "contact-free frames the noise σ is estimated from; 0: threshold_pa alone");
-    v("noise_k", noise_k, "make threshold in noise σ: max(threshold_pa, noise_k·σ)");
+      "contact-free frames the noise σ is estimated from; 0: threshold_pa alone")
+        .InRange(0, 1'000'000);
+    v("noise_k", noise_k, "make threshold in noise σ: max(threshold_pa, noise_k·σ)").NonNegative();
     v("hysteresis_ratio", hysteresis_ratio,
-      "break threshold / make threshold; taxels above break form the regions");
-    v("connectivity", connectivity, "taxel neighbourhood of a region: 4 or 8");
+      "break threshold / make threshold; taxels above break form the regions")
+        .Above(0)
+        .AtMost(1);
+    v("connectivity", connectivity, "taxel neighbourhood of a region: 4 or 8")
+        .Satisfies("4 or 8", [](int c) { return c == 4 || c == 8; });
     v("window_frames", window_frames,
-      "frames in the moving average (delay (N-1)/2 frames); 1: none");
+      "frames in the moving average (delay (N-1)/2 frames); 1: none")
+        .InRange(1, 256);
     v("fit_orientation", fit_orientation,
       "orientation of elongated contacts from a Hertz-ellipse fit to the taxels, not moments");
     v("fit_min_eccentricity", fit_min_eccentricity,
-      "contacts at least this eccentric (by moments) are fitted; rounder keep the moments");
+      "contacts at least this eccentric (by moments) are fitted; rounder keep the moments")
+        .InRange(0.0, 1.0);
     v("fit_max_angle_sigma_rad", fit_max_angle_sigma_rad,
       "the fit's angle is used when its noise sigma is at most this; else the moments'");
   }
-  void Validate() const;
 };
 
 /// Events of one ContactFeatures frame (worst case: every contact breaks and as many

@@ -7,30 +7,6 @@
 
 namespace vtp {
 
-void TaxelCalibrationParams::Validate() const {
-  Require(rows >= 0 && cols >= 0, "rows", rows, "rows and cols must be >= 0");
-  Require((rows == 0) == (cols == 0), "cols", cols, "set rows and cols together (or neither)");
-  Require(rows * cols <= kMaxTaxels, "rows", rows,
-          "rows·cols must be at most " + std::to_string(kMaxTaxels) + " (a frame's capacity)");
-  Require(std::isfinite(gain_pa_per_count) && gain_pa_per_count != 0, "gain_pa_per_count",
-          gain_pa_per_count, "must be finite and non-zero");
-  Require(calibration.empty() || gain_pa_per_count == 1, "gain_pa_per_count", gain_pa_per_count,
-          "applies only without a calibration file (the file holds the gains)");
-  Require(tare_frames >= 0 && tare_frames <= 1000000, "tare_frames", tare_frames,
-          "must be in 0..1000000");
-  Require(std::isfinite(drift_tau_s) && drift_tau_s >= 0, "drift_tau_s", drift_tau_s,
-          "must be >= 0 s (0: no drift tracking)");
-  Require(std::isfinite(contact_threshold_sigma) && contact_threshold_sigma > 0,
-          "contact_threshold_sigma", contact_threshold_sigma, "must be > 0");
-  Require(std::isfinite(noise_floor_counts) && noise_floor_counts > 0, "noise_floor_counts",
-          noise_floor_counts, "must be > 0");
-  Require(std::isfinite(adc_min_counts), "adc_min_counts", adc_min_counts, "must be finite");
-  Require(std::isfinite(adc_max_counts) && adc_max_counts > adc_min_counts, "adc_max_counts",
-          adc_max_counts, "must be finite and above adc_min_counts");
-  Require(crosstalk_ratio >= 0 && crosstalk_ratio < 0.25, "crosstalk_ratio", crosstalk_ratio,
-          "must be in [0, 0.25) (the coupling matrix must stay positive definite)");
-}
-
 TaxelCalibratorOptions TaxelCalibrationParams::Options() const {
   TaxelCalibratorOptions o;
   o.tare_frames = tare_frames;

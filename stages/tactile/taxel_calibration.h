@@ -21,6 +21,7 @@
 ///     kind: TaxelCalibration
 ///     params: {calibration: calib/left.yaml, tare_frames: 200, drift_tau_s: 5}
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -55,21 +56,37 @@ struct TaxelCalibrationParams {
     v("calibration", calibration,
       "vtpipe taxel calibration file (YAML); empty: gain_pa_per_count everywhere, no crosstalk");
     v("pwl_file", pwl_file, "tactile_filters piecewise-linear YAML applied to every taxel");
-    v("rows", rows, "taxel rows expected; 0: from the calibration file or the first frame");
-    v("cols", cols, "taxel columns expected; 0: from the calibration file or the first frame");
-    v("gain_pa_per_count", gain_pa_per_count, "gain of every taxel when there is no calibration");
-    v("tare_frames", tare_frames, "frames averaged for the baseline at start; 0: no tare");
-    v("drift_tau_s", drift_tau_s, "time constant of the baseline drift follower; 0: off");
+    v("rows", rows, "taxel rows expected; 0: from the calibration file or the first frame")
+        .NonNegative()
+        .Satisfies("such that rows·cols <= " + std::to_string(kMaxTaxels) + " (a frame's capacity)",
+                   [this](int r) { return static_cast<long long>(r) * cols <= kMaxTaxels; });
+    v("cols", cols, "taxel columns expected; 0: from the calibration file or the first frame")
+        .NonNegative()
+        .Satisfies("0 exactly when rows is 0 (set rows and cols together, or neither)",
+                   [this](int c) { return (rows == 0) == (c == 0); });
+    v("gain_pa_per_count", gain_pa_per_count, "gain of every taxel when there is no calibration")
+        .Satisfies("finite and non-zero", [](double g) { return std::isfinite(g) && g != 0; })
+        .Satisfies("1 with a calibration file (the file holds the gains)",
+                   [this](double g) { return calibration.empty() || g == 1; });
+    v("tare_frames", tare_frames, "frames averaged for the baseline at start; 0: no tare")
+        .InRange(0, 1'000'000);
+    v("drift_tau_s", drift_tau_s, "time constant of the baseline drift follower; 0: off")
+        .NonNegative();
     v("contact_threshold_sigma", contact_threshold_sigma,
-      "a taxel is in contact (drift frozen) above this many noise standard deviations");
-    v("noise_floor_counts", noise_floor_counts, "smallest noise standard deviation assumed");
-    v("adc_min_counts", adc_min_counts, "lowest ADC reading (saturation for negative gains)");
-    v("adc_max_counts", adc_max_counts, "highest ADC reading (saturation)");
+      "a taxel is in contact (drift frozen) above this many noise standard deviations")
+        .Positive();
+    v("noise_floor_counts", noise_floor_counts, "smallest noise standard deviation assumed")
+        .Positive();
+    v("adc_min_counts", adc_min_counts, "lowest ADC reading (saturation for negative gains)")
+        .Finite();
+    v("adc_max_counts", adc_max_counts, "highest ADC reading (saturation)")
+        .AboveField(adc_min_counts, "adc_min_counts");
     v("crosstalk_ratio", crosstalk_ratio,
-      "coupling to each 4-neighbour when the calibration file has no crosstalk");
+      "coupling to each 4-neighbour when the calibration file has no crosstalk")
+        .Satisfies("in [0, 0.25) (the coupling matrix must stay positive definite)",
+                   [](double r) { return r >= 0 && r < 0.25; });
     v("detect_stuck", detect_stuck, "mark taxels with zero variance during the tare dead");
   }
-  void Validate() const;
   TaxelCalibratorOptions Options() const;
 };
 

@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/builtin_catalog.h"
 #include "stages/tactile/contact_blob.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 // Counts heap allocations while g_count_allocations is set: the hot path must have none.
@@ -528,14 +530,33 @@ TEST(ContactFeaturesStage, CountsAndSkipsBadFrames) {
 
 TEST(ContactFeaturesStage, ParamsAreValidatedAndTheCatalogKnowsIt) {
   ContactFeaturesParams p;
+  EXPECT_NO_THROW(ValidateParams(p));
   p.connectivity = 6;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "connectivity", "connectivity = 6: must be 4 or 8");
   p = {};
   p.hysteresis_ratio = 1.5;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "hysteresis_ratio",
+                      "hysteresis_ratio = 1.5: must be finite and <= 1");
+  p = {};
+  p.hysteresis_ratio = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "hysteresis_ratio",
+                      "hysteresis_ratio = 0: must be finite and > 0");
   p = {};
   p.window_frames = 0;
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "window_frames", "window_frames = 0: must be in [1, 256]");
+  p = {};
+  p.threshold_pa = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "threshold_pa",
+                      "threshold_pa = -1: must be finite and >= 0 Pa");
+  p = {};
+  p.noise_frames = 1'000'001;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "noise_frames", "must be in [0, 1000000]");
+  p = {};
+  p.noise_k = std::nan("");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "noise_k", "must be finite and >= 0");
+  p = {};
+  p.fit_min_eccentricity = 1.1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "fit_min_eccentricity", "must be in [0, 1]");
   ASSERT_NE(BuiltinCatalog().Find("ContactFeatures"), nullptr);
   EXPECT_EQ(BuiltinCatalog().Find("ContactFeatures")->ports.size(), 3u);
 }

@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/builtin_catalog.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/contact_blob.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"
 
@@ -580,7 +582,7 @@ TEST(TaxelCalibrationStage, ConflictingConfigurationIsAConfigError) {
   p.rows = p.cols = 0;
   p.crosstalk_ratio = 0.05;
   TaxelCalibration twice(p);
-  EXPECT_THROW(twice.Start(), ConfigError);
+  EXPECT_CONFIG_ERROR(twice.Start(), "crosstalk_ratio", "has its own crosstalk");
   p.crosstalk_ratio = 0;
   p.calibration = "/nonexistent/calibration.yaml";
   TaxelCalibration missing(p);
@@ -588,22 +590,54 @@ TEST(TaxelCalibrationStage, ConflictingConfigurationIsAConfigError) {
 }
 
 TEST(TaxelCalibrationParams, ValidateNamesTheField) {
+  EXPECT_NO_THROW(ValidateParams(TaxelCalibrationParams{}));
   TaxelCalibrationParams p;
   p.crosstalk_ratio = 0.3;
-  try {
-    p.Validate();
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "crosstalk_ratio");
-  }
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "crosstalk_ratio",
+                      "crosstalk_ratio = 0.3: must be in [0, 0.25) (the coupling matrix must stay "
+                      "positive definite)");
   p = {};
   p.rows = 8;
-  EXPECT_THROW(p.Validate(), ConfigError);  // cols missing
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "cols", "cols = 0: must be 0 exactly when rows is 0");
+  p = {};
+  p.cols = 8;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "cols", "cols = 8: must be 0 exactly when rows is 0");
+  p = {};
+  p.rows = -2;
+  p.cols = -2;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rows", "rows = -2: must be >= 0");
+  p = {};
+  p.rows = 64;
+  p.cols = 32;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rows", "rows = 64: must be such that rows·cols <= 1024");
   p = {};
   p.calibration = "x.yaml";
   p.gain_pa_per_count = 3;
-  EXPECT_THROW(p.Validate(), ConfigError);
-  TaxelCalibrationParams{}.Validate();
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "gain_pa_per_count",
+                      "gain_pa_per_count = 3: must be 1 with a calibration file");
+  p = {};
+  p.gain_pa_per_count = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "gain_pa_per_count",
+                      "gain_pa_per_count = 0: must be finite and non-zero");
+  p = {};
+  p.tare_frames = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "tare_frames", "must be in [0, 1000000]");
+  p = {};
+  p.drift_tau_s = std::nan("");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "drift_tau_s", "must be finite and >= 0 s");
+  p = {};
+  p.contact_threshold_sigma = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "contact_threshold_sigma", "must be finite and > 0");
+  p = {};
+  p.noise_floor_counts = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "noise_floor_counts", "must be finite and > 0");
+  p = {};
+  p.adc_min_counts = std::numeric_limits<double>::infinity();
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "adc_min_counts", "adc_min_counts = inf: must be finite");
+  p = {};
+  p.adc_max_counts = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "adc_max_counts",
+                      "adc_max_counts = -1: must be finite and > adc_min_counts (0)");
 }
 
 TEST(TaxelCalibrationStage, InTheCatalog) {
