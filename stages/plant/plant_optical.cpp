@@ -5,13 +5,14 @@
 
 #include "pipeline/check.h"
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/plant/plant_model.h"
 #include "stages/sim/tactile_contact_model.h"
 
 namespace vtp {
 
 void PlantOpticalParams::Validate() const {
-  optical.Validate();
+  ValidateParams(optical);
   Require(finger == 0 || finger == 1, "finger", finger, "must be 0 (left) or 1 (right)");
   Require(every >= 1, "every", every, "must be >= 1");
   Require(rows >= 1 && cols >= 1, "rows", rows, "rows and cols must be >= 1");

@@ -2,39 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-
-#include "pipeline/config_error.h"
 
 namespace vtp {
-
-void OpticalSimParams::Validate() const {
-  sensor.Validate();
-  Require(rate_hz > 0 && rate_hz <= 1e5, "rate_hz", rate_hz, "must be in (0, 1e5] Hz");
-  Require(camera_id >= 0 && camera_id <= std::numeric_limits<std::uint32_t>::max(), "camera_id",
-          camera_id, "must be 0..4294967295");
-  Require(background_grey >= 0 && background_grey <= 255, "background_grey", background_grey,
-          "must be 0..255");
-  Require(background_ramp_grey >= 0, "background_ramp_grey", background_ramp_grey, "must be >= 0");
-  Require(spot_grey > 0, "spot_grey", spot_grey, "must be > 0");
-  Require(background_grey + background_ramp_grey + spot_grey <= 255, "spot_grey", spot_grey,
-          "background_grey + background_ramp_grey + spot_grey must not exceed 255 (a saturated "
-          "spot no longer integrates to its force)");
-  Require(noise_grey >= 0, "noise_grey", noise_grey, "must be >= 0");
-  Require(blur_px >= 0 && blur_px <= 5, "blur_px", blur_px, "must be in [0, 5] px");
-  for (const auto& [name, value] :
-       {std::pair{"rest_s", rest_s}, std::pair{"press_s", press_s}, std::pair{"hold_s", hold_s},
-        std::pair{"shear_s", shear_s}, std::pair{"slip_s", slip_s},
-        std::pair{"release_s", release_s}}) {
-    Require(value >= 0, name, value, "must be >= 0");
-  }
-  Require(rest_s + press_s + hold_s + shear_s + slip_s + release_s > 0, "rest_s", rest_s,
-          "the script's phases must add up to more than 0 s");
-  Require(peak_force_n >= 0, "peak_force_n", peak_force_n, "must be >= 0");
-  Require(peak_shear_n >= 0, "peak_shear_n", peak_shear_n, "must be >= 0");
-  Require(slip_speed_m_s >= 0, "slip_speed_m_s", slip_speed_m_s, "must be >= 0");
-  Require(footprint_radius_px > 0, "footprint_radius_px", footprint_radius_px, "must be > 0");
-}
 
 OpticalSimModel::OpticalSimModel(const OpticalSimParams& p)
     : p_(p),

@@ -99,36 +99,47 @@ struct OpticalSimParams {
   template <class V>
   void Visit(V& v) {
     sensor.Visit(v);
-    v("rate_hz", rate_hz, "frame rate");
+    v("rate_hz", rate_hz, "frame rate").Positive().AtMost(1e5);
     v("seed", seed, "random seed: the same seed gives the same images");
-    v("camera_id", camera_id, "copied into every image");
-    v("background_grey", background_grey, "grey level of the unloaded image at x = 0");
+    v("camera_id", camera_id, "copied into every image").InRange(0, 4294967295);
+    v("background_grey", background_grey, "grey level of the unloaded image at x = 0")
+        .InRange(0.0, 255.0);
     v("background_ramp_grey", background_ramp_grey,
-      "background rise from left to right edge (uneven lighting the baseline removes)");
-    v("spot_grey", spot_grey, "Δg of a contact spot over the background, grey levels");
-    v("noise_grey", noise_grey, "standard deviation of pixel noise, grey levels");
-    v("blur_px", blur_px, "Gaussian blur sigma; 0: none");
-    v("rest_s", rest_s, "script: no contact (the estimator's baseline)");
-    v("press_s", press_s, "script: normal force ramps up");
-    v("hold_s", hold_s, "script: normal force held");
-    v("shear_s", shear_s, "script: shear ramps up");
-    v("slip_s", slip_s, "script: spots slide at slip_speed_m_s");
-    v("release_s", release_s, "script: force and shear ramp down");
-    v("peak_force_n", peak_force_n, "normal force on an element at the contact centre");
-    v("peak_shear_n", peak_shear_n, "shear on an element carrying peak_force_n");
+      "background rise from left to right edge (uneven lighting the baseline removes)")
+        .NonNegative();
+    v("spot_grey", spot_grey, "Δg of a contact spot over the background, grey levels")
+        .Positive()
+        .Satisfies(
+            "such that background_grey + background_ramp_grey + spot_grey <= 255 (a saturated "
+            "spot no longer integrates to its force)",
+            [this](double g) { return background_grey + background_ramp_grey + g <= 255; });
+    v("noise_grey", noise_grey, "standard deviation of pixel noise, grey levels").NonNegative();
+    v("blur_px", blur_px, "Gaussian blur sigma; 0: none").InRange(0.0, 5.0);
+    v("rest_s", rest_s, "script: no contact (the estimator's baseline)")
+        .NonNegative()
+        .Satisfies("such that the script's phases add up to more than 0 s", [this](double r) {
+          return r + press_s + hold_s + shear_s + slip_s + release_s > 0;
+        });
+    v("press_s", press_s, "script: normal force ramps up").NonNegative();
+    v("hold_s", hold_s, "script: normal force held").NonNegative();
+    v("shear_s", shear_s, "script: shear ramps up").NonNegative();
+    v("slip_s", slip_s, "script: spots slide at slip_speed_m_s").NonNegative();
+    v("release_s", release_s, "script: force and shear ramp down").NonNegative();
+    v("peak_force_n", peak_force_n, "normal force on an element at the contact centre")
+        .NonNegative();
+    v("peak_shear_n", peak_shear_n, "shear on an element carrying peak_force_n").NonNegative();
     v("shear_direction_rad", shear_direction_rad, "shear direction from image +x toward +y");
-    v("slip_speed_m_s", slip_speed_m_s, "speed of the spots while slipping");
-    v("footprint_radius_px", footprint_radius_px, "radius of the loaded footprint");
+    v("slip_speed_m_s", slip_speed_m_s, "speed of the spots while slipping").NonNegative();
+    v("footprint_radius_px", footprint_radius_px, "radius of the loaded footprint").Positive();
     v("contact_x_px", contact_x_px, "contact centre, x offset from the layout centre");
     v("contact_y_px", contact_y_px, "contact centre, y offset from the layout centre");
   }
-  void Validate() const;
 };
 
 /// The pure model: images and truth for a load, or for the script at a time.
 class OpticalSimModel {
  public:
-  /// `p` must have passed Validate(). Allocates the render buffers.
+  /// `p` must have passed ValidateParams. Allocates the render buffers.
   explicit OpticalSimModel(const OpticalSimParams& p);
 
   /// The scripted load at `t_s` since the start, and its phase.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/check.h"
+#include "pipeline/params.h"
 #include "stages/tactile/axis_angle.h"
 
 namespace vtp {
@@ -11,7 +12,7 @@ namespace {
 
 /// Validates first, so that every member below is built from good parameters.
 TactileSimParams Effective(TactileSimParams p) {
-  p.Validate();
+  ValidateParams(p);
   if (p.ideal) {
     p.SwitchOffNonidealities();
   }

@@ -45,7 +45,8 @@ struct IndenterContact {
 
 class TactileSimModel {
  public:
-  /// Validates `p` (throws ConfigError) and draws the sensor's calibration from its seed.
+  /// Validates `p` (ValidateParams: throws ConfigError) and draws the sensor's calibration from its
+  /// seed.
   explicit TactileSimModel(const TactileSimParams& p);
 
   /// Fills `frame` (raw counts) and `truth` for time `t_s` since the start.

@@ -3,18 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
 
-void OpticalContactsParams::Validate() const {
-  sensor.Validate();
-  Require(std::isfinite(min_element_force_n) && min_element_force_n > 0, "min_element_force_n",
-          min_element_force_n, "must be > 0");
-}
-
 OpticalContactBuilder::OpticalContactBuilder(const OpticalContactsParams& p)
-    : p_((p.Validate(), p)), layout_(p_.sensor) {}
+    : p_((ValidateParams(p), p)), layout_(p_.sensor) {}
 
 void OpticalContactBuilder::Update(const OpticalForces& in, ContactSet& out,
                                    OpticalContactEventBuffer& events) {

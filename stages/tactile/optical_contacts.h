@@ -34,9 +34,9 @@ struct OpticalContactsParams {
   void Visit(V& v) {
     sensor.Visit(v);
     v("min_element_force_n", min_element_force_n,
-      "an element counts toward the contact from this normal force (its spot, not noise)");
+      "an element counts toward the contact from this normal force (its spot, not noise)")
+        .Positive();
   }
-  void Validate() const;
 };
 
 /// A frame's events: at most one of contact made / broken, one of slip started / ended,

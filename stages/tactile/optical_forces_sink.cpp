@@ -4,13 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "pipeline/config_error.h"
-
 namespace vtp {
-
-void OpticalForcesSinkParams::Validate() const {
-  Require(print_every >= 0, "print_every", print_every, "must be >= 0");
-}
 
 void OpticalForcesSink::Process() {
   if (!forces.Read(message_)) return;

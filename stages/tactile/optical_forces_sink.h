@@ -23,9 +23,9 @@ struct OpticalForcesSinkParams {
 
   template <class V>
   void Visit(V& v) {
-    v("print_every", print_every, "print a one-line summary every N frames; 0: silent");
+    v("print_every", print_every, "print a one-line summary every N frames; 0: silent")
+        .NonNegative();
   }
-  void Validate() const;
 };
 
 class OpticalForcesSink final : public StageOf<OpticalForcesSink> {

@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "pipeline/config_error.h"
@@ -27,31 +26,42 @@ bool ParseDouble(std::string_view s, double& out) {
 
 }  // namespace
 
-void OpticalSensorParams::Validate() const {
-  Require(image_width_px >= 8 && image_height_px >= 8 &&
-              static_cast<std::int64_t>(image_width_px) * image_height_px <= 320 * 240,
-          "image_width_px", std::to_string(image_width_px) + "x" + std::to_string(image_height_px),
-          "image must be at least 8x8 and at most 320*240 pixels (GreyImage capacity)");
-  ParseOpticalLayoutKind(layout);
-  Require(count >= 1 && count <= kMaxOpticalElements, "count", count, "must be 1..64");
-  Require(spacing_px > 0, "spacing_px", spacing_px, "must be > 0");
-  Require(dome_radius_px >= 0, "dome_radius_px", dome_radius_px, "must be >= 0 (0: flat)");
-  Require(pixel_size_m > 0 && pixel_size_m < 1e-2, "pixel_size_m", pixel_size_m,
-          "must be in (0, 0.01) m");
-  Require(c_v > 0, "c_v", c_v, "must be > 0");
-  OpticalMaterialFunction::Parse(material_breakpoints, "material_breakpoints");
-  Require(shear_stiffness_n_m > 0, "shear_stiffness_n_m", shear_stiffness_n_m, "must be > 0");
+bool OpticalSensorParams::LayoutIsComputable() const {
+  return (layout == "rings" || layout == "hex" || layout == "grid") && count >= 1 &&
+         count <= kMaxOpticalElements && std::isfinite(spacing_px) && spacing_px > 0;
+}
 
+bool OpticalSensorParams::ElementsInsideImage() const {
+  if (!LayoutIsComputable()) return true;
+  const OpticalLayout sites(*this);
+  for (int i = 0; i < sites.count(); ++i) {
+    const Eigen::Vector2d& c = sites.centre_px(i);
+    if (!(c.x() >= 0 && c.y() >= 0 && c.x() <= image_width_px - 1 &&
+          c.y() <= image_height_px - 1)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool OpticalSensorParams::ElementsOnDome() const {
+  if (!LayoutIsComputable() || !(dome_radius_px >= 0)) return true;
   const OpticalLayout sites(*this);
   const Eigen::Vector2d centre(centre_x_px, centre_y_px);
   for (int i = 0; i < sites.count(); ++i) {
-    const Eigen::Vector2d& c = sites.centre_px(i);
-    std::ostringstream where;
-    where << "element " << i << " at (" << c.x() << ", " << c.y() << ")";
-    Require(c.x() >= 0 && c.y() >= 0 && c.x() <= image_width_px - 1 && c.y() <= image_height_px - 1,
-            "spacing_px", spacing_px, where.str() + " falls outside the image");
-    Require(dome_radius_px == 0 || (c - centre).norm() <= dome_radius_px + 1e-9, "dome_radius_px",
-            dome_radius_px, where.str() + " lies beyond the dome's rim");
+    if (!(dome_radius_px == 0 || (sites.centre_px(i) - centre).norm() <= dome_radius_px + 1e-9)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool OpticalMaterialFunctionIsValid(std::string_view text) {
+  try {
+    OpticalMaterialFunction::Parse(text, "material_breakpoints");
+    return true;
+  } catch (const ConfigError&) {
+    return false;
   }
 }
 

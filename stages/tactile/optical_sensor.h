@@ -20,6 +20,8 @@
 
 #include <Eigen/Core>
 
+#include "pipeline/params.h"
+
 namespace vtp {
 
 /// Most elements an optical sensor may have (the paper's has 41).
@@ -32,6 +34,9 @@ enum class OpticalLayoutKind : std::uint8_t {
   kHex,    ///< hexagonal lattice points of pitch `spacing`, nearest the centre first
   kGrid,   ///< ⌈√count⌉ columns, row by row, centred
 };
+
+/// Whether OpticalMaterialFunction::Parse accepts `text`.
+bool OpticalMaterialFunctionIsValid(std::string_view text);
 
 struct OpticalSensorParams {
   std::int32_t image_width_px = 320;
@@ -49,25 +54,48 @@ struct OpticalSensorParams {
 
   template <class V>
   void Visit(V& v) {
-    v("image_width_px", image_width_px, "image columns");
-    v("image_height_px", image_height_px, "image rows");
-    v("layout", layout, "element layout: rings, hex or grid");
-    v("count", count, "number of sensing elements (1..64)");
-    v("spacing_px", spacing_px, "ring pitch (rings) or element pitch (hex, grid)");
+    v("image_width_px", image_width_px, "image columns")
+        .AtLeast(8)
+        .Satisfies("such that image_width_px·image_height_px <= 320·240 (GreyImage capacity)",
+                   [this](std::int32_t w) {
+                     return static_cast<std::int64_t>(w) * image_height_px <= 320 * 240;
+                   });
+    v("image_height_px", image_height_px, "image rows").AtLeast(8);
+    v("layout", layout, "element layout: rings, hex or grid").OneOf({"rings", "hex", "grid"});
+    v("count", count, "number of sensing elements (1..64)").InRange(1, kMaxOpticalElements);
+    v("spacing_px", spacing_px, "ring pitch (rings) or element pitch (hex, grid)")
+        .Positive()
+        .Satisfies("small enough that every element centre lies inside the image",
+                   [this](double) { return ElementsInsideImage(); });
     v("centre_x_px", centre_x_px, "image x of the layout centre");
     v("centre_y_px", centre_y_px, "image y of the layout centre");
     v("dome_radius_px", dome_radius_px,
-      "image radius of the hemispherical dome, for element normals; 0: flat sensor");
-    v("pixel_size_m", pixel_size_m, "size of one pixel on the sensing surface");
+      "image radius of the hemispherical dome, for element normals; 0: flat sensor")
+        .NonNegative()
+        .Satisfies("0 (flat) or large enough that every element lies within the dome's rim",
+                   [this](double) { return ElementsOnDome(); });
+    v("pixel_size_m", pixel_size_m, "size of one pixel on the sensing surface")
+        .Positive()
+        .Below(1e-2);
     v("c_v", c_v,
-      "C_v in P = C_v ∫Δg dS: newtons per grey level·m² (P is the linear force estimate)");
+      "C_v in P = C_v ∫Δg dS: newtons per grey level·m² (P is the linear force estimate)")
+        .Positive();
     v("material_breakpoints", material_breakpoints,
-      "material function F(P) as 'P:F, P:F, …' in N, from 0:0, strictly increasing");
+      "material function F(P) as 'P:F, P:F, …' in N, from 0:0, strictly increasing")
+        .Satisfies("2..16 breakpoints 'P:F, P:F, …', the first 0:0, strictly increasing in P and F",
+                   [](const std::string& text) { return OpticalMaterialFunctionIsValid(text); });
     v("shear_stiffness_n_m", shear_stiffness_n_m,
-      "tangential stiffness of an element: shear force per metre of centroid displacement");
+      "tangential stiffness of an element: shear force per metre of centroid displacement")
+        .Positive();
   }
-  /// Throws ConfigError naming the field, its value and the rule.
-  void Validate() const;
+  /// Whether OpticalLayout can place the elements (a known layout, count in 1..64,
+  /// spacing_px finite and > 0); the rules that need the element centres hold trivially
+  /// when it cannot (the rules of those fields report the problem).
+  bool LayoutIsComputable() const;
+
+ private:
+  bool ElementsInsideImage() const;
+  bool ElementsOnDome() const;
 };
 
 /// A piecewise-linear, strictly increasing function through (0, 0), extended linearly
@@ -99,7 +127,7 @@ OpticalLayoutKind ParseOpticalLayoutKind(const std::string& name);
 /// Element centres in the image and element normals in the sensor frame.
 class OpticalLayout {
  public:
-  /// `p` must have passed Validate().
+  /// `p` must have passed ValidateParams.
   explicit OpticalLayout(const OpticalSensorParams& p);
 
   int count() const { return count_; }

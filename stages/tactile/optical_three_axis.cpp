@@ -2,49 +2,33 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <sstream>
 
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
 
-void OpticalThreeAxisParams::Validate() const {
-  sensor.Validate();
-  Require(sensor_id >= 0 && sensor_id <= std::numeric_limits<std::uint32_t>::max(), "sensor_id",
-          sensor_id, "must be 0..4294967295");
-  Require(roi_radius_px >= 1, "roi_radius_px", roi_radius_px, "must be >= 1");
+namespace {
+
+bool SensorIsValid(const OpticalSensorParams& sensor) { return ParamFaults(sensor).empty(); }
+
+}  // namespace
+
+bool OpticalThreeAxisParams::RoisApart(double r) const {
+  if (!(r >= 1) || !SensorIsValid(sensor)) return true;
+  return OpticalLayout(sensor).MinDistancePx() >= 2 * r;
+}
+
+bool OpticalThreeAxisParams::RoisInsideImage(double r) const {
+  if (!(r >= 1) || !SensorIsValid(sensor)) return true;
   const OpticalLayout layout(sensor);
-  const double min_distance = layout.MinDistancePx();
-  Require(min_distance >= 2 * roi_radius_px, "roi_radius_px", roi_radius_px,
-          "regions of interest overlap: elements are " + std::to_string(min_distance) +
-              " px apart, so the radius must be at most half of that");
   for (int i = 0; i < layout.count(); ++i) {
     const Eigen::Vector2d& c = layout.centre_px(i);
-    const double r = roi_radius_px;
-    std::ostringstream where;
-    where << "the region of interest of element " << i << " at (" << c.x() << ", " << c.y()
-          << ") leaves the " << sensor.image_width_px << "x" << sensor.image_height_px << " image";
-    Require(c.x() - r >= -0.5 && c.y() - r >= -0.5 && c.x() + r <= sensor.image_width_px - 0.5 &&
-                c.y() + r <= sensor.image_height_px - 0.5,
-            "roi_radius_px", roi_radius_px, where.str());
+    if (!(c.x() - r >= -0.5 && c.y() - r >= -0.5 && c.x() + r <= sensor.image_width_px - 0.5 &&
+          c.y() + r <= sensor.image_height_px - 0.5)) {
+      return false;
+    }
   }
-  Require(baseline_frames >= 1 && baseline_frames <= 100000, "baseline_frames", baseline_frames,
-          "must be 1..100000");
-  Require(grey_threshold >= 0 && grey_threshold < 255, "grey_threshold", grey_threshold,
-          "must be in [0, 255)");
-  Require(shear_reference == "touch" || shear_reference == "layout", "shear_reference",
-          "\"" + shear_reference + "\"", "must be touch or layout");
-  Require(contact_force_n > 0, "contact_force_n", contact_force_n, "must be > 0");
-  Require(touch_force_n >= contact_force_n, "touch_force_n", touch_force_n,
-          "must be >= contact_force_n (" + std::to_string(contact_force_n) + ")");
-  Require(over_force_n > touch_force_n, "over_force_n", over_force_n,
-          "must be > touch_force_n (" + std::to_string(touch_force_n) + ")");
-  Require(dr_m > 0, "dr_m", dr_m, "must be > 0");
-  Require(slip_sample_period_s >= 0, "slip_sample_period_s", slip_sample_period_s,
-          "must be >= 0 (0: per frame)");
-  Require(soft_delta_n > 0, "soft_delta_n", soft_delta_n, "must be > 0");
-  Require(progress_time_s > 0, "progress_time_s", progress_time_s, "must be > 0");
+  return true;
 }
 
 OpticalThreeAxisEstimator::OpticalThreeAxisEstimator(const OpticalThreeAxisParams& p)

@@ -104,28 +104,48 @@ struct OpticalThreeAxisParams {
   template <class V>
   void Visit(V& v) {
     sensor.Visit(v);
-    v("sensor_id", sensor_id, "copied into every output");
-    v("roi_radius_px", roi_radius_px, "radius of each element's region of interest");
-    v("baseline_frames", baseline_frames, "no-contact frames averaged into the baseline");
-    v("grey_threshold", grey_threshold, "Δg above which a pixel is contact area, grey levels");
+    v("sensor_id", sensor_id, "copied into every output").InRange(0, 4294967295);
+    v("roi_radius_px", roi_radius_px, "radius of each element's region of interest")
+        .AtLeast(1)
+        .Satisfies(
+            "at most half the smallest distance between element centres (regions of "
+            "interest must not overlap)",
+            [this](double r) { return RoisApart(r); })
+        .Satisfies("small enough that every element's region of interest lies inside the image",
+                   [this](double r) { return RoisInsideImage(r); });
+    v("baseline_frames", baseline_frames, "no-contact frames averaged into the baseline")
+        .InRange(1, 100000);
+    v("grey_threshold", grey_threshold, "Δg above which a pixel is contact area, grey levels")
+        .NonNegative()
+        .Below(255);
     v("shear_reference", shear_reference,
-      "centroid origin of shear: touch (where contact was made) or layout (nominal centre)");
-    v("contact_force_n", contact_force_n, "an element is in contact from this normal force");
-    v("touch_force_n", touch_force_n, "F_L: TOUCH from this normal force");
-    v("over_force_n", over_force_n, "F_H: OVER from this normal force");
-    v("dr_m", dr_m, "dr: SLIP when the centroid moves more than this per frame");
+      "centroid origin of shear: touch (where contact was made) or layout (nominal centre)")
+        .OneOf({"touch", "layout"});
+    v("contact_force_n", contact_force_n, "an element is in contact from this normal force")
+        .Positive();
+    v("touch_force_n", touch_force_n, "F_L: TOUCH from this normal force")
+        .AtLeastField(contact_force_n, "contact_force_n");
+    v("over_force_n", over_force_n, "F_H: OVER from this normal force")
+        .AboveField(touch_force_n, "touch_force_n");
+    v("dr_m", dr_m, "dr: SLIP when the centroid moves more than this per frame").Positive();
     v("slip_sample_period_s", slip_sample_period_s,
-      "if > 0, SLIP when the centroid speed exceeds dr / this; 0: per frame, as the paper");
-    v("soft_delta_n", soft_delta_n, "ΔF below which the object is soft");
-    v("progress_time_s", progress_time_s, "Δt after touching over which ΔF is measured");
+      "if > 0, SLIP when the centroid speed exceeds dr / this; 0: per frame, as the paper")
+        .NonNegative();
+    v("soft_delta_n", soft_delta_n, "ΔF below which the object is soft").Positive();
+    v("progress_time_s", progress_time_s, "Δt after touching over which ΔF is measured").Positive();
   }
-  void Validate() const;
+
+ private:
+  // The rules on the regions of interest, checked once the sensor's rules and
+  // roi_radius_px >= 1 hold (before that they hold trivially: those rules report).
+  bool RoisApart(double r) const;
+  bool RoisInsideImage(double r) const;
 };
 
 /// The pure algorithm: images in, forces out; no ports, no threads.
 class OpticalThreeAxisEstimator {
  public:
-  /// `p` must have passed Validate(). Allocates the ROI tables; Update never allocates.
+  /// `p` must have passed ValidateParams. Allocates the ROI tables; Update never allocates.
   explicit OpticalThreeAxisEstimator(const OpticalThreeAxisParams& p);
 
   /// Processes one image taken at `t_ns`. Returns false, changing nothing, when the image

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -130,27 +132,40 @@ TEST(OpticalSimModel, SameSeedSameImagesOtherSeedOtherImages) {
 }
 
 TEST(OpticalSimParams, ValidateNamesTheField) {
-  const auto field_of = [](const OpticalSimParams& p) -> std::string {
-    try {
-      p.Validate();
-    } catch (const ConfigError& e) {
-      return e.field();
-    }
-    return "(accepted)";
-  };
   OpticalSimParams p;
-  EXPECT_EQ(field_of(p), "(accepted)");
+  EXPECT_NO_THROW(ValidateParams(p));
   p.spot_grey = 240;  // 20 + 10 + 240 > 255
-  EXPECT_EQ(field_of(p), "spot_grey");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "spot_grey",
+                      "spot_grey = 240: must be such that background_grey + background_ramp_grey "
+                      "+ spot_grey <= 255");
   p = {};
   p.rate_hz = 0;
-  EXPECT_EQ(field_of(p), "rate_hz");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rate_hz", "rate_hz = 0: must be finite and > 0 Hz");
+  p = {};
+  p.rate_hz = 2e5;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rate_hz",
+                      "rate_hz = 2e+05: must be finite and <= 1e+05 Hz");
   p = {};
   p.slip_s = -1;
-  EXPECT_EQ(field_of(p), "slip_s");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "slip_s", "slip_s = -1: must be finite and >= 0 s");
+  p = {};
+  p.rest_s = p.press_s = p.hold_s = p.shear_s = p.slip_s = p.release_s = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rest_s", "the script's phases add up to more than 0 s");
+  p = {};
+  p.camera_id = 1LL << 32;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "camera_id", "must be in [0, 4294967295]");
+  p = {};
+  p.background_grey = 256;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "background_grey", "must be in [0, 255]");
+  p = {};
+  p.blur_px = 6;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "blur_px", "blur_px = 6: must be in [0, 5] px");
+  p = {};
+  p.footprint_radius_px = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "footprint_radius_px", "must be finite and > 0 px");
   p = {};
   p.sensor.count = 65;
-  EXPECT_EQ(field_of(p), "count");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "count", "count = 65: must be in [1, 64]");
 }
 
 TEST(OpticalSim, StageEmitsImagesAndTruthStampedWithTheClock) {

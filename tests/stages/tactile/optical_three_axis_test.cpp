@@ -5,14 +5,18 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
+#include "pipeline/params.h"
 #include "stages/builtin_catalog.h"
 #include "stages/sim/optical_sim.h"
+#include "stages/tactile/optical_contacts.h"
 #include "stages/tactile/optical_forces_sink.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -26,8 +30,8 @@ constexpr std::int64_t kFrameNs = 10'000'000;  // 100 Hz
 struct Rig {
   explicit Rig(OpticalSimParams sp = {}, OpticalThreeAxisParams ep = {})
       : sim_params(sp), est_params(ep), sim(sim_params), estimator(est_params) {
-    sim_params.Validate();
-    est_params.Validate();
+    ValidateParams(sim_params);
+    ValidateParams(est_params);
   }
   const OpticalForces& Step(const OpticalLoad& load) {
     sim.Render(load, image, truth);
@@ -133,33 +137,96 @@ TEST(OpticalLayout, HexAndGrid) {
 
 TEST(OpticalThreeAxisParams, DefaultsValidateAndBadValuesNameTheirField) {
   OpticalThreeAxisParams p;
-  EXPECT_NO_THROW(p.Validate());
-  const auto field_of = [](const OpticalThreeAxisParams& bad) -> std::string {
-    try {
-      bad.Validate();
-    } catch (const ConfigError& e) {
-      return e.field();
-    }
-    return "(accepted)";
-  };
+  EXPECT_NO_THROW(ValidateParams(p));
   p.roi_radius_px = 14;  // ring 1 elements are 26 px apart
-  EXPECT_EQ(field_of(p), "roi_radius_px");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "roi_radius_px",
+                      "roi_radius_px = 14: must be at most half the smallest distance between "
+                      "element centres");
+  p = {};
+  p.roi_radius_px = 0.5;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "roi_radius_px",
+                      "roi_radius_px = 0.5: must be finite and >= 1 px");
+  p = {};
+  p.sensor.centre_x_px = 110;  // the leftmost element is at x = 8, its ROI reaches -5
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "roi_radius_px",
+                      "every element's region of interest lies inside the image");
   p = {};
   p.shear_reference = "somewhere";
-  EXPECT_EQ(field_of(p), "shear_reference");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "shear_reference",
+                      "shear_reference = \"somewhere\": must be one of: touch, layout");
   p = {};
   p.over_force_n = 0.4;
-  EXPECT_EQ(field_of(p), "over_force_n");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "over_force_n",
+                      "over_force_n = 0.4: must be finite and > touch_force_n (0.5)");
+  p = {};
+  p.touch_force_n = 0.05;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "touch_force_n",
+                      "touch_force_n = 0.05: must be finite and >= contact_force_n (0.1)");
+  p = {};
+  p.sensor_id = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "sensor_id", "sensor_id = -1: must be in [0, 4294967295]");
+  p = {};
+  p.baseline_frames = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "baseline_frames", "must be in [1, 100000]");
+  p = {};
+  p.grey_threshold = 255;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "grey_threshold", "must be finite and < 255");
+  p = {};
+  p.slip_sample_period_s = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "slip_sample_period_s", "must be finite and >= 0 s");
   p = {};
   p.sensor.layout = "spiral";
-  EXPECT_EQ(field_of(p), "layout");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "layout",
+                      "layout = \"spiral\": must be one of: rings, hex, grid");
   p = {};
   p.sensor.spacing_px = 50;  // the outer ring leaves the 240-row image
   p.sensor.dome_radius_px = 0;
-  EXPECT_EQ(field_of(p), "spacing_px");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "spacing_px",
+                      "spacing_px = 50: must be small enough that every element centre lies "
+                      "inside the image");
+  p = {};
+  p.sensor.dome_radius_px = 60;  // the outer rings lie beyond it
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "dome_radius_px",
+                      "dome_radius_px = 60: must be 0 (flat) or large enough that every element "
+                      "lies within the dome's rim");
+  p = {};
+  p.sensor.image_width_px = 400;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "image_width_px",
+                      "image_width_px = 400: must be such that image_width_px·image_height_px <= "
+                      "320·240");
+  p = {};
+  p.sensor.image_height_px = 4;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "image_height_px", "image_height_px = 4: must be >= 8 px");
+  p = {};
+  p.sensor.count = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "count", "count = 0: must be in [1, 64]");
+  p = {};
+  p.sensor.pixel_size_m = 0.01;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "pixel_size_m", "must be finite and < 0.01 m");
+  p = {};
+  p.sensor.c_v = std::numeric_limits<double>::infinity();  // rejected since the rules moved
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "c_v", "c_v = inf: must be finite and > 0");
   p = {};
   p.sensor.material_breakpoints = "0:0, 1:-1";
-  EXPECT_EQ(field_of(p), "material_breakpoints");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "material_breakpoints", "strictly increasing in P and F");
+}
+
+TEST(OpticalContactsParams, SensorRulesTravelWithTheSensor) {
+  OpticalContactsParams p;
+  EXPECT_NO_THROW(ValidateParams(p));
+  p.min_element_force_n = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "min_element_force_n",
+                      "min_element_force_n = 0: must be finite and > 0 N");
+  EXPECT_CONFIG_ERROR(OpticalContactBuilder builder(p), "min_element_force_n", "> 0 N");
+  p = {};
+  p.sensor.count = 65;
+  EXPECT_CONFIG_ERROR(OpticalContactBuilder builder(p), "count", "count = 65: must be in [1, 64]");
+}
+
+TEST(OpticalForcesSinkParams, RejectsNegativePrintEvery) {
+  EXPECT_NO_THROW(ValidateParams(OpticalForcesSinkParams{0}));
+  EXPECT_CONFIG_ERROR(ValidateParams(OpticalForcesSinkParams{-1}), "print_every",
+                      "print_every = -1: must be >= 0");
 }
 
 // ---- accuracy against the simulator ------------------------------------------------

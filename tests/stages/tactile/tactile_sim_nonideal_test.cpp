@@ -7,6 +7,7 @@
 
 #include "pipeline/config_error.h"
 #include "stages/sim/tactile_sim_model.h"
+#include "tests/testing/expect_config_error.h"
 
 namespace vtp {
 namespace {
@@ -202,7 +203,8 @@ TEST(TactileSimNonideal, ScanGhostGivesTheNextTaxelInTheRowItsRatio) {
   for (const auto& [r, c] : {std::pair{7, 7}, {6, 8}, {8, 8}, {7, 10}}) EXPECT_EQ(at(r, c), 0);
   p.coupling_ratio = 0.2;  // 4 × 0.2 + 0.25: a taxel would take more than itself
   p.scan_ghost_ratio = 0.24;
-  EXPECT_THROW(TactileSimModel model(p), ConfigError);
+  EXPECT_CONFIG_ERROR(TactileSimModel model(p), "scan_ghost_ratio",
+                      "4 × coupling_ratio + scan_ghost_ratio < 1");
 }
 
 TEST(TactileSimNonideal, CrosstalkCouplesAcrossTheSeamOfAFullCylinder) {

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 
 #include "pipeline/param_visitors.h"
+#include "pipeline/params.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -178,61 +181,90 @@ TEST(TactileSimModel, PartialCylinderLosesWhatPassesTheEnd) {
 }
 
 TEST(TactileSimParams, ValidateNamesFieldValueAndRule) {
-  const auto expect_error = [](TactileSimParams p, const std::string& field,
-                               const std::string& text) {
-    try {
-      p.Validate();
-      ADD_FAILURE() << field << " accepted";
-    } catch (const ConfigError& e) {
-      EXPECT_EQ(e.field(), field);
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
-  };
   TactileSimParams p;
-  EXPECT_NO_THROW(p.Validate());
+  EXPECT_NO_THROW(ValidateParams(p));
   p.rows = 0;
-  expect_error(p, "rows", "rows = 0: must be 1..32");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rows", "rows = 0: must be in [1, 32]");
   p = {};
   p.layout = "sphere";
-  expect_error(p, "layout", "layout = sphere: must be one of: flat, cylinder");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "layout",
+                      "layout = \"sphere\": must be one of: flat, cylinder");
   p = {};
   p.motion = "wiggle";
-  expect_error(p, "motion", "press_hold_release, slide, roll, rotate, stick_slip, load_steps");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "motion",
+                      "press_hold_release, slide, roll, rotate, stick_slip, load_steps");
   p = {};
   p.indenter = "cone";
-  expect_error(p, "indenter", "must be one of: sphere, line, punch");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "indenter", "must be one of: sphere, line, punch");
+  p = {};
+  p.indenter = "none";  // only the extra contacts may be none
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "indenter", "must be one of: sphere, line, punch");
   p = {};
   p.extra[1].indenter = "cube";
-  expect_error(p, "indenter_3", "none, sphere, line, punch");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "indenter_3", "must be one of: none, sphere, line, punch");
   p = {};
   p.extra[0].force_ratio = -1;
-  expect_error(p, "force_ratio_2", "force_ratio_2 = -1");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "force_ratio_2",
+                      "force_ratio_2 = -1: must be in [0, 100]");
+  p = {};
+  p.extra[2].offset_y_m = std::nan("");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "offset_y_4_m", "must be finite");
   p = {};
   p.layout = "cylinder";
   p.radius_m = 0.01;  // 63 mm round, the array is 80 mm
-  expect_error(p, "radius_m", "must fit on the circumference");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "radius_m",
+                      "radius_m = 0.01: must be 0 or large enough that the array (cols × pitch_m) "
+                      "fits on the circumference");
+  p.radius_m = 0.013;  // 81.7 mm round
+  EXPECT_NO_THROW(ValidateParams(p));
   p = {};
   p.coupling_ratio = 0.3;
-  expect_error(p, "coupling_ratio", "[0, 0.25)");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "coupling_ratio",
+                      "coupling_ratio = 0.3: must be in [0, 0.25)");
+  p = {};
+  p.coupling_ratio = 0.2;
+  p.scan_ghost_ratio = 0.24;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "scan_ghost_ratio",
+                      "4 × coupling_ratio + scan_ghost_ratio < 1");
   p = {};
   p.subsamples = 0;
-  expect_error(p, "subsamples", "1..32");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "subsamples", "subsamples = 0: must be in [1, 32]");
+  p = {};
+  p.dead_taxels = 257;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "dead_taxels",
+                      "dead_taxels = 257: must be in 0..rows × cols");
   p = {};
   p.dead_taxels = 200;
   p.stuck_taxels = 100;
-  expect_error(p, "stuck_taxels", "dead_taxels + stuck_taxels");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "stuck_taxels",
+                      "stuck_taxels = 100: must be such that dead_taxels + stuck_taxels");
   p = {};
   p.rate_hz = 0;
-  expect_error(p, "rate_hz", "rate_hz = 0");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rate_hz", "rate_hz = 0: must be finite and > 0 Hz");
   p = {};
   p.start_x_m = std::nan("");
-  expect_error(p, "start_x_m", "finite");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "start_x_m", "start_x_m = nan: must be finite");
+  p = {};
+  p.pitch_m = 1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "pitch_m", "pitch_m = 1: must be finite and < 1 m");
+  p = {};
+  p.baseline_counts = 4096;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "baseline_counts", "must be in [0, 4095] (12-bit ADC)");
+  p = {};
+  p.press_period_s = std::numeric_limits<double>::infinity();  // rejected since the rules moved
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "press_period_s", "must be finite and > 0 s");
+  p = {};
+  p.pitch_m = 0;  // every broken rule is reported; the first names the field
+  p.noise_counts = -1;
+  EXPECT_CONFIG_ERROR(
+      ValidateParams(p), "pitch_m",
+      "pitch_m = 0: must be finite and > 0 m; noise_counts = -1: must be in [0, 1000]");
 }
 
 TEST(TactileSimParams, ModelRejectsBadParamsToo) {
   TactileSimParams p;
   p.motion = "spin";
-  EXPECT_THROW(TactileSimModel model(p), ConfigError);
+  EXPECT_CONFIG_ERROR(TactileSimModel model(p), "motion", "motion = \"spin\": must be one of:");
 }
 
 TEST(TactileSimParams, NamesAreUniqueAndTheDemoGraphsStillApply) {
