@@ -24,11 +24,18 @@ void PrintText(const Catalog& catalog) {
     }
     std::cout << "  params:\n";
     for (const ParamInfo& p : k.params) {
+      std::string rules;
+      for (const std::string& r : p.rules) rules += (rules.empty() ? "" : ", ") + r;
       std::cout << "    " << p.name << ": " << p.type << " = "
                 << (p.required ? "(required)" : p.default_value)
-                << (p.unit.empty() ? "" : " [" + p.unit + "]") << "  " << p.doc << "\n";
+                << (p.unit.empty() ? "" : " [" + p.unit + "]") << "  " << p.doc
+                << (rules.empty() ? "" : " (must be " + rules + ")") << "\n";
     }
     std::cout << "\n";
+  }
+  std::cout << "graph file sections:\n";
+  for (const GraphSection& s : catalog.sections()) {
+    std::cout << "  " << s.key << ": " << s.doc << "\n";
   }
 }
 
@@ -51,7 +58,8 @@ void PrintJson(const Catalog& catalog) {
                         {"default", p.default_value},
                         {"unit", p.unit},
                         {"doc", p.doc},
-                        {"required", p.required}});
+                        {"required", p.required},
+                        {"rules", p.rules}});
     }
     kinds.push_back({{"kind", k.kind},
                      {"doc", k.doc},

@@ -4,8 +4,7 @@
 ///
 /// Drift is modelled as a level bᵢ and a rate sᵢ (counts/s): a slowly changing offset is
 /// linear over the minutes of a grasp (a first-order follower lags a drift rate r by r·τ
-/// for ever: 15 counts at r = 0.5 counts/s, τ = 30 s, above a 5σ contact threshold of
-/// 10 counts, so unloaded taxels became contacts after half a minute).
+/// for ever: docs/tactile.md#why-these-defaults-and-what-was-tried).
 ///
 ///  - Free taxels: a critically damped level-and-rate (α–β) tracker with both poles at
 ///    1 − α, α = 1 − e^(−dt/τ): bᵢ += sᵢ·dt; e = counts − bᵢ; bᵢ += (2α − α²)·e;

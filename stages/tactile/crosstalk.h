@@ -14,11 +14,9 @@
 /// forward and one back substitution on a copy of the factor, into preallocated buffers:
 /// no dense inverse, no allocation.
 ///
-/// Why not cholmod_solve2 per frame: it allocates nothing once its workspace is warm (see
-/// SolveCholmod), but on a 16 × 16 array it takes about 3.7 µs against about 1.8 µs for the
-/// two substitutions here on the same factor (nnz(L) = 2118, AMD; measured on the 2-vCPU
-/// development VM; crosstalk_substitution.h says how they are laid out). SolveCholmod stays
-/// as the reference the tests compare with.
+/// Not cholmod_solve2 per frame: about twice as slow on a 16 × 16 array (the timing:
+/// docs/tactile.md#why-these-defaults-and-what-was-tried); SolveCholmod stays as the reference the
+/// tests compare with, and crosstalk_substitution.h says how the substitutions are laid out.
 ///
 /// CHOLMOD stays out of this header (it is a private dependency of vtp::tactile).
 

@@ -13,17 +13,14 @@
 /// read them, and subtracted last, r − 1's last of all. The rest is a dot product over
 /// (index, value) entries, padded with zeros to an even length (index n reads y[n] = 0),
 /// earliest unknowns first, in two sums: the two lanes of an SSE2 register, y gathered
-/// into them by two 8-byte loads (one 16-byte load of two consecutive unknowns would be
-/// fewer instructions, but cannot take its value from two recent 8-byte stores: tried, it
-/// was twice as slow). The forward pass gathers its right-hand side through the
+/// into them by two 8-byte loads (a 16-byte load cannot take its value from two recent
+/// 8-byte stores). The forward pass gathers its right-hand side through the
 /// permutation, the backward pass scatters its results: no separate permutation loops.
-/// 16 × 16 with the default coupling: 1.8 µs a solve against 2.1 µs with only r − 1 in a
-/// register (development VM); what remains is bound by the instructions of the gathers.
+/// Timings and what was tried: docs/tactile.md#why-these-defaults-and-what-was-tried.
 ///
 /// The order of the subtractions differs from one dot product over every entry: the
 /// result agrees with it to a few units in the last place of double, below what the float
-/// the solver returns shows (on the tests' and the bench's matrices every output is the
-/// same to the bit as before this layout).
+/// the solver returns shows.
 
 #include <span>
 #include <vector>

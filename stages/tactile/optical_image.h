@@ -6,10 +6,8 @@
 /// ring without allocating. The price is copies: Emit copies the payload into a Message,
 /// the ring placement-constructs its slot from it, and Read moves it out again (a move of
 /// a std::array is a copy), so each consumer costs about three copies of kMaxPixels bytes
-/// (3 × 75 KiB, some 10–20 µs on this machine) whatever the image's real size. That is
-/// fine at tactile-camera rates (≤ 1 kHz); the vision issue may replace this type with a
-/// pooled, reference-counted buffer under the same kTypeName, which only the producer and
-/// consumers of "GreyImage" ports will notice.
+/// whatever the image's real size: fine at tactile-camera rates (≤ 1 kHz); the cost is in
+/// optical_three_axis.md ("Image copies").
 
 #include <array>
 #include <cstdint>

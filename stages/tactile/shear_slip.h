@@ -26,16 +26,12 @@
 ///    when that whole window lies within TOUCH and the normal load is steady,
 ///    |dF/dt| / F ≤ slip_max_load_rate_per_s (least-squares slope over the same window):
 ///    while a press ramps up, taxels join the contact's rim one after another and its
-///    centroid jumps by a fraction of a pitch, which the velocity reads as slip (9 of 10
-///    ramps did before this gate; a press at 12 N/s on 1.2 N is 10–24 /s, the noise of a
-///    1.2 N hold 0.2 /s). SLIP starts when d > slip_dr_m has held for slip_confirm_s, and ends when
+///    centroid jumps by a fraction of a pitch, which the velocity reads as slip.
+///    SLIP starts when d > slip_dr_m has held for slip_confirm_s, and ends when
 ///    d < slip_end_ratio·slip_dr_m has held for slip_confirm_s and SLIP has lasted
-///    slip_min_duration_s. The window length trades delay for noise. A 16 × 16, 5 mm array with
-///    TactileSim's taxel noise holding 1.2 N has 8.5 µm of centroid noise per frame, twice dr: a
-///    16-frame slope brings the per-step noise to 0.46 µm (the largest of 60 s at
-///    1.9 kHz: 2.3 µm, no false slip), and still flags a 20 mm/s slip within 4.2 ms of
-///    onset (7–8 frames, worst of 100 trials), inside the 5 ms the controller allows.
-///    Shorter windows react sooner but false-alarm at that noise (10 frames: 4.8 µm).
+///    slip_min_duration_s. The window length trades delay for noise: 16 frames is the
+///    shortest without false slips at TactileSim's noise that still flags a 20 mm/s slip
+///    within 5 ms (the measurements: docs/tactile.md#why-these-defaults-and-what-was-tried).
 ///  - Stiffness: when TOUCH sets, the force is noted; stiffness_dt_s (Δt) later the
 ///    increment ΔF classifies the object soft (ΔF < soft_df_n) or hard. This assumes the
 ///    approach keeps pushing through Δt, as the paper's velocity generator does.
