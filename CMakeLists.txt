@@ -16,9 +16,10 @@ set(VTP_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
 
 find_program(VTP_CCACHE ccache)
 if(VTP_CCACHE)
-  # Paths relative to the checkout, so another clone of the tree (CI's) hits the same cache.
+  # Paths relative to the checkout, and the build directory out of the hash of builds with
+  # debug info (the sanitizer builds), so another clone of the tree (CI's) hits the cache.
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
-                                  ${VTP_CCACHE})
+                                  CCACHE_NOHASHDIR=1 ${VTP_CCACHE})
 endif()
 
 include(cmake/VtpTargets.cmake)

@@ -10,6 +10,8 @@
 ///   }
 /// and, only for rules that involve several fields in ways the rules below cannot say,
 ///   void Check(ParamCheck& c) const { c.Require(ok, "field", value, "rule"); }
+/// (a struct nested in another, whose Visit calls the child's Visit, gets the child's
+/// rules with it; a child's Check is the parent's Check to call).
 /// Every tool that needs the parameters (the YAML reader, `vtpipe stages`, --set,
 /// ValidateParams) is a visitor, so names, types, defaults, docs and rules have one
 /// source. Rules are checked once every field has its value, and every broken rule is
