@@ -12,13 +12,6 @@ namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
 
-void RequirePositive(double v, const char* field, const char* unit) {
-  Require(Finite(v) && v > 0, field, v, std::string("must be finite and > 0") + unit);
-}
-void RequireNonNegative(double v, const char* field, const char* unit) {
-  Require(Finite(v) && v >= 0, field, v, std::string("must be finite and >= 0") + unit);
-}
-
 constexpr std::array<double, 6> kZero{0, 0, 0, 0, 0, 0};
 constexpr std::array<double, 6> kOne{1, 1, 1, 1, 1, 1};
 constexpr std::array<double, 6> kMaintainTact{0, 0, 1, 1, 1, 0};
@@ -76,53 +69,8 @@ std::string_view FusionPhaseName(FusionPhase phase) {
   return "unknown";
 }
 
-void GraspSupervisorParams::Validate() const {
-  Require(mode == "grasp" || mode == "manipulate" || mode == "explore" || mode == "optical", "mode",
-          mode, "must be grasp, manipulate, explore or optical");
-  Require(on_contact_lost == "make_contact" || on_contact_lost == "release", "on_contact_lost",
-          on_contact_lost, "must be make_contact or release");
-  RequirePositive(desired_force_n, "desired_force_n", " N");
-  Require(Finite(two_finger_force_n) && two_finger_force_n > contact_threshold_n,
-          "two_finger_force_n", two_finger_force_n, "must be finite and > contact_threshold_n");
-  Require(Finite(force_tolerance) && force_tolerance > 0 && force_tolerance < 1, "force_tolerance",
-          force_tolerance, "must be in (0, 1) (a fraction of F_des)");
-  RequireNonNegative(settle_s, "settle_s", " s");
-  RequirePositive(contact_threshold_n, "contact_threshold_n", " N");
-  Require(Finite(contact_hysteresis_n) && contact_hysteresis_n >= 0 &&
-              contact_hysteresis_n < contact_threshold_n,
-          "contact_hysteresis_n", contact_hysteresis_n,
-          "must be >= 0 N and below contact_threshold_n");
-  RequirePositive(phi_threshold_rad, "phi_threshold_rad", " rad");
-  RequirePositive(finger1_gain_m_s_per_n, "finger1_gain_m_s_per_n", " m/s per N");
-  RequirePositive(finger2_gain_m_s_per_n, "finger2_gain_m_s_per_n", " m/s per N");
-  RequirePositive(grasp_gain_m_s_per_n, "grasp_gain_m_s_per_n", " m/s per N");
-  RequireNonNegative(roll_gain_per_s, "roll_gain_per_s", " /s");
-  RequirePositive(max_roll_rad_s, "max_roll_rad_s", " rad/s");
-  RequirePositive(approach_speed_m_s, "approach_speed_m_s", " m/s");
-  RequirePositive(max_speed_m_s, "max_speed_m_s", " m/s");
-  RequirePositive(release_speed_m_s, "release_speed_m_s", " m/s");
-  RequireNonNegative(phase_timeout_s, "phase_timeout_s", " s (0: none)");
-  RequireNonNegative(hold_s, "hold_s", " s (0: forever)");
-  RequireNonNegative(slip_force_step_n, "slip_force_step_n", " N");
-  RequirePositive(touch_force_n, "touch_force_n", " N");
-  Require(Finite(over_force_n) && over_force_n > touch_force_n, "over_force_n", over_force_n,
-          "must be finite and > touch_force_n");
-  Require(mode == "optical" || over_force_n > desired_force_n, "over_force_n", over_force_n,
-          "must be > desired_force_n (OVER forbids closing)");
-  Require(contact_hysteresis_n < over_force_n, "contact_hysteresis_n", contact_hysteresis_n,
-          "must be below over_force_n");
-  RequirePositive(search_speed_m_s, "search_speed_m_s", " m/s");
-  RequirePositive(move_speed_m_s, "move_speed_m_s", " m/s");
-  RequirePositive(repush_speed_m_s, "repush_speed_m_s", " m/s");
-  RequireNonNegative(repush_s, "repush_s", " s");
-  RequirePositive(stiffness_dt_s, "stiffness_dt_s", " s");
-  RequireNonNegative(soft_df_n, "soft_df_n", " N");
-  Require(Finite(soft_repush_scale) && soft_repush_scale > 0 && soft_repush_scale <= 1,
-          "soft_repush_scale", soft_repush_scale, "must be in (0, 1]");
-}
-
 GraspPhaseMachine::GraspPhaseMachine(const GraspSupervisorParams& p) : p_(p) {
-  p_.Validate();
+  ValidateParams(p_);
   mode_ = p_.mode == "optical"      ? Mode::kOptical
           : p_.mode == "manipulate" ? Mode::kManipulate
           : p_.mode == "explore"    ? Mode::kExplore

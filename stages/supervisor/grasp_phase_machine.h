@@ -53,10 +53,12 @@
 /// hold_s after TOUCH (0: forever) → release → done.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
 
+#include "pipeline/params.h"
 #include "stages/fusion/fusion_types.h"
 #include "stages/supervisor/grasp_types.h"
 #include "stages/tactile/tactile_frame.h"
@@ -96,44 +98,65 @@ struct GraspSupervisorParams {
 
   template <class V>
   void Visit(V& v) {
-    v("mode", mode, "grasp | manipulate | explore | optical");
-    v("desired_force_n", desired_force_n, "F_des: grasp force per finger");
+    v("mode", mode, "grasp | manipulate | explore | optical")
+        .OneOf({"grasp", "manipulate", "explore", "optical"});
+    v("desired_force_n", desired_force_n, "F_des: grasp force per finger").Positive();
     v("two_finger_force_n", two_finger_force_n,
-      "F_des of the two-finger contact law (grasp force then goes to desired_force_n)");
-    v("force_tolerance", force_tolerance, "grasp force reached within this fraction of F_des");
-    v("settle_s", settle_s, "the force must stay within tolerance this long");
-    v("contact_threshold_n", contact_threshold_n, "contact when an array's sum exceeds this");
-    v("contact_hysteresis_n", contact_hysteresis_n, "contact (and OVER) clear this far below");
-    v("phi_threshold_rad", phi_threshold_rad, "reorient until |phi| is below this");
-    v("finger1_gain_m_s_per_n", finger1_gain_m_s_per_n,
-      "K_1 of v_1 = K_1 (F_des - F_1), m/s per N");
-    v("finger2_gain_m_s_per_n", finger2_gain_m_s_per_n,
-      "K_2 of v_2 = K_2 (F_des - F_2), m/s per N");
-    v("grasp_gain_m_s_per_n", grasp_gain_m_s_per_n,
-      "K of v_gripper = K (F_des - F_avg), m/s per N");
-    v("roll_gain_per_s", roll_gain_per_s, "reorient: roll rate per radian of phi");
-    v("max_roll_rad_s", max_roll_rad_s, "largest roll rate");
-    v("approach_speed_m_s", approach_speed_m_s, "make contact: guarded move speed");
-    v("max_speed_m_s", max_speed_m_s, "largest finger, tool and gripper speed");
-    v("release_speed_m_s", release_speed_m_s, "release: opening speed of each finger");
+      "F_des of the two-finger contact law (grasp force then goes to desired_force_n)")
+        .AboveField(contact_threshold_n, "contact_threshold_n");
+    v("force_tolerance", force_tolerance, "grasp force reached within this fraction of F_des")
+        .Above(0)
+        .Below(1);
+    v("settle_s", settle_s, "the force must stay within tolerance this long").NonNegative();
+    v("contact_threshold_n", contact_threshold_n, "contact when an array's sum exceeds this")
+        .Positive();
+    v("contact_hysteresis_n", contact_hysteresis_n, "contact (and OVER) clear this far below")
+        .NonNegative()
+        .BelowField(contact_threshold_n, "contact_threshold_n")
+        .BelowField(over_force_n, "over_force_n");
+    v("phi_threshold_rad", phi_threshold_rad, "reorient until |phi| is below this").Positive();
+    // The gains' unit is m/s per N, which the name's suffix (_per_n) would give as 1/N.
+    const auto positive_gain = [](double k) { return std::isfinite(k) && k > 0; };
+    v("finger1_gain_m_s_per_n", finger1_gain_m_s_per_n, "K_1 of v_1 = K_1 (F_des - F_1), m/s per N")
+        .Satisfies("finite and > 0 m/s per N", positive_gain);
+    v("finger2_gain_m_s_per_n", finger2_gain_m_s_per_n, "K_2 of v_2 = K_2 (F_des - F_2), m/s per N")
+        .Satisfies("finite and > 0 m/s per N", positive_gain);
+    v("grasp_gain_m_s_per_n", grasp_gain_m_s_per_n, "K of v_gripper = K (F_des - F_avg), m/s per N")
+        .Satisfies("finite and > 0 m/s per N", positive_gain);
+    v("roll_gain_per_s", roll_gain_per_s, "reorient: roll rate per radian of phi").NonNegative();
+    v("max_roll_rad_s", max_roll_rad_s, "largest roll rate").Positive();
+    v("approach_speed_m_s", approach_speed_m_s, "make contact: guarded move speed").Positive();
+    v("max_speed_m_s", max_speed_m_s, "largest finger, tool and gripper speed").Positive();
+    v("release_speed_m_s", release_speed_m_s, "release: opening speed of each finger").Positive();
     v("phase_timeout_s", phase_timeout_s,
-      "a phase before the hold lasting longer releases; 0: none");
-    v("hold_s", hold_s,
-      "time in maintain, manipulate, explore or TOUCH before release; 0: forever");
-    v("on_contact_lost", on_contact_lost, "a finger lost while grasping: make_contact | release");
-    v("slip_force_step_n", slip_force_step_n, "grasp modes: F_des rises by this per slip");
-    v("touch_force_n", touch_force_n, "F_L: TOUCH at this force (optical mode)");
-    v("over_force_n", over_force_n, "F_H: OVER above this force; stop");
-    v("search_speed_m_s", search_speed_m_s, "optical SEARCH: closing speed of each finger");
-    v("move_speed_m_s", move_speed_m_s, "optical MOVE: closing speed of a finger under F_L");
-    v("repush_speed_m_s", repush_speed_m_s, "optical SLIP: re-push speed along the normal");
-    v("repush_s", repush_s, "optical SLIP: shortest re-push");
-    v("stiffness_dt_s", stiffness_dt_s, "optical: dt after TOUCH at which dF classifies stiffness");
-    v("soft_df_n", soft_df_n, "optical: soft when the force rose less than this within dt");
-    v("soft_repush_scale", soft_repush_scale, "optical: re-push speed factor on a soft object");
+      "a phase before the hold lasting longer releases; 0: none")
+        .NonNegative();
+    v("hold_s", hold_s, "time in maintain, manipulate, explore or TOUCH before release; 0: forever")
+        .NonNegative();
+    v("on_contact_lost", on_contact_lost, "a finger lost while grasping: make_contact | release")
+        .OneOf({"make_contact", "release"});
+    v("slip_force_step_n", slip_force_step_n, "grasp modes: F_des rises by this per slip")
+        .NonNegative();
+    v("touch_force_n", touch_force_n, "F_L: TOUCH at this force (optical mode)").Positive();
+    v("over_force_n", over_force_n, "F_H: OVER above this force; stop")
+        .AboveField(touch_force_n, "touch_force_n")
+        .Satisfies("> desired_force_n unless mode is optical (OVER forbids closing)",
+                   [this](double f) { return mode == "optical" || f > desired_force_n; });
+    v("search_speed_m_s", search_speed_m_s, "optical SEARCH: closing speed of each finger")
+        .Positive();
+    v("move_speed_m_s", move_speed_m_s, "optical MOVE: closing speed of a finger under F_L")
+        .Positive();
+    v("repush_speed_m_s", repush_speed_m_s, "optical SLIP: re-push speed along the normal")
+        .Positive();
+    v("repush_s", repush_s, "optical SLIP: shortest re-push").NonNegative();
+    v("stiffness_dt_s", stiffness_dt_s, "optical: dt after TOUCH at which dF classifies stiffness")
+        .Positive();
+    v("soft_df_n", soft_df_n, "optical: soft when the force rose less than this within dt")
+        .NonNegative();
+    v("soft_repush_scale", soft_repush_scale, "optical: re-push speed factor on a soft object")
+        .Above(0)
+        .AtMost(1);
   }
-  /// Throws ConfigError naming the field, its value and the rule.
-  void Validate() const;
 };
 
 /// What the machine knows of one finger.

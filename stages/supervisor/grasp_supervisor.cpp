@@ -3,20 +3,13 @@
 #include <algorithm>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
 
-void GraspSupervisorStageParams::Validate() const {
-  GraspSupervisorParams::Validate();
-  Require(finger1_sensor_id >= 0, "finger1_sensor_id", finger1_sensor_id, "must be >= 0");
-  Require(finger2_sensor_id >= 0, "finger2_sensor_id", finger2_sensor_id, "must be >= 0");
-  Require(finger2_sensor_id != finger1_sensor_id, "finger2_sensor_id", finger2_sensor_id,
-          "must differ from finger1_sensor_id");
-}
-
 namespace {
 const GraspSupervisorStageParams& Validated(const GraspSupervisorStageParams& p) {
-  p.Validate();
+  ValidateParams(p);
   return p;
 }
 }  // namespace

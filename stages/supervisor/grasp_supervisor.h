@@ -44,10 +44,12 @@ struct GraspSupervisorStageParams : GraspSupervisorParams {
   template <class V>
   void Visit(V& v) {
     GraspSupervisorParams::Visit(v);
-    v("finger1_sensor_id", finger1_sensor_id, "sensor_id of finger 1's events");
-    v("finger2_sensor_id", finger2_sensor_id, "sensor_id of finger 2's events");
+    v("finger1_sensor_id", finger1_sensor_id, "sensor_id of finger 1's events").NonNegative();
+    v("finger2_sensor_id", finger2_sensor_id, "sensor_id of finger 2's events")
+        .NonNegative()
+        .Satisfies("different from finger1_sensor_id",
+                   [this](int id) { return id != finger1_sensor_id; });
   }
-  void Validate() const;
 };
 
 class GraspSupervisor final : public StageOf<GraspSupervisor> {

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
+#include "tests/testing/expect_config_error.h"
 
 namespace vtp {
 namespace {
@@ -526,44 +528,62 @@ TEST(GraspPhaseMachineOptical, ClosedLoopCupSlipsAreStoppedByRepushWithoutCrushi
               episodes, longest_slip_s, peak_n, plant.F1(), plant.F2());
 }
 
-TEST(GraspSupervisorParams, ErrorsNameTheField) {
-  const auto field_of = [](GraspSupervisorParams p) -> std::string {
-    try {
-      p.Validate();
-    } catch (const ConfigError& e) {
-      return e.field();
-    }
-    return "";
-  };
+TEST(GraspSupervisorParams, ErrorsNameTheFieldAndTheRule) {
   GraspSupervisorParams p;
-  EXPECT_EQ(field_of(p), "");
+  EXPECT_NO_THROW(ValidateParams(p));
   p.mode = "juggle";
-  EXPECT_EQ(field_of(p), "mode");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "mode",
+                      "mode = \"juggle\": must be one of: grasp, manipulate, explore, optical");
   p = {};
   p.desired_force_n = -1;
-  EXPECT_EQ(field_of(p), "desired_force_n");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "desired_force_n",
+                      "desired_force_n = -1: must be finite and > 0 N");
   p = {};
   p.force_tolerance = 1.5;
-  EXPECT_EQ(field_of(p), "force_tolerance");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "force_tolerance",
+                      "force_tolerance = 1.5: must be finite and < 1");
+  p.force_tolerance = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "force_tolerance",
+                      "force_tolerance = 0: must be finite and > 0");
   p = {};
   p.finger2_gain_m_s_per_n = std::nan("");
-  EXPECT_EQ(field_of(p), "finger2_gain_m_s_per_n");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "finger2_gain_m_s_per_n",
+                      "finger2_gain_m_s_per_n = nan: must be finite and > 0 m/s per N");
   p = {};
   p.desired_force_n = 2.0;  // above F_H = 1.8
-  EXPECT_EQ(field_of(p), "over_force_n");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "over_force_n",
+                      "over_force_n = 1.8: must be > desired_force_n unless mode is optical");
+  p.mode = "optical";  // the optical mode closes on F_L and F_H alone
+  EXPECT_NO_THROW(ValidateParams(p));
+  p = {};
+  p.over_force_n = 0.4;  // below F_L = 0.5
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "over_force_n",
+                      "over_force_n = 0.4: must be finite and > touch_force_n (0.5)");
   p = {};
   p.on_contact_lost = "panic";
-  EXPECT_EQ(field_of(p), "on_contact_lost");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "on_contact_lost",
+                      "on_contact_lost = \"panic\": must be one of: make_contact, release");
   p = {};
   p.phi_threshold_rad = 0;
-  EXPECT_EQ(field_of(p), "phi_threshold_rad");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "phi_threshold_rad",
+                      "phi_threshold_rad = 0: must be finite and > 0 rad");
   p = {};
   p.two_finger_force_n = 0.05;  // below the contact threshold
-  EXPECT_EQ(field_of(p), "two_finger_force_n");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "two_finger_force_n",
+                      "two_finger_force_n = 0.05: must be finite and > contact_threshold_n (0.1)");
+  p = {};
+  p.contact_hysteresis_n = 0.1;  // not below the contact threshold
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "contact_hysteresis_n",
+                      "contact_hysteresis_n = 0.1: must be finite and < contact_threshold_n");
+  p = {};
+  p.hold_s = -2;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "hold_s", "hold_s = -2: must be finite and >= 0 s");
   p = {};
   p.soft_repush_scale = 2;
-  EXPECT_EQ(field_of(p), "soft_repush_scale");
-  EXPECT_THROW(GraspPhaseMachine m(p), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "soft_repush_scale",
+                      "soft_repush_scale = 2: must be finite and <= 1");
+  EXPECT_CONFIG_ERROR(GraspPhaseMachine m(p), "soft_repush_scale",
+                      "soft_repush_scale = 2: must be finite and <= 1");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "pipeline/graph.h"
 #include "stages/builtin_catalog.h"
 #include "stages/supervisor/grasp_supervisor.h"
+#include "tests/testing/expect_config_error.h"
 
 namespace vtp {
 namespace {
@@ -33,7 +34,8 @@ TEST(GraspSupervisorStage, CatalogConstructsItAndParamErrorsNameTheField) {
   EXPECT_EQ(field_of("{hold_s: -2}"), "hold_s");
   GraspSupervisorStageParams bad;
   bad.finger1_sensor_id = -1;
-  EXPECT_THROW(GraspSupervisor stage(bad), ConfigError);
+  EXPECT_CONFIG_ERROR(GraspSupervisor stage(bad), "finger1_sensor_id",
+                      "finger1_sensor_id = -1: must be >= 0");
 }
 
 TEST(GraspSupervisorStage, WiresAfterTwoShearSlipChainsInAGraphFile) {
