@@ -4,19 +4,12 @@
 #include <cmath>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/fusion/fusion_params.h"
 
 namespace vtp {
 
 namespace {
-
-void RequireFinite(double x, const std::string& field) {
-  Require(std::isfinite(x), field, x, "must be finite");
-}
-
-void RequirePositive(double x, const std::string& field, const std::string& unit) {
-  Require(std::isfinite(x) && x > 0, field, x, "must be finite and > 0" + unit);
-}
 
 bool ContactsFinite(const ContactSet& set) {
   const int n = std::clamp(set.count, 0, ContactSet::kMaxContacts);
@@ -31,34 +24,6 @@ bool ContactsFinite(const ContactSet& set) {
 }
 
 }  // namespace
-
-void TactileServoParams::Validate() const {
-  RequireFinite(set_x_m, "set_x_m");
-  RequireFinite(set_y_m, "set_y_m");
-  Require(std::isfinite(set_force_n) && set_force_n >= 0, "set_force_n", set_force_n,
-          "must be finite and >= 0 N");
-  RequireFinite(set_orientation_rad, "set_orientation_rad");
-  RequireNonNegativeList(kp, 4, "kp");
-  RequireNonNegativeList(ki, 4, "ki");
-  RequireNonNegativeList(kd, 4, "kd");
-  RequireNonNegativeList(integral_limit, 4, "integral_limit");
-  RequireNonNegativeList(output_limit, 4, "output_limit");
-  Require(std::isfinite(derivative_filter_s) && derivative_filter_s >= 0, "derivative_filter_s",
-          derivative_filter_s, "must be finite and >= 0 s");
-  RequirePositive(max_dt_s, "max_dt_s", " s");
-  RequireFiniteList(jacobian_scale, 6, "jacobian_scale");
-  RequireProjector(projector_diagonal, "projector_diagonal");
-  Require(std::isfinite(min_force_n) && min_force_n > 0, "min_force_n", min_force_n,
-          "must be finite and > 0 N");
-  Require(min_eccentricity >= 0 && min_eccentricity <= 1, "min_eccentricity", min_eccentricity,
-          "must be in [0, 1]");
-  RequirePositive(max_linear_m_s, "max_linear_m_s", " m/s");
-  RequirePositive(max_angular_rad_s, "max_angular_rad_s", " rad/s");
-  Require(std::isfinite(approach_speed_m_s) && approach_speed_m_s >= 0, "approach_speed_m_s",
-          approach_speed_m_s, "must be finite and >= 0 m/s");
-  RequireFrameName(sensor_frame, "sensor_frame");
-  RequireFrameName(base_frame, "base_frame");
-}
 
 TactileServoLawParams TactileServoParams::ToLaw() const {
   TactileServoLawParams law;
@@ -81,7 +46,7 @@ TactileServoLawParams TactileServoParams::ToLaw() const {
   return law;
 }
 
-TactileServo::TactileServo(const Params& p) : p_((p.Validate(), p)), law_(p_.ToLaw()) {
+TactileServo::TactileServo(const Params& p) : p_((ValidateParams(p), p)), law_(p_.ToLaw()) {
   twist_.body.assign(p_.sensor_frame);
   twist_.base.assign(p_.base_frame);
   twist_.expressed_in.assign(p_.sensor_frame);

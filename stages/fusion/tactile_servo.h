@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "pipeline/stage.h"
+#include "stages/fusion/fusion_params.h"
 #include "stages/fusion/fusion_payloads.h"
 #include "stages/fusion/fusion_types.h"
 #include "stages/fusion/tactile_servo_law.h"
@@ -52,36 +53,47 @@ struct TactileServoParams {
 
   template <class V>
   void Visit(V& v) {
-    v("set_x_m", set_x_m, "contact centroid set point x* on the sensor");
-    v("set_y_m", set_y_m, "contact centroid set point y* on the sensor");
-    v("set_force_n", set_force_n, "normal force set point F*");
-    v("set_orientation_rad", set_orientation_rad, "contact axis set point alpha* from +x");
-    v("kp", kp, "proportional gains [x, y, force, orientation]: 1/s, 1/s, m/(N s), 1/s");
-    v("ki", ki, "integral gains [x, y, force, orientation] (per s of the kp units)");
-    v("kd", kd, "derivative gains on the measurement [x, y, force, orientation]");
+    v("set_x_m", set_x_m, "contact centroid set point x* on the sensor").Finite();
+    v("set_y_m", set_y_m, "contact centroid set point y* on the sensor").Finite();
+    v("set_force_n", set_force_n, "normal force set point F*").NonNegative();
+    v("set_orientation_rad", set_orientation_rad, "contact axis set point alpha* from +x").Finite();
+    v("kp", kp, "proportional gains [x, y, force, orientation]: 1/s, 1/s, m/(N s), 1/s")
+        .Satisfies(NonNegativeListRule(4), IsNonNegativeList(4));
+    v("ki", ki, "integral gains [x, y, force, orientation] (per s of the kp units)")
+        .Satisfies(NonNegativeListRule(4), IsNonNegativeList(4));
+    v("kd", kd, "derivative gains on the measurement [x, y, force, orientation]")
+        .Satisfies(NonNegativeListRule(4), IsNonNegativeList(4));
     v("integral_limit", integral_limit,
-      "anti-windup clamp of each channel's integral term, in output units");
-    v("output_limit", output_limit, "clamp of each channel's PID output");
-    v("derivative_filter_s", derivative_filter_s, "time constant of the derivative's low-pass");
-    v("max_dt_s", max_dt_s, "a longer gap between contact messages restarts the PID");
+      "anti-windup clamp of each channel's integral term, in output units")
+        .Satisfies(NonNegativeListRule(4), IsNonNegativeList(4));
+    v("output_limit", output_limit, "clamp of each channel's PID output")
+        .Satisfies(NonNegativeListRule(4), IsNonNegativeList(4));
+    v("derivative_filter_s", derivative_filter_s, "time constant of the derivative's low-pass")
+        .NonNegative();
+    v("max_dt_s", max_dt_s, "a longer gap between contact messages restarts the PID").Positive();
     v("jacobian_scale", jacobian_scale,
       "row scales s0..s5 of J_s^-1 (vx<-dx, vy<-dy, vz<-dF, wx<-dy, wy<--dx, wz<-da); "
-      "s3, s4 in rad/m = 1/rolling radius");
-    v("projector_diagonal", projector_diagonal, "P_tact diagonal (vx vy vz wx wy wz), 0 or 1");
-    v("min_force_n", min_force_n, "a contact counts when its force is at least this");
+      "s3, s4 in rad/m = 1/rolling radius")
+        .Satisfies(FiniteListRule(6), IsFiniteList(6));
+    v("projector_diagonal", projector_diagonal, "P_tact diagonal (vx vy vz wx wy wz), 0 or 1")
+        .Satisfies(kProjectorRule, ProjectorList);
+    v("min_force_n", min_force_n, "a contact counts when its force is at least this").Positive();
     v("min_eccentricity", min_eccentricity,
-      "rounder blobs have no axis: their orientation error is 0");
-    v("max_linear_m_s", max_linear_m_s, "|v| limit of the twist (direction kept)");
-    v("max_angular_rad_s", max_angular_rad_s, "|w| limit of the twist (direction kept)");
+      "rounder blobs have no axis: their orientation error is 0")
+        .InRange(0, 1);
+    v("max_linear_m_s", max_linear_m_s, "|v| limit of the twist (direction kept)").Positive();
+    v("max_angular_rad_s", max_angular_rad_s, "|w| limit of the twist (direction kept)").Positive();
     v("approach_speed_m_s", approach_speed_m_s,
-      "without contact, move toward the touched side (+z) at this speed; 0: stand still");
+      "without contact, move toward the touched side (+z) at this speed; 0: stand still")
+        .NonNegative();
     v("pivot_at_contact", pivot_at_contact,
       "rotate about the contact centroid, not the sensor origin (v -= w x p_c)");
-    v("sensor_frame", sensor_frame, "Twist.body and expressed_in: the sensor frame S");
-    v("base_frame", base_frame, "Twist.base: the frame the sensor moves in");
+    v("sensor_frame", sensor_frame, "Twist.body and expressed_in: the sensor frame S")
+        .Satisfies(kFrameNameRule, FrameName);
+    v("base_frame", base_frame, "Twist.base: the frame the sensor moves in")
+        .Satisfies(kFrameNameRule, FrameName);
   }
-  void Validate() const;
-  /// The law's parameters (call after Validate).
+  /// The law's parameters (call after ValidateParams).
   TactileServoLawParams ToLaw() const;
 };
 

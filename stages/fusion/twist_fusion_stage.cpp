@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/fusion/fusion_params.h"
 
 namespace vtp {
@@ -31,29 +32,12 @@ FusionPriority ParseFusionPriority(const std::string& text, const std::string& f
   return FusionPriority::kNone;
 }
 
-void TwistFusionParams::Validate() const {
-  RequireProjector(p_tact_diagonal, "p_tact_diagonal");
-  RequireProjector(p_vis_diagonal, "p_vis_diagonal");
-  ParseFusionPriority(priority, "priority");
-  PoseFromLists(sensor_xyz_m, sensor_quat_wxyz, "sensor_xyz_m", "sensor_quat_wxyz");
-  Require(world_twist == "sensor_origin" || world_twist == "spatial", "world_twist", world_twist,
-          "must be sensor_origin or spatial");
-  Require(trigger == "tactile" || trigger == "visual", "trigger", trigger,
-          "must be tactile or visual");
-  Require(std::isfinite(visual_timeout_s) && visual_timeout_s >= 0, "visual_timeout_s",
-          visual_timeout_s, "must be finite and >= 0 s");
-  RequireFrameName(sensor_frame, "sensor_frame");
-  RequireFrameName(world_frame, "world_frame");
-  Require(sensor_frame != world_frame, "sensor_frame", sensor_frame,
-          "must differ from world_frame");
-}
-
 TwistFusion::TwistFusion(const Params& p)
     : tactile(*this, "tactile", p.trigger == "visual" ? InputMode::kLatest : InputMode::kQueue,
               /*optional=*/true),
       visual(*this, "visual", p.trigger == "visual" ? InputMode::kQueue : InputMode::kLatest,
              /*optional=*/true),
-      p_((p.Validate(), p)),
+      p_((ValidateParams(p), p)),
       priority_(ParseFusionPriority(p_.priority, "priority")),
       spatial_(p_.world_twist == "spatial"),
       p_tact_(ToVector<6>(p_.p_tact_diagonal)),

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "pipeline/stage.h"
+#include "stages/fusion/fusion_params.h"
 #include "stages/fusion/fusion_payloads.h"
 #include "stages/fusion/fusion_types.h"
 #include "stages/fusion/sensor_pose.h"
@@ -61,23 +62,34 @@ struct TwistFusionParams {
   template <class V>
   void Visit(V& v) {
     v("p_tact_diagonal", p_tact_diagonal,
-      "default P_tact diagonal (vx vy vz wx wy wz), 0 or 1; the paper's maintain phase");
-    v("p_vis_diagonal", p_vis_diagonal, "default P_vis diagonal, 0 or 1");
-    v("priority", priority, "tactile, visual or none: which projected twist wins on overlap");
+      "default P_tact diagonal (vx vy vz wx wy wz), 0 or 1; the paper's maintain phase")
+        .Satisfies(kProjectorRule, ProjectorList);
+    v("p_vis_diagonal", p_vis_diagonal, "default P_vis diagonal, 0 or 1")
+        .Satisfies(kProjectorRule, ProjectorList);
+    v("priority", priority, "tactile, visual or none: which projected twist wins on overlap")
+        .OneOf({"tactile", "visual", "none"});
     v("priority_from_state", priority_from_state,
       "with a state input, take the priority from its tactile_priority");
-    v("sensor_xyz_m", sensor_xyz_m, "X_WS translation [x, y, z] when no pose input has arrived");
-    v("sensor_quat_wxyz", sensor_quat_wxyz, "X_WS rotation, unit quaternion [w, x, y, z]");
+    v("sensor_xyz_m", sensor_xyz_m, "X_WS translation [x, y, z] when no pose input has arrived")
+        .Satisfies(FiniteListRule(3), IsFiniteList(3));
+    v("sensor_quat_wxyz", sensor_quat_wxyz, "X_WS rotation, unit quaternion [w, x, y, z]")
+        .Satisfies(kUnitQuaternionRule, UnitQuaternionList);
     v("world_twist", world_twist,
-      "sensor_origin: V_WS_W at S's origin (blkdiag(R, R)); spatial: the adjoint Ad_X_WS");
-    v("visual_timeout_s", visual_timeout_s, "an older visual twist counts as zero; 0: never");
+      "sensor_origin: V_WS_W at S's origin (blkdiag(R, R)); spatial: the adjoint Ad_X_WS")
+        .OneOf({"sensor_origin", "spatial"});
+    v("visual_timeout_s", visual_timeout_s, "an older visual twist counts as zero; 0: never")
+        .NonNegative();
     v("trigger", trigger,
       "tactile: each tactile twist gives one output (visual sampled); visual: each visual "
-      "twist does (a vision-only loop; the newest tactile twist, if any, is sampled)");
-    v("sensor_frame", sensor_frame, "the sensor frame S the input twists are expressed in");
-    v("world_frame", world_frame, "the world frame W of the output twist");
+      "twist does (a vision-only loop; the newest tactile twist, if any, is sampled)")
+        .OneOf({"tactile", "visual"});
+    v("sensor_frame", sensor_frame, "the sensor frame S the input twists are expressed in")
+        .Satisfies(kFrameNameRule, FrameName)
+        .Satisfies("different from world_frame",
+                   [this](const std::string& f) { return f != world_frame; });
+    v("world_frame", world_frame, "the world frame W of the output twist")
+        .Satisfies(kFrameNameRule, FrameName);
   }
-  void Validate() const;
 };
 
 /// "tactile" | "visual" | "none". @throws ConfigError naming `field`.

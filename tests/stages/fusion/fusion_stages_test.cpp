@@ -11,6 +11,7 @@
 #include "pipeline/config_error.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -220,54 +221,77 @@ TEST(TwistFusionStage, TactileInWrongFrameIsBadInput) {
   EXPECT_EQ(stage.metrics().bad_inputs.Get(), 2u);
 }
 
-template <class S>
-std::string ErrorField(typename S::Params p) {
-  try {
-    S stage(p);
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(e.field()));
-    return e.field();
-  }
-  return "";
-}
-
-TEST(FusionParams, ErrorsNameTheField) {
+TEST(FusionParams, ErrorsNameTheFieldAndTheRule) {
   TactileServoParams t;
   t.kp = {1, 1, 1};
-  EXPECT_EQ(ErrorField<TactileServo>(t), "kp");
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "kp",
+                      "kp = [1, 1, 1]: must be a list of 4 finite numbers, each >= 0");
   t = {};
   t.ki = {1, -1, 0, 0};
-  EXPECT_EQ(ErrorField<TactileServo>(t), "ki");
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "ki",
+                      "ki = [1, -1, 0, 0]: must be a list of 4 finite numbers, each >= 0");
   t = {};
   t.projector_diagonal = {1, 1, 1, 0.5, 0, 0};
-  EXPECT_EQ(ErrorField<TactileServo>(t), "projector_diagonal");
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "projector_diagonal",
+                      "projector_diagonal = [1, 1, 1, 0.5, 0, 0]: must be a list of 6 entries, "
+                      "each 0 or 1");
   t = {};
   t.jacobian_scale = {1, 1, 1, NAN, 1, 1};
-  EXPECT_EQ(ErrorField<TactileServo>(t), "jacobian_scale");
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "jacobian_scale",
+                      "must be a list of 6 finite numbers");
   t = {};
   t.min_force_n = 0;
-  EXPECT_EQ(ErrorField<TactileServo>(t), "min_force_n");
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "min_force_n",
+                      "min_force_n = 0: must be finite and > 0 N");
+  t = {};
+  t.min_eccentricity = 1.5;
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "min_eccentricity",
+                      "min_eccentricity = 1.5: must be in [0, 1]");
+  t = {};
+  t.set_x_m = INFINITY;
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "set_x_m", "set_x_m = inf: must be finite");
   t = {};
   t.sensor_frame = std::string(40, 's');
-  EXPECT_EQ(ErrorField<TactileServo>(t), "sensor_frame");
-  EXPECT_EQ(ErrorField<TactileServo>(TactileServoParams{}), "");
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "sensor_frame", "must be 1 to 31 characters");
+  t = {};
+  t.base_frame = "";
+  EXPECT_CONFIG_ERROR(TactileServo stage(t), "base_frame",
+                      "base_frame = \"\": must be 1 to 31 characters");
+  EXPECT_NO_THROW(TactileServo stage(TactileServoParams{}));
 
   TwistFusionParams f;
   f.priority = "vision";
-  EXPECT_EQ(ErrorField<TwistFusion>(f), "priority");
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "priority",
+                      "priority = \"vision\": must be one of: tactile, visual, none");
   f = {};
   f.p_vis_diagonal = {1, 1, 0, 0, 0};
-  EXPECT_EQ(ErrorField<TwistFusion>(f), "p_vis_diagonal");
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "p_vis_diagonal",
+                      "p_vis_diagonal = [1, 1, 0, 0, 0]: must be a list of 6 entries, each 0 or 1");
+  f = {};
+  f.sensor_xyz_m = {0, 0};
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "sensor_xyz_m",
+                      "sensor_xyz_m = [0, 0]: must be a list of 3 finite numbers");
   f = {};
   f.sensor_quat_wxyz = {1, 1, 0, 0};
-  EXPECT_EQ(ErrorField<TwistFusion>(f), "sensor_quat_wxyz");
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "sensor_quat_wxyz",
+                      "sensor_quat_wxyz = [1, 1, 0, 0]: must be a unit quaternion");
   f = {};
   f.world_twist = "body";
-  EXPECT_EQ(ErrorField<TwistFusion>(f), "world_twist");
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "world_twist",
+                      "world_twist = \"body\": must be one of: sensor_origin, spatial");
+  f = {};
+  f.trigger = "none";
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "trigger",
+                      "trigger = \"none\": must be one of: tactile, visual");
   f = {};
   f.visual_timeout_s = -1;
-  EXPECT_EQ(ErrorField<TwistFusion>(f), "visual_timeout_s");
-  EXPECT_EQ(ErrorField<TwistFusion>(TwistFusionParams{}), "");
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "visual_timeout_s",
+                      "visual_timeout_s = -1: must be finite and >= 0 s");
+  f = {};
+  f.world_frame = "sensor";
+  EXPECT_CONFIG_ERROR(TwistFusion stage(f), "sensor_frame",
+                      "sensor_frame = \"sensor\": must be different from world_frame");
+  EXPECT_NO_THROW(TwistFusion stage(TwistFusionParams{}));
 }
 
 TEST(FusionCatalog, KindsListPortsAndBuildFromYaml) {
