@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/visual_servo/visual_params.h"
 
 namespace vtp {
@@ -15,20 +16,8 @@ PointCloud::Primitive PointCloudParams::ParsedPrimitive() const {
   throw ConfigError("primitive", "primitive = " + primitive + ": must be plane, cylinder or none");
 }
 
-void PointCloudParams::Validate() const {
-  ParsedPrimitive();
-  Require(std::isfinite(min_spacing_m) && min_spacing_m >= 0, "min_spacing_m", min_spacing_m,
-          "must be finite and >= 0 m");
-  Require(publish_every >= 1, "publish_every", publish_every, "must be >= 1");
-  Require(max_points >= 1 && max_points <= PointCloud::kMaxPoints, "max_points", max_points,
-          "must be in [1, " + std::to_string(PointCloud::kMaxPoints) + "]");
-  Require(std::isfinite(min_force_n) && min_force_n >= 0, "min_force_n", min_force_n,
-          "must be finite and >= 0 N");
-  visual::RequireFrameName(frame, "frame");
-}
-
 PointCloudStage::PointCloudStage(const Params& p)
-    : p_((p.Validate(), p)),
+    : p_((ValidateParams(p), p)),
       primitive_(p.ParsedPrimitive()),
       points_(p.min_spacing_m, p.max_points),
       out_(std::make_unique<PointCloud>()) {

@@ -29,10 +29,11 @@
 
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
-#include "stages/visual_servo/point_cloud_fit.h"
 #include "stages/fusion/sensor_pose.h"
 #include "stages/tactile/tactile_frame.h"
 #include "stages/vision/vision_types.h"
+#include "stages/visual_servo/point_cloud_fit.h"
+#include "stages/visual_servo/visual_params.h"
 
 namespace vtp {
 
@@ -46,15 +47,19 @@ struct PointCloudParams {
 
   template <class V>
   void Visit(V& v) {
-    v("primitive", primitive, "plane | cylinder | none: the surface fitted to the cloud");
-    v("min_spacing_m", min_spacing_m, "a contact closer than this to a kept point is not added");
-    v("publish_every", publish_every, "publish the cloud (and fit) every N contact messages");
-    v("max_points", max_points, "cloud capacity, 1 to 2048; later points are not added");
-    v("min_force_n", min_force_n, "register a contact only when its force exceeds this");
-    v("frame", frame, "PointCloud.frame: the object frame the points are in");
+    v("primitive", primitive, "plane | cylinder | none: the surface fitted to the cloud")
+        .OneOf({"plane", "cylinder", "none"});
+    v("min_spacing_m", min_spacing_m, "a contact closer than this to a kept point is not added")
+        .NonNegative();
+    v("publish_every", publish_every, "publish the cloud (and fit) every N contact messages")
+        .AtLeast(1);
+    v("max_points", max_points, "cloud capacity, 1 to 2048; later points are not added")
+        .InRange(1, PointCloud::kMaxPoints);
+    v("min_force_n", min_force_n, "register a contact only when its force exceeds this")
+        .NonNegative();
+    v("frame", frame, "PointCloud.frame: the object frame the points are in")
+        .Satisfies(visual::kFrameNameRule, visual::IsFrameName);
   }
-  /// @throws ConfigError naming the field.
-  void Validate() const;
   PointCloud::Primitive ParsedPrimitive() const;
 };
 

@@ -38,9 +38,35 @@ Eigen::Isometry3d ParsePose(const std::string& xyz, const std::string& quat_wxyz
   return X;
 }
 
-void RequireFrameName(const std::string& name, const std::string& field) {
-  Require(!name.empty() && name.size() <= FixedString<32>::kCapacity, field, name,
-          "must be 1 to 31 characters");
+bool IsVector3(const std::string& text) {
+  try {
+    ParseVector3(text, "");
+    return true;
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
+
+bool IsDirection(const std::string& text, bool allow_zero) {
+  try {
+    ParseDirection(text, "", allow_zero);
+    return true;
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
+
+bool IsUnitQuaternion(const std::string& text) {
+  try {
+    const std::vector<double> q = ParseNumberList(text, "", 4);
+    return std::abs(Eigen::Quaterniond(q[0], q[1], q[2], q[3]).norm() - 1.0) < 1e-3;
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
+
+bool IsFrameName(const std::string& name) {
+  return !name.empty() && name.size() <= FixedString<32>::kCapacity;
 }
 
 CentroidResult ContactCentroid(const ContactSet& set, Eigen::Vector3d& p_c_S_m) {

@@ -20,8 +20,17 @@ Eigen::Vector3d ParseDirection(const std::string& text, const std::string& field
 /// X from "x y z" and a unit quaternion "w x y z" (norm within 1e-3 of 1). @throws ConfigError.
 Eigen::Isometry3d ParsePose(const std::string& xyz, const std::string& quat_wxyz,
                             const std::string& xyz_field, const std::string& quat_field);
-/// A frame name that fits FixedString<32>. @throws ConfigError.
-void RequireFrameName(const std::string& name, const std::string& field);
+
+/// Rules for Satisfies in Visit: each accepts exactly what the parser above accepts.
+bool IsVector3(const std::string& text);
+/// A direction ParseDirection takes (non-zero, or zero when `allow_zero`).
+bool IsDirection(const std::string& text, bool allow_zero = false);
+/// Four numbers "w x y z" whose norm is within 1e-3 of 1, as ParsePose takes.
+bool IsUnitQuaternion(const std::string& text);
+/// A frame name that fits FixedString<32>.
+bool IsFrameName(const std::string& name);
+inline constexpr const char* kVector3Rule = "3 finite numbers \"x y z\" (spaces or commas)";
+inline constexpr const char* kFrameNameRule = "1 to 31 characters";
 
 enum class CentroidResult { kOk, kNoContact, kNotFinite };
 /// The force-weighted centroid p_c^s = (x, y, 0) of the contacts of a set on a flat

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/visual_servo/point_cloud_fit.h"
 #include "stages/visual_servo/visual_params.h"
 
@@ -30,51 +31,7 @@ VisualServoMode VisualServoParams::ParsedMode() const {
       "mode = " + mode + ": must be approach, maintain_adjust, in_hand, explore or by_phase");
 }
 
-void VisualServoParams::Validate() const {
-  ParsedMode();
-  gains.Validate();
-  visual::ParseVector3(approach_point_o_m, "approach_point_o_m");
-  visual::ParseDirection(approach_direction_o, "approach_direction_o", /*allow_zero=*/true);
-  Require(std::isfinite(standoff_m) && standoff_m >= 0, "standoff_m", standoff_m,
-          "must be finite and >= 0 m");
-  Require(std::isfinite(converged_speed_m_s) && converged_speed_m_s > 0, "converged_speed_m_s",
-          converged_speed_m_s, "must be finite and > 0 m/s");
-  Require(std::isfinite(converged_hold_s) && converged_hold_s >= 0, "converged_hold_s",
-          converged_hold_s, "must be finite and >= 0 s");
-  Require(target_schedule.size() % 7 == 0, "target_schedule", target_schedule.size(),
-          "must hold whole 7-tuples [t_s, dx, dy, dz, rx, ry, rz]");
-  for (std::size_t i = 0; i < target_schedule.size(); ++i) {
-    Require(std::isfinite(target_schedule[i]) &&
-                (i % 7 != 0 || i == 0 || target_schedule[i] > target_schedule[i - 7]),
-            "target_schedule[" + std::to_string(i) + "]", target_schedule[i],
-            "must be finite, with increasing times");
-  }
-  visual::ParseVector3(contact_target_o_m, "contact_target_o_m");
-  if (!grasp_contact_o_m.empty()) visual::ParseVector3(grasp_contact_o_m, "grasp_contact_o_m");
-  Require(object_target_xyz_m.empty() == object_target_quat_wxyz.empty(), "object_target_xyz_m",
-          '"' + object_target_xyz_m + '"',
-          "set together with object_target_quat_wxyz (or leave both empty)");
-  if (!object_target_xyz_m.empty()) {
-    visual::ParsePose(object_target_xyz_m, object_target_quat_wxyz, "object_target_xyz_m",
-                      "object_target_quat_wxyz");
-  }
-  try {
-    explore.Validate();
-  } catch (const ConfigError& e) {  // the YAML names differ from the struct's for speed
-    if (e.field() == "speed_m_s") {
-      throw ConfigError("explore_speed_m_s", std::string("explore_") + e.what());
-    }
-    throw;
-  }
-  const Eigen::Vector3d u = visual::ParseDirection(explore_u_o, "explore_u_o");
-  const Eigen::Vector3d w = visual::ParseDirection(explore_w_o, "explore_w_o");
-  Require(std::abs(u.dot(w)) < 1e-6, "explore_w_o", '"' + explore_w_o + '"',
-          "must be orthogonal to explore_u_o");
-  visual::RequireFrameName(body_frame, "body_frame");
-  visual::RequireFrameName(world_frame, "world_frame");
-}
-
-VisualServo::VisualServo(const Params& p) : p_((p.Validate(), p)), mode_(p.ParsedMode()) {
+VisualServo::VisualServo(const Params& p) : p_((ValidateParams(p), p)), mode_(p.ParsedMode()) {
   approach_.p_target_O_m = visual::ParseVector3(p_.approach_point_o_m, "approach_point_o_m");
   approach_.direction_O =
       visual::ParseDirection(p_.approach_direction_o, "approach_direction_o", true);

@@ -31,6 +31,8 @@
 ///     params: {mode: maintain_adjust, contact_target_o_m: "0 0.01 0.02",
 ///              position_gain_per_s: 2, max_speed_m_s: 0.02}
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -40,10 +42,11 @@
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
 #include "stages/fusion/sensor_pose.h"
-#include "stages/visual_servo/visual_servo_law.h"
 #include "stages/tactile/tactile_frame.h"
 #include "stages/vision/servo_types.h"
 #include "stages/vision/vision_types.h"
+#include "stages/visual_servo/visual_params.h"
+#include "stages/visual_servo/visual_servo_law.h"
 
 namespace vtp {
 
@@ -73,41 +76,70 @@ struct VisualServoParams {
 
   template <class V>
   void Visit(V& v) {
-    v("mode", mode, "approach | maintain_adjust | in_hand | explore | by_phase (the state's)");
-    v("position_gain_per_s", gains.position_gain_per_s, "k_p of the position error");
-    v("orientation_gain_per_s", gains.orientation_gain_per_s,
-      "k_w of the orientation error (slerp rate in approach)");
-    v("max_speed_m_s", gains.max_speed_m_s, "|v| limit (direction kept)");
-    v("max_angular_speed_rad_s", gains.max_angular_speed_rad_s, "|w| limit (direction kept)");
-    v("approach_point_o_m", approach_point_o_m, "approach: target point in the object frame");
+    v("mode", mode, "approach | maintain_adjust | in_hand | explore | by_phase (the state's)")
+        .OneOf({"approach", "maintain_adjust", "in_hand", "explore", "by_phase"});
+    gains.Visit(v);
+    v("approach_point_o_m", approach_point_o_m, "approach: target point in the object frame")
+        .Satisfies(visual::kVector3Rule, [](const std::string& t) { return visual::IsVector3(t); });
     v("approach_direction_o", approach_direction_o,
-      "approach: desired sensor normal in the object frame; \"0 0 0\": line of sight");
-    v("standoff_m", standoff_m, "approach: stop this far short of the point");
+      "approach: desired sensor normal in the object frame; \"0 0 0\": line of sight")
+        .Satisfies("a direction \"x y z\" or \"0 0 0\"",
+                   [](const std::string& t) { return visual::IsDirection(t, true); });
+    v("standoff_m", standoff_m, "approach: stop this far short of the point").NonNegative();
     v("contact_target_o_m", contact_target_o_m,
-      "maintain_adjust: desired contact point in the object frame; explore: the start");
+      "maintain_adjust: desired contact point in the object frame; explore: the start")
+        .Satisfies(visual::kVector3Rule, [](const std::string& t) { return visual::IsVector3(t); });
     v("grasp_contact_o_m", grasp_contact_o_m,
-      "in_hand: the contact in the object frame; empty: latched at the first contact");
+      "in_hand: the contact in the object frame; empty: latched at the first contact")
+        .Satisfies(std::string("empty or ") + visual::kVector3Rule,
+                   [](const std::string& t) { return t.empty() || visual::IsVector3(t); });
     v("object_target_xyz_m", object_target_xyz_m,
-      "in_hand: X_WO target translation; empty: hold the pose of the first tick");
+      "in_hand: X_WO target translation; empty: hold the pose of the first tick")
+        .Satisfies(
+            "set together with object_target_quat_wxyz (or leave both empty)",
+            [this](const std::string& t) { return t.empty() == object_target_quat_wxyz.empty(); })
+        .Satisfies(std::string("empty or ") + visual::kVector3Rule,
+                   [](const std::string& t) { return t.empty() || visual::IsVector3(t); });
     v("object_target_quat_wxyz", object_target_quat_wxyz,
-      "in_hand: X_WO target rotation \"w x y z\" (with object_target_xyz_m)");
-    v("amplitude_m", explore.amplitude_m, "explore: sideways half-width of the S");
-    v("pitch_m", explore.pitch_m, "explore: along-track length of one S period");
-    v("explore_speed_m_s", explore.speed_m_s, "explore: along-track speed");
-    v("length_m", explore.length_m, "explore: along-track extent, back and forth (0: no end)");
-    v("explore_u_o", explore_u_o, "explore: along-track direction in the object frame");
-    v("explore_w_o", explore_w_o, "explore: sideways direction, orthogonal to explore_u_o");
-    v("body_frame", body_frame, "Twist.body: the sensor frame S");
-    v("world_frame", world_frame, "Twist.base and expressed_in: W");
+      "in_hand: X_WO target rotation \"w x y z\" (with object_target_xyz_m)")
+        .Satisfies(
+            "a unit quaternion \"w x y z\" (norm within 1e-3 of 1) when set with "
+            "object_target_xyz_m",
+            [this](const std::string& q) {
+              return q.empty() || object_target_xyz_m.empty() || visual::IsUnitQuaternion(q);
+            });
+    explore.Visit(v, "explore_speed_m_s");
+    v("explore_u_o", explore_u_o, "explore: along-track direction in the object frame")
+        .Satisfies("a non-zero direction \"x y z\"",
+                   [](const std::string& t) { return visual::IsDirection(t); });
+    v("explore_w_o", explore_w_o, "explore: sideways direction, orthogonal to explore_u_o")
+        .Satisfies("a non-zero direction \"x y z\"",
+                   [](const std::string& t) { return visual::IsDirection(t); })
+        .Satisfies("orthogonal to explore_u_o", [this](const std::string& t) {
+          if (!visual::IsDirection(t) || !visual::IsDirection(explore_u_o)) return true;
+          const Eigen::Vector3d u = visual::ParseDirection(explore_u_o, "explore_u_o");
+          return std::abs(u.dot(visual::ParseDirection(t, "explore_w_o"))) < 1e-6;
+        });
+    v("body_frame", body_frame, "Twist.body: the sensor frame S")
+        .Satisfies(visual::kFrameNameRule, visual::IsFrameName);
+    v("world_frame", world_frame, "Twist.base and expressed_in: W")
+        .Satisfies(visual::kFrameNameRule, visual::IsFrameName);
     v("converged_speed_m_s", converged_speed_m_s,
-      "status: converged while |v| stays below this (the grasping paper's 0.5 mm/s)");
-    v("converged_hold_s", converged_hold_s, "status: ... for at least this long");
+      "status: converged while |v| stays below this (the grasping paper's 0.5 mm/s)")
+        .Positive();
+    v("converged_hold_s", converged_hold_s, "status: ... for at least this long").NonNegative();
     v("target_schedule", target_schedule,
       "in_hand: flat list of [t_s, dx, dy, dz, rx, ry, rz]: object targets relative to its "
-      "pose when in_hand starts (m, rotation vector in rad, in W), each from t_s after it");
+      "pose when in_hand starts (m, rotation vector in rad, in W), each from t_s after it")
+        .Satisfies("whole 7-tuples [t_s, dx, dy, dz, rx, ry, rz]",
+                   [](const std::vector<double>& s) { return s.size() % 7 == 0; })
+        .Satisfies("finite, with increasing times t_s", [](const std::vector<double>& s) {
+          for (std::size_t i = 0; i < s.size(); ++i) {
+            if (!std::isfinite(s[i]) || (i % 7 == 0 && i > 0 && !(s[i] > s[i - 7]))) return false;
+          }
+          return true;
+        });
   }
-  /// @throws ConfigError naming the field.
-  void Validate() const;
   VisualServoMode ParsedMode() const;
 };
 

@@ -4,13 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "pipeline/config_error.h"
-
 namespace vtp {
 
 namespace {
-
-bool FiniteNonNegative(double x) { return std::isfinite(x) && x >= 0; }
 
 /// Scales v down to |v| ≤ limit; true when it did.
 bool Limit(Eigen::Vector3d& v, double limit) {
@@ -36,17 +32,6 @@ Eigen::Vector3d Tangential(const Eigen::Isometry3d& X_WS, const Eigen::Vector3d&
 }
 
 }  // namespace
-
-void VisualServoGains::Validate() const {
-  Require(std::isfinite(position_gain_per_s) && position_gain_per_s > 0, "position_gain_per_s",
-          position_gain_per_s, "must be finite and > 0 1/s");
-  Require(std::isfinite(orientation_gain_per_s) && orientation_gain_per_s >= 0,
-          "orientation_gain_per_s", orientation_gain_per_s, "must be finite and >= 0 1/s");
-  Require(std::isfinite(max_speed_m_s) && max_speed_m_s > 0, "max_speed_m_s", max_speed_m_s,
-          "must be finite and > 0 m/s");
-  Require(std::isfinite(max_angular_speed_rad_s) && max_angular_speed_rad_s > 0,
-          "max_angular_speed_rad_s", max_angular_speed_rad_s, "must be finite and > 0 rad/s");
-}
 
 Eigen::Vector3d RotationLog(const Eigen::Matrix3d& R) {
   const Eigen::AngleAxisd aa(R);
@@ -126,15 +111,6 @@ VisualServoCommand InHandTwist(const Eigen::Isometry3d& X_WO, const Eigen::Isome
   c.v_W_m_s = v_c + w.cross(X_WS.translation() - p_c_W);
   c.speed_limited = a || b;
   return c;
-}
-
-void ExplorationProfile::Validate() const {
-  Require(FiniteNonNegative(amplitude_m), "amplitude_m", amplitude_m, "must be finite and >= 0 m");
-  Require(std::isfinite(pitch_m) && pitch_m > 0, "pitch_m", pitch_m, "must be finite and > 0 m");
-  Require(std::isfinite(speed_m_s) && speed_m_s > 0, "speed_m_s", speed_m_s,
-          "must be finite and > 0 m/s");
-  Require(FiniteNonNegative(length_m), "length_m", length_m,
-          "must be finite and >= 0 m (0: no end)");
 }
 
 ExplorationProfile::Sample ExplorationProfile::At(double t_s) const {

@@ -15,8 +15,8 @@
 ///   approach direction n_des = R_WO·d^o (θ the angle, a = n_s × n_des / |n_s × n_des|).
 /// - Maintain/adjust (P_vis = diag(1,1,0,0,0,0) in S): slide so that the contact point
 ///   reaches the desired one on the object. e_W = X_WO·p_c^o − X_WS·p_c^s (the law is often
-///   written with the rotations only, R_wo·p_c^o − R_ws·p_c^s; with the translations both points are in
-///   W); v_S = R_SW·e_W masked to the sensor's x, y (the tangent plane: normal force and
+///   written with the rotations only, R_wo·p_c^o − R_ws·p_c^s; with the translations both points
+///   are in W); v_S = R_SW·e_W masked to the sensor's x, y (the tangent plane: normal force and
 ///   tilt belong to the tactile task), v = R_WS·(k_p v_S). The contact point is assumed
 ///   to move with the sensor (a fingertip on a larger surface), so e_W decays as e^(−k_p t).
 /// - In-hand manipulation (P_vis = 1): the contact p_c^o is fixed in the object frame (the
@@ -30,6 +30,8 @@
 ///
 /// Speed limits scale |v| and |ω| down separately, keeping their directions.
 
+#include <string_view>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -40,8 +42,17 @@ struct VisualServoGains {
   double orientation_gain_per_s = 2.0;   ///< k_ω
   double max_speed_m_s = 0.05;           ///< |v| limit
   double max_angular_speed_rad_s = 1.0;  ///< |ω| limit
-  /// @throws ConfigError naming the field.
-  void Validate() const;
+
+  /// The parameters and their rules (pipeline/params.h), as VisualServo names them.
+  template <class V>
+  void Visit(V& v) {
+    v("position_gain_per_s", position_gain_per_s, "k_p of the position error").Positive();
+    v("orientation_gain_per_s", orientation_gain_per_s,
+      "k_w of the orientation error (slerp rate in approach)")
+        .NonNegative();
+    v("max_speed_m_s", max_speed_m_s, "|v| limit (direction kept)").Positive();
+    v("max_angular_speed_rad_s", max_angular_speed_rad_s, "|w| limit (direction kept)").Positive();
+  }
 };
 
 /// A sensor twist V_WS_W and what produced it.
@@ -93,8 +104,17 @@ struct ExplorationProfile {
   double pitch_m = 0.01;       ///< along-track distance of one full S (wavelength)
   double speed_m_s = 0.005;    ///< along-track speed
   double length_m = 0;         ///< along-track extent (0: keep going)
-  /// @throws ConfigError naming the field.
-  void Validate() const;
+
+  /// The parameters and their rules (pipeline/params.h); VisualServo names speed_m_s
+  /// "explore_speed_m_s".
+  template <class V>
+  void Visit(V& v, std::string_view speed_name = "speed_m_s") {
+    v("amplitude_m", amplitude_m, "explore: sideways half-width of the S").NonNegative();
+    v("pitch_m", pitch_m, "explore: along-track length of one S period").Positive();
+    v(speed_name, speed_m_s, "explore: along-track speed").Positive();
+    v("length_m", length_m, "explore: along-track extent, back and forth (0: no end)")
+        .NonNegative();
+  }
 
   struct Sample {
     double xi_m = 0;   ///< along u

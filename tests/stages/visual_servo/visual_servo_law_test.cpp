@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "tests/stages/visual_servo/kinematic_sim.h"
+#include "tests/testing/expect_config_error.h"
 
 namespace vtp {
 namespace {
@@ -256,23 +258,26 @@ TEST(VisualServoLaw, ExploreTwistTracesTheSOnTheObject) {
   EXPECT_GE(sign_changes, 7);
 }
 
-TEST(VisualServoLaw, ParameterErrorsNameTheField) {
+TEST(VisualServoLaw, ParameterErrorsNameTheFieldAndTheRule) {
   VisualServoGains g;
+  EXPECT_NO_THROW(ValidateParams(g));
   g.max_speed_m_s = 0;
-  try {
-    g.Validate();
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "max_speed_m_s");
-  }
+  EXPECT_CONFIG_ERROR(ValidateParams(g), "max_speed_m_s",
+                      "max_speed_m_s = 0: must be finite and > 0 m/s");
+  g = {};
+  g.orientation_gain_per_s = -1;
+  EXPECT_CONFIG_ERROR(ValidateParams(g), "orientation_gain_per_s",
+                      "orientation_gain_per_s = -1: must be finite and >= 0 1/s");
   ExplorationProfile p;
+  EXPECT_NO_THROW(ValidateParams(p));
   p.pitch_m = -1;
-  try {
-    p.Validate();
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "pitch_m");
-  }
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "pitch_m", "pitch_m = -1: must be finite and > 0 m");
+  p = {};
+  p.speed_m_s = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "speed_m_s", "speed_m_s = 0: must be finite and > 0 m/s");
+  p = {};
+  p.length_m = -0.1;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "length_m", "length_m = -0.1: must be finite and >= 0 m");
 }
 
 }  // namespace
