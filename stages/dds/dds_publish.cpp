@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <sstream>
 
-#include "pipeline/config_error.h"
 #include "dds/participant_cache.h"
+#include "pipeline/config_error.h"
 
 namespace vtp::io {
 namespace {
@@ -35,12 +35,14 @@ class PayloadEncoder final : public dds::OctetEncoder {
 
 }  // namespace
 
-void DdsPublishParams::Validate() const {
-  ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport);
-  Require(decimation >= 1, "decimation", decimation,
-          "must be >= 1 (1 publishes every message, N every Nth)");
-  Require(!ros2 || IsRos2Mappable(type), "ros2", "true",
-          "type " + type + " has no ROS 2 mapping; mappable: " + Ros2MappableTypes());
+void DdsPublishParams::Check(ParamCheck& c) const {
+  try {
+    ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport);
+  } catch (const ConfigError& e) {
+    c.faults.push_back({e.field(), e.what()});
+  }
+  c.Require(!ros2 || IsRos2Mappable(type), "ros2", true,
+            "type " + type + " has no ROS 2 mapping; mappable: " + Ros2MappableTypes());
 }
 
 DdsPublish::DdsPublish(const Params& p) : p_(p), wire_(&WireTypeOrThrow(p.type)) {

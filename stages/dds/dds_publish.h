@@ -54,11 +54,12 @@ struct DdsPublishParams {
     v("depth", depth, "keep-last history depth");
     v("domain_id", domain_id, "DDS domain id 0..232; -1: $VTP_DDS_DOMAIN, else 0");
     v("transport", transport, "shm, udp or both (same-host samples still sent once)");
-    v("decimation", decimation, "publish every Nth message, drop the others");
+    v("decimation", decimation, "publish every Nth message, drop the others").AtLeast(1);
     v("ros2", ros2, "publish the standard ROS 2 type on rt/<topic> instead of protobuf");
     v("frame_id", frame_id, "frame_id written in the message header");
   }
-  void Validate() const;
+  /// The endpoint (ResolveDdsEndpoint's rules) and ros2 needing a mappable type.
+  void Check(ParamCheck& c) const;
 };
 
 class DdsPublish final : public StageOf<DdsPublish> {

@@ -4,16 +4,17 @@
 #include <string_view>
 #include <utility>
 
-#include "pipeline/config_error.h"
 #include "dds/participant_cache.h"
+#include "pipeline/config_error.h"
 
 namespace vtp::io {
 
-void DdsSubscribeParams::Validate() const {
-  ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport);
-  Require(std::isfinite(poll_period_ms) && poll_period_ms > 0 && poll_period_ms <= 60000,
-          "poll_period_ms", poll_period_ms, "must be in (0, 60000] ms");
-  Require(backlog >= 1 && backlog <= 1'000'000, "backlog", backlog, "must be in 1..1000000");
+void DdsSubscribeParams::Check(ParamCheck& c) const {
+  try {
+    ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport);
+  } catch (const ConfigError& e) {
+    c.faults.push_back({e.field(), e.what()});
+  }
 }
 
 DdsSubscribe::DdsSubscribe(const Params& p)

@@ -58,10 +58,14 @@ struct DdsSubscribeParams {
     v("depth", depth, "keep-last reader history depth");
     v("domain_id", domain_id, "DDS domain id 0..232; -1: $VTP_DDS_DOMAIN, else 0");
     v("transport", transport, "shm, udp or both (same-host samples still arrive once)");
-    v("poll_period_ms", poll_period_ms, "how often received samples are emitted into the graph");
-    v("backlog", backlog, "samples held between polls; beyond it the oldest is dropped");
+    v("poll_period_ms", poll_period_ms, "how often received samples are emitted into the graph")
+        .Above(0)
+        .AtMost(60000);
+    v("backlog", backlog, "samples held between polls; beyond it the oldest is dropped")
+        .InRange(1, 1'000'000);
   }
-  void Validate() const;
+  /// The endpoint: ResolveDdsEndpoint's rules.
+  void Check(ParamCheck& c) const;
 };
 
 class DdsSubscribe final : public StageOf<DdsSubscribe> {

@@ -27,14 +27,13 @@ record::FsyncPolicy FsyncOf(const std::string& s) {
 
 }  // namespace
 
-void RecordParams::Validate() const {
-  Require(policy == "block" || policy == "drop", "policy", policy, "must be block or drop");
-  Require(fsync == "close" || fsync == "flush" || fsync == "never", "fsync", fsync,
-          "must be close, flush or never");
-  Require(ring_bytes >= 4096 && ring_bytes <= (std::int64_t{1} << 32), "ring_bytes", ring_bytes,
-          "must be between 4096 and 2^32");
-  io::RequireStreamTypes(streams, types);
-  Require(streams.size() <= 0xFFFF, "streams", streams.size(), "at most 65535 streams");
+void RecordParams::Check(ParamCheck& c) const {
+  try {
+    io::RequireStreamTypes(streams, types);
+  } catch (const ConfigError& e) {
+    c.faults.push_back({e.field(), e.what()});
+  }
+  c.Require(streams.size() <= 0xFFFF, "streams", streams.size(), "at most 65535 streams");
 }
 
 Record::Record(const Params& p) : p_(p) {

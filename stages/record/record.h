@@ -32,9 +32,9 @@
 
 #include "pipeline/metrics.h"
 #include "pipeline/params.h"
+#include "pipeline/stage.h"
 #include "record/byte_ring.h"
 #include "record/log_writer.h"
-#include "pipeline/stage.h"
 #include "wire/wire_type.h"
 
 namespace vtp {
@@ -53,14 +53,18 @@ struct RecordParams {
     v("path", path, "the .vtlog file to write (created or truncated); must be set");
     v("streams", streams, "what to record, each \"stage.port\"; each is an input port");
     v("types", types, "the in-process type of each stream (e.g. ContactSet), same order");
-    v("policy", policy, "ring full: block (lossless; waits are counted as stalls) or drop");
-    v("ring_bytes", ring_bytes, "bytes between the graph thread and the writer thread");
+    v("policy", policy, "ring full: block (lossless; waits are counted as stalls) or drop")
+        .OneOf({"block", "drop"});
+    v("ring_bytes", ring_bytes, "bytes between the graph thread and the writer thread")
+        .InRange(4096, std::int64_t{1} << 32);
     v("fsync", fsync,
       "close (fdatasync once at the end), flush (whenever the ring runs dry) "
-      "or never");
+      "or never")
+        .OneOf({"close", "flush", "never"});
     v("frame_id", frame_id, "frame_id written into each record's header");
   }
-  void Validate() const;
+  /// streams and types: io::RequireStreamTypes; at most 65535 streams.
+  void Check(ParamCheck& c) const;
 };
 
 class Record final : public StageOf<Record> {

@@ -8,10 +8,12 @@
 
 namespace vtp {
 
-void ReplayParams::Validate() const {
-  Require(std::isfinite(speed) && speed >= 0, "speed", speed,
-          "must be >= 0 (0: as fast as possible)");
-  io::RequireStreamTypes(streams, types);
+void ReplayParams::Check(ParamCheck& c) const {
+  try {
+    io::RequireStreamTypes(streams, types);
+  } catch (const ConfigError& e) {
+    c.faults.push_back({e.field(), e.what()});
+  }
 }
 
 Replay::Replay(const Params& p) : p_(p) {

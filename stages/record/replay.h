@@ -30,8 +30,8 @@
 
 #include "pipeline/metrics.h"
 #include "pipeline/params.h"
-#include "record/log_reader.h"
 #include "pipeline/stage.h"
+#include "record/log_reader.h"
 #include "wire/wire_type.h"
 
 namespace vtp {
@@ -47,9 +47,11 @@ struct ReplayParams {
     v("path", path, "the .vtlog file to play; must be set");
     v("streams", streams, "streams to play, each \"stage.port\" as recorded; each is an output");
     v("types", types, "the in-process type of each stream (e.g. TactileFrame), same order");
-    v("speed", speed, "playback rate relative to the recording; 0: as fast as possible");
+    v("speed", speed, "playback rate relative to the recording; 0: as fast as possible")
+        .NonNegative();
   }
-  void Validate() const;
+  /// streams and types: io::RequireStreamTypes.
+  void Check(ParamCheck& c) const;
 };
 
 class Replay final : public StageOf<Replay> {

@@ -20,10 +20,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "pipeline/config_error.h"
 #include "dds/bytes_writer.h"
 #include "dds/participant_cache.h"
 #include "dds/topic_discovery.h"
+#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/builtin_catalog.h"
 #include "stages/dds/dds_publish.h"
 #include "stages/dds/dds_subscribe.h"
@@ -405,7 +406,7 @@ TEST(DdsStages, DiscoveryListsPublishedTopicsWithTheirTypes) {
 template <class P>
 std::string ErrorOf(const P& p, std::string* field = nullptr) {
   try {
-    p.Validate();
+    ValidateParams(p);
   } catch (const ConfigError& e) {
     if (field) *field = e.field();
     return e.what();
@@ -443,7 +444,7 @@ TEST(DdsStagesConfig, PublishErrorsNameTheFieldAndTheRule) {
   EXPECT_EQ(field, "domain_id");
   p = good;
   p.decimation = 0;
-  EXPECT_NE(ErrorOf(p, &field), "");
+  EXPECT_THAT(ErrorOf(p, &field), HasSubstr("decimation = 0: must be >= 1"));
   EXPECT_EQ(field, "decimation");
   p = good;
   p.ros2 = true;
@@ -464,11 +465,15 @@ TEST(DdsStagesConfig, SubscribeErrorsNameTheFieldAndTheRule) {
   EXPECT_EQ(field, "type");
   p = good;
   p.poll_period_ms = 0;
-  EXPECT_NE(ErrorOf(p, &field), "");
+  EXPECT_THAT(ErrorOf(p, &field), HasSubstr("poll_period_ms = 0: must be finite and > 0 ms"));
+  EXPECT_EQ(field, "poll_period_ms");
+  p.poll_period_ms = 60001;
+  EXPECT_THAT(ErrorOf(p, &field),
+              HasSubstr("poll_period_ms = 60001: must be finite and <= 60000 ms"));
   EXPECT_EQ(field, "poll_period_ms");
   p = good;
   p.backlog = 0;
-  EXPECT_NE(ErrorOf(p, &field), "");
+  EXPECT_THAT(ErrorOf(p, &field), HasSubstr("backlog = 0: must be in [1, 1000000]"));
   EXPECT_EQ(field, "backlog");
   p = good;
   p.qos = "x";

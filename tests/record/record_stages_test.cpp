@@ -14,15 +14,17 @@
 #include "pipeline/config_error.h"
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
+#include "pipeline/params.h"
 #include "record/log_reader.h"
 #include "stages/builtin_catalog.h"
 #include "stages/record/record.h"
 #include "stages/record/replay.h"
-#include "wire/wire_type.h"
 #include "stages/tactile/tactile_frame.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 #include "tests/testing/temp_path.h"
 #include "vtp/tactile.pb.h"
+#include "wire/wire_type.h"
 
 namespace vtp {
 namespace {
@@ -81,19 +83,29 @@ TEST(Record, PrototypeWithDefaultsHasNoPortsAndParamsAreChecked) {
   RecordParams p;
   p.path = "x.vtlog";
   p.streams = {"a.frames"};
-  EXPECT_THROW(p.Validate(), ConfigError);  // no type for the stream
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "types",
+                      "types = 0: needs one type per stream");  // no type for the stream
   p.types = {"NoSuchType"};
   try {
-    p.Validate();
+    ValidateParams(p);
     ADD_FAILURE() << "accepted an unknown type";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("ContactSet"), std::string::npos) << e.what();
   }
   p.types = {"TactileFrame"};
   p.policy = "sometimes";
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "policy",
+                      "policy = \"sometimes\": must be one of: block, drop");
   p.policy = "block";
-  p.Validate();
+  p.ring_bytes = 4095;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "ring_bytes",
+                      "ring_bytes = 4095: must be in [4096, 4294967296]");
+  p.ring_bytes = 8 << 20;
+  p.fsync = "always";
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "fsync",
+                      "fsync = \"always\": must be one of: close, flush, never");
+  p.fsync = "close";
+  ValidateParams(p);
   Record r(p);
   ASSERT_EQ(r.inputs().size(), 1u);
   EXPECT_EQ(r.inputs()[0]->name(), "a.frames");
@@ -110,7 +122,7 @@ TEST(Record, BlockIsLosslessWithASlowWriterAndCountsTheStalls) {
   p.types = {"TactileFrame", "ContactSet"};
   p.ring_bytes = 4096;
   p.fsync = "flush";
-  p.Validate();
+  ValidateParams(p);
   Record record(p);
   testing::StageHarness h(record);
   constexpr int kFrames = 600;
