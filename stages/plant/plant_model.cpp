@@ -5,13 +5,14 @@
 #include <utility>
 
 #include "pipeline/check.h"
+#include "pipeline/params.h"
 #include "stages/tactile/axis_angle.h"
 
 namespace vtp {
 namespace {
 
 PlantParams Validated(const PlantParams& p) {
-  p.Validate();
+  ValidateParams(p);
   return p;
 }
 

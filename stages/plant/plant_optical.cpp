@@ -4,28 +4,18 @@
 #include <cmath>
 
 #include "pipeline/check.h"
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/plant/plant_model.h"
 #include "stages/sim/tactile_contact_model.h"
 
 namespace vtp {
 
-void PlantOpticalParams::Validate() const {
-  optical.Validate();
-  Require(finger == 0 || finger == 1, "finger", finger, "must be 0 (left) or 1 (right)");
-  Require(every >= 1, "every", every, "must be >= 1");
-  Require(rows >= 1 && cols >= 1, "rows", rows, "rows and cols must be >= 1");
-  const auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-  Require(positive(pitch_m), "pitch_m", pitch_m, "must be > 0");
-  Require(positive(line_half_width_m), "line_half_width_m", line_half_width_m, "must be > 0");
-  Require(positive(reference_force_n), "reference_force_n", reference_force_n, "must be > 0");
-  Require(positive(min_half_width_m), "min_half_width_m", min_half_width_m, "must be > 0");
-  Require(positive(feeler_travel_m), "feeler_travel_m", feeler_travel_m, "must be > 0");
-  Require(std::isfinite(offset_x_m), "offset_x_m", offset_x_m, "must be finite");
-  Require(std::isfinite(offset_y_m), "offset_y_m", offset_y_m, "must be finite");
+PlantOptical::PlantOptical(const Params& p) : p_(p) {
+  // MIGRATION: the optical sensor's rules come through optical.Visit once OpticalSimParams
+  // has them there; until then ValidateParams(p_.optical) checks them (its fallback).
+  ValidateParams(p_.optical);
+  ValidateParams(p_);
 }
-
-PlantOptical::PlantOptical(const Params& p) : p_(p) { p_.Validate(); }
 
 void PlantOptical::Start() {
   model_.emplace(p_.optical);

@@ -31,8 +31,8 @@
 #include <Eigen/Core>
 
 #include "pipeline/stage.h"
-#include "stages/sim/optical_sim.h"
 #include "stages/plant/plant_types.h"
+#include "stages/sim/optical_sim.h"
 #include "stages/tactile/optical_image.h"
 
 namespace vtp {
@@ -54,21 +54,23 @@ struct PlantOpticalParams {
   template <class V>
   void Visit(V& v) {
     optical.Visit(v);
-    v("finger", finger, "PlantSim finger: 0 left, 1 right");
-    v("every", every, "render every n-th plant step (2 at 250 Hz: 125 Hz)");
-    v("offset_x_m", offset_x_m, "layout centre from the pad's centre along its x");
-    v("offset_y_m", offset_y_m, "layout centre from the pad's centre along its y");
-    v("rows", rows, "PlantSim's rows (the pad's size)");
+    v("finger", finger, "PlantSim finger: 0 left, 1 right")
+        .Satisfies("0 (left) or 1 (right)", [](std::int64_t f) { return f == 0 || f == 1; });
+    v("every", every, "render every n-th plant step (2 at 250 Hz: 125 Hz)").AtLeast(1);
+    v("offset_x_m", offset_x_m, "layout centre from the pad's centre along its x").Finite();
+    v("offset_y_m", offset_y_m, "layout centre from the pad's centre along its y").Finite();
+    v("rows", rows, "PlantSim's rows (the pad's size)")
+        .Satisfies("such that rows and cols are >= 1",
+                   [this](std::int64_t r) { return r >= 1 && cols >= 1; });
     v("cols", cols, "PlantSim's cols");
-    v("pitch_m", pitch_m, "PlantSim's pitch_m");
-    v("line_half_width_m", line_half_width_m, "PlantSim's line_half_width_m");
-    v("reference_force_n", reference_force_n, "PlantSim's reference_force_n");
-    v("min_half_width_m", min_half_width_m, "narrowest footprint across the line");
+    v("pitch_m", pitch_m, "PlantSim's pitch_m").Positive();
+    v("line_half_width_m", line_half_width_m, "PlantSim's line_half_width_m").Positive();
+    v("reference_force_n", reference_force_n, "PlantSim's reference_force_n").Positive();
+    v("min_half_width_m", min_half_width_m, "narrowest footprint across the line").Positive();
     v("feeler_travel_m", feeler_travel_m,
-      "while slipping a feeler's tip is dragged this far, then snaps back");
+      "while slipping a feeler's tip is dragged this far, then snaps back")
+        .Positive();
   }
-  /// Throws ConfigError naming the field.
-  void Validate() const;
 };
 
 class PlantOptical final : public StageOf<PlantOptical> {

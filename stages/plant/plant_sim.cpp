@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "pipeline/params.h"
 #include "stages/plant/plant_command.h"
 
 namespace vtp {
@@ -12,7 +13,7 @@ bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 }  // namespace
 
 TactileSimParams PlantTactileParams(const PlantParams& p, int finger) {
-  p.Validate();
+  ValidateParams(p);
   TactileSimParams t;
   t.rows = p.rows;
   t.cols = p.cols;

@@ -5,24 +5,11 @@
 
 #include <Eigen/Geometry>
 
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
 
-void ServoFloatParams::Validate() const {
-  auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-  Require(positive(closing_speed_m_s), "closing_speed_m_s", closing_speed_m_s, "must be > 0");
-  Require(std::isfinite(compliance_gain_m_s_per_n) && compliance_gain_m_s_per_n >= 0,
-          "compliance_gain_m_s_per_n", compliance_gain_m_s_per_n, "must be >= 0");
-  Require(positive(desired_force_n), "desired_force_n", desired_force_n, "must be > 0");
-  Require(positive(force_gain_m_s_per_n), "force_gain_m_s_per_n", force_gain_m_s_per_n,
-          "must be > 0");
-  Require(std::isfinite(wrist_filter_s) && wrist_filter_s >= 0, "wrist_filter_s", wrist_filter_s,
-          "must be >= 0 s");
-  Require(positive(max_speed_m_s), "max_speed_m_s", max_speed_m_s, "must be > 0");
-}
-
-ServoFloatGrasp::ServoFloatGrasp(const Params& p) : p_(p) { p_.Validate(); }
+ServoFloatGrasp::ServoFloatGrasp(const Params& p) : p_(p) { ValidateParams(p_); }
 
 void ServoFloatGrasp::Step(const PlantTruth& t, std::int64_t origin_ns) {
   if (!grasping_) {

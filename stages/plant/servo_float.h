@@ -25,8 +25,8 @@
 
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
-#include "stages/supervisor/grasp_types.h"
 #include "stages/plant/plant_types.h"
+#include "stages/supervisor/grasp_types.h"
 #include "stages/vision/servo_types.h"
 
 namespace vtp {
@@ -41,16 +41,17 @@ struct ServoFloatParams {
 
   template <class V>
   void Visit(V& v) {
-    v("closing_speed_m_s", closing_speed_m_s, "each finger closes at this until both touch");
+    v("closing_speed_m_s", closing_speed_m_s, "each finger closes at this until both touch")
+        .Positive();
     v("compliance_gain_m_s_per_n", compliance_gain_m_s_per_n,
-      "arm compliance: tool speed per newton of net finger force along the grasp axis");
-    v("desired_force_n", desired_force_n, "F_des: grasp force per finger");
-    v("force_gain_m_s_per_n", force_gain_m_s_per_n, "K of v_gripper = K (F_des - F_avg)");
-    v("wrist_filter_s", wrist_filter_s, "time constant of the wrist force low-pass");
-    v("max_speed_m_s", max_speed_m_s, "largest tool and finger speed");
+      "arm compliance: tool speed per newton of net finger force along the grasp axis")
+        .NonNegative();
+    v("desired_force_n", desired_force_n, "F_des: grasp force per finger").Positive();
+    v("force_gain_m_s_per_n", force_gain_m_s_per_n, "K of v_gripper = K (F_des - F_avg)")
+        .Positive();
+    v("wrist_filter_s", wrist_filter_s, "time constant of the wrist force low-pass").NonNegative();
+    v("max_speed_m_s", max_speed_m_s, "largest tool and finger speed").Positive();
   }
-  /// Throws ConfigError naming the field, its value and the rule.
-  void Validate() const;
 };
 
 class ServoFloatGrasp final : public StageOf<ServoFloatGrasp> {

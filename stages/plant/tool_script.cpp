@@ -3,24 +3,25 @@
 #include <cmath>
 #include <string>
 
-#include "pipeline/config_error.h"
+#include "pipeline/params.h"
 
 namespace vtp {
 
-void ToolScriptParams::Validate() const {
-  Require(segments.size() % 7 == 0, "segments", segments.size(),
-          "must hold whole 7-tuples [t_start_s, vx, vy, vz, wx, wy, wz]");
-  for (std::size_t i = 0; i < segments.size(); ++i) {
-    Require(std::isfinite(segments[i]), "segments[" + std::to_string(i) + "]", segments[i],
-            "must be finite");
+bool ToolScriptParams::AllFinite(const std::vector<double>& segments) {
+  for (double x : segments) {
+    if (!std::isfinite(x)) return false;
   }
-  for (std::size_t i = 7; i < segments.size(); i += 7) {
-    Require(segments[i] > segments[i - 7], "segments[" + std::to_string(i) + "]", segments[i],
-            "start times must increase");
-  }
+  return true;
 }
 
-ToolScript::ToolScript(const Params& p) : p_(p) { p_.Validate(); }
+bool ToolScriptParams::StartTimesIncrease(const std::vector<double>& segments) {
+  for (std::size_t i = 7; i < segments.size(); i += 7) {
+    if (!(segments[i] > segments[i - 7])) return false;
+  }
+  return true;
+}
+
+ToolScript::ToolScript(const Params& p) : p_(p) { ValidateParams(p_); }
 
 Eigen::Matrix<double, 6, 1> ToolScript::TwistAt(double t_s) const {
   Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();

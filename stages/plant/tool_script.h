@@ -32,10 +32,15 @@ struct ToolScriptParams {
   template <class V>
   void Visit(V& v) {
     v("segments", segments,
-      "flat list of [t_start_s, vx, vy, vz, wx, wy, wz] (m/s, rad/s in W), increasing times");
+      "flat list of [t_start_s, vx, vy, vz, wx, wy, wz] (m/s, rad/s in W), increasing times")
+        .Satisfies("whole 7-tuples [t_start_s, vx, vy, vz, wx, wy, wz]",
+                   [](const std::vector<double>& s) { return s.size() % 7 == 0; })
+        .Satisfies("finite numbers", [](const std::vector<double>& s) { return AllFinite(s); })
+        .Satisfies("7-tuples whose start times increase",
+                   [](const std::vector<double>& s) { return StartTimesIncrease(s); });
   }
-  /// Throws ConfigError naming the field, the entry and the rule.
-  void Validate() const;
+  static bool AllFinite(const std::vector<double>& segments);
+  static bool StartTimesIncrease(const std::vector<double>& segments);
 };
 
 class ToolScript final : public StageOf<ToolScript> {

@@ -31,7 +31,6 @@ struct LoopControllerParams {
     v("v_x_m_s", v_x_m_s, "constant tool velocity along x of W");
     v("v_gripper_m_s", v_gripper_m_s, "constant opening rate");
   }
-  void Validate() const {}
 };
 
 /// Answers every plant state with the same commands and hashes what it received.

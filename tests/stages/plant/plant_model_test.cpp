@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/plant/plant_model.h"
+#include "tests/testing/expect_config_error.h"
 
 namespace vtp {
 namespace {
@@ -247,38 +250,66 @@ TEST(PlantModel, PouringWaterIntoAHeldCupMakesItSlipWhenTheConeIsExceeded) {
   EXPECT_FALSE(m.truth().crushed);
 }
 
-TEST(PlantModel, BadParametersNameTheField) {
+TEST(PlantModel, BadParametersNameTheFieldAndRule) {
   PlantParams p = Defaults();
   p.object = "teapot";
-  try {
-    PlantModel m(p);
-    FAIL() << "accepted object: teapot";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("object"), std::string::npos) << e.what();
-  }
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "object", "must be one of: cylinder, tube, cup, prism");
   p = Defaults();
   p.opening_m = 0.2;
-  EXPECT_THROW(PlantModel{p}, ConfigError);
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "opening_m", "must be finite and <= max_opening_m (0.1)");
   p = Defaults();
   p.contact_stiffness_n_m = -1;
-  EXPECT_THROW(PlantModel{p}, ConfigError);
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "contact_stiffness_n_m", "must be finite and > 0 N/m");
   p = Defaults();
   p.added_mass_schedule = {1.0};
-  EXPECT_THROW(PlantModel{p}, ConfigError);
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "added_mass_schedule", "an even count of numbers");
   p.added_mass_schedule = {2.0, 0.1, 1.0, 0.1};
-  EXPECT_THROW(PlantModel{p}, ConfigError);
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "added_mass_schedule", ">= 0 and non-decreasing");
+  p.added_mass_schedule = {1.0, -0.1};
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "added_mass_schedule", "masses are finite and >= 0");
+  p.added_mass_schedule = {1.0, 0.1, 1.0, 0.1};  // equal times are fine
+  EXPECT_NO_THROW(PlantModel{p});
   p = Defaults();
   p.fingertip = "cylinder";
   p.fingertip_radius_m = 0.005;  // 16 × 5 mm do not fit round 31 mm
-  try {
-    PlantModel m(p);
-    FAIL() << "accepted a fingertip too small for its columns";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "fingertip_radius_m");
-  }
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "fingertip_radius_m",
+                      "to fit on the circumference 2π·radius with fingertip: cylinder");
+  p.fingertip_radius_m = 0.0128;  // 80 mm fit round 80.4 mm
+  EXPECT_NO_THROW(PlantModel{p});
+  p.fingertip_radius_m = 0;  // wraps them exactly once
+  EXPECT_NO_THROW(PlantModel{p});
+  p = Defaults();
+  p.fingertip_radius_m = 0.005;  // a flat pad ignores the radius
+  EXPECT_NO_THROW(PlantModel{p});
+  p.fingertip_radius_m = 1;
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "fingertip_radius_m", "must be finite and < 1 m");
   p = Defaults();
   p.object_radius_m = 0.0005;  // a thin rod: tube_wall_m does not apply to a cylinder
   EXPECT_NO_THROW(PlantModel{p});
+  p.object = "tube";
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "tube_wall_m", "at most object_radius_m with object: tube");
+  p = Defaults();
+  p.prism_face_stiffness_pa_m = 0;  // only a prism's faces use it
+  EXPECT_NO_THROW(PlantModel{p});
+  p.object = "prism";
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "prism_face_stiffness_pa_m",
+                      "must be finite and > 0 Pa/m with object: prism");
+  p = Defaults();
+  p.rows = 64;
+  p.cols = 17;
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "rows", "rows × cols <= 1024");
+  p.rows = 16;
+  p.cols = 0;
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "rows", "such that rows, cols >= 1");
+  p = Defaults();
+  p.pitch_m = 0.07;  // 16 × 70 mm > 1 m
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "pitch_m", "under 1 m a side");
+  p = Defaults();
+  p.tool_x_m = std::nan("");
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "tool_x_m", "must be finite");
+  p = Defaults();
+  p.gravity_m_s2 = std::numeric_limits<double>::infinity();  // now rejected: not finite
+  EXPECT_CONFIG_ERROR(PlantModel{p}, "gravity_m_s2", "gravity_m_s2 = inf: must be finite and >= 0");
 }
 
 }  // namespace

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/plant/plant_optical.h"
 #include "stages/tactile/optical_contacts.h"
 #include "stages/tactile/optical_three_axis.h"
+#include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -88,15 +91,24 @@ TEST(PlantOptical, RenderedImageGivesTheContactForceBackThroughTheEstimator) {
   EXPECT_NEAR(out.total_normal_n, 1.0, 0.05);
 }
 
-TEST(PlantOptical, ValidateNamesTheField) {
+TEST(PlantOptical, BadParametersNameTheFieldAndRule) {
   PlantOpticalParams p = FlatSensor();
+  EXPECT_NO_THROW(ValidateParams(p));
   p.finger = 2;
-  try {
-    p.Validate();
-    FAIL() << "finger 2 accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("finger"), std::string::npos);
-  }
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "finger", "finger = 2: must be 0 (left) or 1 (right)");
+  EXPECT_CONFIG_ERROR(PlantOptical{p}, "finger", "must be 0 (left) or 1 (right)");
+  p = FlatSensor();
+  p.every = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "every", "every = 0: must be >= 1");
+  p = FlatSensor();
+  p.cols = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "rows", "such that rows and cols are >= 1");
+  p = FlatSensor();
+  p.feeler_travel_m = 0;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "feeler_travel_m", "must be finite and > 0 m");
+  p = FlatSensor();
+  p.offset_y_m = std::numeric_limits<double>::infinity();
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "offset_y_m", "must be finite");
 }
 
 TEST(OpticalContacts, SumsTheLoadedElementsAndTurnsFlagEdgesIntoEvents) {

@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "stages/plant/convex_polygon.h"
 #include "stages/plant/plant_model.h"
 #include "stages/plant/prism_contact.h"
+#include "tests/testing/expect_config_error.h"
 
 namespace vtp {
 namespace {
@@ -174,12 +176,24 @@ TEST(PlantParams, PrismNeedsFlatPadsAndATaperThatLeavesBothEnds) {
   PlantParams p;
   p.object = "prism";
   p.fingertip = "cylinder";
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "fingertip", "must be flat with object: prism");
   p.fingertip = "flat";
   p.prism_taper_rad = 0.5;  // tan 0.5 · 0.1 > 2 · 0.02
-  EXPECT_THROW(p.Validate(), ConfigError);
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "prism_taper_rad",
+                      "with both end faces wider than 0 with object: prism");
+  p.prism_taper_rad = -0.5;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "prism_taper_rad",
+                      "with both end faces wider than 0 with object: prism");
+  p.object_height_m = 0.01;  // tan 1.2 · 0.01 < 2 · 0.02, but the taper itself is too steep
+  p.prism_taper_rad = 1.2;
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "prism_taper_rad", "|prism_taper_rad| < 1 rad");
+  p.object_height_m = 0.1;
   p.prism_taper_rad = 0.05;
-  EXPECT_NO_THROW(p.Validate());
+  EXPECT_NO_THROW(ValidateParams(p));
+  p.object = "cylinder";  // neither rule applies to other objects
+  p.fingertip = "cylinder";
+  p.prism_taper_rad = 0.5;
+  EXPECT_NO_THROW(ValidateParams(p));
 }
 
 }  // namespace
