@@ -16,8 +16,8 @@
 #include "pipeline/graph.h"
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
-#include "stages/supervisor/grasp_types.h"
 #include "stages/plant/plant_types.h"
+#include "stages/supervisor/grasp_types.h"
 #include "stages/tactile/tactile_frame.h"
 
 namespace vtp::testing {
@@ -25,7 +25,6 @@ namespace vtp::testing {
 struct ProbeParams {
   template <class V>
   void Visit(V&) {}
-  void Validate() const {}
 };
 
 /// Keeps every message it is given, in order, with its origin time.

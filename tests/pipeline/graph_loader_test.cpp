@@ -300,7 +300,7 @@ stages:
 )yaml");
   ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
   const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("rate_hz = -1: must be >= 0"));
+  EXPECT_THAT(d.message, HasSubstr("rate_hz = -1: must be finite and >= 0 Hz"));
   EXPECT_EQ(d.line, 7);
   EXPECT_EQ(d.column, 16);
   EXPECT_EQ(d.stage, "src");
@@ -760,7 +760,7 @@ TEST(GraphLoaderTest, SetOverrideValueIsValidated) {
   const auto diagnostics = Problems(kCounterGraph, TestCatalog(), {"src.rate_hz=-1"});
   ASSERT_EQ(diagnostics.size(), 1u) << Dump(diagnostics);
   const Diagnostic& d = diagnostics[0];
-  EXPECT_THAT(d.message, HasSubstr("rate_hz = -1: must be >= 0"));
+  EXPECT_THAT(d.message, HasSubstr("rate_hz = -1: must be finite and >= 0 Hz"));
   EXPECT_EQ(d.stage, "src");
   // The bad value came from the command line, not from line 1 of the file.
   EXPECT_EQ(d.line, 0) << d.ToString();
@@ -837,7 +837,7 @@ connections:
   };
   const std::vector<Expected> expected = {
       {"unknown clock 'wallclock'", 2, ""},
-      {"rate_hz = -1: must be >= 0", 4, "src"},
+      {"rate_hz = -1: must be finite and >= 0 Hz", 4, "src"},
       {"unknown stage kind 'Pas' (did you mean 'Pass'?)", 5, "p"},
       {"unknown parameter 'ad'", 6, "q"},
       {"unknown group 'gpu'", 7, "sink"},

@@ -11,6 +11,7 @@
 
 #include "pipeline/catalog.h"
 #include "pipeline/config_error.h"
+#include "pipeline/params.h"
 #include "pipeline/stage.h"
 
 namespace vtp::testing {
@@ -32,13 +33,9 @@ struct CounterSourceParams {
 
   template <class V>
   void Visit(V& v) {
-    v("rate_hz", rate_hz, "ticks per second; 0 free-runs");
-    v("count", count, "end of stream after this many ticks; 0: never");
+    v("rate_hz", rate_hz, "ticks per second; 0 free-runs").NonNegative();
+    v("count", count, "end of stream after this many ticks; 0: never").NonNegative();
     v("start", start, "first value");
-  }
-  void Validate() const {
-    Require(rate_hz >= 0, "rate_hz", rate_hz, "must be >= 0");
-    Require(count >= 0, "count", count, "must be >= 0");
   }
 };
 
@@ -73,7 +70,6 @@ struct PassParams {
     v("add", add, "added to each value");
     v("throw_at", throw_at, "throw std::runtime_error on this value; -1: never");
   }
-  void Validate() const {}
 };
 
 /// Forwards each tick, adding `add`; throws on `throw_at`.
