@@ -12,11 +12,12 @@
 #include "pipeline/config_error.h"
 #include "pipeline/cpu_pause.h"
 #include "pipeline/param_visitors.h"
+#include "pipeline/params.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
-#include "stages/visual_servo/visual_servo.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/taxel_calibration.h"
+#include "stages/visual_servo/visual_servo.h"
 
 namespace vtp::bench {
 
@@ -94,7 +95,7 @@ P ParseParams(const std::string& yaml, const std::string& what) {
     for (const ParamProblem& p : problems) message += " " + p.message + ";";
     throw ConfigError(problems.front().field, message);
   }
-  params.Validate();
+  ValidateParams(params);
   return params;
 }
 

@@ -11,6 +11,7 @@
 #include "bench/pipeline_bench_stages.h"
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
+#include "pipeline/params.h"
 #include "stages/sim/tactile_sim_model.h"
 
 namespace vtp::bench {
@@ -36,7 +37,7 @@ TactileSimParams FingerSimParams(int finger) {
   p.press_period_s = 2.0;
   p.path_period_s = 2.0;
   p.path_radius_m = 0.01;
-  p.Validate();
+  ValidateParams(p);
   return p;
 }
 

@@ -24,20 +24,16 @@ struct TactileReplayParams {
   std::string origin = "emit";
   template <class V>
   void Visit(V& v) {
-    v("finger", finger, "0 left, 1 right: which pre-rendered TactileSim frames");
-    v("rate_hz", rate_hz, "frame rate; 0 free-runs");
-    v("frames", frames, "frames to emit (looping over the rendered ones), then finish");
+    v("finger", finger, "0 left, 1 right: which pre-rendered TactileSim frames")
+        .Satisfies("0 or 1", [](int f) { return f == 0 || f == 1; });
+    v("rate_hz", rate_hz, "frame rate; 0 free-runs").NonNegative();
+    v("frames", frames, "frames to emit (looping over the rendered ones), then finish").AtLeast(1);
     v("origin", origin,
       "origin_ns: emit (now), slot (the sampling slot: start + m / rate, late or not) or "
-      "virtual (k / 1.9 kHz from 0: deterministic, for free-running runs)");
-  }
-  void Validate() const {
-    Require(finger == 0 || finger == 1, "finger", finger, "must be 0 or 1");
-    Require(rate_hz >= 0, "rate_hz", rate_hz, "must be >= 0");
-    Require(frames >= 1, "frames", frames, "must be >= 1");
-    Require(origin == "emit" || origin == "slot" || origin == "virtual", "origin", origin,
-            "must be emit, slot or virtual");
-    Require(origin != "slot" || rate_hz > 0, "origin", origin, "slot needs a rate");
+      "virtual (k / 1.9 kHz from 0: deterministic, for free-running runs)")
+        .OneOf({"emit", "slot", "virtual"})
+        .Satisfies("emit or virtual when rate_hz is 0 (slot needs a rate)",
+                   [this](const std::string& o) { return o != "slot" || rate_hz > 0; });
   }
 };
 
@@ -67,10 +63,9 @@ struct PoseReplayParams {
   bool hold_first = false;
   template <class V>
   void Visit(V& v) {
-    v("rate_hz", rate_hz, "camera frame rate");
+    v("rate_hz", rate_hz, "camera frame rate").Positive();
     v("hold_first", hold_first, "emit the first pose every time (deterministic runs)");
   }
-  void Validate() const { Require(rate_hz > 0, "rate_hz", rate_hz, "must be > 0"); }
 };
 
 /// Replays the pre-rendered CameraSim → MarkerPose object poses at the camera's rate.
@@ -96,12 +91,10 @@ struct KinematicsParams {
   double rate_hz = kCameraRateHz;
   template <class V>
   void Visit(V& v) {
-    v("finger", finger, "0 left, 1 right");
-    v("rate_hz", rate_hz, "pose rate");
-  }
-  void Validate() const {
-    Require(finger == 0 || finger == 1, "finger", finger, "must be 0 or 1");
-    Require(rate_hz > 0, "rate_hz", rate_hz, "must be > 0");
+    v("finger", finger, "0 left, 1 right").Satisfies("0 or 1", [](int f) {
+      return f == 0 || f == 1;
+    });
+    v("rate_hz", rate_hz, "pose rate").Positive();
   }
 };
 

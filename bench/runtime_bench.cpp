@@ -135,9 +135,8 @@ struct TickSourceParams {
   double rate_hz = 0;  // 0: free-run
   template <class V>
   void Visit(V& v) {
-    v("rate_hz", rate_hz, "ticks per second; 0 free-runs");
+    v("rate_hz", rate_hz, "ticks per second; 0 free-runs").NonNegative();
   }
-  void Validate() const { Require(rate_hz >= 0, "rate_hz", rate_hz, "must be >= 0"); }
 };
 
 /// Emits 0, 1, 2, … on `out`, stamped with the time of emission as origin.

@@ -27,9 +27,10 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "pipeline/params.h"
 #include "stages/camera_sim/camera_sim_model.h"
-#include "stages/vision/image_pool.h"
 #include "stages/marker/marker_pose.h"
+#include "stages/vision/image_pool.h"
 #include "tests/testing/stage_harness.h"
 
 namespace vtp {
@@ -72,7 +73,7 @@ const Sequence& Frames(int width) {
   const int height = width == 640 ? 480 : 720;
   const double f = width == 640 ? 600 : 900;
   CameraSimParams params = SimParams(width, height, f);
-  params.Validate();
+  ValidateParams(params);
   CameraSimModel model(params);
   Sequence s;
   s.camera = model.camera(0);
