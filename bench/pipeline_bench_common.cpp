@@ -12,6 +12,7 @@
 #include "pipeline/config_error.h"
 #include "pipeline/cpu_pause.h"
 #include "pipeline/param_visitors.h"
+#include "pipeline/params.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
 #include "stages/tactile/contact_features.h"

@@ -273,7 +273,7 @@ stages:
       count: 3
       rate_hz: -1
 )yaml",
-         .message = {"rate_hz = -1: must be >= 0"},
+         .message = {"rate_hz = -1: must be finite and >= 0 Hz"},
          .line = 7,
          .column = 16,
          .stage = "src"},
@@ -506,7 +506,7 @@ connections:
         {.name = "SetOverrideValueIsValidated",
          .text = kCounterGraph,
          .overrides = {"src.rate_hz=-1"},
-         .message = {"rate_hz = -1: must be >= 0"},
+         .message = {"rate_hz = -1: must be finite and >= 0 Hz"},
          .file = "--set src.rate_hz=-1",
          .stage = "src"},
         {.name = "SetOverrideOfAnUnknownParameterNamesTheOverride",
@@ -753,7 +753,7 @@ connections:
   };
   const std::vector<Expected> expected = {
       {"unknown clock 'wallclock'", 2, ""},
-      {"rate_hz = -1: must be >= 0", 4, "src"},
+      {"rate_hz = -1: must be finite and >= 0 Hz", 4, "src"},
       {"unknown stage kind 'Pas' (did you mean 'Pass'?)", 5, "p"},
       {"unknown parameter 'ad'", 6, "q"},
       {"unknown group 'gpu'", 7, "sink"},
@@ -800,7 +800,7 @@ clock: wallclock
   };
   const std::vector<Expected> expected = {
       {3, 44, "capacity must be a power of two"},
-      {5, 48, "rate_hz = -1: must be >= 0"},
+      {5, 48, "rate_hz = -1: must be finite and >= 0 Hz"},
       {5, 60, "unknown group 'gpu'"},
       {7, 13, "unknown stage kind 'Pas'"},
       {8, 8, "unknown clock 'wallclock'"},
