@@ -122,7 +122,8 @@ void Catalog::Add() {
     }
     if (problems.size() > before) return nullptr;
     try {
-      if constexpr (requires(const Params& p) { p.Validate(); }) params.Validate();  // MIGRATION
+      static_assert(!requires(const Params& p) { p.Validate(); },
+                    "parameter rules live in Visit and Check (pipeline/params.h), not Validate");
       return std::make_unique<S>(params);
     } catch (const ConfigError& e) {
       reader.Fault({e.field(), e.what()});

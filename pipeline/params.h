@@ -285,7 +285,6 @@ void ThrowParamFaults(const std::vector<ParamFault>& faults);
 template <class P>
 void ValidateParams(const P& params) {
   ThrowParamFaults(ParamFaults(params));
-  if constexpr (requires(const P& p) { p.Validate(); }) params.Validate();  // MIGRATION
 }
 
 /// A struct with no parameters, for stages that need none.

@@ -90,9 +90,8 @@ struct SlowSinkParams {
   std::int64_t sleep_us = 20;
   template <class V>
   void Visit(V& v) {
-    v("sleep_us", sleep_us, "sleep per message");
+    v("sleep_us", sleep_us, "sleep per message").NonNegative();
   }
-  void Validate() const { Require(sleep_us >= 0, "sleep_us", sleep_us, "must be >= 0"); }
 };
 
 /// A consumer slower than a free-running source: sleeps on every message.
@@ -123,13 +122,12 @@ struct TestSourceParams {
   std::int64_t throw_at = -1;  // this frame's Process throws
   template <class V>
   void Visit(V& v) {
-    v("rate_hz", rate_hz, "ticks per second; 0 free-runs");
+    v("rate_hz", rate_hz, "ticks per second; 0 free-runs").NonNegative();
     v("count", count, "end of stream after this many ticks; 0: never");
     v("sleep_at", sleep_at, "frame whose Process sleeps; -1: none");
     v("sleep_ms", sleep_ms, "how long it sleeps");
     v("throw_at", throw_at, "frame whose Process throws; -1: none");
   }
-  void Validate() const { Require(rate_hz >= 0, "rate_hz", rate_hz, "must be >= 0"); }
 };
 
 /// A CounterSource that can be late (sleep inside Process) or throw.
@@ -176,9 +174,8 @@ struct BurstParams {
   std::int64_t copies = 3;
   template <class V>
   void Visit(V& v) {
-    v("copies", copies, "messages emitted per input");
+    v("copies", copies, "messages emitted per input").AtLeast(1);
   }
-  void Validate() const { Require(copies >= 1, "copies", copies, "must be >= 1"); }
 };
 
 class Burst final : public StageOf<Burst> {
@@ -206,9 +203,8 @@ struct SlowPassParams {
   std::int64_t sleep_us = 1000;
   template <class V>
   void Visit(V& v) {
-    v("sleep_us", sleep_us, "sleep per message");
+    v("sleep_us", sleep_us, "sleep per message").NonNegative();
   }
-  void Validate() const { Require(sleep_us >= 0, "sleep_us", sleep_us, "must be >= 0"); }
 };
 
 class SlowPass final : public StageOf<SlowPass> {

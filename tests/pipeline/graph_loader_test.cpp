@@ -46,7 +46,6 @@ struct PathSourceParams {
     v("path", path, "file to read", kRequired);
     v("rate_hz", rate_hz, "reads per second");
   }
-  void Validate() const {}
 };
 
 class PathSource final : public StageOf<PathSource> {

@@ -34,8 +34,8 @@ std::unique_ptr<InputPortBase> MakeTypedInput(Stage& owner, const std::string& n
   return std::make_unique<InputPort<Tick>>(owner, name);
 }
 
-void RequireKnownType(const std::string& type, const std::string& field) {
-  Require(type == "Tick" || type == "Other", field, type, "must be Tick or Other");
+void CheckKnownType(const std::string& type, const std::string& field, ParamCheck& c) {
+  c.Require(type == "Tick" || type == "Other", field, type, "must be Tick or Other");
 }
 
 struct PublishParams {
@@ -50,7 +50,7 @@ struct PublishParams {
     v("qos", qos, "QoS profile");
     v("domain_id", domain_id, "DDS domain");
   }
-  void Validate() const { RequireKnownType(type, "type"); }
+  void Check(ParamCheck& c) const { CheckKnownType(type, "type", c); }
 };
 
 class FakePublish final : public StageOf<FakePublish> {
@@ -77,9 +77,9 @@ struct RecordParams {
     v("streams", streams, "stage.port of each stream");
     v("types", types, "payload type of each stream");
   }
-  void Validate() const {
-    Require(streams.size() == types.size(), "types", types.size(), "one type per stream");
-    for (const std::string& t : types) RequireKnownType(t, "types");
+  void Check(ParamCheck& c) const {
+    c.Require(streams.size() == types.size(), "types", types.size(), "one type per stream");
+    for (const std::string& t : types) CheckKnownType(t, "types", c);
   }
 };
 
