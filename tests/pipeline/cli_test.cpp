@@ -369,10 +369,36 @@ TEST_F(VtpipeTest, StagesJsonParsesAndEveryStringRoundTrips) {
                                        {"default", info.default_value},
                                        {"unit", info.unit},
                                        {"doc", info.doc},
-                                       {"required", info.required}}))
+                                       {"required", info.required},
+                                       {"rules", info.rules}}))
           << k.kind;
     }
   }
+}
+
+TEST_F(VtpipeTest, StagesShowEachParametersRulesAndTheSections) {
+  const Outcome json = Run({"stages", "--json"});
+  ASSERT_EQ(json.exit_code, 0) << json;
+  bool found = false;
+  for (const nlohmann::json& k : nlohmann::json::parse(json.out)) {
+    if (k["kind"] != "ShearSlip") continue;
+    for (const nlohmann::json& p : k["params"]) {
+      if (p["name"] == "velocity_frames") {
+        EXPECT_EQ(p["rules"], nlohmann::json::array({"in [2, 64]"}));
+        found = true;
+      }
+      if (p["name"] == "over_force_n") {
+        EXPECT_EQ(p["rules"], nlohmann::json::array({"finite and > touch_force_n"}));
+      }
+    }
+  }
+  EXPECT_TRUE(found);
+  const Outcome text = Run({"stages"});
+  ASSERT_EQ(text.exit_code, 0) << text;
+  EXPECT_TRUE(Contains(text.out, "gate_m: double = 0.005 [m]")) << text.out;
+  EXPECT_TRUE(Contains(text.out, "(must be finite and > 0 m)")) << text.out;
+  EXPECT_TRUE(Contains(text.out, "graph file sections:\n  publish: ")) << text.out;
+  EXPECT_TRUE(Contains(text.out, "\n  record: ")) << text.out;
 }
 
 // ---- run -------------------------------------------------------------------------------
