@@ -2,14 +2,14 @@
 
 #include <span>
 
-#include "pipeline/check.h"
 #include "dds/participant_cache.h"
+#include "pipeline/check.h"
 #include "schemas/fusion_convert.h"
+#include "stages/dds/dds_endpoint.h"
 #include "stages/fusion/fusion_params.h"
 #include "stages/fusion/twist_fusion.h"
 #include "stages/visual_servo/visual_params.h"
 #include "stages/visual_servo/visual_servo_law.h"
-#include "stages/dds/dds_endpoint.h"
 
 namespace vtp::bench {
 

@@ -18,10 +18,10 @@
 #include "pipeline/message.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
-#include "stages/visual_servo/visual_servo.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/taxel_calibration.h"
+#include "stages/visual_servo/visual_servo.h"
 #include "vtp/fusion.pb.h"
 
 namespace vtp::bench {

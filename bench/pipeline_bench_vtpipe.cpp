@@ -9,8 +9,8 @@
 #include "bench/pipeline_bench_stages.h"
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
-#include "stages/fusion/twist_fusion_stage.h"
 #include "stages/dds/dds_publish.h"
+#include "stages/fusion/twist_fusion_stage.h"
 
 namespace vtp::bench {
 

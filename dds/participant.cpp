@@ -15,10 +15,10 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "pipeline/check.h"
-#include "pipeline/config_error.h"
 #include "dds/initial_peers.h"
 #include "dds/octet_topic_type.h"
+#include "pipeline/check.h"
+#include "pipeline/config_error.h"
 
 namespace vtp::dds {
 namespace {

@@ -122,8 +122,9 @@ void Catalog::Add() {
     }
     if (problems.size() > before) return nullptr;
     try {
-      static_assert(!requires(const Params& p) { p.Validate(); },
-                    "parameter rules live in Visit and Check (pipeline/params.h), not Validate");
+      static_assert(
+          !requires(const Params& p) { p.Validate(); },
+          "parameter rules live in Visit and Check (pipeline/params.h), not Validate");
       return std::make_unique<S>(params);
     } catch (const ConfigError& e) {
       reader.Fault({e.field(), e.what()});

@@ -55,8 +55,6 @@ void ParamDescriber::CollectRules() {
   }
 }
 
-
-
 void YamlParamReader::ReportUnknownKeys() {
   if (!is_map_) return;
   std::string known;

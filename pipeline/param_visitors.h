@@ -42,9 +42,13 @@ class ParamDescriber {
   template <class T>
   ParamRules<T> operator()(std::string_view name, T& field, std::string_view doc,
                            ParamFlag flag = ParamFlag::kOptional) {
-    entries.push_back({std::string(name), std::string(ParamTypeName<T>()), FormatParam(field),
-                       std::string(UnitFromName(name)), std::string(doc),
-                       flag == ParamFlag::kRequired, {}});
+    entries.push_back({std::string(name),
+                       std::string(ParamTypeName<T>()),
+                       FormatParam(field),
+                       std::string(UnitFromName(name)),
+                       std::string(doc),
+                       flag == ParamFlag::kRequired,
+                       {}});
     return ParamRules<T>(name, field, &rules_);
   }
   /// Fills each entry's rules from what Visit attached; call after Visit.

@@ -102,7 +102,9 @@ class ParamRules {
   ParamRules(std::string_view name, const T& field, std::vector<ParamRule>* sink)
       : name_(name), field_(&field), sink_(sink) {}
 
-  ParamRules& Positive() { return Compare(T{}, "> ", [](const T& a, const T& b) { return a > b; }); }
+  ParamRules& Positive() {
+    return Compare(T{}, "> ", [](const T& a, const T& b) { return a > b; });
+  }
   ParamRules& NonNegative() {
     return Compare(T{}, ">= ", [](const T& a, const T& b) { return a >= b; });
   }
@@ -189,9 +191,7 @@ class ParamRules {
     const std::string_view unit = UnitFromName(name_);
     return unit.empty() ? std::string() : " " + std::string(unit);
   }
-  std::string FinitePrefix() const {
-    return std::is_floating_point_v<T> ? "finite and " : "";
-  }
+  std::string FinitePrefix() const { return std::is_floating_point_v<T> ? "finite and " : ""; }
   template <class Op>
   ParamRules& Compare(T bound, std::string_view op, Op compare) {
     const T* f = field_;
@@ -242,8 +242,8 @@ class ParamCheck {
   template <class V>
   void Require(bool ok, std::string_view field, const V& value, std::string_view rule) {
     if (ok) return;
-    faults.push_back({std::string(field), std::string(field) + " = " + FormatParam(value) + ": " +
-                                              std::string(rule)});
+    faults.push_back({std::string(field),
+                      std::string(field) + " = " + FormatParam(value) + ": " + std::string(rule)});
   }
   std::vector<ParamFault> faults;
 };

@@ -14,9 +14,9 @@
 #include <string_view>
 
 #include "pipeline/message.h"
+#include "stages/tactile/tactile_frame.h"
 #include "wire/header_wire.h"
 #include "wire/wire_type.h"
-#include "stages/tactile/tactile_frame.h"
 
 namespace vtp::io {
 

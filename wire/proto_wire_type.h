@@ -30,8 +30,8 @@
 
 #include "pipeline/check.h"
 #include "pipeline/stage.h"
-#include "wire/wire_type.h"
 #include "vtp/header.pb.h"
+#include "wire/wire_type.h"
 
 namespace vtp::io {
 

@@ -18,12 +18,12 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "apps/vtpipe/commands.h"
-#include "pipeline/config_error.h"
 #include "dds/bytes_reader.h"
 #include "dds/participant.h"
 #include "dds/participant_cache.h"
 #include "dds/qos_profile.h"
 #include "dds/topic_discovery.h"
+#include "pipeline/config_error.h"
 #include "wire/wire_type.h"
 
 namespace vtp::cli {

@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "apps/vtpipe/commands.h"
 #include "apps/plot/plot_log.h"
+#include "apps/vtpipe/commands.h"
 
 namespace vtp::cli {
 

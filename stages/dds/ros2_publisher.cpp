@@ -8,12 +8,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "pipeline/config_error.h"
 #include "dds/ros2/geometry_msgs.h"
 #include "dds/ros2/geometry_msgs_cdr.h"
 #include "dds/ros2/ros2_writer.h"
-#include "stages/fusion/fusion_types.h"
+#include "pipeline/config_error.h"
 #include "stages/dds/ros2_mapping.h"
+#include "stages/fusion/fusion_types.h"
 #include "stages/tactile/tactile_frame.h"
 #include "stages/vision/vision_types.h"
 

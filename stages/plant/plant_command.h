@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "stages/supervisor/grasp_types.h"
 #include "stages/plant/plant_model.h"
+#include "stages/supervisor/grasp_types.h"
 
 namespace vtp {
 

@@ -40,11 +40,11 @@
 
 #include "pipeline/stage.h"
 #include "stages/fusion/fusion_types.h"
-#include "stages/supervisor/grasp_types.h"
 #include "stages/plant/plant_model.h"
 #include "stages/plant/plant_params.h"
 #include "stages/plant/plant_types.h"
 #include "stages/sim/tactile_sim_model.h"
+#include "stages/supervisor/grasp_types.h"
 #include "stages/tactile/tactile_frame.h"
 
 namespace vtp {

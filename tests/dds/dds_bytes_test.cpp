@@ -28,12 +28,12 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "pipeline/config_error.h"
 #include "dds/bytes_reader.h"
 #include "dds/bytes_writer.h"
 #include "dds/octet_topic_type.h"
 #include "dds/participant.h"
 #include "dds/qos_profile.h"
+#include "pipeline/config_error.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 // Fast DDS 2.9 deletes its statistics writer through the wrong type (a library bug, seen

@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include "pipeline/config_error.h"
 #include "dds/bytes_writer.h"
 #include "dds/participant_cache.h"
 #include "dds/subscriber.h"
+#include "pipeline/config_error.h"
 #include "tests/dds/dds_test_util.h"
 #include "vtp/header.pb.h"
 

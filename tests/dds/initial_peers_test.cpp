@@ -9,9 +9,9 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 
-#include "pipeline/config_error.h"
 #include "dds/initial_peers.h"
 #include "dds/participant.h"
+#include "pipeline/config_error.h"
 
 namespace vtp::dds {
 namespace {

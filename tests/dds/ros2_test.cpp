@@ -31,18 +31,18 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "pipeline/clock.h"
-#include "pipeline/config_error.h"
 #include "dds/participant.h"
 #include "dds/qos_profile.h"
 #include "dds/ros2/geometry_msgs.h"
 #include "dds/ros2/geometry_msgs_cdr.h"
 #include "dds/ros2/ros2_topic_type.h"
 #include "dds/ros2/ros2_writer.h"
+#include "pipeline/clock.h"
+#include "pipeline/config_error.h"
 #include "pipeline/stage.h"
-#include "stages/fusion/fusion_types.h"
 #include "stages/dds/ros2_mapping.h"
 #include "stages/dds/ros2_publisher.h"
+#include "stages/fusion/fusion_types.h"
 #include "stages/tactile/tactile_frame.h"
 #include "stages/vision/vision_types.h"
 #include "tests/dds/idl_cdr.h"

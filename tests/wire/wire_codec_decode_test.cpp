@@ -12,8 +12,8 @@
 
 #include <string>
 
-#include "wire/wire_type.h"
 #include "tests/wire/wire_codec_rig.h"
+#include "wire/wire_type.h"
 
 namespace vtp::io::codec_test {
 namespace {

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "pipeline/clock.h"
+#include "tests/wire/wire_codec_rig.h"
 #include "wire/proto_wire_type.h"
 #include "wire/wire_type.h"
-#include "tests/wire/wire_codec_rig.h"
 
 namespace vtp::io::codec_test {
 namespace {

@@ -9,14 +9,14 @@
 #include <sstream>
 #include <string>
 
+#include "apps/plot/axes.h"
+#include "apps/plot/plot_log.h"
 #include "pipeline/config_error.h"
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
 #include "stages/builtin_catalog.h"
-#include "tests/testing/temp_path.h"
 #include "tests/apps/plot/plot_test_util.h"
-#include "apps/plot/axes.h"
-#include "apps/plot/plot_log.h"
+#include "tests/testing/temp_path.h"
 
 namespace vtp::plot {
 namespace {

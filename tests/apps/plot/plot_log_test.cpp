@@ -15,15 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "apps/plot/axes.h"
 #include "record/log_writer.h"
 #include "record/schema_set.h"
 #include "schemas/fusion_convert.h"
 #include "schemas/plant_convert.h"
 #include "schemas/servo_convert.h"
 #include "schemas/tactile_convert.h"
-#include "tests/testing/temp_path.h"
 #include "tests/apps/plot/plot_test_util.h"
-#include "apps/plot/axes.h"
+#include "tests/testing/temp_path.h"
 
 namespace vtp::plot {
 namespace {

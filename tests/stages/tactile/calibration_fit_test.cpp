@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "pipeline/config_error.h"
+#include "stages/sim/calibration_fit_sim.h"
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/calibration_fit_csv.h"
-#include "stages/sim/calibration_fit_sim.h"
 #include "tests/testing/temp_path.h"
 
 namespace vtp {

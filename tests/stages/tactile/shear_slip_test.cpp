@@ -380,10 +380,12 @@ TEST(ShearSlipStage, TracksMessagesByTheirOriginStamps) {
 TEST(ShearSlipStage, ParamsAreValidatedAndTheCatalogKnowsIt) {
   ShearSlipParams p;
   p.over_force_n = 0.4;  // below touch
-  EXPECT_CONFIG_ERROR(ValidateParams(p), "over_force_n", "must be finite and > touch_force_n (0.5)");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "over_force_n",
+                      "must be finite and > touch_force_n (0.5)");
   p = {};
   p.velocity_frames = 1;
-  EXPECT_CONFIG_ERROR(ValidateParams(p), "velocity_frames", "velocity_frames = 1: must be in [2, 64]");
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "velocity_frames",
+                      "velocity_frames = 1: must be in [2, 64]");
   p = {};
   p.slip_dr_m = 0;
   EXPECT_CONFIG_ERROR(ValidateParams(p), "slip_dr_m", "slip_dr_m = 0: must be finite and > 0 m");

@@ -25,11 +25,11 @@
 #include <utility>
 #include <vector>
 
+#include "stages/sim/calibration_fit_sim.h"
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/axis_angle.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/calibration_fit.h"
-#include "stages/sim/calibration_fit_sim.h"
 #include "stages/tactile/contact_features.h"
 #include "stages/tactile/contact_shape_fit.h"
 #include "stages/tactile/shear_slip.h"
