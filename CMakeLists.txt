@@ -62,6 +62,7 @@ if(VTP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+add_subdirectory(python)                # the pure-Python reader: install, pytest suite
 if(VTP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   find_package(Boost REQUIRED)

@@ -50,5 +50,8 @@ set(vtp_bench_commands)
 foreach(b IN LISTS vtp_benchmarks)
   list(APPEND vtp_bench_commands COMMAND $<TARGET_FILE:${b}>)
 endforeach()
-add_custom_target(run_benchmarks ${vtp_bench_commands} DEPENDS ${vtp_benchmarks}
+# The Python reader against `vtpipe log dump --json` (python/CMakeLists.txt finds VTP_PYTHON3).
+list(APPEND vtp_bench_commands COMMAND ${VTP_PYTHON3} bench/python_log_bench.py
+     --vtpipe $<TARGET_FILE:vtpipe>)
+add_custom_target(run_benchmarks ${vtp_bench_commands} DEPENDS ${vtp_benchmarks} vtpipe
                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL)
