@@ -26,8 +26,8 @@ def _table():
 
 TABLE = np.asarray(_table(), dtype=np.uint32)
 _TABLE_LIST = [int(v) for v in TABLE]
-_LONG = 4096
-_ROW = 512
+_ROW = 128
+_LONG = 2 * _ROW
 
 
 def _update_sorted(crc, buf, starts, lengths):
@@ -57,23 +57,30 @@ def _shift_tables(nbytes):
 _SHIFT = None
 
 
-def _update_long(crc, buf, start, length):
+def _update_long(crc, buf, starts, lengths):
+    """The long segments: every row of _ROW bytes of all of them in one vectorized pass,
+    the rows combined per segment, then the remainders (< _ROW bytes) in one more."""
     global _SHIFT
     if _SHIFT is None:
         _SHIFT = _shift_tables(_ROW)
     s0, s1, s2, s3 = _SHIFT
-    rows = length // _ROW
-    row_starts = start + _ROW * np.arange(rows, dtype=np.int64)
-    row_crc = _update_sorted(np.zeros(rows, dtype=np.uint32), buf, row_starts,
-                             np.full(rows, _ROW, dtype=np.int64))
-    c = int(crc)
-    for r in row_crc.tolist():
-        c = s0[c & 0xFF] ^ s1[(c >> 8) & 0xFF] ^ s2[(c >> 16) & 0xFF] ^ s3[c >> 24] ^ r
-    rest = length - rows * _ROW
-    t = _TABLE_LIST
-    for b in buf[start + rows * _ROW:start + length].tolist():
-        c = t[(c ^ b) & 0xFF] ^ (c >> 8)
-    return c
+    rows = lengths // _ROW
+    first_row = np.concatenate(([0], np.cumsum(rows)))
+    row_starts = np.repeat(starts, rows) + _ROW * (
+        np.arange(int(first_row[-1]), dtype=np.int64) - np.repeat(first_row[:-1], rows))
+    row_crc = _update_sorted(np.zeros(len(row_starts), dtype=np.uint32), buf, row_starts,
+                             np.full(len(row_starts), _ROW, dtype=np.int64)).tolist()
+    out = np.empty(len(starts), dtype=np.uint32)
+    for i, c in enumerate(crc.tolist()):
+        for r in row_crc[first_row[i]:first_row[i + 1]]:
+            c = s0[c & 0xFF] ^ s1[(c >> 8) & 0xFF] ^ s2[(c >> 16) & 0xFF] ^ s3[c >> 24] ^ r
+        out[i] = c
+    rest = lengths - rows * _ROW
+    order = np.argsort(-rest, kind="stable")
+    c = out[order]
+    _update_sorted(c, buf, (starts + rows * _ROW)[order], rest[order])
+    out[order] = c
+    return out
 
 
 def update_many(crc, buf, starts, lengths):
@@ -83,8 +90,8 @@ def update_many(crc, buf, starts, lengths):
     lengths = np.asarray(lengths, dtype=np.int64)
     long_ = lengths > _LONG
     if long_.any():
-        for i in np.flatnonzero(long_).tolist():
-            crc[i] = _update_long(crc[i], buf, int(starts[i]), int(lengths[i]))
+        idx = np.flatnonzero(long_)
+        crc[idx] = _update_long(crc[idx], buf, starts[idx], lengths[idx])
     short = np.flatnonzero(~long_)
     order = short[np.argsort(-lengths[short], kind="stable")]
     c = crc[order]
