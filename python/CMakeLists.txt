@@ -19,18 +19,9 @@ endif()
 # The suite tests Python code; the C++ reader it compares with runs under ASan in the C++
 # tests, so it is left out of sanitizer builds.
 if(VTP_BUILD_TESTS AND NOT VTP_SANITIZE)
-  execute_process(
-    COMMAND ${VTP_PYTHON3} -c "import google.protobuf, numpy, pandas, matplotlib, pytest"
-    RESULT_VARIABLE vtp_python_modules OUTPUT_QUIET ERROR_QUIET)
-  if(vtp_python_modules EQUAL 0)
-    add_test(NAME python_tests
-             COMMAND ${VTP_PYTHON3} -m pytest -q -p no:cacheprovider
-                     ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(python_tests PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};VTPIPE_BINARY=$<TARGET_FILE:vtpipe>;MPLBACKEND=Agg")
-  else()
-    message(WARNING "python_tests left out: ${VTP_PYTHON3} lacks python3-protobuf, "
-                    "python3-numpy, python3-pandas, python3-matplotlib or python3-pytest "
-                    "(scripts/setup installs them)")
-  endif()
+  # Without the Debian packages (scripts/setup installs them) the test fails on its import.
+  add_test(NAME python_tests
+           COMMAND ${VTP_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};VTPIPE_BINARY=$<TARGET_FILE:vtpipe>;MPLBACKEND=Agg")
 endif()
