@@ -16,6 +16,27 @@ echo "$out"
 grep -q "left_array processed 200" <<< "$out"
 grep -qE "left_sink processed [1-9][0-9]+" <<< "$out"
 
+# The installed Python package (lib/python3.X/dist-packages under the prefix) reads a
+# recording that the installed vtpipe makes.
+site=$(ls -d "$scratch"/prefix/lib/python3*/dist-packages)
+cat > "$scratch/record.yaml" <<YAML
+name: install_record
+clock: simulated
+stages:
+  left_array: {kind: TactileSim, params: {rows: 8, cols: 8, pitch_m: 0.005, rate_hz: 100}}
+  sink: {kind: FrameSink}
+connections:
+  - {from: left_array.frames, to: sink.frames}
+record: {path: $scratch/frames.vtlog, streams: [left_array.frames]}
+YAML
+"$scratch/prefix/bin/vtpipe" run "$scratch/record.yaml" --duration 1 > /dev/null
+py_out=$(cd "$scratch" && PYTHONPATH="$site" /usr/bin/python3 -c "
+import vtpipe
+log = vtpipe.Log('$scratch/frames.vtlog')
+print(vtpipe.__file__.startswith('$site'), log.stream('left_array.frames').count)")
+echo "python: $py_out"
+[ "$py_out" = "True 100" ]
+
 # examples/subscriber (the subscriber API, vtp::dds::Subscriber) against a running
 # `vtpipe run` of the installed binary that publishes contact sets, on a domain of its own.
 cmake -S "$source_dir/examples/subscriber" -B "$scratch/subscriber" -G Ninja \
