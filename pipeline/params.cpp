@@ -36,6 +36,16 @@ std::string_view UnitFromName(std::string_view name) {
   return "";
 }
 
+bool ParamCheck::Parses(const std::function<void()>& parse) {
+  try {
+    parse();
+    return true;
+  } catch (const ConfigError& e) {
+    faults.push_back({e.field(), e.what()});
+    return false;
+  }
+}
+
 std::vector<ParamFault> ParamChecker::Check() const {
   std::vector<ParamFault> faults;
   for (const ParamRule& rule : rules_) {

@@ -245,6 +245,9 @@ class ParamCheck {
     faults.push_back({std::string(field),
                       std::string(field) + " = " + FormatParam(value) + ": " + std::string(rule)});
   }
+  /// Runs `parse`, a parser that throws ConfigError at its first fault, and keeps that
+  /// fault (its field, its message). True when it parsed.
+  bool Parses(const std::function<void()>& parse);
   std::vector<ParamFault> faults;
 };
 

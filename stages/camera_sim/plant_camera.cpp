@@ -8,11 +8,7 @@ namespace vtp {
 
 void PlantCameraParams::Check(ParamCheck& c) const {
   camera.Check(c);
-  try {
-    X_WC();
-  } catch (const ConfigError& e) {  // ParseCameraPose throws at its first fault
-    c.faults.push_back({e.field(), e.what()});
-  }
+  c.Parses([this] { X_WC(); });
 }
 
 Eigen::Isometry3d PlantCameraParams::X_WC() const {

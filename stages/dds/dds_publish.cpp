@@ -36,11 +36,7 @@ class PayloadEncoder final : public dds::OctetEncoder {
 }  // namespace
 
 void DdsPublishParams::Check(ParamCheck& c) const {
-  try {
-    ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport);
-  } catch (const ConfigError& e) {
-    c.faults.push_back({e.field(), e.what()});
-  }
+  c.Parses([this] { ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport); });
   c.Require(!ros2 || IsRos2Mappable(type), "ros2", true,
             "type " + type + " has no ROS 2 mapping; mappable: " + Ros2MappableTypes());
 }

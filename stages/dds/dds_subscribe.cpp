@@ -10,11 +10,7 @@
 namespace vtp::io {
 
 void DdsSubscribeParams::Check(ParamCheck& c) const {
-  try {
-    ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport);
-  } catch (const ConfigError& e) {
-    c.faults.push_back({e.field(), e.what()});
-  }
+  c.Parses([this] { ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport); });
 }
 
 DdsSubscribe::DdsSubscribe(const Params& p)

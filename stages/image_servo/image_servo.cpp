@@ -59,28 +59,18 @@ Eigen::Isometry3d ParseCameraPose(const std::string& xyz, const std::string& qua
 }
 
 void ImageServoParams::Check(ParamCheck& c) const {
-  // The parsers throw at their first fault; this collects it.
-  const auto collect = [&c](auto parse) {
-    try {
-      parse();
-      return true;
-    } catch (const ConfigError& e) {
-      c.faults.push_back({e.field(), e.what()});
-      return false;
-    }
-  };
   std::vector<std::string> robot;
-  if (collect([&] { robot = ParsePatchNames(robot_patches, "robot_patches"); })) {
+  if (c.Parses([&] { robot = ParsePatchNames(robot_patches, "robot_patches"); })) {
     c.Require(
         target_patch.empty() || std::find(robot.begin(), robot.end(), target_patch) == robot.end(),
         "target_patch", target_patch, "must not be one of robot_patches");
   }
-  collect([&] { ParsePixel(target1_px, "target1_px"); });
-  collect([&] { ParsePixel(target2_px, "target2_px"); });
-  collect([&] {
+  c.Parses([&] { ParsePixel(target1_px, "target1_px"); });
+  c.Parses([&] { ParsePixel(target2_px, "target2_px"); });
+  c.Parses([&] {
     ParseCameraPose(camera1_xyz_m, camera1_quat_wxyz, "camera1_xyz_m", "camera1_quat_wxyz");
   });
-  collect([&] {
+  c.Parses([&] {
     ParseCameraPose(camera2_xyz_m, camera2_quat_wxyz, "camera2_xyz_m", "camera2_quat_wxyz");
   });
 }

@@ -104,17 +104,8 @@ std::vector<ObjectMarker> ObjectMarkersFromParams(const MarkerPoseParams& p) {
 }
 
 void MarkerPoseParams::Check(ParamCheck& c) const {
-  // The parsers throw at their first fault; this collects it.
-  try {
-    ObjectMarkersFromParams(*this);
-  } catch (const ConfigError& e) {
-    c.faults.push_back({e.field(), e.what()});
-  }
-  try {
-    if (!X_WC.empty()) ParsePoseParam(X_WC, "X_WC");
-  } catch (const ConfigError& e) {
-    c.faults.push_back({e.field(), e.what()});
-  }
+  c.Parses([this] { ObjectMarkersFromParams(*this); });
+  if (!X_WC.empty()) c.Parses([this] { ParsePoseParam(X_WC, "X_WC"); });
 }
 
 MarkerPoseStage::MarkerPoseStage(const Params& p) : p_(p) {

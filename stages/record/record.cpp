@@ -28,11 +28,7 @@ record::FsyncPolicy FsyncOf(const std::string& s) {
 }  // namespace
 
 void RecordParams::Check(ParamCheck& c) const {
-  try {
-    io::RequireStreamTypes(streams, types);
-  } catch (const ConfigError& e) {
-    c.faults.push_back({e.field(), e.what()});
-  }
+  c.Parses([this] { io::RequireStreamTypes(streams, types); });
   c.Require(streams.size() <= 0xFFFF, "streams", streams.size(), "at most 65535 streams");
 }
 

@@ -9,11 +9,7 @@
 namespace vtp {
 
 void ReplayParams::Check(ParamCheck& c) const {
-  try {
-    io::RequireStreamTypes(streams, types);
-  } catch (const ConfigError& e) {
-    c.faults.push_back({e.field(), e.what()});
-  }
+  c.Parses([this] { io::RequireStreamTypes(streams, types); });
 }
 
 Replay::Replay(const Params& p) : p_(p) {
