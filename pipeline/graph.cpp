@@ -73,7 +73,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
   const std::string& file = config_.file;
   std::map<std::string, const KindInfo*> kind_of;
   std::map<std::string, std::vector<PortInfo>> ports_of;
-  for (const StageConfig& s : config_.stages) {
+  for (StageConfig& s : config_.stages) {
     const KindInfo* kind = catalog.Find(s.kind);
     if (kind == nullptr) {
       if (!s.kind.empty()) {
@@ -87,6 +87,7 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
       continue;
     }
     YAML::Node params = s.params;
+    if (s.tap_types) TapOutputs(s, params);
     if (!s.type_sources.empty() && !InferPortTypes(s, params)) {
       owned_.push_back(nullptr);  // a source port is wrong: its connection reports it
       continue;
@@ -201,6 +202,27 @@ void Graph::Build(std::vector<Diagnostic>& diagnostics, const Catalog& catalog) 
     }
   }
   CheckCycles(accepted, latest_inputs, diagnostics);
+}
+
+void Graph::TapOutputs(StageConfig& s, YAML::Node& params) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const std::unique_ptr<Stage>& stage : owned_) {
+    if (stage == nullptr) continue;
+    for (const OutputPortBase* o : stage->outputs()) {
+      if (!s.tap_types(o->type_name())) continue;
+      ConnectionConfig c;
+      c.from = {stage->name(), o->name(), s.position};
+      c.to = {s.name, c.from.ToString(), s.position};
+      c.capacity = s.tap_capacity;
+      c.overflow = s.tap_overflow;
+      c.overflow_set = true;
+      c.position = s.position;
+      list.push_back(c.from.ToString());
+      s.type_sources.push_back(c.from);
+      config_.connections.push_back(std::move(c));
+    }
+  }
+  params[s.tap_param] = list;
 }
 
 bool Graph::InferPortTypes(const StageConfig& s, YAML::Node& params) const {

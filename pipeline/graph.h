@@ -54,6 +54,8 @@ class Graph {
   /// Fills `params[s.type_param]` with the types of the ports `s` reads (publish and
   /// record entries). False when one of them does not exist (yet).
   bool InferPortTypes(const StageConfig& s, YAML::Node& params) const;
+  /// StageConfig::tap_types: connects the outputs `s` taps (graph_config.h).
+  void TapOutputs(StageConfig& s, YAML::Node& params);
   /// Cycles through queue inputs among the accepted `connections` (a rejected one is
   /// reported already and wires nothing).
   void CheckCycles(const std::vector<const ConnectionConfig*>& connections,

@@ -4,6 +4,7 @@
 /// structure; graph.h checks it against the catalog. Both report every problem at once.
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -55,6 +56,15 @@ struct StageConfig {
   std::vector<PortRef> type_sources;
   std::string type_param;
   bool type_param_is_list = false;
+  /// A stage that reads every output of the graph of a type `tap_types` accepts (the
+  /// `view:` section without a list of streams): before making it, the loader connects
+  /// each such output of the stages made before it with `tap_capacity` and
+  /// `tap_overflow`, appends "stage.port" to the list param `tap_param`, and adds the port
+  /// to type_sources. Empty when the stage taps nothing.
+  std::function<bool(std::string_view type)> tap_types;
+  std::string tap_param;
+  std::size_t tap_capacity = 16;
+  Overflow tap_overflow = Overflow::kDropOldest;
 };
 
 struct ConnectionConfig {

@@ -32,6 +32,8 @@
 #include "stages/vision/video_source.h"
 #include "stages/visual_servo/point_cloud.h"
 #include "stages/visual_servo/visual_servo.h"
+#include "stages/view/view.h"
+#include "stages/view/view_section.h"
 
 namespace vtp {
 
@@ -60,6 +62,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<VideoSource>();
     c.Add<Record>();
     c.Add<Replay>();
+    c.Add<View>();
     c.Add<io::DdsPublish>();
     c.Add<io::DdsSubscribe>();
     c.Add<SsdTracker>();
@@ -70,6 +73,7 @@ const Catalog& BuiltinCatalog() {
     c.Add<PointCloudStage>();
     c.AddSection(io::PublishSection());
     c.AddSection(RecordSection());
+    c.AddSection(ViewSection());
     return c;
   }();
   return catalog;

@@ -91,6 +91,21 @@ class ProtoEncoding final : public WireEncoding {
 };
 }  // namespace internal
 
+/// `message` as its protobuf message Proto: ToProto of the payload, and the header from
+/// the envelope with `source` ("stage.port") and `frame_id`. Overwrites every field of
+/// `out`, so a reused message allocates nothing once warm.
+template <Payload T, class Proto>
+void ToProtoWithHeader(const Message<T>& message, std::string_view source,
+                       std::string_view frame_id, Proto* out) {
+  ToProto(message.payload, out);
+  v1::Header* header = out->mutable_header();
+  header->set_seq(message.seq);
+  header->set_stamp_ns(message.stamp_ns);
+  header->set_origin_ns(message.origin_ns);
+  header->set_frame_id(frame_id.data(), frame_id.size());
+  header->set_source(source.data(), source.size());
+}
+
 /// ProtoWireType's third parameter for types without a hand-written codec.
 struct NoFastWire {};
 
@@ -186,13 +201,7 @@ class ProtoWireType final : public WireType {
     const Message<T>* message = ReadOne(input, envelope);
     if (message == nullptr) return nullptr;
     static thread_local Proto proto;
-    ToProto(message->payload, &proto);
-    v1::Header* header = proto.mutable_header();
-    header->set_seq(message->seq);
-    header->set_stamp_ns(message->stamp_ns);
-    header->set_origin_ns(message->origin_ns);
-    header->set_frame_id(frame_id.data(), frame_id.size());
-    header->set_source(source.data(), source.size());
+    ToProtoWithHeader(*message, source, frame_id, &proto);
     return &proto;
   }
 

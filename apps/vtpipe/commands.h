@@ -20,6 +20,7 @@ struct RunArgs {
   std::string stats_json;
   bool free_run = false;
   double refresh_s = 1.0;
+  std::string view;  ///< --view [ADDR:]PORT: serve the live view (adds a `view:` section)
 };
 
 /// `vtpipe calibrate`: fit a taxel calibration from known loads (calibrate_command.cpp).

@@ -8,6 +8,7 @@
 #include "apps/vtpipe/markers_command.h"
 #include "apps/vtpipe/plot_command.h"
 #include "apps/vtpipe/track_command.h"
+#include "apps/vtpipe/view_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -28,6 +29,9 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--free-run", run.free_run, "sources ignore their rate (throughput)");
   run_cmd->add_option("--refresh", run.refresh_s, "seconds between stats updates")
       ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--view", run.view,
+                      "serve the live view on [ADDR:]PORT (loopback unless ADDR is given): the "
+                      "page at http://ADDR:PORT/, Foxglove at ws://ADDR:PORT (docs/view.md)");
 
   std::string validate_graph;
   std::vector<std::string> validate_overrides;
@@ -90,6 +94,7 @@ int main(int argc, char** argv) {
   vtp::cli::RegisterDdsCommands(app, commands);
   vtp::cli::RegisterTrackCommand(app, commands);
   vtp::cli::RegisterPlotCommand(app, commands);
+  vtp::cli::RegisterViewCommand(app, commands);
 
   try {
     app.parse(argc, argv);

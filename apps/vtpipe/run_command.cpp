@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "apps/vtpipe/commands.h"
+#include "apps/vtpipe/live_view.h"
 #include "pipeline/executor.h"
 #include "pipeline/stats_report.h"
 #include "stages/builtin_catalog.h"
@@ -20,10 +22,15 @@ volatile std::sig_atomic_t g_stop_signal = 0;
 
 extern "C" void OnStopSignal(int signal) { g_stop_signal = signal; }
 
-std::unique_ptr<Graph> LoadOrReport(const std::string& path,
-                                    const std::vector<std::string>& overrides) {
+std::unique_ptr<Graph> LoadOrReport(const std::string& path, std::vector<std::string> overrides,
+                                    const std::string& view = "") {
   try {
-    return Graph::Load(path, BuiltinCatalog(), overrides);
+    std::ifstream in(path);
+    if (!in || view.empty()) return Graph::Load(path, BuiltinCatalog(), overrides);
+    std::stringstream text;
+    text << in.rdbuf();
+    return Graph::FromText(WithLiveView(text.str(), view, overrides), path, BuiltinCatalog(),
+                           overrides);
   } catch (const GraphError& e) {
     for (const Diagnostic& d : e.diagnostics()) std::cerr << d.ToString() << "\n";
     std::cerr << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " problem" : " problems")
@@ -52,13 +59,14 @@ int Validate(const std::string& graph, const std::vector<std::string>& overrides
 int Run(const RunArgs& args) {
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
-  std::unique_ptr<Graph> graph = LoadOrReport(args.graph, args.overrides);
+  std::unique_ptr<Graph> graph = LoadOrReport(args.graph, args.overrides, args.view);
   if (!graph) return kExitBadConfig;
   RunOptions options;
   options.duration_s = args.duration_s;
   options.max_frames = args.frames;
   options.free_run = args.free_run;
   Executor executor(*graph, options);
+  ConnectViews(*graph, executor);
   try {
     executor.Start();
   } catch (const ConfigError& e) {
@@ -66,6 +74,7 @@ int Run(const RunArgs& args) {
     return kExitBadConfig;
   }
   for (const std::string& note : executor.notes()) std::cerr << "vtpipe: note: " << note << "\n";
+  for (const std::string& note : LiveViewNotes(*graph)) std::cerr << "vtpipe: " << note << "\n";
 
   const bool tty = isatty(STDOUT_FILENO) != 0;
   StatsReporter reporter(*graph);
