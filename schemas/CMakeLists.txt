@@ -16,6 +16,15 @@ list(APPEND vtp_protos ${CMAKE_CURRENT_SOURCE_DIR}/vtp/plant.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/vtp/optical.proto)
 list(APPEND vtp_schema_converters fusion_payloads_convert.cpp servo_convert.cpp
   camera_truth_convert.cpp optical_convert.cpp plant_convert.cpp)
+# Foxglove's well-known schemas (package foxglove, message names foxglove.RawImage, ...)
+# for the live view's standard panels; stages/view converts the payloads to them.
+set(vtp_foxglove_protos)
+foreach(name Point2 Color Vector3 Quaternion KeyValuePair RawImage CompressedImage
+        CircleAnnotation PointsAnnotation TextAnnotation ImageAnnotations FrameTransform
+        FrameTransforms)
+  list(APPEND vtp_foxglove_protos ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/${name}.proto)
+endforeach()
+list(APPEND vtp_protos ${vtp_foxglove_protos})
 vtp_add_library(NAME schemas SOURCES ${vtp_protos} ${vtp_schema_converters}
   PUBLIC_LIBS protobuf::libprotobuf vtp::pipeline Eigen3::Eigen
   HEADERS_OF tactile sim fusion vision supervisor fusion_visual plant_sim vision_sim)
@@ -31,3 +40,6 @@ install(FILES vector_convert.h fusion_payloads_convert.h servo_convert.h camera_
 install(DIRECTORY ${PROJECT_BINARY_DIR}/schemas/vtp DESTINATION include/vtpipe/schemas
         FILES_MATCHING PATTERN "*.pb.h")
 install(FILES ${vtp_protos} DESTINATION share/vtpipe/schemas/vtp)
+install(DIRECTORY ${PROJECT_BINARY_DIR}/schemas/foxglove DESTINATION include/vtpipe/schemas
+        FILES_MATCHING PATTERN "*.pb.h")
+install(FILES ${vtp_foxglove_protos} DESTINATION share/vtpipe/schemas/foxglove)
