@@ -54,7 +54,7 @@ add_subdirectory(schemas)               # protobuf schemas and the payloads' con
 add_subdirectory(wire)                  # the wire-type registry: payload <-> bytes
 add_subdirectory(stages/record)         # Record, Replay and the `record:` section
 add_subdirectory(stages/dds)            # DdsPublish, DdsSubscribe and the `publish:` section
-add_subdirectory(stages/view)           # payloads to Foxglove's messages for the live view
+add_subdirectory(stages/view)           # View, the `view:` section, payloads as Foxglove messages
 add_subdirectory(stages)                # vtp::stages: the built-in catalog of every kind
 add_subdirectory(apps)                  # the plot tool and the vtpipe command
 
