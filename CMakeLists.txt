@@ -38,6 +38,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(pipeline)              # the runtime: rings, stages, graph, executor
 add_subdirectory(record)                # the .vtlog format (protobuf only)
 add_subdirectory(dds)                   # the Fast DDS bridge; dds/ros2: ROS 2 types
+add_subdirectory(view)                  # the live view: Foxglove WebSocket + HTTP server
 add_subdirectory(stages/tactile)        # calibration, contact features, shear/slip, optical
 add_subdirectory(stages/sim)            # the tactile and optical sensor simulators
 add_subdirectory(stages/io)             # FrameSink, ContactSink

@@ -2,6 +2,7 @@
 add_subdirectory(pipeline)
 add_subdirectory(record)
 add_subdirectory(dds)
+add_subdirectory(view)
 add_subdirectory(stages/tactile)
 add_subdirectory(stages/vision)
 add_subdirectory(stages/fusion)

@@ -39,9 +39,9 @@ struct StaticFile {
 };
 
 struct ServerOptions {
-  std::string address = "127.0.0.1";  ///< address to bind; loopback unless told otherwise
-  std::uint16_t port = 8765;          ///< 0: any free port (port() tells which)
-  std::string name = "vtpipe";        ///< serverInfo.name
+  std::string address = "127.0.0.1";            ///< address to bind; loopback unless told otherwise
+  std::uint16_t port = 8765;                    ///< 0: any free port (port() tells which)
+  std::string name = "vtpipe";                  ///< serverInfo.name
   std::map<std::string, std::string> metadata;  ///< serverInfo.metadata (graph, clock)
   std::size_t client_queue_bytes = 16u << 20;   ///< per-client send queue bound, payload bytes
   std::size_t max_message_bytes = 1u << 20;     ///< largest frame a client may send
@@ -52,10 +52,10 @@ struct ServerOptions {
 /// One channel as advertised: `schema` is raw bytes (for `protobuf`, a serialized
 /// google.protobuf.FileDescriptorSet); the server base64-encodes it on the wire.
 struct ChannelSpec {
-  std::string topic;                  ///< e.g. "/left_slip/contacts"
-  std::string encoding = "protobuf";  ///< message encoding: "protobuf" or "json"
-  std::string schema_name;            ///< e.g. "vtp.v1.ContactSet"
-  std::string schema;                 ///< schema bytes (protobuf) or JSON schema text
+  std::string topic;                         ///< e.g. "/left_slip/contacts"
+  std::string encoding = "protobuf";         ///< message encoding: "protobuf" or "json"
+  std::string schema_name;                   ///< e.g. "vtp.v1.ContactSet"
+  std::string schema;                        ///< schema bytes (protobuf) or JSON schema text
   std::string schema_encoding = "protobuf";  ///< "protobuf" or "jsonschema"
 };
 
@@ -69,7 +69,7 @@ struct ChannelDrops {
 
 /// What one connected client has been sent (a snapshot).
 struct ClientStats {
-  std::string remote;              ///< "address:port"
+  std::string remote;               ///< "address:port"
   std::uint64_t messages_sent = 0;  ///< message-data frames written to the socket
   std::uint64_t bytes_sent = 0;     ///< their payload bytes
   std::uint64_t dropped = 0;        ///< message-data frames dropped on a full queue, all channels

@@ -1,0 +1,22 @@
+# The live view: an HTTP + WebSocket server speaking the Foxglove WebSocket protocol,
+# serving the built-in web page (view/web/, embedded at build time) on the same port.
+find_package(Boost 1.74 REQUIRED)
+
+# Every file under web/ becomes one entry of BuiltinWebFiles() in a generated source;
+# editing a file regenerates it, adding one reconfigures (CONFIGURE_DEPENDS).
+file(GLOB_RECURSE vtp_view_web_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/*)
+set(vtp_view_web_cpp ${CMAKE_CURRENT_BINARY_DIR}/web_files.cpp)
+add_custom_command(
+  OUTPUT ${vtp_view_web_cpp}
+  COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${CMAKE_CURRENT_SOURCE_DIR}/web -DOUT=${vtp_view_web_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_web.cmake
+  DEPENDS ${vtp_view_web_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_web.cmake
+  COMMENT "Embedding view/web/ into web_files.cpp"
+  VERBATIM)
+
+vtp_add_library(NAME view
+  SOURCES foxglove_server.cpp client_session.cpp server_core.cpp protocol.cpp base64.cpp
+          ${vtp_view_web_cpp}
+  PRIVATE_LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+
+install(DIRECTORY web/ DESTINATION share/vtpipe/web)
