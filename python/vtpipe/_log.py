@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _crc32c
+from . import _crc32c, _schema
 
 MAGIC = b"VTLOG\r\n\x1a"
 FORMAT_VERSION = 1
@@ -23,8 +23,6 @@ _BATCH = 1 << 18  # records whose CRCs are checked together
 _MARK_AND_LENGTH = struct.Struct("<I12xI").unpack_from
 _U16 = struct.Struct("<H").unpack_from
 _U32 = struct.Struct("<I").unpack_from
-
-_SCHEMAS = {}  # descriptor set bytes -> (files, error, {full name: class})
 
 _VALID, _BAD_MARKER, _BAD_LENGTH, _CUT_SHORT, _BAD_CRC = range(5)
 
@@ -292,56 +290,10 @@ class Log:
 
     def _build_schemas(self):
         # Files of one schema version share their classes: a pool per descriptor set.
-        cached = _SCHEMAS.get(self.descriptor_set)
-        if cached is None:
-            self._build_pool()
-            _SCHEMAS[self.descriptor_set] = (self.schema_files, self.schema_error,
-                                             self._pool_classes)
-        else:
-            self.schema_files, self.schema_error, self._pool_classes = cached
-        self._classes = {t: self._pool_classes[t] for _, _, t in self.channels
-                         if t in self._pool_classes}
-
-    def _build_pool(self):
-        from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
-
-        self._pool_classes = {}
-        self.schema_files = []
-        self.schema_error = None
-        pool = descriptor_pool.DescriptorPool()
-        try:
-            fds = descriptor_pb2.FileDescriptorSet.FromString(self.descriptor_set)
-        except Exception:
-            self.schema_error = "the descriptor set does not parse as a FileDescriptorSet"
-            return
-        for fdp in fds.file:
-            try:
-                pool.FindFileByName(fdp.name)
-                continue
-            except KeyError:
-                pass
-            try:
-                pool.Add(fdp)
-                pool.FindFileByName(fdp.name)
-            except Exception:
-                self.schema_error = (f"schema file '{fdp.name}' does not build (missing import "
-                                     "or bad definition)")
-                self.schema_files = []
-                return
-            self.schema_files.append(fdp.name)
-        get_class = getattr(message_factory, "GetMessageClass", None)
-        factory = None if get_class else message_factory.MessageFactory(pool)
-
-        def add(desc):
-            self._pool_classes[desc.full_name] = (get_class(desc) if get_class
-                                                  else factory.GetPrototype(desc))
-            for nested in desc.nested_types:
-                if not nested.GetOptions().map_entry:
-                    add(nested)
-
-        for name in self.schema_files:
-            for desc in pool.FindFileByName(name).message_types_by_name.values():
-                add(desc)
+        built = _schema.schemas(self.descriptor_set)
+        self.schema_files, self.schema_error = list(built.files), built.error
+        self._classes = {t: built.classes[t] for _, _, t in self.channels
+                         if t in built.classes}
 
     def message_class(self, type_name):
         """The message class of a protobuf full name (e.g. "vtp.v1.ContactSet") built from
