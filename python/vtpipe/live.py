@@ -55,8 +55,9 @@ _CLOSED = object()  # queue sentinel: the connection ended
 
 def connect(url="ws://127.0.0.1:8765", topics=None, timeout_s=5.0):
     """A LiveClient connected to `url`, subscribed to `topics` (a list of "/stage/port"
-    topics; None: every channel, also those advertised later). Raises ConnectError
-    within about timeout_s when that is not possible."""
+    topics; None: every channel, also those advertised later; []: none yet, see
+    `channels` and `subscribe`). Raises ConnectError within about timeout_s when that is
+    not possible."""
     return LiveClient(url, topics, timeout_s)
 
 
@@ -203,14 +204,14 @@ class LiveClient:
         def ready():
             if self.server_info is None:
                 return False
-            if topics is None:
+            if not topics:  # every channel, or none yet: wait for the first advertise
                 return bool(self._channels) or loop.time() > first_advert_deadline
             return all(t in {c.topic for c in self._channels.values()} for t in topics)
 
         first_advert_deadline = deadline  # reset once serverInfo arrived
         while not ready():
             left = deadline - loop.time()
-            if self.server_info is not None and topics is None:
+            if self.server_info is not None and not topics:
                 left = min(left, first_advert_deadline - loop.time())
             if left <= 0:
                 break
@@ -228,7 +229,7 @@ class LiveClient:
         if self.server_info is None:
             await self._ws.close()
             raise ConnectError(self.url, f"no serverInfo within {self.timeout_s} s")
-        if topics is not None:
+        if topics:
             advertised = {c.topic: c.id for c in self._channels.values()}
             missing = [t for t in topics if t not in advertised]
             if missing:

@@ -1,0 +1,159 @@
+"""vtpipe.connect() against a real Foxglove WebSocket server: tests/view/node's
+peer_server.mjs (FoxgloveServer of @foxglove/ws-protocol) serving the records of the
+all-types recording. Skipped when node or tests/view/node's packages are missing
+(tests/view/node/install.sh installs them)."""
+
+import http.server
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+import vtpipe
+from conftest import ROOT
+
+NODE_DIR = os.path.join(ROOT, "tests", "view", "node")
+
+
+def topic_of(stream):
+    stage, _, port = stream.partition(".")
+    return f"/{stage}/{port}"
+
+
+@pytest.fixture(scope="module")
+def node():
+    path = shutil.which("node")
+    if path is None:
+        pytest.skip("node is not installed (Debian's nodejs)")
+    if not os.path.isdir(os.path.join(NODE_DIR, "node_modules", "@foxglove", "ws-protocol")):
+        pytest.skip("tests/view/node/node_modules is missing (run tests/view/node/install.sh)")
+    return path
+
+
+@pytest.fixture(scope="module")
+def peer(node, all_types_log, tmp_path_factory):
+    """URL of a peer_server.mjs serving the all-types recording's records."""
+    messages = tmp_path_factory.mktemp("live") / "messages.jsonl"
+    with open(messages, "w") as out:
+        r = subprocess.run([sys.executable, os.path.join(NODE_DIR, "messages_from_vtlog.py"),
+                            all_types_log], stdout=out, stderr=subprocess.PIPE, text=True)
+    assert r.returncode == 0, r.stderr
+    proc = subprocess.Popen([node, os.path.join(NODE_DIR, "peer_server.mjs"), "--messages",
+                             str(messages), "--port", "0"], stdout=subprocess.PIPE, text=True)
+    try:
+        first = json.loads(proc.stdout.readline() or "{}")
+        assert first.get("event") == "listening", f"peer_server did not start: {first}"
+        yield first["url"]
+    finally:
+        proc.terminate()
+        proc.wait(10)
+
+
+def receive(live, count, timeout_s=30.0):
+    out, deadline = [], time.monotonic() + timeout_s
+    while len(out) < count and time.monotonic() < deadline:
+        m = live.recv(0.5)
+        if m is not None:
+            out.append(m)
+    return out
+
+
+def same(message, record):
+    return (type(message).DESCRIPTOR.full_name == type(record.message).DESCRIPTOR.full_name
+            and message.SerializeToString() == record.message.SerializeToString())
+
+
+def test_messages_equal_the_recording_in_order(peer, all_types_log):
+    log = vtpipe.Log(all_types_log)
+    records = list(log.records())
+    with vtpipe.connect(peer) as live:
+        assert live.server_info["name"] == "vtpipe-peer"
+        assert {(c.topic, c.schema_name, c.encoding) for c in live.channels} == {
+            (topic_of(s.name), s.type, "protobuf") for s in log.streams}
+        got = receive(live, len(records))
+    assert len(got) == len(records)
+    for i, (m, r) in enumerate(zip(got, records)):
+        assert (m.topic, m.log_time_ns) == (topic_of(r.stream), r.stamp_ns), f"message {i}"
+        assert same(m.message, r), f"message {i} ({r.stream}) differs"
+
+
+def test_one_topic(peer, all_types_log):
+    log = vtpipe.Log(all_types_log)
+    records = list(log.records("left_slip.contacts"))
+    with vtpipe.connect(peer, topics=["/left_slip/contacts"]) as live:
+        got = receive(live, len(records))
+        assert live.recv(0.5) is None  # nothing else
+    assert [m.topic for m in got] == ["/left_slip/contacts"] * len(records)
+    assert all(same(m.message, r) for m, r in zip(got, records))
+    assert [m.message.header.seq for m in got] == list(range(len(records)))
+
+
+def test_unknown_topic_names_the_channels(peer):
+    with pytest.raises(vtpipe.ConnectError, match=r"not advertised .*/nope.*/left_slip/contacts"):
+        vtpipe.connect(peer, topics=["/nope"], timeout_s=1.0)
+    with vtpipe.connect(peer, topics=[]) as live:
+        with pytest.raises(KeyError, match="/nope"):
+            live.subscribe("/nope")
+
+
+def test_server_status_is_kept_and_warned(peer):
+    with vtpipe.connect(peer, topics=[]) as live:
+        bad = {"op": "subscribe", "subscriptions": [{"id": 77, "channelId": 99999}]}
+        with pytest.warns(vtpipe.StatusWarning, match="99999"):
+            live._call(live._ws.send(json.dumps(bad)))
+            deadline = time.monotonic() + 5
+            while not live.status and time.monotonic() < deadline:
+                time.sleep(0.02)
+        assert live.status and live.status[0].level == 1
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_no_server_is_a_clean_error_at_once():
+    url = f"ws://127.0.0.1:{free_port()}"
+    start = time.monotonic()
+    with pytest.raises(vtpipe.ConnectError) as e:
+        vtpipe.connect(url, timeout_s=3.0)
+    assert time.monotonic() - start < 1.0
+    assert e.value.url == url and "refused" in e.value.reason and url in str(e.value)
+
+
+def test_refused_handshake_is_a_clean_error():
+    class NotWebSocket(http.server.BaseHTTPRequestHandler):
+        protocol_version = "HTTP/1.1"  # websockets reads HTTP/1.1 responses only
+
+        def do_GET(self):
+            self.send_error(400, "no WebSocket here")
+
+        def log_message(self, *args):
+            pass
+
+    server = http.server.HTTPServer(("127.0.0.1", 0), NotWebSocket)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        with pytest.raises(vtpipe.ConnectError, match="handshake refused: HTTP 400"):
+            vtpipe.connect(f"ws://127.0.0.1:{server.server_port}", timeout_s=3.0)
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+def test_live_forces_example(peer):
+    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "python"))
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "python",
+                                                     "live_forces.py"), peer,
+                        "--max-messages", "40", "--every", "1"],
+                       capture_output=True, text=True, env=env, timeout=60)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert len(lines) == 40 and all("sensor 0:" in x and " N " in x for x in lines), r.stdout
