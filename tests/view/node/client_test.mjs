@@ -83,10 +83,12 @@ client.on("message", ({ subscriptionId, data }) => {
   const s = expected.get(sub.channel.topic);
   if (!s || sub.decoder.kind !== "protobuf" || !sub.channel.schemaName.startsWith("vtp.v1.")) { decodedOther++; return; }
   s.received++;
-  const seq = message.header !== undefined && message.header !== null ? BigInt(String(message.header.seq ?? 0)) : null;
+  // header.seq as Python reads it: 0 when the header or its seq is absent.
+  const seq = sub.decoder.type.fields.header ? BigInt(String(message.header?.seq ?? 0)) : null;
   if (s.next === null) {  // the stream's first message: where it starts in the file
     s.next = seq === null ? 0 : s.items.findIndex((it) => it.seq === seq);
     if (s.next < 0) fail(`stream ${s.stream}: first message has seq ${seq}, not in the recording`);
+    s.start = s.next;
     if (s.next > 0 && !args.allowLateStart) fail(`stream ${s.stream}: first message has seq ${seq}, expected seq ${s.items[0].seq} (${s.next} missing at the start)`);
   }
   if (s.next >= s.items.length) return;  // past the recording's end
@@ -99,9 +101,10 @@ client.on("message", ({ subscriptionId, data }) => {
 
 function finish() {
   clearTimeout(timer);
-  let n = 0;
-  for (const s of expected.values()) n += s.items.length;
-  console.log(JSON.stringify({ ok: true, server: serverInfo.name, streams: expected.size, messages: n,
+  let n = 0, late = 0;
+  for (const s of expected.values()) { n += s.items.length - s.start; late += s.start; }
+  console.log(JSON.stringify({ ok: true, server: serverInfo.name, streams: expected.size, messages_compared: n,
+    missing_at_start: late,
     channels: subscriptions.size, other_messages_decoded: decodedOther }));
   client.close();
   process.exit(0);
