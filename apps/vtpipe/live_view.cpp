@@ -1,5 +1,7 @@
 #include "apps/vtpipe/live_view.h"
 
+#include <iostream>
+
 #include <yaml-cpp/yaml.h>
 
 #include "schemas/stats_convert.h"
@@ -43,19 +45,13 @@ void ConnectViews(Graph& graph, const Executor& executor) {
     view->SetStatsSource([&graph, &executor](v1::Stats& out) {
       StatsToProto(graph, executor.ElapsedNs(), &out);
     });
+    view->SetOnListening(
+        [](const std::string& url) { std::cerr << "vtpipe: " << LiveViewNote(url) << std::endl; });
   }
 }
 
-std::vector<std::string> LiveViewNotes(Graph& graph) {
-  std::vector<std::string> notes;
-  for (View* view : ViewStages(graph)) {
-    const view::FoxgloveServer* server = view->server();
-    if (server == nullptr) continue;
-    const std::string ws = server->url();
-    const std::string http = "http" + ws.substr(2) + "/";
-    notes.push_back("live view at " + http + " (Foxglove: open connection " + ws + ")");
-  }
-  return notes;
+std::string LiveViewNote(const std::string& ws_url) {
+  return "live view at http" + ws_url.substr(2) + "/ (Foxglove: open connection " + ws_url + ")";
 }
 
 }  // namespace vtp::cli

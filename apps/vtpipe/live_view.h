@@ -23,11 +23,11 @@ std::string WithLiveView(const std::string& text, const std::string& listen,
 std::vector<View*> ViewStages(Graph& graph);
 
 /// Gives each View of `graph` the run's stats ("/vtp/stats", read from `executor`'s
-/// elapsed time) and the graph's name and clock as serverInfo metadata. Before Start.
+/// elapsed time), the graph's name and clock as serverInfo metadata, and a note on
+/// stderr with its URLs once it listens. Before Start.
 void ConnectViews(Graph& graph, const Executor& executor);
 
-/// "vtpipe: live view at http://127.0.0.1:8765/ (Foxglove: ws://127.0.0.1:8765)" for each
-/// started View of `graph`.
-std::vector<std::string> LiveViewNotes(Graph& graph);
+/// "live view at http://127.0.0.1:8765/ (Foxglove: open connection ws://127.0.0.1:8765)".
+std::string LiveViewNote(const std::string& ws_url);
 
 }  // namespace vtp::cli

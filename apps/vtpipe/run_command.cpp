@@ -74,7 +74,6 @@ int Run(const RunArgs& args) {
     return kExitBadConfig;
   }
   for (const std::string& note : executor.notes()) std::cerr << "vtpipe: note: " << note << "\n";
-  for (const std::string& note : LiveViewNotes(*graph)) std::cerr << "vtpipe: " << note << "\n";
 
   const bool tty = isatty(STDOUT_FILENO) != 0;
   StatsReporter reporter(*graph);

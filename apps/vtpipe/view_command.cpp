@@ -131,9 +131,7 @@ int ViewLog(const ViewArgs& args) {
     std::cerr << "vtpipe view: " << e.what() << "\n";
     return kExitBadConfig;
   }
-  const std::string ws = server->url();
-  std::cerr << "vtpipe: live view at http" << ws.substr(2) << "/ (Foxglove: open connection "
-            << ws << ")\n";
+  std::cerr << "vtpipe: " << LiveViewNote(server->url()) << std::endl;
   const std::string text = ReplayGraph(args, streams);
   bool ok = true;
   do {

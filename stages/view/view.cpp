@@ -76,6 +76,10 @@ void View::UseServer(std::shared_ptr<view::FoxgloveServer> server) {
 
 void View::SetStatsSource(StatsSource source) { stats_source_ = std::move(source); }
 
+void View::SetOnListening(std::function<void(const std::string& url)> on_listening) {
+  on_listening_ = std::move(on_listening);
+}
+
 void View::SetMetadata(std::map<std::string, std::string> metadata) {
   metadata_ = std::move(metadata);
 }
@@ -107,6 +111,7 @@ void View::Start() {
         view_internal::ProtobufChannel("/vtp/stats", *v1::Stats::descriptor());
     stats_channel_ = server_->Advertise(spec);
   }
+  if (on_listening_) on_listening_(server_->url());
   if (p_.wait_for_client_s > 0) {
     const std::int64_t until = SteadyNs() + static_cast<std::int64_t>(p_.wait_for_client_s * 1e9);
     while (!server_->HasFullSubscriber() && SteadyNs() < until) {

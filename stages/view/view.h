@@ -122,6 +122,10 @@ class View final : public StageOf<View> {
   void UseServer(std::shared_ptr<view::FoxgloveServer> server);
   /// Offer "/vtp/stats", filled by `source` every stats_period_s. Before Start.
   void SetStatsSource(StatsSource source);
+  /// Called by Start with the server's URL ("ws://127.0.0.1:8765") once it listens and
+  /// before Start waits for a client (wait_for_client_s), so that the user (or a test)
+  /// learns where to connect. Before Start.
+  void SetOnListening(std::function<void(const std::string& url)> on_listening);
   /// serverInfo metadata (graph name, clock). Before Start.
   void SetMetadata(std::map<std::string, std::string> metadata);
   /// Waits up to `timeout_s` until no client of `server` has anything queued, so that a
@@ -140,6 +144,7 @@ class View final : public StageOf<View> {
   bool own_server_ = true;
   std::map<std::string, std::string> metadata_;
   StatsSource stats_source_;
+  std::function<void(const std::string&)> on_listening_;
   view::ChannelId stats_channel_ = 0;
   std::int64_t next_periodic_steady_ns_ = 0;
   std::int64_t next_stats_steady_ns_ = 0;
