@@ -1,0 +1,10 @@
+find_package(Boost 1.74 REQUIRED)
+# The server's pure parts: base64, the protocol's messages, ParseListenAddress.
+vtp_add_test(NAME view_protocol_test SOURCES protocol_test.cpp
+             LIBS vtp::view nlohmann_json::nlohmann_json)
+# A real server on port 0 and real Beast WebSocket clients; threaded (I/O thread,
+# publishers), so under ThreadSanitizer with `make tsan`.
+vtp_add_test(NAME view_server_test
+             SOURCES ws_test_client.cpp server_test.cpp bad_input_test.cpp load_test.cpp
+             LIBS vtp::view Boost::headers nlohmann_json::nlohmann_json Threads::Threads
+             LABELS concurrency)
