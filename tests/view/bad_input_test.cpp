@@ -40,16 +40,19 @@ class BadInputTest : public ::testing::Test {
         << status.dump();
   }
 
+  /// The server's count of `client`'s subscriptions (-1 when it does not know it).
+  int Subscriptions(const WsClient& client) const {
+    for (const auto& c : server_->Clients()) {
+      if (c.remote == client.local()) return static_cast<int>(c.subscriptions);
+    }
+    return -1;
+  }
+
   /// A new client subscribes and receives a message: the server is healthy.
   void ExpectServing() {
     auto healthy = Connect();
     healthy->Subscribe(1, channel_);
-    ASSERT_TRUE(WaitFor([&] {
-      for (const auto& c : server_->Clients()) {
-        if (c.remote == healthy->local() && c.subscriptions == 1) return true;
-      }
-      return false;
-    }));
+    ASSERT_TRUE(WaitFor([&] { return Subscriptions(*healthy) == 1; }));
     server_->Publish(channel_, 42, "{\"ok\":true}");
     const auto data = healthy->ReadData();
     ASSERT_TRUE(data);
@@ -69,7 +72,7 @@ TEST_F(BadInputTest, MalformedJson) {
   ExpectServing();
   // The bad client's connection is still open and works.
   client->Subscribe(5, channel_);
-  ASSERT_TRUE(WaitFor([&] { return server_->HasSubscribers(channel_); }));
+  ASSERT_TRUE(WaitFor([&] { return Subscriptions(*client) == 1; }));
   server_->Publish(channel_, 1, "{}");
   const auto data = client->ReadData();
   ASSERT_TRUE(data);
