@@ -20,3 +20,9 @@ vtp_add_library(NAME view
   PRIVATE_LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 
 install(DIRECTORY web/ DESTINATION share/vtpipe/web)
+
+# Asio's handler completion has a std::atomic_thread_fence, which GCC reports under
+# ThreadSanitizer (-Wtsan); the hand-offs between threads go through asio's mutexes.
+if(VTP_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(vtp_view PRIVATE -Wno-tsan)
+endif()

@@ -8,3 +8,6 @@ vtp_add_test(NAME view_server_test
              SOURCES ws_test_client.cpp server_test.cpp bad_input_test.cpp load_test.cpp
              LIBS vtp::view Boost::headers nlohmann_json::nlohmann_json Threads::Threads
              LABELS concurrency)
+if(VTP_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(view_server_test PRIVATE -Wno-tsan)  # asio's fence (view/CMakeLists.txt)
+endif()
