@@ -17,7 +17,10 @@ add_custom_command(
 vtp_add_library(NAME view
   SOURCES foxglove_server.cpp client_session.cpp server_core.cpp protocol.cpp base64.cpp
           ${vtp_view_web_cpp}
-  PRIVATE_LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+  # Header-only, so in the build tree only (as pipeline/ does): the installed package's
+  # export of vtp::view then needs neither Boost nor nlohmann-json.
+  PRIVATE_LIBS $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+               Threads::Threads)
 
 install(DIRECTORY web/ DESTINATION share/vtpipe/web)
 
