@@ -8,7 +8,7 @@ install(TARGETS ${vtp_exported} EXPORT vtpipeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION include/vtpipe)
-install(DIRECTORY pipeline record dds wire stages DESTINATION include/vtpipe
+install(DIRECTORY pipeline record dds view wire stages DESTINATION include/vtpipe
         FILES_MATCHING PATTERN "*.h")
 install(EXPORT vtpipeTargets NAMESPACE vtp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtpipe)
 configure_package_config_file(cmake/vtpipeConfig.cmake.in

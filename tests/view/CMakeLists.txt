@@ -11,3 +11,15 @@ vtp_add_test(NAME view_server_test
 if(VTP_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(view_server_test PRIVATE -Wno-tsan)  # asio's fence (view/CMakeLists.txt)
 endif()
+
+# The official Foxglove client (@foxglove/ws-protocol and protobufjs from tests/view/node,
+# installed by scripts/setup) against the live view of a running graph, compared with the
+# same graph's recording. It runs the vtpipe binary, so not in the sanitizer builds (the
+# server's own tests above run there).
+if(NOT VTP_SANITIZE)
+  find_program(VTP_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME foxglove_client_graph
+           COMMAND ${VTP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/node/graph_client_test.py
+                   $<TARGET_FILE:vtpipe> ${PROJECT_SOURCE_DIR}/python/tests/graphs/all_types.yaml)
+  set_tests_properties(foxglove_client_graph PROPERTIES LABELS "view;node" TIMEOUT 300)
+endif()
