@@ -157,3 +157,45 @@ def test_live_forces_example(peer):
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert len(lines) == 40 and all("sensor 0:" in x and " N " in x for x in lines), r.stdout
+
+
+def test_a_running_graph_serves_what_it_records(binary, tmp_path):
+    """Against vtpipe's own server: the all-types graph with the live view on, waiting for
+    this client; every vtp.v1 message received equals the same run's recording, in order,
+    and log times are the recorded stamps moved to UTC by one constant offset."""
+    log_path = str(tmp_path / "run.vtlog")
+    graph = subprocess.Popen(
+        [binary, "run", os.path.join(ROOT, "python", "tests", "graphs", "all_types.yaml"),
+         "--duration", "2", "--set", f"record.path={log_path}", "--view", "127.0.0.1:0",
+         "--set", "view.wait_for_client_s=60", "--set", "view.client_queue_bytes=1073741824",
+         "--set", "view.drain_s=30"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        url = None
+        for line in graph.stderr:
+            if "open connection ws://" in line:
+                url = line.rsplit(" ", 1)[1].strip(" )\n")
+                break
+        assert url, "vtpipe printed no live view URL"
+        with vtpipe.connect(url) as live:
+            assert live.server_info["name"] == "vtpipe"
+            assert "time" in live.server_info["capabilities"]
+            got = [m for m in live if m.message.DESCRIPTOR.full_name.startswith("vtp.v1.")]
+        assert graph.wait(60) == 0
+    finally:
+        if graph.poll() is None:
+            graph.kill()
+    by_topic = {}
+    for m in got:
+        by_topic.setdefault(m.topic, []).append(m)
+    log = vtpipe.Log(log_path)
+    offsets = set()
+    for stream in log.streams:
+        records = list(log.records(stream.name))
+        received = by_topic.get(topic_of(stream.name), [])
+        assert len(received) == len(records), stream.name
+        for m, r in zip(received, records):
+            assert same(m.message, r), f"{stream.name} seq {r.message.header.seq} differs"
+            offsets.add(m.log_time_ns - r.stamp_ns)
+    assert len(offsets) == 1  # one clock offset for the whole run
+    assert abs(offsets.pop() - time.time_ns()) < 600e9  # UTC: graph time 0 was just now
