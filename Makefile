@@ -19,10 +19,13 @@ build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # The closed-loop visuo-tactile manipulation experiment, live (30 s at 250 Hz), its twist
-# published over DDS as geometry_msgs/TwistStamped on rt/vtp/twist.
+# published over DDS as geometry_msgs/TwistStamped on rt/vtp/twist, and shown live: the
+# page at http://127.0.0.1:8765/ (Foxglove: ws://127.0.0.1:8765), docs/view.md.
+DEMO_SECONDS ?= 30
+DEMO_VIEW ?= 127.0.0.1:8765
 demo: build
 	$(BUILD)/apps/vtpipe/vtpipe run graphs/seed_visuotactile_manipulation.yaml \
-	  --set clock=realtime --duration 30
+	  --set clock=realtime --duration $(DEMO_SECONDS) --view $(DEMO_VIEW)
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 300
