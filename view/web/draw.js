@@ -50,7 +50,7 @@
     draw(frame, contacts, topic) {
       const rows = frame.rows, cols = frame.cols, v = frame.values;
       if (rows <= 0 || cols <= 0 || v.length !== rows * cols) return;
-      const cell = Math.max(4, Math.floor(320 / Math.max(rows, cols)));
+      const cell = Math.max(4, Math.floor(256 / Math.max(rows, cols)));
       const c = this.canvas;
       if (rows !== this.rows || cols !== this.cols) {
         c.width = cols * cell;
@@ -111,7 +111,7 @@
       ctx.shadowBlur = 3;
       for (const k of set.contacts) {
         const x = (k.x_m / pitch + 0.5) * cell, y = (k.y_m / pitch + 0.5) * cell;
-        const r = Math.max(0.45 * cell, Math.min(4 * cell, Math.sqrt(k.area_m2 / Math.PI) / pitch * cell));
+        const r = Math.max(0.45 * cell, Math.min(2.5 * cell, Math.sqrt(k.area_m2 / Math.PI) / pitch * cell));
         ctx.beginPath();
         ctx.arc(x, y, r, 0, 2 * Math.PI);
         ctx.stroke();
@@ -131,7 +131,7 @@
   class CameraView {
     constructor(container, title) {
       [this.panel, this.title] = panel(container, title);
-      this.canvas = el("canvas", { class: "camera", width: 480, height: 360 }, this.panel);
+      this.canvas = el("canvas", { class: "camera", width: 400, height: 300 }, this.panel);
       this.image = null;
       this.imageSize = [640, 480];
     }
