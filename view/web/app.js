@@ -26,7 +26,8 @@
   };
 
   function recordError(text) {
-    view.errors.push(text);
+    view.errorCount = (view.errorCount || 0) + 1;
+    if (view.errors.length < 100) view.errors.push(text);
     view.lastError = text;
     const box = $("errors");
     if (view.errors.length <= 20) box.textContent += (box.textContent ? "\n" : "") + text;
@@ -168,6 +169,7 @@
         s.heatmap.draw(s.frame, s.contacts, s.frameTopic);
         view.heatmaps[id] = {
           topic: s.frameTopic, unit: s.frame.unit === 1 ? "pressure" : "raw", stamp_ns: stampOf(s.frame),
+          origin_ns: s.frame.header ? Number(s.frame.header.origin_ns) : 0,
           rows: s.frame.rows, cols: s.frame.cols, pitch_m: s.frame.pitch_m,
           contacts: s.contacts ? s.contacts.contacts.map((c) => ({ x_m: c.x_m, y_m: c.y_m, force_n: c.force_n })) : [],
           contacts_stamp_ns: s.contacts ? stampOf(s.contacts) : 0,
@@ -190,10 +192,11 @@
 
   const FINGER_COLOURS = ["#ff7f0e", "#17becf", "#d62728", "#9467bd"];
   function drawForce() {
-    const series = [...force.fingers].sort((a, b) => a[0] - b[0]).map(([id, f], i) => ({
+    // The desired force first, so that the finger traces are drawn over it.
+    const series = force.desired.length ? [{ name: "desired", colour: "#e0e0e0", dashed: true, points: force.desired }] : [];
+    series.push(...[...force.fingers].sort((a, b) => a[0] - b[0]).map(([id, f], i) => ({
       name: force.fromContacts ? `sensor ${id}` : `finger ${id + 1}`, colour: FINGER_COLOURS[i % 4], points: f.points,
-    }));
-    if (force.desired.length) series.push({ name: "desired", colour: "#e0e0e0", dashed: true, points: force.desired });
+    })));
     D.drawForcePlot($("force-plot"), series, force.phases, force.tNow, WINDOW_S);
     const legend = series.map((s) => `<span><i style="background:${s.colour}"></i>${s.name}</span>`).join("");
     if (legend !== drawForce.legend) { $("force-legend").innerHTML = legend; drawForce.legend = legend; }

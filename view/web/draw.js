@@ -203,8 +203,11 @@
     ctx.fillRect(0, 0, cssW, cssH);
     const L = 48, R = 10, T = 18, B = 22, W = cssW - L - R, H = cssH - T - B;
     canvas.dataset.plotArea = [L, T, W, H].join(",");
-    canvas.dataset.series = JSON.stringify(series.map((s) => ({ name: s.name, colour: s.colour, points: s.points.length })));
     const t0 = tNow - windowS;
+    canvas.dataset.series = JSON.stringify(series.map((s) => ({
+      name: s.name, colour: s.colour, points: s.points.length,
+      spanS: s.points.length ? Math.min(windowS, s.points[s.points.length - 1][0] - Math.max(t0, s.points[0][0])) : 0,
+    })));
     let top = 0.5;
     for (const s of series) for (const p of s.points) if (p[0] >= t0 && p[1] > top) top = p[1];
     top *= 1.15;
