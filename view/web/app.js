@@ -184,7 +184,11 @@
           (stats.failure ? ` · FAILED in ${stats.failure.stage}: ${stats.failure.message}` : "");
         $("graph-name").textContent = stats.graph;
       }
-      if (timeNs !== null) $("clock").textContent = `t = ${secondsOf(timeNs).toFixed(2)} s`;
+      if (timeNs !== null) {  // the server's time: wall clock (ns since the epoch) or graph time
+        $("clock").textContent = timeNs > 1e17
+          ? new Date(Number(timeNs / 1000000n)).toLocaleTimeString()
+          : `t = ${secondsOf(timeNs).toFixed(2)} s`;
+      }
     } catch (e) {
       recordError(`render: ${e && e.stack ? e.stack : e}`);
     }

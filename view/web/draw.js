@@ -120,7 +120,10 @@
         ctx.moveTo(x + ux * r, y + uy * r); ctx.lineTo(x + ux * l, y + uy * l);
         ctx.moveTo(x - ux * r, y - uy * r); ctx.lineTo(x - ux * l, y - uy * l);
         ctx.stroke();
-        ctx.fillText(`${k.force_n.toFixed(2)} N`, x + r + 3, y - r - 3);
+        // The force beside the circle, kept inside the canvas.
+        const label = `${k.force_n.toFixed(2)} N`, w = ctx.measureText(label).width;
+        const lx = x + r + 3 + w <= ctx.canvas.width ? x + r + 3 : Math.max(2, x - r - 3 - w);
+        ctx.fillText(label, lx, Math.min(ctx.canvas.height - 4, Math.max(12, y - r - 3)));
       }
       ctx.restore();
       return set.contacts.length;
@@ -222,7 +225,7 @@
       ctx.fillRect(X(a), T, X(b) - X(a), H);
       ctx.globalAlpha = 1;
       ctx.fillStyle = "#bbb";
-      if (X(b) - X(a) > 60) ctx.fillText(phases[i].name, X(a) + 3, T - 5);
+      if (X(b) - X(a) > ctx.measureText(phases[i].name).width + 6) ctx.fillText(phases[i].name, X(a) + 3, T - 5);
     }
     ctx.strokeStyle = "#333";
     ctx.fillStyle = "#999";
@@ -232,8 +235,9 @@
       ctx.beginPath(); ctx.moveTo(L, Y(v) + 0.5); ctx.lineTo(L + W, Y(v) + 0.5); ctx.stroke();
       ctx.fillText(`${v.toFixed(2)} N`, 2, Y(v) + 4);
     }
-    for (let k = Math.ceil(t0); k <= tNow; k++) {
-      ctx.fillText(`${k} s`, X(k) - 8, T + H + 15);
+    for (let k = 0; k <= windowS; k++) {  // seconds before the newest sample
+      const label = k ? `−${k} s` : "now";
+      ctx.fillText(label, X(tNow - k) - ctx.measureText(label).width / 2, T + H + 15);
     }
     ctx.save();
     ctx.beginPath(); ctx.rect(L, T, W, H); ctx.clip();

@@ -46,6 +46,8 @@ def parse_args():
     ap.add_argument("--run-arg", action="append", default=[],
                     help="extra argument for `vtpipe run` (repeatable), e.g. --run-arg=--set --run-arg=clock=realtime")
     ap.add_argument("--url", help="test this already running server's page instead of starting vtpipe")
+    ap.add_argument("--web-dir", help="load the page from this directory (served by the test itself, with "
+                                      "?ws= pointing at the graph's server) instead of the built-in one")
     ap.add_argument("--sensor-id", type=int, default=0, help="the heatmap to check (TactileFrame.sensor_id)")
     ap.add_argument("--truth-topic", help="ContactTruth topic of that sensor (default: the only one, or the "
                                           "first with 'left' in its name)")
@@ -166,15 +168,36 @@ def trace_pixels(img, area, colour, tol=40):
     return int((np.abs(crop - rgb).max(axis=2) <= tol).sum())
 
 
+def serve_dir(directory):
+    """A static HTTP server of `directory` on a free loopback port, in a thread."""
+    import functools
+    import http.server
+    import threading
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0),
+                                            functools.partial(Quiet, directory=directory))
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    return httpd
+
+
 async def run(a, base_url, failures, notes):
     ws_url = "ws://" + base_url.split("://", 1)[1].split("/", 1)[0] + "/"
+    page_url = base_url
+    if a.web_dir:
+        httpd = serve_dir(a.web_dir)
+        page_url = f"http://127.0.0.1:{httpd.server_address[1]}/?ws={ws_url}"
+        notes.append(f"page: {page_url} (from {a.web_dir})")
     truth = TruthClient(ws_url, a.truth_topic)
     truth_task = asyncio.create_task(truth.run())
     sid = a.sensor_id
     async with cdp.Browser(cdp.find_chromium()) as b:
         await b.send("Emulation.setDeviceMetricsOverride",
                      {"width": 1280, "height": 900, "deviceScaleFactor": 1, "mobile": False})
-        await b.send("Page.navigate", {"url": base_url})
+        await b.send("Page.navigate", {"url": page_url})
         await b.wait_for("window.vtpView && vtpView.connected", 20, "the page to connect")
         # A frame on the page with a contact the truth agrees is pressing.
         deadline = time.monotonic() + a.timeout
