@@ -122,7 +122,14 @@
       setPhase(secondsOf(m.time_ns || stampOf(m)), m.to);
     },
     "vtp.v1.Stats"(m) { stats = m; statsDirty = true; },
-    "vtp.v1.MarkerPose"(m) { overlays.markers.set(m.camera_id, m); },
+    "vtp.v1.MarkerPose"(m) {
+      // A pose without markers (e.g. the plant's truth pose) does not hide a detector's
+      // markers of the same camera that are less than a second old.
+      const cur = overlays.markers.get(m.camera_id), now = performance.now();
+      if (!m.markers.length && cur && cur.markers.length && now - cur.receivedMs < 1000) return;
+      m.receivedMs = now;
+      overlays.markers.set(m.camera_id, m);
+    },
     "vtp.v1.TrackedPatches"(m) { overlays.patches.set(m.camera_id, m); },
     "foxglove.CompressedImage"(m, topic) {
       let cam = cameras.get(topic);
@@ -153,7 +160,12 @@
   }
 
   // ---- drawing, once per animation frame ------------------------------------------
+  // The overlay of a camera image: by camera id when the image's frame_id is
+  // "camera_<id>" (as the view stage names them), else by a pose whose header.frame_id is
+  // the image's, else by the image topic's rank.
   function overlayFor(map, cam) {
+    const id = /^camera_(\d+)$/.exec(cam.frameId || "");
+    if (id) return map.get(Number(id[1])) || null;
     for (const m of map.values()) if (cam.frameId && m.header && m.header.frame_id === cam.frameId) return m;
     return map.get(cam.index) || null;
   }
