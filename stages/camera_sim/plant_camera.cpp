@@ -57,8 +57,13 @@ void PlantCamera::Render(const PlantTruth& t, std::int64_t origin_ns) {
 
 void PlantCamera::Process() {
   VTP_CHECK(model_.has_value());  // Start ran
+  // At most one render per call: the executor checks the outputs' room before each
+  // call, so a backlog of plant states (a loaded machine) cannot overfill them.
   while (truth_in.Read(in_)) {
-    if (steps_++ % p_.every == 0) Render(in_.payload, in_.origin_ns);
+    if (steps_++ % p_.every == 0) {
+      Render(in_.payload, in_.origin_ns);
+      return;
+    }
   }
 }
 

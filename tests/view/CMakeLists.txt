@@ -22,4 +22,6 @@ if(NOT VTP_SANITIZE)
            COMMAND ${VTP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/node/graph_client_test.py
                    $<TARGET_FILE:vtpipe> ${PROJECT_SOURCE_DIR}/python/tests/graphs/all_types.yaml)
   set_tests_properties(foxglove_client_graph PROPERTIES LABELS "view;node" TIMEOUT 300)
+  # The built-in page in headless Chromium (label browser; skipped without chromium).
+  add_subdirectory(browser)
 endif()

@@ -26,6 +26,8 @@ add_test(NAME view_page_manipulation
          COMMAND ${VTP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/page_test.py
                  --vtpipe $<TARGET_FILE:vtpipe>
                  --graph ${PROJECT_SOURCE_DIR}/graphs/seed_visuotactile_manipulation.yaml
+                 --run-arg=--set
+                 --run-arg=record.path=${CMAKE_CURRENT_BINARY_DIR}/view_page_manipulation.vtlog
                  --out ${CMAKE_CURRENT_BINARY_DIR}/view_page_manipulation.png)
 
 set_tests_properties(view_page_protobuf_js view_page_tactile view_page_manipulation PROPERTIES
