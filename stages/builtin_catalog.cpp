@@ -29,11 +29,11 @@
 #include "stages/tactile/optical_three_axis.h"
 #include "stages/tactile/shear_slip.h"
 #include "stages/tactile/taxel_calibration.h"
+#include "stages/view/view.h"
+#include "stages/view/view_section.h"
 #include "stages/vision/video_source.h"
 #include "stages/visual_servo/point_cloud.h"
 #include "stages/visual_servo/visual_servo.h"
-#include "stages/view/view.h"
-#include "stages/view/view_section.h"
 
 namespace vtp {
 

@@ -42,9 +42,8 @@ void ConnectViews(Graph& graph, const Executor& executor) {
   const std::string clock(ClockModeName(graph.clock_mode()));
   for (View* view : ViewStages(graph)) {
     view->SetMetadata({{"graph", graph.name()}, {"clock", clock}});
-    view->SetStatsSource([&graph, &executor](v1::Stats& out) {
-      StatsToProto(graph, executor.ElapsedNs(), &out);
-    });
+    view->SetStatsSource(
+        [&graph, &executor](v1::Stats& out) { StatsToProto(graph, executor.ElapsedNs(), &out); });
     view->SetOnListening(
         [](const std::string& url) { std::cerr << "vtpipe: " << LiveViewNote(url) << std::endl; });
   }

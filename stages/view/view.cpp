@@ -107,8 +107,7 @@ void View::Start() {
   context_->utc_offset_ns = UtcNs() - NowNs();
   for (auto& s : streams_) s->Advertise(*server_);
   if (stats_source_) {
-    view::ChannelSpec spec =
-        view_internal::ProtobufChannel("/vtp/stats", *v1::Stats::descriptor());
+    view::ChannelSpec spec = view_internal::ProtobufChannel("/vtp/stats", *v1::Stats::descriptor());
     stats_channel_ = server_->Advertise(spec);
   }
   if (on_listening_) on_listening_(server_->url());

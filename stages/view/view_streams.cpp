@@ -12,7 +12,8 @@
 namespace vtp::view_internal {
 
 ViewChannel::ViewChannel(view::ChannelSpec spec, double max_rate_hz) : spec_(std::move(spec)) {
-  if (max_rate_hz > 0) min_interval_ns_ = static_cast<std::int64_t>(std::llround(1e9 / max_rate_hz));
+  if (max_rate_hz > 0)
+    min_interval_ns_ = static_cast<std::int64_t>(std::llround(1e9 / max_rate_hz));
 }
 
 bool ViewChannel::Due(const view::FoxgloveServer& server, std::int64_t stamp_ns) {

@@ -25,11 +25,11 @@ template <Payload T, class Proto>
 class VisualStream : public ViewStream {
  public:
   VisualStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+               const ViewParams& params)
       : input_(owner, stream), source_(stream), topic_(topic), params_(params) {
     if constexpr (!std::is_void_v<Proto>) {
-      proto_channel_ = std::make_unique<ViewChannel>(
-          ProtobufChannel(topic_, DescriptorOf<Proto>()), params.message_rate_hz);
+      proto_channel_ = std::make_unique<ViewChannel>(ProtobufChannel(topic_, DescriptorOf<Proto>()),
+                                                     params.message_rate_hz);
     }
   }
 
@@ -62,9 +62,9 @@ class VisualStream : public ViewStream {
   /// max_rate_hz (else message_rate_hz).
   ViewChannel& AddChannel(const std::string& suffix, const google::protobuf::Descriptor& schema,
                           bool image) {
-    owned_.push_back(std::make_unique<ViewChannel>(
-        ProtobufChannel(topic_ + suffix, schema),
-        image ? params_.max_rate_hz : params_.message_rate_hz));
+    owned_.push_back(
+        std::make_unique<ViewChannel>(ProtobufChannel(topic_ + suffix, schema),
+                                      image ? params_.max_rate_hz : params_.message_rate_hz));
     extra_.push_back(owned_.back().get());
     return *owned_.back();
   }
@@ -109,14 +109,12 @@ class VisualStream : public ViewStream {
 std::string TactileFrameId(std::uint32_t sensor_id) {
   return "tactile_" + std::to_string(sensor_id);
 }
-std::string CameraFrameId(std::uint32_t camera_id) {
-  return "camera_" + std::to_string(camera_id);
-}
+std::string CameraFrameId(std::uint32_t camera_id) { return "camera_" + std::to_string(camera_id); }
 
 class TactileFrameStream final : public VisualStream<TactileFrame, v1::TactileFrame> {
  public:
   TactileFrameStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+                     const ViewParams& params)
       : VisualStream(owner, stream, topic, params),
         image_(AddChannel("/image", *foxglove::RawImage::descriptor(), true)) {}
 
@@ -134,8 +132,8 @@ class TactileFrameStream final : public VisualStream<TactileFrame, v1::TactileFr
     Offer(context, image_, raw_, [&](std::int64_t utc_ns, foxglove::RawImage* out) {
       view::TactileImageOptions options;
       const double peak = context.peak_of_sensor[m.payload.sensor_id];
-      options.full_scale = params().tactile_full_scale > 0 ? params().tactile_full_scale
-                                                           : std::max(peak, 1e-9);
+      options.full_scale =
+          params().tactile_full_scale > 0 ? params().tactile_full_scale : std::max(peak, 1e-9);
       options.upscale = static_cast<int>(params().tactile_upscale);
       return view::TactileFrameToRawImage(m.payload, utc_ns, TactileFrameId(m.payload.sensor_id),
                                           options, out);
@@ -148,7 +146,7 @@ class TactileFrameStream final : public VisualStream<TactileFrame, v1::TactileFr
 class ContactSetStream final : public VisualStream<ContactSet, v1::ContactSet> {
  public:
   ContactSetStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+                   const ViewParams& params)
       : VisualStream(owner, stream, topic, params),
         annotations_(AddChannel("/annotations", *foxglove::ImageAnnotations::descriptor(), true)) {}
 
@@ -170,7 +168,7 @@ class ContactSetStream final : public VisualStream<ContactSet, v1::ContactSet> {
 class MarkerPoseStream final : public VisualStream<MarkerPose, v1::MarkerPose> {
  public:
   MarkerPoseStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+                   const ViewParams& params)
       : VisualStream(owner, stream, topic, params),
         annotations_(AddChannel("/annotations", *foxglove::ImageAnnotations::descriptor(), true)),
         tf_(AddChannel("/tf", *foxglove::FrameTransforms::descriptor(), false)) {}
@@ -196,7 +194,7 @@ class MarkerPoseStream final : public VisualStream<MarkerPose, v1::MarkerPose> {
 class TrackedPatchesStream final : public VisualStream<TrackedPatches, v1::TrackedPatches> {
  public:
   TrackedPatchesStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+                       const ViewParams& params)
       : VisualStream(owner, stream, topic, params),
         annotations_(AddChannel("/annotations", *foxglove::ImageAnnotations::descriptor(), true)) {}
 
@@ -214,7 +212,7 @@ template <Payload T, class Proto, auto kConvert>
 class PoseStream final : public VisualStream<T, Proto> {
  public:
   PoseStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+             const ViewParams& params)
       : VisualStream<T, Proto>(owner, stream, topic, params),
         tf_(this->AddChannel("/tf", *foxglove::FrameTransforms::descriptor(), false)) {}
 
@@ -231,15 +229,15 @@ class PoseStream final : public VisualStream<T, Proto> {
 class CameraFrameStream final : public VisualStream<CameraFrame, void> {
  public:
   CameraFrameStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+                    const ViewParams& params)
       : VisualStream(owner, stream, topic, params),
         image_(AddChannel("/image", *foxglove::CompressedImage::descriptor(), true)) {}
 
  private:
   void Draw(ViewContext& context, const Message<CameraFrame>& m) override {
     Offer(context, image_, out_, [&](std::int64_t utc_ns, foxglove::CompressedImage* out) {
-      return view::CameraFrameToCompressedImage(m.payload, utc_ns, CameraFrameId(m.payload.camera_id),
-                                                out, nullptr,
+      return view::CameraFrameToCompressedImage(m.payload, utc_ns,
+                                                CameraFrameId(m.payload.camera_id), out, nullptr,
                                                 static_cast<int>(params().jpeg_quality));
     });
   }
@@ -250,7 +248,7 @@ class CameraFrameStream final : public VisualStream<CameraFrame, void> {
 class GreyImageStream final : public VisualStream<GreyImage, void> {
  public:
   GreyImageStream(Stage& owner, const std::string& stream, const std::string& topic,
-                const ViewParams& params)
+                  const ViewParams& params)
       : VisualStream(owner, stream, topic, params),
         image_(AddChannel("/image", *foxglove::RawImage::descriptor(), true)) {}
 
@@ -274,8 +272,8 @@ bool FramePoseTf(const FramePose& p, std::int64_t t, foxglove::FrameTransforms* 
 }
 
 template <class S>
-std::unique_ptr<ViewStream> Make(Stage& owner, const std::string& stream,
-                                 const std::string& topic, const ViewParams& params) {
+std::unique_ptr<ViewStream> Make(Stage& owner, const std::string& stream, const std::string& topic,
+                                 const ViewParams& params) {
   return std::make_unique<S>(owner, stream, topic, params);
 }
 

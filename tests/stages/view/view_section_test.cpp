@@ -120,7 +120,8 @@ TEST(ViewSection, BadSectionsAreReportedWhereWritten) {
   EXPECT_THAT(Problems(base + "view: {listen: \"0\", jpeg_quality: 0}\n"),
               HasSubstr("jpeg_quality"));
   // The problem is reported where the value is written (line 17, column 34).
-  EXPECT_THAT(Problems(base + "view: {listen: \"0\", max_rate_hz: -1}\n"), HasSubstr("g.yaml:17:34"));
+  EXPECT_THAT(Problems(base + "view: {listen: \"0\", max_rate_hz: -1}\n"),
+              HasSubstr("g.yaml:17:34"));
 }
 
 TEST(ViewSection, AStageNamedViewInTheFileIsAConflict) {
