@@ -20,6 +20,7 @@ constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
+constexpr std::int64_t kPollPeriodNs = 5'000'000;   // a `poll` group's sleep when idle
 
 std::int64_t SteadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -338,6 +339,14 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
   const std::int64_t now = clock_->NowNs();
   if (idle_since_ns < 0) idle_since_ns = now;
   const std::int64_t until_deadline = next_deadline == kNever ? kNever : next_deadline - now;
+  if (group.wait == WaitStrategy::kPoll) {
+    // Never parks on the event count, so no producer pays a wake-up for this group.
+    if (until_deadline <= 0) return;
+    std::this_thread::sleep_for(
+        std::chrono::nanoseconds(std::min<std::int64_t>(kPollPeriodNs, until_deadline)));
+    idle_since_ns = -1;
+    return;
+  }
   if (group.wait == WaitStrategy::kSpinThenPark &&
       (now - idle_since_ns < kSpinBeforeParkNs || until_deadline < kSpinWindowNs)) {
     CpuPause();

@@ -47,6 +47,8 @@ std::string_view WaitStrategyName(WaitStrategy wait) {
       return "spin_then_park";
     case WaitStrategy::kPark:
       return "park";
+    case WaitStrategy::kPoll:
+      return "poll";
   }
   return "?";
 }
@@ -127,9 +129,11 @@ void ParseGroups(const YAML::Node& node, GraphConfig& config, GraphReporter& rep
           g.wait = WaitStrategy::kSpinThenPark;
         } else if (w == "park") {
           g.wait = WaitStrategy::kPark;
+        } else if (w == "poll") {
+          g.wait = WaitStrategy::kPoll;
         } else {
           report.At(wait, "group '" + g.name + "': unknown wait strategy '" + w +
-                              "' (allowed: spin, spin_then_park, park)");
+                              "' (allowed: spin, spin_then_park, park, poll)");
         }
       }
     } else if (!body.IsNull()) {

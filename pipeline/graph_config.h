@@ -20,7 +20,10 @@ namespace vtp {
 /// realtime: the steady clock; simulated: deterministic lockstep in one thread; replay:
 /// lockstep too, with time taken from a recording (the Replay source).
 enum class ClockMode { kRealtime, kSimulated, kReplay };
-enum class WaitStrategy { kSpin, kSpinThenPark, kPark };
+/// How a group's thread waits when it has nothing to do (docs/runtime.md): `poll` sleeps a
+/// fixed period without ever parking on the group's event count, so producers never wake
+/// it (for consumers that need no low latency, such as the live view).
+enum class WaitStrategy { kSpin, kSpinThenPark, kPark, kPoll };
 
 std::string_view ClockModeName(ClockMode mode);
 std::string_view WaitStrategyName(WaitStrategy wait);

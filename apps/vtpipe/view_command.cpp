@@ -31,6 +31,7 @@ struct ViewArgs {
   std::string listen = "127.0.0.1:8765";
   double speed = 1;
   bool loop = false;
+  double wait_for_client_s = 0;
 };
 
 /// The graph that plays `streams` (recorded stream, in-process type) of the log into a
@@ -57,6 +58,7 @@ std::string ReplayGraph(const ViewArgs& args,
   out << YAML::EndSeq << YAML::Key << "topics" << YAML::Value << YAML::BeginSeq;
   for (const auto& s : streams) out << view_internal::TopicOf(s.first);
   out << YAML::EndSeq << YAML::Key << "capacity" << YAML::Value << 256;
+  out << YAML::Key << "wait_for_client_s" << YAML::Value << args.wait_for_client_s;
   out << YAML::EndMap << YAML::EndMap;
   return out.c_str();
 }
@@ -155,6 +157,10 @@ void RegisterViewCommand(CLI::App& app, CommandList& commands) {
   view->add_option("--speed", args->speed, "playback rate relative to the recording; 0: flat out")
       ->check(CLI::NonNegativeNumber);
   view->add_flag("--loop", args->loop, "start again at the end, keeping the clients");
+  view->add_option("--wait-for-client", args->wait_for_client_s,
+                   "before playing, wait up to S seconds for a client subscribed to every "
+                   "channel (each loop)")
+      ->check(CLI::Range(0.0, 3600.0));
   commands.emplace_back(view, [args] { return ViewLog(*args); });
 }
 

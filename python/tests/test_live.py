@@ -199,3 +199,40 @@ def test_a_running_graph_serves_what_it_records(binary, tmp_path):
             offsets.add(m.log_time_ns - r.stamp_ns)
     assert len(offsets) == 1  # one clock offset for the whole run
     assert abs(offsets.pop() - time.time_ns()) < 600e9  # UTC: graph time 0 was just now
+
+
+def test_vtpipe_view_serves_a_recording(binary, all_types_log):
+    """`vtpipe view LOG`: every recorded stream under the topic of the recorded run, every
+    record in order, as fast as it goes (--speed 0) once this client subscribed."""
+    server = subprocess.Popen([binary, "view", all_types_log, "--listen", "127.0.0.1:0",
+                               "--speed", "0", "--wait-for-client", "60"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        url = None
+        for line in server.stderr:
+            if "open connection ws://" in line:
+                url = line.rsplit(" ", 1)[1].strip(" )\n")
+                break
+        assert url, "vtpipe view printed no URL"
+        with vtpipe.connect(url) as live:
+            assert live.server_info["metadata"]["log"] == all_types_log
+            got = [m for m in live if m.message.DESCRIPTOR.full_name.startswith("vtp.v1.")]
+        assert server.wait(60) == 0
+    finally:
+        if server.poll() is None:
+            server.kill()
+    log = vtpipe.Log(all_types_log)
+    for stream in log.streams:
+        received = [m for m in got if m.topic == topic_of(stream.name)]
+        records = list(log.records(stream.name))
+        assert len(received) == len(records), stream.name
+        assert all(same(m.message, r) for m, r in zip(received, records)), stream.name
+
+
+def test_vtpipe_view_names_a_bad_file(binary, tmp_path):
+    bad = tmp_path / "not.vtlog"
+    bad.write_bytes(b"this is not a recording")
+    r = subprocess.run([binary, "view", str(bad), "--listen", "127.0.0.1:0"],
+                       capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2
+    assert str(bad) in r.stderr and "offset" in r.stderr

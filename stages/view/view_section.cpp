@@ -30,7 +30,15 @@ void ExpandView(const YAML::Node& node, SectionContext& context) {
   context.EdgeOptions(node, edge);
   s.kind = std::string(View::kKind);
   s.position = s.kind_position = PositionOf(node);
+  // The group the section makes polls (kPoll): woken for every message, View's thread
+  // would cost its producers a wake-up each (docs/runtime.md).
+  const bool makes_group = !node["group"] && config.FindGroup("view") == nullptr;
   s.group = context.Group(node, "view", s.group_position);
+  if (makes_group) {
+    for (GroupConfig& g : config.groups) {
+      if (g.name == s.group) g.wait = WaitStrategy::kPoll;
+    }
+  }
   s.params = SectionContext::PassThroughParams(node, {"group", "capacity", "overflow"});
   s.type_param = "types";
   s.type_param_is_list = true;

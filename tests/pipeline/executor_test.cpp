@@ -439,6 +439,8 @@ const Layout kLayouts[] = {
      1,
      1000},
     {"SinkAlone", "{a: {wait: park}, b: {wait: spin_then_park}}", {"a", "a", "a", "b"}, 4, 8, 5000},
+    // `poll` groups sleep when idle and are never woken: every value still arrives.
+    {"PollingGroups", "{a: {wait: poll}, b: {wait: poll}}", {"a", "a", "b", "b"}, 4, 32, 2000},
 };
 
 std::string ChainGraph(const Layout& l, const char* clock, double rate_hz, std::int64_t count,

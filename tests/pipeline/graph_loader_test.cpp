@@ -480,7 +480,7 @@ stages:
   src: {kind: CounterSource, group: io}
 )yaml",
          .message = {"group 'io': unknown wait strategy 'sleep'",
-                     "(allowed: spin, spin_then_park, park)"},
+                     "(allowed: spin, spin_then_park, park, poll)"},
          .line = 3,
          .column = 22},
         {.name = "YamlSyntaxErrorReportsItsLine",

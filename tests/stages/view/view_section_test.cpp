@@ -87,8 +87,10 @@ TEST(ViewSection, WithoutStreamsOffersEveryOutputOfAShowableType) {
     EXPECT_EQ(e->overflow(), Overflow::kDropOldest) << e->name();
     EXPECT_EQ(e->capacity(), 16u) << e->name();
   }
-  // Its own group, so that the graph's threads never run it.
+  // Its own group, so that the graph's threads never run it, which polls, so that no
+  // producer pays a wake-up for it.
   EXPECT_NE(graph->GroupOf(view), graph->GroupOf(graph->FindStage("left_slip")));
+  EXPECT_EQ(graph->config().FindGroup("view")->wait, WaitStrategy::kPoll);
 }
 
 TEST(ViewSection, ListedStreamsWithTheirEdgeOptions) {
