@@ -44,6 +44,11 @@ if(TBB_FOUND)
   endif()
 endif()
 
+# The live view's reader for bench/view_bench.py: a WebSocket client that drains and counts.
+add_executable(ws_drain_client view/ws_drain_client.cpp)
+target_link_libraries(ws_drain_client PRIVATE vtp_build_flags Boost::headers
+                      nlohmann_json::nlohmann_json Threads::Threads)
+
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
 set(vtp_bench_commands)
@@ -53,5 +58,10 @@ endforeach()
 # The Python reader against `vtpipe log dump --json` (python/CMakeLists.txt finds VTP_PYTHON3).
 list(APPEND vtp_bench_commands COMMAND ${VTP_PYTHON3} bench/python_log_bench.py
      --vtpipe $<TARGET_FILE:vtpipe>)
-add_custom_target(run_benchmarks ${vtp_bench_commands} DEPENDS ${vtp_benchmarks} vtpipe
+# The live view's overhead on the paced demo graph and its throughput against the
+# official Node server (bench/view_bench.py; Node parts skipped without node_modules).
+list(APPEND vtp_bench_commands COMMAND ${VTP_PYTHON3} bench/view_bench.py
+     --vtpipe $<TARGET_FILE:vtpipe> --drain-client $<TARGET_FILE:ws_drain_client>)
+add_custom_target(run_benchmarks ${vtp_bench_commands}
+                  DEPENDS ${vtp_benchmarks} vtpipe ws_drain_client
                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL)
