@@ -93,9 +93,11 @@ class Child:
                 self._cv.wait(min(left, 0.1))
 
     def finish(self):
-        """Waits for the exit: (status, cpu_s, wall_s)."""
+        """Waits for the exit: (status, cpu_s, wall_s); self.switches: its context
+        switches (voluntary + involuntary)."""
         _, status, usage = os.wait4(self.proc.pid, 0)
         wall = time.monotonic() - self.start
+        self.switches = usage.ru_nvcsw + usage.ru_nivcsw
         self.proc.returncode = os.waitstatus_to_exitcode(status)
         for t in self._threads:
             t.join()
@@ -138,9 +140,14 @@ def overhead_run(args, mode, tmp):
     with open(stats_path) as f:
         stats = json.load(f)
     stages = {s["name"]: s for s in stats["stages"]}
-    view = stages.get("view", {}).get("counters", {})
+    view_stage = stages.get("view", {})
+    view = view_stage.get("counters", {})
+    process_ns = view_stage.get("process_ns", {})
     return {
         "mode": mode, "wall_s": wall_s, "cpu_s": cpu_s, "cpu_per_s": cpu_s / wall_s,
+        "switches_per_s": graph.switches / wall_s,
+        "view_process_per_s": process_ns.get("count", 0) * process_ns.get("mean_ns", 0)
+        / 1e9 / stats["elapsed_s"],
         "twist_p99_ms": stages[TWIST_STAGE]["latency_ns"]["p99_ns"] / 1e6,
         "max_p99_ms": max(s["latency_ns"]["p99_ns"] for n, s in stages.items()
                           if n != "view") / 1e6,
@@ -158,6 +165,8 @@ def overhead(args, tmp):
             runs.append(run)
             print(f"  round {r + 1} {mode:<15} cpu {run['cpu_per_s']:.3f} s/s  twist p99 "
                   f"{run['twist_p99_ms']:.2f} ms  max p99 {run['max_p99_ms']:.2f} ms  "
+                  f"wall {run['wall_s']:.1f} s  switches {run['switches_per_s']:.0f}/s  "
+                  f"View.Process {run['view_process_per_s']:.4f} s/s  "
                   f"clients {run['client_messages']}  drops {run['client_drops']}",
                   flush=True)
     summary = {}
@@ -165,7 +174,8 @@ def overhead(args, tmp):
         of = [r for r in runs if r["mode"] == mode]
         summary[mode] = {k: statistics.mean(r[k] for r in of)
                          for k in ("cpu_per_s", "twist_p99_ms", "max_p99_ms",
-                                   "client_cpu_per_s")}
+                                   "client_cpu_per_s", "switches_per_s",
+                                   "view_process_per_s")}
         summary[mode]["client_messages_per_s"] = statistics.mean(
             sum(r["client_messages"]) / len(r["client_messages"]) / r["wall_s"]
             for r in of) if of[0]["client_messages"] else None
@@ -194,14 +204,17 @@ def record_demo(args, tmp):
 
 def replay_graph(path, streams):
     """Replay flat out into a View; edges block so every record reaches the View, and a
-    client queue of 1 GiB holds the whole recording (nothing dropped for the client)."""
+    client queue of 1 GiB holds the whole recording (nothing dropped for the client).
+    The View waits 2 s for its client (which subscribes within milliseconds of the URL
+    line): it waits for a client of every channel, and ours leaves out the Foxglove
+    image/annotation/tf channels the Node server does not have."""
     names = [s for s, _ in streams]
     g = {
         "name": "view_bench_replay", "clock": "realtime",
         "stages": {"replay": {"kind": "Replay", "params": {
             "path": path, "speed": 0, "streams": names,
             "types": [t.rpartition(".")[2] for _, t in streams]}}},
-        "view": {"listen": "127.0.0.1:0", "wait_for_client_s": 30, "stats_period_s": 3600,
+        "view": {"listen": "127.0.0.1:0", "wait_for_client_s": 2, "stats_period_s": 3600,
                  "client_queue_bytes": 1 << 30, "capacity": 256, "overflow": "block",
                  "streams": ["replay." + s for s in names],
                  "topics": ["/" + s.replace(".", "/", 1) for s in names]},
@@ -211,7 +224,7 @@ def replay_graph(path, streams):
 
 def drain(args, port):
     return Child([args.drain_client, "--url", f"ws://127.0.0.1:{port}", "--duration-s", "120",
-                  "--idle-stop-s", "1", "--schema-prefix", "vtp.v1."], watch="stdout")
+                  "--idle-stop-s", "1", "--schema-prefix", "vtp.v1.", "--uncounted-topic", "/vtp/stats"], watch="stdout")
 
 
 def serve_vtpipe(args, graph_path, tmp):
@@ -281,13 +294,15 @@ def verdict(ok):
 def report_overhead(s):
     off = s["off"]
     print(f"\noverhead (mean of rounds)      {'cpu s/s':>8} {'twist p99':>10} {'max p99':>9} "
-          f"{'msg/s/client':>13} {'client cpu':>11} {'drops':>6}")
+          f"{'msg/s/client':>13} {'client cpu':>11} {'drops':>6} {'switches/s':>11} "
+          f"{'View.Process':>12}")
     for mode in MODES:
         m = s[mode]
         rate = f"{m['client_messages_per_s']:.0f}" if m["client_messages_per_s"] else "-"
         print(f"  {mode:<28} {m['cpu_per_s']:8.3f} {m['twist_p99_ms']:8.2f}ms "
               f"{m['max_p99_ms']:7.2f}ms {rate:>13} {m['client_cpu_per_s']:9.3f}s/s "
-              f"{m['client_drops']:>6}")
+              f"{m['client_drops']:>6} {m['switches_per_s']:11.0f} "
+              f"{m['view_process_per_s']:10.4f}s/s")
     two = s["on, 2 clients"]
     p99_ratio = two["twist_p99_ms"] / off["twist_p99_ms"]
     cpu_ratio = two["cpu_per_s"] / off["cpu_per_s"]

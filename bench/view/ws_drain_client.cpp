@@ -1,12 +1,13 @@
 // A foxglove.websocket.v1 client that only drains: it connects, subscribes to every
 // advertised channel (or to those whose schemaName starts with --schema-prefix), reads
 // frames as fast as the socket gives them and counts the message-data frames (opcode
-// 0x01) and their payload bytes, without decoding them. It stops after --duration-s,
+// 0x01) and their payload bytes, without decoding them; --uncounted-topic is subscribed
+// (a server waiting for a client on every channel starts) but not counted. It stops after --duration-s,
 // after --idle-stop-s without a message (once one came), or when the server closes,
 // and prints one JSON line. Rates are over the span from the first message to the last.
 //
 //   ws_drain_client --url ws://127.0.0.1:8765 [--duration-s 5] [--idle-stop-s 2]
-//                   [--schema-prefix vtp.v1.]
+//                   [--schema-prefix vtp.v1.] [--uncounted-topic /vtp/stats]
 //
 // The cheap reader of bench/view_bench.py: a client whose own CPU stays small, so that
 // what is measured is the server.
@@ -42,12 +43,13 @@ struct Args {
   double duration_s = 5;
   double idle_stop_s = 2;
   std::string schema_prefix;
+  std::string uncounted_topic;
 };
 
 [[noreturn]] void Usage(const std::string& why) {
   std::cerr << "ws_drain_client: " << why
             << "\nusage: ws_drain_client --url ws://HOST:PORT [--duration-s 5] "
-               "[--idle-stop-s 2] [--schema-prefix PREFIX]\n";
+               "[--idle-stop-s 2] [--schema-prefix PREFIX] [--uncounted-topic TOPIC]\n";
   std::exit(2);
 }
 
@@ -61,6 +63,7 @@ Args ParseArgs(int argc, char** argv) {
     else if (key == "--duration-s") a.duration_s = std::stod(value);
     else if (key == "--idle-stop-s") a.idle_stop_s = std::stod(value);
     else if (key == "--schema-prefix") a.schema_prefix = value;
+    else if (key == "--uncounted-topic") a.uncounted_topic = value;
     else Usage("unknown argument " + key);
   }
   const std::string scheme = "ws://";
@@ -132,6 +135,7 @@ int main(int argc, char** argv) {
 
   beast::flat_buffer buffer;
   std::uint32_t next_subscription = 1;
+  std::uint32_t uncounted = 0;  // subscription id of --uncounted-topic, 0: none
   std::uint64_t local_messages = 0, local_bytes = 0;
   beast::error_code ec;
   while (!done.load(std::memory_order_relaxed)) {
@@ -141,7 +145,9 @@ int main(int argc, char** argv) {
     const auto* data = static_cast<const unsigned char*>(buffer.data().data());
     const std::size_t size = buffer.size();
     if (ws.got_binary()) {
-      if (size >= 13 && data[0] == 0x01) {
+      const std::uint32_t subscription =
+          size >= 5 ? data[1] | data[2] << 8 | data[3] << 16 | std::uint32_t{data[4]} << 24 : 0;
+      if (size >= 13 && data[0] == 0x01 && (uncounted == 0 || subscription != uncounted)) {
         const std::int64_t now = NowNs();
         if (local_messages == 0) counts.first_ns.store(now);
         ++local_messages;
@@ -161,7 +167,11 @@ int main(int argc, char** argv) {
     for (const auto& channel : msg["channels"]) {
       const std::uint64_t id = channel["id"];
       const std::string schema = channel.value("schemaName", "");
-      if (schema.rfind(args.schema_prefix, 0) != 0 || !subscribed.insert(id).second) continue;
+      const bool counted = channel.value("topic", "") != args.uncounted_topic;
+      if ((counted && schema.rfind(args.schema_prefix, 0) != 0) || !subscribed.insert(id).second) {
+        continue;
+      }
+      if (!counted) uncounted = next_subscription;
       subscriptions.push_back({{"id", next_subscription++}, {"channelId", id}});
     }
     if (!subscriptions.empty()) {
