@@ -2,9 +2,9 @@
 // advertised channel (or to those whose schemaName starts with --schema-prefix), reads
 // frames as fast as the socket gives them and counts the message-data frames (opcode
 // 0x01) and their payload bytes, without decoding them; --uncounted-topic is subscribed
-// (a server waiting for a client on every channel starts) but not counted. It stops after --duration-s,
-// after --idle-stop-s without a message (once one came), or when the server closes,
-// and prints one JSON line. Rates are over the span from the first message to the last.
+// but not counted. It stops after --duration-s, after --idle-stop-s without a message
+// (once one came), or when the server closes, and prints one JSON line. Rates are over the span
+// from the first message to the last.
 //
 //   ws_drain_client --url ws://127.0.0.1:8765 [--duration-s 5] [--idle-stop-s 2]
 //                   [--schema-prefix vtp.v1.] [--uncounted-topic /vtp/stats]
@@ -59,12 +59,18 @@ Args ParseArgs(int argc, char** argv) {
     const std::string key = argv[i];
     if (i + 1 >= argc) Usage(key + " needs a value");
     const std::string value = argv[++i];
-    if (key == "--url") a.url = value;
-    else if (key == "--duration-s") a.duration_s = std::stod(value);
-    else if (key == "--idle-stop-s") a.idle_stop_s = std::stod(value);
-    else if (key == "--schema-prefix") a.schema_prefix = value;
-    else if (key == "--uncounted-topic") a.uncounted_topic = value;
-    else Usage("unknown argument " + key);
+    if (key == "--url")
+      a.url = value;
+    else if (key == "--duration-s")
+      a.duration_s = std::stod(value);
+    else if (key == "--idle-stop-s")
+      a.idle_stop_s = std::stod(value);
+    else if (key == "--schema-prefix")
+      a.schema_prefix = value;
+    else if (key == "--uncounted-topic")
+      a.uncounted_topic = value;
+    else
+      Usage("unknown argument " + key);
   }
   const std::string scheme = "ws://";
   if (a.url.rfind(scheme, 0) != 0) Usage("--url ws://HOST:PORT is required");
@@ -122,8 +128,8 @@ int main(int argc, char** argv) {
     while (!done.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       const std::int64_t last = counts.last_ns.load(std::memory_order_relaxed);
-      const bool idle = args.idle_stop_s > 0 && last != 0 &&
-                        (NowNs() - last) * 1e-9 >= args.idle_stop_s;
+      const bool idle =
+          args.idle_stop_s > 0 && last != 0 && (NowNs() - last) * 1e-9 >= args.idle_stop_s;
       const bool over = Seconds(Clock::now() - start) >= args.duration_s;
       if (idle || over) {
         stop = idle ? "idle" : "duration";
@@ -158,8 +164,8 @@ int main(int argc, char** argv) {
       }
       continue;
     }
-    const auto msg = nlohmann::json::parse(std::string_view(reinterpret_cast<const char*>(data), size),
-                                           nullptr, false);
+    const auto msg = nlohmann::json::parse(
+        std::string_view(reinterpret_cast<const char*>(data), size), nullptr, false);
     if (msg.is_discarded() || !msg.contains("op")) continue;
     if (msg["op"] == "serverInfo") server = msg.value("name", "");
     if (msg["op"] != "advertise") continue;
@@ -184,15 +190,10 @@ int main(int argc, char** argv) {
   watcher.join();
 
   const double span_s = local_messages > 1 ? (counts.last_ns - counts.first_ns) * 1e-9 : 0;
-  nlohmann::json report = {{"url", args.url},
-                           {"server", server},
-                           {"channels", subscribed.size()},
-                           {"stop", stop},
-                           {"messages", local_messages},
-                           {"bytes", local_bytes},
-                           {"span_s", span_s},
-                           {"messages_per_s", nullptr},
-                           {"mb_per_s", nullptr}};
+  nlohmann::json report = {
+      {"url", args.url},  {"server", server},           {"channels", subscribed.size()},
+      {"stop", stop},     {"messages", local_messages}, {"bytes", local_bytes},
+      {"span_s", span_s}, {"messages_per_s", nullptr},  {"mb_per_s", nullptr}};
   if (span_s > 0) {
     report["messages_per_s"] = local_messages / span_s;
     report["mb_per_s"] = local_bytes / span_s / 1e6;
