@@ -49,6 +49,12 @@ add_executable(ws_drain_client view/ws_drain_client.cpp)
 target_link_libraries(ws_drain_client PRIVATE vtp_build_flags Boost::headers
                       nlohmann_json::nlohmann_json Threads::Threads)
 
+# vtpipe's server serving a message file, the counterpart of the Node peer server.
+add_executable(view_server_peer view/server_peer.cpp)
+target_link_libraries(view_server_peer PRIVATE vtp_build_flags vtp::view
+                      nlohmann_json::nlohmann_json)
+target_include_directories(view_server_peer PRIVATE ${PROJECT_SOURCE_DIR})
+
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
 set(vtp_bench_commands)
@@ -61,7 +67,8 @@ list(APPEND vtp_bench_commands COMMAND ${VTP_PYTHON3} bench/python_log_bench.py
 # The live view's overhead on the paced demo graph and its throughput against the
 # official Node server (bench/view_bench.py; Node parts skipped without node_modules).
 list(APPEND vtp_bench_commands COMMAND ${VTP_PYTHON3} bench/view_bench.py
-     --vtpipe $<TARGET_FILE:vtpipe> --drain-client $<TARGET_FILE:ws_drain_client>)
+     --vtpipe $<TARGET_FILE:vtpipe> --drain-client $<TARGET_FILE:ws_drain_client>
+     --server-peer $<TARGET_FILE:view_server_peer>)
 add_custom_target(run_benchmarks ${vtp_bench_commands}
-                  DEPENDS ${vtp_benchmarks} vtpipe ws_drain_client
+                  DEPENDS ${vtp_benchmarks} vtpipe ws_drain_client view_server_peer
                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL)

@@ -242,6 +242,18 @@ def serve_vtpipe(args, graph_path, tmp):
     return result
 
 
+def serve_vtpipe_server(args, jsonl):
+    server = Child([args.server_peer, "--messages", jsonl, "--port", "0"], watch="stdout")
+    client = drain(args, server.wait_for(URL_RE, timeout_s=120).group(1))
+    c_status, c_cpu, _ = client.finish()
+    status, cpu_s, _ = server.finish()
+    check(status, server, "view_server_peer")
+    check(c_status, client, "ws_drain_client")
+    result = client.stdout_json()
+    result.update(server_cpu_s=cpu_s, client_cpu_s=c_cpu, drops=0)
+    return result
+
+
 def serve_node(args, jsonl):
     server = Child(["node", "peer_server.mjs", "--messages", jsonl, "--port", "0",
                     "--repeat", "1", "--exit-after-send"], watch="stdout", cwd=NODE_DIR)
@@ -266,11 +278,16 @@ def throughput(args, tmp):
               "Node server skipped")
     runs = []
     for r in range(args.throughput_rounds):
-        for name in ("vtpipe", "node") if node else ("vtpipe",):
-            res = serve_vtpipe(args, graph_path, tmp) if name == "vtpipe" else serve_node(args, jsonl)
+        for name in ("vtpipe", "node", "vtpipe_graph") if node else ("vtpipe", "vtpipe_graph"):
+            if name == "vtpipe":
+                res = serve_vtpipe_server(args, jsonl)
+            elif name == "node":
+                res = serve_node(args, jsonl)
+            else:
+                res = serve_vtpipe(args, graph_path, tmp)
             res.update(round=r + 1, name=name)
             runs.append(res)
-            print(f"  round {r + 1} {name:<7} {res['messages']} of {expected} messages in "
+            print(f"  round {r + 1} {name:<12} {res['messages']} of {expected} messages in "
                   f"{res['span_s']:.3f} s: {res['messages_per_s']:.0f} msg/s "
                   f"{res['mb_per_s']:.1f} MB/s  drops {res['drops']}  server cpu "
                   f"{res['server_cpu_s']:.2f} s  client cpu {res['client_cpu_s']:.2f} s",
@@ -315,14 +332,17 @@ def report_throughput(thr):
     if thr:
         t = thr["summary"]
         print(f"\nthroughput to one client (median of rounds, {thr['expected_messages']} messages)")
-        for name in ("vtpipe", "node"):
+        for name in ("vtpipe", "node", "vtpipe_graph"):
             if name in t:
-                print(f"  {name:<8} {t[name]['messages_per_s']:10.0f} msg/s "
+                print(f"  {name:<12} {t[name]['messages_per_s']:10.0f} msg/s "
                       f"{t[name]['mb_per_s']:7.1f} MB/s  received {t[name]['messages']:.0f}"
                       f"  drops {t[name]['drops']:.0f}")
         if "node" in t:
             ratio = t["vtpipe"]["messages_per_s"] / t["node"]["messages_per_s"]
-            print(f"  vtpipe / Node FoxgloveServer: x{ratio:.2f} (goal >= 3: {verdict(ratio >= 3)})")
+            print(f"  vtpipe / Node FoxgloveServer (same messages, same client): x{ratio:.2f} "
+                  f"(goal >= 3: {verdict(ratio >= 3)})")
+            print("  (vtpipe_graph: the same recording through a Replay -> View graph, decoded and "
+                  "re-encoded on the way: the whole live path, not the server alone)")
             goals["throughput_ratio"] = ratio
     return goals
 
@@ -332,6 +352,8 @@ def main():
     ap.add_argument("--vtpipe", default=default_path("VTPIPE_BINARY", "apps", "vtpipe", "vtpipe"))
     ap.add_argument("--drain-client", default=default_path("VTP_DRAIN_CLIENT", "bench",
                                                            "ws_drain_client"))
+    ap.add_argument("--server-peer", default=default_path("VTP_SERVER_PEER", "bench",
+                                                          "view_server_peer"))
     ap.add_argument("--duration-s", type=float, default=15)
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--throughput-rounds", type=int, default=3)
