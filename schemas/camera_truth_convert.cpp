@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "schemas/convert_checks.h"
 #include "schemas/vector_convert.h"
@@ -38,6 +39,9 @@ bool ReadCorners(const Vector2s& in, std::string_view where, Corners* out, std::
   return true;
 }
 
+// A patch's frame-0 mappings may be NaN: undefined when its first view is degenerate
+// (a patch attached to the camera is seen edge-on through the plane homography), as
+// CameraSim writes them; an infinity is still rejected.
 template <int R, int C>
 bool ReadMatrix(const google::protobuf::RepeatedField<double>& in, std::string_view where,
                 Eigen::Matrix<double, R, C>* out, std::string* why) {
@@ -45,7 +49,9 @@ bool ReadMatrix(const google::protobuf::RepeatedField<double>& in, std::string_v
     return Reject(why, where,
                   std::to_string(in.size()) + " entries, must have " + std::to_string(R * C));
   }
-  if (!convert::AllFinite(in)) return Reject(why, where, "non-finite entry");
+  for (double v : in) {
+    if (std::isinf(v)) return Reject(why, where, "infinite entry");
+  }
   for (int r = 0; r < R; ++r) {
     for (int c = 0; c < C; ++c) (*out)(r, c) = in.Get(r * C + c);
   }

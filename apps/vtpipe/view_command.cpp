@@ -57,7 +57,10 @@ std::string ReplayGraph(const ViewArgs& args,
   for (const auto& s : streams) out << "replay." + s.first;
   out << YAML::EndSeq << YAML::Key << "topics" << YAML::Value << YAML::BeginSeq;
   for (const auto& s : streams) out << view_internal::TopicOf(s.first);
+  // Lossless into View: a recording has no deadline, so the replay waits for the view
+  // rather than drop (a client that cannot keep up still drops at its own queue).
   out << YAML::EndSeq << YAML::Key << "capacity" << YAML::Value << 256;
+  out << YAML::Key << "overflow" << YAML::Value << "block";
   out << YAML::Key << "wait_for_client_s" << YAML::Value << args.wait_for_client_s;
   out << YAML::EndMap << YAML::EndMap;
   return out.c_str();

@@ -97,10 +97,12 @@ int main(int argc, char** argv) {
   while (Queued(server) > 0 && !server.Clients().empty()) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("{\"event\":\"sent\",\"messages\":%zu,\"bytes\":%llu,\"seconds\":%.6f,\"dropped\":%llu}\n",
-              messages.size(), static_cast<unsigned long long>(bytes), seconds,
-              static_cast<unsigned long long>(server.total_dropped()));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "{\"event\":\"sent\",\"messages\":%zu,\"bytes\":%llu,\"seconds\":%.6f,\"dropped\":%llu}\n",
+      messages.size(), static_cast<unsigned long long>(bytes), seconds,
+      static_cast<unsigned long long>(server.total_dropped()));
   std::fflush(stdout);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   server.Stop();

@@ -203,9 +203,11 @@ def test_a_running_graph_serves_what_it_records(binary, tmp_path):
 
 def test_vtpipe_view_serves_a_recording(binary, all_types_log):
     """`vtpipe view LOG`: every recorded stream under the topic of the recorded run, every
-    record in order, as fast as it goes (--speed 0) once this client subscribed."""
+    record in order, at twice the recorded pace, once this client subscribed. The
+    replay re-stamps what it emits (header.stamp_ns: its own clock; header.source: the
+    replay's port); seq, origin_ns and every field of the payload are the recording's."""
     server = subprocess.Popen([binary, "view", all_types_log, "--listen", "127.0.0.1:0",
-                               "--speed", "0", "--wait-for-client", "60"],
+                               "--speed", "2", "--wait-for-client", "60"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         url = None
@@ -226,7 +228,12 @@ def test_vtpipe_view_serves_a_recording(binary, all_types_log):
         received = [m for m in got if m.topic == topic_of(stream.name)]
         records = list(log.records(stream.name))
         assert len(received) == len(records), stream.name
-        assert all(same(m.message, r) for m, r in zip(received, records)), stream.name
+        for m, r in zip(received, records):
+            assert m.message.header.source == "replay." + stream.name
+            for msg in (m.message, r.message):
+                msg.header.ClearField("stamp_ns")
+                msg.header.ClearField("source")
+            assert same(m.message, r), f"{stream.name} seq {r.message.header.seq} differs"
 
 
 def test_vtpipe_view_names_a_bad_file(binary, tmp_path):

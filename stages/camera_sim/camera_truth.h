@@ -36,7 +36,8 @@ struct CameraTruth {
     std::array<Eigen::Vector2d, 4> corners_px{};
     /// Pinhole image-plane homography taking a pixel of the patch in this camera's frame 0
     /// to the same patch point in this frame (distortion ignored: exact for an
-    /// undistorted camera).
+    /// undistorted camera). NaN where undefined: the patch's frame-0 view is degenerate
+    /// (a patch attached to the camera, seen edge-on), and so is affine_from_first.
     Eigen::Matrix3d H_from_first = Eigen::Matrix3d::Identity();
     /// Its first-order (affine) approximation at the frame-0 centre: x ≈ A·x0 + b, as
     /// [A | b].

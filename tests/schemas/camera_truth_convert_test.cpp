@@ -70,6 +70,24 @@ TEST(CameraTruthConvert, RoundTripsMarkersPatchesAndPoses) {
   EXPECT_EQ(out->patches[1].corners_px[2], Eigen::Vector2d::Zero());
 }
 
+TEST(CameraTruthConvert, NaNMappingsOfADegeneratePatchRoundTrip) {
+  // CameraSim writes NaN frame-0 mappings for a patch attached to the camera (seen
+  // edge-on in frame 0): a recording of them must replay; an infinity is still refused.
+  CameraTruth in = SomeTruth();
+  in.patches[0].affine_from_first.setConstant(std::nan(""));
+  in.patches[0].H_from_first.setConstant(std::nan(""));
+  v1::CameraTruth proto;
+  ToProto(in, &proto);
+  auto out = std::make_unique<CameraTruth>();
+  std::string why;
+  ASSERT_TRUE(FromProto(proto, out.get(), &why)) << why;
+  EXPECT_TRUE(out->patches[0].affine_from_first.array().isNaN().all());
+  EXPECT_TRUE(out->patches[0].H_from_first.array().isNaN().all());
+  proto.mutable_patches(0)->set_affine_from_first(2, INFINITY);
+  EXPECT_FALSE(FromProto(proto, out.get(), &why));
+  EXPECT_EQ(why, "CameraTruth.patches[0].affine_from_first: infinite entry");
+}
+
 TEST(CameraTruthConvert, RejectsMalformedEntriesNamingTheEntry) {
   v1::CameraTruth proto;
   ToProto(SomeTruth(), &proto);
