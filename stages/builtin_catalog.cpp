@@ -19,6 +19,7 @@
 #include "stages/record/record.h"
 #include "stages/record/record_section.h"
 #include "stages/record/replay.h"
+#include "stages/serial/serial_tactile.h"
 #include "stages/sim/optical_sim.h"
 #include "stages/sim/tactile_sim.h"
 #include "stages/ssd/ssd_tracker.h"
@@ -41,6 +42,7 @@ const Catalog& BuiltinCatalog() {
   static const Catalog catalog = [] {
     Catalog c;
     c.Add<TactileSim>();
+    c.Add<SerialTactile>();
     c.Add<FrameSink>();
     c.Add<ContactSink>();
     c.Add<ContactFeatures>();
