@@ -1,1 +1,8 @@
-# tests of stages/serial
+# stages/serial on real pseudo-terminals (tests/stages/serial/fake_device.h). The tests
+# with reader and writer threads carry the label "concurrency" (run again under TSan).
+add_library(vtp_test_fake_serial_device STATIC fake_device.cpp)
+target_include_directories(vtp_test_fake_serial_device PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vtp_test_fake_serial_device PRIVATE vtp_build_flags PUBLIC util Threads::Threads)
+vtp_add_test(NAME serial_port_test SOURCES serial_port_test.cpp
+             LIBS vtp::serial vtp_test_fake_serial_device LABELS concurrency)
+vtp_add_test(NAME csv_decoder_test SOURCES csv_decoder_test.cpp LIBS vtp::serial)
