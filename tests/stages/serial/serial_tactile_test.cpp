@@ -1,0 +1,338 @@
+// SerialTactile against a fake device on a real pty, driven through the stage harness
+// as the executor drives a source (Process at each poll): every good frame arrives once,
+// in order, with its values; every bad line is counted; a vanished device is reopened;
+// Stop never hangs; a slow graph costs counted queue drops; 16×16 csv at 1.9 kHz for
+// 10 s loses nothing.
+
+#include "stages/serial/serial_tactile.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/stages/serial/csv_test_frames.h"
+#include "tests/stages/serial/fake_device.h"
+#include "tests/testing/expect_config_error.h"
+#include "tests/testing/stage_harness.h"
+
+namespace vtp {
+namespace {
+
+using serial::testing::CsvTestFrame;
+using serial::testing::CsvTestFrameIndex;
+using serial::testing::DeviceWrite;
+using serial::testing::FakeDevice;
+using Clock = std::chrono::steady_clock;
+
+std::uint64_t Counter(const Stage& s, std::string_view name) {
+  for (const auto& c : s.ExtraCounters()) {
+    if (c.name == name) return c.value;
+  }
+  ADD_FAILURE() << "no counter " << name;
+  return 0;
+}
+
+template <class Predicate>
+bool WaitUntil(Predicate done, double timeout_s) {
+  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (Clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+struct Rig {
+  explicit Rig(serial::SerialTactileParams p)
+      : stage(WithDevice(std::move(p), device)), harness(stage, 1024) {
+    harness.Watch<TactileFrame>("frames");
+    harness.Process();  // Start: the reader thread opens the device
+  }
+  static serial::SerialTactileParams WithDevice(serial::SerialTactileParams p,
+                                                const FakeDevice& d) {
+    if (p.device == serial::SerialTactileParams{}.device) p.device = d.path();
+    return p;
+  }
+  bool WaitOpen(bool open = true) {
+    return WaitUntil([&] { return stage.device_open() == open; }, 5);
+  }
+  /// Polls as the executor would (every 0.5 ms) until `want` frames came out in all.
+  void Collect(std::size_t want, double timeout_s = 10) {
+    WaitUntil(
+        [&] {
+          harness.Process();
+          for (auto& m : harness.Drain<TactileFrame>("frames")) {
+            indices.push_back(CsvTestFrameIndex(m.payload));
+            last = m;
+          }
+          if (indices.size() >= want) return true;
+          std::this_thread::sleep_for(std::chrono::microseconds(500));
+          return false;
+        },
+        timeout_s);
+  }
+  const std::vector<std::int64_t>& Indices() const { return indices; }
+  FakeDevice device;
+  SerialTactile stage;
+  testing::StageHarness harness;
+  /// The frame indices received, -1 for a frame whose values differ from those sent.
+  std::vector<std::int64_t> indices;
+  Message<TactileFrame> last;
+};
+
+std::vector<std::int64_t> Iota(std::int64_t from, std::int64_t to) {
+  std::vector<std::int64_t> out;
+  for (std::int64_t i = from; i < to; ++i) out.push_back(i);
+  return out;
+}
+
+serial::SerialTactileParams Params16x16() {
+  serial::SerialTactileParams p;
+  p.rows = 16;
+  p.cols = 16;
+  p.reopen_initial_s = 0.01;
+  p.reopen_max_s = 0.05;
+  return p;
+}
+
+TEST(SerialTactile, ParameterRules) {
+  auto with = [](auto change) {
+    serial::SerialTactileParams p;
+    change(p);
+    return p;
+  };
+  EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) { p.baud = 250000; })), "baud",
+                      "a standard baud rate");
+  EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) { p.protocol = "modbus"; })), "protocol",
+                      "dsacon32m");
+  EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) { p.queue_capacity = 100; })),
+                      "queue_capacity", "power of two");
+  EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) { p.reopen_max_s = 0.01; })), "reopen_max_s",
+                      "reopen_initial_s");
+  EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) { p.rows = p.cols = 33; })), "cols",
+                      "at most 1024 taxels");
+  EXPECT_CONFIG_ERROR(SerialTactile(with([](auto& p) { p.protocol = "framed"; })), "protocol",
+                      "no decoder in this build");
+}
+
+TEST(SequenceGapCounter, GapsWrapsAndRestarts) {
+  serial::SequenceGapCounter c;
+  EXPECT_EQ(c.Next(10), 0u);
+  EXPECT_EQ(c.Next(11), 0u);
+  EXPECT_EQ(c.Next(15), 3u);
+  EXPECT_EQ(c.Next(15), 0u);  // a repeat
+  EXPECT_EQ(c.Next(250), 234u);
+  EXPECT_EQ(c.Next(2), 7u);  // 8-bit wrap: 251..255, 0, 1 lost
+  c.Reset();
+  EXPECT_EQ(c.Next(65534), 0u);
+  EXPECT_EQ(c.Next(1), 2u);  // 16-bit wrap: 65535, 0
+  EXPECT_EQ(c.Next(0xFFFFFFFEu), 0xFFFFFFFCu);
+  EXPECT_EQ(c.Next(0), 1u);  // 32-bit wrap
+  EXPECT_EQ(c.Next(40), 39u);
+  EXPECT_EQ(c.Next(3), 0u);  // back from the lower half: the device restarted its counter
+  EXPECT_EQ(c.restarts(), 1u);
+}
+
+TEST(SerialTactile, GoodFramesArriveOnceInOrderWithTheirValues) {
+  serial::SerialTactileParams p = Params16x16();
+  p.sensor_id = 7;
+  p.pitch_m = 0.004;
+  p.layout = "cylinder";
+  p.radius_m = 0.01;
+  Rig rig(p);
+  ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
+  std::vector<DeviceWrite> writes;
+  for (std::uint32_t i = 0; i < 400; ++i) writes.push_back({CsvTestFrame(i, 256)});
+  rig.device.StartStream(std::move(writes), 1000);
+  rig.Collect(400);
+  rig.device.JoinStream();
+  EXPECT_EQ(rig.Indices(), Iota(0, 400));
+  const TactileFrame& f = rig.last.payload;
+  EXPECT_EQ(f.sensor_id, 7u);
+  EXPECT_EQ(f.rows, 16);
+  EXPECT_EQ(f.cols, 16);
+  EXPECT_EQ(f.pitch_m, 0.004);
+  EXPECT_EQ(f.unit, TactileUnit::kRawCounts);
+  EXPECT_EQ(f.layout, TactileLayout::kCylinder);
+  EXPECT_EQ(f.radius_m, 0.01);
+  EXPECT_EQ(Counter(rig.stage, "frames"), 400u);
+  EXPECT_EQ(rig.stage.metrics().bad_inputs.Get(), 0u);
+  EXPECT_EQ(Counter(rig.stage, "reconnects"), 0u);
+}
+
+TEST(SerialTactile, EveryBadLineIsCountedAndTheGoodOnesStillArrive) {
+  serial::SerialTactileParams p = Params16x16();
+  p.csv_max_line_bytes = 4096;
+  Rig rig(p);
+  ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
+  std::vector<DeviceWrite> writes;
+  int bad_value = 0, bad_length = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const std::string frame = CsvTestFrame(i, 256);
+    writes.push_back({frame, i % 50 == 49 ? 0.05 : 0});  // now and then the device pauses
+    if (i % 10 != 5) continue;
+    const std::string bad = CsvTestFrame(100000 + i, 256);
+    switch ((i / 10) % 5) {
+      case 0: {  // garbage without a newline in it, then one
+        std::string g = FakeDevice::Garbage(60, i);
+        for (char& c : g) c = c == '\n' ? '#' : c;
+        writes.push_back({g + "\n"});
+        ++bad_value;
+        break;
+      }
+      case 1:  // a digit turned into a letter
+        writes.push_back({FakeDevice::WithBitFlipped(bad, 0, 6)});
+        ++bad_value;
+        break;
+      case 2:  // cut short, then the line ends
+        writes.push_back({FakeDevice::Truncated(bad, 300) + "\n"});
+        ++bad_value;
+        break;
+      case 3:  // far too long
+        writes.push_back({std::string(5000, '1') + "\r\n"});
+        ++bad_length;
+        break;
+      default:  // a frame with one value too many
+        writes.push_back({"1," + bad});
+        ++bad_value;
+        break;
+    }
+  }
+  rig.device.StartStream(std::move(writes), 2000);
+  rig.Collect(300);
+  rig.device.JoinStream();
+  WaitUntil([&] { return rig.stage.metrics().bad_inputs.Get() >= 30; }, 2);
+  EXPECT_EQ(rig.Indices(), Iota(0, 300));
+  EXPECT_EQ(Counter(rig.stage, "bad_value"), static_cast<std::uint64_t>(bad_value));
+  EXPECT_EQ(Counter(rig.stage, "bad_length"), static_cast<std::uint64_t>(bad_length));
+  EXPECT_EQ(rig.stage.metrics().bad_inputs.Get(), 30u);
+}
+
+class DeviceTicksToNs final : public serial::DeviceClock {
+ public:
+  std::int64_t ToHostNs(const serial::DecodedFrame& f, std::int64_t, double ticks_per_s) override {
+    return static_cast<std::int64_t>(static_cast<double>(f.device_time_ticks) * 1e9 / ticks_per_s);
+  }
+};
+
+TEST(SerialTactile, DeviceTimeReachesTheDeviceClockHook) {
+  serial::SerialTactileParams p = Params16x16();
+  p.csv_device_time_column = true;
+  p.csv_device_ticks_per_s = 1e6;
+  FakeDevice device;
+  p.device = device.path();
+  SerialTactile stage(p);
+  stage.set_device_clock(std::make_unique<DeviceTicksToNs>());
+  testing::StageHarness harness(stage);
+  harness.Watch<TactileFrame>("frames");
+  harness.Process();
+  ASSERT_TRUE(WaitUntil([&] { return stage.device_open(); }, 5));
+  for (std::uint32_t i = 0; i < 5; ++i) ASSERT_TRUE(device.Write(CsvTestFrame(i, 256, 1000 * i)));
+  std::vector<Message<TactileFrame>> got;
+  WaitUntil(
+      [&] {
+        harness.Process();
+        for (auto& m : harness.Drain<TactileFrame>("frames")) got.push_back(m);
+        return got.size() >= 5;
+      },
+      5);
+  ASSERT_EQ(got.size(), 5u);
+  for (std::uint32_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(got[i].origin_ns, 1'000'000 * static_cast<std::int64_t>(i));  // µs ticks → ns
+    EXPECT_EQ(CsvTestFrameIndex(got[i].payload), i);
+  }
+}
+
+std::vector<DeviceWrite> Frames(std::uint32_t from, std::uint32_t to) {
+  std::vector<DeviceWrite> writes;
+  for (std::uint32_t i = from; i < to; ++i) writes.push_back({CsvTestFrame(i, 256)});
+  return writes;
+}
+
+TEST(SerialTactile, ReopensAVanishedDeviceAndFramesFlowAgain) {
+  Rig rig(Params16x16());
+  ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
+  for (std::uint32_t round = 0; round < 3; ++round) {
+    rig.device.StartStream(Frames(100 * round, 100 * round + 100), 2000);
+    rig.Collect(100 * round + 100);
+    rig.device.JoinStream();
+    rig.device.Unplug();  // the slave now reads EIO, then the link dangles
+    ASSERT_TRUE(rig.WaitOpen(false));
+    std::this_thread::sleep_for(std::chrono::milliseconds(30 * round));  // failed reopens
+    rig.device.Plug();
+    ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
+    EXPECT_EQ(rig.stage.reconnects(), round + 1);
+  }
+  rig.device.StartStream(Frames(300, 400), 2000);
+  rig.Collect(400);
+  EXPECT_EQ(rig.Indices(), Iota(0, 400));
+  EXPECT_EQ(rig.stage.metrics().bad_inputs.Get(), 0u);
+}
+
+TEST(SerialTactile, StopIsPromptWithASilentOrVanishedOrAbsentDevice) {
+  for (const bool vanish : {false, true}) {
+    auto rig = std::make_unique<Rig>(Params16x16());
+    ASSERT_TRUE(rig->WaitOpen()) << vanish;
+    if (vanish) rig->device.Unplug();
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (vanish) {
+      EXPECT_THAT(rig->stage.last_error(), ::testing::HasSubstr(rig->device.path()));
+    }
+    const auto t0 = Clock::now();
+    rig->stage.Stop();
+    EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(300)) << vanish;
+    EXPECT_FALSE(rig->stage.device_open());
+  }
+  // A path that never existed: not an error at Start, retried, named in last_error.
+  serial::SerialTactileParams p = Params16x16();
+  p.device = "/nonexistent/ttyACM9";
+  SerialTactile stage(p);
+  testing::StageHarness harness(stage);
+  harness.Process();
+  EXPECT_TRUE(WaitUntil([&] { return !stage.last_error().empty(); }, 2));
+  EXPECT_EQ(stage.last_error(), "/nonexistent/ttyACM9: open: No such file or directory");
+  const auto t0 = Clock::now();
+  stage.Stop();
+  EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(300));
+}
+
+TEST(SerialTactile, AGraphThatDoesNotKeepUpCostsCountedQueueDrops) {
+  serial::SerialTactileParams p = Params16x16();
+  p.queue_capacity = 8;
+  Rig rig(p);
+  ASSERT_TRUE(rig.WaitOpen());
+  rig.device.StartStream(Frames(0, 50), 5000);  // nobody polls meanwhile
+  rig.device.JoinStream();
+  ASSERT_TRUE(WaitUntil([&] { return Counter(rig.stage, "decoded_frames") == 50; }, 5));
+  rig.Collect(8, 0.2);
+  EXPECT_EQ(rig.Indices(), Iota(0, 8));  // the oldest kept, the newest dropped
+  EXPECT_EQ(rig.stage.queue_drops(), 42u);
+}
+
+TEST(SerialTactile, Csv16x16At1900HzFor10sLosesNothing) {
+  constexpr std::uint32_t kFrames = 19000;
+  Rig rig(Params16x16());
+  ASSERT_TRUE(rig.WaitOpen());
+  std::size_t bytes = 0;
+  std::vector<DeviceWrite> writes = Frames(0, kFrames);
+  for (const auto& w : writes) bytes += w.bytes.size();
+  rig.device.StartStream(std::move(writes), 1900);
+  rig.Collect(kFrames, 120);
+  rig.device.JoinStream();
+  const double seconds = rig.device.stream_seconds();
+  std::printf("csv 16x16: %u frames, %.1f MB in %.2f s: %.0f frames/s, %.2f MB/s\n", kFrames,
+              static_cast<double>(bytes) * 1e-6, seconds, kFrames / seconds,
+              static_cast<double>(bytes) * 1e-6 / seconds);
+  EXPECT_EQ(rig.Indices(), Iota(0, kFrames));
+  EXPECT_EQ(rig.stage.queue_drops(), 0u);
+  EXPECT_EQ(rig.stage.metrics().bad_inputs.Get(), 0u);
+  EXPECT_EQ(rig.stage.lost_frames(), 0u);
+}
+
+}  // namespace
+}  // namespace vtp
