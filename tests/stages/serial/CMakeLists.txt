@@ -6,3 +6,5 @@ target_link_libraries(vtp_test_fake_serial_device PRIVATE vtp_build_flags PUBLIC
 vtp_add_test(NAME serial_port_test SOURCES serial_port_test.cpp
              LIBS vtp::serial vtp_test_fake_serial_device LABELS concurrency)
 vtp_add_test(NAME csv_decoder_test SOURCES csv_decoder_test.cpp LIBS vtp::serial)
+vtp_add_test(NAME serial_tactile_test SOURCES serial_tactile_test.cpp
+             LIBS vtp::serial vtp_test_fake_serial_device LABELS concurrency)
