@@ -4,6 +4,7 @@
 # scratch working directory with its own runs/ (the experiment graphs record there) and a
 # DDS domain of its own. Each run must exit 0, report no failure, and every stage must
 # have processed at least one message (a graph whose wiring starves a stage fails here).
+# A graph with a line `# graphs_run: skip (why)` (one that needs a device) is skipped.
 #
 # Usage: graphs_run_test.sh VTPIPE SOURCE_DIR
 #        graphs_run_test.sh --self-test   (the stats check on made-up stats, no vtpipe)
@@ -90,6 +91,10 @@ count=0
 for graph in "$source_dir"/graphs/*.yaml; do
   name=$(basename "$graph" .yaml)
   count=$((count + 1))
+  if grep -q '^# graphs_run: skip' "$graph"; then
+    echo "skip $name ($(grep -m1 '^# graphs_run: skip' "$graph" | sed 's/^# graphs_run: skip *//'))"
+    continue
+  fi
   if ! "$vtpipe" run "$graph" --duration 1 --set clock=simulated \
       --stats-json "$name.json" > "$name.log" 2>&1; then
     echo "FAIL $name: vtpipe run exited non-zero"; tail -20 "$name.log"; status=1; continue

@@ -8,3 +8,6 @@ vtp_add_test(NAME serial_port_test SOURCES serial_port_test.cpp
 vtp_add_test(NAME csv_decoder_test SOURCES csv_decoder_test.cpp LIBS vtp::serial)
 vtp_add_test(NAME serial_tactile_test SOURCES serial_tactile_test.cpp
              LIBS vtp::serial vtp_test_fake_serial_device LABELS concurrency)
+# graphs/serial_tactile.yaml against a fake device.
+vtp_add_test(NAME serial_graph_test SOURCES serial_graph_test.cpp
+             LIBS vtp::stages vtp_test_fake_serial_device LABELS concurrency)
