@@ -34,12 +34,12 @@ struct DecodedFrame {
 
 /// What a decoder skipped, by cause (the stage reports them as bad inputs).
 struct DecoderCounts {
-  std::uint64_t frames = 0;          ///< good frames emitted
-  std::uint64_t garbage_bytes = 0;   ///< bytes skipped looking for a sync
-  std::uint64_t bad_checksum = 0;    ///< CRC (or checksum) mismatch
-  std::uint64_t bad_length = 0;      ///< size field impossible, short or oversize frame
-  std::uint64_t bad_value = 0;       ///< a value out of range or unparsable (csv), wrong count
-  std::uint64_t other_packets = 0;   ///< well-formed packets that are not frames (replies)
+  std::uint64_t frames = 0;         ///< good frames emitted
+  std::uint64_t garbage_bytes = 0;  ///< bytes skipped looking for a sync
+  std::uint64_t bad_checksum = 0;   ///< CRC (or checksum) mismatch
+  std::uint64_t bad_length = 0;     ///< size field impossible, short or oversize frame
+  std::uint64_t bad_value = 0;      ///< a value out of range or unparsable (csv), wrong count
+  std::uint64_t other_packets = 0;  ///< well-formed packets that are not frames (replies)
   std::uint64_t bad() const { return bad_checksum + bad_length + bad_value; }
 };
 
