@@ -6,6 +6,8 @@ find_library(VTP_APRILTAG_BENCH apriltag REQUIRED)
 vtp_add_bench(NAME vision_bench SOURCES vision_bench.cpp LIBS vtp::stages ${VTP_APRILTAG_BENCH})
 vtp_add_bench(NAME dds_bench SOURCES dds_bench.cpp dds_bench_codec.cpp allocation_count.cpp LIBS vtp::dds_stages vtp::dds vtp::schemas)
 vtp_add_bench(NAME record_bench SOURCES record_bench.cpp LIBS vtp::stages)
+vtp_add_bench(NAME serial_decode_bench SOURCES serial_decode_bench.cpp allocation_count.cpp
+  LIBS vtp::serial)
 
 # SSD tracking beside OpenCV's ECC and, only when found, ViSP (optional: benchmark only;
 # Debian libvisp-dev, `scripts/setup --bench`).
