@@ -30,9 +30,10 @@
 /// for timestamp + flags, a plain frame of the wrong size or an RLE stream of odd length
 /// → bad_length; an RLE stream that does not fill exactly the configured texels, or a
 /// plain texel > 4095 → bad_value (an RLE value cannot exceed 4095: it has 12 bits).
-/// One DecodedFrame per matrix (`matrix` = its index), emitted only when the whole
-/// frame passed. The protocol has no sequence number (has_sequence = false); the
-/// timestamp is passed as sent (u32 ms, wraps after 49.7 days).
+/// One DecodedFrame per matrix (`matrix` = its index; counts().frames counts these),
+/// emitted only when the whole frame passed. After a rejected packet the bytes up to
+/// the next preamble count as garbage_bytes. The protocol has no sequence number (has_sequence =
+/// false); the timestamp is passed as sent (u32 ms, wraps after 49.7 days).
 
 #include <cstdint>
 #include <string>

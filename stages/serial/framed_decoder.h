@@ -19,7 +19,8 @@
 ///   sync up to the last sample byte, or from the first sync byte with
 ///   `crc_covers_sync`.
 /// A frame that fails a check is dropped and the search for a sync restarts one byte
-/// after the start of its sync. No sequence-gap logic (the stage's business).
+/// after the start of its sync (the bytes up to the next sync then count as
+/// garbage_bytes). No sequence-gap logic (the stage's business).
 
 #include <cstdint>
 #include <string>
