@@ -11,3 +11,7 @@ vtp_add_test(NAME serial_tactile_test SOURCES serial_tactile_test.cpp
 # graphs/serial_tactile.yaml against a fake device.
 vtp_add_test(NAME serial_graph_test SOURCES serial_graph_test.cpp
              LIBS vtp::stages vtp_test_fake_serial_device LABELS concurrency)
+# The decoders against independent encoders (dsacon32m_encoder.h, framed_encoder.h).
+vtp_add_test(NAME crc_test SOURCES crc_test.cpp LIBS vtp::serial)
+vtp_add_test(NAME dsacon32m_decoder_test SOURCES dsacon32m_decoder_test.cpp LIBS vtp::serial)
+vtp_add_test(NAME framed_decoder_test SOURCES framed_decoder_test.cpp LIBS vtp::serial)
