@@ -42,6 +42,7 @@ add_subdirectory(view)                  # the live view: Foxglove WebSocket + HT
 add_subdirectory(stages/tactile)        # calibration, contact features, shear/slip, optical
 add_subdirectory(stages/sim)            # the tactile and optical sensor simulators
 add_subdirectory(stages/io)             # FrameSink, ContactSink
+add_subdirectory(stages/serial)         # SerialTactile: the device-clock estimator
 add_subdirectory(stages/vision)         # camera sources, camera model, pooled images
 add_subdirectory(stages/fusion)         # feature PID, tactile servo, twist fusion
 add_subdirectory(stages/marker)         # fiducial markers: detection, pose, tracking
