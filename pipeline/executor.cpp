@@ -2,12 +2,18 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <exception>
+#include <fstream>
 #include <limits>
+#include <string>
 
 #include "pipeline/config_error.h"
 #include "pipeline/cpu_pause.h"
@@ -17,6 +23,52 @@ namespace vtp {
 namespace {
 
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+constexpr int kCapIpcLock = 14;  // linux/capability.h
+constexpr int kCapSysNice = 23;
+constexpr const char* kRtHint = "; see docs/runtime.md or run with --no-rt";
+
+/// Whether the calling thread has capability `bit` in its effective set.
+bool HasCapability(int bit) {
+  std::ifstream status("/proc/thread-self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("CapEff:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> bit) & 1;
+  }
+  return false;
+}
+
+rlim_t SoftLimit(int resource) {
+  rlimit limit{};
+  return getrlimit(resource, &limit) == 0 ? limit.rlim_cur : 0;
+}
+
+std::string LimitText(rlim_t value, rlim_t unit = 1) {
+  return value == RLIM_INFINITY ? "unlimited" : std::to_string(value / unit);
+}
+
+/// Why this process may not run a thread SCHED_FIFO at `priority`, or "" if it may: tried
+/// on the calling thread and reverted at once.
+std::string PriorityRefusal(int priority) {
+  int policy = 0;
+  sched_param saved{};
+  pthread_getschedparam(pthread_self(), &policy, &saved);
+  sched_param want{};
+  want.sched_priority = priority;
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &want);
+  if (err == 0) {
+    pthread_setschedparam(pthread_self(), policy, &saved);
+    return "";
+  }
+  const rlim_t limit = SoftLimit(RLIMIT_RTPRIO);
+  const std::string p = std::to_string(priority);
+  if (HasCapability(kCapSysNice) || (limit != RLIM_INFINITY && limit >= rlim_t(priority))) {
+    return "priority " + p + " was refused (" + std::strerror(err) +
+           ") although permitted: the kernel gives this cgroup no real-time time "
+           "(cpu.rt_runtime_us / sched_rt_runtime_us)";
+  }
+  return "priority " + p + " needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " + p + " (now " +
+         LimitText(limit) + ")";
+}
 constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
@@ -47,6 +99,7 @@ struct Executor::StageState {
 struct Executor::GroupState {
   StageGroup* group = nullptr;
   WaitStrategy wait = WaitStrategy::kSpinThenPark;
+  int priority = 0;                 // SCHED_FIFO priority of the thread; 0: the default policy
   std::vector<StageState*> states;  // topological order
   EventCount wake;
 };
@@ -68,6 +121,17 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
     auto state = std::make_unique<GroupState>();
     state->group = &g;
     state->wait = g.config.wait;
+    const bool rt_asked = g.config.priority > 0 || g.config.lock_memory;
+    if (rt_asked && options.no_rt) {
+      notes_.push_back("group '" + g.config.name + "': --no-rt: priority and lock_memory ignored");
+    } else if (rt_asked && graph.clock_mode() != ClockMode::kRealtime) {
+      notes_.push_back("group '" + g.config.name +
+                       "': priority and lock_memory ignored under clock " +
+                       std::string(ClockModeName(graph.clock_mode())) + " (one thread)");
+    } else {
+      state->priority = g.config.priority;
+      lock_memory_ = lock_memory_ || g.config.lock_memory;
+    }
     if (state->wait == WaitStrategy::kSpin && ++spinning > cores) {
       state->wait = WaitStrategy::kSpinThenPark;
       notes_.push_back("group '" + g.config.name + "': wait spin → spin_then_park (" +
@@ -118,8 +182,36 @@ Executor::~Executor() {
   }
 }
 
+void Executor::PrepareRealtime() {
+  for (auto& g : groups_) {
+    if (g->priority <= 0) continue;
+    const std::string why = PriorityRefusal(g->priority);
+    if (!why.empty())
+      throw ConfigError("", "group '" + g->group->config.name + "': " + why + kRtHint);
+  }
+  if (!lock_memory_) return;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    const int err = errno;
+    std::string who;
+    for (auto& g : groups_) {
+      if (g->group->config.lock_memory)
+        who += (who.empty() ? "'" : ", '") + g->group->config.name + "'";
+    }
+    const std::string reason =
+        HasCapability(kCapIpcLock)
+            ? std::string("mlockall failed (") + std::strerror(err) + ") with CAP_IPC_LOCK"
+            : "lock_memory needs CAP_IPC_LOCK or an RLIMIT_MEMLOCK above the process's size "
+              "(now " +
+                  LimitText(SoftLimit(RLIMIT_MEMLOCK), 1024) +
+                  " KiB; mlockall: " + std::strerror(err) + ")";
+    throw ConfigError("", "group " + who + ": " + reason + kRtHint);
+  }
+  memory_locked_ = true;
+}
+
 void Executor::Start() {
   VTP_CHECK(!started_);
+  PrepareRealtime();  // before any stage or thread starts
   for (std::size_t i = 0; i < states_.size(); ++i) {
     Stage& stage = *states_[i]->stage;
     try {
@@ -132,6 +224,8 @@ void Executor::Start() {
         } catch (const std::exception&) {
         }
       }
+      if (memory_locked_) munlockall();
+      memory_locked_ = false;
       const auto* config = dynamic_cast<const ConfigError*>(&e);
       throw ConfigError(config ? config->field() : "", "stage '" + stage.name() + "': " + e.what());
     }
@@ -196,6 +290,8 @@ void Executor::Join() {
       Fail(*stage, std::string("in Stop: ") + e.what());
     }
   }
+  if (memory_locked_) munlockall();  // the run is over: the process's memory is its own again
+  memory_locked_ = false;
 }
 
 std::optional<StageFailure> Executor::failure() const {
@@ -357,6 +453,17 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
 
 void Executor::RunGroup(GroupState& group) {
   prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // park timeouts need µs precision
+  if (group.priority > 0 && !group.states.empty()) {
+    // Here, not from Start: the first Process already runs at the priority. Start
+    // checked that it is permitted, so this fails only if the limits changed since.
+    sched_param param{};
+    param.sched_priority = group.priority;
+    if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0) {
+      Fail(*group.states.front()->stage,
+           "group '" + group.group->config.name + "': cannot run SCHED_FIFO at priority " +
+               std::to_string(group.priority) + ": " + std::strerror(err));
+    }
+  }
   std::int64_t idle_since_ns = -1;
   while (!aborting_.load(std::memory_order_acquire)) {
     bool progress = false;

@@ -28,6 +28,7 @@ struct RunOptions {
   std::int64_t max_frames = 0;  ///< each source ends after this many frames; 0: no limit
   bool free_run = false;        ///< sources ignore their period (throughput benchmarks)
   int batch = 32;               ///< messages a stage handles before the next stage runs
+  bool no_rt = false;           ///< ignore the groups' `priority` and `lock_memory` (`--no-rt`)
 };
 
 struct StageFailure {
@@ -42,8 +43,10 @@ class Executor {
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
 
-  /// Starts every stage (a ConfigError from Start propagates, naming the stage), then
-  /// the threads.
+  /// Checks that the groups' `priority` and `lock_memory` are permitted and locks the
+  /// memory (a ConfigError naming the group and the reason if not, before any stage or
+  /// thread starts), starts every stage (a ConfigError from Start propagates, naming the
+  /// stage), then the threads, each group's at its SCHED_FIFO priority.
   void Start();
   /// Stops the sources; the graph drains and the threads end. Any thread may call it.
   void RequestStop();
@@ -76,6 +79,8 @@ class Executor {
   void MarkDone(StageState& s);
   void Fail(const Stage& stage, const std::string& message);
   bool SourceShouldEnd(const StageState& s, std::int64_t now) const;
+  /// Start's first step: the real-time checks, then mlockall.
+  void PrepareRealtime();
 
   Graph& graph_;
   RunOptions options_;
@@ -91,6 +96,8 @@ class Executor {
   std::int64_t duration_ns_ = 0;
   bool joined_ = false;
   bool started_ = false;
+  bool lock_memory_ = false;    // some group asked for it (and it applies)
+  bool memory_locked_ = false;  // this executor called mlockall; Join undoes it
   mutable std::mutex failure_mutex_;
   std::optional<StageFailure> failure_;
   std::vector<std::string> notes_;

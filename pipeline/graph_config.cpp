@@ -96,7 +96,7 @@ bool ParseInt(const std::string& text, long long& out) {
 
 void ParseGroups(const YAML::Node& node, GraphConfig& config, GraphReporter& report) {
   if (!node.IsMap()) {
-    report.At(node, "'groups' must be a map of group name: {cpu, wait}");
+    report.At(node, "'groups' must be a map of group name: {cpu, wait, priority, lock_memory}");
     return;
   }
   for (const auto& entry : node) {
@@ -109,7 +109,7 @@ void ParseGroups(const YAML::Node& node, GraphConfig& config, GraphReporter& rep
     }
     const YAML::Node& body = entry.second;
     if (body.IsMap()) {
-      CheckKeys(body, {"cpu", "wait"}, "group '" + g.name + "'", report);
+      CheckKeys(body, {"cpu", "wait", "priority", "lock_memory"}, "group '" + g.name + "'", report);
       if (const YAML::Node cpu = body["cpu"]) {
         long long v = 0;
         if (!cpu.IsScalar() || !ParseInt(cpu.Scalar(), v) || v < -1 || v > 1023) {
@@ -132,8 +132,23 @@ void ParseGroups(const YAML::Node& node, GraphConfig& config, GraphReporter& rep
                               "' (allowed: spin, spin_then_park, park)");
         }
       }
+      if (const YAML::Node priority = body["priority"]) {
+        long long v = 0;
+        if (!priority.IsScalar() || !ParseInt(priority.Scalar(), v) || v < 1 || v > 99) {
+          report.At(priority, "group '" + g.name +
+                                  "': priority must be a SCHED_FIFO priority 1..99 (omit it for "
+                                  "the default scheduler)");
+        } else {
+          g.priority = static_cast<int>(v);
+        }
+      }
+      if (const YAML::Node lock = body["lock_memory"]) {
+        if (!lock.IsScalar() || !YAML::convert<bool>::decode(lock, g.lock_memory)) {
+          report.At(lock, "group '" + g.name + "': lock_memory must be true or false");
+        }
+      }
     } else if (!body.IsNull()) {
-      report.At(body, "group '" + g.name + "' must be a map {cpu, wait}");
+      report.At(body, "group '" + g.name + "' must be a map {cpu, wait, priority, lock_memory}");
     }
     config.groups.push_back(std::move(g));
   }
@@ -278,7 +293,8 @@ std::string SectionContext::Group(const YAML::Node& entry, std::string_view fall
     position = PositionOf(g);
     return group;
   }
-  if (!config_.FindGroup(group)) config_.groups.push_back({group, -1, WaitStrategy::kPark, {}});
+  if (!config_.FindGroup(group))
+    config_.groups.push_back({group, -1, WaitStrategy::kPark, {}, 0, false});
   return group;
 }
 
@@ -327,7 +343,8 @@ GraphConfig ParseGraphConfig(const std::string& text, const std::string& file,
   }
   if (const YAML::Node groups = root["groups"]) ParseGroups(groups, config, report);
   if (!config.FindGroup(kDefaultGroup)) {
-    config.groups.push_back({std::string(kDefaultGroup), -1, WaitStrategy::kSpinThenPark, {}});
+    config.groups.push_back(
+        {std::string(kDefaultGroup), -1, WaitStrategy::kSpinThenPark, {}, 0, false});
   }
   if (const YAML::Node stages = root["stages"]) {
     ParseStages(stages, config, report);

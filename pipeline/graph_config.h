@@ -32,6 +32,8 @@ struct GroupConfig {
   int cpu = -1;  // -1: not pinned
   WaitStrategy wait = WaitStrategy::kSpinThenPark;
   SourcePosition position;
+  int priority = 0;          // 1..99: the thread runs SCHED_FIFO at it; 0: the default policy
+  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE), for the whole process
 };
 
 struct PortRef {

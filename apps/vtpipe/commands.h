@@ -19,6 +19,7 @@ struct RunArgs {
   std::vector<std::string> overrides;
   std::string stats_json;
   bool free_run = false;
+  bool no_rt = false;  ///< --no-rt: the groups' priority and lock_memory are ignored
   double refresh_s = 1.0;
   std::string view;  ///< --view [ADDR:]PORT: serve the live view (adds a `view:` section)
 };

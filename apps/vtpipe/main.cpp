@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
                       "override a parameter: stage.param=value, or the clock: clock=realtime");
   run_cmd->add_option("--stats-json", run.stats_json, "write the run's metrics as JSON here");
   run_cmd->add_flag("--free-run", run.free_run, "sources ignore their rate (throughput)");
+  run_cmd->add_flag("--no-rt", run.no_rt,
+                    "ignore the groups' priority and lock_memory (no real-time rights needed)");
   run_cmd->add_option("--refresh", run.refresh_s, "seconds between stats updates")
       ->check(CLI::PositiveNumber);
   run_cmd->add_option("--view", run.view,

@@ -65,6 +65,7 @@ int Run(const RunArgs& args) {
   options.duration_s = args.duration_s;
   options.max_frames = args.frames;
   options.free_run = args.free_run;
+  options.no_rt = args.no_rt;
   Executor executor(*graph, options);
   ConnectViews(*graph, executor);
   try {
