@@ -24,3 +24,5 @@ set_tests_properties(graphs_run PROPERTIES TIMEOUT 300)
 # The script's stats check on made-up stats: an idle `publish:vtp/twist` or `record` fails.
 add_test(NAME graphs_run_self_test
          COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline/graphs_run_test.sh --self-test)
+# priority (SCHED_FIFO) and lock_memory per group; the refusals run in death-test children.
+vtp_add_test(NAME realtime_test SOURCES realtime_test.cpp LIBS vtp::stages)

@@ -483,6 +483,46 @@ stages:
                      "(allowed: spin, spin_then_park, park)"},
          .line = 3,
          .column = 22},
+        {.name = "PriorityZero",
+         .text = R"yaml(name: t
+groups:
+  io: {priority: 0}
+stages:
+  src: {kind: CounterSource, group: io}
+)yaml",
+         .message = {"group 'io': priority must be a SCHED_FIFO priority 1..99"},
+         .line = 3,
+         .column = 18},
+        {.name = "PriorityAbove99",
+         .text = R"yaml(name: t
+groups:
+  io: {priority: 100}
+stages:
+  src: {kind: CounterSource, group: io}
+)yaml",
+         .message = {"group 'io': priority must be a SCHED_FIFO priority 1..99"},
+         .line = 3,
+         .column = 18},
+        {.name = "PriorityNotANumber",
+         .text = R"yaml(name: t
+groups:
+  io: {priority: x}
+stages:
+  src: {kind: CounterSource, group: io}
+)yaml",
+         .message = {"group 'io': priority must be a SCHED_FIFO priority 1..99"},
+         .line = 3,
+         .column = 18},
+        {.name = "LockMemoryNotABool",
+         .text = R"yaml(name: t
+groups:
+  io: {cpu: 0, lock_memory: maybe}
+stages:
+  src: {kind: CounterSource, group: io}
+)yaml",
+         .message = {"group 'io': lock_memory must be true or false"},
+         .line = 3,
+         .column = 29},
         {.name = "YamlSyntaxErrorReportsItsLine",
          .text = R"yaml(name: t
 stages:
