@@ -6,6 +6,7 @@ vtp_add_library(NAME pipeline
     config_error.cpp
     event_count.cpp
     executor.cpp
+    realtime.cpp
     graph.cpp
     graph_config.cpp
     metrics.cpp

@@ -4,71 +4,23 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
-#include <sys/resource.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <exception>
-#include <fstream>
 #include <limits>
 #include <string>
 
 #include "pipeline/config_error.h"
 #include "pipeline/cpu_pause.h"
+#include "pipeline/realtime.h"
 
 namespace vtp {
 
 namespace {
 
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
-constexpr int kCapIpcLock = 14;  // linux/capability.h
-constexpr int kCapSysNice = 23;
 constexpr const char* kRtHint = "; see docs/runtime.md or run with --no-rt";
-
-/// Whether the calling thread has capability `bit` in its effective set.
-bool HasCapability(int bit) {
-  std::ifstream status("/proc/thread-self/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("CapEff:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> bit) & 1;
-  }
-  return false;
-}
-
-rlim_t SoftLimit(int resource) {
-  rlimit limit{};
-  return getrlimit(resource, &limit) == 0 ? limit.rlim_cur : 0;
-}
-
-std::string LimitText(rlim_t value, rlim_t unit = 1) {
-  return value == RLIM_INFINITY ? "unlimited" : std::to_string(value / unit);
-}
-
-/// Why this process may not run a thread SCHED_FIFO at `priority`, or "" if it may: tried
-/// on the calling thread and reverted at once.
-std::string PriorityRefusal(int priority) {
-  int policy = 0;
-  sched_param saved{};
-  pthread_getschedparam(pthread_self(), &policy, &saved);
-  sched_param want{};
-  want.sched_priority = priority;
-  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &want);
-  if (err == 0) {
-    pthread_setschedparam(pthread_self(), policy, &saved);
-    return "";
-  }
-  const rlim_t limit = SoftLimit(RLIMIT_RTPRIO);
-  const std::string p = std::to_string(priority);
-  if (HasCapability(kCapSysNice) || (limit != RLIM_INFINITY && limit >= rlim_t(priority))) {
-    return "priority " + p + " was refused (" + std::strerror(err) +
-           ") although permitted: the kernel gives this cgroup no real-time time "
-           "(cpu.rt_runtime_us / sched_rt_runtime_us)";
-  }
-  return "priority " + p + " needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " + p + " (now " +
-         LimitText(limit) + ")";
-}
 constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
@@ -185,26 +137,19 @@ Executor::~Executor() {
 void Executor::PrepareRealtime() {
   for (auto& g : groups_) {
     if (g->priority <= 0) continue;
-    const std::string why = PriorityRefusal(g->priority);
+    const std::string why = FifoRefusal(g->priority);
     if (!why.empty())
       throw ConfigError("", "group '" + g->group->config.name + "': " + why + kRtHint);
   }
   if (!lock_memory_) return;
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    const int err = errno;
+  if (const std::string why = LockAllMemory(); !why.empty()) {
     std::string who;
     for (auto& g : groups_) {
-      if (g->group->config.lock_memory)
+      if (g->group->config.lock_memory) {
         who += (who.empty() ? "'" : ", '") + g->group->config.name + "'";
+      }
     }
-    const std::string reason =
-        HasCapability(kCapIpcLock)
-            ? std::string("mlockall failed (") + std::strerror(err) + ") with CAP_IPC_LOCK"
-            : "lock_memory needs CAP_IPC_LOCK or an RLIMIT_MEMLOCK above the process's size "
-              "(now " +
-                  LimitText(SoftLimit(RLIMIT_MEMLOCK), 1024) +
-                  " KiB; mlockall: " + std::strerror(err) + ")";
-    throw ConfigError("", "group " + who + ": " + reason + kRtHint);
+    throw ConfigError("", "group " + who + ": " + why + kRtHint);
   }
   memory_locked_ = true;
 }
@@ -456,12 +401,8 @@ void Executor::RunGroup(GroupState& group) {
   if (group.priority > 0 && !group.states.empty()) {
     // Here, not from Start: the first Process already runs at the priority. Start
     // checked that it is permitted, so this fails only if the limits changed since.
-    sched_param param{};
-    param.sched_priority = group.priority;
-    if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0) {
-      Fail(*group.states.front()->stage,
-           "group '" + group.group->config.name + "': cannot run SCHED_FIFO at priority " +
-               std::to_string(group.priority) + ": " + std::strerror(err));
+    if (const std::string why = RunCallingThreadFifo(group.priority); !why.empty()) {
+      Fail(*group.states.front()->stage, "group '" + group.group->config.name + "': " + why);
     }
   }
   std::int64_t idle_since_ns = -1;

@@ -25,6 +25,7 @@
 #include "pipeline/config_error.h"
 #include "pipeline/executor.h"
 #include "pipeline/graph.h"
+#include "pipeline/realtime.h"
 #include "tests/testing/test_stages.h"
 
 namespace vtp {
@@ -118,17 +119,6 @@ bool RunToEnd(Executor& executor) {
   return true;
 }
 
-/// Whether this process may use SCHED_FIFO at `priority` (tried and reverted).
-bool FifoPermitted(int priority) {
-  int policy = 0;
-  sched_param saved{}, want{};
-  pthread_getschedparam(pthread_self(), &policy, &saved);
-  want.sched_priority = priority;
-  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &want) != 0) return false;
-  pthread_setschedparam(pthread_self(), policy, &saved);
-  return true;
-}
-
 /// In a death test's child: no CAP_SYS_NICE, no CAP_IPC_LOCK, RLIMIT_RTPRIO 0,
 /// RLIMIT_MEMLOCK 64 KiB: what an unprivileged user without limits.conf entries has.
 void BecomeUnprivileged() {
@@ -213,7 +203,7 @@ TEST(RealtimeGroupsDeathTest, NoRtRunsUnprivilegedAndIgnoresBoth) {
 }
 
 TEST(RealtimeGroups, GroupThreadRunsFifoAtItsPriorityWithMemoryLocked) {
-  if (!FifoPermitted(20)) GTEST_SKIP() << "this process may not use SCHED_FIFO here";
+  if (const std::string why = FifoRefusal(20); !why.empty()) GTEST_SKIP() << why;
   std::unique_ptr<Graph> graph = Load(RtGraph("{priority: 20, lock_memory: true, wait: park}"));
   ASSERT_TRUE(graph);
   Executor executor(*graph, RunOptions{});
