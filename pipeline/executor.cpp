@@ -2,21 +2,25 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 
 #include <algorithm>
 #include <chrono>
 #include <exception>
 #include <limits>
+#include <string>
 
 #include "pipeline/config_error.h"
 #include "pipeline/cpu_pause.h"
+#include "pipeline/realtime.h"
 
 namespace vtp {
 
 namespace {
 
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+constexpr const char* kRtHint = "; see docs/runtime.md or run with --no-rt";
 constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
@@ -48,6 +52,7 @@ struct Executor::StageState {
 struct Executor::GroupState {
   StageGroup* group = nullptr;
   WaitStrategy wait = WaitStrategy::kSpinThenPark;
+  int priority = 0;                 // SCHED_FIFO priority of the thread; 0: the default policy
   std::vector<StageState*> states;  // topological order
   EventCount wake;
 };
@@ -69,6 +74,17 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
     auto state = std::make_unique<GroupState>();
     state->group = &g;
     state->wait = g.config.wait;
+    const bool rt_asked = g.config.priority > 0 || g.config.lock_memory;
+    if (rt_asked && options.no_rt) {
+      notes_.push_back("group '" + g.config.name + "': --no-rt: priority and lock_memory ignored");
+    } else if (rt_asked && graph.clock_mode() != ClockMode::kRealtime) {
+      notes_.push_back("group '" + g.config.name +
+                       "': priority and lock_memory ignored under clock " +
+                       std::string(ClockModeName(graph.clock_mode())) + " (one thread)");
+    } else {
+      state->priority = g.config.priority;
+      lock_memory_ = lock_memory_ || g.config.lock_memory;
+    }
     if (state->wait == WaitStrategy::kSpin && ++spinning > cores) {
       state->wait = WaitStrategy::kSpinThenPark;
       notes_.push_back("group '" + g.config.name + "': wait spin → spin_then_park (" +
@@ -119,8 +135,29 @@ Executor::~Executor() {
   }
 }
 
+void Executor::PrepareRealtime() {
+  for (auto& g : groups_) {
+    if (g->priority <= 0) continue;
+    const std::string why = FifoRefusal(g->priority);
+    if (!why.empty())
+      throw ConfigError("", "group '" + g->group->config.name + "': " + why + kRtHint);
+  }
+  if (!lock_memory_) return;
+  if (const std::string why = LockAllMemory(); !why.empty()) {
+    std::string who;
+    for (auto& g : groups_) {
+      if (g->group->config.lock_memory) {
+        who += (who.empty() ? "'" : ", '") + g->group->config.name + "'";
+      }
+    }
+    throw ConfigError("", "group " + who + ": " + why + kRtHint);
+  }
+  memory_locked_ = true;
+}
+
 void Executor::Start() {
   VTP_CHECK(!started_);
+  PrepareRealtime();  // before any stage or thread starts
   for (std::size_t i = 0; i < states_.size(); ++i) {
     Stage& stage = *states_[i]->stage;
     try {
@@ -133,6 +170,8 @@ void Executor::Start() {
         } catch (const std::exception&) {
         }
       }
+      if (memory_locked_) munlockall();
+      memory_locked_ = false;
       const auto* config = dynamic_cast<const ConfigError*>(&e);
       throw ConfigError(config ? config->field() : "", "stage '" + stage.name() + "': " + e.what());
     }
@@ -197,6 +236,8 @@ void Executor::Join() {
       Fail(*stage, std::string("in Stop: ") + e.what());
     }
   }
+  if (memory_locked_) munlockall();  // the run is over: the process's memory is its own again
+  memory_locked_ = false;
 }
 
 std::optional<StageFailure> Executor::failure() const {
@@ -366,6 +407,13 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
 
 void Executor::RunGroup(GroupState& group) {
   prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // park timeouts need µs precision
+  if (group.priority > 0 && !group.states.empty()) {
+    // Here, not from Start: the first Process already runs at the priority. Start
+    // checked that it is permitted, so this fails only if the limits changed since.
+    if (const std::string why = RunCallingThreadFifo(group.priority); !why.empty()) {
+      Fail(*group.states.front()->stage, "group '" + group.group->config.name + "': " + why);
+    }
+  }
   std::int64_t idle_since_ns = -1;
   while (!aborting_.load(std::memory_order_acquire)) {
     bool progress = false;
