@@ -5,7 +5,9 @@
 #include <memory>
 #include <string>
 
+#include "stages/serial/dsacon32m_decoder.h"
 #include "stages/serial/frame_decoder.h"
+#include "stages/serial/framed_decoder.h"
 #include "stages/serial/serial_tactile_params.h"
 
 namespace vtp::serial {
@@ -14,5 +16,12 @@ namespace vtp::serial {
 /// when this build has no decoder for it.
 std::unique_ptr<FrameDecoder> MakeFrameDecoder(const SerialTactileParams& params,
                                                std::string& error);
+
+/// The dsacon32m decoder's configuration from the parameters; throws ConfigError naming
+/// the parameter (dsacon_matrices) when it is not valid.
+Dsacon32mConfig DsaconConfigOf(const SerialTactileParams& params);
+/// The framed decoder's layout from the parameters; throws ConfigError naming the
+/// parameter when it is not valid.
+FramedLayout FramedLayoutOf(const SerialTactileParams& params);
 
 }  // namespace vtp::serial

@@ -29,6 +29,20 @@ struct SerialTactileParams {
   bool csv_device_time_column = false;
   double csv_device_ticks_per_s = 1e6;
   int csv_max_line_bytes = 65536;
+  // protocol dsacon32m
+  std::string dsacon_matrices;  // "" = one matrix of rows × cols
+  bool dsacon_rle = true;
+  int dsacon_framerate = 1;
+  // protocol framed
+  std::string framed_sync = "A5 5A";
+  std::string framed_sequence = "none";
+  std::string framed_timestamp = "none";
+  double framed_ticks_per_s = 1e6;
+  std::string framed_count = "none";
+  std::string framed_sample = "u16";
+  std::string framed_endian = "little";
+  std::string framed_crc = "none";
+  bool framed_crc_covers_sync = false;
 
   template <class V>
   void Visit(V& v) {
@@ -67,12 +81,37 @@ struct SerialTactileParams {
     v("csv_max_line_bytes", csv_max_line_bytes,
       "csv: longer lines are dropped (bad_length) up to the next newline")
         .InRange(16, 1 << 20);
+    v("dsacon_matrices", dsacon_matrices,
+      "dsacon32m: the controller's matrices in its order, \"ROWSxCOLS ...\" (the SDH-2: "
+      "\"14x6 13x6 14x6 13x6 14x6 13x6\"); empty: one matrix of rows × cols");
+    v("dsacon_rle", dsacon_rle, "dsacon32m: ask for run-length encoded frames");
+    v("dsacon_framerate", dsacon_framerate,
+      "dsacon32m: the push mode's frame rate setting (1 or more: as fast as it can)")
+        .InRange(1, 65535);
+    v("framed_sync", framed_sync, "framed: the sync bytes in hex, e.g. \"A5 5A\" (1 to 8)");
+    v("framed_sequence", framed_sequence, "framed: the frame counter field")
+        .OneOf({"none", "u8", "u16", "u32"});
+    v("framed_timestamp", framed_timestamp, "framed: the device time field")
+        .OneOf({"none", "u32", "u64"});
+    v("framed_ticks_per_s", framed_ticks_per_s, "framed: ticks per second of that field")
+        .Positive();
+    v("framed_count", framed_count, "framed: a taxel count field before the samples")
+        .OneOf({"none", "u8", "u16"});
+    v("framed_sample", framed_sample,
+      "framed: sample type: u8, u12 (two samples in 3 bytes), u16, i16 or f32")
+        .OneOf({"u8", "u12", "u16", "i16", "f32"});
+    v("framed_endian", framed_endian, "framed: byte order of every field")
+        .OneOf({"little", "big"});
+    v("framed_crc", framed_crc,
+      "framed: checksum after the samples: none, crc16 (CCITT-FALSE) or crc32c")
+        .OneOf({"none", "crc16", "crc32c"});
+    v("framed_crc_covers_sync", framed_crc_covers_sync,
+      "framed: the checksum covers the sync bytes too (else it starts after them)");
   }
 
-  void Check(ParamCheck& c) const {
-    c.Require(rows * cols <= kMaxDecodedTaxels, "cols", cols,
-              "rows × cols must be at most " + std::to_string(kMaxDecodedTaxels) + " taxels");
-  }
+  /// rows × cols fits a frame; the protocol's own settings build a valid decoder
+  /// (decoder_factory.cpp).
+  void Check(ParamCheck& c) const;
 };
 
 }  // namespace vtp::serial

@@ -143,7 +143,7 @@ TEST(CsvDecoder, SizeBounds) {
   EXPECT_EQ(out.frames[0][1023], 1023);
 }
 
-TEST(DecoderFactory, CsvNowTheBinaryProtocolsWhenMerged) {
+TEST(DecoderFactory, EveryProtocolAndItsConfigurationErrors) {
   SerialTactileParams p;
   std::string error;
   p.protocol = "csv";
@@ -158,10 +158,15 @@ TEST(DecoderFactory, CsvNowTheBinaryProtocolsWhenMerged) {
   EXPECT_EQ(frames, 1);
   for (const char* protocol : {"dsacon32m", "framed"}) {
     p.protocol = protocol;
-    EXPECT_EQ(MakeFrameDecoder(p, error), nullptr);
-    EXPECT_EQ(error,
-              "protocol " + std::string(protocol) + ": no decoder in this build (available: csv)");
+    EXPECT_NE(MakeFrameDecoder(p, error), nullptr) << protocol << ": " << error;
   }
+  p.protocol = "framed";
+  p.framed_sync = "A5 5A 01 02 03 04 05 06 07";  // 9 bytes: more than a sync may have
+  EXPECT_EQ(MakeFrameDecoder(p, error), nullptr);
+  EXPECT_NE(error.find("framed layout: "), std::string::npos) << error;
+  p.framed_sync = "";
+  EXPECT_EQ(MakeFrameDecoder(p, error), nullptr);
+  EXPECT_EQ(error, "framed_sync: \"\" is not hex bytes");
 }
 
 }  // namespace

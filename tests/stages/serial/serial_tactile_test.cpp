@@ -15,7 +15,10 @@
 #include <thread>
 #include <vector>
 
+#include "stages/serial/decoder_factory.h"
 #include "tests/stages/serial/csv_test_frames.h"
+#include "tests/stages/serial/dsacon32m_encoder.h"
+#include "tests/stages/serial/framed_encoder.h"
 #include "tests/stages/serial/fake_device.h"
 #include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
@@ -116,8 +119,16 @@ TEST(SerialTactile, ParameterRules) {
                       "reopen_initial_s");
   EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) { p.rows = p.cols = 33; })), "cols",
                       "at most 1024 taxels");
-  EXPECT_CONFIG_ERROR(SerialTactile(with([](auto& p) { p.protocol = "framed"; })), "protocol",
-                      "no decoder in this build");
+  EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) {
+                        p.protocol = "framed";
+                        p.framed_sync = "A5 ZZ";
+                      })),
+                      "framed_sync", "not hex bytes");
+  EXPECT_CONFIG_ERROR(ValidateParams(with([](auto& p) {
+                        p.protocol = "dsacon32m";
+                        p.dsacon_matrices = "14x6 13by6";
+                      })),
+                      "dsacon_matrices", "\"13by6\" is not ROWSxCOLS");
 }
 
 TEST(SequenceGapCounter, GapsWrapsAndRestarts) {
@@ -334,5 +345,117 @@ TEST(SerialTactile, Csv16x16At1900HzFor10sLosesNothing) {
   EXPECT_EQ(rig.stage.lost_frames(), 0u);
 }
 
+namespace binary {
+
+using serial::test::DsaconEncodeFrame;
+using serial::test::FramedEncode;
+
+std::vector<double> Samples(std::uint32_t index, int taxels) {
+  std::vector<double> v;
+  for (int k = 0; k < taxels; ++k) v.push_back(serial::testing::CsvTestValue(index, k));
+  return v;
+}
+
+std::string Bytes(const std::vector<std::uint8_t>& b) { return {b.begin(), b.end()}; }
+
+TEST(SerialTactile, Framed16x16U16At1900HzFor10sLosesNothing) {
+  // The binary form a lab's own board sends: sync, u16 sequence, u32 device time,
+  // 256 u16 samples, CRC-16: 524 bytes a frame, about 1 MB/s at 1.9 kHz.
+  serial::SerialTactileParams p = Params16x16();
+  p.protocol = "framed";
+  p.framed_sequence = "u16";
+  p.framed_timestamp = "u32";
+  p.framed_crc = "crc16";
+  Rig rig(p);
+  ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
+  const serial::FramedLayout layout = serial::FramedLayoutOf(p);
+  constexpr std::uint32_t kFrames = 19000;
+  std::vector<DeviceWrite> writes;
+  std::size_t bytes = 0;
+  for (std::uint32_t i = 0; i < kFrames; ++i) {
+    writes.push_back({Bytes(FramedEncode(layout, i & 0xFFFF, i * 526, Samples(i, 256)))});
+    bytes += writes.back().bytes.size();
+  }
+  rig.device.StartStream(std::move(writes), 1900);
+  rig.Collect(kFrames, 120);
+  rig.device.JoinStream();
+  const double seconds = rig.device.stream_seconds();
+  std::printf("framed u16 16x16: %u frames, %.1f MB in %.2f s: %.2f MB/s\n", kFrames,
+              static_cast<double>(bytes) * 1e-6, seconds,
+              static_cast<double>(bytes) * 1e-6 / seconds);
+  EXPECT_EQ(rig.Indices(), Iota(0, kFrames));
+  EXPECT_EQ(rig.stage.queue_drops(), 0u);
+  EXPECT_EQ(rig.stage.metrics().bad_inputs.Get(), 0u);
+  EXPECT_EQ(rig.stage.lost_frames(), 0u);  // the u16 sequence wrapped without a gap
+}
+
+TEST(SerialTactile, FramedGapsInTheSequenceAreLostFramesAndBadCrcsAreCounted) {
+  serial::SerialTactileParams p = Params16x16();
+  p.protocol = "framed";
+  p.framed_sequence = "u16";
+  p.framed_crc = "crc32c";
+  Rig rig(p);
+  ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
+  const serial::FramedLayout layout = serial::FramedLayoutOf(p);
+  std::vector<DeviceWrite> writes;
+  std::vector<std::int64_t> expected;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    if (i % 50 == 7) continue;  // the device lost it: a gap in the sequence
+    std::string frame = Bytes(FramedEncode(layout, i, 0, Samples(i, 256)));
+    if (i % 50 == 20) {
+      frame = FakeDevice::WithBitFlipped(frame, 100, 3);  // a bad CRC: counted, dropped
+    } else {
+      expected.push_back(i);
+    }
+    writes.push_back({frame});
+  }
+  rig.device.StartStream(std::move(writes), 2000);
+  rig.Collect(expected.size());
+  rig.device.JoinStream();
+  EXPECT_EQ(rig.Indices(), expected);
+  EXPECT_EQ(Counter(rig.stage, "bad_checksum"), 6u);
+  // 6 frames never sent and 6 dropped for their CRC: 12 sequence numbers missing.
+  EXPECT_EQ(rig.stage.lost_frames(), 12u);
+}
+
+TEST(SerialTactile, Dsacon32mSixMatricesBecomeSixSensors) {
+  // The SDH-2's controller: six matrices (14×6 and 13×6 alternately) in one RLE frame;
+  // the stage starts push mode on open and emits one TactileFrame per matrix.
+  serial::SerialTactileParams p = Params16x16();
+  p.protocol = "dsacon32m";
+  p.dsacon_matrices = "14x6 13x6 14x6 13x6 14x6 13x6";
+  p.sensor_id = 10;
+  Rig rig(p);
+  ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
+  const std::string start = rig.device.ReadReceived(1000);
+  std::string error;
+  const auto command = serial::MakeFrameDecoder(p, error)->StartCommand();
+  EXPECT_EQ(start, Bytes(command));  // push mode asked for
+  const int sizes[6] = {84, 78, 84, 78, 84, 78};
+  constexpr std::uint32_t kFrames = 200;
+  std::vector<DeviceWrite> writes;
+  for (std::uint32_t i = 0; i < kFrames; ++i) {
+    std::vector<std::uint16_t> texels;
+    for (int n : sizes) {
+      for (int k = 0; k < n; ++k) {
+        texels.push_back(static_cast<std::uint16_t>(serial::testing::CsvTestValue(i, k)));
+      }
+    }
+    writes.push_back({Bytes(DsaconEncodeFrame(i * 33, true, texels))});
+  }
+  rig.device.StartStream(std::move(writes), 500);
+  rig.Collect(6 * kFrames, 30);
+  rig.device.JoinStream();
+  ASSERT_EQ(rig.Indices().size(), 6u * kFrames);
+  for (std::uint32_t i = 0; i < kFrames; ++i) {
+    for (int m = 0; m < 6; ++m) EXPECT_EQ(rig.Indices()[6 * i + m], i) << "frame " << i;
+  }
+  EXPECT_EQ(rig.last.payload.sensor_id, 15u);  // sensor_id + the last matrix
+  EXPECT_EQ(rig.last.payload.rows, 13);
+  EXPECT_EQ(rig.last.payload.cols, 6);
+  EXPECT_EQ(rig.stage.metrics().bad_inputs.Get(), 0u);
+}
+
+}  // namespace binary
 }  // namespace
 }  // namespace vtp
