@@ -7,6 +7,7 @@
 
 #include "pipeline/config_error.h"
 #include "stages/serial/decoder_factory.h"
+#include "stages/serial/synced_device_clock.h"
 
 namespace vtp {
 namespace {
@@ -31,6 +32,12 @@ SerialTactile::SerialTactile(const Params& p)
   scratch_.unit = TactileUnit::kRawCounts;
   scratch_.layout = p.layout == "cylinder" ? TactileLayout::kCylinder : TactileLayout::kFlat;
   scratch_.radius_m = p.radius_m;
+  if (p.clock_sync) {
+    // The device time fields that wrap: DSACON32m's u32 ms, a framed u32 timestamp.
+    const bool u32_time =
+        p.protocol == "dsacon32m" || (p.protocol == "framed" && p.framed_timestamp == "u32");
+    device_clock_ = std::make_unique<serial::SyncedDeviceClock>(u32_time ? 1ull << 32 : 0);
+  }
 }
 
 SerialTactile::~SerialTactile() { Stop(); }

@@ -25,6 +25,7 @@ struct SerialTactileParams {
   double reopen_max_s = 2.0;
   int queue_capacity = 256;
   double poll_period_s = 0.0005;
+  bool clock_sync = true;
   // protocol csv
   bool csv_device_time_column = false;
   double csv_device_ticks_per_s = 1e6;
@@ -74,6 +75,9 @@ struct SerialTactileParams {
     v("poll_period_s", poll_period_s,
       "how often the graph collects the frames read (adds at most this latency)")
         .InRange(1e-5, 0.1);
+    v("clock_sync", clock_sync,
+      "map the device's own timestamps to host time (stages/serial/clock_sync.h), so a "
+      "frame's origin is when it was sampled; false, or no device time: when it was read");
     v("csv_device_time_column", csv_device_time_column,
       "csv: the first column of each line is the device time, integer ticks");
     v("csv_device_ticks_per_s", csv_device_ticks_per_s, "csv: ticks per second of that column")
@@ -100,8 +104,7 @@ struct SerialTactileParams {
     v("framed_sample", framed_sample,
       "framed: sample type: u8, u12 (two samples in 3 bytes), u16, i16 or f32")
         .OneOf({"u8", "u12", "u16", "i16", "f32"});
-    v("framed_endian", framed_endian, "framed: byte order of every field")
-        .OneOf({"little", "big"});
+    v("framed_endian", framed_endian, "framed: byte order of every field").OneOf({"little", "big"});
     v("framed_crc", framed_crc,
       "framed: checksum after the samples: none, crc16 (CCITT-FALSE) or crc32c")
         .OneOf({"none", "crc16", "crc32c"});

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -18,8 +19,8 @@
 #include "stages/serial/decoder_factory.h"
 #include "tests/stages/serial/csv_test_frames.h"
 #include "tests/stages/serial/dsacon32m_encoder.h"
-#include "tests/stages/serial/framed_encoder.h"
 #include "tests/stages/serial/fake_device.h"
+#include "tests/stages/serial/framed_encoder.h"
 #include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
 
@@ -238,7 +239,7 @@ TEST(SerialTactile, DeviceTimeReachesTheDeviceClockHook) {
   FakeDevice device;
   p.device = device.path();
   SerialTactile stage(p);
-  stage.set_device_clock(std::make_unique<DeviceTicksToNs>());
+  stage.set_device_clock(std::make_unique<DeviceTicksToNs>());  // instead of clock_sync's
   testing::StageHarness harness(stage);
   harness.Watch<TactileFrame>("frames");
   harness.Process();
@@ -257,6 +258,49 @@ TEST(SerialTactile, DeviceTimeReachesTheDeviceClockHook) {
     EXPECT_EQ(got[i].origin_ns, 1'000'000 * static_cast<std::int64_t>(i));  // µs ticks → ns
     EXPECT_EQ(CsvTestFrameIndex(got[i].payload), i);
   }
+}
+
+TEST(SerialTactile, DeviceTimestampsGiveOriginsOnTheDevicesClock) {
+  // With clock_sync (the default) a frame's origin is the estimated host time at which
+  // the device sampled it (stages/serial/clock_sync.h): frames stamped every 2 ms of
+  // device time come out 2 ms apart once the estimate settled, whatever the jitter of
+  // the pty, and never after they were read. On the steady clock, as in a real-time run.
+  serial::SerialTactileParams p = Params16x16();
+  p.csv_device_time_column = true;
+  p.csv_device_ticks_per_s = 1e6;
+  FakeDevice device;
+  p.device = device.path();
+  SerialTactile stage(p);
+  testing::StageHarness harness(stage);
+  SteadyClock steady;
+  stage.set_clock(&steady);
+  harness.Watch<TactileFrame>("frames");
+  harness.Process();
+  ASSERT_TRUE(WaitUntil([&] { return stage.device_open(); }, 5));
+  constexpr std::uint32_t kFrames = 1500;  // 3 s at 500 Hz
+  std::vector<DeviceWrite> writes;
+  for (std::uint32_t i = 0; i < kFrames; ++i) writes.push_back({CsvTestFrame(i, 256, 2000 * i)});
+  device.StartStream(std::move(writes), 500);
+  std::vector<std::int64_t> origins;
+  WaitUntil(
+      [&] {
+        harness.Process();
+        for (auto& m : harness.Drain<TactileFrame>("frames")) {
+          EXPECT_LE(m.origin_ns, m.stamp_ns);
+          origins.push_back(m.origin_ns);
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+        return origins.size() >= kFrames;
+      },
+      30);
+  device.JoinStream();
+  ASSERT_EQ(origins.size(), kFrames);
+  double worst_us = 0;
+  for (std::size_t i = 1000; i < kFrames; ++i) {  // after 2 s
+    worst_us = std::max(worst_us, std::abs((origins[i] - origins[i - 1]) * 1e-3 - 2000.0));
+  }
+  std::printf("origin spacing after 2 s: within %.2f us of the device's 2 ms\n", worst_us);
+  EXPECT_LT(worst_us, 50.0);
 }
 
 std::vector<DeviceWrite> Frames(std::uint32_t from, std::uint32_t to) {
