@@ -50,8 +50,8 @@ Dsacon32mConfig DsaconConfigOf(const SerialTactileParams& p) {
       char x = 0;
       std::istringstream one(item);
       if (!(one >> m.rows >> x >> m.cols) || (x != 'x' && x != 'X') || !one.eof()) {
-        throw ConfigError("dsacon_matrices", "dsacon_matrices: \"" + item +
-                                                 "\" is not ROWSxCOLS (e.g. 14x6)");
+        throw ConfigError("dsacon_matrices",
+                          "dsacon_matrices: \"" + item + "\" is not ROWSxCOLS (e.g. 14x6)");
       }
       config.matrices.push_back(m);
     }
