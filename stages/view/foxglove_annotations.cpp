@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "stages/ssd/ssd_warp.h"
+
 namespace vtp::view {
 namespace {
 
@@ -165,27 +167,7 @@ bool MarkerPoseToImageAnnotations(const MarkerPose& pose, std::int64_t stamp_uni
 }
 
 Eigen::Matrix3d PatchWarpMatrix(const TrackedPatches::Patch& patch) {
-  const auto& p = patch.parameters;
-  Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
-  switch (patch.warp) {
-    case WarpKind::kTranslation:
-      h(0, 2) = p[0];
-      h(1, 2) = p[1];
-      break;
-    case WarpKind::kSimilarity: {
-      const double c = p[3] * std::cos(p[2]);
-      const double s = p[3] * std::sin(p[2]);
-      h << c, -s, p[0], s, c, p[1], 0, 0, 1;
-      break;
-    }
-    case WarpKind::kAffine:
-      h << p[0], p[1], p[2], p[3], p[4], p[5], 0, 0, 1;
-      break;
-    case WarpKind::kHomography:
-      h << p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], 1;
-      break;
-  }
-  return h;
+  return ssd::MatrixFromParameters(patch.warp, patch.parameters);
 }
 
 bool TrackedPatchesToImageAnnotations(const TrackedPatches& patches, std::int64_t stamp_unix_ns,

@@ -134,7 +134,7 @@ bool TrackedPatchesToImageAnnotations(const TrackedPatches& patches, std::int64_
                                       foxglove::ImageAnnotations* out, std::string* why = nullptr);
 
 /// The 3 × 3 warp of a patch from template pixels (origin: its top-left pixel) to image
-/// pixels, from the published parameters (stages/ssd/ssd_warp.h's form).
+/// pixels, from the published parameters (ssd::MatrixFromParameters).
 Eigen::Matrix3d PatchWarpMatrix(const TrackedPatches::Patch& patch);
 
 // ---- Transforms ------------------------------------------------------------------------
