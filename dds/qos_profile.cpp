@@ -41,6 +41,9 @@ QosProfile QosProfileByName(std::string_view name, int depth) {
   if (name == "sensor") {
     profile.reliability = Reliability::kBestEffort;
     profile.durability = Durability::kVolatile;
+  } else if (name == "command") {
+    profile.reliability = Reliability::kReliable;
+    profile.durability = Durability::kVolatile;
   } else if (name == "state") {
     profile.reliability = Reliability::kReliable;
     profile.durability = Durability::kTransientLocal;

@@ -2,8 +2,11 @@
 /// @file
 /// QoS profiles by name, as graph files and `vtpipe echo` name them (docs/design.md).
 ///
-///   sensor: best effort, keep last `depth`, volatile. Live data where the newest sample
-///           matters and a lost one is replaced by the next.
+///   sensor:  best effort, keep last `depth`, volatile. Live data where the newest sample
+///            matters and a lost one is replaced by the next (ROS 2's sensor-data profile).
+///   command: reliable, keep last `depth`, volatile: ROS 2's default profile, the `cmd_vel`
+///            convention, for commands and states a controller acts on; a ROS 2 reader
+///            with the default profile and one with the sensor-data profile both match.
 ///   state:  reliable, transient local, keep last `depth`. Slow, stateful topics that a
 ///           late-joining reader must still see (its writer keeps the last `depth`).
 ///
@@ -32,7 +35,7 @@ struct QosProfile {
 };
 
 /// Allowed profile names, for messages and `vtpipe` help.
-inline constexpr std::string_view kQosProfileNames = "sensor, state";
+inline constexpr std::string_view kQosProfileNames = "sensor, command, state";
 /// Largest keep-last depth accepted.
 inline constexpr int kMaxQosDepth = 10000;
 

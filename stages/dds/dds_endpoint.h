@@ -18,8 +18,17 @@ struct DdsEndpoint {
   dds::ParticipantOptions participant;
 };
 
+/// The QoS profile `qos: auto` gives a stream of in-process type `type`: `command` (reliable,
+/// volatile: what a ROS 2 reader with the default profile expects, the cmd_vel
+/// convention) for commands and the states a controller acts on (Twist, GripperCommand,
+/// PlantCommand, FusionState, PhaseEvent, TactileEvent, ServoStatus, ServoEvent,
+/// TactileServoStatus); `sensor` (best effort, as ROS 2's sensor-data profile) for the
+/// high-rate sensor streams, everything else.
+std::string_view AutoQosProfile(std::string_view type);
+
 /// Throws ConfigError naming the field: an unknown `type` (listing WireTypeNames()), an
-/// empty `topic`, an unknown qos or transport, a depth or domain id out of range.
+/// empty `topic`, an unknown qos or transport, a depth or domain id out of range. `qos`
+/// "auto" is AutoQosProfile(type).
 DdsEndpoint ResolveDdsEndpoint(const std::string& topic, const std::string& type,
                                const std::string& qos, int depth, int domain_id,
                                const std::string& transport);

@@ -37,7 +37,7 @@ namespace vtp::io {
 struct DdsPublishParams {
   std::string topic = "vtp/contacts";
   std::string type = "ContactSet";
-  std::string qos = "sensor";
+  std::string qos = "auto";
   int depth = 4;
   int domain_id = -1;
   std::string transport = "both";
@@ -50,7 +50,9 @@ struct DdsPublishParams {
     v("topic", topic, "DDS topic, e.g. vtp/left/contacts (rt/ is prefixed for ros2)");
     v("type", type, "in-process type of the input (ContactSet, Twist, ...)");
     v("qos", qos,
-      "QoS profile: sensor (best effort, volatile) or state (reliable, transient local)");
+      "QoS profile: auto (by type: command for commands and states, sensor for sensor "
+      "streams; dds_endpoint.h), sensor (best effort, volatile), command (reliable, "
+      "volatile: ROS 2's default) or state (reliable, transient local)");
     v("depth", depth, "keep-last history depth");
     v("domain_id", domain_id, "DDS domain id 0..232; -1: $VTP_DDS_DOMAIN, else 0");
     v("transport", transport, "shm, udp or both (same-host samples still sent once)");

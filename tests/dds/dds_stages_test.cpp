@@ -428,7 +428,7 @@ TEST(DdsStagesConfig, PublishErrorsNameTheFieldAndTheRule) {
   EXPECT_EQ(field, "topic");
   p = good;
   p.qos = "fast";
-  EXPECT_THAT(ErrorOf(p, &field), HasSubstr("sensor, state"));
+  EXPECT_THAT(ErrorOf(p, &field), HasSubstr("sensor, command, state"));
   EXPECT_EQ(field, "qos");
   p = good;
   p.depth = 0;

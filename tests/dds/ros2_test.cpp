@@ -40,6 +40,7 @@
 #include "pipeline/clock.h"
 #include "pipeline/config_error.h"
 #include "pipeline/stage.h"
+#include "stages/dds/dds_endpoint.h"
 #include "stages/dds/ros2_mapping.h"
 #include "stages/dds/ros2_publisher.h"
 #include "stages/fusion/fusion_types.h"
@@ -368,6 +369,10 @@ class CaptureListener final : public fdds::DataReaderListener {
 class Ros2Subscriber {
  public:
   Ros2Subscriber(const std::string& idl_struct, const std::string& topic)
+      : Ros2Subscriber(idl_struct, topic, dds::ToDataReaderQos(dds::QosProfileByName("state", 10))) {}
+  /// With the reader QoS a ROS 2 node would use (ros2_test's Ros2DefaultQos, Ros2SensorDataQos).
+  Ros2Subscriber(const std::string& idl_struct, const std::string& topic,
+                 const fdds::DataReaderQos& reader_qos)
       : participant_({.domain_id = TestDomain(),
                       .transport = dds::Transport::kUdp,
                       .name = "ros2_test_sub"}) {
@@ -378,8 +383,7 @@ class Ros2Subscriber {
     fdds::TypeSupport type(new RawCaptureType(type_name));
     EXPECT_EQ(type.register_type(participant_.native()), ReturnCode_t::RETCODE_OK);
     topic_ = participant_.native()->create_topic("rt/" + topic, type_name, fdds::TOPIC_QOS_DEFAULT);
-    reader_ = participant_.subscriber()->create_datareader(
-        topic_, dds::ToDataReaderQos(dds::QosProfileByName("state", 10)), &capture_);
+    reader_ = participant_.subscriber()->create_datareader(topic_, reader_qos, &capture_);
     if (reader_ == nullptr) throw std::runtime_error("no reader");
   }
   ~Ros2Subscriber() {
@@ -387,6 +391,11 @@ class Ros2Subscriber {
     reader_->set_listener(nullptr);
     participant_.subscriber()->delete_datareader(reader_);
     participant_.native()->delete_topic(topic_);
+  }
+  int matched() {
+    fdds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
   }
   bool WaitMatched() {
     return WaitUntil([&] {
@@ -595,6 +604,79 @@ TEST(Ros2Publisher, RejectsUnmappedTypesBadFrameIdsDuplicateTopicsAndWrongPorts)
 
   Link<ContactSet> wrong;
   EXPECT_THROW(first->PublishNext(wrong.sink.in), std::invalid_argument);
+}
+
+// The QoS of a ROS 2 subscription made with rclcpp's defaults (rmw_qos_profile_default:
+// reliable, volatile, keep last 10) and with rclcpp::SensorDataQoS (best effort, volatile,
+// keep last 5), written out here as Fast DDS policies rather than taken from our profiles.
+fdds::DataReaderQos Ros2ReaderQos(bool sensor_data) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind =
+      sensor_data ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = sensor_data ? 5 : 10;
+  return qos;
+}
+
+// What `qos: auto` (DdsPublish's default) gives a stream decides which ROS 2 readers
+// receive it: a twist (command-like: reliable, the cmd_vel convention) reaches a reader
+// with ROS 2's default profile and one with its sensor-data profile; contacts (a sensor
+// stream: best effort) reach the sensor-data reader only, as with a ROS 2 sensor driver.
+template <Payload T>
+void ExpectAutoQosReaches(const T& payload, const std::string& idl_struct, bool default_reader) {
+  const std::string topic = UniqueTopic("auto_" + std::string(T::kTypeName));
+  Ros2Subscriber ros2_default(idl_struct, topic, Ros2ReaderQos(false));
+  Ros2Subscriber sensor_data(idl_struct, topic, Ros2ReaderQos(true));
+  dds::Participant participant(
+      {.domain_id = TestDomain(), .transport = dds::Transport::kUdp, .name = "ros2_auto_pub"});
+  const io::DdsEndpoint endpoint =
+      io::ResolveDdsEndpoint(topic, std::string(T::kTypeName), "auto", 4, TestDomain(), "udp");
+  auto publisher = io::MakeRos2Publisher(T::kTypeName, participant, topic, endpoint.qos, "");
+  ASSERT_NE(publisher, nullptr);
+  ASSERT_TRUE(sensor_data.WaitMatched());
+  if (default_reader) {
+    ASSERT_TRUE(ros2_default.WaitMatched());
+  } else {
+    // Matching is decided at discovery, which the sensor-data reader has just done.
+    std::this_thread::sleep_for(500ms);
+    EXPECT_EQ(ros2_default.matched(), 0) << T::kTypeName << " must not match a reliable reader";
+  }
+  Link<T> link;
+  for (int i = 0; i < 5; ++i) {
+    link.clock.Set(1'000'000 * (i + 1));
+    link.source.out.Emit(payload, 1'000'000 * i);
+    EXPECT_TRUE(publisher->PublishNext(link.sink.in));
+  }
+  EXPECT_TRUE(sensor_data.WaitSamples(5));
+  if (default_reader) {
+    EXPECT_TRUE(ros2_default.WaitSamples(5));
+  } else {
+    EXPECT_TRUE(ros2_default.samples().empty());
+  }
+}
+
+TEST(Ros2Qos, AutoGivesCommandsReliabilityAndSensorStreamsBestEffort) {
+  EXPECT_EQ(io::AutoQosProfile("Twist"), "command");
+  EXPECT_EQ(io::AutoQosProfile("GripperCommand"), "command");
+  EXPECT_EQ(io::AutoQosProfile("ContactSet"), "sensor");
+  EXPECT_EQ(io::AutoQosProfile("TactileFrame"), "sensor");
+  const dds::QosProfile command = dds::QosProfileByName("command", 10);
+  EXPECT_EQ(command.reliability, dds::Reliability::kReliable);
+  EXPECT_EQ(command.durability, dds::Durability::kVolatile);
+}
+
+TEST(Ros2Qos, ATwistReachesBothTheDefaultAndTheSensorDataReader) {
+  Twist twist;
+  twist.linear_m_s = Eigen::Vector3d(0.1, 0, 0);
+  ExpectAutoQosReaches(twist, "geometry_msgs::msg::TwistStamped", true);
+}
+
+TEST(Ros2Qos, ContactsReachTheSensorDataReaderOnly) {
+  ContactSet contacts;
+  contacts.count = 1;
+  contacts.contacts[0].force_n = 1.5;
+  ExpectAutoQosReaches(contacts, "geometry_msgs::msg::WrenchStamped", false);
 }
 
 }  // namespace
