@@ -8,6 +8,8 @@ vtp_add_bench(NAME dds_bench SOURCES dds_bench.cpp dds_bench_codec.cpp allocatio
 vtp_add_bench(NAME record_bench SOURCES record_bench.cpp LIBS vtp::stages)
 vtp_add_bench(NAME serial_decode_bench SOURCES serial_decode_bench.cpp allocation_count.cpp
   LIBS vtp::serial)
+# SerialTactile end to end over a pty against a bare read() loop (openpty: libutil).
+vtp_add_bench(NAME serial_bench SOURCES serial_bench.cpp LIBS vtp::serial util Threads::Threads)
 
 # SSD tracking beside OpenCV's ECC and, only when found, ViSP (optional: benchmark only;
 # Debian libvisp-dev, `scripts/setup --bench`).
