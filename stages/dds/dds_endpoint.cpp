@@ -13,8 +13,8 @@ const WireType& WireTypeOrThrow(const std::string& type) {
 
 std::string_view AutoQosProfile(std::string_view type) {
   static constexpr std::string_view kCommandLike[] = {
-      "Twist",       "GripperCommand", "PlantCommand", "FusionState",       "PhaseEvent",
-      "TactileEvent", "ServoStatus",   "ServoEvent",   "TactileServoStatus"};
+      "Twist",        "GripperCommand", "PlantCommand", "FusionState",       "PhaseEvent",
+      "TactileEvent", "ServoStatus",    "ServoEvent",   "TactileServoStatus"};
   for (std::string_view t : kCommandLike) {
     if (t == type) return "command";
   }

@@ -369,7 +369,8 @@ class CaptureListener final : public fdds::DataReaderListener {
 class Ros2Subscriber {
  public:
   Ros2Subscriber(const std::string& idl_struct, const std::string& topic)
-      : Ros2Subscriber(idl_struct, topic, dds::ToDataReaderQos(dds::QosProfileByName("state", 10))) {}
+      : Ros2Subscriber(idl_struct, topic,
+                       dds::ToDataReaderQos(dds::QosProfileByName("state", 10))) {}
   /// With the reader QoS a ROS 2 node would use (ros2_test's Ros2DefaultQos, Ros2SensorDataQos).
   Ros2Subscriber(const std::string& idl_struct, const std::string& topic,
                  const fdds::DataReaderQos& reader_qos)

@@ -67,7 +67,9 @@ TEST(SerialGraph, ContactsFromAFakeDeviceThroughTheGraphFile) {
   device.StartStream(std::move(writes), 1900);
   device.JoinStream();
   const std::uint64_t want_sets = kUntouched + kPressed - 50;  // less the tare
-  EXPECT_TRUE(wait_until([&] { return sink.contact_sets() >= want_sets; }, 10));
+  // While the graph runs, only the sink's atomic counters may be read (processed: one
+  // call per contact set here); its own tallies after Join.
+  EXPECT_TRUE(wait_until([&] { return sink.metrics().processed.Get() >= want_sets; }, 10));
   executor.RequestStop();
   executor.Join();
   ASSERT_FALSE(executor.failure()) << executor.failure()->message;

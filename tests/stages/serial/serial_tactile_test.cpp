@@ -33,6 +33,15 @@ using serial::testing::DeviceWrite;
 using serial::testing::FakeDevice;
 using Clock = std::chrono::steady_clock;
 
+// Whether this build runs under a sanitizer: its slowdown (5-15x) makes a stage miss a
+// real-time rate, which is no fault of the code; the rate tests run in the normal build.
+constexpr bool kSanitized =
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+    true;
+#else
+    false;
+#endif
+
 std::uint64_t Counter(const Stage& s, std::string_view name) {
   for (const auto& c : s.ExtraCounters()) {
     if (c.name == name) return c.value;
@@ -370,6 +379,7 @@ TEST(SerialTactile, AGraphThatDoesNotKeepUpCostsCountedQueueDrops) {
 }
 
 TEST(SerialTactile, Csv16x16At1900HzFor10sLosesNothing) {
+  if (kSanitized) GTEST_SKIP() << "a real-time rate test: run in the build without sanitizers";
   constexpr std::uint32_t kFrames = 19000;
   Rig rig(Params16x16());
   ASSERT_TRUE(rig.WaitOpen());
@@ -403,6 +413,7 @@ std::vector<double> Samples(std::uint32_t index, int taxels) {
 std::string Bytes(const std::vector<std::uint8_t>& b) { return {b.begin(), b.end()}; }
 
 TEST(SerialTactile, Framed16x16U16At1900HzFor10sLosesNothing) {
+  if (kSanitized) GTEST_SKIP() << "a real-time rate test: run in the build without sanitizers";
   // The binary form a lab's own board sends: sync, u16 sequence, u32 device time,
   // 256 u16 samples, CRC-16: 524 bytes a frame, about 1 MB/s at 1.9 kHz.
   serial::SerialTactileParams p = Params16x16();
@@ -469,6 +480,7 @@ TEST(SerialTactile, Dsacon32mSixMatricesBecomeSixSensors) {
   p.protocol = "dsacon32m";
   p.dsacon_matrices = "14x6 13x6 14x6 13x6 14x6 13x6";
   p.sensor_id = 10;
+  p.queue_capacity = 2048;  // every frame of the test fits: no dependence on speed
   Rig rig(p);
   ASSERT_TRUE(rig.WaitOpen()) << rig.stage.last_error();
   const std::string start = rig.device.ReadReceived(1000);
