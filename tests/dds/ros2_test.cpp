@@ -643,17 +643,24 @@ void ExpectAutoQosReaches(const T& payload, const std::string& idl_struct, bool 
     std::this_thread::sleep_for(500ms);
     EXPECT_EQ(ros2_default.matched(), 0) << T::kTypeName << " must not match a reliable reader";
   }
+  // The readers' match does not mean the writer has matched them yet (and a volatile
+  // writer drops what it wrote before): publish every 10 ms until each reader that
+  // should receive has 5 samples.
   Link<T> link;
-  for (int i = 0; i < 5; ++i) {
+  auto count = [](Ros2Subscriber& s) { return s.samples().size(); };
+  for (int i = 0; i < 1000; ++i) {
+    if (count(sensor_data) >= 5 && (!default_reader || count(ros2_default) >= 5)) break;
     link.clock.Set(1'000'000 * (i + 1));
     link.source.out.Emit(payload, 1'000'000 * i);
     EXPECT_TRUE(publisher->PublishNext(link.sink.in));
+    std::this_thread::sleep_for(10ms);
   }
-  EXPECT_TRUE(sensor_data.WaitSamples(5));
+  EXPECT_GE(count(sensor_data), 5u);
   if (default_reader) {
-    EXPECT_TRUE(ros2_default.WaitSamples(5));
+    EXPECT_GE(count(ros2_default), 5u);
   } else {
-    EXPECT_TRUE(ros2_default.samples().empty());
+    EXPECT_EQ(count(ros2_default), 0u);
+    EXPECT_EQ(ros2_default.matched(), 0);
   }
 }
 
