@@ -29,3 +29,9 @@ install(DIRECTORY web/ DESTINATION share/vtpipe/web)
 if(VTP_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(vtp_view PRIVATE -Wno-tsan)
 endif()
+# GCC 12 under -fsanitize=address,undefined reports Boost.Beast 1.74's HTTP parser
+# (boost::optional in basic_parser.hpp) as maybe-uninitialized: a false positive of the
+# sanitized build only (the Release and TSan builds keep the warning as an error).
+if(VTP_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(vtp_view PRIVATE -Wno-maybe-uninitialized)
+endif()

@@ -11,6 +11,11 @@ vtp_add_test(NAME view_server_test
 if(VTP_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(view_server_test PRIVATE -Wno-tsan)  # asio's fence (view/CMakeLists.txt)
 endif()
+if(VTP_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Beast's HTTP parser, maybe-uninitialized under ASan/UBSan only (view/CMakeLists.txt)
+  target_compile_options(view_server_test PRIVATE -Wno-maybe-uninitialized)
+  target_compile_options(view_protocol_test PRIVATE -Wno-maybe-uninitialized)
+endif()
 
 # The official Foxglove client (@foxglove/ws-protocol and protobufjs from tests/view/node,
 # installed by scripts/setup) against the live view of a running graph, compared with the

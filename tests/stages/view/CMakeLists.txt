@@ -11,3 +11,7 @@ vtp_add_test(NAME view_stage_test SOURCES view_stage_test.cpp ../../view/ws_test
 if(VTP_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(view_stage_test PRIVATE -Wno-tsan)  # asio's fence (view/CMakeLists.txt)
 endif()
+if(VTP_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Beast's HTTP parser, maybe-uninitialized under ASan/UBSan only (view/CMakeLists.txt)
+  target_compile_options(view_stage_test PRIVATE -Wno-maybe-uninitialized)
+endif()
