@@ -152,6 +152,15 @@ void ExpectRefusalInChild(const std::string& sensors_body) {
   _exit(4);
 }
 
+// AddressSanitizer intercepts mlock and mlockall as no-ops (it would otherwise lock its
+// terabytes of shadow), so memory locking is checked only in the builds without it.
+constexpr bool kMlockIsANoOp =
+#if defined(__SANITIZE_ADDRESS__)
+    true;
+#else
+    false;
+#endif
+
 TEST(RealtimeGroups, ParsesPriorityAndLockMemory) {
   std::unique_ptr<Graph> graph = Load(RtGraph("{priority: 80, lock_memory: true, wait: park}"));
   ASSERT_TRUE(graph);
@@ -175,6 +184,7 @@ TEST(RealtimeGroupsDeathTest, PriorityNotPermittedIsAnErrorNamingTheGroup) {
 }
 
 TEST(RealtimeGroupsDeathTest, LockMemoryNotPermittedIsAnErrorNamingTheGroup) {
+  if (kMlockIsANoOp) GTEST_SKIP() << "AddressSanitizer makes mlockall a no-op";
   EXPECT_EXIT(ExpectRefusalInChild("{lock_memory: true, wait: park}"), ::testing::ExitedWithCode(0),
               "refused: group 'sensors': lock_memory needs CAP_IPC_LOCK or an RLIMIT_MEMLOCK "
               "above the process's size \\(now 64 KiB; mlockall: .*\\); see docs/runtime.md");
@@ -213,7 +223,9 @@ TEST(RealtimeGroups, GroupThreadRunsFifoAtItsPriorityWithMemoryLocked) {
   EXPECT_EQ(probe.seen, 20);
   EXPECT_EQ(probe.policy, SCHED_FIFO);
   EXPECT_EQ(probe.priority, 20);
-  EXPECT_GT(probe.locked_kb, 0) << "mlockall did not lock the process's memory";
+  if (!kMlockIsANoOp) {
+    EXPECT_GT(probe.locked_kb, 0) << "mlockall did not lock the process's memory";
+  }
   const SchedProbe& plain = Probe(*graph, "plain");  // group main asked for nothing
   EXPECT_EQ(plain.policy, SCHED_OTHER);
   EXPECT_EQ(LockedKb(), 0) << "Join gives the memory back (munlockall)";
