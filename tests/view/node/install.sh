@@ -10,7 +10,7 @@ if [ -f "$stamp" ] && [ ! package-lock.json -nt "$stamp" ]; then
   exit 0
 fi
 if ! command -v npm >/dev/null 2>&1; then
-  echo "tests/view/node: npm not found; install Debian's nodejs and npm first" >&2
+  echo "tests/view/node: npm not found; install Debian's nodejs (it brings npm; Debian's npm package conflicts with it)" >&2
   exit 1
 fi
 if [ -d node_modules ]; then why="older than package-lock.json"; else why="missing"; fi
