@@ -45,8 +45,11 @@ tsan: setup
 # makes a participant (vtpipe run/echo in the DDS tests too) runs with that one check off.
 # OpenCV's gPhoto2 backend probes USB cameras (libgphoto2, libusb) whenever VideoCapture
 # opens a path and never frees what it found; it is off here so LeakSanitizer sees ours.
+# The project's libraries are shared here: linked statically, each of the ~110 test
+# programs would carry its own copy of every instrumented library with its debug info
+# (~200 MB each, 26 GB in all, more than CI's disk had to spare).
 asan: setup
-	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_SHARED_LIBS=ON \
 	  -DVTP_SANITIZE=address,undefined -DVTP_BUILD_BENCH=OFF > /dev/null
 	@cmake --build build-asan -j $(JOBS)
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=new_delete_type_mismatch=0 \
