@@ -2,6 +2,7 @@
 vtp_add_library(NAME pipeline
   SOURCES
     catalog.cpp
+    clock.cpp
     param_visitors.cpp
     config_error.cpp
     event_count.cpp

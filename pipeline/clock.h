@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The graph's time source: the steady clock, or simulated time set by the executor.
+/// The graph's time source: the steady clock, or simulated time set by the executor, and
+/// the offset that turns its time into UTC for what leaves the process (docs/runtime.md, "Time").
 
 #include <atomic>
 #include <chrono>
@@ -13,15 +14,32 @@ class Clock {
   virtual ~Clock() = default;
   /// Nanoseconds since an arbitrary epoch fixed for the run.
   virtual std::int64_t NowNs() const = 0;
+  /// UTC (ns since the Unix epoch) = graph time + this, for every stamp that leaves the
+  /// process (DDS headers, ROS 2 header.stamp, .vtlog records, the live view); stamps
+  /// that come in (DDS samples) are mapped back by subtracting it. 0 for simulated and
+  /// replayed time, whose stamps stay deterministic.
+  virtual std::int64_t utc_offset_ns() const { return 0; }
 };
 
+/// system_clock - steady_clock in ns: of several steady-system-steady reading triples,
+/// the one whose steady readings lie closest together, taken at their midpoint.
+std::int64_t MeasureUtcOffsetNs();
+
+/// The steady clock; its UTC offset is measured once, when it is made (the start of the
+/// run): a later step of the system clock is not followed, while NTP's slewing moves both
+/// clocks alike.
 class SteadyClock final : public Clock {
  public:
+  SteadyClock() : utc_offset_ns_(MeasureUtcOffsetNs()) {}
   std::int64_t NowNs() const override {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(
                std::chrono::steady_clock::now().time_since_epoch())
         .count();
   }
+  std::int64_t utc_offset_ns() const override { return utc_offset_ns_; }
+
+ private:
+  std::int64_t utc_offset_ns_;
 };
 
 /// Time that moves only when the executor says so: `clock: simulated`, or `clock:

@@ -143,6 +143,8 @@ class Stage {
   const std::vector<OutputPortBase*>& outputs() const { return outputs_; }
   const Clock& clock() const { return *clock_; }
   std::int64_t NowNs() const { return clock_->NowNs(); }
+  /// UTC = graph time + this, for stamps leaving the process (Clock::utc_offset_ns).
+  std::int64_t UtcOffsetNs() const { return clock_->utc_offset_ns(); }
   StageMetrics& metrics() { return metrics_; }
   const StageMetrics& metrics() const { return metrics_; }
 

@@ -122,9 +122,10 @@ bool ContactValid(const ContactSet::Contact& c) {
 }  // namespace
 
 void ContactSetEncoding::Set(const Message<ContactSet>& message, std::string_view source,
-                             std::string_view frame_id) {
+                             std::string_view frame_id, std::int64_t utc_offset_ns) {
   payload_ = &message.payload;
-  header_ = {message.seq, message.stamp_ns, message.origin_ns, frame_id, source};
+  header_ = {message.seq, message.stamp_ns + utc_offset_ns, message.origin_ns + utc_offset_ns,
+             frame_id, source};
   header_body_ = wire::HeaderBodySize(header_);
   size_ = wire::MessageFieldSize(header_body_) + VarintFieldSize(payload_->sensor_id);
   count_ = std::clamp(payload_->count, 0, ContactSet::kMaxContacts);

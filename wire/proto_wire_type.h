@@ -30,6 +30,8 @@
 
 #include "pipeline/check.h"
 #include "pipeline/stage.h"
+#include "vtp/fusion.pb.h"
+#include "vtp/grasp.pb.h"
 #include "vtp/header.pb.h"
 #include "wire/wire_type.h"
 
@@ -91,17 +93,29 @@ class ProtoEncoding final : public WireEncoding {
 };
 }  // namespace internal
 
+/// Adds `delta_ns` to the times a payload carries besides its header's (graph times of
+/// an event); the other messages have none.
+inline void ShiftPayloadTimes(google::protobuf::MessageLite&, std::int64_t) {}
+inline void ShiftPayloadTimes(v1::FusionState& m, std::int64_t delta_ns) {
+  m.set_phase_entered_ns(m.phase_entered_ns() + delta_ns);
+}
+inline void ShiftPayloadTimes(v1::PhaseEvent& m, std::int64_t delta_ns) {
+  m.set_time_ns(m.time_ns() + delta_ns);
+}
+
 /// `message` as its protobuf message Proto: ToProto of the payload, and the header from
-/// the envelope with `source` ("stage.port") and `frame_id`. Overwrites every field of
-/// `out`, so a reused message allocates nothing once warm.
+/// the envelope with `source` ("stage.port") and `frame_id`, every time shifted by
+/// `utc_offset_ns` (wire_type.h). Overwrites every field of `out`, so a reused message
+/// allocates nothing once warm.
 template <Payload T, class Proto>
 void ToProtoWithHeader(const Message<T>& message, std::string_view source,
-                       std::string_view frame_id, Proto* out) {
+                       std::string_view frame_id, Proto* out, std::int64_t utc_offset_ns = 0) {
   ToProto(message.payload, out);
+  if (utc_offset_ns != 0) ShiftPayloadTimes(*out, utc_offset_ns);
   v1::Header* header = out->mutable_header();
   header->set_seq(message.seq);
-  header->set_stamp_ns(message.stamp_ns);
-  header->set_origin_ns(message.origin_ns);
+  header->set_stamp_ns(message.stamp_ns + utc_offset_ns);
+  header->set_origin_ns(message.origin_ns + utc_offset_ns);
   header->set_frame_id(frame_id.data(), frame_id.size());
   header->set_source(source.data(), source.size());
 }
@@ -126,8 +140,9 @@ class ProtoWireType final : public WireType {
   }
 
   bool ReadSerialized(InputPortBase& input, std::string_view source, std::string_view frame_id,
-                      std::string& bytes, WireEnvelope& envelope) const override {
-    const WireEncoding* encoding = ReadEncoding(input, source, frame_id, envelope);
+                      std::string& bytes, WireEnvelope& envelope,
+                      std::int64_t utc_offset_ns = 0) const override {
+    const WireEncoding* encoding = ReadEncoding(input, source, frame_id, envelope, utc_offset_ns);
     if (encoding == nullptr) return false;
     bytes.resize(encoding->size());  // keeps the capacity
     encoding->EncodeTo(reinterpret_cast<std::uint8_t*>(bytes.data()));
@@ -135,16 +150,16 @@ class ProtoWireType final : public WireType {
   }
 
   const WireEncoding* ReadEncoding(InputPortBase& input, std::string_view source,
-                                   std::string_view frame_id,
-                                   WireEnvelope& envelope) const override {
+                                   std::string_view frame_id, WireEnvelope& envelope,
+                                   std::int64_t utc_offset_ns = 0) const override {
     if constexpr (kFast) {
-      const Message<T>* message = ReadOne(input, envelope);
+      const Message<T>* message = ReadOne(input, envelope, utc_offset_ns);
       if (message == nullptr) return nullptr;
       static thread_local typename Fast::Encoding encoding;
-      encoding.Set(*message, source, frame_id);
+      encoding.Set(*message, source, frame_id, utc_offset_ns);
       return &encoding;
     } else {
-      const Proto* proto = ReadProto(input, source, frame_id, envelope);
+      const Proto* proto = ReadProto(input, source, frame_id, envelope, utc_offset_ns);
       if (proto == nullptr) return nullptr;
       static thread_local internal::ProtoEncoding encoding;
       encoding.Set(*proto);
@@ -160,7 +175,7 @@ class ProtoWireType final : public WireType {
   const google::protobuf::MessageLite* ReadMessage(InputPortBase& input, std::string_view source,
                                                    std::string_view frame_id,
                                                    WireEnvelope& envelope) const {
-    return ReadProto(input, source, frame_id, envelope);
+    return ReadProto(input, source, frame_id, envelope, 0);
   }
 
   bool Discard(InputPortBase& input) const override {
@@ -169,47 +184,50 @@ class ProtoWireType final : public WireType {
     return static_cast<InputPort<T>&>(input).Read(message);
   }
 
-  bool EmitParsed(OutputPortBase& output, std::string_view bytes,
-                  WireEnvelope& envelope) const override {
+  bool EmitParsed(OutputPortBase& output, std::string_view bytes, WireEnvelope& envelope,
+                  std::int64_t utc_offset_ns = 0) const override {
     VTP_CHECK(output.type() == typeid(T));
     static thread_local T payload;
-    if (!Parse(bytes, payload, &envelope, nullptr)) return false;
-    static_cast<OutputPort<T>&>(output).Emit(payload, envelope.origin_ns);
+    if (!Parse(bytes, payload, &envelope, nullptr, utc_offset_ns)) return false;
+    static_cast<OutputPort<T>&>(output).Emit(payload, envelope.origin_ns - utc_offset_ns);
     return true;
   }
 
   bool Validate(std::string_view bytes, std::string* why) const override {
     static thread_local T payload;
-    return Parse(bytes, payload, nullptr, why);
+    return Parse(bytes, payload, nullptr, why, 0);
   }
 
  private:
   // Reads the oldest message waiting on `input` into this thread's reused Message<T> of
-  // the type (valid until the next Read* of this type) and copies its envelope. nullptr
-  // when nothing waits.
-  static const Message<T>* ReadOne(InputPortBase& input, WireEnvelope& envelope) {
+  // the type (valid until the next Read* of this type) and copies its envelope, times
+  // shifted by `utc_offset_ns`. nullptr when nothing waits.
+  static const Message<T>* ReadOne(InputPortBase& input, WireEnvelope& envelope,
+                                   std::int64_t utc_offset_ns) {
     VTP_CHECK(input.type() == typeid(T));
     static thread_local Message<T> message;
     if (!static_cast<InputPort<T>&>(input).Read(message)) return nullptr;
-    envelope = {message.seq, message.stamp_ns, message.origin_ns};
+    envelope = {message.seq, message.stamp_ns + utc_offset_ns, message.origin_ns + utc_offset_ns};
     return &message;
   }
 
   // ReadOne, then ToProto and the header into this thread's reused Proto of the type.
   static const Proto* ReadProto(InputPortBase& input, std::string_view source,
-                                std::string_view frame_id, WireEnvelope& envelope) {
-    const Message<T>* message = ReadOne(input, envelope);
+                                std::string_view frame_id, WireEnvelope& envelope,
+                                std::int64_t utc_offset_ns) {
+    const Message<T>* message = ReadOne(input, envelope, utc_offset_ns);
     if (message == nullptr) return nullptr;
     static thread_local Proto proto;
-    ToProtoWithHeader(*message, source, frame_id, &proto);
+    ToProtoWithHeader(*message, source, frame_id, &proto, utc_offset_ns);
     return &proto;
   }
 
   // Parses into this thread's reused arena message of the type (internal::ParseArena).
   // Parse does not nest for one type on one thread (FromProto parses nothing); should it
   // ever, the inner call parses into a message of its own on the heap.
-  static bool Parse(std::string_view bytes, T& payload, WireEnvelope* envelope, std::string* why) {
-    if constexpr (kFast) {
+  static bool Parse(std::string_view bytes, T& payload, WireEnvelope* envelope, std::string* why,
+                    std::int64_t utc_offset_ns) {
+    if constexpr (kFast) {  // ContactSet and Twist carry no times besides the header's
       WireEnvelope ignored;
       if (Fast::Decode(bytes, payload, envelope != nullptr ? *envelope : ignored)) return true;
     }
@@ -217,17 +235,17 @@ class ProtoWireType final : public WireType {
     static thread_local bool busy = false;
     if (busy) {
       Proto own;
-      return ParseInto(own, bytes, payload, envelope, why);
+      return ParseInto(own, bytes, payload, envelope, why, utc_offset_ns);
     }
     struct Busy {
       Busy() { busy = true; }
       ~Busy() { busy = false; }
     } guard;
-    return ParseInto(scratch.Fresh(), bytes, payload, envelope, why);
+    return ParseInto(scratch.Fresh(), bytes, payload, envelope, why, utc_offset_ns);
   }
 
   static bool ParseInto(Proto& message, std::string_view bytes, T& payload, WireEnvelope* envelope,
-                        std::string* why) {
+                        std::string* why, std::int64_t utc_offset_ns) {
     Proto* proto = &message;
     if (bytes.size() > static_cast<std::size_t>(INT_MAX) ||
         !proto->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
@@ -237,6 +255,7 @@ class ProtoWireType final : public WireType {
       }
       return false;
     }
+    if (utc_offset_ns != 0) ShiftPayloadTimes(*proto, -utc_offset_ns);
     if (!FromProto(*proto, &payload, why)) return false;
     if (envelope != nullptr) {
       const v1::Header& header = proto->header();

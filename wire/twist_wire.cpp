@@ -55,9 +55,10 @@ bool NameValid(std::string_view name) {
 }  // namespace
 
 void TwistEncoding::Set(const Message<Twist>& message, std::string_view source,
-                        std::string_view frame_id) {
+                        std::string_view frame_id, std::int64_t utc_offset_ns) {
   payload_ = &message.payload;
-  header_ = {message.seq, message.stamp_ns, message.origin_ns, frame_id, source};
+  header_ = {message.seq, message.stamp_ns + utc_offset_ns, message.origin_ns + utc_offset_ns,
+             frame_id, source};
   header_body_ = wire::HeaderBodySize(header_);
   linear_body_ = VectorBodySize(payload_->linear_m_s);
   angular_body_ = VectorBodySize(payload_->angular_rad_s);

@@ -20,7 +20,8 @@ namespace vtp::io {
 class TwistEncoding final : public WireEncoding {
  public:
   /// `message`, `source` and `frame_id` must outlive the EncodeTo calls.
-  void Set(const Message<Twist>& message, std::string_view source, std::string_view frame_id);
+  void Set(const Message<Twist>& message, std::string_view source, std::string_view frame_id,
+           std::int64_t utc_offset_ns = 0);
   std::size_t size() const override { return size_; }
   void EncodeTo(std::uint8_t* out) const override;
 

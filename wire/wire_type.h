@@ -10,6 +10,12 @@
 /// Bytes are the serialized protobuf message of the type (schemas/vtp/*.proto), whose
 /// first field is `vtp.v1.Header header = 1` carrying seq, stamp_ns, origin_ns,
 /// frame_id and source.
+///
+/// Times in the bytes are on the clock of what leaves the process: graph time plus
+/// `utc_offset_ns` (Stage::UtcOffsetNs(): UTC in a real-time run, 0 under simulated and
+/// replayed clocks). The header's stamps and the payload's own times (FusionState's
+/// phase_entered_ns, PhaseEvent's time_ns) are shifted on the way out and back on the
+/// way in.
 
 #include <cstddef>
 #include <cstdint>
@@ -65,10 +71,12 @@ class WireType {
 
   /// Reads the oldest message waiting on `input` (a port made by MakeInput) and
   /// serializes it into `bytes` (replacing its content; capacity is reused). `source`
-  /// ("stage.port") and `frame_id` go into the header. False when nothing waits.
+  /// ("stage.port") and `frame_id` go into the header, its times shifted by
+  /// `utc_offset_ns`; `envelope` gets the header's fields as written. False when nothing
+  /// waits.
   virtual bool ReadSerialized(InputPortBase& input, std::string_view source,
-                              std::string_view frame_id, std::string& bytes,
-                              WireEnvelope& envelope) const = 0;
+                              std::string_view frame_id, std::string& bytes, WireEnvelope& envelope,
+                              std::int64_t utc_offset_ns = 0) const = 0;
 
   /// As ReadSerialized, but returns the message's encoding for the caller to write into
   /// its own buffer. ContactSet and Twist encode straight from the payload
@@ -77,18 +85,19 @@ class WireType {
   /// until this thread's next ReadEncoding or ReadSerialized of this type, and while
   /// `source` and `frame_id` are. nullptr when nothing waits.
   virtual const WireEncoding* ReadEncoding(InputPortBase& input, std::string_view source,
-                                           std::string_view frame_id,
-                                           WireEnvelope& envelope) const = 0;
+                                           std::string_view frame_id, WireEnvelope& envelope,
+                                           std::int64_t utc_offset_ns = 0) const = 0;
 
   /// Reads and drops the oldest message waiting on `input` (rate decimation). False
   /// when nothing waits.
   virtual bool Discard(InputPortBase& input) const = 0;
 
   /// Parses `bytes` as this type and emits the payload on `output` (a port made by
-  /// MakeOutput) with the recorded origin_ns (envelope gets the header's fields). False,
-  /// emitting nothing, when the bytes are not a valid message of this type.
-  virtual bool EmitParsed(OutputPortBase& output, std::string_view bytes,
-                          WireEnvelope& envelope) const = 0;
+  /// MakeOutput) with the recorded origin_ns, its times shifted back by `utc_offset_ns`
+  /// (envelope gets the header's fields as read). False, emitting nothing, when the bytes
+  /// are not a valid message of this type.
+  virtual bool EmitParsed(OutputPortBase& output, std::string_view bytes, WireEnvelope& envelope,
+                          std::int64_t utc_offset_ns = 0) const = 0;
 
   /// Whether `bytes` are a valid message of this type (parses and passes FromProto's
   /// checks), emitting nothing; on false, `why` (when given) says what is wrong. For

@@ -3,6 +3,7 @@
 #include "apps/vtpipe/log_command.h"
 
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -29,6 +30,20 @@ std::string Seconds(std::int64_t ns) {
   char b[48];
   std::snprintf(b, sizeof b, "%.9f s", static_cast<double>(ns) * 1e-9);
   return b;
+}
+
+/// "UTC from 2026-12-23T22:40:01.123456789Z" for stamps of a real-time run (after
+/// 2000-01-01), else "graph time (a simulated or replayed run)": docs/runtime.md "Time".
+std::string ClockOf(std::int64_t first_ns) {
+  constexpr std::int64_t kYear2000Ns = 946'684'800'000'000'000;
+  if (first_ns < kYear2000Ns) return "graph time (a simulated or replayed run)";
+  const std::time_t seconds = static_cast<std::time_t>(first_ns / 1'000'000'000);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char b[64];
+  const std::size_t n = std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%S", &utc);
+  std::snprintf(b + n, sizeof b - n, ".%09lldZ", static_cast<long long>(first_ns % 1'000'000'000));
+  return std::string("UTC from ") + b;
 }
 
 void PrintDamage(std::ostream& out, const std::vector<record::LogDamage>& damage) {
@@ -79,6 +94,7 @@ int Info(const LogArgs& args) {
   if (first) {
     std::cout << "duration  " << Seconds(*last - *first) << " (stamps " << *first << " .. " << *last
               << " ns)\n";
+    std::cout << "clock     " << ClockOf(*first) << "\n";
   } else {
     std::cout << "duration  0 (no records)\n";
   }

@@ -3,6 +3,7 @@
 import mmap
 import os
 import struct
+import time
 from collections import namedtuple
 from dataclasses import dataclass
 
@@ -63,6 +64,19 @@ class Stream:
     bytes: int
     first_stamp_ns: object  # int, or None when the stream has no record
     last_stamp_ns: object
+
+
+_YEAR_2000_NS = 946_684_800_000_000_000
+
+
+def _clock_of(first_ns):
+    """'UTC from 2026-12-23T22:40:01.123456789Z' for the stamps of a real-time run (after
+    2000-01-01), else 'graph time (a simulated or replayed run)', as `vtpipe log info`."""
+    if first_ns < _YEAR_2000_NS:
+        return "graph time (a simulated or replayed run)"
+    seconds, ns = divmod(first_ns, 1_000_000_000)
+    day = time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(seconds))
+    return f"UTC from {day}.{ns:09d}Z"
 
 
 Record = namedtuple("Record", "stream stamp_ns message")
@@ -403,6 +417,7 @@ class Log:
         if len(self._stamp):
             first, last = int(self._stamp.min()), int(self._stamp.max())
             lines.append(f"duration  {(last - first) * 1e-9:.9f} s (stamps {first} .. {last} ns)")
+            lines.append(f"clock     {_clock_of(first)}")
         else:
             lines.append("duration  0 (no records)")
         lines.append(f"streams   {len(self.channels)}")

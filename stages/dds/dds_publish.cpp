@@ -87,10 +87,11 @@ void DdsPublish::Process() {
     return;
   }
   if (ros2_) {
-    if (ros2_->PublishNext(*in_)) published_.fetch_add(1, std::memory_order_relaxed);
+    if (ros2_->PublishNext(*in_, UtcOffsetNs())) published_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  const WireEncoding* encoding = wire_->ReadEncoding(*in_, source_, p_.frame_id, envelope_);
+  const WireEncoding* encoding =
+      wire_->ReadEncoding(*in_, source_, p_.frame_id, envelope_, UtcOffsetNs());
   if (encoding == nullptr) return;
   if (writer_->Write(PayloadEncoder(*encoding))) {
     published_.fetch_add(1, std::memory_order_relaxed);

@@ -67,7 +67,7 @@ void DdsSubscribe::Process() {
     std::swap(pending_, batch_);
   }
   for (const std::string& bytes : batch_) {
-    if (wire_->EmitParsed(*out_, bytes, envelope_)) {
+    if (wire_->EmitParsed(*out_, bytes, envelope_, UtcOffsetNs())) {
       emitted_.fetch_add(1, std::memory_order_relaxed);
     } else {
       CountBadInput();

@@ -3,7 +3,8 @@
 /// The pure conversions behind Ros2Publisher: in-process payload → ROS 2 message. Each
 /// returns false when the payload has nothing to publish (an invalid MarkerPose).
 ///
-/// header.stamp is the message's stamp_ns (graph clock) split as builtin_interfaces/Time.
+/// header.stamp is the `stamp_ns` given (the message's, in UTC: Ros2Publisher adds the
+/// graph's offset) split as builtin_interfaces/Time.
 /// header.frame_id is `frame_id` when it is not empty, else per type below.
 ///
 /// Twist → TwistStamped: linear_m_s, angular_rad_s as they are; frame_id default the

@@ -30,14 +30,15 @@ class TypedRos2Publisher final : public Ros2Publisher {
                      const dds::QosProfile& qos, std::string_view frame_id)
       : writer_(participant, topic, qos), frame_id_(frame_id) {}
 
-  bool PublishNext(InputPortBase& input) override {
+  bool PublishNext(InputPortBase& input, std::int64_t utc_offset_ns) override {
     if (input.type() != typeid(T)) {
       throw std::invalid_argument("Ros2Publisher for " + std::string(T::kTypeName) +
                                   " was given port '" + input.owner().name() + "." + input.name() +
                                   "' of type " + std::string(input.type_name()));
     }
     if (!static_cast<InputPort<T>&>(input).Read(message_)) return false;
-    if (ToRos2(message_.payload, message_.stamp_ns, frame_id_, sample_)) writer_.Write(sample_);
+    const std::int64_t stamp_ns = message_.stamp_ns + utc_offset_ns;
+    if (ToRos2(message_.payload, stamp_ns, frame_id_, sample_)) writer_.Write(sample_);
     return true;
   }
 

@@ -8,6 +8,7 @@
 ///   MarkerPose → geometry_msgs/msg/PoseStamped    (X_WO when known, else X_CO)
 ///   ContactSet → geometry_msgs/msg/WrenchStamped  (total contact force on the sensor)
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -22,8 +23,9 @@ class Ros2Publisher {
  public:
   virtual ~Ros2Publisher() = default;
   /// Reads the oldest message waiting on `input` (a port of the publisher's in-process
-  /// type, made by its WireType), converts it and writes it. False when nothing waits.
-  virtual bool PublishNext(InputPortBase& input) = 0;
+  /// type, made by its WireType), converts it and writes it, header.stamp being its
+  /// stamp_ns + `utc_offset_ns` (UTC in a real-time run). False when nothing waits.
+  virtual bool PublishNext(InputPortBase& input, std::int64_t utc_offset_ns) = 0;
   /// The ROS 2 type name written, e.g. "geometry_msgs::msg::dds_::TwistStamped_".
   virtual std::string_view ros2_type_name() const = 0;
 };

@@ -83,7 +83,8 @@ void Record::Process() {
     Stream& s = streams_[i];
     if (!s.input->HasData()) continue;
     io::WireEnvelope envelope;
-    if (!s.type->ReadSerialized(*s.input, p_.streams[i], p_.frame_id, bytes_scratch_, envelope)) {
+    if (!s.type->ReadSerialized(*s.input, p_.streams[i], p_.frame_id, bytes_scratch_, envelope,
+                                UtcOffsetNs())) {
       continue;
     }
     Enqueue(static_cast<std::uint16_t>(i), envelope);

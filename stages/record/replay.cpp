@@ -97,7 +97,7 @@ void Replay::Process() {
   deadline_ns_ = NextDeadlineNs();
   Stream& s = streams_[static_cast<std::size_t>(stream_of_channel_[next_.channel])];
   io::WireEnvelope envelope;
-  if (s.type->EmitParsed(*s.output, next_.payload, envelope)) {
+  if (s.type->EmitParsed(*s.output, next_.payload, envelope, UtcOffsetNs())) {
     played_.Add();
   } else {
     CountBadInput();

@@ -104,7 +104,9 @@ void View::Start() {
   }
   context_->server = server_.get();
   context_->params = &p_;
-  context_->utc_offset_ns = UtcNs() - NowNs();
+  const bool graph_time_is_real = dynamic_cast<const SimulatedClock*>(&clock()) == nullptr;
+  context_->utc_offset_ns = graph_time_is_real ? UtcOffsetNs() : UtcNs() - NowNs();
+  context_->header_offset_ns = UtcOffsetNs();
   for (auto& s : streams_) s->Advertise(*server_);
   if (stats_source_) {
     view::ChannelSpec spec = view_internal::ProtobufChannel("/vtp/stats", *v1::Stats::descriptor());

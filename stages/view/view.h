@@ -18,8 +18,11 @@
 /// the oldest message when full, a message is encoded only when some client subscribes
 /// to its channel (and the channel's rate limit lets it through), and Publish only
 /// appends to each client's bounded queue (drops counted per client and channel).
-/// Log times are the message's stamp_ns on the graph clock mapped to UTC (ns since the
-/// Unix epoch) by the offset between the two clocks measured at Start.
+/// Log times are the message's stamp_ns mapped to UTC (ns since the Unix epoch): in a
+/// real-time run by the graph's own UTC offset (the one DDS and .vtlog stamps carry,
+/// Clock::utc_offset_ns), under simulated or replayed time by the offset between that
+/// time and UTC at Start, so a viewer's timeline shows the present. The header inside
+/// each protobuf message is the one DDS and recordings carry.
 
 #include <cstdint>
 #include <functional>

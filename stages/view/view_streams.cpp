@@ -74,7 +74,10 @@ class WireStream final : public ViewStream {
     if (!input_->HasData()) return false;
     if (!context.server->HasSubscribers(channel_.id())) return type_.Discard(*input_);
     io::WireEnvelope envelope;
-    if (!type_.ReadSerialized(*input_, source_, "", context.scratch, envelope)) return false;
+    if (!type_.ReadSerialized(*input_, source_, "", context.scratch, envelope,
+                              context.header_offset_ns)) {
+      return false;
+    }
     if (channel_.Due(*context.server, envelope.stamp_ns)) {
       channel_.PublishBytes(context, envelope.stamp_ns, context.scratch);
     }

@@ -46,7 +46,10 @@ namespace vtp::view_internal {
 struct ViewContext {
   view::FoxgloveServer* server = nullptr;
   const ViewParams* params = nullptr;
-  std::int64_t utc_offset_ns = 0;  ///< UTC ns = graph ns + this
+  std::int64_t utc_offset_ns = 0;  ///< log time (UTC ns) = graph ns + this
+  /// Shift of the stamps inside the messages: the graph's own UTC offset, so a message's
+  /// header is what DDS and the recording carry (0 under simulated and replayed time).
+  std::int64_t header_offset_ns = 0;
   /// Taxel pitch of each tactile array seen so far, by sensor_id (contacts are drawn
   /// on the array's image in taxel units).
   std::map<std::uint32_t, double> pitch_m_of_sensor;

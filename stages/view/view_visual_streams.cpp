@@ -49,7 +49,7 @@ class VisualStream : public ViewStream {
     Observe(context, message_.payload);
     if constexpr (!std::is_void_v<Proto>) {
       if (proto_channel_->Due(*context.server, message_.stamp_ns)) {
-        io::ToProtoWithHeader(message_, source_, "", &proto_);
+        io::ToProtoWithHeader(message_, source_, "", &proto_, context.header_offset_ns);
         proto_channel_->Publish(context, message_.stamp_ns, proto_);
       }
     }

@@ -1,5 +1,5 @@
 vtp_add_test(NAME dds_bytes_test SOURCES dds_bytes_test.cpp LIBS vtp::dds)
-vtp_add_test(NAME dds_ros2_test SOURCES ros2_test.cpp idl_cdr.cpp LIBS vtp::dds_stages)
+vtp_add_test(NAME dds_ros2_test SOURCES ros2_test.cpp idl_cdr.cpp LIBS vtp::stages vtp::dds_stages)
 vtp_add_test(NAME dds_initial_peers_test SOURCES initial_peers_test.cpp LIBS vtp::dds)
 add_executable(netns_peer netns_peer.cpp)
 target_link_libraries(netns_peer PRIVATE vtp_build_flags vtp::dds vtp::schemas)

@@ -9,20 +9,25 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "dds/bytes_reader.h"
 #include "dds/bytes_writer.h"
 #include "dds/participant_cache.h"
 #include "dds/topic_discovery.h"
+#include "pipeline/clock.h"
 #include "pipeline/config_error.h"
 #include "pipeline/params.h"
 #include "stages/builtin_catalog.h"
@@ -31,6 +36,7 @@
 #include "stages/dds/ros2_publisher.h"
 #include "tests/dds/dds_test_util.h"
 #include "tests/dds/wire_test_rig.h"
+#include "vtp/tactile.pb.h"
 
 namespace vtp::io {
 namespace {
@@ -51,6 +57,12 @@ class NoIntraprocess : public ::testing::Environment {
 };
 [[maybe_unused]] const auto* const kEnvironment =
     ::testing::AddGlobalTestEnvironment(new NoIntraprocess);
+
+std::int64_t SystemUtcNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 
 DdsPublishParams PublishParams(const std::string& type, const std::string& topic,
                                const std::string& transport, const std::string& qos = "state",
@@ -78,13 +90,14 @@ DdsSubscribeParams SubscribeParams(const std::string& type, const std::string& t
   return p;
 }
 
-/// A feeder wired to a DdsPublish.
+/// A feeder wired to a DdsPublish, on simulated time unless given another clock.
 struct PublishRig {
-  PublishRig(const WireType& wire, const DdsPublishParams& p) : feeder(wire), publish(p) {
+  PublishRig(const WireType& wire, const DdsPublishParams& p, const Clock* run_clock = nullptr)
+      : feeder(wire), publish(p) {
     feeder.set_name("feeder");
     publish.set_name("publish:" + p.topic);
-    feeder.set_clock(&clock);
-    publish.set_clock(&clock);
+    feeder.set_clock(run_clock != nullptr ? run_clock : &clock);
+    publish.set_clock(run_clock != nullptr ? run_clock : &clock);
     edge = ConnectPorts(feeder.out(), publish.in(), 4096, Overflow::kDropNewest);
   }
   /// Feeds `bytes` and lets the publisher handle it.
@@ -99,13 +112,14 @@ struct PublishRig {
   std::unique_ptr<EdgeBase> edge;
 };
 
-/// A DdsSubscribe wired to a collector.
+/// A DdsSubscribe wired to a collector, on simulated time unless given another clock.
 struct SubscribeRig {
-  SubscribeRig(const WireType& wire, const DdsSubscribeParams& p) : subscribe(p), collector(wire) {
+  SubscribeRig(const WireType& wire, const DdsSubscribeParams& p, const Clock* run_clock = nullptr)
+      : subscribe(p), collector(wire) {
     subscribe.set_name("subscribe");
     collector.set_name("collector");
-    subscribe.set_clock(&clock);
-    collector.set_clock(&clock);
+    subscribe.set_clock(run_clock != nullptr ? run_clock : &clock);
+    collector.set_clock(run_clock != nullptr ? run_clock : &clock);
     edge = ConnectPorts(subscribe.out(), collector.in(), 4096, Overflow::kDropNewest);
   }
   void Poll() {
@@ -329,6 +343,48 @@ TEST(DdsStages, DecimationPublishesExactlyEveryNth) {
     EXPECT_EQ(sub.collector.envelopes()[k].origin_ns, 1000 + 7 * k);
     EXPECT_TRUE(
         SamePayload(wire, sub.collector.received()[k], Canonical(wire, SampleBytes(wire, 7 * k))));
+  }
+}
+
+// Under the real-time clock the header that leaves is in UTC (graph time + the clock's
+// offset, read here by a plain reader as protobuf), and a real-time subscriber maps it
+// back onto its own graph clock: the origin arrives as it was sent.
+TEST(DdsStages, RealTimeStampsLeaveInUtcAndComeBackOnTheGraphClock) {
+  const WireType& wire = ContactSetWire();
+  const std::string topic = UniqueTopic("utc");
+  SteadyClock steady;
+  ASSERT_GT(steady.utc_offset_ns(), 0);
+  PublishRig pub(wire, PublishParams("ContactSet", topic, "udp", "state", 16), &steady);
+  SubscribeRig sub(wire, SubscribeParams("ContactSet", topic, "both", "state", 16), &steady);
+  std::mutex mutex;
+  std::vector<v1::ContactSet> raw;
+  dds::Participant plain({.domain_id = TestDomain(), .transport = dds::Transport::kUdp});
+  dds::BytesReader reader(plain, topic, wire.dds_type_name(), dds::QosProfileByName("state", 16),
+                          [&](std::span<const std::uint8_t> bytes, const dds::SampleMeta&) {
+                            v1::ContactSet m;
+                            if (!m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
+                              return;
+                            std::lock_guard lock(mutex);
+                            raw.push_back(m);
+                          });
+  pub.publish.Start();
+  sub.subscribe.Start();
+  ASSERT_TRUE(WaitUntil([&] { return pub.publish.matched_readers() == 2; }));
+  const std::int64_t sent_from_utc_ns = SystemUtcNs();
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(pub.Send(SampleBytes(wire, i)));
+  const std::int64_t sent_until_utc_ns = SystemUtcNs();
+  ASSERT_TRUE(sub.WaitFor(5));
+  ASSERT_TRUE(WaitUntil([&] {
+    std::lock_guard lock(mutex);
+    return raw.size() == 5;
+  }));
+  for (int i = 0; i < 5; ++i) {
+    const v1::Header& h = raw[i].header();
+    // Within 1 ms of the system clock around the sends (the offset is measured once).
+    EXPECT_GE(h.stamp_ns(), sent_from_utc_ns - 1'000'000) << i;
+    EXPECT_LE(h.stamp_ns(), sent_until_utc_ns + 1'000'000) << i;
+    EXPECT_EQ(h.origin_ns(), 1000 + i + steady.utc_offset_ns()) << i;
+    EXPECT_EQ(sub.collector.envelopes()[i].origin_ns, 1000 + i) << i;  // back on graph time
   }
 }
 

@@ -1,14 +1,18 @@
 // ROS 2 output against real Fast DDS participants (no mocks): the byte layout of the
 // geometry_msgs types, hand-computed; the mappings; and MakeRos2Publisher's samples
 // received by a plain DataReader in another participant over UDP and decoded field by
-// field with an independent decoder driven by tests/dds/idl/geometry_msgs.idl.
+// field with an independent decoder driven by tests/dds/idl/geometry_msgs.idl; the QoS
+// ROS 2's own profiles match; and the stamps of a real-time run in UTC.
 
+#include <stdlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -39,7 +43,11 @@
 #include "dds/ros2/ros2_writer.h"
 #include "pipeline/clock.h"
 #include "pipeline/config_error.h"
+#include "pipeline/executor.h"
+#include "pipeline/graph.h"
 #include "pipeline/stage.h"
+#include "record/log_reader.h"
+#include "stages/builtin_catalog.h"
 #include "stages/dds/dds_endpoint.h"
 #include "stages/dds/ros2_mapping.h"
 #include "stages/dds/ros2_publisher.h"
@@ -47,6 +55,7 @@
 #include "stages/tactile/tactile_frame.h"
 #include "stages/vision/vision_types.h"
 #include "tests/dds/idl_cdr.h"
+#include "tests/testing/temp_path.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 // Fast DDS 2.9 deletes its statistics writer through the wrong type (see dds_bytes_test).
@@ -356,12 +365,17 @@ class CaptureListener final : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      const std::int64_t received_utc_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                               std::chrono::system_clock::now().time_since_epoch())
+                                               .count();
       std::lock_guard<std::mutex> lock(mutex);
       samples.push_back(sample.bytes);
+      received_utc.push_back(received_utc_ns);
     }
   }
   std::mutex mutex;
   std::vector<Bytes> samples;
+  std::vector<std::int64_t> received_utc;  // system clock when each sample was taken, ns
 };
 
 // An independent subscriber: its own participant, the ROS 2 type name from the IDL's
@@ -414,6 +428,10 @@ class Ros2Subscriber {
   std::vector<Bytes> samples() {
     std::lock_guard<std::mutex> lock(capture_.mutex);
     return capture_.samples;
+  }
+  std::vector<std::int64_t> received_utc() {
+    std::lock_guard<std::mutex> lock(capture_.mutex);
+    return capture_.received_utc;
   }
   std::vector<Discovered> writers() {
     std::lock_guard<std::mutex> lock(discovery_.mutex);
@@ -492,10 +510,10 @@ EndToEnd SendOne(const T& payload, std::int64_t stamp_ns, const std::string& idl
   EXPECT_TRUE(subscriber.WaitMatched());
 
   Link<T> link;
-  EXPECT_FALSE(publisher->PublishNext(link.sink.in));  // nothing waits yet
+  EXPECT_FALSE(publisher->PublishNext(link.sink.in, 0));  // nothing waits yet
   link.clock.Set(stamp_ns);
   link.source.out.Emit(payload, stamp_ns - 1000);
-  EXPECT_TRUE(publisher->PublishNext(link.sink.in));
+  EXPECT_TRUE(publisher->PublishNext(link.sink.in, 0));
   EXPECT_TRUE(subscriber.WaitSamples(1));
   const auto samples = subscriber.samples();
   EXPECT_EQ(samples.size(), 1u);
@@ -604,7 +622,7 @@ TEST(Ros2Publisher, RejectsUnmappedTypesBadFrameIdsDuplicateTopicsAndWrongPorts)
   EXPECT_NE(second, nullptr);
 
   Link<ContactSet> wrong;
-  EXPECT_THROW(first->PublishNext(wrong.sink.in), std::invalid_argument);
+  EXPECT_THROW(first->PublishNext(wrong.sink.in, 0), std::invalid_argument);
 }
 
 // The QoS of a ROS 2 subscription made with rclcpp's defaults (rmw_qos_profile_default:
@@ -652,7 +670,7 @@ void ExpectAutoQosReaches(const T& payload, const std::string& idl_struct, bool 
     if (count(sensor_data) >= 5 && (!default_reader || count(ros2_default) >= 5)) break;
     link.clock.Set(1'000'000 * (i + 1));
     link.source.out.Emit(payload, 1'000'000 * i);
-    EXPECT_TRUE(publisher->PublishNext(link.sink.in));
+    EXPECT_TRUE(publisher->PublishNext(link.sink.in, 0));
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_GE(count(sensor_data), 5u);
@@ -685,6 +703,75 @@ TEST(Ros2Qos, ContactsReachTheSensorDataReaderOnly) {
   contacts.count = 1;
   contacts.contacts[0].force_n = 1.5;
   ExpectAutoQosReaches(contacts, "geometry_msgs::msg::WrenchStamped", false);
+}
+
+// --- Stamps: UTC on what leaves a real-time run ---------------------------------------
+
+// The demo's graph under the real-time clock (as `make demo` runs it), its twist read by a
+// reader with ROS 2's default profile: header.stamp is the current UTC time, so tf and
+// message_filters take it as fresh. Each stamp is compared with the system clock when the
+// sample arrived (the stamp is the moment the fusion stage emitted the twist, so the
+// difference is the delivery time, positive and small). The run's recording stamps the
+// same twists with the same UTC times.
+TEST(Ros2Stamps, TwistsOfARealTimeRunCarryTheCurrentUtcTimeAsItsRecordingDoes) {
+  ::setenv("VTP_DDS_DOMAIN", std::to_string(TestDomain()).c_str(), 1);
+  Ros2Subscriber reader("geometry_msgs::msg::TwistStamped", "vtp/twist", Ros2ReaderQos(false));
+  std::unique_ptr<Graph> graph;
+  const std::string log_path = vtp::testing::TempPath("run.vtlog");
+  try {
+    graph = Graph::Load("graphs/seed_visuotactile_manipulation.yaml", BuiltinCatalog(),
+                        {"clock=realtime", "record.path=" + log_path});
+  } catch (const std::exception& e) {
+    FAIL() << e.what();
+  }
+  Executor executor(*graph, RunOptions{});
+  executor.Start();
+  constexpr std::size_t kSamples = 100;  // 0.4 s of the 250 Hz loop
+  const bool received = reader.WaitSamples(kSamples);
+  executor.RequestStop();
+  executor.Join();
+  ASSERT_FALSE(executor.failure()) << executor.failure()->message;
+  ASSERT_TRUE(received) << reader.samples().size() << " of " << kSamples << " twists";
+  const auto samples = reader.samples();
+  const auto received_utc = reader.received_utc();
+  std::vector<std::int64_t> delays;
+  std::vector<std::int64_t> ros2_stamps;
+  std::int64_t previous_stamp = 0;
+  for (std::size_t i = 0; i < kSamples; ++i) {
+    const auto f =
+        ByPath(testing::DecodeCdr(Idl(), "geometry_msgs::msg::TwistStamped", samples[i]));
+    const std::int64_t stamp_ns =
+        std::get<std::int64_t>(f.at("header.stamp.sec").value) * 1'000'000'000 +
+        static_cast<std::int64_t>(std::get<std::uint64_t>(f.at("header.stamp.nanosec").value));
+    EXPECT_GT(stamp_ns, previous_stamp) << "sample " << i;
+    previous_stamp = stamp_ns;
+    ros2_stamps.push_back(stamp_ns);
+    delays.push_back(received_utc[i] - stamp_ns);
+  }
+  std::sort(delays.begin(), delays.end());
+  const std::int64_t median = delays[delays.size() / 2];
+  std::printf("stamp to arrival over %zu twists: min %lld, median %lld, max %lld ns\n",
+              delays.size(), static_cast<long long>(delays.front()), static_cast<long long>(median),
+              static_cast<long long>(delays.back()));
+  // A steady-clock stamp (seconds since boot) would be off by decades.
+  EXPECT_GE(delays.front(), -1'000'000) << "stamped after it arrived: not this host's UTC";
+  EXPECT_LE(median, 10'000'000) << "median delay " << median << " ns";
+  EXPECT_LE(delays.back(), 1'000'000'000) << "largest delay " << delays.back() << " ns";
+
+  auto log = record::LogReader::Open(log_path);
+  std::vector<std::int64_t> recorded;
+  record::LogRecord r;
+  while (log->Next(r)) {
+    const record::ChannelInfo* c = log->header().FindChannel(r.channel);
+    if (c != nullptr && c->stream == "fusion.twist") recorded.push_back(r.stamp_ns);
+  }
+  std::remove(log_path.c_str());
+  std::sort(recorded.begin(), recorded.end());
+  ASSERT_GE(recorded.size(), kSamples);
+  for (std::int64_t stamp : ros2_stamps) {
+    EXPECT_TRUE(std::binary_search(recorded.begin(), recorded.end(), stamp))
+        << "ROS 2 stamp " << stamp << " ns is not a recorded twist's stamp";
+  }
 }
 
 }  // namespace

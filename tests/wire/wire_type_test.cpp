@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "pipeline/clock.h"
@@ -240,12 +241,13 @@ class WireLoop {
   }
   void SetTimeNs(std::int64_t t) { clock_.Set(t); }
   void Emit(const T& payload, std::int64_t origin_ns) { out_.Emit(payload, origin_ns); }
-  bool ReadSerialized(std::string& bytes, WireEnvelope& env) {
-    return type_.ReadSerialized(*wire_in_, "producer.out", "left_sensor", bytes, env);
+  bool ReadSerialized(std::string& bytes, WireEnvelope& env, std::int64_t utc_offset_ns = 0) {
+    return type_.ReadSerialized(*wire_in_, "producer.out", "left_sensor", bytes, env,
+                                utc_offset_ns);
   }
   bool Discard() { return type_.Discard(*wire_in_); }
-  bool EmitParsed(std::string_view bytes, WireEnvelope& env) {
-    return type_.EmitParsed(*wire_out_, bytes, env);
+  bool EmitParsed(std::string_view bytes, WireEnvelope& env, std::int64_t utc_offset_ns = 0) {
+    return type_.EmitParsed(*wire_out_, bytes, env, utc_offset_ns);
   }
   bool Receive(Message<T>& m) { return in_.Read(m); }
 
@@ -324,6 +326,45 @@ TYPED_TEST(WireTypeRoundTrip, ThroughPortsBytesAndBack) {
   EXPECT_EQ(received.stamp_ns, 5000);
   EXPECT_EQ((Canonical<Proto>(received.payload)), (Canonical<Proto>(payload)));
   EXPECT_FALSE(loop.Receive(received));
+}
+
+// Graph time leaves as UTC: the bytes' header (and the times FusionState and PhaseEvent
+// carry) are graph time + the offset, and a reader on a clock with the same offset gets
+// the graph times back exactly.
+TYPED_TEST(WireTypeRoundTrip, TimesLeaveShiftedByTheUtcOffsetAndComeBackExactly) {
+  using T = typename TypeParam::Payload;
+  using Proto = typename TypeParam::Proto;
+  const WireType* type = FindWireType(T::kTypeName);
+  ASSERT_NE(type, nullptr);
+  constexpr std::int64_t kOffset = 1'766'500'000'123'456'789;  // 2025-12, as a real run has
+  WireLoop<T> loop(*type);
+  const T payload = Sample(static_cast<T*>(nullptr));
+  loop.SetTimeNs(2'000'000);
+  loop.Emit(payload, 1'500'000);
+  std::string bytes;
+  WireEnvelope env;
+  ASSERT_TRUE(loop.ReadSerialized(bytes, env, kOffset));
+  EXPECT_EQ(env.stamp_ns, kOffset + 2'000'000);
+  EXPECT_EQ(env.origin_ns, kOffset + 1'500'000);
+  Proto proto;
+  ASSERT_TRUE(proto.ParseFromString(bytes));
+  EXPECT_EQ(proto.header().stamp_ns(), kOffset + 2'000'000);
+  EXPECT_EQ(proto.header().origin_ns(), kOffset + 1'500'000);
+  Proto unshifted;
+  ToProto(payload, &unshifted);
+  if constexpr (std::is_same_v<Proto, v1::FusionState>) {
+    EXPECT_EQ(proto.phase_entered_ns(), unshifted.phase_entered_ns() + kOffset);
+  } else if constexpr (std::is_same_v<Proto, v1::PhaseEvent>) {
+    EXPECT_EQ(proto.time_ns(), unshifted.time_ns() + kOffset);
+  }
+
+  WireEnvelope parsed_env;
+  ASSERT_TRUE(loop.EmitParsed(bytes, parsed_env, kOffset));
+  EXPECT_EQ(parsed_env.origin_ns, kOffset + 1'500'000);  // the header as read
+  Message<T> received;
+  ASSERT_TRUE(loop.Receive(received));
+  EXPECT_EQ(received.origin_ns, 1'500'000);
+  EXPECT_EQ((Canonical<Proto>(received.payload)), (Canonical<Proto>(payload)));
 }
 
 TYPED_TEST(WireTypeRoundTrip, GarbageAndTruncatedBytesEmitNothing) {

@@ -19,7 +19,7 @@
     decodeErrors: {},    // topic -> payloads that did not decode
     errors: [], lastError: null,
     statuses: [],        // the server's status messages (last 20)
-    heatmaps: {},        // sensor id -> { topic, unit, stamp_ns, rows, cols, contacts }
+    heatmaps: {},        // sensor id -> { topic, unit, stamp_ns (exact, a string), rows, cols, contacts }
     paused: false,
     pause() { view.paused = true; $("pause").classList.add("on"); },
     resume() { view.paused = false; $("pause").classList.remove("on"); },
@@ -50,7 +50,17 @@
   let stats = null, statsDirty = false;
   let timeNs = null;
 
-  const stampOf = (m) => (m.header ? Number(m.header.stamp_ns) : 0);
+  // Stamps are int64 ns, UTC in a real-time run (~1.8e18): as JS numbers they would lose
+  // their last digits, so the page keeps each as ns after the first stamp it saw (exact
+  // for 104 days) and hands out exact decimal strings (vtpView).
+  let firstStampNs = null;  // BigInt
+  const nsAfterFirst = (v) => {
+    const ns = BigInt(String(v));
+    if (firstStampNs === null) firstStampNs = ns;
+    return Number(ns - firstStampNs);
+  };
+  const stampOf = (m) => (m.header ? nsAfterFirst(m.header.stamp_ns) : 0);
+  const exactNs = (v) => (v === undefined || v === null ? "0" : String(v));
   const secondsOf = (ns) => Number(ns) / 1e9;
 
   // Whether a message from `topic` may replace the current source `cur` (one source per
@@ -119,7 +129,8 @@
       force.tNow = Math.max(force.tNow, t);
     },
     "vtp.v1.PhaseEvent"(m) {
-      setPhase(secondsOf(m.time_ns || stampOf(m)), m.to);
+      const t = exactNs(m.time_ns) !== "0" ? nsAfterFirst(m.time_ns) : stampOf(m);
+      setPhase(secondsOf(t), m.to);
     },
     "vtp.v1.Stats"(m) { stats = m; statsDirty = true; },
     "vtp.v1.MarkerPose"(m) {
@@ -180,11 +191,12 @@
         if (!s.heatmap) s.heatmap = new D.Heatmap($("heatmaps"), id);
         s.heatmap.draw(s.frame, s.contacts, s.frameTopic);
         view.heatmaps[id] = {
-          topic: s.frameTopic, unit: s.frame.unit === 1 ? "pressure" : "raw", stamp_ns: stampOf(s.frame),
-          origin_ns: s.frame.header ? Number(s.frame.header.origin_ns) : 0,
+          topic: s.frameTopic, unit: s.frame.unit === 1 ? "pressure" : "raw",
+          stamp_ns: exactNs(s.frame.header && s.frame.header.stamp_ns),
+          origin_ns: exactNs(s.frame.header && s.frame.header.origin_ns),
           rows: s.frame.rows, cols: s.frame.cols, pitch_m: s.frame.pitch_m,
           contacts: s.contacts ? s.contacts.contacts.map((c) => ({ x_m: c.x_m, y_m: c.y_m, force_n: c.force_n })) : [],
-          contacts_stamp_ns: s.contacts ? stampOf(s.contacts) : 0,
+          contacts_stamp_ns: exactNs(s.contacts && s.contacts.header && s.contacts.header.stamp_ns),
         };
       }
       for (const cam of cameras.values()) cam.view.draw(overlayFor(overlays.markers, cam), overlayFor(overlays.patches, cam));
@@ -199,7 +211,7 @@
       if (timeNs !== null) {  // the server's time: wall clock (ns since the epoch) or graph time
         $("clock").textContent = timeNs > 1e17
           ? new Date(Number(timeNs / 1000000n)).toLocaleTimeString()
-          : `t = ${secondsOf(timeNs).toFixed(2)} s`;
+          : `t = ${(Number(timeNs) / 1e9).toFixed(2)} s`;
       }
     } catch (e) {
       recordError(`render: ${e && e.stack ? e.stack : e}`);

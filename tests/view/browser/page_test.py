@@ -209,7 +209,7 @@ async def run(a, base_url, failures, notes):
             if errors:
                 raise RuntimeError(f"the page reports errors: {errors[:3]}")
             h = await b.evaluate(f"vtpView.heatmaps[{sid}] || null")
-            t = truth.at(h["origin_ns"], h["stamp_ns"]) if h else None
+            t = truth.at(int(h["origin_ns"]), int(h["stamp_ns"])) if h else None
             span = await b.evaluate("Math.max(0, ...JSON.parse(document.getElementById('force-plot')"
                                     ".dataset.series || '[]').map(s => s.spanS))")
             if h and h["contacts"] and t and any(c.force_n >= a.min_force for c in t[2]) and span >= a.plot_span:
@@ -245,9 +245,9 @@ async def run(a, base_url, failures, notes):
     img = read_png(png)
     hd, shown = info["heat"]["d"], info["shown"]
     rows, cols, cell, pitch = int(hd["rows"]), int(hd["cols"]), int(hd["cellPx"]), float(hd["pitchM"])
-    if int(hd["stampNs"]) != shown["stamp_ns"]:
+    if int(hd["stampNs"]) != int(shown["stamp_ns"]):
         failures.append(f"canvas shows stamp {hd['stampNs']}, vtpView says {shown['stamp_ns']}")
-    t = truth.at(shown["origin_ns"], shown["stamp_ns"])
+    t = truth.at(int(shown["origin_ns"]), int(shown["stamp_ns"]))
     c = max(t[2], key=lambda k: k.force_n)
     tx, ty = c.x_m / pitch, c.y_m / pitch
     hc, hr, (gx, gy), _ = hottest_cell(img, info["heat"], rows, cols, cell)
