@@ -3,6 +3,7 @@ vtp_add_library(NAME pipeline
   SOURCES
     catalog.cpp
     clock.cpp
+    device_clock_sync.cpp
     param_visitors.cpp
     config_error.cpp
     event_count.cpp

@@ -8,7 +8,6 @@ vtp_add_library(NAME serial
     dsacon32m_decoder.cpp
     framed_decoder.cpp
     crc.cpp
-    clock_sync.cpp
     decoder_factory.cpp
     serial_tactile.cpp
   PUBLIC_LIBS vtp::pipeline vtp::tactile PRIVATE_LIBS vtp::record)

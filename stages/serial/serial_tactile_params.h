@@ -76,7 +76,7 @@ struct SerialTactileParams {
       "how often the graph collects the frames read (adds at most this latency)")
         .InRange(1e-5, 0.1);
     v("clock_sync", clock_sync,
-      "map the device's own timestamps to host time (stages/serial/clock_sync.h), so a "
+      "map the device's own timestamps to host time (pipeline/device_clock_sync.h), so a "
       "frame's origin is when it was sampled; false, or no device time: when it was read");
     v("csv_device_time_column", csv_device_time_column,
       "csv: the first column of each line is the device time, integer ticks");

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// SyncedDeviceClock: SerialTactile's DeviceClock from the device's own timestamps
-/// (DeviceClockSync, clock_sync.h): a frame's origin_ns is the estimated host time at
+/// (DeviceClockSync, pipeline/device_clock_sync.h): a frame's origin_ns is the estimated host time at
 /// which the device sampled it, so latencies include the transport. Frames without a
 /// device time fall back to their receive time. The estimator is made at the first
 /// stamped frame, with the decoder's tick rate, and restarted when the device reopens.
@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "stages/serial/clock_sync.h"
+#include "pipeline/device_clock_sync.h"
 #include "stages/serial/serial_tactile.h"
 
 namespace vtp::serial {

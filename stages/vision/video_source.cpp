@@ -70,6 +70,11 @@ void VideoSource::Start() {
   }
   const std::string field = params_.path.empty() ? "device" : "path";
   std::error_code ec;
+  if (params_.capture_clock == "device") {
+    DeviceClockSync::Options options;
+    options.ticks_per_s = 1e6;  // CAP_PROP_POS_MSEC, taken to the µs
+    clock_sync_ = std::make_unique<DeviceClockSync>(options);
+  }
   if (params_.path.empty()) {
     mode_ = Mode::kDevice;
     if (!capture_.open(params_.device)) {
@@ -80,6 +85,11 @@ void VideoSource::Start() {
   } else if (std::filesystem::is_directory(params_.path, ec) || IsGlob(params_.path)) {
     mode_ = Mode::kSequence;
     files_ = ListImageSequence(params_.path);
+    if (params_.capture_clock != "read") {
+      throw ConfigError("capture_clock", "VideoSource: " + InputName() +
+                                             " is an image sequence, which has no capture "
+                                             "clock: use read, or a device or video file");
+    }
     if (files_.empty()) {
       throw ConfigError(
           field, "VideoSource: path " + InputName() + ": no image files (" +
@@ -105,6 +115,7 @@ void VideoSource::Start() {
   if (!ReadNext(&pending_stream_ns_)) {
     throw ConfigError(field, "VideoSource: " + InputName() + ": no readable frame");
   }
+  pending_backend_ms_ = backend_ms_;
   have_pending_ = true;
   const int channels = params_.grey ? 1 : 3;
   pool_ = ImagePool::Create({raw_.cols, raw_.rows, channels}, params_.pool_slots);
@@ -129,6 +140,7 @@ bool VideoSource::ReadNext(std::int64_t* stream_ns) {
     return true;
   }
   if (!capture_.read(raw_) || raw_.empty()) return false;
+  backend_ms_ = capture_.get(cv::CAP_PROP_POS_MSEC);
   if (params_.rate_hz > 0) {
     *stream_ns = next_index * period_ns_;
   } else if (mode_ == Mode::kVideo) {
@@ -141,13 +153,16 @@ bool VideoSource::ReadNext(std::int64_t* stream_ns) {
 
 void VideoSource::Process() {
   std::int64_t stream_ns = pending_stream_ns_;
-  if (!have_pending_ && !ReadNext(&stream_ns)) {
+  if (have_pending_) {
+    backend_ms_ = pending_backend_ms_;
+  } else if (!ReadNext(&stream_ns)) {
     Finish();
     return;
   }
   have_pending_ = false;
   const std::int64_t now = NowNs();
   if (start_ns_ < 0) start_ns_ = now;
+  const std::int64_t capture_ns = CaptureNs(stream_ns, now);
   const std::int64_t index = index_++;
 
   const ImageFormat& format = pool_->format();
@@ -171,10 +186,46 @@ void VideoSource::Process() {
   }
   VTP_CHECK(view.data == frame.image.data());  // copied in place, not reallocated
   frame.camera_id = static_cast<std::uint32_t>(params_.camera_id);
-  frame.capture_ns = stream_ns >= 0 ? start_ns_ + stream_ns : now;
+  frame.capture_ns = capture_ns;
   frame.index = index;
   frame.intrinsics = intrinsics_;
-  frames.Emit(std::move(frame), now);
+  frames.Emit(std::move(frame), params_.capture_clock == "read" ? now : capture_ns);
+}
+
+std::int64_t VideoSource::CaptureNs(std::int64_t stream_ns, std::int64_t read_ns) {
+  if (clock_sync_) {
+    const double us = std::round(backend_ms_ * 1e3);
+    if (!(us >= 0 && us < 9e18)) {  // NaN or negative: no device time
+      clock_rejects_.fetch_add(1, std::memory_order_relaxed);
+      return read_ns;
+    }
+    const std::int64_t host_ns = clock_sync_->HostNs(static_cast<std::uint64_t>(us), read_ns);
+    const DeviceClockSync::Counters& c = clock_sync_->counters();
+    clock_outliers_.store(c.early_outliers + c.late_outliers, std::memory_order_relaxed);
+    clock_resets_.store(c.resets, std::memory_order_relaxed);
+    return host_ns;
+  }
+  if (params_.capture_clock == "driver") {
+    constexpr std::int64_t kMaxAgeNs = 1'000'000'000;
+    const double ns = std::round(backend_ms_ * 1e6);
+    if (ns >= static_cast<double>(read_ns - kMaxAgeNs) && ns <= static_cast<double>(read_ns)) {
+      return static_cast<std::int64_t>(ns);
+    }
+    clock_rejects_.fetch_add(1, std::memory_order_relaxed);
+    return read_ns;
+  }
+  return stream_ns >= 0 ? start_ns_ + stream_ns : read_ns;
+}
+
+std::vector<Stage::NamedCount> VideoSource::ExtraCounters() const {
+  std::vector<NamedCount> counts = {{"dropped_frames", dropped_frames()}};
+  if (params_.capture_clock == "driver") counts.push_back({"clock_rejects", clock_rejects()});
+  if (clock_sync_) {
+    counts.push_back({"clock_rejects", clock_rejects()});
+    counts.push_back({"clock_outliers", clock_outliers()});
+    counts.push_back({"clock_resets", clock_resets()});
+  }
+  return counts;
 }
 
 void VideoSource::Stop() { capture_.release(); }

@@ -26,3 +26,4 @@ add_test(NAME graphs_run_self_test
          COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline/graphs_run_test.sh --self-test)
 # priority (SCHED_FIFO) and lock_memory per group; the refusals run in death-test children.
 vtp_add_test(NAME realtime_test SOURCES realtime_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME device_clock_sync_test SOURCES device_clock_sync_test.cpp LIBS vtp::pipeline)

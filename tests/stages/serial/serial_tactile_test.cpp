@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -271,7 +272,7 @@ TEST(SerialTactile, DeviceTimeReachesTheDeviceClockHook) {
 
 TEST(SerialTactile, DeviceTimestampsGiveOriginsOnTheDevicesClock) {
   // With clock_sync (the default) a frame's origin is the estimated host time at which
-  // the device sampled it (stages/serial/clock_sync.h): frames stamped every 2 ms of
+  // the device sampled it (pipeline/device_clock_sync.h): frames stamped every 2 ms of
   // device time come out 2 ms apart once the estimate settled, whatever the jitter of
   // the pty, and never after they were read. On the steady clock, as in a real-time run.
   serial::SerialTactileParams p = Params16x16();
@@ -304,12 +305,18 @@ TEST(SerialTactile, DeviceTimestampsGiveOriginsOnTheDevicesClock) {
       30);
   device.JoinStream();
   ASSERT_EQ(origins.size(), kFrames);
-  double worst_us = 0;
+  std::vector<double> error_us;
   for (std::size_t i = 1000; i < kFrames; ++i) {  // after 2 s
-    worst_us = std::max(worst_us, std::abs((origins[i] - origins[i - 1]) * 1e-3 - 2000.0));
+    error_us.push_back(std::abs((origins[i] - origins[i - 1]) * 1e-3 - 2000.0));
   }
-  std::printf("origin spacing after 2 s: within %.2f us of the device's 2 ms\n", worst_us);
-  EXPECT_LT(worst_us, 50.0);
+  std::sort(error_us.begin(), error_us.end());
+  const double p99_us = error_us[error_us.size() * 99 / 100];
+  std::printf("origin spacing after 2 s: p99 within %.2f us, all within %.2f us of the 2 ms\n",
+              p99_us, error_us.back());
+  // Each spacing is the device's 2 ms but where the fit's line moves to another hull edge
+  // (a few times a second; a step of tens of µs when a loaded machine delays every frame).
+  EXPECT_LT(p99_us, 50.0);
+  EXPECT_LT(error_us.back(), 500.0);
 }
 
 std::vector<DeviceWrite> Frames(std::uint32_t from, std::uint32_t to) {

@@ -1,11 +1,11 @@
-#include "stages/serial/clock_sync.h"
+#include "pipeline/device_clock_sync.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
-namespace vtp::serial {
+namespace vtp {
 
 DeviceClockSync::DeviceClockSync(Options options) : options_(options) {
   if (!(options_.ticks_per_s > 0)) throw std::invalid_argument("ticks_per_s must be > 0");
@@ -179,4 +179,4 @@ double DeviceClockSync::drift_ppm() const {
   return (1.0 / (1.0 + m / 1e9) - 1.0) * 1e6;
 }
 
-}  // namespace vtp::serial
+}  // namespace vtp

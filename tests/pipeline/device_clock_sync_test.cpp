@@ -1,4 +1,4 @@
-#include "stages/serial/clock_sync.h"
+#include "pipeline/device_clock_sync.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-namespace vtp::serial {
+namespace vtp {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
@@ -266,4 +266,4 @@ TEST(DeviceClockSync, RejectsBadOptions) {
 }
 
 }  // namespace
-}  // namespace vtp::serial
+}  // namespace vtp

@@ -54,7 +54,7 @@
 #include <deque>
 #include <vector>
 
-namespace vtp::serial {
+namespace vtp {
 
 class DeviceClockSync {
  public:
@@ -133,4 +133,4 @@ class DeviceClockSync {
   std::vector<Pending> rejected_;  ///< the rejections in a row, replayed on a reset
 };
 
-}  // namespace vtp::serial
+}  // namespace vtp
