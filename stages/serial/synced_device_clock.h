@@ -1,10 +1,10 @@
 #pragma once
 /// @file
 /// SyncedDeviceClock: SerialTactile's DeviceClock from the device's own timestamps
-/// (DeviceClockSync, pipeline/device_clock_sync.h): a frame's origin_ns is the estimated host time at
-/// which the device sampled it, so latencies include the transport. Frames without a
-/// device time fall back to their receive time. The estimator is made at the first
-/// stamped frame, with the decoder's tick rate, and restarted when the device reopens.
+/// (DeviceClockSync, pipeline/device_clock_sync.h): a frame's origin_ns is the estimated host time
+/// at which the device sampled it, so latencies include the transport. Frames without a device time
+/// fall back to their receive time. The estimator is made at the first stamped frame, with the
+/// decoder's tick rate, and restarted when the device reopens.
 
 #include <cstdint>
 #include <memory>
