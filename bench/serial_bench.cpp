@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "pipeline/clock.h"
+#include "pipeline/event_count.h"
 #include "stages/serial/framed_decoder.h"
 #include "stages/serial/serial_tactile.h"
 #include "tests/stages/serial/framed_encoder.h"
@@ -232,10 +233,12 @@ void RunPeer(const std::vector<std::vector<std::uint8_t>>& frames, double rate_h
   if (writer.failed()) throw std::runtime_error("peer: writing the pty master failed");
 }
 
-/// (b): SerialTactile on the slave's path, Process at each deadline of poll_period_s.
-/// done_ns[i] = stamp_ns of frame i's TactileFrame, origin_ns[i] its origin.
+/// (b): SerialTactile on the slave's path, Process at each deadline of poll_period_s
+/// and, with `wake`, whenever the stage asks for one (RequestProcess), parking between
+/// as a group of the executor does. done_ns[i] = stamp_ns of frame i's TactileFrame,
+/// origin_ns[i] its origin.
 void RunStage(const std::vector<std::vector<std::uint8_t>>& frames, double rate_hz,
-              double poll_period_s, std::vector<std::int64_t>& write_ns,
+              double poll_period_s, bool wake, std::vector<std::int64_t>& write_ns,
               std::vector<std::int64_t>& done_ns, std::vector<std::int64_t>& origin_ns) {
   Pty pty;
   vtp::serial::SerialTactileParams p;
@@ -253,6 +256,8 @@ void RunStage(const std::vector<std::vector<std::uint8_t>>& frames, double rate_
   vtp::testing::StageHarness harness(stage);
   vtp::SteadyClock steady;
   stage.set_clock(&steady);
+  vtp::EventCount group_wake;  // the executor's per-group event count
+  if (wake) stage.set_wake(&group_wake);
   harness.Watch<vtp::TactileFrame>("frames");
   ::prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // as the executor's group threads
   harness.Process();                         // Start: the reader thread opens the device
@@ -272,10 +277,22 @@ void RunStage(const std::vector<std::vector<std::uint8_t>>& frames, double rate_
     std::int64_t deadline = SteadyNs();
     while (received < frames.size()) {
       const std::int64_t now = SteadyNs();
-      if (now < deadline) {
-        std::this_thread::sleep_for(std::chrono::nanoseconds(deadline - now));
+      const bool early = now < deadline;
+      if (early && !(wake && stage.process_requested())) {
+        if (!wake) {
+          std::this_thread::sleep_for(std::chrono::nanoseconds(deadline - now));
+          continue;
+        }
+        // The executor's park (Executor::Idle): prepare, look again, wait to the deadline.
+        const vtp::EventCount::Key key = group_wake.PrepareWait();
+        if (stage.process_requested()) {
+          group_wake.CancelWait();
+        } else {
+          group_wake.Wait(key, deadline - now);
+        }
         continue;
       }
+      stage.TakeProcessRequest();
       harness.Process();
       for (const auto& m : harness.Drain<vtp::TactileFrame>("frames")) {
         const auto seq = static_cast<std::size_t>(m.payload.values[0]) |
@@ -286,8 +303,9 @@ void RunStage(const std::vector<std::vector<std::uint8_t>>& frames, double rate_
           ++received;
         }
       }
-      // The executor's pacing: the next deadline; more than a period behind, keep the phase.
-      deadline += period_ns;
+      // The executor's pacing: the next deadline (kept when the call was asked for
+      // early); more than a period behind, keep the phase.
+      if (!early) deadline += period_ns;
       const std::int64_t after = SteadyNs();
       if (after - deadline >= period_ns) deadline += (after - deadline) / period_ns * period_ns;
       if (writer.done()) {
@@ -328,6 +346,7 @@ Stats Summarize(std::vector<double> us) {
 struct Variant {
   std::string name;
   double poll_period_s = 0;  // 0: the peer
+  bool wake = false;         // (b): Process also when the stage asks (RequestProcess)
   std::vector<double> pooled_us;
   std::vector<double> pooled_origin_us;  // (b): origin − write
   std::size_t expected = 0, missing = 0;
@@ -348,7 +367,7 @@ void Collect(const std::vector<std::int64_t>& write_ns, const std::vector<std::i
 /// `peer_p99_us` > 0: the p99 ratio to the same round's peer is shown.
 void PrintRow(const std::string& round, const std::string& name, const Stats& s,
               std::size_t missing, double peer_p99_us) {
-  std::printf("| %-6s | %-22s | %7zu | %7zu | %8.1f | %8.1f | %8.1f |", round.c_str(), name.c_str(),
+  std::printf("| %-6s | %-32s | %7zu | %7zu | %8.1f | %8.1f | %8.1f |", round.c_str(), name.c_str(),
               s.n, missing, s.p50_us, s.p99_us, s.max_us);
   if (peer_p99_us > 0) {
     std::printf(" %7.2f |\n", s.p99_us / peer_p99_us);
@@ -368,14 +387,18 @@ int main(int argc, char** argv) {
       "serial_bench: framed u16 %dx%d (%zu bytes) at %.0f Hz over a pty, %.1f s per run, "
       "%d rounds, first %.1f s of each run not counted; latency from before write() (us)\n\n",
       kRows, kCols, frames[0].size(), o.rate_hz, o.seconds, o.rounds, kWarmupS);
-  std::vector<Variant> variants = {{"(a) bare poll+read", 0, {}, {}, 0, 0},
-                                   {"(b) vtpipe poll 0.5 ms", 0.0005, {}, {}, 0, 0},
-                                   {"(b) vtpipe poll 0.1 ms", 0.0001, {}, {}, 0, 0}};
+  std::vector<Variant> variants = {
+      {"(a) bare poll+read", 0, false, {}, {}, 0, 0},
+      {"(b) vtpipe wake, poll 0.5 ms", 0.0005, true, {}, {}, 0, 0},
+      {"(b) vtpipe no wake, poll 0.5 ms", 0.0005, false, {}, {}, 0, 0},
+      {"(b) vtpipe no wake, poll 0.1 ms", 0.0001, false, {}, {}, 0, 0}};
   std::printf(
-      "| round  | variant                | frames  | missing | p50      | p99      | max      "
+      "| round  | variant                          | frames  | missing | p50      | p99      | max "
+      "     "
       "| p99/(a) |\n");
   std::printf(
-      "|--------|------------------------|--------:|--------:|---------:|---------:|---------:"
+      "|--------|----------------------------------|--------:|--------:|---------:|---------:|-----"
+      "----:"
       "|--------:|\n");
   try {
     for (int r = 0; r < o.rounds; ++r) {
@@ -386,7 +409,7 @@ int main(int argc, char** argv) {
         if (v.poll_period_s == 0) {
           RunPeer(frames, o.rate_hz, write_ns, done_ns);
         } else {
-          RunStage(frames, o.rate_hz, v.poll_period_s, write_ns, done_ns, origin_ns);
+          RunStage(frames, o.rate_hz, v.poll_period_s, v.wake, write_ns, done_ns, origin_ns);
         }
         std::vector<double> us;
         std::size_t missing = 0;
@@ -410,13 +433,13 @@ int main(int argc, char** argv) {
   }
   std::printf("\npooled over %d rounds (us):\n\n", o.rounds);
   std::printf(
-      "| variant                          | frames  | missing | p50      | p99      | max  "
+      "| variant                                  | frames  | missing | p50      | p99      | max  "
       "    |\n");
   std::printf(
-      "|----------------------------------|--------:|--------:|---------:|---------:|---------:|"
+      "|------------------------------------------|--------:|--------:|---------:|---------:|---------:|"
       "\n");
   auto pooled_row = [](const std::string& name, const Stats& s, std::size_t missing) {
-    std::printf("| %-32s | %7zu | %7zu | %8.1f | %8.1f | %8.1f |\n", name.c_str(), s.n, missing,
+    std::printf("| %-40s | %7zu | %7zu | %8.1f | %8.1f | %8.1f |\n", name.c_str(), s.n, missing,
                 s.p50_us, s.p99_us, s.max_us);
   };
   std::vector<Stats> pooled;
@@ -427,7 +450,7 @@ int main(int argc, char** argv) {
       pooled_row("    its origin (reader thread)", Summarize(v.pooled_origin_us), v.missing);
     }
   }
-  if (pooled[0].n == 0 || pooled[1].n == 0 || pooled[2].n == 0) {
+  if (std::any_of(pooled.begin(), pooled.end(), [](const Stats& s) { return s.n == 0; })) {
     std::fprintf(stderr, "serial_bench: no frames measured\n");
     return 1;
   }

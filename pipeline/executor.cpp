@@ -96,6 +96,7 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
     auto s = std::make_unique<StageState>();
     s->stage = stage;
     s->group = groups_[static_cast<std::size_t>(graph.GroupOf(stage))].get();
+    stage->set_wake(&s->group->wake);
     s->is_source = stage->is_source();
     s->period_ns = std::max<std::int64_t>(stage->period_ns(), 0);
     for (InputPortBase* in : stage->inputs()) {
@@ -300,14 +301,18 @@ bool Executor::StepSource(StageState& s, std::int64_t& next_deadline) {
     return true;
   }
   const bool paced = (s.period_ns > 0 || s.data_paced) && !options_.free_run;
-  if (paced && now < s.next_deadline_ns) {
+  const bool early = paced && now < s.next_deadline_ns;
+  if (early && !s.stage->process_requested()) {
     next_deadline = std::min(next_deadline, s.next_deadline_ns);
     return false;
   }
   if (!Ready(s)) return false;
+  s.stage->TakeProcessRequest();
   Invoke(s, sim_clock_ ? -1 : now);
   ++s.emitted;
-  if (paced && s.data_paced) {
+  if (early) {  // asked for (RequestProcess): the period's deadline stays
+    next_deadline = std::min(next_deadline, s.next_deadline_ns);
+  } else if (paced && s.data_paced) {
     s.next_deadline_ns = std::max(s.stage->NextDeadlineNs(), s.next_deadline_ns);
     next_deadline = std::min(next_deadline, s.next_deadline_ns);
   } else if (paced) {
@@ -355,8 +360,8 @@ bool Executor::GroupHasWork(GroupState& group) {
     if (s->done.load(std::memory_order_relaxed)) continue;
     if (s->is_source) {
       if (stopping) return true;  // it has to mark itself done
-      const bool due =
-          options_.free_run || (s->period_ns == 0 && !s->data_paced) || now >= s->next_deadline_ns;
+      const bool due = options_.free_run || (s->period_ns == 0 && !s->data_paced) ||
+                       now >= s->next_deadline_ns || s->stage->process_requested();
       if ((due && Ready(*s)) || SourceShouldEnd(*s, now)) return true;
       continue;
     }

@@ -2,6 +2,13 @@
 
 namespace vtp {
 
+void Stage::RequestProcess() {
+  // Store, then NotifyIfWaiting's fence and read of the waiters: the executor's
+  // PrepareWait, then GroupHasWork's read of the flag (EventCount's protocol).
+  process_requested_.store(true, std::memory_order_seq_cst);
+  if (EventCount* wake = wake_.load(std::memory_order_acquire)) wake->NotifyIfWaiting();
+}
+
 InputPortBase::InputPortBase(Stage& owner, std::string_view name, std::type_index type,
                              std::string_view type_name, InputMode mode, bool optional)
     : PortBase(owner, name, type, type_name), mode_(mode), optional_(optional) {

@@ -9,6 +9,7 @@
 /// Payload types name themselves with `static constexpr std::string_view kTypeName`,
 /// which is how the loader compares port types.
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "pipeline/check.h"
 #include "pipeline/clock.h"
 #include "pipeline/edge.h"
+#include "pipeline/event_count.h"
 #include "pipeline/message.h"
 #include "pipeline/metrics.h"
 
@@ -136,6 +138,18 @@ class Stage {
   bool is_source() const { return period_ns() >= 0; }
   /// A source that reached the end of its data calls Finish(); the graph then drains.
   void Finish() { end_of_stream_.store(true, std::memory_order_release); }
+  /// Sources fed by a thread of their own (SerialTactile's reader): asks for a Process
+  /// call now, ahead of the next period deadline (which stays where it was), and wakes
+  /// the source's group if it parks (a `poll` group sees it when its sleep ends). Any
+  /// thread; requests made before the call merge into one.
+  void RequestProcess();
+  /// The executor: a request is pending; and taking it.
+  bool process_requested() const { return process_requested_.load(std::memory_order_acquire); }
+  bool TakeProcessRequest() {
+    return process_requested_.exchange(false, std::memory_order_acq_rel);
+  }
+  /// Set by the executor before Start: the event count the source's group parks on.
+  void set_wake(EventCount* wake) { wake_.store(wake, std::memory_order_release); }
   bool end_of_stream() const { return end_of_stream_.load(std::memory_order_acquire); }
 
   const std::string& name() const { return name_; }
@@ -176,6 +190,8 @@ class Stage {
   std::vector<OutputPortBase*> outputs_;
   StageMetrics metrics_;
   std::atomic<bool> end_of_stream_{false};
+  std::atomic<bool> process_requested_{false};
+  std::atomic<EventCount*> wake_{nullptr};
   std::int64_t last_read_origin_ns_ = -1;
   std::int64_t process_start_ns_ = -1;
 };

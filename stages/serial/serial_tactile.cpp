@@ -130,9 +130,11 @@ void SerialTactile::ReaderLoop() {
     if (read.bytes > 0) {
       backoff_s = params_.reopen_initial_s;
       const std::int64_t receive_ns = NowNs();
+      bool queued = false;
       decoder_->Feed(std::span<const std::uint8_t>(read_buffer_.data(), read.bytes),
-                     [this, receive_ns](const serial::DecodedFrame& f) { OnFrame(f, receive_ns); });
+                     [&](const serial::DecodedFrame& f) { queued |= OnFrame(f, receive_ns); });
       PublishDecoderCounts();
+      if (queued) RequestProcess();  // emitted now, not at the next poll
     } else if (read.device_lost) {
       SetError(error);
       std::fprintf(stderr, "SerialTactile %s: %s; reopening\n", name().c_str(), error.c_str());
@@ -180,11 +182,11 @@ void SerialTactile::CloseDevice(bool send_stop) {
   port_.Close();
 }
 
-void SerialTactile::OnFrame(const serial::DecodedFrame& decoded, std::int64_t receive_ns) {
+bool SerialTactile::OnFrame(const serial::DecodedFrame& decoded, std::int64_t receive_ns) {
   const int taxels = decoded.rows * decoded.cols;
   if (decoded.rows < 1 || decoded.cols < 1 || taxels > kMaxTaxels) {
     metrics().bad_inputs.Add();
-    return;
+    return false;
   }
   if (decoded.has_sequence) lost_frames_.Add(sequence_gaps_.Next(decoded.sequence));
   scratch_.sensor_id = static_cast<std::uint32_t>(params_.sensor_id) + decoded.matrix;
@@ -193,7 +195,9 @@ void SerialTactile::OnFrame(const serial::DecodedFrame& decoded, std::int64_t re
   std::copy_n(decoded.values.begin(), taxels, scratch_.values.begin());
   const std::int64_t origin_ns =
       device_clock_->ToHostNs(decoded, receive_ns, decoder_->device_ticks_per_s());
-  if (!queue_->TryEmplace(QueuedFrame{scratch_, origin_ns})) queue_drops_.Add();
+  if (queue_->TryEmplace(QueuedFrame{scratch_, origin_ns})) return true;
+  queue_drops_.Add();
+  return false;
 }
 
 void SerialTactile::PublishDecoderCounts() {

@@ -6,8 +6,10 @@
 /// A reader thread of its own opens the device (stages/serial/serial_port.h), reads
 /// whatever arrives, feeds the decoder and pushes each good frame, stamped with the host
 /// time at which its last bytes were read, into a lock-free SPSC queue; it never blocks
-/// a graph thread. The graph polls that queue every poll_period_s (the stage is a source
-/// with that period) and emits everything waiting, as far as blocking edges have room.
+/// a graph thread. After each read that queued frames it asks for a Process call at once
+/// (Stage::RequestProcess, which wakes a parked group), and the graph also polls the
+/// queue every poll_period_s (the stage is a source with that period); Process emits
+/// everything waiting, as far as blocking edges have room.
 /// A full queue drops the newest frame (queue_drops). A device that is absent or
 /// vanishes (EOF, EIO, hang-up) is closed and reopened after reopen_initial_s, doubling
 /// to reopen_max_s; each successful reopen counts a reconnect and resets the decoder. Stop
@@ -114,7 +116,8 @@ class SerialTactile final : public StageOf<SerialTactile> {
   void ReaderLoop();
   bool TryOpen(bool reopening);
   void CloseDevice(bool send_stop);
-  void OnFrame(const serial::DecodedFrame& decoded, std::int64_t receive_ns);
+  /// Queues one decoded frame; false when it was bad or the queue was full.
+  bool OnFrame(const serial::DecodedFrame& decoded, std::int64_t receive_ns);
   void PublishDecoderCounts();
   void SetError(const std::string& error);
   /// Sleeps `seconds` unless Stop comes first; false when stopping.

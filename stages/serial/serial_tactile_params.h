@@ -73,7 +73,8 @@ struct SerialTactileParams {
         .PowerOfTwo()
         .InRange(2, 65536);
     v("poll_period_s", poll_period_s,
-      "how often the graph collects the frames read (adds at most this latency)")
+      "the fallback period at which the graph collects the frames read (each read that "
+      "queues frames also asks for an immediate Process, waking a parked group)")
         .InRange(1e-5, 0.1);
     v("clock_sync", clock_sync,
       "map the device's own timestamps to host time (pipeline/device_clock_sync.h), so a "

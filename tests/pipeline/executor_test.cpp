@@ -543,6 +543,47 @@ TEST(Executor, FanOutEachConsumerGetsEveryValue) {
   ExpectEdgesAccountedFor(*graph);
 }
 
+// A source fed by a thread of its own asks for a Process call (RequestProcess) instead of
+// waiting for its next deadline, 10 s away here: each request is served while the group
+// parks (or spins before parking), and the period's phase is kept (no late frames).
+class RequestedProcess : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RequestedProcess, RunsTheSourceAheadOfItsDeadlineAndKeepsItsPhase) {
+  std::unique_ptr<Graph> graph = Load(
+      "name: requested\n"
+      "clock: realtime\n"
+      "groups: {g: {wait: " +
+      GetParam() +
+      "}}\n"
+      "stages:\n"
+      "  source: {kind: TestSource, group: g, params: {rate_hz: 0.1}}\n"
+      "  sink: {kind: CollectSink, group: g}\n"
+      "connections:\n"
+      "  - {from: source.out, to: sink.in, capacity: 16, overflow: block}\n");
+  ASSERT_TRUE(graph);
+  Executor executor(*graph, RunOptions{});
+  executor.Start();
+  Stage& source = *graph->FindStage("source");
+  const Stage& sink = *graph->FindStage("sink");
+  // The first call is at the start; each request then brings one more, and the sink
+  // reads it. Without the request the next would come 10 s later.
+  ASSERT_TRUE(PollUntil([&] { return sink.metrics().processed.Get() >= 1; }, 5 * kSecondNs));
+  for (std::uint64_t k = 2; k <= 6; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // let the group park
+    source.RequestProcess();
+    EXPECT_TRUE(PollUntil([&] { return source.metrics().processed.Get() >= k; }, 5 * kSecondNs))
+        << "request " << k - 1 << " not served";
+  }
+  executor.RequestStop();
+  executor.Join();
+  EXPECT_FALSE(executor.failure()) << Describe(executor.failure());
+  EXPECT_EQ(source.metrics().late_frames.Get(), 0u);
+  EXPECT_FALSE(source.process_requested());
+}
+
+INSTANTIATE_TEST_SUITE_P(WaitStrategies, RequestedProcess,
+                         ::testing::Values("park", "spin_then_park"));
+
 TEST(Executor, MoreSpinningGroupsThanCoresAreDemotedWithANote) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   if (cores > 8) GTEST_SKIP() << cores << " cores: too many threads for this test";
