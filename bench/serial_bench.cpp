@@ -436,7 +436,8 @@ int main(int argc, char** argv) {
       "| variant                                  | frames  | missing | p50      | p99      | max  "
       "    |\n");
   std::printf(
-      "|------------------------------------------|--------:|--------:|---------:|---------:|---------:|"
+      "|------------------------------------------|--------:|--------:|---------:|---------:|------"
+      "---:|"
       "\n");
   auto pooled_row = [](const std::string& name, const Stats& s, std::size_t missing) {
     std::printf("| %-40s | %7zu | %7zu | %8.1f | %8.1f | %8.1f |\n", name.c_str(), s.n, missing,
