@@ -94,6 +94,23 @@ def test_one_topic(peer, all_types_log):
     assert [m.message.header.seq for m in got] == list(range(len(records)))
 
 
+def test_a_reader_that_falls_behind_keeps_the_newest_and_counts_the_rest(peer, all_types_log):
+    records = list(vtpipe.Log(all_types_log).records("left_slip.contacts"))
+    assert len(records) > 20
+    with vtpipe.connect(peer, topics=["/left_slip/contacts"], max_queue=10) as live:
+        deadline = time.monotonic() + 30
+        while live.dropped + live._queue.qsize() < len(records) and time.monotonic() < deadline:
+            time.sleep(0.05)  # not reading: everything arrives into the bounded queue
+        got = receive(live, len(records), timeout_s=1.0)
+        dropped = live.dropped
+    assert len(got) == 10
+    assert dropped == len(records) - 10
+    seqs = [m.message.header.seq for m in got]
+    assert seqs == list(range(len(records) - 10, len(records)))  # the newest, in order
+    with pytest.raises(ValueError, match="max_queue"):
+        vtpipe.connect(peer, max_queue=0)
+
+
 def test_unknown_topic_names_the_channels(peer):
     with pytest.raises(vtpipe.ConnectError, match=r"not advertised .*/nope.*/left_slip/contacts"):
         vtpipe.connect(peer, topics=["/nope"], timeout_s=1.0)

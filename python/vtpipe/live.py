@@ -53,21 +53,29 @@ class StatusWarning(UserWarning):
 _CLOSED = object()  # queue sentinel: the connection ended
 
 
-def connect(url="ws://127.0.0.1:8765", topics=None, timeout_s=5.0):
+def connect(url="ws://127.0.0.1:8765", topics=None, timeout_s=5.0, max_queue=100_000):
     """A LiveClient connected to `url`, subscribed to `topics` (a list of "/stage/port"
     topics; None: every channel, also those advertised later; []: none yet, see
-    `channels` and `subscribe`). Raises ConnectError within about timeout_s when that is
-    not possible."""
-    return LiveClient(url, topics, timeout_s)
+    `channels` and `subscribe`). At most `max_queue` received messages wait unread; beyond
+    that the oldest is dropped and counted in `dropped`. Raises ConnectError within about
+    timeout_s when that is not possible."""
+    return LiveClient(url, topics, timeout_s, max_queue)
 
 
 class LiveClient:
     """A connection to a live view server; iterate it for Message(topic, log_time_ns,
-    message) in arrival order. Messages wait in an unbounded queue until read."""
+    message) in arrival order. At most max_queue messages wait until read: a reader that
+    falls behind loses the oldest, counted in `dropped` (the server also drops, per
+    client, when its own queue for this client is full)."""
 
-    def __init__(self, url="ws://127.0.0.1:8765", topics=None, timeout_s=5.0):
+    def __init__(self, url="ws://127.0.0.1:8765", topics=None, timeout_s=5.0,
+                 max_queue=100_000):
+        if max_queue < 1:
+            raise ValueError(f"max_queue must be at least 1, got {max_queue}")
         self.url = url
         self.timeout_s = timeout_s
+        self.max_queue = max_queue
+        self.dropped = 0  # messages dropped unread because max_queue were waiting
         self.server_info = None  # the serverInfo message, a dict
         self.status = []  # Status of every status message received
         self.time_ns = None  # the last time message (servers with the "time" capability)
@@ -79,7 +87,7 @@ class LiveClient:
         self._subscription_of = {}  # channel id -> subscription id
         self._next_subscription = 1
         self._subscribe_all = topics is None
-        self._queue = queue.SimpleQueue()
+        self._queue = queue.Queue()
         self._ws = None
         self._loop = asyncio.new_event_loop()
         self._thread = threading.Thread(target=self._loop.run_forever, name="vtpipe-live",
@@ -290,6 +298,12 @@ class LiveClient:
                 channel = self._channels.get(cid)
                 decode = self._decoders.get(cid)
             if channel is not None:
+                if self._queue.qsize() >= self.max_queue:
+                    try:
+                        self._queue.get_nowait()  # the oldest waiting
+                        self.dropped += 1
+                    except queue.Empty:  # the reader took it meanwhile
+                        pass
                 self._queue.put((channel, decode, log_time_ns, data[13:]))
         elif data and data[0] == _TIME and len(data) >= 1 + _U64.size:
             self.time_ns = _U64.unpack_from(data, 1)[0]
