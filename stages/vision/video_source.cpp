@@ -55,7 +55,10 @@ std::vector<std::string> ListImageSequence(const std::string& folder_or_glob) {
 
 VideoSource::VideoSource(const Params& p)
     : params_(p),
-      period_ns_(p.rate_hz > 0 ? static_cast<std::int64_t>(std::llround(1e9 / p.rate_hz)) : 0) {}
+      period_ns_(p.rate_hz > 0 ? static_cast<std::int64_t>(std::llround(1e9 / p.rate_hz)) : 0),
+      capture_clock_(p.capture_clock == "driver"   ? CaptureClock::kDriver
+                     : p.capture_clock == "device" ? CaptureClock::kDevice
+                                                   : CaptureClock::kRead) {}
 
 std::string VideoSource::InputName() const {
   return params_.path.empty() ? "camera device " + std::to_string(params_.device)
@@ -70,7 +73,7 @@ void VideoSource::Start() {
   }
   const std::string field = params_.path.empty() ? "device" : "path";
   std::error_code ec;
-  if (params_.capture_clock == "device") {
+  if (capture_clock_ == CaptureClock::kDevice) {
     DeviceClockSync::Options options;
     options.ticks_per_s = 1e6;  // CAP_PROP_POS_MSEC, taken to the µs
     clock_sync_ = std::make_unique<DeviceClockSync>(options);
@@ -85,7 +88,7 @@ void VideoSource::Start() {
   } else if (std::filesystem::is_directory(params_.path, ec) || IsGlob(params_.path)) {
     mode_ = Mode::kSequence;
     files_ = ListImageSequence(params_.path);
-    if (params_.capture_clock != "read") {
+    if (capture_clock_ != CaptureClock::kRead) {
       throw ConfigError("capture_clock", "VideoSource: " + InputName() +
                                              " is an image sequence, which has no capture "
                                              "clock: use read, or a device or video file");
@@ -115,7 +118,6 @@ void VideoSource::Start() {
   if (!ReadNext(&pending_stream_ns_)) {
     throw ConfigError(field, "VideoSource: " + InputName() + ": no readable frame");
   }
-  pending_backend_ms_ = backend_ms_;
   have_pending_ = true;
   const int channels = params_.grey ? 1 : 3;
   pool_ = ImagePool::Create({raw_.cols, raw_.rows, channels}, params_.pool_slots);
@@ -153,9 +155,7 @@ bool VideoSource::ReadNext(std::int64_t* stream_ns) {
 
 void VideoSource::Process() {
   std::int64_t stream_ns = pending_stream_ns_;
-  if (have_pending_) {
-    backend_ms_ = pending_backend_ms_;
-  } else if (!ReadNext(&stream_ns)) {
+  if (!have_pending_ && !ReadNext(&stream_ns)) {
     Finish();
     return;
   }
@@ -189,7 +189,7 @@ void VideoSource::Process() {
   frame.capture_ns = capture_ns;
   frame.index = index;
   frame.intrinsics = intrinsics_;
-  frames.Emit(std::move(frame), params_.capture_clock == "read" ? now : capture_ns);
+  frames.Emit(std::move(frame), capture_clock_ == CaptureClock::kRead ? now : capture_ns);
 }
 
 std::int64_t VideoSource::CaptureNs(std::int64_t stream_ns, std::int64_t read_ns) {
@@ -205,7 +205,7 @@ std::int64_t VideoSource::CaptureNs(std::int64_t stream_ns, std::int64_t read_ns
     clock_resets_.store(c.resets, std::memory_order_relaxed);
     return host_ns;
   }
-  if (params_.capture_clock == "driver") {
+  if (capture_clock_ == CaptureClock::kDriver) {
     constexpr std::int64_t kMaxAgeNs = 1'000'000'000;
     const double ns = std::round(backend_ms_ * 1e6);
     if (ns >= static_cast<double>(read_ns - kMaxAgeNs) && ns <= static_cast<double>(read_ns)) {
@@ -219,9 +219,8 @@ std::int64_t VideoSource::CaptureNs(std::int64_t stream_ns, std::int64_t read_ns
 
 std::vector<Stage::NamedCount> VideoSource::ExtraCounters() const {
   std::vector<NamedCount> counts = {{"dropped_frames", dropped_frames()}};
-  if (params_.capture_clock == "driver") counts.push_back({"clock_rejects", clock_rejects()});
+  if (capture_clock_ != CaptureClock::kRead) counts.push_back({"clock_rejects", clock_rejects()});
   if (clock_sync_) {
-    counts.push_back({"clock_rejects", clock_rejects()});
     counts.push_back({"clock_outliers", clock_outliers()});
     counts.push_back({"clock_resets", clock_resets()});
   }

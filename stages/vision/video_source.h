@@ -129,6 +129,7 @@ class VideoSource final : public StageOf<VideoSource> {
 
  private:
   enum class Mode { kDevice, kVideo, kSequence };
+  enum class CaptureClock { kRead, kDriver, kDevice };  ///< params_.capture_clock, parsed
   /// Reads the next frame into raw_ (and its stream time); false at the end.
   bool ReadNext(std::int64_t* stream_ns);
   /// capture_ns and origin_ns of the frame in raw_, read at `read_ns`, by capture_clock.
@@ -137,6 +138,7 @@ class VideoSource final : public StageOf<VideoSource> {
 
   Params params_;
   std::int64_t period_ns_;
+  CaptureClock capture_clock_;
   Mode mode_ = Mode::kDevice;
   cv::VideoCapture capture_;
   std::vector<std::string> files_;
@@ -146,8 +148,7 @@ class VideoSource final : public StageOf<VideoSource> {
   cv::Mat raw_, converted_;
   bool have_pending_ = false;  ///< raw_ holds the first frame, read at Start
   std::int64_t pending_stream_ns_ = 0;
-  double backend_ms_ = 0;  ///< CAP_PROP_POS_MSEC of the frame in raw_
-  double pending_backend_ms_ = 0;
+  double backend_ms_ = 0;  ///< CAP_PROP_POS_MSEC of the frame in raw_ (also the pending one)
   std::int64_t start_ns_ = -1;
   std::int64_t index_ = 0;
   std::atomic<std::uint64_t> dropped_frames_{0};
