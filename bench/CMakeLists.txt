@@ -36,7 +36,7 @@ if(TBB_FOUND)
   vtp_add_bench(NAME pipeline_bench
     SOURCES pipeline_bench.cpp pipeline_bench_common.cpp pipeline_bench_inputs.cpp
             pipeline_bench_stages.cpp pipeline_bench_finger.cpp pipeline_bench_direct.cpp
-            pipeline_bench_vtpipe.cpp pipeline_bench_tbb.cpp
+            pipeline_bench_vtpipe.cpp pipeline_bench_tbb.cpp pipeline_bench_scaling.cpp
     LIBS vtp::stages TBB::tbb)
   # Correctness only, no timing: in free-running mode both variants publish the same
   # number of twists per finger and the same last twist (the bench exits 1 otherwise).

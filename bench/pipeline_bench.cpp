@@ -30,14 +30,17 @@
 #include <cstdlib>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/pipeline_bench_common.h"
 #include "bench/pipeline_bench_direct.h"
 #include "bench/pipeline_bench_finger.h"
+#include "bench/pipeline_bench_scaling.h"
 #include "bench/pipeline_bench_tbb.h"
 #include "bench/pipeline_bench_vtpipe.h"
 
@@ -49,6 +52,7 @@ struct Options {
   std::int64_t free_frames = 40'000;
   int free_rounds = 3;
   bool print_graph = false;
+  ScalingOptions scaling;
 };
 Options g_options;
 int g_dds_domain = 0;
@@ -236,7 +240,17 @@ int PrintSummary(const Inputs& in) {
         "  CPU per frame (all threads): vtpipe %.0f ns, tbb %.0f ns, ratio tbb/vtpipe %.2f\n",
         vf->cpu_ns_per_frame(), tf->cpu_ns_per_frame(),
         Ratio(tf->cpu_ns_per_frame(), vf->cpu_ns_per_frame()));
-    std::printf("goal throughput >= 3x tbb: %.2fx -> %s\n", ratio, ratio >= 3 ? "met" : "NOT met");
+    if (g_direct.frames > 0) {
+      // The framework's cost: CPU per frame beyond the algorithms' own work (Direct).
+      const double v_over = vf->cpu_ns_per_frame() - g_direct.untimed_total_ns;
+      const double t_over = tf->cpu_ns_per_frame() - g_direct.untimed_total_ns;
+      std::printf(
+          "  framework overhead per frame (CPU per frame - Direct untimed %.0f ns): vtpipe %.0f "
+          "ns, tbb %.0f ns, ratio vtpipe/tbb %.2f\n",
+          g_direct.untimed_total_ns, v_over, t_over, Ratio(v_over, t_over));
+      std::printf("goal overhead <= 1/4 of tbb's: %.2f -> %s\n", Ratio(v_over, t_over),
+                  v_over <= 0.25 * t_over ? "met" : "NOT met");
+    }
     std::printf("outputs:\n");
     if (!SameOutputs(*vf, *tf, g_options.free_frames, /*print=*/true) || g_outputs_differ) {
       std::printf("ERROR: the variants' outputs differ\n");
@@ -254,6 +268,8 @@ int PrintSummary(const Inputs& in) {
     }
     std::printf("  direct %-14s %8.0f  (one core: %.0f frames/s; two: %.0f)\n", "total",
                 g_direct.total_ns, 1e9 / g_direct.total_ns, 2e9 / g_direct.total_ns);
+    std::printf("  direct %-14s %8.0f  (the same loop without the clock reads between steps)\n",
+                "untimed", g_direct.untimed_total_ns);
     const RunResult* paced = find("Paced/vtpipe");
     std::printf("  %-33s %8s %8s\n", "vtpipe stage", "free", "paced");
     for (std::size_t i = 0; i < vf->stage_process_ns.size(); ++i) {
@@ -296,10 +312,32 @@ void RegisterAll() {
       Register(variant + "/round:" + std::to_string(round), variant, tbb, false, Origin::kVirtual);
     }
   }
+  benchmark::RegisterBenchmark("Scaling/arrays_and_taxels",
+                               [](benchmark::State& state) {
+                                 for (auto _ : state) {
+                                   if (RunScalingTable(g_options.scaling) != 0) {
+                                     state.SkipWithError("a scaling run failed");
+                                   }
+                                 }
+                               })
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Direct/one_finger_one_thread", BM_Direct)
       ->Iterations(1)
       ->UseManualTime()
       ->Unit(benchmark::kMillisecond);
+}
+
+/// "1,2,4,8" → {1, 2, 4, 8}; entries that are not positive numbers are left out.
+std::vector<int> IntList(const char* text) {
+  std::vector<int> values;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ',')) {
+    const int v = std::atoi(item.c_str());
+    if (v > 0) values.push_back(v);
+  }
+  return values;
 }
 
 /// Reads and removes this bench's own flags.
@@ -313,6 +351,12 @@ void ParseOwnFlags(int& argc, char** argv) {
       g_options.free_frames = std::atoll(argv[i] + 14);
     } else if (arg.starts_with("--free_rounds=")) {
       g_options.free_rounds = std::atoi(argv[i] + 14);
+    } else if (arg.starts_with("--fingers=")) {
+      g_options.scaling.arrays = IntList(argv[i] + 10);
+    } else if (arg.starts_with("--taxels=")) {
+      g_options.scaling.taxels_per_side = IntList(argv[i] + 9);
+    } else if (arg.starts_with("--scaling_frames=")) {
+      g_options.scaling.frames = std::atoll(argv[i] + 17);
     } else if (arg == "--print_graph") {
       g_options.print_graph = true;
     } else {
@@ -328,10 +372,13 @@ void ParseOwnFlags(int& argc, char** argv) {
 int main(int argc, char** argv) {
   using namespace vtp::bench;
   ParseOwnFlags(argc, argv);
-  if (!(g_options.paced_seconds > 0) || g_options.free_frames < 100 || g_options.free_rounds < 1) {
+  if (!(g_options.paced_seconds > 0) || g_options.free_frames < 100 || g_options.free_rounds < 1 ||
+      g_options.scaling.frames < 1 || g_options.scaling.arrays.empty() ||
+      g_options.scaling.taxels_per_side.empty()) {
     std::fprintf(stderr,
                  "pipeline_bench: need --paced_seconds > 0 (got %g), --free_frames >= 100 (got "
-                 "%lld), --free_rounds >= 1 (got %d)\n",
+                 "%lld), --free_rounds >= 1 (got %d), --scaling_frames >= 1 and non-empty "
+                 "--fingers=1,2,... and --taxels=8,16,...\n",
                  g_options.paced_seconds, static_cast<long long>(g_options.free_frames),
                  g_options.free_rounds);
     return 1;

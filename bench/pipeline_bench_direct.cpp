@@ -54,6 +54,21 @@ StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
     }
   }
   StepCosts costs;
+  const std::int64_t untimed_start = SteadyNowNs();
+  for (std::int64_t k = 0; k < frames; ++k) {
+    raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
+    raw.seq = static_cast<std::uint64_t>(k);
+    raw.origin_ns = (k + 1) * kTactilePeriodNs;
+    if (calibration.Run(raw, calibrated) && features.Run(calibrated, contacts)) {
+      tactile_servo.Run(contacts, tactile);
+      visual_servo.Run(contacts, object, sensor, visual);
+      fusion.Run(tactile, visual, fused);
+      fused.stamp_ns = SteadyNowNs();  // the one clock read the chain needs: the stamp
+      writer.Publish(fused);
+    }
+  }
+  costs.untimed_total_ns =
+      static_cast<double>(SteadyNowNs() - untimed_start) / static_cast<double>(frames);
   costs.frames = frames;
   for (int s = 0; s < StepCosts::kSteps; ++s) {
     const auto i = static_cast<std::size_t>(s);

@@ -63,6 +63,7 @@ const Catalog& BenchCatalog() {
     Catalog c = BuiltinCatalog();
     c.Add<TactileReplay>();
     c.Add<PoseReplay>();
+    c.Add<ArrayReplay>();
     c.Add<Kinematics>();
     c.Add<PoseCollector>();
     return c;

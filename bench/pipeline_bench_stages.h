@@ -58,6 +58,35 @@ class TactileReplay final : public StageOf<TactileReplay> {
   std::int64_t last_slot_ = -1;
 };
 
+struct ArrayReplayParams {
+  int side = 16;
+  std::int64_t frames = 1;
+  template <class V>
+  void Visit(V& v) {
+    v("side", side, "taxels per side of the square array (TactileSim frames rendered once)")
+        .InRange(2, 32);
+    v("frames", frames, "frames to emit as fast as they are taken, then finish").AtLeast(1);
+  }
+};
+
+/// The scaling table's source (pipeline_bench_scaling.cpp): replays frames of a side ×
+/// side array, free-running, origin k / 1.9 kHz.
+class ArrayReplay final : public StageOf<ArrayReplay> {
+ public:
+  using Params = ArrayReplayParams;
+  static constexpr std::string_view kKind = "BenchArrayReplay";
+  static constexpr std::string_view kDoc = "replays TactileSim frames of one array size";
+  explicit ArrayReplay(const Params& p);
+  std::int64_t period_ns() const override { return 0; }
+  void Process() override;
+
+  OutputPort<TactileFrame> frames{*this, "frames"};
+
+ private:
+  Params p_;
+  std::int64_t next_ = 0;
+};
+
 struct PoseReplayParams {
   double rate_hz = kCameraRateHz;
   bool hold_first = false;

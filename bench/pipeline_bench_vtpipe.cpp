@@ -102,7 +102,11 @@ RunResult RunVtpipe(const RunSpec& spec) {
       publishers[f] =
           static_cast<const io::DdsPublish*>(graph->FindStage("publish:" + TwistTopic(f)));
     }
-    Executor executor(*graph, RunOptions{});
+    // Paced runs time every frame, for exact latency percentiles; free-running ones keep
+    // the default sampling (every 16th Process call), whose cost is the framework's.
+    RunOptions options;
+    if (spec.paced) options.timing_every = 1;
+    Executor executor(*graph, options);
     // Timed from the threads' start: Start() first runs every stage's Start (the DDS
     // writers are made there; the TBB variant makes them before its clock starts too).
     executor.Start();

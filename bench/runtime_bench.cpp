@@ -768,6 +768,24 @@ void PrintSummary(const CapturingReporter& reporter) {
       Ratio(reporter.Counter(std::string(kOneGroup) + "vtpipe", "min_ns_per_msg") -
                 reporter.Counter(std::string(kOneGroup) + "direct", "min_ns_per_msg"),
             clock_ns));
+  {
+    // Six edges carry each message: source → five passes → sink.
+    constexpr int kHops = 6;
+    const double one = reporter.Counter(std::string(kOneGroup) + "vtpipe", "min_ns_per_msg");
+    const double direct = reporter.Counter(std::string(kOneGroup) + "direct", "min_ns_per_msg");
+    const double per_hop = (one - direct) / kHops;
+    std::printf(
+        "\none group: %.1f ns per message, %.1f ns per hop (%d hops) beyond the plain loop's "
+        "%.1f ns\n",
+        one, per_hop, kHops, direct);
+    std::printf("goal one-group <= 40 ns per hop: %.1f -> %s\n", per_hop,
+                one > 0 && per_hop <= 40 ? "met" : "NOT met");
+    const double two =
+        Ratio(reporter.Counter(std::string(kTwoGroups) + "vtpipe", "ns_per_msg"),
+              reporter.Counter(std::string(kTwoGroups) + "hand_written", "ns_per_msg"));
+    std::printf("goal two groups <= 2x the hand-written two threads: %.2fx -> %s\n", two,
+                two > 0 && two <= 2 ? "met" : "NOT met");
+  }
   std::printf("\nvtpipe per-edge latency, origin → popped (ns)\n");
   std::printf("%-22s %-16s %10s %10s %10s %10s\n", "run", "edge", "p50", "p99", "p99.9", "max");
   for (const auto& [run, edges] : EdgeLatencies()) {

@@ -3,7 +3,112 @@
 #include <chrono>
 #include <limits>
 
+#if defined(__x86_64__)
+#include <cpuid.h>
+#include <x86intrin.h>
+#endif
+
 namespace vtp {
+
+namespace {
+
+std::int64_t SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+#if defined(__x86_64__)
+
+constexpr std::int64_t kReanchorNs = 100'000;        // a thread re-reads steady_clock this often
+constexpr std::int64_t kRefineAfterNs = 10'000'000;  // then takes its rate from its anchors
+constexpr std::int64_t kCalibrationNs = 200'000;     // the first estimate of the rate
+
+/// The counter's rate, estimated once per process; unusable without an invariant TSC.
+struct TscRate {
+  bool usable = false;
+  double ns_per_tick = 0;
+};
+
+bool HasInvariantTsc() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  return __get_cpuid(0x80000007u, &a, &b, &c, &d) != 0 && (d & (1u << 8)) != 0;
+}
+
+TscRate MeasureTscRate() {
+  TscRate rate;
+  if (!HasInvariantTsc()) return rate;
+  const std::int64_t t0 = SteadyNs();
+  const std::uint64_t c0 = __rdtsc();
+  std::int64_t t1 = t0;
+  std::uint64_t c1 = c0;
+  while (t1 - t0 < kCalibrationNs) {
+    t1 = SteadyNs();
+    c1 = __rdtsc();
+  }
+  if (c1 <= c0) return rate;
+  rate.ns_per_tick = static_cast<double>(t1 - t0) / static_cast<double>(c1 - c0);
+  rate.usable = rate.ns_per_tick > 0.01 && rate.ns_per_tick < 100.0;
+  return rate;
+}
+
+const TscRate& Rate() {
+  static const TscRate rate = MeasureTscRate();
+  return rate;
+}
+
+/// One thread's mapping from the counter to steady_clock.
+struct TscAnchor {
+  bool set = false;
+  std::uint64_t tsc = 0;
+  std::int64_t ns = 0;
+  std::uint64_t first_tsc = 0;
+  std::int64_t first_ns = 0;
+  double ns_per_tick = 0;
+  std::uint64_t reanchor_ticks = 0;
+  std::int64_t last_ns = std::numeric_limits<std::int64_t>::min();
+};
+thread_local TscAnchor t_anchor;
+
+std::int64_t Reanchor(TscAnchor& a) {
+  const std::uint64_t before = __rdtsc();
+  const std::int64_t ns = SteadyNs();
+  const std::uint64_t after = __rdtsc();
+  const std::uint64_t tsc = before + (after - before) / 2;
+  if (!a.set) {
+    a.set = true;
+    a.first_tsc = tsc;
+    a.first_ns = ns;
+    a.ns_per_tick = Rate().ns_per_tick;
+  } else if (ns - a.first_ns >= kRefineAfterNs && tsc > a.first_tsc) {
+    a.ns_per_tick = static_cast<double>(ns - a.first_ns) / static_cast<double>(tsc - a.first_tsc);
+  }
+  a.tsc = tsc;
+  a.ns = ns;
+  a.reanchor_ticks = static_cast<std::uint64_t>(static_cast<double>(kReanchorNs) / a.ns_per_tick);
+  return ns;
+}
+
+#endif
+
+}  // namespace
+
+std::int64_t FastSteadyNowNs() {
+#if defined(__x86_64__)
+  if (!Rate().usable) return SteadyNs();
+  TscAnchor& a = t_anchor;
+  const std::uint64_t tsc = __rdtsc();
+  // Unsigned: a counter behind the anchor (another core's) re-anchors too.
+  const std::int64_t ns =
+      !a.set || tsc - a.tsc >= a.reanchor_ticks
+          ? Reanchor(a)
+          : a.ns + static_cast<std::int64_t>(static_cast<double>(tsc - a.tsc) * a.ns_per_tick);
+  a.last_ns = ns > a.last_ns ? ns : a.last_ns;
+  return a.last_ns;
+#else
+  return SteadyNs();
+#endif
+}
 
 std::int64_t MeasureUtcOffsetNs() {
   using std::chrono::nanoseconds;

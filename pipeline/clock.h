@@ -21,21 +21,25 @@ class Clock {
   virtual std::int64_t utc_offset_ns() const { return 0; }
 };
 
+/// steady_clock (CLOCK_MONOTONIC) in ns, read from the CPU's time-stamp counter where it
+/// is invariant (~16 ns a reading here, against ~38 ns for steady_clock through
+/// kvm-clock). Each thread anchors the counter to steady_clock every 100 µs of its
+/// readings and refines the counter's rate from its first anchor, so a reading stays
+/// within tens of ns of steady_clock and never goes back within a thread. Without an
+/// invariant TSC it reads steady_clock.
+std::int64_t FastSteadyNowNs();
+
 /// system_clock - steady_clock in ns: of several steady-system-steady reading triples,
 /// the one whose steady readings lie closest together, taken at their midpoint.
 std::int64_t MeasureUtcOffsetNs();
 
-/// The steady clock; its UTC offset is measured once, when it is made (the start of the
-/// run): a later step of the system clock is not followed, while NTP's slewing moves both
-/// clocks alike.
+/// The steady clock (read through FastSteadyNowNs); its UTC offset is measured once, when it is
+/// made (the start of the run): a later step of the system clock is not followed, while NTP's
+/// slewing moves both clocks alike.
 class SteadyClock final : public Clock {
  public:
   SteadyClock() : utc_offset_ns_(MeasureUtcOffsetNs()) {}
-  std::int64_t NowNs() const override {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
+  std::int64_t NowNs() const override { return FastSteadyNowNs(); }
   std::int64_t utc_offset_ns() const override { return utc_offset_ns_; }
 
  private:

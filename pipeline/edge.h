@@ -4,6 +4,7 @@
 /// with its overflow policy, wake-ups and counters.
 
 #include <atomic>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -11,6 +12,7 @@
 #include "pipeline/check.h"
 #include "pipeline/event_count.h"
 #include "pipeline/message.h"
+#include "pipeline/message_pool.h"
 #include "pipeline/metrics.h"
 #include "pipeline/ring_buffer.h"
 
@@ -107,35 +109,52 @@ class EdgeBase {
   const std::atomic<bool>* aborting_ = nullptr;
 };
 
+/// An edge of payload type T. Small payloads travel in the ring by value; large ones
+/// (kPooledPayload) stay in their producer's MessagePool and the ring holds slot pointers,
+/// each holding one reference that the reader (or an eviction) gives back.
 template <class T>
 class Edge final : public EdgeBase {
  public:
-  Edge(std::string name, std::size_t capacity, Overflow overflow)
+  static constexpr bool kPooled = kPooledPayload<T>;
+  using Item = std::conditional_t<kPooled, PoolSlot<T>*, Message<T>>;
+
+  Edge(std::string name, std::size_t capacity, Overflow overflow,
+       std::shared_ptr<MessagePool<T>> pool = nullptr)
       : EdgeBase(std::move(name), overflow),
         ring_(capacity,
-              overflow == Overflow::kDropOldest ? Eviction::kAllowed : Eviction::kForbidden) {}
+              overflow == Overflow::kDropOldest ? Eviction::kAllowed : Eviction::kForbidden),
+        pool_(std::move(pool)) {
+    if constexpr (kPooled) VTP_CHECK(pool_ != nullptr);
+  }
 
-  /// Producer side: applies the overflow policy; every loss is counted.
+  /// Producer side: applies the overflow policy; every loss is counted (and, for a
+  /// pooled message, its reference given back).
   template <class M>
-  void Push(M&& message) {
+  void Push(M&& item) {
     switch (overflow()) {
       case Overflow::kBlock:
-        while (!ring_.TryPush(std::forward<M>(message))) {
+        while (!ring_.TryPush(std::forward<M>(item))) {
           if (!WaitForRoom(ring_)) {
             metrics().dropped_newest.Add();  // only while aborting
+            Discard(item);
             return;
           }
         }
         break;
       case Overflow::kDropNewest:
-        if (!ring_.TryPush(std::forward<M>(message))) {
+        if (!ring_.TryPush(std::forward<M>(item))) {
           metrics().dropped_newest.Add();
+          Discard(item);
           return;
         }
         break;
       case Overflow::kDropOldest: {
-        Message<T> copy(std::forward<M>(message));
-        if (ring_.PushEvictingOldest(std::move(copy))) metrics().dropped_oldest.Add();
+        Item copy(std::forward<M>(item));
+        Item evicted{};
+        if (ring_.PushEvictingOldest(std::move(copy), &evicted)) {
+          metrics().dropped_oldest.Add();
+          Discard(evicted);
+        }
         break;
       }
     }
@@ -143,11 +162,14 @@ class Edge final : public EdgeBase {
   }
 
   /// Consumer side.
-  bool Pop(Message<T>& out) {
+  bool Pop(Item& out) {
     if (!ring_.TryPop(out)) return false;
     AfterPop();
     return true;
   }
+
+  /// Pooled edges: the pool the slots come from and return to.
+  const std::shared_ptr<MessagePool<T>>& pool() const { return pool_; }
 
   bool HasData() override { return ring_.HasData(); }
   bool HasRoom() override { return overflow() != Overflow::kBlock || ring_.HasRoom(); }
@@ -155,7 +177,12 @@ class Edge final : public EdgeBase {
   std::size_t capacity() const override { return ring_.capacity(); }
 
  private:
-  SpscRing<Message<T>> ring_;
+  void Discard(Item& item) {
+    if constexpr (kPooled) MessagePool<T>::Release(pool_.get(), item);
+  }
+
+  SpscRing<Item> ring_;
+  std::shared_ptr<MessagePool<T>> pool_;
 };
 
 }  // namespace vtp

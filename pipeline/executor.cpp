@@ -14,6 +14,7 @@
 #include "pipeline/config_error.h"
 #include "pipeline/cpu_pause.h"
 #include "pipeline/realtime.h"
+#include "pipeline/wake_margin.h"
 
 namespace vtp {
 
@@ -25,12 +26,10 @@ constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
 constexpr std::int64_t kPollPeriodNs = 5'000'000;   // a `poll` group's sleep when idle
+constexpr std::int64_t kMaxWakeMarginNs = 200'000;  // spin_then_park: never ask earlier
+constexpr int kWakeMarginShare = 10;  // nor by more than 1/10 of the fastest paced period
 
-std::int64_t SteadyNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+std::int64_t SteadyNowNs() { return FastSteadyNowNs(); }
 
 }  // namespace
 
@@ -47,6 +46,7 @@ struct Executor::StageState {
   std::int64_t next_deadline_ns = 0;
   std::int64_t emitted = 0;
   bool data_paced = false;  // NextDeadlineNs() >= 0 after Start (Replay)
+  int until_timed = 1;      // Process calls until the next timed one (the first is)
 };
 
 struct Executor::GroupState {
@@ -55,6 +55,9 @@ struct Executor::GroupState {
   int priority = 0;                 // SCHED_FIFO priority of the thread; 0: the default policy
   std::vector<StageState*> states;  // topological order
   EventCount wake;
+  WakeMargin wake_margin{kSpinWindowNs / 2, kMaxWakeMarginNs};
+  std::int64_t spin_since_ns = -1;    // spinning toward a deadline since then
+  StageState* spin_source = nullptr;  // whose deadline
 };
 
 Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(options) {
@@ -66,6 +69,9 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
     clock_ = std::make_unique<SteadyClock>();
   }
   duration_ns_ = static_cast<std::int64_t>(options.duration_s * 1e9);
+  timing_every_ = options.timing_every > 0 ? options.timing_every
+                  : sim_clock_ != nullptr  ? 1
+                                           : kDefaultTimingEvery;
   graph.SetClock(clock_.get());
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -103,6 +109,11 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
       if (in->connected() && in->mode() == InputMode::kQueue) s->queue_inputs.push_back(in);
     }
     s->group->states.push_back(s.get());
+    if (s->is_source && s->period_ns > 0) {
+      GroupState& g = *s->group;
+      const std::int64_t max = std::min(g.wake_margin.max_ns(), s->period_ns / kWakeMarginShare);
+      g.wake_margin = WakeMargin(std::min(kSpinWindowNs / 2, max), max);
+    }
     states_.push_back(std::move(s));
   }
   auto state_of = [&](const Stage* stage) {
@@ -256,10 +267,17 @@ void Executor::Fail(const Stage& stage, const std::string& message) {
 }
 
 void Executor::Invoke(StageState& s, std::int64_t steady_start_ns) {
-  // Three clock reads per message in all: here, after Process, and the stamp in Emit.
+  // A timed call reads the clock before and after Process and records its duration and
+  // its messages' latencies; the others read it only for their messages' stamps.
   Stage& stage = *s.stage;
-  const std::int64_t t0 = steady_start_ns >= 0 ? steady_start_ns : SteadyNowNs();
-  stage.set_process_start_ns(sim_clock_ ? sim_clock_->NowNs() : t0);
+  const bool timed = --s.until_timed <= 0;
+  if (timed) s.until_timed = timing_every_;
+  stage.set_timed(timed);
+  std::int64_t t0 = -1;
+  if (timed) {
+    t0 = steady_start_ns >= 0 ? steady_start_ns : SteadyNowNs();
+    stage.set_process_start_ns(sim_clock_ ? sim_clock_->NowNs() : t0);
+  }
   try {
     stage.Process();
   } catch (const std::exception& e) {
@@ -267,9 +285,10 @@ void Executor::Invoke(StageState& s, std::int64_t steady_start_ns) {
   } catch (...) {
     Fail(stage, "unknown exception");
   }
-  const std::int64_t t1 = SteadyNowNs();
   StageMetrics& m = stage.metrics();
   m.processed.Add();
+  if (!timed) return;
+  const std::int64_t t1 = SteadyNowNs();
   m.process_ns.Record(t1 - t0);
   if (stage.outputs().empty() && stage.last_read_origin_ns() >= 0) {
     m.latency_ns.RecordSince(sim_clock_ ? sim_clock_->NowNs() : t1, stage.last_read_origin_ns());
@@ -393,8 +412,17 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
     idle_since_ns = -1;
     return;
   }
-  if (group.wait == WaitStrategy::kSpinThenPark &&
-      (now - idle_since_ns < kSpinBeforeParkNs || until_deadline < kSpinWindowNs)) {
+  const bool learns = group.wait == WaitStrategy::kSpinThenPark && until_deadline != kNever;
+  const std::int64_t margin = group.wake_margin.margin_ns();
+  if (learns && until_deadline <= margin) {  // spin the last stretch to the deadline
+    if (group.spin_since_ns < 0) {
+      group.spin_since_ns = now;
+      group.spin_source = EarliestSource(group);
+    }
+    CpuPause();
+    return;
+  }
+  if (group.wait == WaitStrategy::kSpinThenPark && now - idle_since_ns < kSpinBeforeParkNs) {
     CpuPause();
     return;
   }
@@ -404,10 +432,38 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
     group.wake.CancelWait();
     return;
   }
-  const std::int64_t timeout = std::min(
-      kMaxParkNs, until_deadline == kNever ? kMaxParkNs : until_deadline - kSpinWindowNs / 2);
-  group.wake.Wait(key, std::max<std::int64_t>(timeout, 1000));
+  // spin_then_park asks to be woken the learned margin early; park a little early, then
+  // parks again in short time-outs until the deadline.
+  const std::int64_t early = learns ? margin : kSpinWindowNs / 2;
+  const std::int64_t timeout = std::max<std::int64_t>(
+      std::min(kMaxParkNs, until_deadline == kNever ? kMaxParkNs : until_deadline - early), 1000);
+  group.wake.Wait(key, timeout);
+  if (learns && timeout < kMaxParkNs) {
+    const std::int64_t overshoot = clock_->NowNs() - (now + timeout);
+    if (overshoot >= 0) group.wake_margin.Observe(overshoot);  // else woken by a producer
+  }
   idle_since_ns = -1;
+}
+
+Executor::StageState* Executor::EarliestSource(GroupState& group) {
+  StageState* earliest = nullptr;
+  for (StageState* s : group.states) {
+    if (!s->is_source || s->done.load(std::memory_order_relaxed)) continue;
+    if (earliest == nullptr || s->next_deadline_ns < earliest->next_deadline_ns) earliest = s;
+  }
+  return earliest;
+}
+
+void Executor::EndSpin(GroupState& group) {
+  if (group.spin_since_ns < 0) return;
+  if (group.spin_source != nullptr) {
+    StageMetrics& m = group.spin_source->stage->metrics();
+    m.wake_spin_ns.Add(static_cast<std::uint64_t>(
+        std::max<std::int64_t>(clock_->NowNs() - group.spin_since_ns, 0)));
+    m.wake_margin_ns.Set(static_cast<std::uint64_t>(group.wake_margin.margin_ns()));
+  }
+  group.spin_since_ns = -1;
+  group.spin_source = nullptr;
 }
 
 void Executor::RunGroup(GroupState& group) {
@@ -431,6 +487,7 @@ void Executor::RunGroup(GroupState& group) {
     }
     if (all_done) break;
     if (progress) {
+      EndSpin(group);
       idle_since_ns = -1;
       continue;
     }

@@ -29,7 +29,14 @@ struct RunOptions {
   bool free_run = false;        ///< sources ignore their period (throughput benchmarks)
   int batch = 32;               ///< messages a stage handles before the next stage runs
   bool no_rt = false;           ///< ignore the groups' `priority` and `lock_memory` (`--no-rt`)
+  /// Time every Nth Process call of each stage (its duration and its messages' latencies
+  /// go into the histograms; counts stay exact). 0: every call under a simulated or
+  /// replayed clock, kDefaultTimingEvery in real time.
+  int timing_every = 0;
 };
+
+/// Real-time runs time one Process call in this many (RunOptions::timing_every).
+inline constexpr int kDefaultTimingEvery = 16;
 
 struct StageFailure {
   std::string stage;
@@ -74,6 +81,10 @@ class Executor {
   bool Ready(const StageState& s) const;
   bool GroupHasWork(GroupState& group);
   void Idle(GroupState& group, std::int64_t next_deadline, std::int64_t& idle_since_ns);
+  /// The group's source with the earliest deadline, or nullptr.
+  StageState* EarliestSource(GroupState& group);
+  /// The group made progress: ends a spin toward a deadline, counting it for its source.
+  void EndSpin(GroupState& group);
   /// Runs one Process call, timed; `steady_start_ns` is a clock reading just taken, or -1.
   void Invoke(StageState& s, std::int64_t steady_start_ns);
   void MarkDone(StageState& s);
@@ -94,6 +105,7 @@ class Executor {
   std::atomic<int> running_groups_{0};
   std::int64_t start_ns_ = 0;
   std::int64_t duration_ns_ = 0;
+  int timing_every_ = 1;
   bool joined_ = false;
   bool started_ = false;
   bool lock_memory_ = false;    // some group asked for it (and it applies)

@@ -23,6 +23,7 @@ class Counter {
   void RaiseTo(std::uint64_t v) {
     if (v > value_.load(std::memory_order_relaxed)) value_.store(v, std::memory_order_relaxed);
   }
+  void Set(std::uint64_t v) { value_.store(v, std::memory_order_relaxed); }
   std::uint64_t Get() const { return value_.load(std::memory_order_relaxed); }
 
  private:
@@ -76,7 +77,9 @@ struct StageMetrics {
   Counter processed;            // Process() calls
   Counter bad_inputs;           // malformed runtime data counted and skipped
   Counter late_frames;          // sources: deadlines missed by more than a period
-  LatencyHistogram process_ns;  // time inside Process()
+  Counter wake_spin_ns;         // paced sources: time their group spun before a deadline
+  Counter wake_margin_ns;       // paced sources: how early the group now asks to wake
+  LatencyHistogram process_ns;  // time inside Process() (timed calls, RunOptions::timing_every)
   LatencyHistogram latency_ns;  // origin_ns → emit (or, for sinks, → end of Process)
 };
 

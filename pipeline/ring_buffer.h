@@ -14,14 +14,17 @@
 /// slot carries a claim flag: whoever removes element t first claims slot t and checks
 /// the tail is still t. The plain mode pays nothing for it.
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "pipeline/check.h"
@@ -101,33 +104,41 @@ class SpscRing {
       room = capacity() - (head - producer_.cached_tail);
     }
     const std::size_t n = room < items.size() ? room : items.size();
-    for (std::size_t i = 0; i < n; ++i) ::new (Address(head + i)) T(std::move(items[i]));
+    if constexpr (kCopiesAsBytes) {
+      // One copy per contiguous run of slots (two when the batch wraps).
+      const std::size_t first = std::min(n, capacity() - (head & mask_));
+      CopyBytes(Address(head), items.data(), first);
+      CopyBytes(Address(head + first), items.data() + first, n - first);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) ::new (Address(head + i)) T(std::move(items[i]));
+    }
     if (n) producer_.head.store(head + n, std::memory_order_release);
     return n;
   }
 
   /// Eviction mode only: pushes, first removing the oldest element if the ring is full.
-  /// Returns true when an element was evicted.
-  bool PushEvictingOldest(T&& value) {
+  /// Returns true when an element was evicted; it is moved to *evicted when that is set,
+  /// else destroyed.
+  bool PushEvictingOldest(T&& value, T* evicted = nullptr) {
     VTP_CHECK(claims_ != nullptr);
     const std::size_t head = producer_.head.load(std::memory_order_relaxed);
-    bool evicted = false;
+    bool removed = false;
     while (!HasRoomAt(head)) {
-      if (RemoveOldest(/*out=*/nullptr)) {
-        evicted = true;
+      if (RemoveOldest(evicted, /*by_producer=*/true)) {
+        removed = true;
         break;
       }
     }
     ::new (Address(head)) T(std::move(value));
     producer_.head.store(head + 1, std::memory_order_release);
-    return evicted;
+    return removed;
   }
 
   // ---- consumer side -----------------------------------------------------------------
 
   /// Moves the oldest element into `out`; false when empty.
   bool TryPop(T& out) {
-    if (claims_) return RemoveOldest(&out);
+    if (claims_) return RemoveOldest(&out, /*by_producer=*/false);
     const std::size_t tail = consumer_.tail.load(std::memory_order_relaxed);
     if (!HasDataAt(tail)) return false;
     out = std::move(*Address(tail));
@@ -140,7 +151,7 @@ class SpscRing {
   std::size_t TryPopBatch(std::span<T> out) {
     if (claims_) {
       std::size_t n = 0;
-      while (n < out.size() && RemoveOldest(&out[n])) ++n;
+      while (n < out.size() && RemoveOldest(&out[n], /*by_producer=*/false)) ++n;
       return n;
     }
     const std::size_t tail = consumer_.tail.load(std::memory_order_relaxed);
@@ -150,9 +161,15 @@ class SpscRing {
       available = consumer_.cached_head - tail;
     }
     const std::size_t n = available < out.size() ? available : out.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      out[i] = std::move(*Address(tail + i));
-      Destroy(tail + i);
+    if constexpr (kCopiesAsBytes) {
+      const std::size_t first = std::min(n, capacity() - (tail & mask_));
+      CopyBytes(out.data(), Address(tail), first);
+      CopyBytes(out.data() + first, Address(tail + first), n - first);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        out[i] = std::move(*Address(tail + i));
+        Destroy(tail + i);
+      }
     }
     if (n) consumer_.tail.store(tail + n, std::memory_order_release);
     return n;
@@ -188,9 +205,23 @@ class SpscRing {
   bool HasRoom() { return HasRoomAt(producer_.head.load(std::memory_order_relaxed)); }
 
  private:
+  /// Items of whole cache lines start on one, so that each covers no extra line.
+  static constexpr std::size_t kSlotAlign =
+      sizeof(T) % 64 == 0 && alignof(T) < 64 ? 64 : alignof(T);
   struct Slot {
-    alignas(T) std::byte bytes[sizeof(T)];
+    alignas(kSlotAlign) std::byte bytes[sizeof(T)];
   };
+  static_assert(sizeof(Slot) == sizeof(T), "slots must be contiguous Ts for run copies");
+
+  /// Batches of large trivially copyable items are copied as bytes, one C library memcpy
+  /// per contiguous run: item by item, the compiler's inline copy of a fixed 1 KiB (rep
+  /// movsq) ran at a third of the speed. (For one item the inline copy is the faster.)
+  static constexpr bool kCopiesAsBytes = std::is_trivially_copyable_v<T> && sizeof(T) >= 256;
+  static void CopyBytes(void* to, const void* from, std::size_t count) {
+    std::size_t bytes = count * sizeof(T);
+    asm("" : "+r"(bytes));  // a size unknown to the compiler: it calls memcpy
+    if (bytes != 0) std::memcpy(to, from, bytes);
+  }
 
   static std::size_t CheckedCapacity(std::size_t capacity) {
     if (!IsPowerOfTwo(capacity)) {
@@ -219,12 +250,12 @@ class SpscRing {
   /// Eviction mode: removes the oldest element (moving it to *out when out is set).
   /// Called by the consumer (to pop) or by the producer (to evict). Returns false when
   /// the ring was empty, or, for the producer, when the consumer freed room meanwhile.
-  bool RemoveOldest(T* out) {
+  bool RemoveOldest(T* out, bool by_producer) {
     for (;;) {
       const std::size_t tail = consumer_.tail.load(std::memory_order_acquire);
       const std::size_t head = producer_.head.load(std::memory_order_acquire);
       if (tail == head) return false;
-      if (out == nullptr && head - tail <= mask_) return false;  // room appeared
+      if (by_producer && head - tail <= mask_) return false;  // room appeared
       std::atomic<std::uint8_t>& claim = claims_[tail & mask_];
       if (claim.exchange(1, std::memory_order_acquire) != 0) {  // the other side has it
         CpuPause();

@@ -23,6 +23,7 @@
 #include "pipeline/edge.h"
 #include "pipeline/event_count.h"
 #include "pipeline/message.h"
+#include "pipeline/message_pool.h"
 #include "pipeline/metrics.h"
 
 namespace vtp {
@@ -173,6 +174,12 @@ class Stage {
   std::int64_t process_start_ns() const { return process_start_ns_; }
   void set_process_start_ns(std::int64_t t) { process_start_ns_ = t; }
 
+  /// Whether the current Process call is timed: its duration and the latencies of what
+  /// it reads and emits go into the histograms. The executor times every Nth call
+  /// (RunOptions::timing_every); outside the executor every call is timed.
+  bool timed() const { return timed_; }
+  void set_timed(bool timed) { timed_ = timed; }
+
   /// Set by the graph (or a test harness) before Start.
   void set_name(std::string name) { name_ = std::move(name); }
   void set_clock(const Clock* clock) { clock_ = clock; }
@@ -194,6 +201,7 @@ class Stage {
   std::atomic<EventCount*> wake_{nullptr};
   std::int64_t last_read_origin_ns_ = -1;
   std::int64_t process_start_ns_ = -1;
+  bool timed_ = true;
 };
 
 /// The base of a stage kind S: supplies kind() from S::kKind, so a stage names its kind
@@ -205,69 +213,205 @@ class StageOf : public Stage {
 };
 
 /// A typed input. `queue` inputs Read() every message; `latest` inputs give the newest.
+/// Large payloads (kPooledPayload) are read where they lie with ReadInPlace and Latest;
+/// Read copies them out.
 template <Payload T>
 class InputPort final : public InputPortBase {
+  static constexpr bool kPooled = kPooledPayload<T>;
+  using Slot = PoolSlot<T>;
+
  public:
   InputPort(Stage& owner, std::string_view name, InputMode mode = InputMode::kQueue,
             bool optional = false)
       : InputPortBase(owner, name, typeid(T), T::kTypeName, mode, optional) {}
+  ~InputPort() override {
+    if constexpr (kPooled) {
+      ReleaseSlot(current_);
+      ReleaseSlot(held_);
+    }
+  }
 
-  /// Moves the oldest waiting message into `out`; false when there is none.
+  /// Copies (moves, for small payloads) the oldest waiting message into `out`; false
+  /// when there is none.
   bool Read(Message<T>& out) {
-    if (edge_ == nullptr || !typed().Pop(out)) return false;
-    const std::int64_t started = owner().process_start_ns();
-    const std::int64_t now = started >= 0 ? started : owner().NowNs();
-    typed().metrics().latency_ns.RecordSince(now, out.origin_ns);
-    owner().last_read_origin_ns_ = out.origin_ns;
-    return true;
+    if constexpr (kPooled) {
+      Slot* slot = nullptr;
+      if (!PopSlot(slot)) return false;
+      out = slot->message;
+      ReleaseSlot(slot);
+      return true;
+    } else {
+      if (edge_ == nullptr || !typed().Pop(out)) return false;
+      Arrived(out.origin_ns);
+      return true;
+    }
+  }
+
+  /// The oldest waiting message, read in place, or nullptr when there is none. It stays
+  /// valid until the next Read, ReadInPlace or Latest on this port.
+  const Message<T>* ReadInPlace() {
+    if constexpr (kPooled) {
+      ReleaseSlot(current_);
+      return PopSlot(current_) ? &current_->message : nullptr;
+    } else {
+      return Read(current_) ? &current_ : nullptr;
+    }
   }
 
   /// The newest message received so far (held across calls), or nullptr if none yet.
   const Message<T>* Latest() {
-    if (edge_ != nullptr) {
-      bool got = false;
-      while (typed().Pop(scratch_)) got = true;
-      if (got) held_ = std::move(scratch_);
+    if constexpr (kPooled) {
+      Slot* slot = nullptr;
+      while (edge_ != nullptr && typed().Pop(slot)) {
+        if (pool_ == nullptr) pool_ = typed().pool();
+        ReleaseSlot(held_);
+        held_ = slot;
+      }
+      return held_ ? &held_->message : nullptr;
+    } else {
+      if (edge_ != nullptr) {
+        bool got = false;
+        while (typed().Pop(scratch_)) got = true;
+        if (got) held_ = std::move(scratch_);
+      }
+      return held_ ? &*held_ : nullptr;
     }
-    return held_ ? &*held_ : nullptr;
   }
 
  private:
   Edge<T>& typed() { return static_cast<Edge<T>&>(*edge_); }
-  Message<T> scratch_;
-  std::optional<Message<T>> held_;
+  void Arrived(std::int64_t origin_ns) {
+    Stage& stage = owner();
+    if (stage.timed()) {
+      const std::int64_t started = stage.process_start_ns();
+      typed().metrics().latency_ns.RecordSince(started >= 0 ? started : stage.NowNs(), origin_ns);
+    }
+    stage.last_read_origin_ns_ = origin_ns;
+  }
+  bool PopSlot(Slot*& slot) {
+    if (edge_ == nullptr || !typed().Pop(slot)) return false;
+    if (pool_ == nullptr) pool_ = typed().pool();
+    Arrived(slot->message.origin_ns);
+    return true;
+  }
+  void ReleaseSlot(Slot*& slot) {
+    if (slot == nullptr) return;
+    MessagePool<T>::Release(pool_.get(), slot);
+    slot = nullptr;
+  }
+
+  struct NoScratch {};
+  // Pooled: the slots this port holds (at most one each) and their pool; else copies.
+  std::conditional_t<kPooled, Slot*, Message<T>> current_{};
+  std::conditional_t<kPooled, Slot*, std::optional<Message<T>>> held_{};
+  [[no_unique_address]] std::conditional_t<kPooled, NoScratch, Message<T>> scratch_{};
+  std::shared_ptr<MessagePool<T>> pool_;
 };
 
-/// A typed output: Emit() sends one message to every connected input.
+/// A typed output: Emit() sends one message to every connected input. Prepare() and
+/// EmitPrepared() build the payload in place (in its pool slot, for large payloads).
 template <Payload T>
 class OutputPort final : public OutputPortBase {
+  static constexpr bool kPooled = kPooledPayload<T>;
+  using Slot = PoolSlot<T>;
+
  public:
   OutputPort(Stage& owner, std::string_view name)
       : OutputPortBase(owner, name, typeid(T), T::kTypeName) {}
+  ~OutputPort() override {
+    if (prepared_ != nullptr) pool_->Unuse(prepared_);
+  }
 
   /// Stamps, numbers and sends `payload`; origin_ns is the sensor time it derives from.
   void Emit(const T& payload, std::int64_t origin_ns) {
-    Message<T> message{payload, seq_++, owner().NowNs(), origin_ns};
-    Send(std::move(message));
+    if constexpr (kPooled) {
+      if (edges_.empty()) return Skip();
+      Slot* slot = TakeSlot();
+      slot->message.payload = payload;
+      SendSlot(slot, origin_ns);
+    } else {
+      Message<T> message{payload, seq_++, owner().NowNs(), origin_ns};
+      Send(std::move(message));
+    }
   }
   void Emit(T&& payload, std::int64_t origin_ns) {
-    Message<T> message{std::move(payload), seq_++, owner().NowNs(), origin_ns};
-    Send(std::move(message));
+    if constexpr (kPooled) {
+      if (edges_.empty()) return Skip();
+      Slot* slot = TakeSlot();
+      slot->message.payload = std::move(payload);
+      SendSlot(slot, origin_ns);
+    } else {
+      Message<T> message{std::move(payload), seq_++, owner().NowNs(), origin_ns};
+      Send(std::move(message));
+    }
+  }
+
+  /// The payload of the next message, to be filled in place and sent with
+  /// EmitPrepared. It holds what an earlier message left there: set every field the
+  /// readers use (for a TactileFrame, the header and the first size() values).
+  T& Prepare() {
+    if constexpr (kPooled) {
+      if (edges_.empty()) return unconnected_.payload;
+      if (prepared_ == nullptr) prepared_ = TakeSlot();
+      return prepared_->message.payload;
+    } else {
+      return unconnected_.payload;
+    }
+  }
+  /// Sends the payload Prepare() returned.
+  void EmitPrepared(std::int64_t origin_ns) {
+    if constexpr (kPooled) {
+      if (prepared_ == nullptr) return Skip();
+      Slot* slot = prepared_;
+      prepared_ = nullptr;
+      SendSlot(slot, origin_ns);
+    } else {
+      Message<T> message{std::move(unconnected_.payload), seq_++, owner().NowNs(), origin_ns};
+      Send(std::move(message));
+    }
   }
 
   std::unique_ptr<EdgeBase> MakeEdge(std::string name, std::size_t capacity,
                                      Overflow overflow) override {
-    return std::make_unique<Edge<T>>(std::move(name), capacity, overflow);
+    if constexpr (kPooled) {
+      if (pool_ == nullptr) {
+        pool_ = std::make_shared<MessagePool<T>>();
+        pool_->Reserve(1);  // the slot being prepared
+      }
+      // What the edge holds, plus the reader's in-place message and its latest one.
+      pool_->Reserve(capacity + 2);
+      return std::make_unique<Edge<T>>(std::move(name), capacity, overflow, pool_);
+    } else {
+      return std::make_unique<Edge<T>>(std::move(name), capacity, overflow);
+    }
   }
 
  private:
+  void Skip() { ++seq_; }
+  Slot* TakeSlot() { return pool_->Acquire(); }
+  void SendSlot(Slot* slot, std::int64_t origin_ns) {
+    Message<T>& m = slot->message;
+    m.seq = seq_++;
+    m.stamp_ns = owner().NowNs();
+    m.origin_ns = origin_ns;
+    if (owner().timed()) owner().metrics().latency_ns.RecordSince(m.stamp_ns, origin_ns);
+    const std::size_t n = edges_.size();
+    slot->refs.store(static_cast<int>(n), std::memory_order_relaxed);
+    for (std::size_t i = 0; i < n; ++i) static_cast<Edge<T>*>(edges_[i])->Push(slot);
+  }
   void Send(Message<T>&& message) {
-    owner().metrics().latency_ns.RecordSince(message.stamp_ns, message.origin_ns);
+    if (owner().timed()) {
+      owner().metrics().latency_ns.RecordSince(message.stamp_ns, message.origin_ns);
+    }
     const std::size_t n = edges_.size();
     for (std::size_t i = 0; i + 1 < n; ++i) static_cast<Edge<T>*>(edges_[i])->Push(message);
     if (n) static_cast<Edge<T>*>(edges_[n - 1])->Push(std::move(message));
   }
+
   std::uint64_t seq_ = 0;
+  Message<T> unconnected_;  ///< Prepare's payload for small types and unconnected ports
+  std::shared_ptr<MessagePool<T>> pool_;
+  Slot* prepared_ = nullptr;
 };
 
 }  // namespace vtp

@@ -10,6 +10,18 @@ namespace vtp {
 
 namespace {
 
+/// The stage's own counters, and for a paced source whose group learned its wake-up, the
+/// time it spun before deadlines and the margin it asks to wake early by.
+std::vector<Stage::NamedCount> CountersOf(const Stage& stage) {
+  std::vector<Stage::NamedCount> counters = stage.ExtraCounters();
+  const StageMetrics& m = stage.metrics();
+  if (m.wake_margin_ns.Get() > 0) {
+    counters.push_back({"wake_spin_ns", m.wake_spin_ns.Get()});
+    counters.push_back({"wake_margin_ns", m.wake_margin_ns.Get()});
+  }
+  return counters;
+}
+
 std::string FormatNs(std::uint64_t ns) {
   char buffer[32];
   if (ns < 10'000) {
@@ -63,7 +75,7 @@ std::string StatsReporter::Table(std::int64_t elapsed_ns) {
                   static_cast<unsigned long long>(m.bad_inputs.Get()));
     out << line;
     previous_processed_[i] = n;
-    const std::vector<Stage::NamedCount> extra = stages[i]->ExtraCounters();
+    const std::vector<Stage::NamedCount> extra = CountersOf(*stages[i]);
     if (!extra.empty()) {
       out << "  " << stages[i]->name() << ":";
       for (const Stage::NamedCount& c : extra) out << " " << c.name << " " << c.value;
@@ -114,7 +126,7 @@ std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& fail
     stage["rate_hz"] = rate(m.processed.Get());
     stage["bad_inputs"] = m.bad_inputs.Get();
     stage["late_frames"] = m.late_frames.Get();
-    const std::vector<Stage::NamedCount> extra = s->ExtraCounters();
+    const std::vector<Stage::NamedCount> extra = CountersOf(*s);
     if (!extra.empty()) {
       ordered_json& counters = stage["counters"] = ordered_json::object();
       for (const Stage::NamedCount& c : extra) counters[std::string(c.name)] = c.value;

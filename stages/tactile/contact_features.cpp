@@ -326,8 +326,9 @@ ContactFeatureExtractor::Result ContactFeatureExtractor::Update(const TaxelGrid&
 ContactFeatures::ContactFeatures(const Params& p) : extractor_(p, kMaxTaxels) {}
 
 void ContactFeatures::Process() {
-  if (!frames.Read(message_)) return;
-  const TactileFrame& f = message_.payload;
+  const Message<TactileFrame>* message = frames.ReadInPlace();
+  if (message == nullptr) return;
+  const TactileFrame& f = message->payload;
   const bool cylinder = f.layout == TactileLayout::kCylinder;
   if (f.unit != TactileUnit::kPressurePa || f.rows < 1 || f.cols < 1 || f.rows > kMaxTaxels ||
       f.cols > kMaxTaxels || f.size() > kMaxTaxels || (cylinder && !(f.radius_m > 0))) {
@@ -341,10 +342,10 @@ void ContactFeatures::Process() {
     return;
   }
   set_.sensor_id = f.sensor_id;
-  contacts.Emit(set_, message_.origin_ns);
+  contacts.Emit(set_, message->origin_ns);
   for (TactileEvent e : events_.view()) {
     e.sensor_id = f.sensor_id;
-    events.Emit(e, message_.origin_ns);
+    events.Emit(e, message->origin_ns);
   }
 }
 

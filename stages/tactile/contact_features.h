@@ -214,7 +214,6 @@ class ContactFeatures final : public StageOf<ContactFeatures> {
 
  private:
   ContactFeatureExtractor extractor_;
-  Message<TactileFrame> message_;
   ContactSet set_;
   ContactEventBuffer events_;
 };

@@ -84,18 +84,20 @@ bool TaxelCalibration::Accept(const TactileFrame& f) {
 }
 
 void TaxelCalibration::Process() {
-  while (raw.Read(in_)) {
-    const TactileFrame& f = in_.payload;
+  // The raw frame is read where it lies and the calibrated one is written in place.
+  while (const Message<TactileFrame>* in = raw.ReadInPlace()) {
+    const TactileFrame& f = in->payload;
     if (!Accept(f)) {
       CountBadInput();
       continue;
     }
     const double dt_s =
-        last_origin_ns_ < 0 ? 0.0 : static_cast<double>(in_.origin_ns - last_origin_ns_) * 1e-9;
-    last_origin_ns_ = in_.origin_ns;
+        last_origin_ns_ < 0 ? 0.0 : static_cast<double>(in->origin_ns - last_origin_ns_) * 1e-9;
+    last_origin_ns_ = in->origin_ns;
     const auto n = static_cast<std::size_t>(f.size());
+    TactileFrame& out = frames.Prepare();
     const CalibrationStatus status = calibrator_->Calibrate(
-        std::span<const float>(f.values.data(), n), dt_s, std::span<float>(out_.values.data(), n));
+        std::span<const float>(f.values.data(), n), dt_s, std::span<float>(out.values.data(), n));
     const CalibrationReport& report = calibrator_->last_report();
     if (report.non_finite > 0) CountBadInput();
     non_finite_.Add(static_cast<std::uint64_t>(report.non_finite));
@@ -103,15 +105,15 @@ void TaxelCalibration::Process() {
     filled_.Add(static_cast<std::uint64_t>(report.filled));
     dead_.RaiseTo(static_cast<std::uint64_t>(report.dead));
     if (status != CalibrationStatus::kCalibrated) return;  // taring: no output yet
-    out_.sensor_id = f.sensor_id;
-    out_.rows = f.rows;
-    out_.cols = f.cols;
-    out_.pitch_m = f.pitch_m;
-    out_.unit = TactileUnit::kPressurePa;
-    out_.layout = f.layout;
-    out_.radius_m = f.radius_m;
+    out.sensor_id = f.sensor_id;
+    out.rows = f.rows;
+    out.cols = f.cols;
+    out.pitch_m = f.pitch_m;
+    out.unit = TactileUnit::kPressurePa;
+    out.layout = f.layout;
+    out.radius_m = f.radius_m;
     calibrated_.Add();
-    frames.Emit(out_, in_.origin_ns);
+    frames.EmitPrepared(in->origin_ns);
     return;  // one message per Process: the executor batches
   }
 }

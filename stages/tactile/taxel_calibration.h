@@ -123,8 +123,6 @@ class TaxelCalibration final : public StageOf<TaxelCalibration> {
   std::unique_ptr<TaxelCalibrator> calibrator_;
   std::uint32_t sensor_id_ = 0;
   bool sensor_known_ = false;  // from the file, else from the first frame
-  Message<TactileFrame> in_;
-  TactileFrame out_;
   std::int64_t last_origin_ns_ = -1;
   Counter calibrated_;
   Counter saturated_;

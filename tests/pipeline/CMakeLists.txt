@@ -9,6 +9,9 @@ vtp_add_test(NAME graph_outputs_test SOURCES graph_outputs_test.cpp LIBS vtp::st
 vtp_add_test(NAME executor_test SOURCES executor_test.cpp LIBS vtp::stages
              LABELS concurrency)
 vtp_add_test(NAME metrics_test SOURCES metrics_test.cpp LIBS vtp::pipeline)
+vtp_add_test(NAME pooled_message_test SOURCES pooled_message_test.cpp LIBS vtp::pipeline
+             LABELS concurrency)
+vtp_add_test(NAME clock_test SOURCES clock_test.cpp LIBS vtp::pipeline LABELS concurrency)
 vtp_add_test(NAME stats_report_test SOURCES stats_report_test.cpp
              LIBS vtp::pipeline nlohmann_json::nlohmann_json)
 vtp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS vtp::stages nlohmann_json::nlohmann_json)

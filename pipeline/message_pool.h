@@ -1,0 +1,100 @@
+#pragma once
+/// @file
+/// Pooled messages: large payloads (tactile frames, point clouds, optical frames) live in
+/// slots of a pool owned by the output port that emits them, and travel through the
+/// rings as pointers to their slot.
+///
+/// The producer takes a free slot, writes the message into it in place and hands the
+/// slot to each edge of its port with a reference count of the number of edges; each
+/// consumer reads the message where it lies, and the last reader's release returns the
+/// slot. The pool grows only while the graph is wired (each edge reserves its capacity
+/// plus what its reader may hold), so a running graph never finds it empty and never
+/// allocates. Only the producer's thread takes slots, and releases from any thread go
+/// onto a lock-free stack that the producer takes whole when its own list runs out:
+/// nothing is ever popped from the shared stack one node at a time, so there is no ABA.
+
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pipeline/message.h"
+
+namespace vtp {
+
+/// Payloads of at least this many bytes travel by slot (kPooledPayload).
+inline constexpr std::size_t kPooledPayloadBytes = 1024;
+
+template <class T>
+inline constexpr bool kPooledPayload = sizeof(T) >= kPooledPayloadBytes;
+
+template <class T>
+class MessagePool;
+
+template <class T>
+struct PoolSlot {
+  Message<T> message;
+  std::atomic<int> refs{0};
+  PoolSlot* next = nullptr;  ///< free-list link
+};
+
+template <class T>
+class MessagePool {
+ public:
+  using Slot = PoolSlot<T>;
+
+  /// Adds `count` slots (allocates: wiring time only).
+  void Reserve(std::size_t count) {
+    if (count == 0) return;
+    blocks_.push_back(std::make_unique<Slot[]>(count));
+    Slot* block = blocks_.back().get();
+    for (std::size_t i = 0; i < count; ++i) {
+      block[i].next = free_;
+      free_ = &block[i];
+    }
+    capacity_ += count;
+  }
+  std::size_t capacity() const { return capacity_; }
+
+  /// The producer's thread: a free slot holding whatever its last user left.
+  /// @throws std::logic_error when every slot is in use, which the reservations rule out
+  /// unless a reader holds messages beyond what its port allows.
+  Slot* Acquire() {
+    if (free_ == nullptr) free_ = returned_.exchange(nullptr, std::memory_order_acquire);
+    if (free_ == nullptr) {
+      throw std::logic_error("message pool of " + std::to_string(capacity_) +
+                             " slots exhausted (a reader holds more than its edge allows)");
+    }
+    Slot* slot = free_;
+    free_ = slot->next;
+    return slot;
+  }
+
+  /// Any thread: drops one reference; the last one returns the slot.
+  static void Release(MessagePool* pool, Slot* slot) {
+    if (slot->refs.fetch_sub(1, std::memory_order_acq_rel) != 1) return;
+    pool->Return(slot);
+  }
+  /// The producer's thread: a slot it took but never handed to an edge.
+  void Unuse(Slot* slot) {
+    slot->next = free_;
+    free_ = slot;
+  }
+
+ private:
+  void Return(Slot* slot) {
+    slot->next = returned_.load(std::memory_order_relaxed);
+    while (!returned_.compare_exchange_weak(slot->next, slot, std::memory_order_release,
+                                            std::memory_order_relaxed)) {
+    }
+  }
+
+  std::vector<std::unique_ptr<Slot[]>> blocks_;
+  std::size_t capacity_ = 0;
+  Slot* free_ = nullptr;                  ///< the producer's own list
+  std::atomic<Slot*> returned_{nullptr};  ///< released by readers, taken whole
+};
+
+}  // namespace vtp
