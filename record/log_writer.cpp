@@ -1,6 +1,7 @@
 #include "record/log_writer.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/uio.h>
 #include <unistd.h>
 
@@ -37,6 +38,26 @@ void AppendName(std::string& out, const std::string& name, const char* what) {
 }
 
 }  // namespace
+
+void CreateParentFolders(const std::string& path) {
+  // mkdir -p of everything before the last '/': each prefix that ends at a '/'.
+  const std::size_t last = path.rfind('/');
+  if (last == std::string::npos || last == 0) return;
+  for (std::size_t at = path.find('/', 1); at != std::string::npos && at <= last;
+       at = path.find('/', at + 1)) {
+    if (path[at - 1] == '/') continue;  // "a//b"
+    const std::string folder = path.substr(0, at);
+    int error = 0;
+    if (::mkdir(folder.c_str(), 0755) != 0) {
+      error = errno;
+      struct stat st {};
+      if (error == EEXIST)
+        error = ::stat(folder.c_str(), &st) != 0 ? errno : S_ISDIR(st.st_mode) ? 0 : ENOTDIR;
+    }
+    if (error != 0)
+      throw LogError(path, 0, "cannot create " + folder + ": " + std::strerror(error));
+  }
+}
 
 std::string EncodeHeader(std::string_view descriptor_set,
                          const std::vector<ChannelInfo>& channels) {
@@ -92,11 +113,18 @@ LogWriter::LogWriter(const std::string& path, std::string_view descriptor_set,
     if (c.id >= known_channels_.size()) known_channels_.resize(c.id + 1u, false);
     known_channels_[c.id] = true;
   }
+  CreateParentFolders(path);
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw LogError(path, 0, std::string("cannot create: ") + std::strerror(errno));
+  if (fd_ < 0) throw LogError(path, 0, "cannot create " + path + ": " + std::strerror(errno));
   buffer_.resize(std::max<std::size_t>(options_.buffer_bytes, 4096));
   // The header goes to the kernel at once: a file is never without its header.
-  WriteAll(header.data(), header.size());
+  try {
+    WriteAll(header.data(), header.size());
+  } catch (const LogError&) {
+    ::close(fd_);
+    fd_ = -1;
+    throw;
+  }
   bytes_ = header.size();
 }
 
@@ -113,8 +141,11 @@ void LogWriter::WriteAll(const void* data, std::size_t n) {
     const ssize_t w = ::write(fd_, p, n);
     if (w < 0) {
       if (errno == EINTR) continue;
-      throw LogError(path_, bytes_, std::string("write failed: ") + std::strerror(errno));
+      failed_ = true;
+      throw LogError(path_, written_to_kernel_,
+                     std::string("write failed: ") + std::strerror(errno));
     }
+    written_to_kernel_ += static_cast<std::uint64_t>(w);
     p += w;
     n -= static_cast<std::size_t>(w);
   }
@@ -122,6 +153,7 @@ void LogWriter::WriteAll(const void* data, std::size_t n) {
 
 void LogWriter::Write(std::uint16_t channel, std::int64_t stamp_ns, std::string_view payload) {
   if (fd_ < 0) throw LogError(path_, bytes_, "write after Close");
+  if (failed_) throw LogError(path_, written_to_kernel_, "write after an earlier write failure");
   if (channel >= known_channels_.size() || !known_channels_[channel]) {
     throw std::invalid_argument("LogWriter::Write: channel " + std::to_string(channel) +
                                 " is not in the header of " + path_);
@@ -157,7 +189,7 @@ void LogWriter::Append(const void* data, std::size_t n) {
 }
 
 void LogWriter::Flush() {
-  if (fd_ < 0) return;
+  if (fd_ < 0 || failed_) return;
   if (used_ > 0) {
     const std::size_t n = used_;
     used_ = 0;
@@ -175,6 +207,11 @@ void LogWriter::Sync() {
 void LogWriter::Close() {
   if (fd_ < 0) return;
   const int fd = fd_;
+  if (failed_) {  // the error was thrown once; what the kernel took stays as it is
+    fd_ = -1;
+    ::close(fd);
+    return;
+  }
   try {
     Flush();
     if (options_.fsync == FsyncPolicy::kOnClose) Sync();

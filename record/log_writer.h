@@ -35,9 +35,15 @@ std::string EncodeHeader(std::string_view descriptor_set, const std::vector<Chan
 void EncodeRecordHeader(unsigned char* out, std::uint16_t channel, std::int64_t stamp_ns,
                         std::string_view payload);
 
+/// mkdir -p of the folders `path` names before its file name (relative to the working
+/// directory when `path` is relative). Throws LogError "cannot create FOLDER: strerror".
+void CreateParentFolders(const std::string& path);
+
 class LogWriter {
  public:
-  /// Creates (truncates) `path` and writes the header. Throws LogError naming the file.
+  /// Creates (truncates) `path`, and the folders it names that are missing
+  /// (CreateParentFolders), and writes the header. Throws LogError naming the file:
+  /// "cannot create PATH: strerror", or a write failure (a full disk) for the header.
   LogWriter(const std::string& path, std::string_view descriptor_set,
             const std::vector<ChannelInfo>& channels, LogWriterOptions options = {});
   ~LogWriter();
@@ -45,7 +51,10 @@ class LogWriter {
   LogWriter& operator=(const LogWriter&) = delete;
 
   /// Appends one record. `channel` must be one of the header's. Throws LogError when
-  /// the kernel refuses the bytes (disk full, I/O error).
+  /// the kernel refuses the bytes (disk full, file size limit, I/O error); the writer is
+  /// then failed(): it writes nothing more (a later Write throws, Flush does nothing,
+  /// Close only closes), so the file holds its header and the records before the
+  /// failure, the last perhaps cut, which a LogReader reports as the tail.
   void Write(std::uint16_t channel, std::int64_t stamp_ns, std::string_view payload);
   /// Hands the buffered bytes to the kernel (and fdatasyncs under kEveryFlush).
   void Flush();
@@ -57,6 +66,10 @@ class LogWriter {
   std::uint64_t records_written() const { return records_; }
   /// Bytes in the file so far, header included (buffered bytes counted).
   std::uint64_t bytes_written() const { return bytes_; }
+  /// Bytes the kernel accepted (what is in the file whatever happens next).
+  std::uint64_t bytes_in_file() const { return written_to_kernel_; }
+  /// A write failed (see Write).
+  bool failed() const { return failed_; }
 
  private:
   void Append(const void* data, std::size_t n);
@@ -71,6 +84,8 @@ class LogWriter {
   std::size_t used_ = 0;
   std::uint64_t records_ = 0;
   std::uint64_t bytes_ = 0;
+  std::uint64_t written_to_kernel_ = 0;
+  bool failed_ = false;
 };
 
 }  // namespace vtp::record

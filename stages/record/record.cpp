@@ -1,6 +1,7 @@
 #include "stages/record/record.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -58,26 +59,60 @@ void Record::Start() {
     channels.push_back({static_cast<std::uint16_t>(i), p_.streams[i], d.full_name()});
     descriptors.push_back(&d);
   }
+  // A folder that cannot be created or a file that cannot be opened is a bad path,
+  // whatever on_write_error says; a header the disk refuses is a write error.
   try {
     writer_ = std::make_unique<record::LogWriter>(
         p_.path, record::BuildDescriptorSet(descriptors), channels,
         record::LogWriterOptions{1 << 20, FsyncOf(p_.fsync)});
   } catch (const record::LogError& e) {
-    throw ConfigError("path", e.what());
+    const std::string what = e.what();
+    if (what.find("cannot create") != std::string::npos || stop_graph()) {
+      std::string streams;
+      for (const std::string& s : p_.streams) streams += (streams.empty() ? "" : ", ") + s;
+      throw ConfigError("path", "recording " + streams + " to " + p_.path + ": " + what);
+    }
+    FailWriting("the header of " + p_.path + " cannot be written: " + what);
+    return;
   }
   ring_ = std::make_unique<record::ByteRing>(static_cast<std::size_t>(p_.ring_bytes));
   bytes_scratch_.reserve(64 << 10);
   thread_ = std::thread([this] { WriterLoop(); });
 }
 
+void Record::FailWriting(const std::string& message) {
+  writer_error_ = message;
+  writer_failed_.store(true, std::memory_order_release);
+  if (!stop_graph()) {
+    std::fprintf(stderr,
+                 "Record %s: %s; recording stopped, the graph goes on (on_write_error: "
+                 "stop_recording)\n",
+                 name().c_str(), message.c_str());
+  }
+}
+
+std::string Record::write_error() const {
+  return writer_failed_.load(std::memory_order_acquire) ? writer_error_ : std::string();
+}
+
 void Record::ThrowIfWriterFailed() {
-  if (writer_failed_.load(std::memory_order_acquire)) {
-    throw std::runtime_error("recording to " + p_.path + " failed: " + writer_error_);
+  if (stop_graph() && writer_failed_.load(std::memory_order_acquire)) {
+    throw std::runtime_error("recording failed: " + writer_error_);
+  }
+}
+
+void Record::DiscardInputs() {
+  for (Stream& s : streams_) {
+    while (s.type->Discard(*s.input)) lost_.Add();
   }
 }
 
 void Record::Process() {
   ThrowIfWriterFailed();
+  if (writer_failed_.load(std::memory_order_acquire)) {
+    DiscardInputs();
+    return;
+  }
   // One message from each input that has one, so no stream starves another.
   for (std::size_t i = 0; i < streams_.size(); ++i) {
     Stream& s = streams_[i];
@@ -110,7 +145,10 @@ void Record::Enqueue(std::uint16_t channel, const io::WireEnvelope& envelope) {
   stalls_.Add();
   const std::int64_t t0 = SteadyNs();
   while (!ring_->TryWrite(head, sizeof head, bytes_scratch_.data(), bytes_scratch_.size())) {
-    if (writer_failed_.load(std::memory_order_acquire)) break;
+    if (writer_failed_.load(std::memory_order_acquire)) {
+      lost_.Add();
+      break;
+    }
     ring_->WaitForRoom(need, 1'000'000);
   }
   stall_ns_.Add(static_cast<std::uint64_t>(SteadyNs() - t0));
@@ -121,6 +159,8 @@ void Record::WriterLoop() {
   std::string payload;
   payload.reserve(64 << 10);
   unsigned char head[kFrameHeaderBytes];
+  std::uint16_t channel = 0;
+  bool any = false;
   try {
     for (;;) {
       if (ring_->Readable() == 0) {
@@ -130,7 +170,8 @@ void Record::WriterLoop() {
         continue;
       }
       ring_->Peek(0, head, sizeof head);
-      const auto channel = record::internal::GetLe<std::uint16_t>(head);
+      channel = record::internal::GetLe<std::uint16_t>(head);
+      any = true;
       const auto stamp_ns = record::internal::GetLe<std::int64_t>(head + 2);
       const auto n = record::internal::GetLe<std::uint32_t>(head + 10);
       payload.resize(n);
@@ -143,17 +184,29 @@ void Record::WriterLoop() {
     writer_->Close();
     bytes_.RaiseTo(writer_->bytes_written());
   } catch (const std::exception& e) {
-    writer_error_ = e.what();
-    writer_failed_.store(true, std::memory_order_release);
-    // Keep draining so a blocked graph thread is released; the bytes are lost.
-    while (!ring_->closed() || ring_->Readable() > 0) {
-      const std::size_t n = ring_->Readable();
-      if (n > 0) {
-        ring_->Consume(n);
-      } else {
-        ring_->WaitForData(1'000'000);
-      }
+    const std::string stream = any ? p_.streams[channel] : std::string("(none yet)");
+    FailWriting("cannot write " + p_.path + " (record " + std::to_string(written_.Get() + 1) +
+                ", stream " + stream + "; the file keeps its first " +
+                std::to_string(writer_->bytes_in_file()) + " bytes): " + e.what());
+    try {
+      writer_->Close();  // a failed writer only closes the file
+    } catch (const std::exception&) {
     }
+    DiscardAfterFailure();
+  }
+}
+
+void Record::DiscardAfterFailure() {
+  // Keep draining so a blocked graph thread is released; those records are lost.
+  unsigned char head[kFrameHeaderBytes];
+  while (!ring_->closed() || ring_->Readable() > 0) {
+    if (ring_->Readable() == 0) {
+      ring_->WaitForData(1'000'000);
+      continue;
+    }
+    ring_->Peek(0, head, sizeof head);
+    ring_->Consume(sizeof head + record::internal::GetLe<std::uint32_t>(head + 10));
+    lost_in_writer_.Add();
   }
 }
 
@@ -169,7 +222,9 @@ std::vector<Stage::NamedCount> Record::ExtraCounters() const {
           {"bytes", bytes_.Get()},
           {"dropped", dropped_.Get()},
           {"stalls", stalls_.Get()},
-          {"stall_ns", stall_ns_.Get()}};
+          {"stall_ns", stall_ns_.Get()},
+          {"write_errors", write_errors()},
+          {"lost", lost()}};
 }
 
 }  // namespace vtp

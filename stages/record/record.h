@@ -14,7 +14,8 @@
 ///
 /// Ports: one input per stream, named by the stream string ("stage.port") and typed by
 /// the matching entry of `types` (an in-process payload name with a wire type).
-/// Counters (stats table and JSON): records, bytes, dropped, stalls, stall_ns.
+/// Counters (stats table and JSON): records, bytes, dropped, stalls, stall_ns,
+/// write_errors (0 or 1), lost.
 ///
 ///   record:
 ///     kind: Record
@@ -47,6 +48,7 @@ struct RecordParams {
   std::int64_t ring_bytes = 8 << 20;
   std::string fsync = "close";
   std::string frame_id;
+  std::string on_write_error = "stop_graph";
 
   template <class V>
   void Visit(V& v) {
@@ -62,6 +64,10 @@ struct RecordParams {
       "or never")
         .OneOf({"close", "flush", "never"});
     v("frame_id", frame_id, "frame_id written into each record's header");
+    v("on_write_error", on_write_error,
+      "the file cannot be written (disk full): stop_graph (fail with the error) or "
+      "stop_recording (report it, count what follows as lost, the graph goes on)")
+        .OneOf({"stop_graph", "stop_recording"});
   }
   /// streams and types: io::RequireStreamTypes; at most 65535 streams.
   void Check(ParamCheck& c) const;
@@ -88,6 +94,12 @@ class Record final : public StageOf<Record> {
   std::uint64_t dropped() const { return dropped_.Get(); }
   std::uint64_t stalls() const { return stalls_.Get(); }
   std::uint64_t stall_ns() const { return stall_ns_.Get(); }
+  /// 1 once writing failed (write_error() says how), else 0.
+  std::uint64_t write_errors() const { return writer_failed_.load() ? 1 : 0; }
+  /// Messages read after writing failed, and records the writer thread discarded then.
+  std::uint64_t lost() const { return lost_.Get() + lost_in_writer_.Get(); }
+  /// The failure: file, stream, records before it and the system's reason; "" if none.
+  std::string write_error() const;
 
  private:
   struct Stream {
@@ -96,7 +108,11 @@ class Record final : public StageOf<Record> {
   };
   void Enqueue(std::uint16_t channel, const io::WireEnvelope& envelope);
   void WriterLoop();
+  void DiscardAfterFailure();
+  void FailWriting(const std::string& message);
   void ThrowIfWriterFailed();
+  void DiscardInputs();
+  bool stop_graph() const { return p_.on_write_error == "stop_graph"; }
 
   Params p_;
   std::vector<Stream> streams_;
@@ -110,9 +126,11 @@ class Record final : public StageOf<Record> {
   Counter dropped_;
   Counter stalls_;
   Counter stall_ns_;
+  Counter lost_;
   // Writer thread.
   Counter written_;
   Counter bytes_;
+  Counter lost_in_writer_;
 };
 
 }  // namespace vtp

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -185,8 +186,11 @@ TEST(Record, DropPolicyAccountsForEveryMessage) {
 }
 
 TEST(Record, UnwritablePathIsAConfigErrorAtStart) {
+  // Missing folders are created, so the unwritable path is under a regular file.
+  const std::string file = testing::TempPath("plain_file");
+  std::ofstream(file) << "x";
   RecordParams p;
-  p.path = "/nonexistent_dir_for_vtpipe/x.vtlog";
+  p.path = file + "/x.vtlog";
   Record record(p);
   record.set_name("rec");
   SimulatedClock clock;
@@ -196,7 +200,9 @@ TEST(Record, UnwritablePathIsAConfigErrorAtStart) {
     ADD_FAILURE() << "started";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "path");
-    EXPECT_NE(std::string(e.what()).find("/nonexistent_dir_for_vtpipe/x.vtlog"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cannot create " + file + ": Not a directory"),
+              std::string::npos)
+        << e.what();
   }
 }
 
