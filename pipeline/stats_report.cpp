@@ -1,5 +1,6 @@
 #include "pipeline/stats_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <utility>
@@ -35,6 +36,18 @@ double Rate(std::uint64_t now, std::uint64_t before, std::int64_t interval_ns) {
 
 }  // namespace
 
+std::uint64_t MessagesOf(const Stage& stage) {
+  if (!stage.is_source()) return stage.metrics().processed.Get();
+  bool connected = false;
+  std::uint64_t most = 0;
+  for (const OutputPortBase* out : stage.outputs()) {
+    if (out->edges().empty()) continue;
+    connected = true;
+    most = std::max(most, out->edges().front()->metrics().pushed.Get());
+  }
+  return connected ? most : stage.metrics().processed.Get();
+}
+
 StatsReporter::StatsReporter(const Graph& graph)
     : graph_(&graph),
       previous_processed_(graph.stages().size(), 0),
@@ -51,7 +64,7 @@ std::string StatsReporter::Table(std::int64_t elapsed_ns) {
   const auto& stages = graph_->stages();
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const StageMetrics& m = stages[i]->metrics();
-    const std::uint64_t n = m.processed.Get();
+    const std::uint64_t n = MessagesOf(*stages[i]);
     const LatencySummary proc = m.process_ns.Summarize();
     const LatencySummary lat = m.latency_ns.Summarize();
     std::snprintf(line, sizeof line, "%-22.22s %10llu %9.1f %9s %9s %9s %9s %6llu %6llu\n",
@@ -111,7 +124,8 @@ std::string StatsReporter::Json(std::int64_t elapsed_ns, const std::string& fail
     stage["name"] = s->name();
     stage["kind"] = s->kind();
     stage["processed"] = m.processed.Get();
-    stage["rate_hz"] = rate(m.processed.Get());
+    stage["messages"] = MessagesOf(*s);
+    stage["rate_hz"] = rate(MessagesOf(*s));
     stage["bad_inputs"] = m.bad_inputs.Get();
     stage["late_frames"] = m.late_frames.Get();
     const std::vector<Stage::NamedCount> extra = s->ExtraCounters();

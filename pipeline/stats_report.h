@@ -11,12 +11,19 @@
 
 namespace vtp {
 
+/// A stage's messages, the table's `msgs` and JSON's `messages`: for a source, what it
+/// emitted (the most on any one connected output; a source polling a transport, such as
+/// DdsSubscribe, emits none or many per Process call), else, or for a source with no
+/// connected output, its Process calls (one per message read).
+std::uint64_t MessagesOf(const Stage& stage);
+
 class StatsReporter {
  public:
   explicit StatsReporter(const Graph& graph);
 
   /// A fixed-width table of every stage and edge. Rates are over the time since the
-  /// previous call (the whole run on the first).
+  /// previous call (the whole run on the first); a stage's `msgs` and `rate_hz` count
+  /// MessagesOf.
   std::string Table(std::int64_t elapsed_ns);
 
   /// The whole run's metrics as one JSON document (compact, one line and a newline).

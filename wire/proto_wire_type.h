@@ -185,11 +185,14 @@ class ProtoWireType final : public WireType {
   }
 
   bool EmitParsed(OutputPortBase& output, std::string_view bytes, WireEnvelope& envelope,
-                  std::int64_t utc_offset_ns = 0) const override {
+                  std::int64_t utc_offset_ns = 0,
+                  std::int64_t absent_origin_ns = kOriginAsWritten) const override {
     VTP_CHECK(output.type() == typeid(T));
     static thread_local T payload;
     if (!Parse(bytes, payload, &envelope, nullptr, utc_offset_ns)) return false;
-    static_cast<OutputPort<T>&>(output).Emit(payload, envelope.origin_ns - utc_offset_ns);
+    const bool absent = envelope.origin_ns == 0 && absent_origin_ns != kOriginAsWritten;
+    static_cast<OutputPort<T>&>(output).Emit(
+        payload, absent ? absent_origin_ns : envelope.origin_ns - utc_offset_ns);
     return true;
   }
 

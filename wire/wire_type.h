@@ -94,10 +94,15 @@ class WireType {
 
   /// Parses `bytes` as this type and emits the payload on `output` (a port made by
   /// MakeOutput) with the recorded origin_ns, its times shifted back by `utc_offset_ns`
-  /// (envelope gets the header's fields as read). False, emitting nothing, when the bytes
-  /// are not a valid message of this type.
+  /// (envelope gets the header's fields as read). A header whose origin_ns is 0 (absent:
+  /// proto3 cannot tell them apart) is emitted with `absent_origin_ns` as its origin
+  /// unless that is kOriginAsWritten (DdsSubscribe gives the sample's arrival, so
+  /// latency is not measured from time 0). False, emitting nothing, when the bytes are
+  /// not a valid message of this type (the checks Validate makes).
+  static constexpr std::int64_t kOriginAsWritten = INT64_MIN;
   virtual bool EmitParsed(OutputPortBase& output, std::string_view bytes, WireEnvelope& envelope,
-                          std::int64_t utc_offset_ns = 0) const = 0;
+                          std::int64_t utc_offset_ns = 0,
+                          std::int64_t absent_origin_ns = kOriginAsWritten) const = 0;
 
   /// Whether `bytes` are a valid message of this type (parses and passes FromProto's
   /// checks), emitting nothing; on false, `why` (when given) says what is wrong. For

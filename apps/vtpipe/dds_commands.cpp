@@ -12,6 +12,7 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <string_view>
 #include <thread>
 
 #include <google/protobuf/message.h>
@@ -30,6 +31,7 @@ namespace vtp::cli {
 namespace {
 
 volatile std::sig_atomic_t g_echo_stop = 0;
+constexpr long long kInvalidReasonsShown = 10;  // then invalid samples are only counted
 extern "C" void OnEchoStop(int) { g_echo_stop = 1; }
 
 struct DdsArgs {
@@ -105,10 +107,22 @@ int Echo(const EchoArgs& args, const DdsArgs& dds_args) {
     std::condition_variable done;
     long long printed = 0;
     long long unparsable = 0;
+    long long invalid = 0;
     std::string text;
+    std::string why;
     auto on_sample = [&](std::span<const std::uint8_t> bytes, const dds::SampleMeta&) {
       std::lock_guard lock(mutex);
       if (args.count > 0 && printed >= args.count) return;
+      // DdsSubscribe's checks (the type's parse and FromProto: counts, finiteness, ...).
+      const std::string_view view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+      if (!wire->Validate(view, &why)) {
+        if (++invalid <= kInvalidReasonsShown) {
+          std::cerr << "vtpipe echo: skipped an invalid " << wire->dds_type_name() << ": " << why
+                    << (invalid == kInvalidReasonsShown ? " (further ones only counted)" : "")
+                    << "\n";
+        }
+        return;
+      }
       message->Clear();
       if (!message->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
         ++unparsable;
@@ -145,6 +159,7 @@ int Echo(const EchoArgs& args, const DdsArgs& dds_args) {
     std::cerr << "vtpipe echo: " << printed << " sample" << (printed == 1 ? "" : "s") << " of "
               << wire->dds_type_name() << " on '" << args.topic << "'";
     if (bad > 0) std::cerr << ", " << bad << " undecodable skipped";
+    if (invalid > 0) std::cerr << ", " << invalid << " invalid skipped";
     std::cerr << "\n";
     return kExitOk;
   } catch (const ConfigError& e) {
@@ -189,7 +204,8 @@ void RegisterDdsCommands(CLI::App& app, CommandList& commands) {
   CLI::App* echo = app.add_subcommand(
       "echo",
       "print the samples of a DDS topic, one a line (protobuf text, or JSON with --json);\n"
-      "the type comes from discovery unless --type names it. Ctrl-C or --count stops.");
+      "the type comes from discovery unless --type names it. Samples that fail the type's\n"
+      "checks (DdsSubscribe's) are skipped and counted. Ctrl-C or --count stops.");
   echo->add_option("topic", echo_args->topic, "DDS topic, e.g. vtp/left/contacts")->required();
   echo->add_flag("--json", echo_args->json, "print protobuf JSON");
   echo->add_option("--count", echo_args->count, "exit after N samples")

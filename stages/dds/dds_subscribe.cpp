@@ -66,9 +66,12 @@ void DdsSubscribe::Process() {
     if (pending_.empty()) return;
     std::swap(pending_, batch_);
   }
+  // A sample without an origin (origin_ns 0) gets the time it entered the graph.
+  const std::int64_t arrived_ns = process_start_ns() >= 0 ? process_start_ns() : NowNs();
   for (const std::string& bytes : batch_) {
-    if (wire_->EmitParsed(*out_, bytes, envelope_, UtcOffsetNs())) {
+    if (wire_->EmitParsed(*out_, bytes, envelope_, UtcOffsetNs(), arrived_ns)) {
       emitted_.fetch_add(1, std::memory_order_relaxed);
+      if (envelope_.origin_ns == 0) no_origin_.fetch_add(1, std::memory_order_relaxed);
     } else {
       CountBadInput();
     }
@@ -81,5 +84,9 @@ void DdsSubscribe::Process() {
 }
 
 void DdsSubscribe::Stop() { CloseReader(); }
+
+std::vector<Stage::NamedCount> DdsSubscribe::ExtraCounters() const {
+  return {{"samples", emitted()}, {"no_origin", no_origin()}, {"backlog_drops", backlog_drops()}};
+}
 
 }  // namespace vtp::io

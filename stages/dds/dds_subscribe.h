@@ -16,7 +16,15 @@
 /// not decode (bad CDR envelope or bytes that are not a valid message of `type`) is
 /// counted as a bad input and skipped. When the backlog is full the oldest waiting
 /// sample is dropped and counted in backlog_drops(). Only writers of the same DDS type
-/// name match. The source runs until the graph stops.
+/// name match. The source runs until the graph stops; a writer that goes away (killed)
+/// and comes back, or a new one, is matched again without a restart.
+///
+/// Counted samples, not polls: the stats table's `msgs` of a source is what it emitted
+/// (pipeline/stats_report.h), and the counters `samples`, `no_origin` and
+/// `backlog_drops` are listed under the stage. A sample whose header has no origin_ns
+/// (0, as from an application that does not set it) is emitted with the time it
+/// entered the graph (the poll that emits it) as its origin and counted in
+/// no_origin(): latency downstream is measured from its arrival, not from time 0.
 ///
 /// Ports: out `out` (of `type`).
 
@@ -89,6 +97,9 @@ class DdsSubscribe final : public StageOf<DdsSubscribe> {
   std::uint64_t emitted() const { return emitted_.load(std::memory_order_relaxed); }
   /// Samples dropped because the backlog was full.
   std::uint64_t backlog_drops() const { return backlog_drops_.load(std::memory_order_relaxed); }
+  /// Samples emitted without an origin_ns of their own (given their arrival).
+  std::uint64_t no_origin() const { return no_origin_.load(std::memory_order_relaxed); }
+  std::vector<NamedCount> ExtraCounters() const override;
   /// Writers matched now (0 before Start).
   int matched_writers() const { return reader_ ? reader_->matched_writers() : 0; }
   std::string dds_type_name() const { return wire_->dds_type_name(); }
@@ -111,6 +122,7 @@ class DdsSubscribe final : public StageOf<DdsSubscribe> {
 
   std::atomic<std::uint64_t> emitted_{0};
   std::atomic<std::uint64_t> backlog_drops_{0};
+  std::atomic<std::uint64_t> no_origin_{0};
   std::shared_ptr<dds::Participant> participant_;  // outlives reader_
   std::unique_ptr<dds::BytesReader> reader_;
 };

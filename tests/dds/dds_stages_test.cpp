@@ -34,6 +34,7 @@
 #include "stages/dds/dds_publish.h"
 #include "stages/dds/dds_subscribe.h"
 #include "stages/dds/ros2_publisher.h"
+#include "tests/dds/dds_stage_rigs.h"
 #include "tests/dds/dds_test_util.h"
 #include "tests/dds/wire_test_rig.h"
 #include "vtp/tactile.pb.h"
@@ -46,8 +47,12 @@ using dds::testing::TestDomain;
 using dds::testing::UniqueTopic;
 using dds::testing::WaitUntil;
 using ::testing::HasSubstr;
+using testing::PublishParams;
+using testing::PublishRig;
 using testing::SamePayload;
 using testing::SampleBytes;
+using testing::SubscribeParams;
+using testing::SubscribeRig;
 using testing::WireCollector;
 using testing::WireFeeder;
 
@@ -63,83 +68,6 @@ std::int64_t SystemUtcNs() {
              std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
-
-DdsPublishParams PublishParams(const std::string& type, const std::string& topic,
-                               const std::string& transport, const std::string& qos = "state",
-                               int depth = 64) {
-  DdsPublishParams p;
-  p.topic = topic;
-  p.type = type;
-  p.qos = qos;
-  p.depth = depth;
-  p.domain_id = TestDomain();
-  p.transport = transport;
-  return p;
-}
-
-DdsSubscribeParams SubscribeParams(const std::string& type, const std::string& topic,
-                                   const std::string& transport, const std::string& qos = "state",
-                                   int depth = 64) {
-  DdsSubscribeParams p;
-  p.topic = topic;
-  p.type = type;
-  p.qos = qos;
-  p.depth = depth;
-  p.domain_id = TestDomain();
-  p.transport = transport;
-  return p;
-}
-
-/// A feeder wired to a DdsPublish, on simulated time unless given another clock.
-struct PublishRig {
-  PublishRig(const WireType& wire, const DdsPublishParams& p, const Clock* run_clock = nullptr)
-      : feeder(wire), publish(p) {
-    feeder.set_name("feeder");
-    publish.set_name("publish:" + p.topic);
-    feeder.set_clock(run_clock != nullptr ? run_clock : &clock);
-    publish.set_clock(run_clock != nullptr ? run_clock : &clock);
-    edge = ConnectPorts(feeder.out(), publish.in(), 4096, Overflow::kDropNewest);
-  }
-  /// Feeds `bytes` and lets the publisher handle it.
-  bool Send(const std::string& bytes) {
-    if (!feeder.Emit(bytes)) return false;
-    while (publish.in().HasData()) publish.Process();
-    return true;
-  }
-  SimulatedClock clock;
-  WireFeeder feeder;
-  DdsPublish publish;
-  std::unique_ptr<EdgeBase> edge;
-};
-
-/// A DdsSubscribe wired to a collector, on simulated time unless given another clock.
-struct SubscribeRig {
-  SubscribeRig(const WireType& wire, const DdsSubscribeParams& p, const Clock* run_clock = nullptr)
-      : subscribe(p), collector(wire) {
-    subscribe.set_name("subscribe");
-    collector.set_name("collector");
-    subscribe.set_clock(run_clock != nullptr ? run_clock : &clock);
-    collector.set_clock(run_clock != nullptr ? run_clock : &clock);
-    edge = ConnectPorts(subscribe.out(), collector.in(), 4096, Overflow::kDropNewest);
-  }
-  void Poll() {
-    subscribe.Process();
-    collector.Collect();
-  }
-  /// Polls until `n` samples arrived (or the timeout); true when they did.
-  bool WaitFor(
-      std::size_t n, const std::function<bool()>& give_up = [] { return false; }) {
-    return WaitUntil([&] {
-             Poll();
-             return collector.received().size() >= n || give_up();
-           }) &&
-           collector.received().size() >= n;
-  }
-  SimulatedClock clock;
-  DdsSubscribe subscribe;
-  WireCollector collector;
-  std::unique_ptr<EdgeBase> edge;
-};
 
 /// What a sample looks like after one trip through the in-process types (the converter
 /// may normalise), which is what must arrive on the other side.

@@ -79,9 +79,10 @@ TEST(StatsReportJson, ParsesWithTheSchemaAndNamesRoundTrip) {
   EXPECT_EQ(j["stages"][1]["name"], kSink);
   for (const ordered_json& s : j["stages"]) {
     EXPECT_EQ(Keys(s),
-              (std::vector<std::string>{"name", "kind", "processed", "rate_hz", "bad_inputs",
-                                        "late_frames", "process_ns", "latency_ns"}));
+              (std::vector<std::string>{"name", "kind", "processed", "messages", "rate_hz",
+                                        "bad_inputs", "late_frames", "process_ns", "latency_ns"}));
     EXPECT_TRUE(s["processed"].is_number_unsigned()) << s;
+    EXPECT_TRUE(s["messages"].is_number_unsigned()) << s;
     EXPECT_GE(s["processed"].get<std::uint64_t>(), 20u) << s;
     EXPECT_TRUE(s["rate_hz"].is_number_float()) << s;
     EXPECT_TRUE(s["bad_inputs"].is_number_unsigned()) << s;
