@@ -20,3 +20,11 @@ vtp_add_test(NAME dds_foreign_samples_test SOURCES dds_foreign_samples_test.cpp
              LIBS vtp::stages vtp::dds_stages nlohmann_json::nlohmann_json LABELS concurrency)
 target_compile_definitions(dds_foreign_samples_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(dds_foreign_samples_test vtpipe)
+add_executable(fault_publisher fault_publisher.cpp)
+target_link_libraries(fault_publisher PRIVATE vtp_build_flags vtp::stages vtp::dds_stages vtp::wire)
+target_include_directories(fault_publisher PRIVATE ${PROJECT_SOURCE_DIR})
+vtp_add_test(NAME dds_restart_test SOURCES dds_restart_test.cpp
+             LIBS vtp::stages vtp::dds_stages vtp::schemas)
+target_compile_definitions(dds_restart_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>"
+                                                    FAULT_PUBLISHER_BINARY="$<TARGET_FILE:fault_publisher>")
+add_dependencies(dds_restart_test vtpipe fault_publisher)

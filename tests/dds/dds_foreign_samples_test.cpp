@@ -23,6 +23,7 @@
 #include "pipeline/graph.h"
 #include "pipeline/stats_report.h"
 #include "stages/builtin_catalog.h"
+#include "tests/dds/contact_set_bytes.h"
 #include "tests/dds/dds_stage_rigs.h"
 #include "tests/testing/child_process.h"
 #include "tests/testing/temp_path.h"
@@ -39,6 +40,7 @@ using dds::testing::kDiscoveryTimeout;
 using dds::testing::TestDomain;
 using dds::testing::UniqueTopic;
 using dds::testing::WaitUntil;
+using testing::ContactSetBytes;
 using ::testing::HasSubstr;
 using testing::SubscribeParams;
 using testing::SubscribeRig;
@@ -51,23 +53,6 @@ class NoIntraprocess : public ::testing::Environment {
     ::testing::AddGlobalTestEnvironment(new NoIntraprocess);
 
 const WireType& ContactSetWire() { return *FindWireType("ContactSet"); }
-
-/// A ContactSet as another application writes it: `contacts` contacts of 0.5 N each,
-/// origin_ns as given (0: not set).
-std::string ContactSetBytes(int contacts, std::int64_t origin_ns, double first_force_n = 0.5) {
-  v1::ContactSet m;
-  m.mutable_header()->set_seq(1);
-  m.mutable_header()->set_stamp_ns(origin_ns);
-  m.mutable_header()->set_origin_ns(origin_ns);
-  m.mutable_header()->set_source("other_app.contacts");
-  for (int i = 0; i < contacts; ++i) {
-    v1::ContactSet::Contact* c = m.add_contacts();
-    c->set_id(i);
-    c->set_force_n(i == 0 ? first_force_n : 0.5);
-    c->set_taxels(4);
-  }
-  return m.SerializeAsString();
-}
 
 struct ForeignWriter {
   explicit ForeignWriter(const std::string& topic)
