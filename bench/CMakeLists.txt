@@ -59,6 +59,17 @@ target_link_libraries(view_server_peer PRIVATE vtp_build_flags vtp::view
                       nlohmann_json::nlohmann_json)
 target_include_directories(view_server_peer PRIVATE ${PROJECT_SOURCE_DIR})
 
+# The soak (bench/soak.cpp): the two-finger chain at 2 x 1.9 kHz with DDS and recording,
+# 30 min by default. Not a benchmark `make bench` runs; its 60 s version is a test.
+add_executable(soak soak.cpp)
+target_link_libraries(soak PRIVATE vtp_build_flags vtp::stages vtp::dds_stages vtp::dds)
+target_include_directories(soak PRIVATE ${PROJECT_SOURCE_DIR})
+if(VTP_BUILD_TESTS)
+  add_test(NAME soak_60s
+           COMMAND soak --seconds 60 --warmup-seconds 20 --max-rss-slope-kib-per-min 1024)
+  set_tests_properties(soak_60s PROPERTIES LABELS "soak;concurrency" TIMEOUT 240 RUN_SERIAL TRUE)
+endif()
+
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
 set(vtp_bench_commands)
