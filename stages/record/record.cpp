@@ -72,7 +72,7 @@ void Record::Start() {
       for (const std::string& s : p_.streams) streams += (streams.empty() ? "" : ", ") + s;
       throw ConfigError("path", "recording " + streams + " to " + p_.path + ": " + what);
     }
-    FailWriting("the header of " + p_.path + " cannot be written: " + what);
+    FailWriting("recording to " + p_.path + " failed: the header cannot be written: " + what);
     return;
   }
   ring_ = std::make_unique<record::ByteRing>(static_cast<std::size_t>(p_.ring_bytes));
@@ -97,7 +97,7 @@ std::string Record::write_error() const {
 
 void Record::ThrowIfWriterFailed() {
   if (stop_graph() && writer_failed_.load(std::memory_order_acquire)) {
-    throw std::runtime_error("recording failed: " + writer_error_);
+    throw std::runtime_error(writer_error_);
   }
 }
 
@@ -185,9 +185,10 @@ void Record::WriterLoop() {
     bytes_.RaiseTo(writer_->bytes_written());
   } catch (const std::exception& e) {
     const std::string stream = any ? p_.streams[channel] : std::string("(none yet)");
-    FailWriting("cannot write " + p_.path + " (record " + std::to_string(written_.Get() + 1) +
-                ", stream " + stream + "; the file keeps its first " +
-                std::to_string(writer_->bytes_in_file()) + " bytes): " + e.what());
+    FailWriting("recording to " + p_.path + " failed: record " +
+                std::to_string(written_.Get() + 1) + " (stream " + stream +
+                ") cannot be written, the file keeps its first " +
+                std::to_string(writer_->bytes_in_file()) + " bytes: " + e.what());
     try {
       writer_->Close();  // a failed writer only closes the file
     } catch (const std::exception&) {

@@ -228,8 +228,8 @@ TEST(RecordFaults, FileSizeLimitStopsTheRunNamingFileAndStreamAndTheRecordsBefor
   const LimitedRun run = RunWithFileSizeLimit("stop_graph");
   EXPECT_EQ(run.result.exit_code, 1) << run.result.err;  // a stage failed
   EXPECT_THAT(run.result.err, HasSubstr("stage 'record' failed")) << run.result.err;
-  EXPECT_THAT(run.result.err, HasSubstr("cannot write " + run.log)) << run.result.err;
-  EXPECT_THAT(run.result.err, HasSubstr("stream left_array.frames")) << run.result.err;
+  EXPECT_THAT(run.result.err, HasSubstr("recording to " + run.log + " failed: ")) << run.result.err;
+  EXPECT_THAT(run.result.err, HasSubstr("(stream left_array.frames)")) << run.result.err;
   EXPECT_THAT(run.result.err, HasSubstr("File too large")) << run.result.err;
   ASSERT_TRUE(run.stats.contains("failure")) << run.result.err;
   EXPECT_EQ(run.stats["failure"]["stage"], "record");
@@ -239,8 +239,8 @@ TEST(RecordFaults, FileSizeLimitStopsTheRunNamingFileAndStreamAndTheRecordsBefor
 TEST(RecordFaults, FileSizeLimitWithStopRecordingLetsTheGraphFinish) {
   const LimitedRun run = RunWithFileSizeLimit("stop_recording");
   EXPECT_EQ(run.result.exit_code, 0) << run.result.err;
-  EXPECT_THAT(run.result.err, HasSubstr("cannot write " + run.log)) << run.result.err;
-  EXPECT_THAT(run.result.err, HasSubstr("stream left_array.frames")) << run.result.err;
+  EXPECT_THAT(run.result.err, HasSubstr("recording to " + run.log + " failed: ")) << run.result.err;
+  EXPECT_THAT(run.result.err, HasSubstr("(stream left_array.frames)")) << run.result.err;
   EXPECT_THAT(run.result.err, HasSubstr("recording stopped, the graph goes on")) << run.result.err;
   ASSERT_TRUE(run.stats.contains("failure")) << run.result.err;
   EXPECT_TRUE(run.stats["failure"].is_null());
