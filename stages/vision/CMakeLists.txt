@@ -7,6 +7,7 @@ vtp_add_library(NAME vision
     # camera sources (add sources here)
     image_pool.cpp
     camera_model.cpp
+    ros_camera_info.cpp
     aruco_dictionary.cpp
     video_source.cpp
   PUBLIC_LIBS vtp::pipeline Eigen3::Eigen ${OpenCV_LIBS})

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "pipeline/config_error.h"
+#include "stages/vision/ros_camera_info.h"
 
 namespace vtp {
 
@@ -149,6 +150,7 @@ int ReadOptionalInt(const cv::FileStorage& fs, const std::string& path, const st
 
 CameraModel LoadCameraModel(const std::string& path, std::string_view name) {
   if (!std::filesystem::is_regular_file(path)) Fail(path, "", "no such file");
+  if (IsRosCameraInfo(path)) return LoadRosCameraInfo(path, name);
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// A pinhole camera with OpenCV's radial-tangential distortion (k1, k2, p1, p2, k3),
-/// read from OpenCV's calibration YAML.
+/// read from OpenCV's calibration YAML or ROS's camera_info YAML.
 ///
 /// Conventions (OpenCV's): the camera frame C has x right, y down, z along the optical
 /// axis; a point p_C projects to the normalized (x, y) = (X/Z, Y/Z), is distorted
@@ -61,7 +61,8 @@ struct CameraModel {
   cv::Mat DistortionCoefficients() const;
 };
 
-/// Reads an OpenCV calibration YAML (or XML/JSON: whatever cv::FileStorage reads).
+/// Reads an OpenCV calibration YAML (or XML/JSON: whatever cv::FileStorage reads) or a ROS
+/// camera_info YAML (ros_camera_info.h), told apart by content (IsRosCameraInfo).
 /// The name is the file's stem unless `name` is given.
 /// @throws ConfigError naming the file and the missing or malformed key (field
 ///         "camera_matrix", "distortion_coefficients", ... or "" for an unreadable file).
