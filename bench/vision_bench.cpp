@@ -5,9 +5,15 @@
 ///   OpenCV     cv::aruco::detectMarkers (default parameters) + estimatePoseSingleMarkers
 ///   AprilTag/d libapriltag tag36h11, quad_decimate d (1, 2), refine_edges, + its own
 ///              estimate_tag_pose (orthogonal iteration)
-///   vtp        the MarkerPose stage through the stage harness, tracking mode
+///   vtp        the MarkerPose stage through the stage harness: its default path
+///              (libapriltag acquisition, tracking in the regions of known tags) with
+///              tracking off (every frame acquired) and on; and the former default
+///              (detector aruco) tracked
 /// Each run also reports the median translation and rotation error against the truth.
-/// After the runs, a table with the speed ratio against libapriltag at decimate 2.
+/// After the runs, a table with the speed ratio against libapriltag at decimate 2 and the
+/// goals met / not met, then the recall tables of vision_bench_recall.h (every condition
+/// of the realistic test set, both sizes, the tutorial photos, 1000 clutter frames).
+/// --recall_frames=N sets the frames per condition (default 30; 0 skips the tables).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -27,6 +33,7 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "bench/vision_bench_recall.h"
 #include "pipeline/params.h"
 #include "stages/camera_sim/camera_sim_model.h"
 #include "stages/marker/marker_pose.h"
@@ -36,7 +43,7 @@
 namespace vtp {
 namespace {
 
-constexpr int kFrames = 60;
+constexpr int kFrames = 60;  // each run: exactly 2 passes, errors over all of the first
 
 struct Sequence {
   CameraModel camera;
@@ -202,6 +209,7 @@ void BM_Vtp(benchmark::State& state) {
   MarkerPoseParams params;
   params.marker_ids = "0";
   params.tracking = state.range(1) != 0;
+  if (state.range(2) != 0) params.detector = "aruco";
   MarkerPoseStage stage(params);
   testing::StageHarness harness(stage, 4);
   harness.Watch<MarkerPose>("poses");
@@ -248,7 +256,7 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& reports) override {
     for (const Run& run : reports) {
       if (run.error_occurred || run.run_type != Run::RT_Iteration) continue;
-      Result& r = results_[run.run_name.str()];
+      Result& r = results_[run.run_name.function_name + "/" + run.run_name.args];
       r.ms = run.GetAdjustedCPUTime();  // the runs' unit is ms
       const auto t = run.counters.find("t_err_mm");
       const auto a = run.counters.find("r_err_deg");
@@ -269,54 +277,108 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   std::map<std::string, Result> results_;
 };
 
-void PrintTable(const CapturingReporter& reporter) {
+const char* Verdict(bool met) { return met ? "met" : "NOT MET"; }
+
+bool PrintTable(const CapturingReporter& reporter) {
   std::printf(
       "\nMarker detection + pose (CPU ms/frame; speed-up = libapriltag d2 time / time; "
-      "error ratio = t_err / libapriltag d2 t_err). Goal: vtp tracking >= 2x, error <= 1.2x\n");
-  std::printf("%-10s %-22s %10s %10s %10s %9s %9s\n", "size", "method", "ms/frame", "t_err_mm",
+      "error ratio = t_err / the better libapriltag t_err, d1 or d2)\n");
+  std::printf("%-10s %-26s %10s %10s %10s %9s %9s\n", "size", "method", "ms/frame", "t_err_mm",
               "r_err_deg", "speed-up", "err ratio");
+  bool all = true;
+  std::string verdicts;
   for (const int w : {640, 1280}) {
     const std::string size = w == 640 ? "640x480" : "1280x720";
     const std::string arg = "/" + std::to_string(w);
     const auto base = reporter.Get("AprilTag" + arg + "/2");
+    const double best_t_err_mm =
+        std::min(reporter.Get("AprilTag" + arg + "/1").t_err_mm, base.t_err_mm);
     const std::pair<std::string, std::string> rows[] = {
         {"OpenCV aruco", "OpenCV" + arg},
         {"libapriltag d1", "AprilTag" + arg + "/1"},
         {"libapriltag d2", "AprilTag" + arg + "/2"},
-        {"vtp MarkerPose full", "vtp" + arg + "/0"},
-        {"vtp MarkerPose track", "vtp" + arg + "/1"},
+        {"vtp default acquire", "vtp" + arg + "/0/0"},
+        {"vtp default track", "vtp" + arg + "/1/0"},
+        {"vtp aruco track (old)", "vtp" + arg + "/1/1"},
     };
     for (const auto& [label, name] : rows) {
       const auto r = reporter.Get(name);
-      std::printf("%-10s %-22s %10.3f %10.3f %10.3f %9.2f %9.2f\n", size.c_str(), label.c_str(),
+      std::printf("%-10s %-26s %10.3f %10.3f %10.3f %9.2f %9.2f\n", size.c_str(), label.c_str(),
                   r.ms, r.t_err_mm, r.r_err_deg, r.ms > 0 ? base.ms / r.ms : 0,
-                  base.t_err_mm > 0 ? r.t_err_mm / base.t_err_mm : 0);
+                  best_t_err_mm > 0 ? r.t_err_mm / best_t_err_mm : 0);
+    }
+    const auto acquire = reporter.Get("vtp" + arg + "/0/0");
+    const auto track = reporter.Get("vtp" + arg + "/1/0");
+    const bool tracked_fast = track.ms > 0 && base.ms / track.ms >= 2;
+    const bool acquire_fast = acquire.ms > 0 && acquire.ms <= base.ms;
+    const bool accurate = best_t_err_mm > 0 && track.t_err_mm <= 1.2 * best_t_err_mm &&
+                          acquire.t_err_mm <= 1.2 * best_t_err_mm;
+    char line[600];
+    std::snprintf(line, sizeof line,
+                  "%-10s tracked >= 2x libapriltag d2: %.2fx %s; acquisition no slower than d2: "
+                  "%.2fx %s; t_err <= 1.2x libapriltag: %.2fx (track), %.2fx (acquire) %s\n",
+                  size.c_str(), track.ms > 0 ? base.ms / track.ms : 0, Verdict(tracked_fast),
+                  acquire.ms > 0 ? base.ms / acquire.ms : 0, Verdict(acquire_fast),
+                  best_t_err_mm > 0 ? track.t_err_mm / best_t_err_mm : 0,
+                  best_t_err_mm > 0 ? acquire.t_err_mm / best_t_err_mm : 0, Verdict(accurate));
+    verdicts += line;
+    all = all && tracked_fast && acquire_fast && accurate;
+  }
+  std::printf("\nGoals (speed ratios from this run, side by side):\n%s", verdicts.c_str());
+  return all;
+}
+
+/// --recall_frames=N, removed from argv; 30 without it.
+int TakeRecallFrames(int& argc, char** argv) {
+  int frames = 30;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.starts_with("--recall_frames=")) {
+      frames = std::stoi(arg.substr(16));
+    } else {
+      argv[out++] = argv[i];
     }
   }
+  argc = out;
+  return frames;
 }
 
 }  // namespace
 }  // namespace vtp
 
 int main(int argc, char** argv) {
+  const int recall_frames = vtp::TakeRecallFrames(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   for (const int w : {640, 1280}) {
-    benchmark::RegisterBenchmark("OpenCV", &vtp::BM_OpenCv)->Arg(w)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("OpenCV", &vtp::BM_OpenCv)
+        ->Arg(w)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(2 * vtp::kFrames);
     for (const int d : {1, 2}) {
       benchmark::RegisterBenchmark("AprilTag", &vtp::BM_AprilTag)
           ->Args({w, d})
-          ->Unit(benchmark::kMillisecond);
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(2 * vtp::kFrames);
     }
-    for (const int tracking : {0, 1}) {
+    for (const auto& [tracking, aruco] : {std::pair{0, 0}, {1, 0}, {1, 1}}) {
       benchmark::RegisterBenchmark("vtp", &vtp::BM_Vtp)
-          ->Args({w, tracking})
-          ->Unit(benchmark::kMillisecond);
+          ->Args({w, tracking, aruco})
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(2 * vtp::kFrames);
     }
   }
   vtp::CapturingReporter reporter(benchmark::ConsoleReporter::OO_Tabular);
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  vtp::PrintTable(reporter);
+  bool met = vtp::PrintTable(reporter);
+  if (recall_frames > 0) {
+    met = vtp::PrintRecallTable(640, 480, 600, recall_frames) && met;
+    met = vtp::PrintRecallTable(1280, 720, 900, recall_frames) && met;
+    met = vtp::PrintPhotoRecall("../shared/data/aruco-tutorial") && met;
+    met = vtp::PrintClutterFalseDetections(640, 480, 1000) && met;
+  }
+  std::printf("\nAll goals: %s\n", vtp::Verdict(met));
   benchmark::Shutdown();
   return 0;
 }

@@ -253,12 +253,16 @@ void CameraSimModel::Render(int k, const ScenePoses& poses, double t_s, std::int
   for (const Eigen::Isometry3d& X_OM : X_OM_) X_CP_scratch_[n++] = X_CO * X_OM;
   for (std::size_t slot : patch_slots_) X_CP_scratch_[n++] = X_CW * poses.X_WP[slot];
   renderers_[c].Render(planes_, X_CP_scratch_, rendered_);
-  PostProcess(k, t_s, index, image);
   Truth(k, poses, t_s, index, truth);
+  PostProcess(k, t_s, index, truth, image);
 }
 
-void CameraSimModel::PostProcess(int k, double t_s, std::int64_t index, cv::Mat& image) {
+void CameraSimModel::PostProcess(int k, double t_s, std::int64_t index, const CameraTruth& truth,
+                                 cv::Mat& image) {
   const int rows = rendered_.rows, cols = rendered_.cols;
+  if (truth.marker_count > 0 && truth.markers[0].X_CM.translation_m.z() > 0) {
+    PaintFinger(params_.effects, truth.markers[0].corners_px, rendered_);
+  }
   if (!blur_kernel_.empty()) {
     // Separable Gaussian, borders replicated, into preallocated buffers.
     const int radius = static_cast<int>(blur_kernel_.size() / 2);
@@ -282,6 +286,8 @@ void CameraSimModel::PostProcess(int k, double t_s, std::int64_t index, cv::Mat&
       }
     }
   }
+  ApplyLighting(params_.effects, rendered_);
+  ApplyMotionBlur(params_.effects, rendered_, blurred_);
   const double phase = 2 * M_PI * t_s / params_.illumination_period_s;
   const float g = static_cast<float>(params_.gain + params_.gain_amplitude * std::sin(phase));
   const float o = static_cast<float>(params_.offset + params_.offset_amplitude * std::sin(phase));
@@ -311,6 +317,7 @@ void CameraSimModel::PostProcess(int k, double t_s, std::int64_t index, cv::Mat&
       for (int x = 0; x < cols; ++x) out[3 * x] = out[3 * x + 1] = out[3 * x + 2] = in[x];
     }
   }
+  ApplyJpeg(params_.effects, image);
 }
 
 }  // namespace vtp

@@ -65,7 +65,7 @@ class CameraSimModel {
 
  private:
   Eigen::Isometry3d PatchPose(std::size_t slot, const Eigen::Isometry3d& X_WO, double t_s) const;
-  void PostProcess(int k, double t_s, std::int64_t index, cv::Mat& image);
+  void PostProcess(int k, double t_s, std::int64_t index, const CameraTruth& truth, cv::Mat& image);
 
   CameraSimParams params_;
   std::vector<CameraModel> cameras_;

@@ -11,6 +11,7 @@
 #include <opencv2/aruco.hpp>
 
 #include "pipeline/params.h"
+#include "stages/camera_sim/camera_effects.h"
 #include "stages/camera_sim/camera_truth.h"
 #include "stages/camera_sim/scene_trajectory.h"
 #include "stages/vision/aruco_dictionary.h"
@@ -66,6 +67,7 @@ struct CameraSimParams {
   double gain_amplitude = 0;
   double offset_amplitude = 0;
   double illumination_period_s = 4;
+  CameraEffects effects;  ///< vignetting, gradient, motion blur, JPEG, a finger
   // ---- object and markers ----
   TrajectoryParams object = [] {
     TrajectoryParams t;
@@ -145,6 +147,21 @@ struct CameraSimParams {
     v("offset_amplitude", offset_amplitude, "offset(t) likewise, grey levels").Finite();
     v("illumination_period_s", illumination_period_s, "period of the illumination change")
         .Positive();
+    v("vignetting", effects.vignetting, "brightness lost at the image corners").InRange(0, 0.9);
+    v("light_gradient", effects.light_gradient, "gain 1 - g at the left edge to 1 + g at the right")
+        .InRange(0, 0.9);
+    v("motion_blur_px", effects.motion_blur_px, "length of a linear motion streak; 0: none")
+        .InRange(0, 100);
+    v("motion_blur_angle_rad", effects.motion_blur_angle_rad, "direction of the streak").Finite();
+    v("jpeg_quality", effects.jpeg_quality, "JPEG compression quality 1..100; 0: none")
+        .InRange(0, 100);
+    v("finger_overlap", effects.finger_overlap,
+      "gripper finger's edge, in marker sides in from the marker's right side (< 0: beside it)")
+        .InRange(-1, 1);
+    v("finger_width_sides", effects.finger_width_sides,
+      "gripper finger width, in marker sides; 0: no finger")
+        .InRange(0, 10);
+    v("finger_level", effects.finger_level, "finger grey level").InRange(0, 255);
     object.Visit(v, "object_", "object (in the left camera)");
     v("marker_dictionary", marker_dictionary,
       "cv::aruco predefined dictionary, e.g. DICT_APRILTAG_36h11, DICT_4X4_50")

@@ -5,7 +5,7 @@ find_path(VTP_APRILTAG_INCLUDE apriltag/apriltag.h REQUIRED)
 find_library(VTP_APRILTAG apriltag REQUIRED)
 
 vtp_add_library(NAME marker
-  SOURCES marker_dictionary.cpp marker_corner_refiner.cpp marker_detector.cpp
+  SOURCES marker_dictionary.cpp apriltag_family_from_aruco.cpp marker_corner_refiner.cpp marker_detector.cpp
           marker_pose_estimator.cpp marker_tracker.cpp marker_pose.cpp marker_pose_sink.cpp
   PUBLIC_LIBS vtp::vision vtp::pipeline Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
               opencv_aruco

@@ -1,5 +1,7 @@
 #include "stages/marker/marker_detector.h"
 
+#include <algorithm>
+
 #include <apriltag/apriltag.h>
 #include <apriltag/tag16h5.h>
 #include <apriltag/tag25h9.h>
@@ -8,6 +10,7 @@
 
 #include "pipeline/check.h"
 #include "pipeline/config_error.h"
+#include "stages/marker/apriltag_family_from_aruco.h"
 #include "stages/marker/marker_dictionary.h"
 
 namespace vtp {
@@ -15,11 +18,12 @@ namespace vtp {
 struct MarkerDetector::AprilTag {
   apriltag_family_t* family = nullptr;
   void (*destroy_family)(apriltag_family_t*) = nullptr;
+  std::unique_ptr<AprilTagFamilyFromAruco> from_aruco;  ///< family of a non-AprilTag dictionary
   apriltag_detector_t* detector = nullptr;
 
   ~AprilTag() {
     if (detector != nullptr) apriltag_detector_destroy(detector);
-    if (family != nullptr) destroy_family(family);
+    if (family != nullptr && destroy_family != nullptr) destroy_family(family);
   }
 };
 
@@ -32,12 +36,18 @@ MarkerDetector::MarkerDetector(const MarkerDetectorOptions& options) : options_(
   }
   if (options_.backend != MarkerBackend::kAprilTag) return;
   const std::string family = AprilTagFamilyFor(options_.dictionary);
-  Require(!family.empty(), "dictionary", options_.dictionary,
-          "detector apriltag decodes only DICT_APRILTAG_16h5, _25h9, _36h10 and _36h11");
   Require(options_.apriltag_quad_decimate >= 1, "apriltag_quad_decimate",
           options_.apriltag_quad_decimate, "must be >= 1");
+  Require(options_.apriltag_roi_decimate >= 1, "apriltag_roi_decimate",
+          options_.apriltag_roi_decimate, "must be >= 1");
   apriltag_ = std::make_unique<AprilTag>();
-  if (family == "tag16h5") {
+  int correctable_bits = 2;
+  if (family.empty()) {
+    apriltag_->from_aruco =
+        std::make_unique<AprilTagFamilyFromAruco>(*dictionary_, options_.dictionary);
+    apriltag_->family = apriltag_->from_aruco->family();
+    correctable_bits = apriltag_->from_aruco->correctable_bits();
+  } else if (family == "tag16h5") {
     apriltag_->family = tag16h5_create();
     apriltag_->destroy_family = tag16h5_destroy;
   } else if (family == "tag25h9") {
@@ -51,7 +61,7 @@ MarkerDetector::MarkerDetector(const MarkerDetectorOptions& options) : options_(
     apriltag_->destroy_family = tag36h11_destroy;
   }
   apriltag_->detector = apriltag_detector_create();
-  apriltag_detector_add_family_bits(apriltag_->detector, apriltag_->family, 2);
+  apriltag_detector_add_family_bits(apriltag_->detector, apriltag_->family, correctable_bits);
   apriltag_->detector->quad_decimate = options_.apriltag_quad_decimate;
   apriltag_->detector->quad_sigma = 0;
   apriltag_->detector->nthreads = std::max(1, options_.apriltag_threads);
@@ -69,14 +79,56 @@ void MarkerDetector::Detect(const cv::Mat& gray, cv::Rect roi, std::vector<Detec
   const std::size_t first = out.size();
   const cv::Point2f offset(static_cast<float>(roi.x), static_cast<float>(roi.y));
   const cv::Mat view = gray(roi);
-  if (options_.backend == MarkerBackend::kAprilTag) {
-    DetectAprilTag(view, offset, out);
+  if (options_.backend == MarkerBackend::kAprilTag && roi != full) {
+    DetectAprilTag(view, offset, options_.apriltag_roi_decimate, out);
+  } else if (options_.backend == MarkerBackend::kAprilTag) {
+    AcquireFullFrame(view, out);
   } else {
     DetectAruco(view, offset, out);
   }
   const RefinerCamera* camera = camera_.distortion.empty() ? nullptr : &camera_;
   for (std::size_t i = first; i < out.size(); ++i) {
     RefineMarkerCorners(gray, cells_across_, options_.refinement, camera, out[i].corners);
+  }
+}
+
+bool MarkerDetector::MayHaveMissed(const std::vector<DetectedMarker>& out,
+                                   std::size_t first) const {
+  double shortest_side_px = 1e9;
+  for (std::size_t i = first; i < out.size(); ++i) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      shortest_side_px = std::min<double>(
+          shortest_side_px, cv::norm(out[i].corners[k] - out[i].corners[(k + 1) % 4]));
+    }
+  }
+  return static_cast<int>(out.size() - first) < options_.expected_markers ||
+         shortest_side_px < options_.small_side_px;
+}
+
+void MarkerDetector::AcquireFullFrame(const cv::Mat& image, std::vector<DetectedMarker>& out) {
+  const std::size_t first = out.size();
+  const cv::Point2f origin(0, 0);
+  if (options_.aruco_first) {
+    DetectAruco(image, origin, out);
+    if (!MayHaveMissed(out, first)) return;
+    // Keep what aruco found; libapriltag's detections of the same ids replace them.
+    aruco_found_.assign(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    out.resize(first);
+  } else {
+    aruco_found_.clear();
+  }
+  ++apriltag_acquisitions_;
+  const float decimate = options_.apriltag_quad_decimate;
+  DetectAprilTag(image, origin, decimate, out);
+  if (options_.apriltag_retry_full_resolution && decimate > 1 && MayHaveMissed(out, first)) {
+    out.resize(first);
+    ++full_resolution_retries_;
+    DetectAprilTag(image, origin, 1, out);
+  }
+  for (const DetectedMarker& a : aruco_found_) {
+    const bool known = std::any_of(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+                                   [&](const DetectedMarker& m) { return m.id == a.id; });
+    if (!known) out.push_back(a);
   }
 }
 
@@ -94,8 +146,9 @@ void MarkerDetector::DetectAruco(const cv::Mat& image, cv::Point2f offset,
   }
 }
 
-void MarkerDetector::DetectAprilTag(const cv::Mat& image, cv::Point2f offset,
+void MarkerDetector::DetectAprilTag(const cv::Mat& image, cv::Point2f offset, float decimate,
                                     std::vector<DetectedMarker>& out) {
+  apriltag_->detector->quad_decimate = decimate;
   image_u8_t im{image.cols, image.rows, static_cast<std::int32_t>(image.step[0]),
                 const_cast<std::uint8_t*>(image.ptr<std::uint8_t>(0))};
   zarray_t* detections = apriltag_detector_detect(apriltag_->detector, &im);

@@ -51,4 +51,10 @@ std::string AprilTagFamilyFor(std::string_view dictionary) {
   return "";
 }
 
+bool AprilTagCanRead(std::string_view dictionary) {
+  if (!AprilTagFamilyFor(dictionary).empty() || !dictionary.starts_with("DICT_")) return true;
+  return dictionary.starts_with("DICT_4X4_") || dictionary.starts_with("DICT_5X5_") ||
+         dictionary.starts_with("DICT_6X6_") || dictionary == "DICT_ARUCO_ORIGINAL";
+}
+
 }  // namespace vtp

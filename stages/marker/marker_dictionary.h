@@ -20,6 +20,10 @@ cv::Ptr<cv::aruco::Dictionary> LoadMarkerDictionary(const std::string& name_or_f
 /// libapriltag's family for a DICT_APRILTAG_* name ("tag36h11"), or "" for any other.
 std::string AprilTagFamilyFor(std::string_view dictionary);
 
+/// Whether detector apriltag can read `dictionary`: a DICT_APRILTAG_* family, a predefined
+/// 4x4, 5x5 or 6x6 dictionary, or a file (its size is checked when it is loaded).
+bool AprilTagCanRead(std::string_view dictionary);
+
 /// Every predefined dictionary name, for error messages and docs.
 const std::vector<std::string>& PredefinedDictionaryNames();
 

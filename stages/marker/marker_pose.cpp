@@ -115,20 +115,37 @@ MarkerPoseStage::MarkerPoseStage(const Params& p) : p_(p) {
   last_.object.assign(p_.object);
 }
 
+int ExpectedMarkers(const MarkerPoseParams& p) {
+  return std::max(1, static_cast<int>(ObjectMarkersFromParams(p).size()));
+}
+
+MarkerDetectorOptions DetectorOptionsFor(const MarkerPoseParams& p) {
+  MarkerDetectorOptions options;
+  options.backend = p.detector == "apriltag" ? MarkerBackend::kAprilTag : MarkerBackend::kAruco;
+  options.dictionary = p.dictionary;
+  options.refinement.method = ParseRefinement(p.corner_refinement);
+  options.refinement.subpix_window_cells = p.subpix_window_cells;
+  options.apriltag_quad_decimate = static_cast<float>(p.apriltag_quad_decimate);
+  options.apriltag_refine_edges = p.apriltag_refine_edges;
+  options.expected_markers = ExpectedMarkers(p);
+  options.small_side_px = p.small_marker_side_px;
+  options.apriltag_retry_full_resolution = p.apriltag_retry_full_resolution;
+  options.aruco_first = p.aruco_first;
+  return options;
+}
+
+MarkerTrackerOptions TrackerOptionsFor(const MarkerPoseParams& p) {
+  MarkerTrackerOptions tracking;
+  tracking.enabled = p.tracking;
+  tracking.margin_sides = p.tracking_margin_sides;
+  tracking.full_frame_every = p.full_frame_every;
+  return tracking;
+}
+
 void MarkerPoseStage::Start() {
   if (!p_.camera_file.empty()) file_camera_ = LoadCameraModel(p_.camera_file);
-  MarkerDetectorOptions options;
-  options.backend = p_.detector == "apriltag" ? MarkerBackend::kAprilTag : MarkerBackend::kAruco;
-  options.dictionary = p_.dictionary;
-  options.refinement.method = ParseRefinement(p_.corner_refinement);
-  options.refinement.subpix_window_cells = p_.subpix_window_cells;
-  options.apriltag_quad_decimate = static_cast<float>(p_.apriltag_quad_decimate);
-  detector_ = std::make_unique<MarkerDetector>(options);
-  MarkerTrackerOptions tracking;
-  tracking.enabled = p_.tracking;
-  tracking.margin_sides = p_.tracking_margin_sides;
-  tracking.full_frame_every = p_.full_frame_every;
-  tracker_ = std::make_unique<MarkerTracker>(*detector_, tracking);
+  detector_ = std::make_unique<MarkerDetector>(DetectorOptionsFor(p_));
+  tracker_ = std::make_unique<MarkerTracker>(*detector_, TrackerOptionsFor(p_));
   if (file_camera_.valid()) UseCamera(file_camera_);
 }
 

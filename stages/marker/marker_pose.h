@@ -40,11 +40,15 @@
 namespace vtp {
 
 struct MarkerPoseParams {
-  std::string detector = "aruco";
+  std::string detector = "apriltag";
   std::string dictionary = "DICT_APRILTAG_36h11";
   std::string corner_refinement = "edges";
   double subpix_window_cells = 0.3;
   double apriltag_quad_decimate = 2;
+  bool apriltag_refine_edges = false;
+  bool apriltag_retry_full_resolution = true;
+  double small_marker_side_px = 32;
+  bool aruco_first = true;
   double marker_size_m = 0.04;
   std::string marker_ids;
   std::string marker_sizes_m;
@@ -54,7 +58,7 @@ struct MarkerPoseParams {
   std::string X_WC;
   bool tracking = true;
   double tracking_margin_sides = 0.5;
-  int full_frame_every = 0;
+  int full_frame_every = 30;
   double max_reprojection_error_px = 2.0;
   double ambiguity_ratio = 3.0;
   bool refine_lm = true;
@@ -71,10 +75,9 @@ struct MarkerPoseParams {
                      return !d.starts_with("DICT_") ||
                             std::find(names.begin(), names.end(), d) != names.end();
                    })
-        .Satisfies("DICT_APRILTAG_16h5, _25h9, _36h10 or _36h11 with detector apriltag",
-                   [this](const std::string& d) {
-                     return detector != "apriltag" || !AprilTagFamilyFor(d).empty();
-                   });
+        .Satisfies(
+            "DICT_APRILTAG_*, or a 4x4, 5x5 or 6x6 dictionary, with detector apriltag",
+            [this](const std::string& d) { return detector != "apriltag" || AprilTagCanRead(d); });
     v("corner_refinement", corner_refinement,
       "edges (line fit to the sides) | subpix (cornerSubPix, cell-scaled window) | none")
         .OneOf({"edges", "subpix", "none"});
@@ -83,6 +86,17 @@ struct MarkerPoseParams {
         .AtMost(1);
     v("apriltag_quad_decimate", apriltag_quad_decimate, "libapriltag quad_decimate (>= 1)")
         .AtLeast(1);
+    v("apriltag_refine_edges", apriltag_refine_edges,
+      "libapriltag's own edge refinement (before corner_refinement)");
+    v("small_marker_side_px", small_marker_side_px,
+      "a full-frame search that finds a marker with a shorter side (px), or misses a listed "
+      "one (any, without marker_ids), may have missed others")
+        .NonNegative();
+    v("aruco_first", aruco_first,
+      "detector apriltag: acquire with aruco (fast), libapriltag only when aruco may have "
+      "missed a marker");
+    v("apriltag_retry_full_resolution", apriltag_retry_full_resolution,
+      "detector apriltag: repeat such a search at decimate 1");
     v("marker_size_m", marker_size_m, "side of the black square (all markers by default)")
         .Positive();
     v("marker_ids", marker_ids,
@@ -117,6 +131,12 @@ struct MarkerPoseParams {
 Eigen::Isometry3d ParsePoseParam(const std::string& text, const std::string& field);
 /// The object's markers from the parameters. @throws ConfigError.
 std::vector<ObjectMarker> ObjectMarkersFromParams(const MarkerPoseParams& p);
+/// How many markers a full-frame search should find: marker_ids' count, 1 without them.
+int ExpectedMarkers(const MarkerPoseParams& p);
+/// The detector and tracker the stage builds from its parameters (also for benches and
+/// the recall tests, so they measure the stage's own path). @throws ConfigError.
+MarkerDetectorOptions DetectorOptionsFor(const MarkerPoseParams& p);
+MarkerTrackerOptions TrackerOptionsFor(const MarkerPoseParams& p);
 
 class MarkerPoseStage final : public StageOf<MarkerPoseStage> {
  public:

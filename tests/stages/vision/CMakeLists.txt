@@ -20,3 +20,6 @@ vtp_add_test(NAME ssd_track_cli_test SOURCES ssd_track_cli_test.cpp
              LIBS vtp::ssd nlohmann_json::nlohmann_json)
 target_compile_definitions(ssd_track_cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(ssd_track_cli_test vtpipe)
+vtp_add_test(NAME marker_recall_test
+             SOURCES marker_recall_test.cpp ../../testing/marker_conditions.cpp LIBS vtp::stages)
+vtp_add_test(NAME camera_effects_test SOURCES camera_effects_test.cpp LIBS vtp::stages)

@@ -13,7 +13,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+
 #include "pipeline/config_error.h"
+#include "stages/marker/apriltag_family_from_aruco.h"
 #include "stages/marker/marker_dictionary.h"
 
 namespace vtp {
@@ -162,11 +166,86 @@ TEST(MarkerDetector, RegionOfInterestGivesFullImageCoordinates) {
   EXPECT_TRUE(found.empty());
 }
 
+TEST(MarkerDetector, ArucoFirstRunsLibapriltagOnlyWhenAMarkerMayBeMissing) {
+  MarkerDetectorOptions options;
+  options.backend = MarkerBackend::kAprilTag;
+  options.aruco_first = true;
+  options.expected_markers = 1;
+  options.small_side_px = 32;
+  options.apriltag_retry_full_resolution = true;
+  std::array<cv::Point2f, 4> want;
+  {  // a 48 px tag: aruco finds it, libapriltag never runs
+    MarkerDetector detector(options);
+    std::vector<DetectedMarker> found;
+    detector.Detect(SyntheticTag(7, 6, 200, 150, want), cv::Rect(), found);
+    ExpectCorners(found, 7, want, 0.05);
+    EXPECT_EQ(detector.apriltag_acquisitions(), 0u);
+    EXPECT_EQ(detector.full_resolution_retries(), 0u);
+  }
+  {  // a 16 px tag is below small_side_px: libapriltag at decimate 2, then at 1
+    MarkerDetector detector(options);
+    std::vector<DetectedMarker> found;
+    detector.Detect(SyntheticTag(5, 2, 300, 200, want), cv::Rect(), found);
+    ExpectCorners(found, 5, want, 0.35);  // 2 px cells, sharp edges
+    EXPECT_EQ(detector.apriltag_acquisitions(), 1u);
+    EXPECT_EQ(detector.full_resolution_retries(), 1u);
+  }
+  {  // two tags expected, one in the image: the search goes on to libapriltag
+    options.expected_markers = 2;
+    MarkerDetector detector(options);
+    std::vector<DetectedMarker> found;
+    detector.Detect(SyntheticTag(7, 6, 200, 150, want), cv::Rect(), found);
+    ExpectCorners(found, 7, want, 0.05);
+    EXPECT_EQ(detector.apriltag_acquisitions(), 1u);
+  }
+}
+
+TEST(MarkerDetector, FamilyFromArucoPacksBitsAsLibapriltagsOwnFamily) {
+  // OpenCV's DICT_APRILTAG_36h11 holds libapriltag's tag36h11 codes: packing its bits in
+  // tag36h11's cell order must give tag36h11's codes exactly, id by id.
+  apriltag_family_t* tag36h11 = tag36h11_create();
+  AprilTagFamilyFromAruco from_aruco(*LoadMarkerDictionary("DICT_APRILTAG_36h11"),
+                                     "DICT_APRILTAG_36h11");
+  ASSERT_EQ(from_aruco.family()->ncodes, tag36h11->ncodes);
+  for (std::uint32_t id = 0; id < tag36h11->ncodes; ++id) {
+    ASSERT_EQ(from_aruco.code(static_cast<int>(id)), tag36h11->codes[id]) << "id " << id;
+  }
+  tag36h11_destroy(tag36h11);
+}
+
+TEST(MarkerDetector, LibapriltagReadsTheArucoTutorialPhotos) {
+  // DICT_6X6_250 and the tutorial's custom dictionary through a family made from them:
+  // the gold ids of OpenCV's test, corners within 2 px (the gold is OpenCV's unrefined
+  // contour corners in integer pixels, which sit up to a pixel inside the square).
+  if (!std::filesystem::exists(kData + "expected_corners.csv")) GTEST_SKIP() << "no " << kData;
+  for (const auto& [image_name, want] : ReadExpected()) {
+    SCOPED_TRACE(image_name);
+    MarkerDetectorOptions options;
+    options.backend = MarkerBackend::kAprilTag;
+    options.apriltag_quad_decimate = 1;
+    options.dictionary = want.dictionary;
+    MarkerDetector detector(options);
+    std::vector<DetectedMarker> found;
+    detector.Detect(cv::imread(kData + image_name, cv::IMREAD_GRAYSCALE), cv::Rect(), found);
+    std::set<int> ids, want_ids;
+    for (const DetectedMarker& m : found) ids.insert(m.id);
+    for (const auto& [id, c] : want.corners) want_ids.insert(id);
+    EXPECT_EQ(ids, want_ids);
+    for (const DetectedMarker& m : found) {
+      auto it = want.corners.find(m.id);
+      if (it == want.corners.end()) continue;
+      for (std::size_t k = 0; k < 4; ++k) {
+        EXPECT_LT(cv::norm(m.corners[k] - it->second[k]), 2.0) << "id " << m.id << " corner " << k;
+      }
+    }
+  }
+}
+
 TEST(MarkerDetector, UnknownDictionaryAndUndecodableFamilyAreConfigErrors) {
   MarkerDetectorOptions options;
   options.dictionary = "DICT_9X9_1";
   EXPECT_THROW(MarkerDetector{options}, ConfigError);
-  options.dictionary = "DICT_6X6_250";
+  options.dictionary = "DICT_7X7_50";  // libapriltag reads 4x4, 5x5 and 6x6 bits
   options.backend = MarkerBackend::kAprilTag;
   EXPECT_THROW(MarkerDetector{options}, ConfigError);
   options.backend = MarkerBackend::kAruco;

@@ -326,9 +326,10 @@ TEST(MarkerPose, ParametersAreValidated) {
   invalid(
       [](MarkerPoseParams& p) {
         p.detector = "apriltag";
-        p.dictionary = "DICT_4X4_50";
+        p.dictionary = "DICT_7X7_50";
       },
-      "dictionary", "must be DICT_APRILTAG_16h5, _25h9, _36h10 or _36h11 with detector apriltag");
+      "dictionary",
+      "must be DICT_APRILTAG_*, or a 4x4, 5x5 or 6x6 dictionary, with detector apriltag");
   invalid([](MarkerPoseParams& p) { p.X_WC = "1,2,3"; }, "X_WC",
           "X_WC = '1,2,3': expected 6 numbers x,y,z,roll,pitch,yaw");
   invalid([](MarkerPoseParams& p) { p.X_WC = "1,2,3,0,0,z"; }, "X_WC", "'z' is not a number");
