@@ -18,7 +18,7 @@ constexpr double kRecallGoal = 0.95;  // of libapriltag decimate 1's
 
 void PrintHeader(const char* what) {
   std::printf("\n%s\n%-30s", what, "condition");
-  for (MarkerMethod m : testing::kAllMethods) std::printf(" %24s", testing::MethodName(m));
+  for (MarkerMethod m : testing::kAllMethods) std::printf(" %30s", testing::MethodName(m));
   std::printf("  goal\n");
 }
 
@@ -52,7 +52,8 @@ bool PrintRecallTable(int width, int height, double f_px, int frames) {
   std::snprintf(title, sizeof title,
                 "Recall at %dx%d (f %.0f px), %d frames per condition: found = id and 4 corners "
                 "within 3 px of the truth; w = wrong detections; mm = median IPPE translation "
-                "error of the found. Goal: vtp default >= 95%% of libapriltag d1, no wrong",
+                "error of the found; ms = detection CPU ms/frame. Goal: vtp default >= 95%% of "
+                "libapriltag d1, no wrong",
                 width, height, f_px, frames);
   PrintHeader(title);
   bool all = true;

@@ -1,5 +1,6 @@
 # A simulated camera looking at a 40 mm AprilTag 36h11 on a moving object, the marker
-# pose stage (aruco detector, edge-refined corners, tracking mode) and a sink printing
+# pose stage (the default detection path: aruco then libapriltag to acquire, libapriltag in the
+# regions of known tags when tracking; edge-refined corners) and a sink printing
 # one pose a second.   vtpipe run graphs/marker_pose.yaml --duration 3
 name: marker_pose
 clock: realtime
@@ -17,7 +18,7 @@ stages:
   marker:
     kind: MarkerPose
     group: vision
-    params: {detector: aruco, dictionary: DICT_APRILTAG_36h11, marker_size_m: 0.04,
+    params: {detector: apriltag, dictionary: DICT_APRILTAG_36h11, marker_size_m: 0.04,
              marker_ids: "3", object: tube, X_WC: "0,0,0,0,0,0", tracking: true}
   sink:
     kind: MarkerPoseSink

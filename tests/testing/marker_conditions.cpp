@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <time.h>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -274,6 +276,12 @@ struct MethodRunner {
   std::unique_ptr<MarkerTracker> tracker;
 };
 
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 bool Matches(const DetectedMarker& d, const TruthMarker& t) {
   if (d.id != t.id) return false;
   for (std::size_t k = 0; k < 4; ++k) {
@@ -299,8 +307,11 @@ MethodScore Score(const MarkerTestSet& set, MarkerMethod method) {
   MethodScore score;
   std::vector<double> errors;
   std::vector<DetectedMarker> found;
+  double cpu_ms = 0;
   for (const LabelledFrame& frame : set.frames) {
+    const double start_ms = ThreadCpuMs();
     runner.Detect(frame.gray, found);
+    cpu_ms += ThreadCpuMs() - start_ms;
     score.markers += static_cast<int>(frame.markers.size());
     for (const TruthMarker& t : frame.markers) {
       const auto it = std::find_if(found.begin(), found.end(),
@@ -314,6 +325,7 @@ MethodScore Score(const MarkerTestSet& set, MarkerMethod method) {
                                   [&](const TruthMarker& t) { return Matches(d, t); });
     }
   }
+  score.cpu_ms_per_frame = set.frames.empty() ? 0 : cpu_ms / static_cast<double>(set.frames.size());
   if (!errors.empty()) {
     std::nth_element(errors.begin(),
                      errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2), errors.end());

@@ -68,6 +68,7 @@ struct MethodScore {
   int found = 0;    ///< of them, detected with all corners within kFoundWithinPx
   int wrong = 0;    ///< detections matching no truth marker (false or misplaced)
   double median_translation_error_m = 0;  ///< IPPE pose of found, rendered markers; 0: none
+  double cpu_ms_per_frame = 0;  ///< detection's thread CPU time (for vision_bench; never asserted)
   double recall() const { return markers > 0 ? static_cast<double>(found) / markers : 0; }
 };
 MethodScore Score(const MarkerTestSet& set, MarkerMethod method);
