@@ -31,15 +31,15 @@ bool PrintRow(const testing::MarkerTestSet& set) {
   const bool met = vtp.recall() >= kRecallGoal * reference.recall() && vtp.wrong == 0;
   std::printf("%-30s", set.name.c_str());
   for (const MethodScore& s : scores) {
-    char cell[64];
+    char cell[96];
     if (s.median_translation_error_m > 0) {
-      std::snprintf(cell, sizeof cell, "%3.0f%% %2dw %6.2fmm", 100 * s.recall(), s.wrong,
-                    s.median_translation_error_m * 1e3);
+      std::snprintf(cell, sizeof cell, "%3.0f%% %dw %5.2fmm %5.2fms", 100 * s.recall(), s.wrong,
+                    s.median_translation_error_m * 1e3, s.cpu_ms_per_frame);
     } else {
-      std::snprintf(cell, sizeof cell, "%3.0f%% (%d/%d) %dw", 100 * s.recall(), s.found, s.markers,
-                    s.wrong);
+      std::snprintf(cell, sizeof cell, "%3.0f%% (%d/%d) %dw %5.2fms", 100 * s.recall(), s.found,
+                    s.markers, s.wrong, s.cpu_ms_per_frame);
     }
-    std::printf(" %24s", cell);
+    std::printf(" %30s", cell);
   }
   std::printf("  %s\n", met ? "met" : "NOT MET");
   return met;

@@ -92,14 +92,23 @@ void MarkerDetector::Detect(const cv::Mat& gray, cv::Rect roi, std::vector<Detec
   }
 }
 
+namespace {
+
+double ShortestSidePx(const DetectedMarker& m) {
+  double side = 1e9;
+  for (std::size_t k = 0; k < 4; ++k) {
+    side = std::min<double>(side, cv::norm(m.corners[k] - m.corners[(k + 1) % 4]));
+  }
+  return side;
+}
+
+}  // namespace
+
 bool MarkerDetector::MayHaveMissed(const std::vector<DetectedMarker>& out,
                                    std::size_t first) const {
   double shortest_side_px = 1e9;
   for (std::size_t i = first; i < out.size(); ++i) {
-    for (std::size_t k = 0; k < 4; ++k) {
-      shortest_side_px = std::min<double>(
-          shortest_side_px, cv::norm(out[i].corners[k] - out[i].corners[(k + 1) % 4]));
-    }
+    shortest_side_px = std::min(shortest_side_px, ShortestSidePx(out[i]));
   }
   return static_cast<int>(out.size() - first) < options_.expected_markers ||
          shortest_side_px < options_.small_side_px;
@@ -118,7 +127,12 @@ void MarkerDetector::AcquireFullFrame(const cv::Mat& image, std::vector<Detected
     aruco_found_.clear();
   }
   ++apriltag_acquisitions_;
-  const float decimate = options_.apriltag_quad_decimate;
+  // aruco saw a marker too small for the decimated image: go to full resolution directly.
+  const bool small_seen = std::any_of(
+      aruco_found_.begin(), aruco_found_.end(),
+      [&](const DetectedMarker& m) { return ShortestSidePx(m) < options_.small_side_px; });
+  const float decimate =
+      small_seen && options_.apriltag_retry_full_resolution ? 1.f : options_.apriltag_quad_decimate;
   DetectAprilTag(image, origin, decimate, out);
   if (options_.apriltag_retry_full_resolution && decimate > 1 && MayHaveMissed(out, first)) {
     out.resize(first);

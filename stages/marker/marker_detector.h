@@ -36,7 +36,8 @@ struct MarkerDetectorOptions {
   /// may be out of its reach). 0: neither rule.
   int expected_markers = 0;
   double small_side_px = 0;
-  /// apriltag: repeat such a search at quad_decimate 1 (when quad_decimate > 1).
+  /// apriltag: repeat such a search at quad_decimate 1 (when quad_decimate > 1); after
+  /// aruco found a marker under small_side_px, search at decimate 1 directly.
   bool apriltag_retry_full_resolution = false;
   /// apriltag, full frame: search with aruco first (several times faster) and run
   /// libapriltag only when aruco may have missed a marker.

@@ -182,7 +182,15 @@ TEST(MarkerDetector, ArucoFirstRunsLibapriltagOnlyWhenAMarkerMayBeMissing) {
     EXPECT_EQ(detector.apriltag_acquisitions(), 0u);
     EXPECT_EQ(detector.full_resolution_retries(), 0u);
   }
-  {  // a 16 px tag is below small_side_px: libapriltag at decimate 2, then at 1
+  {  // a 24 px tag, below small_side_px, seen by aruco: libapriltag at decimate 1 directly
+    MarkerDetector detector(options);
+    std::vector<DetectedMarker> found;
+    detector.Detect(SyntheticTag(5, 3, 300, 200, want), cv::Rect(), found);
+    ExpectCorners(found, 5, want, 0.35);
+    EXPECT_EQ(detector.apriltag_acquisitions(), 1u);
+    EXPECT_EQ(detector.full_resolution_retries(), 0u);
+  }
+  {  // a 16 px tag aruco misses: decimate 2 finds it small, so the search is repeated at 1
     MarkerDetector detector(options);
     std::vector<DetectedMarker> found;
     detector.Detect(SyntheticTag(5, 2, 300, 200, want), cv::Rect(), found);
