@@ -2,6 +2,7 @@ vtp_add_test(NAME image_pool_test SOURCES image_pool_test.cpp LIBS vtp::vision)
 vtp_add_test(NAME image_pool_concurrency_test SOURCES image_pool_concurrency_test.cpp LIBS vtp::vision
              LABELS concurrency)
 vtp_add_test(NAME camera_model_test SOURCES camera_model_test.cpp LIBS vtp::vision)
+vtp_add_test(NAME ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS vtp::vision)
 vtp_add_test(NAME camera_sim_test SOURCES camera_sim_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME marker_detector_test SOURCES marker_detector_test.cpp LIBS vtp::marker opencv_imgcodecs)
 vtp_add_test(NAME marker_pose_test SOURCES marker_pose_test.cpp LIBS vtp::stages)
@@ -19,3 +20,6 @@ vtp_add_test(NAME ssd_track_cli_test SOURCES ssd_track_cli_test.cpp
              LIBS vtp::ssd nlohmann_json::nlohmann_json)
 target_compile_definitions(ssd_track_cli_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(ssd_track_cli_test vtpipe)
+vtp_add_test(NAME marker_recall_test
+             SOURCES marker_recall_test.cpp ../../testing/marker_conditions.cpp LIBS vtp::stages)
+vtp_add_test(NAME camera_effects_test SOURCES camera_effects_test.cpp LIBS vtp::stages)
