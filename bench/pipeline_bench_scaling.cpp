@@ -121,12 +121,22 @@ ScalingResult RunOne(int arrays, int side, std::int64_t frames) {
     if (const auto failure = executor.failure()) {
       r.error = "stage " + failure->stage + ": " + failure->message;
     }
+    // Every frame the calibration emitted (all but its taring frames) reached a servo.
+    std::uint64_t calibrated = 0;
     for (int a = 0; a < arrays; ++a) {
-      r.frames += graph->FindStage("a" + std::to_string(a) + "_servo")->metrics().processed.Get();
+      const std::string n = "a" + std::to_string(a);
+      r.frames += graph->FindStage(n + "_servo")->metrics().processed.Get();
+      calibrated += graph->FindStage(n + "_calib")
+                        ->outputs()
+                        .front()
+                        ->edges()
+                        .front()
+                        ->metrics()
+                        .pushed.Get();
     }
-    if (r.error.empty() && r.frames != static_cast<std::uint64_t>(per_array * arrays)) {
-      r.error = "the servos saw " + std::to_string(r.frames) + " frames of " +
-                std::to_string(per_array * arrays);
+    if (r.error.empty() && (r.frames != calibrated || calibrated == 0)) {
+      r.error = "the servos saw " + std::to_string(r.frames) + " frames of the " +
+                std::to_string(calibrated) + " calibrated";
     }
   } catch (const std::exception& e) {
     r.error = e.what();
