@@ -19,9 +19,13 @@
 ///   same last twist.
 /// - Direct: one finger's algorithms in a plain loop, each step timed: the work per frame.
 ///
-/// After the runs, a table with the ratios and the goals (p99 ≤ 50 µs paced; vtpipe's
-/// saturation throughput ≥ 3× TBB's). The machine has 2 shared cores: absolute numbers
-/// move between runs, the side-by-side ratios much less.
+/// - Scaling: the tactile chain of 1–8 arrays of 8×8–32×32 taxels (--fingers, --taxels;
+///   pipeline_bench_scaling.cpp), throughput per core and CPU per frame.
+///
+/// After the runs, a table with the ratios and the goals (p99 ≤ 50 µs paced; p50 ≤ 20 µs
+/// from the sampling slot; the framework's overhead per frame, CPU per frame − Direct, at
+/// most 1/4 of TBB's; 8 arrays' CPU per frame within 15 % of one array's). The machine has 2 shared
+/// cores: absolute numbers move between runs, the side-by-side ratios much less.
 
 #include <unistd.h>
 
@@ -221,6 +225,11 @@ int PrintSummary(const Inputs& in) {
     const RunResult* vp = find((std::string(name) + "/vtpipe").c_str());
     const RunResult* tp = find((std::string(name) + "/tbb").c_str());
     if (vp && tp) status |= PrintPaced(title, *vp, *tp);
+    if (vp && std::string_view(name) == "PacedFromSlot") {
+      const double p50 = WorseFinger(*vp, &LatencySummary::p50_ns).p50_ns;
+      std::printf("goal p50 <= 20 µs from the sampling slot: vtpipe %.1f µs -> %s\n", p50 * 1e-3,
+                  p50 <= 20'000 ? "met" : "NOT met");
+    }
   }
   const RunResult* vf = find("FreeRunning/vtpipe");
   const RunResult* tf = find("FreeRunning/tbb");

@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -30,6 +31,13 @@ constexpr std::int64_t kMaxWakeMarginNs = 200'000;  // spin_then_park: never ask
 constexpr int kWakeMarginShare = 10;  // nor by more than 1/10 of the fastest paced period
 
 std::int64_t SteadyNowNs() { return FastSteadyNowNs(); }
+
+/// CPU time of the calling thread: what a spin costs, preemptions left out.
+std::int64_t ThreadCpuNs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
 
 }  // namespace
 
@@ -416,7 +424,7 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
   const std::int64_t margin = group.wake_margin.margin_ns();
   if (learns && until_deadline <= margin) {  // spin the last stretch to the deadline
     if (group.spin_since_ns < 0) {
-      group.spin_since_ns = now;
+      group.spin_since_ns = ThreadCpuNs();
       group.spin_source = EarliestSource(group);
     }
     CpuPause();
@@ -458,8 +466,8 @@ void Executor::EndSpin(GroupState& group) {
   if (group.spin_since_ns < 0) return;
   if (group.spin_source != nullptr) {
     StageMetrics& m = group.spin_source->stage->metrics();
-    m.wake_spin_ns.Add(static_cast<std::uint64_t>(
-        std::max<std::int64_t>(clock_->NowNs() - group.spin_since_ns, 0)));
+    m.wake_spin_ns.Add(
+        static_cast<std::uint64_t>(std::max<std::int64_t>(ThreadCpuNs() - group.spin_since_ns, 0)));
     m.wake_margin_ns.Set(static_cast<std::uint64_t>(group.wake_margin.margin_ns()));
   }
   group.spin_since_ns = -1;
