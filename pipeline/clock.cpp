@@ -23,6 +23,8 @@ std::int64_t SteadyNs() {
 constexpr std::int64_t kReanchorNs = 100'000;        // a thread re-reads steady_clock this often
 constexpr std::int64_t kRefineAfterNs = 10'000'000;  // then takes its rate from its anchors
 constexpr std::int64_t kCalibrationNs = 200'000;     // the first estimate of the rate
+constexpr int kAnchorTries = 4;
+constexpr double kTightAnchorNs = 1'000;  // an anchor whose reads took less is trusted
 
 /// The counter's rate, estimated once per process; unusable without an invariant TSC.
 struct TscRate {
@@ -71,16 +73,31 @@ struct TscAnchor {
 thread_local TscAnchor t_anchor;
 
 std::int64_t Reanchor(TscAnchor& a) {
-  const std::uint64_t before = __rdtsc();
-  const std::int64_t ns = SteadyNs();
-  const std::uint64_t after = __rdtsc();
-  const std::uint64_t tsc = before + (after - before) / 2;
+  // The tightest of a few counter-steady-counter triples: a preemption inside one would
+  // otherwise misplace the anchor by as long as it lasted.
+  std::uint64_t tsc = 0;
+  std::int64_t ns = 0;
+  std::uint64_t width = ~std::uint64_t{0};
+  for (int i = 0; i < kAnchorTries; ++i) {
+    const std::uint64_t before = __rdtsc();
+    const std::int64_t steady = SteadyNs();
+    const std::uint64_t after = __rdtsc();
+    if (after - before < width) {
+      width = after - before;
+      tsc = before + width / 2;
+      ns = steady;
+    }
+    if (static_cast<double>(width) * Rate().ns_per_tick < kTightAnchorNs) break;
+  }
+  const bool tight = static_cast<double>(width) * Rate().ns_per_tick < kTightAnchorNs;
   if (!a.set) {
     a.set = true;
+    a.ns_per_tick = Rate().ns_per_tick;
+  }
+  if (tight && a.first_tsc == 0) {  // the rate is measured from the first tight anchor
     a.first_tsc = tsc;
     a.first_ns = ns;
-    a.ns_per_tick = Rate().ns_per_tick;
-  } else if (ns - a.first_ns >= kRefineAfterNs && tsc > a.first_tsc) {
+  } else if (tight && ns - a.first_ns >= kRefineAfterNs && tsc > a.first_tsc) {
     a.ns_per_tick = static_cast<double>(ns - a.first_ns) / static_cast<double>(tsc - a.first_tsc);
   }
   a.tsc = tsc;

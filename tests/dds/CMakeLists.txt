@@ -16,8 +16,10 @@ vtp_add_test(NAME dds_stages_test SOURCES dds_stages_test.cpp LIBS vtp::stages v
 add_test(NAME dds_echo_topics COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/echo_test.sh $<TARGET_FILE:vtpipe>
                                       ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_echo_topics PROPERTIES LABELS dds TIMEOUT 120)
+# Not under TSan (no "concurrency" label), like the other DDS tests: the uninstrumented
+# Fast DDS library unlocks its mutexes where TSan cannot see them locked.
 vtp_add_test(NAME dds_foreign_samples_test SOURCES dds_foreign_samples_test.cpp
-             LIBS vtp::stages vtp::dds_stages nlohmann_json::nlohmann_json LABELS concurrency)
+             LIBS vtp::stages vtp::dds_stages nlohmann_json::nlohmann_json)
 target_compile_definitions(dds_foreign_samples_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
 add_dependencies(dds_foreign_samples_test vtpipe)
 add_executable(fault_publisher fault_publisher.cpp)

@@ -17,6 +17,15 @@
 namespace vtp {
 namespace {
 
+// How far outside the steady_clock readings around it a reading may lie: the counter's
+// interpolation error, plus, under the sanitizers, their slow clock_gettime interceptor
+// (several µs), which blurs when the steady reading itself was taken.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr std::int64_t kSlackNs = 20'000;
+#else
+constexpr std::int64_t kSlackNs = 2'000;
+#endif
+
 std::int64_t SteadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
@@ -44,22 +53,26 @@ std::int64_t CheckAgainstSteady(int readings, std::int64_t slack_ns, bool& ok) {
 
 TEST(FastSteadyClock, FollowsSteadyClockAndNeverGoesBack) {
   bool ok = false;
-  const std::int64_t worst = CheckAgainstSteady(20'000, 2'000, ok);
+  const std::int64_t worst = CheckAgainstSteady(20'000, kSlackNs, ok);
   EXPECT_TRUE(ok) << "a reading " << worst << " ns outside the steady_clock readings around it";
 }
 
 TEST(FastSteadyClock, EveryThreadAgrees) {
   std::vector<std::thread> threads;
   std::vector<char> ok(4, 0);
+  std::vector<std::int64_t> worst(4, 0);
   for (std::size_t t = 0; t < ok.size(); ++t) {
-    threads.emplace_back([&ok, t] {
+    threads.emplace_back([&ok, &worst, t] {
       bool good = false;
-      CheckAgainstSteady(5'000, 2'000, good);
+      worst[t] = CheckAgainstSteady(5'000, kSlackNs, good);
       ok[t] = good ? 1 : 0;
     });
   }
   for (std::thread& t : threads) t.join();
-  for (std::size_t t = 0; t < ok.size(); ++t) EXPECT_EQ(ok[t], 1) << "thread " << t;
+  for (std::size_t t = 0; t < ok.size(); ++t) {
+    EXPECT_EQ(ok[t], 1) << "thread " << t << ": a reading " << worst[t]
+                        << " ns outside the steady_clock readings around it, or going back";
+  }
 }
 
 TEST(FastSteadyClock, SteadyClockClassReadsIt) {
@@ -67,8 +80,8 @@ TEST(FastSteadyClock, SteadyClockClassReadsIt) {
   const std::int64_t before = SteadyNs();
   const std::int64_t now = clock.NowNs();
   const std::int64_t after = SteadyNs();
-  EXPECT_GE(now, before - 2'000);
-  EXPECT_LE(now, after + 2'000);
+  EXPECT_GE(now, before - kSlackNs);
+  EXPECT_LE(now, after + kSlackNs);
 }
 
 TEST(WakeMargin, SettlesAtTheOvershootsNinetyFifthPercentile) {
