@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -108,12 +107,16 @@ class Echo {
     return exit_code_;
   }
   std::vector<std::int64_t> Origins() const {
+    // Each "origin_ns: DIGITS" in echo's output (no std::regex: GCC 12 warns
+    // maybe-uninitialized inside <regex> in the ASan build, which -Werror makes fatal).
     const std::string text = vtp::testing::SlurpFile(out_);
-    static const std::regex origin(R"(origin_ns: (\d+))");
+    const std::string key = "origin_ns: ";
     std::vector<std::int64_t> out;
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), origin);
-         it != std::sregex_iterator(); ++it) {
-      out.push_back(std::stoll((*it)[1]));
+    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at)) {
+      at += key.size();
+      std::size_t end = at;
+      while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
+      if (end > at) out.push_back(std::stoll(text.substr(at, end - at)));
     }
     return out;
   }
