@@ -4,7 +4,10 @@ vtp_add_test(NAME image_pool_concurrency_test SOURCES image_pool_concurrency_tes
 vtp_add_test(NAME camera_model_test SOURCES camera_model_test.cpp LIBS vtp::vision)
 vtp_add_test(NAME ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS vtp::vision)
 vtp_add_test(NAME camera_sim_test SOURCES camera_sim_test.cpp LIBS vtp::stages)
-vtp_add_test(NAME marker_detector_test SOURCES marker_detector_test.cpp LIBS vtp::marker opencv_imgcodecs)
+# It calls libapriltag itself (tag36h11 as the reference family), so it links it itself:
+# with shared libraries (the ASan build) vtp::marker's private libapriltag is not passed on.
+vtp_add_test(NAME marker_detector_test SOURCES marker_detector_test.cpp
+             LIBS vtp::marker opencv_imgcodecs ${VTP_APRILTAG})
 vtp_add_test(NAME marker_pose_test SOURCES marker_pose_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME marker_cli_test SOURCES marker_cli_test.cpp
              LIBS vtp::stages nlohmann_json::nlohmann_json)
