@@ -148,8 +148,10 @@ ScalingResult RunOne(int arrays, int side, std::int64_t frames) {
 
 ArrayReplay::ArrayReplay(const Params& p) : p_(p) {}
 
+void ArrayReplay::Start() { rendered_ = &FramesOfSide(p_.side); }
+
 void ArrayReplay::Process() {
-  const std::vector<TactileFrame>& rendered = FramesOfSide(p_.side);
+  const std::vector<TactileFrame>& rendered = *rendered_;
   frames.Emit(rendered[static_cast<std::size_t>(next_) % rendered.size()],
               (next_ + 1) * kTactilePeriodNs);
   if (++next_ >= p_.frames) Finish();

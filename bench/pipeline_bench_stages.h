@@ -78,12 +78,15 @@ class ArrayReplay final : public StageOf<ArrayReplay> {
   static constexpr std::string_view kDoc = "replays TactileSim frames of one array size";
   explicit ArrayReplay(const Params& p);
   std::int64_t period_ns() const override { return 0; }
+  /// Looks up the rendered frames once, before the threads start.
+  void Start() override;
   void Process() override;
 
   OutputPort<TactileFrame> frames{*this, "frames"};
 
  private:
   Params p_;
+  const std::vector<TactileFrame>* rendered_ = nullptr;
   std::int64_t next_ = 0;
 };
 
