@@ -35,7 +35,7 @@ stages:
   marker:
     kind: MarkerPose
     group: vision
-    params: {dictionary: DICT_APRILTAG_36h11, detector: aruco, marker_size_m: 0.03,
+    params: {dictionary: DICT_APRILTAG_36h11, marker_size_m: 0.03,
              marker_ids: "7", marker_offsets: "0,0,0.05,0,0,0",
              X_WC: "0.05,0.05,0.55,3.141592653589793,0,0", tracking: true}
   vservo:

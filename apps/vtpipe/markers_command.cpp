@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -14,6 +15,7 @@
 #include "apps/vtpipe/json_output.h"
 #include "pipeline/config_error.h"
 #include "stages/marker/marker_detector.h"
+#include "stages/marker/marker_pose.h"
 #include "stages/marker/marker_pose_estimator.h"
 #include "stages/vision/camera_model.h"
 
@@ -26,27 +28,46 @@ struct MarkersArgs {
   std::string camera;
   std::string dictionary = "DICT_APRILTAG_36h11";
   double size_m = 0;
-  std::string detector = "aruco";
+  std::string detector = "default";
+  int expected_markers = 0;  ///< default path: 0 = unknown, search until nothing more is found
   std::string refinement = "edges";
   bool json = false;
 };
 
 double Num(double v) { return Rounded(v, "%.6g"); }
 
+/// `default`: the MarkerPose stage's full-frame acquisition (aruco first, libapriltag at
+/// decimate 2, then 1, while a marker may have been missed). With no --expect the number
+/// of markers is unknown, so every step runs: nothing aruco or decimate 2 would miss is
+/// lost. `aruco`: OpenCV aruco; `apriltag`: libapriltag at decimate 1; both edge-refined
+/// like the default unless --refine says otherwise.
+MarkerDetectorOptions DetectorOptionsForCli(const MarkersArgs& args) {
+  MarkerDetectorOptions options;
+  if (args.detector == "default") {
+    MarkerPoseParams params;
+    params.dictionary = args.dictionary;
+    options = DetectorOptionsFor(params);
+    options.expected_markers =
+        args.expected_markers > 0 ? args.expected_markers : std::numeric_limits<int>::max();
+    options.apriltag_backoff_searches = 1;  // images are independent: no back-off
+  } else {
+    options.backend =
+        args.detector == "apriltag" ? MarkerBackend::kAprilTag : MarkerBackend::kAruco;
+    options.dictionary = args.dictionary;
+    options.apriltag_quad_decimate = 1;
+  }
+  options.refinement.method = args.refinement == "none"     ? CornerRefinement::kNone
+                              : args.refinement == "subpix" ? CornerRefinement::kSubpix
+                                                            : CornerRefinement::kEdges;
+  return options;
+}
+
 int Markers(const MarkersArgs& args) {
   CameraModel camera;
   std::unique_ptr<MarkerDetector> detector;
   try {
     camera = LoadCameraModel(args.camera);
-    MarkerDetectorOptions options;
-    options.backend =
-        args.detector == "apriltag" ? MarkerBackend::kAprilTag : MarkerBackend::kAruco;
-    options.dictionary = args.dictionary;
-    options.refinement.method = args.refinement == "none"     ? CornerRefinement::kNone
-                                : args.refinement == "subpix" ? CornerRefinement::kSubpix
-                                                              : CornerRefinement::kEdges;
-    options.apriltag_quad_decimate = 1;
-    detector = std::make_unique<MarkerDetector>(options);
+    detector = std::make_unique<MarkerDetector>(DetectorOptionsForCli(args));
     RefinerCamera refiner;
     refiner.camera_matrix = cv::Matx33d(camera.CameraMatrix());
     if (camera.has_distortion()) refiner.distortion = camera.DistortionCoefficients();
@@ -127,8 +148,14 @@ void RegisterMarkersCommand(CLI::App& app, CommandList& commands) {
   cmd->add_option("--size-m", args->size_m, "marker side (black square), metres")
       ->required()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--detector", args->detector, "aruco | apriltag")
-      ->check(CLI::IsMember({"aruco", "apriltag"}));
+  cmd->add_option("--detector", args->detector,
+                  "default (the MarkerPose stage's acquisition: aruco, then libapriltag) |\n"
+                  "aruco | apriltag (libapriltag at decimate 1)")
+      ->check(CLI::IsMember({"default", "aruco", "apriltag"}));
+  cmd->add_option("--expect", args->expected_markers,
+                  "default detector: markers the image holds; once aruco or libapriltag at\n"
+                  "decimate 2 finds that many (none small), the slower steps are skipped")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--refine", args->refinement, "corner refinement: edges | subpix | none")
       ->check(CLI::IsMember({"edges", "subpix", "none"}));
   cmd->add_flag("--json", args->json, "one JSON object per marker and line");

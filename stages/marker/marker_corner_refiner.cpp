@@ -1,6 +1,7 @@
 #include "stages/marker/marker_corner_refiner.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +11,12 @@
 namespace vtp {
 
 namespace {
+
+/// A side's plateau noise (RMS grey levels, as a fraction of its contrast) up to which its
+/// edge points are the equal-area positions; from there to twice it they blend into the
+/// half-way crossings (sensor noise sigma 2 on a 195-level edge reads ~0.006, sigma 10
+/// ~0.03).
+constexpr float kMaxAreaNoise = 0.01f;
 
 /// Bilinear grey level at (x, y), OpenCV pixel convention; the caller keeps it inside.
 float Sample(const cv::Mat& gray, float x, float y) {
@@ -45,6 +52,16 @@ void EdgePoints(const cv::Mat& gray, cv::Point2f a, cv::Point2f b, cv::Point2f c
   const int count = std::min(2 * half + 1, 64);
   const float t0 = -step * static_cast<float>((count - 1) / 2);
   const int samples = std::clamp(static_cast<int>(length / 1.5f), 6, 64);
+  // Equal-area edges (below) need plateaus beside a window of +-1 px: cells of 3.6 px or
+  // more (reach 2.5 px); on smaller tags the crossing alone.
+  const int area_window = reach >= 2.5f ? static_cast<int>(1.0f / step) : 0;
+  struct Crossing {
+    cv::Point2f point;
+    float at_half = 0, by_area = 0;  ///< the edge along n from point, by either rule
+  };
+  std::array<Crossing, 64> crossings;
+  int found = 0, noise_samples = 0;
+  float noise2 = 0, contrast = 0;
   const float lo_x = 1, lo_y = 1;
   const auto hi_x = static_cast<float>(gray.cols - 2), hi_y = static_cast<float>(gray.rows - 2);
   for (int s = 0; s < samples; ++s) {
@@ -76,7 +93,42 @@ void EdgePoints(const cv::Mat& gray, cv::Point2f a, cv::Point2f b, cv::Point2f c
       const float t = t0 + step * (static_cast<float>(i) + w);
       if (std::abs(t) < std::abs(best_t)) best_t = t;
     }
-    if (best_t < 1e8f) out.push_back(p + n * best_t);
+    if (best_t > 1e8f) continue;
+    Crossing& c = crossings[found++];
+    c.point = p;
+    c.at_half = best_t;
+    c.by_area = best_t;
+    if (area_window > 0) {
+      const int centre_i = static_cast<int>(std::lround((best_t - t0) / step));
+      const int lo = std::max(0, centre_i - area_window);
+      const int hi = std::min(count - 1, centre_i + area_window);
+      float area = 0;
+      for (int i = lo; i < hi; ++i) area += 0.5f * (profile[i] + profile[i + 1]) - inside;
+      const float by_area = t0 + step * static_cast<float>(hi) - step * area / (outside - inside);
+      if (std::abs(by_area - best_t) < 1.0f) c.by_area = by_area;
+    }
+    for (int i = 0; i < quarter; ++i) {
+      noise2 += (profile[i] - inside) * (profile[i] - inside) +
+                (profile[count - 1 - i] - outside) * (profile[count - 1 - i] - outside);
+    }
+    noise_samples += 2 * quarter;
+    contrast += outside - inside;
+  }
+  if (found == 0) return;
+  // Equal areas: the edge is where a sharp step from `inside` to `outside` would hold the
+  // profile's area over +-1 px about the crossing. The half-way crossing reads the edge
+  // from two interpolated samples, whose error follows the edge's sub-pixel phase (~0.05
+  // px, the same all along a side that runs near a pixel row or column); the pixel's box
+  // filter and a symmetric blur preserve a step's area, whatever the phase. But the area
+  // sums the noise of its window, where the crossing reads it through the edge's slope:
+  // the side's plateau noise relative to its contrast blends from the area (quiet) to the
+  // crossing (noisy), smoothly, so that noise never switches a side between the two.
+  const float relative_noise = std::sqrt(noise2 / static_cast<float>(std::max(noise_samples, 1))) /
+                               (contrast / static_cast<float>(found));
+  const float w = std::clamp(2.0f - relative_noise / kMaxAreaNoise, 0.0f, 1.0f);
+  for (int i = 0; i < found; ++i) {
+    const Crossing& c = crossings[i];
+    out.push_back(c.point + n * (c.at_half + w * (c.by_area - c.at_half)));
   }
 }
 

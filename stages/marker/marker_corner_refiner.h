@@ -4,9 +4,11 @@
 ///
 /// `kEdges` (the default of MarkerPose) fits a straight line to each side of the black
 /// square and intersects neighbouring lines. Each side contributes a few dozen edge
-/// points, found along the side's normal where the grey level crosses halfway between
-/// the black border and the white quiet zone (the unbiased edge of a blurred step), so
-/// the corner uses every pixel of the two sides instead of a small window around it. With
+/// points, found on profiles along the side's normal: where the grey level crosses halfway
+/// between the black border and the white quiet zone, then (cells of 3.6 px or more, quiet
+/// sides) where a sharp step between the two levels would hold the profile's area, which
+/// does not depend on the edge's sub-pixel phase. So the corner uses every pixel of the
+/// two sides instead of a small window around it. With
 /// lens distortion the lines are fitted in undistorted normalized coordinates (where
 /// sides are straight) and the corners distorted back.
 ///

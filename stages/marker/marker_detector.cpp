@@ -120,6 +120,16 @@ void MarkerDetector::AcquireFullFrame(const cv::Mat& image, std::vector<Detected
   if (options_.aruco_first) {
     DetectAruco(image, origin, out);
     if (!MayHaveMissed(out, first)) return;
+    // aruco saw a marker too small for the decimated image: go to full resolution directly.
+    const bool small_seen = std::any_of(
+        out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+        [&](const DetectedMarker& m) { return ShortestSidePx(m) < options_.small_side_px; });
+    if (last_apriltag_fruitless_ && !small_seen &&
+        searches_since_fruitless_ + 1 < options_.apriltag_backoff_searches) {
+      ++searches_since_fruitless_;
+      ++apriltag_backoffs_;
+      return;
+    }
     // Keep what aruco found; libapriltag's detections of the same ids replace them.
     aruco_found_.assign(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
     out.resize(first);
@@ -127,7 +137,7 @@ void MarkerDetector::AcquireFullFrame(const cv::Mat& image, std::vector<Detected
     aruco_found_.clear();
   }
   ++apriltag_acquisitions_;
-  // aruco saw a marker too small for the decimated image: go to full resolution directly.
+  searches_since_fruitless_ = 0;
   const bool small_seen = std::any_of(
       aruco_found_.begin(), aruco_found_.end(),
       [&](const DetectedMarker& m) { return ShortestSidePx(m) < options_.small_side_px; });
@@ -139,6 +149,12 @@ void MarkerDetector::AcquireFullFrame(const cv::Mat& image, std::vector<Detected
     ++full_resolution_retries_;
     DetectAprilTag(image, origin, 1, out);
   }
+  // Fruitless: libapriltag found no marker that aruco had not found.
+  last_apriltag_fruitless_ = std::all_of(
+      out.begin() + static_cast<std::ptrdiff_t>(first), out.end(), [&](const DetectedMarker& m) {
+        return std::any_of(aruco_found_.begin(), aruco_found_.end(),
+                           [&](const DetectedMarker& a) { return a.id == m.id; });
+      });
   for (const DetectedMarker& a : aruco_found_) {
     const bool known = std::any_of(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
                                    [&](const DetectedMarker& m) { return m.id == a.id; });

@@ -42,6 +42,12 @@ struct MarkerDetectorOptions {
   /// apriltag, full frame: search with aruco first (several times faster) and run
   /// libapriltag only when aruco may have missed a marker.
   bool aruco_first = false;
+  /// aruco_first: after a libapriltag full-frame search that found nothing aruco had not
+  /// (the markers are out of sight, not too small for aruco), the next N - 1 full-frame
+  /// searches are aruco alone; libapriltag runs again on the N-th, or at once when aruco
+  /// may have missed a marker it saw (one under small_side_px). 1: libapriltag whenever
+  /// aruco may have missed one. Bounds the cost while a listed marker stays hidden.
+  int apriltag_backoff_searches = 1;
   int apriltag_threads = 1;
   bool apriltag_refine_edges = true;
   /// aruco: the detector parameters (default: OpenCV's, corner refinement off).
@@ -78,6 +84,8 @@ class MarkerDetector {
   std::uint64_t full_resolution_retries() const { return full_resolution_retries_; }
   /// Full-frame searches that ran libapriltag (all of them unless aruco_first).
   std::uint64_t apriltag_acquisitions() const { return apriltag_acquisitions_; }
+  /// Full-frame searches left to aruco by apriltag_backoff_searches, since construction.
+  std::uint64_t apriltag_backoffs() const { return apriltag_backoffs_; }
   const MarkerDetectorOptions& options() const { return options_; }
 
  private:
@@ -97,6 +105,9 @@ class MarkerDetector {
   std::unique_ptr<AprilTag> apriltag_;
   std::uint64_t full_resolution_retries_ = 0;
   std::uint64_t apriltag_acquisitions_ = 0;
+  std::uint64_t apriltag_backoffs_ = 0;
+  int searches_since_fruitless_ = 0;  ///< aruco-only searches since a fruitless libapriltag one
+  bool last_apriltag_fruitless_ = false;
   std::vector<DetectedMarker> aruco_found_;
   std::vector<int> ids_;
   std::vector<std::vector<cv::Point2f>> corners_, rejected_;

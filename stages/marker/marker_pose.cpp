@@ -131,6 +131,7 @@ MarkerDetectorOptions DetectorOptionsFor(const MarkerPoseParams& p) {
   options.small_side_px = p.small_marker_side_px;
   options.apriltag_retry_full_resolution = p.apriltag_retry_full_resolution;
   options.aruco_first = p.aruco_first;
+  options.apriltag_backoff_searches = p.apriltag_backoff_searches;
   return options;
 }
 

@@ -49,6 +49,7 @@ struct MarkerPoseParams {
   bool apriltag_retry_full_resolution = true;
   double small_marker_side_px = 32;
   bool aruco_first = true;
+  int apriltag_backoff_searches = 10;
   double marker_size_m = 0.04;
   std::string marker_ids;
   std::string marker_sizes_m;
@@ -97,6 +98,10 @@ struct MarkerPoseParams {
       "missed a marker");
     v("apriltag_retry_full_resolution", apriltag_retry_full_resolution,
       "detector apriltag: repeat such a search at decimate 1");
+    v("apriltag_backoff_searches", apriltag_backoff_searches,
+      "aruco_first: after libapriltag found nothing aruco had not, it runs again only on "
+      "every N-th full-frame search (or when aruco sees a small marker); 1: every search")
+        .AtLeast(1);
     v("marker_size_m", marker_size_m, "side of the black square (all markers by default)")
         .Positive();
     v("marker_ids", marker_ids,

@@ -97,6 +97,40 @@ LocalCylinder FrameAlong(const Eigen::Vector3d& origin, const Eigen::Vector3d& a
   return frame;
 }
 
+/// The normal equations J^T J, J^T r of the residuals at x (central differences, no n x 5
+/// matrix).
+void NormalEquations(std::span<const Eigen::Vector3d> points, const LocalCylinder& frame,
+                     const Eigen::Matrix<double, 5, 1>& x, Eigen::Matrix<double, 5, 5>& JtJ,
+                     Eigen::Matrix<double, 5, 1>& Jtr) {
+  JtJ.setZero();
+  Jtr.setZero();
+  const double scale = std::max(x[4], 1e-6);
+  std::array<double, 5> h{};
+  std::array<Eigen::Vector3d, 5> pp, dp, pm, dm;
+  for (int k = 0; k < 5; ++k) {
+    h[static_cast<std::size_t>(k)] = 1e-6 * ((k == 2 || k == 3) ? 1.0 : scale);
+    Eigen::Matrix<double, 5, 1> xp = x, xm = x;
+    xp[k] += h[static_cast<std::size_t>(k)];
+    xm[k] -= h[static_cast<std::size_t>(k)];
+    frame.Decode(xp, pp[static_cast<std::size_t>(k)], dp[static_cast<std::size_t>(k)]);
+    frame.Decode(xm, pm[static_cast<std::size_t>(k)], dm[static_cast<std::size_t>(k)]);
+  }
+  Eigen::Vector3d point, direction;
+  frame.Decode(x, point, direction);
+  for (const Eigen::Vector3d& p : points) {
+    const double r = LocalCylinder::Residual(point, direction, x[4], p);
+    Eigen::Matrix<double, 5, 1> j;
+    for (int k = 0; k < 5; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const double rp = LocalCylinder::Residual(pp[uk], dp[uk], x[4] + (k == 4 ? h[uk] : 0), p);
+      const double rm = LocalCylinder::Residual(pm[uk], dm[uk], x[4] - (k == 4 ? h[uk] : 0), p);
+      j[k] = (rp - rm) / (2 * h[uk]);
+    }
+    JtJ += j * j.transpose();
+    Jtr += j * r;
+  }
+}
+
 /// Levenberg–Marquardt from x in `frame`; the axis point reported is the foot of `centroid`.
 CylinderFit RunLm(std::span<const Eigen::Vector3d> points, const LocalCylinder& frame,
                   Eigen::Matrix<double, 5, 1> x, const Eigen::Vector3d& centroid,
@@ -108,34 +142,10 @@ CylinderFit RunLm(std::span<const Eigen::Vector3d> points, const LocalCylinder& 
   bool converged = false;
   while (it < max_iterations && !converged) {
     ++it;
-    // Central-difference Jacobian, accumulated into the normal equations (no n×5 matrix).
-    Eigen::Matrix<double, 5, 5> JtJ = Eigen::Matrix<double, 5, 5>::Zero();
-    Eigen::Matrix<double, 5, 1> Jtr = Eigen::Matrix<double, 5, 1>::Zero();
     const double scale = std::max(x[4], 1e-6);
-    std::array<double, 5> h{};
-    std::array<Eigen::Vector3d, 5> pp, dp, pm, dm;
-    for (int k = 0; k < 5; ++k) {
-      h[static_cast<std::size_t>(k)] = 1e-6 * ((k == 2 || k == 3) ? 1.0 : scale);
-      Eigen::Matrix<double, 5, 1> xp = x, xm = x;
-      xp[k] += h[static_cast<std::size_t>(k)];
-      xm[k] -= h[static_cast<std::size_t>(k)];
-      frame.Decode(xp, pp[static_cast<std::size_t>(k)], dp[static_cast<std::size_t>(k)]);
-      frame.Decode(xm, pm[static_cast<std::size_t>(k)], dm[static_cast<std::size_t>(k)]);
-    }
-    Eigen::Vector3d point, direction;
-    frame.Decode(x, point, direction);
-    for (const Eigen::Vector3d& p : points) {
-      const double r = LocalCylinder::Residual(point, direction, x[4], p);
-      Eigen::Matrix<double, 5, 1> j;
-      for (int k = 0; k < 5; ++k) {
-        const auto uk = static_cast<std::size_t>(k);
-        const double rp = LocalCylinder::Residual(pp[uk], dp[uk], x[4] + (k == 4 ? h[uk] : 0), p);
-        const double rm = LocalCylinder::Residual(pm[uk], dm[uk], x[4] - (k == 4 ? h[uk] : 0), p);
-        j[k] = (rp - rm) / (2 * h[uk]);
-      }
-      JtJ += j * j.transpose();
-      Jtr += j * r;
-    }
+    Eigen::Matrix<double, 5, 5> JtJ;
+    Eigen::Matrix<double, 5, 1> Jtr;
+    NormalEquations(points, frame, x, JtJ, Jtr);
     bool improved = false;
     for (int tries = 0; tries < 10 && !improved; ++tries) {
       Eigen::Matrix<double, 5, 5> A = JtJ;
@@ -165,6 +175,18 @@ CylinderFit RunLm(std::span<const Eigen::Vector3d> points, const LocalCylinder& 
   fit.axis_point_m = point + (centroid - point).dot(direction) * direction;
   fit.rms_m = std::sqrt(cost / static_cast<double>(points.size()));
   fit.iterations = it;
+  // Standard uncertainty of the radius: sigma^2 (J^T J)^-1 at the solution, sigma^2 the
+  // residual variance with 5 parameters fitted.
+  if (points.size() > 5) {
+    Eigen::Matrix<double, 5, 5> JtJ;
+    Eigen::Matrix<double, 5, 1> Jtr;
+    NormalEquations(points, frame, x, JtJ, Jtr);
+    const Eigen::Matrix<double, 5, 5> covariance_unit = JtJ.inverse();
+    const double variance = cost / static_cast<double>(points.size() - 5);
+    const double radius_variance = variance * covariance_unit(4, 4);
+    if (std::isfinite(radius_variance) && radius_variance >= 0)
+      fit.radius_sigma_m = std::sqrt(radius_variance);
+  }
   return fit;
 }
 

@@ -7,6 +7,7 @@
 /// and an algebraic circle fit across each principal direction). The surface error
 /// reported is the RMS of the points' distances to the fitted surface.
 
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -56,6 +57,10 @@ struct CylinderFit {
   Eigen::Vector3d axis_direction = Eigen::Vector3d::UnitZ();
   double radius_m = 0;
   double rms_m = 0;
+  /// Standard uncertainty of radius_m from the residuals, as if they were independent:
+  /// how well the cloud's extent determines the radius (a narrow arc: poorly). Infinity
+  /// when the fit's normal matrix is singular.
+  double radius_sigma_m = std::numeric_limits<double>::infinity();
   int iterations = 0;  ///< LM iterations of the chosen start
 };
 CylinderFit FitCylinder(std::span<const Eigen::Vector3d> points, int max_iterations = 50);

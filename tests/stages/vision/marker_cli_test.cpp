@@ -56,9 +56,16 @@ int Lines(const std::string& text) {
 }
 
 /// One CameraSim frame as a PNG and its camera as OpenCV YAML; returns the true X_CM.
-Eigen::Isometry3d WriteSimImage(const std::string& image, const std::string& camera) {
+/// `small_tag_m` > 0 adds a second tag, id 3, of that side beside the first.
+Eigen::Isometry3d WriteSimImage(const std::string& image, const std::string& camera,
+                                double small_tag_m = 0) {
   CameraSimParams p;
   p.marker_id = 7;
+  if (small_tag_m > 0) {
+    p.marker_2.id = 3;
+    p.marker_2.size_m = small_tag_m;
+    p.marker_2.x_m = 0.045;
+  }
   p.object.z_m = 0.5;
   p.object.roll_rad = 0.3;
   for (PatchParams& patch : p.patches) patch.name.clear();
@@ -138,6 +145,35 @@ TEST(MarkersCommand, TutorialPhotoGivesItsSixMarkers) {
   for (const char* id : {"40", "98", "62", "23", "124", "203"}) {
     EXPECT_NE(r.out.find(std::string("\"id\":") + id + ","), std::string::npos) << id;
   }
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The default detector is the MarkerPose stage's acquisition: beside a 48 px tag it also
+// finds a 13 px one (libapriltag at full resolution). With --expect 1 it may stop once
+// aruco has found the large tag, as the stage does when it knows how many to expect.
+TEST(MarkersCommand, DefaultDetectorFindsASmallTagBesideALargeOne) {
+  const std::string image = testing::TempPath("two_tags.png");
+  const std::string camera = testing::TempPath("cam.yml");
+  WriteSimImage(image, camera, 0.011);
+  const std::string base = "markers " + image + " --camera " + camera +
+                           " --dict DICT_APRILTAG_36h11 --size-m 0.04 --json";
+  const Result all = Vtpipe(base);
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(Lines(all.out), 2) << all.out;
+  EXPECT_EQ(Count(all.out, "\"id\":7,"), 1) << all.out;
+  EXPECT_EQ(Count(all.out, "\"id\":3,"), 1) << all.out;
+  const Result aruco = Vtpipe(base + " --detector aruco");
+  ASSERT_EQ(aruco.status, 0) << aruco.err;
+  std::printf("small tag beside a large one: default %d markers, aruco %d\n", Lines(all.out),
+              Lines(aruco.out));
+  const Result expect_one = Vtpipe(base + " --expect 1");
+  ASSERT_EQ(expect_one.status, 0) << expect_one.err;
+  EXPECT_EQ(Count(expect_one.out, "\"id\":7,"), 1) << expect_one.out;
 }
 
 TEST(MarkersCommand, BadImageOrCameraFileIsAClearErrorWithExit2) {

@@ -208,6 +208,61 @@ TEST(MarkerDetector, ArucoFirstRunsLibapriltagOnlyWhenAMarkerMayBeMissing) {
   }
 }
 
+// While nothing libapriltag could add is in sight (a listed marker hidden), it runs on one
+// full-frame search in apriltag_backoff_searches; aruco still runs on every one, so a
+// marker it can see is found at once, and one only libapriltag sees within N searches.
+TEST(MarkerDetector, FruitlessLibapriltagSearchesBackOff) {
+  MarkerDetectorOptions options;
+  options.backend = MarkerBackend::kAprilTag;
+  options.aruco_first = true;
+  options.expected_markers = 1;
+  options.small_side_px = 32;
+  options.apriltag_retry_full_resolution = true;
+  options.apriltag_backoff_searches = 5;
+  const cv::Mat empty(480, 640, CV_8UC1, cv::Scalar(230));
+  std::array<cv::Point2f, 4> want;
+  std::vector<DetectedMarker> found;
+  {
+    MarkerDetector detector(options);
+    for (int i = 0; i < 7; ++i) {
+      found.clear();
+      detector.Detect(empty, cv::Rect(), found);
+      EXPECT_TRUE(found.empty());
+    }
+    // Searches 1 and 6 ran libapriltag (decimate 2, then 1); the other five were aruco's.
+    EXPECT_EQ(detector.apriltag_acquisitions(), 2u);
+    EXPECT_EQ(detector.full_resolution_retries(), 2u);
+    EXPECT_EQ(detector.apriltag_backoffs(), 5u);
+    // A 16 px tag that aruco misses appears: found on the next libapriltag search, the
+    // 11th, after the backed-off 8th to 10th.
+    const cv::Mat small = SyntheticTag(5, 2, 300, 200, want);
+    int found_at = 0;
+    for (int search = 8; search <= 12 && found_at == 0; ++search) {
+      found.clear();
+      detector.Detect(small, cv::Rect(), found);
+      if (!found.empty()) found_at = search;
+    }
+    EXPECT_EQ(found_at, 11);
+    ExpectCorners(found, 5, want, 0.35);
+    // A 48 px tag that aruco sees is found at once, whatever the back-off.
+    found.clear();
+    detector.Detect(empty, cv::Rect(), found);  // fruitless again
+    found.clear();
+    detector.Detect(SyntheticTag(7, 6, 200, 150, want), cv::Rect(), found);
+    ExpectCorners(found, 7, want, 0.05);
+  }
+  {  // 1: libapriltag on every search where aruco may have missed a marker
+    options.apriltag_backoff_searches = 1;
+    MarkerDetector detector(options);
+    for (int i = 0; i < 4; ++i) {
+      found.clear();
+      detector.Detect(empty, cv::Rect(), found);
+    }
+    EXPECT_EQ(detector.apriltag_acquisitions(), 4u);
+    EXPECT_EQ(detector.apriltag_backoffs(), 0u);
+  }
+}
+
 TEST(MarkerDetector, FamilyFromArucoPacksBitsAsLibapriltagsOwnFamily) {
   // OpenCV's DICT_APRILTAG_36h11 holds libapriltag's tag36h11 codes: packing its bits in
   // tag36h11's cell order must give tag36h11's codes exactly, id by id.

@@ -77,6 +77,8 @@ TEST(MarkerRecall, DefaultPathFindsTheGoldOfTheTutorialPhotos) {
 
 TEST(MarkerRecall, NoDetectionInAThousandFramesOfClutter) {
   MarkerPoseParams params;
+  // Every frame through libapriltag too: by default it backs off while it finds nothing.
+  params.apriltag_backoff_searches = 1;
   MarkerDetector detector(DetectorOptionsFor(params));
   MarkerTracker tracker(detector, TrackerOptionsFor(params));
   std::vector<DetectedMarker> found;

@@ -117,6 +117,36 @@ TEST(PointCloudFit, CylinderFitOnNoisyContactsMeetsTheIssueBar) {
   }
 }
 
+// radius_sigma_m is the radius's spread over noise draws: within 25 % of the standard
+// deviation of 200 fits of independent draws, for a narrow arc (poorly determined) and a
+// wide one; and the narrow arc's is the larger by far.
+TEST(PointCloudFit, RadiusSigmaIsTheSpreadOfTheFittedRadius) {
+  const Eigen::Isometry3d X_OC =
+      MakePose({0, 0.01, 0}, Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()));
+  double sigma_of[2] = {0, 0};
+  int k = 0;
+  for (const CylinderCase c : {CylinderCase{kPi / 3, 0.02}, CylinderCase{kPi, 0.02}}) {
+    double sum = 0, sum2 = 0, sigma_sum = 0;
+    const int trials = 200;
+    for (int t = 0; t < trials; ++t) {
+      const CylinderFit f =
+          FitCylinder(CylinderPoints(X_OC, 0.02, c, 0.0002, 300, static_cast<unsigned>(100 + t)));
+      ASSERT_TRUE(f.ok);
+      sum += f.radius_m;
+      sum2 += f.radius_m * f.radius_m;
+      sigma_sum += f.radius_sigma_m;
+    }
+    const double mean = sum / trials;
+    const double spread = std::sqrt(std::max(sum2 / trials - mean * mean, 0.0));
+    const double sigma = sigma_sum / trials;
+    std::printf("arc %3.0f deg: radius spread %.4f mm, mean radius_sigma %.4f mm\n",
+                c.arc_rad * 180 / kPi, spread * 1e3, sigma * 1e3);
+    EXPECT_NEAR(sigma, spread, 0.25 * spread) << "arc " << c.arc_rad;
+    sigma_of[k++] = sigma;
+  }
+  EXPECT_GT(sigma_of[0], 3 * sigma_of[1]);
+}
+
 TEST(PointCloudFit, CylinderFitIsExactWithoutNoise) {
   const Eigen::Isometry3d X_OC =
       MakePose({0, 0, 0}, Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
