@@ -2,6 +2,7 @@
 # Fast DDS; vtp::pipeline stays free of it (docs/design.md).
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+find_package(OpenSSL REQUIRED)  # security.cpp checks the DDS Security files
 
 vtp_add_library(NAME dds
   SOURCES
@@ -13,5 +14,7 @@ vtp_add_library(NAME dds
     participant_cache.cpp
     topic_discovery.cpp
     qos_profile.cpp
-  PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)
+    security.cpp
+  PUBLIC_LIBS vtp::pipeline fastrtps fastcdr
+  PRIVATE_LIBS OpenSSL::Crypto)
 add_subdirectory(ros2)

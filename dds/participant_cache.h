@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One Participant per (domain id, transport) per process, shared by every DDS stage,
+/// One Participant per (domain id, transport, security files) per process, shared by every DDS stage,
 /// subscriber and tool of that process and reference counted: a graph with ten
 /// publishers on one domain makes one DomainParticipant (one discovery, one set of
 /// transport threads and shared-memory segments), and the participant goes away when its

@@ -5,6 +5,7 @@
 #include "stages/dds/dds_publish.h"
 #include "stages/dds/dds_subscribe.h"
 #include "stages/dds/publish_section.h"
+#include "stages/dds/security_section.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
 #include "stages/image_servo/image_servo.h"
@@ -76,6 +77,7 @@ const Catalog& BuiltinCatalog() {
     c.AddSection(io::PublishSection());
     c.AddSection(RecordSection());
     c.AddSection(ViewSection());
+    c.AddSection(io::SecuritySection());  // after every section that makes DDS stages
     return c;
   }();
   return catalog;

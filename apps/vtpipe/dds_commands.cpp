@@ -23,6 +23,7 @@
 #include "dds/participant.h"
 #include "dds/participant_cache.h"
 #include "dds/qos_profile.h"
+#include "dds/security.h"
 #include "dds/topic_discovery.h"
 #include "pipeline/config_error.h"
 #include "wire/wire_type.h"
@@ -38,6 +39,9 @@ struct DdsArgs {
   int domain_id = -1;
   std::string transport = "both";
   double wait_s = 10.0;
+  dds::SecurityConfig security;
+  std::string pki_dir;      ///< --pki: a `vtpipe security init` folder
+  std::string participant;  ///< --participant: whose files of it
 };
 
 struct EchoArgs {
@@ -55,6 +59,31 @@ void AddDdsOptions(CLI::App* cmd, DdsArgs& args, const char* wait_help) {
   cmd->add_option("--wait", args.wait_s, wait_help)
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  for (const dds::SecurityKey& key : dds::kSecurityKeys) {
+    cmd->add_option(std::string(key.flag), args.security.*key.member, std::string(key.doc))
+        ->group("DDS Security (docs/security.md)");
+  }
+  cmd->add_option("--pki", args.pki_dir,
+                  "DDS Security: a `vtpipe security init` folder; the files of --participant "
+                  "in it fill the flags not given")
+      ->group("DDS Security (docs/security.md)");
+  cmd->add_option("--participant", args.participant, "DDS Security: the participant of --pki")
+      ->group("DDS Security (docs/security.md)");
+}
+
+/// The security files of the flags (and --pki), checked, errors naming the flag.
+dds::SecurityConfig SecurityOf(const DdsArgs& args) {
+  dds::SecurityConfig security = args.security;
+  Require(args.pki_dir.empty() == args.participant.empty(), "--pki", "'" + args.pki_dir + "'",
+          "--pki and --participant go together");
+  if (!args.pki_dir.empty()) {
+    const dds::SecurityConfig in_dir = dds::SecurityConfigInDir(args.pki_dir, args.participant);
+    for (const dds::SecurityKey& key : dds::kSecurityKeys) {
+      if ((security.*key.member).empty()) security.*key.member = in_dir.*key.member;
+    }
+  }
+  dds::CheckSecurityFiles(security, dds::FlagFieldName);
+  return security;
 }
 
 dds::ParticipantOptions ToOptions(const DdsArgs& args, const char* name) {
@@ -62,6 +91,7 @@ dds::ParticipantOptions ToOptions(const DdsArgs& args, const char* name) {
   options.domain_id = args.domain_id;
   options.transport = dds::ParseTransport(args.transport);
   options.name = name;
+  options.security = SecurityOf(args);
   return options;
 }
 

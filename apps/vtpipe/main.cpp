@@ -7,6 +7,7 @@
 #include "apps/vtpipe/log_command.h"
 #include "apps/vtpipe/markers_command.h"
 #include "apps/vtpipe/plot_command.h"
+#include "apps/vtpipe/security_command.h"
 #include "apps/vtpipe/track_command.h"
 #include "apps/vtpipe/view_command.h"
 
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
   vtp::cli::RegisterTrackCommand(app, commands);
   vtp::cli::RegisterPlotCommand(app, commands);
   vtp::cli::RegisterViewCommand(app, commands);
+  vtp::cli::RegisterSecurityCommand(app, commands);
 
   try {
     app.parse(argc, argv);

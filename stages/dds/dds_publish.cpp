@@ -39,6 +39,7 @@ void DdsPublishParams::Check(ParamCheck& c) const {
   c.Parses([this] { ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport); });
   c.Require(!ros2 || IsRos2Mappable(type), "ros2", true,
             "type " + type + " has no ROS 2 mapping; mappable: " + Ros2MappableTypes());
+  c.Parses([this] { dds::CheckSecurityFiles(security, dds::StageFieldName); });
 }
 
 DdsPublish::DdsPublish(const Params& p) : p_(p), wire_(&WireTypeOrThrow(p.type)) {
@@ -62,6 +63,7 @@ void DdsPublish::Start() {
       ResolveDdsEndpoint(p_.topic, p_.type, p_.qos, p_.depth, p_.domain_id, p_.transport);
   qos_ = endpoint.qos;
   participant_options_ = endpoint.participant;
+  participant_options_.security = p_.security;
   source_ = name() + ".in";
   if (const EdgeBase* edge = in_->edge()) {
     const std::string& edge_name = edge->name();  // "producer.port->this.in"

@@ -44,6 +44,7 @@ struct DdsPublishParams {
   int decimation = 1;
   bool ros2 = false;
   std::string frame_id;
+  dds::SecurityConfig security;  ///< the security_* params; a `security:` section sets them
 
   template <class V>
   void Visit(V& v) {
@@ -59,8 +60,10 @@ struct DdsPublishParams {
     v("decimation", decimation, "publish every Nth message, drop the others").AtLeast(1);
     v("ros2", ros2, "publish the standard ROS 2 type on rt/<topic> instead of protobuf");
     v("frame_id", frame_id, "frame_id written in the message header");
+    dds::VisitSecurityParams(v, security);
   }
-  /// The endpoint (ResolveDdsEndpoint's rules) and ros2 needing a mappable type.
+  /// The endpoint (ResolveDdsEndpoint's rules), ros2 needing a mappable type, and the
+  /// security files (dds::CheckSecurityFiles).
   void Check(ParamCheck& c) const;
 };
 

@@ -56,6 +56,7 @@ struct DdsSubscribeParams {
   std::string transport = "both";
   double poll_period_ms = 1.0;
   int backlog = 1024;
+  dds::SecurityConfig security;  ///< the security_* params; a `security:` section sets them
 
   template <class V>
   void Visit(V& v) {
@@ -71,8 +72,9 @@ struct DdsSubscribeParams {
         .AtMost(60000);
     v("backlog", backlog, "samples held between polls; beyond it the oldest is dropped")
         .InRange(1, 1'000'000);
+    dds::VisitSecurityParams(v, security);
   }
-  /// The endpoint: ResolveDdsEndpoint's rules.
+  /// The endpoint (ResolveDdsEndpoint's rules) and the security files.
   void Check(ParamCheck& c) const;
 };
 
