@@ -30,3 +30,18 @@ vtp_add_test(NAME dds_restart_test SOURCES dds_restart_test.cpp
 target_compile_definitions(dds_restart_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>"
                                                     FAULT_PUBLISHER_BINARY="$<TARGET_FILE:fault_publisher>")
 add_dependencies(dds_restart_test vtpipe fault_publisher)
+find_package(OpenSSL REQUIRED)
+# DDS Security (docs/security.md): the file checks (gtest), and publisher, subscriber,
+# unauthenticated and denied participants with a capture of the traffic, in a network
+# namespace (root; skipped otherwise).
+vtp_add_test(NAME dds_security_test SOURCES dds_security_test.cpp
+             LIBS vtp::stages vtp::dds_stages vtp::schemas OpenSSL::Crypto)
+target_compile_definitions(dds_security_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
+add_dependencies(dds_security_test vtpipe)
+add_executable(packet_capture packet_capture.cpp)
+target_link_libraries(packet_capture PRIVATE vtp_build_flags)
+add_test(NAME DdsNetns.Security
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/security_netns_test.sh $<TARGET_FILE:vtpipe>
+                 $<TARGET_FILE:packet_capture> ${PROJECT_SOURCE_DIR})
+set_tests_properties(DdsNetns.Security PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE
+                     LABELS dds)
