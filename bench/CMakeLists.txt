@@ -71,6 +71,12 @@ if(VTP_BUILD_TESTS)
   set_tests_properties(soak_60s PROPERTIES LABELS "soak;concurrency" TIMEOUT 240 RUN_SERIAL TRUE)
 endif()
 
+# What DDS Security costs (bench/dds_security_bench.cpp, docs/security.md); needs a PKI
+# from `vtpipe security init DIR --participants pub,sub`, so `make bench` does not run it.
+add_executable(dds_security_bench dds_security_bench.cpp)
+target_link_libraries(dds_security_bench PRIVATE vtp_build_flags vtp::dds)
+target_include_directories(dds_security_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
 # `make bench` runs every benchmark binary registered above.
 get_property(vtp_benchmarks GLOBAL PROPERTY VTP_BENCHMARKS)
 set(vtp_bench_commands)
