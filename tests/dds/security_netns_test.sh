@@ -12,7 +12,11 @@
 #      graph fails and the subscriber gets none of its samples), while it can write
 #      vtp/other/x, which sub reads;
 #   d) the capture of a)-c) holds no copy of the marker, while the capture of the same
-#      publisher and subscriber without security does.
+#      publisher and subscriber without security does;
+#   e) docs/security.md's "Two hosts, securely": a second namespace joined by a veth pair
+#      is the station, each side gets only its files (the tar commands of the doc), the
+#      robot's graph publishes and the station's `vtpipe echo --pki` reads it over the
+#      veth pair.
 #
 #   security_netns_test.sh VTPIPE PACKET_CAPTURE SOURCE_DIR
 #
@@ -31,6 +35,10 @@ command -v openssl >/dev/null 2>&1 || fail "needs the openssl command (scripts/s
 
 id=$$
 NS="vtp_sec_$(printf '%x' "$id")"
+NS_B="vtp_secb_$(printf '%x' "$id")"
+VETH_A="vtpsa$(printf '%x' "$id")"
+VETH_B="vtpsb$(printf '%x' "$id")"
+NET="10.$(( (id >> 8) & 255 )).$(( id & 255 ))"
 DOMAIN=$(( id % 100 + 120 ))          # the unsecured control run uses DOMAIN + 1
 MARK="VTPSECMARK$id"
 TOPIC="vtp/sec_test/$id/contacts"
@@ -39,6 +47,7 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/vtp_sec.XXXXXX")
 cleanup() {
   for pid in $(ip netns pids "$NS" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
   ip netns del "$NS" 2>/dev/null
+  ip netns del "$NS_B" 2>/dev/null   # removes the veth pair too
   rm -rf "$WORK"
 }
 trap cleanup EXIT
@@ -50,7 +59,7 @@ in_ns() { ip netns exec "$NS" env VTP_DDS_DOMAIN="$DOMAIN" "$@"; }
 echo "namespace $NS (lo only), domain $DOMAIN, topic $TOPIC, marker $MARK"
 
 # The PKI, and a graph per identity: publish_contacts.yaml plus the printed section.
-"$VTPIPE" security init "$WORK/pki" --participants pub,sub,intruder \
+"$VTPIPE" security init "$WORK/pki" --participants pub,sub,intruder,robot,station \
   --grant 'intruder=vtp/other/*' > "$WORK/sections.yaml" || fail "security init failed"
 if "$VTPIPE" security init "$WORK/pki" --participants pub 2>"$WORK/err"; then
   fail "a second security init overwrote the PKI"
@@ -175,4 +184,45 @@ echo "d) marker copies: secure capture $secure_hits (of $secure_bytes bytes), un
 [ "$(grep -a -o -F "INTRUDER$id" "$WORK/secure.cap" | wc -l)" -eq 0 ] ||
   fail "d) the intruder's marker is in the capture in plaintext"
 echo "d) ok: no plaintext payload of an encrypted topic on the wire"
+# e) two hosts: namespace NS is the robot, NS_B the station, a veth pair between them.
+step "e) two hosts"
+ip netns add "$NS_B" 2>"$WORK/err" || fail "cannot create a second namespace: $(cat "$WORK/err")"
+ip link add "$VETH_A" type veth peer name "$VETH_B" 2>"$WORK/err" ||
+  skip "cannot create a veth pair: $(cat "$WORK/err")"
+ip link set "$VETH_A" netns "$NS" && ip link set "$VETH_B" netns "$NS_B" || fail "veth"
+ip -n "$NS" addr add "$NET.1/24" dev "$VETH_A" && ip -n "$NS" link set "$VETH_A" up || fail "veth A"
+ip -n "$NS_B" addr add "$NET.2/24" dev "$VETH_B" && ip -n "$NS_B" link set "$VETH_B" up &&
+  ip -n "$NS_B" link set lo up || fail "veth B"
+for host in robot station; do  # docs/security.md: tar, copy, untar
+  tar -C "$WORK/pki" -czf "$WORK/$host.tgz" identity_ca.pem permissions_ca.pem governance.p7s \
+    "participants/$host" || fail "tar for $host"
+  mkdir -p "$WORK/$host/pki" && tar -C "$WORK/$host/pki" -xzf "$WORK/$host.tgz" || fail "untar"
+done
+[ ! -e "$WORK/robot/pki/participants/station" ] && [ ! -e "$WORK/robot/pki/private" ] ||
+  fail "e) the robot got files that are not its own"
+"$VTPIPE" security init "$WORK/robot/pki" --participants robot 2>/dev/null &&
+  fail "e) security init overwrote the copied files"
+cp "$SOURCE/tests/install/publish_contacts.yaml" "$WORK/robot.yaml"
+{
+  echo "security:"
+  for key in identity_ca:identity_ca.pem permissions_ca:permissions_ca.pem \
+    governance:governance.p7s certificate:participants/robot/cert.pem \
+    private_key:participants/robot/key.pem permissions:participants/robot/permissions.p7s; do
+    echo "  ${key%%:*}: $WORK/robot/pki/${key#*:}"
+  done
+} >>"$WORK/robot.yaml"
+DOMAIN=$((DOMAIN + 1))
+before=$(ip netns exec "$NS_B" cat "/sys/class/net/$VETH_B/statistics/rx_bytes")
+publish "$WORK/robot.yaml" "$TOPIC" "$MARK" "$WORK/robot.log"
+ROBOT_PID=$JOB
+ip netns exec "$NS_B" env VTP_DDS_DOMAIN="$DOMAIN" timeout -s INT 60 "$VTPIPE" echo \
+  --type ContactSet --transport udp "$TOPIC" --count 5 --pki "$WORK/station/pki" \
+  --participant station >"$WORK/e.out" 2>"$WORK/e.err"
+kill -INT "$ROBOT_PID"
+wait "$ROBOT_PID" || fail "e) the robot's graph exited $?: $(tail -5 "$WORK/robot.log")"
+after=$(ip netns exec "$NS_B" cat "/sys/class/net/$VETH_B/statistics/rx_bytes")
+[ "$(marks "$MARK" "$WORK/e.out")" -eq 5 ] ||
+  fail "e) the station got $(marks "$MARK" "$WORK/e.out") of 5: $(cat "$WORK/e.err")"
+[ $((after - before)) -gt 10000 ] || fail "e) only $((after - before)) bytes crossed the veth pair"
+echo "e) ok: robot -> station over the veth pair ($((after - before)) bytes), each with its own files"
 echo "PASS"
