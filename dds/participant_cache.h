@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// One Participant per (domain id, transport, security files) per process, shared by every DDS stage,
-/// subscriber and tool of that process and reference counted: a graph with ten
+/// One Participant per (domain id, transport, security files) per process, shared by every
+/// DDS stage, subscriber and tool of that process and reference counted: a graph with ten
 /// publishers on one domain makes one DomainParticipant (one discovery, one set of
 /// transport threads and shared-memory segments), and the participant goes away when its
 /// last user releases it.
@@ -21,9 +21,10 @@
 
 namespace vtp::dds {
 
-/// The process's participant for (ResolveDomainId(options.domain_id), options.transport),
-/// created on first use. `options.name` is used only by the call that creates it. Thread
-/// safe. Throws as the Participant constructor does (ConfigError for a bad domain id).
+/// The process's participant for (ResolveDomainId(options.domain_id), options.transport,
+/// options.security), created on first use. `options.name` is used only by the call that
+/// creates it. Thread safe. Throws as the Participant constructor does (ConfigError for a
+/// bad domain id or security file).
 std::shared_ptr<Participant> SharedParticipant(const ParticipantOptions& options = {});
 
 /// Participants currently alive in the cache (for tests and diagnostics).
