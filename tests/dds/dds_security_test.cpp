@@ -6,6 +6,7 @@
 #include <openssl/evp.h>
 #include <openssl/pem.h>
 #include <openssl/x509.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 fs::path Scratch() {
   static const fs::path dir = [] {
@@ -272,6 +274,48 @@ TEST_F(SecurityFilesTest, ParticipantAndSubscriberRefuseBadFilesBeforeFastDds) {
     EXPECT_EQ(e.field(), "security.governance");
     EXPECT_THAT(e.what(), HasSubstr("missing.p7s"));
   }
+}
+
+std::string ReadText(const fs::path& path) {
+  std::FILE* file = std::fopen(path.c_str(), "r");
+  std::string text;
+  if (file == nullptr) return text;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, file)) > 0;) text.append(buffer, n);
+  std::fclose(file);
+  return text;
+}
+
+int RunInit(const std::string& arguments) {
+  const std::string command = std::string(VTPIPE_BINARY) + " security init " + arguments +
+                              " > /dev/null 2> " + (Scratch() / "init.err").string();
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST_F(SecurityFilesTest, InitRefusesToOverwriteGrantsTopicsAndChecksItsArguments) {
+  const fs::path dir = Scratch() / "init";
+  ASSERT_EQ(RunInit(dir.string() + " --participants a,b --grant 'b=vtp/b/*,vtp/c'"), 0);
+  EXPECT_THAT(ReadText(dir / "participants" / "a" / "permissions.xml"),
+              HasSubstr("<topic>vtp/*</topic>"));
+  const std::string b = ReadText(dir / "participants" / "b" / "permissions.xml");
+  EXPECT_THAT(b, HasSubstr("<topic>vtp/b/*</topic>"));
+  EXPECT_THAT(b, HasSubstr("<topic>vtp/c</topic>"));
+  EXPECT_THAT(b, Not(HasSubstr("<topic>vtp/*</topic>")));
+  EXPECT_EQ(fs::status(dir / "participants" / "a" / "key.pem").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  const std::string ca = ReadText(dir / "identity_ca.pem");
+  EXPECT_EQ(RunInit(dir.string() + " --participants a"), 2);
+  EXPECT_THAT(ReadText(Scratch() / "init.err"), HasSubstr("not overwriting it without --force"));
+  EXPECT_EQ(ReadText(dir / "identity_ca.pem"), ca);
+  EXPECT_EQ(RunInit(dir.string() + " --participants a --force"), 0);
+  EXPECT_NE(ReadText(dir / "identity_ca.pem"), ca);
+  EXPECT_FALSE(fs::exists(dir / "participants" / "b"));
+  EXPECT_NO_THROW(CheckSecurityFiles(SecurityConfigInDir(dir.string(), "a")));
+  EXPECT_EQ(RunInit((Scratch() / "init2").string() + " --participants a --grant c=vtp/x"), 2);
+  EXPECT_THAT(ReadText(Scratch() / "init.err"), HasSubstr("for a NAME of --participants"));
+  EXPECT_EQ(RunInit((Scratch() / "init2").string() + " --participants a,a"), 2);
+  EXPECT_THAT(ReadText(Scratch() / "init.err"), HasSubstr("listed twice"));
 }
 
 std::string GraphWithSecurity(const SecurityConfig& files) {
