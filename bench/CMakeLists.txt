@@ -61,13 +61,17 @@ target_link_libraries(view_server_peer PRIVATE vtp_build_flags vtp::view
 target_include_directories(view_server_peer PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The soak (bench/soak.cpp): the two-finger chain at 2 x 1.9 kHz with DDS and recording,
-# 30 min by default. Not a benchmark `make bench` runs; its 60 s version is a test.
-add_executable(soak soak.cpp)
-target_link_libraries(soak PRIVATE vtp_build_flags vtp::stages vtp::dds_stages vtp::dds)
+# 30 min by default, with --view the live view and a ws_drain_client reading it. Not a
+# benchmark `make bench` runs; its 60 s version is a test.
+add_executable(soak soak.cpp soak_view.cpp)
+target_link_libraries(soak PRIVATE vtp_build_flags vtp::stages vtp::dds_stages vtp::dds
+                      vtp::view_stages vtp::pipeline nlohmann_json::nlohmann_json)
 target_include_directories(soak PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(soak PRIVATE SOAK_DRAIN_CLIENT="$<TARGET_FILE:ws_drain_client>")
+add_dependencies(soak ws_drain_client)
 if(VTP_BUILD_TESTS)
   add_test(NAME soak_60s
-           COMMAND soak --seconds 60 --warmup-seconds 20 --max-rss-slope-kib-per-min 1024)
+           COMMAND soak --seconds 60 --warmup-seconds 20 --max-rss-slope-kib-per-min 1024 --view)
   set_tests_properties(soak_60s PROPERTIES LABELS "soak;concurrency" TIMEOUT 240 RUN_SERIAL TRUE)
 endif()
 

@@ -12,8 +12,14 @@
 // Exit 0 when all hold, 1 otherwise (each failed check printed). Not part of `make
 // bench`; `soak_60s` (ctest label "soak") runs it for 60 s.
 //
+// With --view the graph also serves the live view (bench/soak_view.h) to one
+// ws_drain_client for the whole run; its received messages and the view's drops are
+// printed, and the client must have received messages.
+//
 //   soak [--seconds S] [--warmup-seconds W] [--max-rss-slope-kib-per-min K] [--keep DIR]
+//        [--view] [--drain-client PATH]
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -30,6 +36,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/soak_view.h"
 #include "dds/bytes_reader.h"
 #include "dds/participant_cache.h"
 #include "dds/qos_profile.h"
@@ -48,6 +55,8 @@ struct SoakOptions {
   double warmup_seconds = 60;
   double max_rss_slope_kib_per_min = -1;  // < 0: report only
   std::string keep_dir;                   // "" : a temp folder, removed at the end
+  bool view = false;                      // serve the live view to a drain client
+  std::string drain_client = SOAK_DRAIN_CLIENT;
 };
 
 constexpr const char* kFingers[] = {"left", "right"};
@@ -58,7 +67,7 @@ std::string TwistTopic(const std::string& finger) {
 
 // tactile_16x16.yaml's array and calibration, per finger, into a TactileServo whose twist
 // is published; contacts and twists recorded. Every edge of the chain is `block`.
-std::string SoakGraphYaml(const std::string& log_path, int domain) {
+std::string SoakGraphYaml(const std::string& log_path, int domain, bool view) {
   std::ostringstream y;
   y << "name: soak\nclock: realtime\ngroups:\n  left: {wait: park}\n  right: {wait: park}\n"
     << "stages:\n";
@@ -96,6 +105,7 @@ std::string SoakGraphYaml(const std::string& log_path, int domain) {
   y << "record:\n  path: " << log_path
     << "\n  streams: [left_contacts.contacts, right_contacts.contacts, left_servo.twist, "
        "right_servo.twist]\n";
+  if (view) y << SoakViewSection();
   return y.str();
 }
 
@@ -104,6 +114,14 @@ std::uint64_t ResidentBytes() {
   std::uint64_t size = 0, resident = 0;
   statm >> size >> resident;
   return resident * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+}
+
+/// User + system CPU seconds of `who` (RUSAGE_SELF, or RUSAGE_CHILDREN once waited for).
+double CpuSeconds(int who) {
+  rusage u{};
+  ::getrusage(who, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
 struct RssSample {
@@ -167,7 +185,9 @@ int RunSoak(const SoakOptions& o) {
   dds::SetIntraprocessDelivery(false);  // the twists cross shared memory to the readers
 
   std::unique_ptr<Graph> graph =
-      Graph::FromText(SoakGraphYaml(log, domain), "soak.yaml", BuiltinCatalog());
+      Graph::FromText(SoakGraphYaml(log, domain, o.view), "soak.yaml", BuiltinCatalog());
+  std::unique_ptr<SoakViewClient> view_client;
+  if (o.view) view_client = std::make_unique<SoakViewClient>(*graph, o.drain_client, log + ".view");
   std::shared_ptr<dds::Participant> participant =
       dds::SharedParticipant({.domain_id = domain, .transport = dds::Transport::kShm});
   std::atomic<std::uint64_t> received{0};
@@ -185,6 +205,9 @@ int RunSoak(const SoakOptions& o) {
   run.duration_s = o.seconds;
   Executor executor(*graph, run);
   executor.Start();
+  int failed = 0;
+  if (view_client && !view_client->Launch(o.seconds))
+    failed += Fail("the view client did not start");
   std::vector<RssSample> rss;
   const auto t0 = std::chrono::steady_clock::now();
   auto next = t0;
@@ -199,8 +222,9 @@ int RunSoak(const SoakOptions& o) {
   }
   executor.Join();
   readers.clear();
+  if (view_client && !view_client->Finish(*graph))
+    failed += Fail("the view client received nothing");
 
-  int failed = 0;
   if (const auto failure = executor.failure()) {
     std::printf("soak: stage %s failed: %s\n", failure->stage.c_str(), failure->message.c_str());
     failed += Fail("a stage failed");
@@ -242,6 +266,9 @@ int RunSoak(const SoakOptions& o) {
       "(%zu samples)\n",
       rss.empty() ? 0.0 : rss.front().bytes / 1048576.0, rss.empty() ? 0.0 : rss.front().t_s,
       rss.empty() ? 0.0 : rss.back().bytes / 1048576.0, o.warmup_seconds, slope, rss.size());
+  const double wall_s = rss.empty() ? o.seconds : rss.back().t_s + 1;
+  std::printf("soak: CPU %.2f cores (user+sys over %.0f s of wall time), view client %.2f\n",
+              CpuSeconds(RUSAGE_SELF) / wall_s, wall_s, CpuSeconds(RUSAGE_CHILDREN) / wall_s);
   if (block_drops != 0) failed += Fail("messages dropped on block edges");
   if (received.load() == 0) failed += Fail("no twist reached the DDS readers");
   if (record.records_written() == 0 || back.records != record.records_written() ||
@@ -271,10 +298,14 @@ int main(int argc, char** argv) {
       o.max_rss_slope_kib_per_min = std::atof(argv[++i]);
     } else if (a == "--keep" && has_value) {
       o.keep_dir = argv[++i];
+    } else if (a == "--view") {
+      o.view = true;
+    } else if (a == "--drain-client" && has_value) {
+      o.drain_client = argv[++i];
     } else {
       std::fprintf(stderr,
                    "usage: soak [--seconds S (1800)] [--warmup-seconds W (60)] "
-                   "[--max-rss-slope-kib-per-min K] [--keep DIR]\n");
+                   "[--max-rss-slope-kib-per-min K] [--keep DIR] [--view] [--drain-client PATH]\n");
       return 2;
     }
   }
