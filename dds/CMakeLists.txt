@@ -11,6 +11,7 @@ vtp_add_library(NAME dds
     octet_topic_type.cpp
     participant.cpp
     participant_cache.cpp
+    discovery_server.cpp
     topic_discovery.cpp
     qos_profile.cpp
   PUBLIC_LIBS vtp::pipeline fastrtps fastcdr)

@@ -132,6 +132,7 @@ fdds::DomainParticipantQos MakeParticipantQos(const ParticipantOptions& options)
     AddInitialPeers(ResolveInitialPeers(options.initial_peers), qos);
   }
   if (options.transport == Transport::kBoth) ListenForDiscoveryOnBoth(options, qos);
+  ApplyDiscoveryConfig(options.discovery, qos);
   return qos;
 }
 

@@ -35,6 +35,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include "dds/discovery_server.h"
+
 namespace vtp::dds {
 
 enum class Transport { kShm, kUdp, kBoth };
@@ -62,6 +64,8 @@ struct ParticipantOptions {
   std::string name = "vtpipe";  ///< participant name seen by DDS tools
   /// Unicast discovery peers "10.0.0.2[:port]" (initial_peers.h); empty: $VTP_DDS_PEERS.
   std::vector<std::string> initial_peers = {};
+  /// Discovery servers (discovery_server.h); none: multicast discovery.
+  DiscoveryConfig discovery = {};
 };
 
 /// The participant QoS for `options`: builtin transports off, exactly the chosen

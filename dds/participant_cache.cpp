@@ -2,12 +2,12 @@
 
 #include <map>
 #include <mutex>
-#include <utility>
+#include <tuple>
 
 namespace vtp::dds {
 namespace {
 
-using Key = std::pair<int, Transport>;
+using Key = std::tuple<int, Transport, DiscoveryConfig>;
 
 struct Cache {
   std::mutex mutex;
@@ -26,7 +26,7 @@ Cache& TheCache() {
 std::shared_ptr<Participant> SharedParticipant(const ParticipantOptions& options) {
   ParticipantOptions resolved = options;
   resolved.domain_id = ResolveDomainId(options.domain_id);
-  const Key key{resolved.domain_id, resolved.transport};
+  const Key key{resolved.domain_id, resolved.transport, resolved.discovery};
   Cache& cache = TheCache();
   // Creation happens under the lock, so two threads asking at once share one participant.
   std::lock_guard lock(cache.mutex);

@@ -21,9 +21,10 @@
 
 namespace vtp::dds {
 
-/// The process's participant for (ResolveDomainId(options.domain_id), options.transport),
-/// created on first use. `options.name` is used only by the call that creates it. Thread
-/// safe. Throws as the Participant constructor does (ConfigError for a bad domain id).
+/// The process's participant for (ResolveDomainId(options.domain_id), options.transport,
+/// options.discovery), created on first use. `options.name` is used only by the call that
+/// creates it. Thread safe. Throws as the Participant constructor does (ConfigError for a bad
+/// domain id).
 std::shared_ptr<Participant> SharedParticipant(const ParticipantOptions& options = {});
 
 /// Participants currently alive in the cache (for tests and diagnostics).

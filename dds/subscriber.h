@@ -53,6 +53,9 @@ struct SubscriberOptions {
   std::string qos = "sensor";
   int depth = 16;  ///< reader history, keep last
   std::uint32_t max_payload_bytes = OctetTopicType::kDefaultMaxPayloadBytes;
+  /// Discovery servers, e.g. ParseDiscoveryServers("10.0.0.1:11811", "discovery")
+  /// (discovery_server.h); none: multicast discovery.
+  DiscoveryConfig discovery = {};
 };
 
 /// The DDS type name of protobuf message `M`: "vtp::" + its message name.
@@ -72,7 +75,8 @@ class Subscriber {
       : callback_(std::move(callback)),
         participant_(SharedParticipant({.domain_id = options.domain_id,
                                         .transport = options.transport,
-                                        .name = "vtpipe_subscriber"})) {
+                                        .name = "vtpipe_subscriber",
+                                        .discovery = options.discovery})) {
     reader_ = std::make_unique<BytesReader>(
         *participant_, topic, DdsTypeNameOf<M>(), QosProfileByName(options.qos, options.depth),
         [this](std::span<const std::uint8_t> bytes, const SampleMeta& meta) {

@@ -4,6 +4,7 @@
 #include "stages/camera_sim/plant_camera.h"
 #include "stages/dds/dds_publish.h"
 #include "stages/dds/dds_subscribe.h"
+#include "stages/dds/discovery_section.h"
 #include "stages/dds/publish_section.h"
 #include "stages/fusion/tactile_servo.h"
 #include "stages/fusion/twist_fusion_stage.h"
@@ -76,6 +77,7 @@ const Catalog& BuiltinCatalog() {
     c.AddSection(io::PublishSection());
     c.AddSection(RecordSection());
     c.AddSection(ViewSection());
+    c.AddSection(io::DiscoverySection());  // last: it sets every DDS stage made before
     return c;
   }();
   return catalog;

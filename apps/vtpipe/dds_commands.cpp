@@ -38,6 +38,7 @@ struct DdsArgs {
   int domain_id = -1;
   std::string transport = "both";
   double wait_s = 10.0;
+  std::string discovery_server;
 };
 
 struct EchoArgs {
@@ -52,6 +53,9 @@ struct EchoArgs {
 void AddDdsOptions(CLI::App* cmd, DdsArgs& args, const char* wait_help) {
   cmd->add_option("--domain", args.domain_id, "DDS domain id; default $VTP_DDS_DOMAIN, else 0");
   cmd->add_option("--transport", args.transport, "shm, udp or both")->capture_default_str();
+  cmd->add_option("--discovery-server", args.discovery_server,
+                  "discover through Fast DDS discovery servers ADDR:PORT[#ID],... instead of "
+                  "multicast (docs/multi_host.md)");
   cmd->add_option("--wait", args.wait_s, wait_help)
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -62,6 +66,8 @@ dds::ParticipantOptions ToOptions(const DdsArgs& args, const char* name) {
   options.domain_id = args.domain_id;
   options.transport = dds::ParseTransport(args.transport);
   options.name = name;
+  options.discovery = dds::ParseDiscoveryServers(args.discovery_server, "--discovery-server");
+  options.discovery.super_client = true;  // sees every topic, as multicast discovery would
   return options;
 }
 

@@ -4,6 +4,7 @@
 #include "apps/vtpipe/command_list.h"
 #include "apps/vtpipe/commands.h"
 #include "apps/vtpipe/dds_commands.h"
+#include "apps/vtpipe/discovery_server_command.h"
 #include "apps/vtpipe/log_command.h"
 #include "apps/vtpipe/markers_command.h"
 #include "apps/vtpipe/plot_command.h"
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
   vtp::cli::RegisterMarkersCommand(app, commands);
   vtp::cli::RegisterLogCommand(app, commands);
   vtp::cli::RegisterDdsCommands(app, commands);
+  vtp::cli::RegisterDiscoveryServerCommand(app, commands);
   vtp::cli::RegisterTrackCommand(app, commands);
   vtp::cli::RegisterPlotCommand(app, commands);
   vtp::cli::RegisterViewCommand(app, commands);

@@ -37,6 +37,7 @@ class PayloadEncoder final : public dds::OctetEncoder {
 
 void DdsPublishParams::Check(ParamCheck& c) const {
   c.Parses([this] { ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport); });
+  c.Parses([this] { dds::ParseDiscoveryServers(discovery_server, "discovery_server"); });
   c.Require(!ros2 || IsRos2Mappable(type), "ros2", true,
             "type " + type + " has no ROS 2 mapping; mappable: " + Ros2MappableTypes());
 }
@@ -62,6 +63,8 @@ void DdsPublish::Start() {
       ResolveDdsEndpoint(p_.topic, p_.type, p_.qos, p_.depth, p_.domain_id, p_.transport);
   qos_ = endpoint.qos;
   participant_options_ = endpoint.participant;
+  participant_options_.discovery =
+      dds::ParseDiscoveryServers(p_.discovery_server, "discovery_server");
   source_ = name() + ".in";
   if (const EdgeBase* edge = in_->edge()) {
     const std::string& edge_name = edge->name();  // "producer.port->this.in"

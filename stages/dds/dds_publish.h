@@ -41,6 +41,7 @@ struct DdsPublishParams {
   int depth = 4;
   int domain_id = -1;
   std::string transport = "both";
+  std::string discovery_server;
   int decimation = 1;
   bool ros2 = false;
   std::string frame_id;
@@ -56,6 +57,7 @@ struct DdsPublishParams {
     v("depth", depth, "keep-last history depth");
     v("domain_id", domain_id, "DDS domain id 0..232; -1: $VTP_DDS_DOMAIN, else 0");
     v("transport", transport, "shm, udp or both (same-host samples still sent once)");
+    v("discovery_server", discovery_server, dds::kDiscoveryServerParamDoc);
     v("decimation", decimation, "publish every Nth message, drop the others").AtLeast(1);
     v("ros2", ros2, "publish the standard ROS 2 type on rt/<topic> instead of protobuf");
     v("frame_id", frame_id, "frame_id written in the message header");

@@ -11,6 +11,7 @@ namespace vtp::io {
 
 void DdsSubscribeParams::Check(ParamCheck& c) const {
   c.Parses([this] { ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport); });
+  c.Parses([this] { dds::ParseDiscoveryServers(discovery_server, "discovery_server"); });
 }
 
 DdsSubscribe::DdsSubscribe(const Params& p)
@@ -28,8 +29,10 @@ void DdsSubscribe::CloseReader() {
 }
 
 void DdsSubscribe::Start() {
-  const DdsEndpoint endpoint =
+  DdsEndpoint endpoint =
       ResolveDdsEndpoint(p_.topic, p_.type, p_.qos, p_.depth, p_.domain_id, p_.transport);
+  endpoint.participant.discovery =
+      dds::ParseDiscoveryServers(p_.discovery_server, "discovery_server");
   {
     std::lock_guard lock(mutex_);
     spare_.reserve(static_cast<std::size_t>(p_.backlog));

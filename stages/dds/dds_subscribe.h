@@ -54,6 +54,7 @@ struct DdsSubscribeParams {
   int depth = 16;
   int domain_id = -1;
   std::string transport = "both";
+  std::string discovery_server;
   double poll_period_ms = 1.0;
   int backlog = 1024;
 
@@ -66,6 +67,7 @@ struct DdsSubscribeParams {
     v("depth", depth, "keep-last reader history depth");
     v("domain_id", domain_id, "DDS domain id 0..232; -1: $VTP_DDS_DOMAIN, else 0");
     v("transport", transport, "shm, udp or both (same-host samples still arrive once)");
+    v("discovery_server", discovery_server, dds::kDiscoveryServerParamDoc);
     v("poll_period_ms", poll_period_ms, "how often received samples are emitted into the graph")
         .Above(0)
         .AtMost(60000);

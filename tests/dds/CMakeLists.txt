@@ -30,3 +30,15 @@ vtp_add_test(NAME dds_restart_test SOURCES dds_restart_test.cpp
 target_compile_definitions(dds_restart_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>"
                                                     FAULT_PUBLISHER_BINARY="$<TARGET_FILE:fault_publisher>")
 add_dependencies(dds_restart_test vtpipe fault_publisher)
+# Discovery through a Fast DDS discovery server in network namespaces without multicast
+# (root; skipped otherwise): vtpipe's server and, when installed, fast-discovery-server.
+add_executable(discovery_subscriber discovery_subscriber.cpp)
+target_link_libraries(discovery_subscriber PRIVATE vtp_build_flags vtp::dds vtp::schemas)
+add_test(NAME DdsNetns.DiscoveryServerWithoutMulticast
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/discovery_server_netns_test.sh
+                 $<TARGET_FILE:vtpipe> $<TARGET_FILE:discovery_subscriber>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(DdsNetns.DiscoveryServerWithoutMulticast PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE LABELS dds)
+vtp_add_test(NAME dds_discovery_server_test SOURCES discovery_server_test.cpp
+             LIBS vtp::stages vtp::dds_stages vtp::dds)
