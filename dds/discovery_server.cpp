@@ -138,7 +138,7 @@ void ApplyDiscoveryConfig(const DiscoveryConfig& config, fdds::DomainParticipant
   builtin.initialPeersList.clear();
 }
 
-fdds::DomainParticipantQos MakeDiscoveryServerQos(const DiscoveryServerAddress& listen,
+fdds::DomainParticipantQos MakeDiscoveryServerQos(const DiscoveryServerAddress& listen, bool backup,
                                                   const std::string& name) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name(name);
@@ -147,7 +147,8 @@ fdds::DomainParticipantQos MakeDiscoveryServerQos(const DiscoveryServerAddress& 
   qos.transport().user_transports.push_back(
       std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   auto& builtin = qos.wire_protocol().builtin;
-  builtin.discovery_config.discoveryProtocol = frtps::DiscoveryProtocol_t::SERVER;
+  builtin.discovery_config.discoveryProtocol =
+      backup ? frtps::DiscoveryProtocol_t::BACKUP : frtps::DiscoveryProtocol_t::SERVER;
   qos.wire_protocol().prefix = GuidPrefixOf(listen.id);
   builtin.metatrafficUnicastLocatorList.clear();
   builtin.metatrafficUnicastLocatorList.push_back(UdpLocator(listen));

@@ -79,8 +79,11 @@ void ApplyDiscoveryConfig(const DiscoveryConfig& config,
                           eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 /// The QoS of a SERVER participant with `listen`'s GUID prefix, listening for clients
-/// on `listen` over UDPv4 (address 0.0.0.0: every interface).
+/// on `listen` over UDPv4 (address 0.0.0.0: every interface). `backup`: a BACKUP server
+/// instead, which keeps what it learnt in files of the working folder
+/// (server-<GUID prefix>.db and .json) and reloads them when restarted after a crash.
 eprosima::fastdds::dds::DomainParticipantQos MakeDiscoveryServerQos(
-    const DiscoveryServerAddress& listen, const std::string& name = "vtpipe_discovery_server");
+    const DiscoveryServerAddress& listen, bool backup = false,
+    const std::string& name = "vtpipe_discovery_server");
 
 }  // namespace vtp::dds

@@ -30,6 +30,7 @@ struct ServerArgs {
   std::string listen;
   int id = 0;
   int domain_id = -1;
+  bool backup = false;
 };
 
 /// Prints each client that comes and goes (to stderr, one line each).
@@ -67,8 +68,8 @@ int Serve(const ServerArgs& args) {
     ClientLog log;
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     fdds::DomainParticipant* participant = factory->create_participant(
-        static_cast<fdds::DomainId_t>(domain), dds::MakeDiscoveryServerQos(listen), &log,
-        fdds::StatusMask::none());
+        static_cast<fdds::DomainId_t>(domain), dds::MakeDiscoveryServerQos(listen, args.backup),
+        &log, fdds::StatusMask::none());
     if (participant == nullptr) {
       std::cerr << "vtpipe discovery-server: Fast DDS cannot start a server on udp "
                 << listen.address << ":" << listen.port << " (address not on this host, or "
@@ -80,7 +81,8 @@ int Serve(const ServerArgs& args) {
     std::cerr << "vtpipe discovery-server: listening on udp " << listen.address << ":"
               << listen.port << ", server id " << listen.id << " (GUID prefix "
               << dds::DiscoveryServerGuidPrefix(listen.id) << "), domain " << domain
-              << "; clients: --discovery-server " << listen.address << ":" << listen.port
+              << (args.backup ? ", backup" : "") << "; clients: --discovery-server "
+              << listen.address << ":" << listen.port
               << (listen.id != 0 ? "#" + std::to_string(listen.id) : "") << std::endl;
     while (g_server_stop == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     participant->set_listener(nullptr);
@@ -113,6 +115,9 @@ void RegisterDiscoveryServerCommand(CLI::App& app, CommandList& commands) {
       ->check(CLI::Range(0, dds::kMaxDiscoveryServerId))
       ->capture_default_str();
   cmd->add_option("--domain", args->domain_id, "DDS domain id; default $VTP_DDS_DOMAIN, else 0");
+  cmd->add_flag("--backup", args->backup,
+                "a BACKUP server: keeps what it learns in server-<prefix>.db/.json in the working "
+                "folder and reloads it when restarted after a crash");
   commands.emplace_back(cmd, [args] { return Serve(*args); });
 }
 

@@ -13,8 +13,10 @@
 #            subscriber started while it is down finds nothing; the server restarted:
 #            the running echo still receives, and a new Subscriber<M> client
 #            (discovery_subscriber) is matched and receives.
-# Runs with `vtpipe discovery-server` and, when installed, Debian's
-# `fast-discovery-server` (fastdds-tools).
+# Runs with `vtpipe discovery-server` stopped gracefully (SIGINT), with `vtpipe
+# discovery-server --backup` killed (SIGKILL, a crash: a plain server restarted after a
+# crash is not used for newcomers, docs/multi_host.md) and, when installed, Debian's
+# `fast-discovery-server` (fastdds-tools) stopped with SIGINT.
 #
 #   discovery_server_netns_test.sh VTPIPE DISCOVERY_SUBSCRIBER
 #
@@ -23,6 +25,8 @@
 set -u
 VTPIPE=${1:?usage: discovery_server_netns_test.sh VTPIPE DISCOVERY_SUBSCRIBER}
 DSUB=${2:?usage: discovery_server_netns_test.sh VTPIPE DISCOVERY_SUBSCRIBER}
+abs() { (cd "$(dirname "$1")" && echo "$(pwd)/$(basename "$1")"); }
+VTPIPE=$(abs "$VTPIPE") DSUB=$(abs "$DSUB")
 
 skip() { echo "SKIP: $*"; exit 77; }
 [ "$(id -u)" = 0 ] || skip "needs root to create network namespaces"
@@ -101,10 +105,13 @@ wait_lines() {  # wait_lines FILE N SECONDS: until FILE has N lines
   [ "$(lines "$1")" -ge "$2" ]
 }
 
-start_server() {  # start_server KIND LABEL: KIND vtpipe | fast
+start_server() {  # start_server KIND LABEL: KIND vtpipe | backup | fast
   if [ "$1" = vtpipe ]; then
     ip netns exec "$NS_S" "$VTPIPE" discovery-server --listen "$SERVER" --domain "$DOMAIN" \
       >>"$WORK/server_$2.err" 2>&1 &
+  elif [ "$1" = backup ]; then  # its database files go to the working folder
+    (cd "$WORK" && exec ip netns exec "$NS_S" "$VTPIPE" discovery-server --listen "$SERVER" \
+      --domain "$DOMAIN" --backup >>"$WORK/server_$2.err" 2>&1) &
   else
     ip netns exec "$NS_S" fast-discovery-server -i 0 -l "$ADDR_S" -p "$PORT" \
       >>"$WORK/server_$2.err" 2>&1 &
@@ -114,7 +121,11 @@ start_server() {  # start_server KIND LABEL: KIND vtpipe | fast
   sleep 1
   kill -0 "$SERVER_PID" 2>/dev/null || fail "$1 discovery server did not start"
 }
-stop_server() { kill "$SERVER_PID" 2>/dev/null; wait "$SERVER_PID" 2>/dev/null; }
+# Gracefully (SIGINT), except the backup server, which is killed (SIGKILL: a crash).
+stop_server() {
+  if [ "$kind" = backup ]; then kill -KILL "$SERVER_PID"; else kill -INT "$SERVER_PID"; fi 2>/dev/null
+  wait "$SERVER_PID" 2>/dev/null
+}
 
 # --- control: multicast discovery alone, no server ---
 graph vtp/ds/control "" >"$WORK/control.yaml"
@@ -170,6 +181,7 @@ run_with() {  # run_with KIND
 }
 
 run_with vtpipe
+run_with backup
 if command -v fast-discovery-server >/dev/null 2>&1; then
   run_with fast
 else
