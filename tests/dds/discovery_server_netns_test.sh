@@ -8,7 +8,8 @@
 #            without `discovery:` and `vtpipe echo` in B without --discovery-server
 #            get no sample;
 #   (a)      a graph in A with `discovery: {server: S}` and `vtpipe echo
-#            --discovery-server S` in B exchange samples through the server only;
+#            --discovery-server S` in B exchange samples through the server only, and
+#            `vtpipe topics --discovery-server S` in B lists the topic and its writer;
 #   (b)      the server stopped: samples keep flowing to the running echo, and a
 #            subscriber started while it is down finds nothing; the server restarted:
 #            the running echo still receives, and a new Subscriber<M> client
@@ -158,6 +159,10 @@ run_with() {  # run_with KIND
   wait_lines "$WORK/echo_$kind.out" 100 25 || fail "($kind a) vtpipe echo in B got $(lines "$WORK/echo_$kind.out") samples through the server"
   t1=$(date +%s.%N)
   grep -q contacts "$WORK/echo_$kind.out" || fail "($kind a) the samples are not ContactSets"
+  ip netns exec "$NS_B" "$VTPIPE" topics --discovery-server "$SERVER" --transport udp \
+    --domain "$DOMAIN" --wait 3 >"$WORK/topics_$kind.out" 2>"$WORK/topics_$kind.err"
+  grep -q "^$topic  *vtp::ContactSet  *1 " "$WORK/topics_$kind.out" ||
+    fail "($kind a) vtpipe topics in B does not list $topic with its writer: $(cat "$WORK/topics_$kind.out")"
   echo "PASS ($kind a): A and B matched through the server; 100 samples in B after $(awk "BEGIN {printf \"%.2f\", $t1 - $t0}") s"
   # (b) the server down: existing matches keep flowing, a newcomer finds nothing.
   stop_server
