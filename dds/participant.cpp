@@ -133,6 +133,7 @@ fdds::DomainParticipantQos MakeParticipantQos(const ParticipantOptions& options)
   }
   if (options.transport == Transport::kBoth) ListenForDiscoveryOnBoth(options, qos);
   AddSecurityProperties(options.security, qos);
+  ApplyDiscoveryConfig(options.discovery, qos);
   return qos;
 }
 

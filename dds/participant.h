@@ -36,6 +36,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "dds/security.h"
+#include "dds/discovery_server.h"
 
 namespace vtp::dds {
 
@@ -66,6 +67,8 @@ struct ParticipantOptions {
   std::vector<std::string> initial_peers = {};
   /// DDS Security files (security.h); none set: an unsecured participant.
   SecurityConfig security = {};
+  /// Discovery servers (discovery_server.h); none: multicast discovery.
+  DiscoveryConfig discovery = {};
 };
 
 /// The participant QoS for `options`: builtin transports off, exactly the chosen

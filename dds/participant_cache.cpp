@@ -5,11 +5,6 @@
 #include <tuple>
 #include <utility>
 
-namespace vtp::dds {
-namespace {
-
-using Key = std::tuple<int, Transport, SecurityConfig>;
-
 struct Cache {
   std::mutex mutex;
   std::map<Key, std::weak_ptr<Participant>> entries;  // guarded by mutex
@@ -27,7 +22,7 @@ Cache& TheCache() {
 std::shared_ptr<Participant> SharedParticipant(const ParticipantOptions& options) {
   ParticipantOptions resolved = options;
   resolved.domain_id = ResolveDomainId(options.domain_id);
-  const Key key{resolved.domain_id, resolved.transport, resolved.security};
+using Key = std::tuple<int, Transport, SecurityConfig, DiscoveryConfig>;
   Cache& cache = TheCache();
   // Creation happens under the lock, so two threads asking at once share one participant.
   std::lock_guard lock(cache.mutex);

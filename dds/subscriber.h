@@ -56,6 +56,9 @@ struct SubscriberOptions {
   /// DDS Security files (security.h, docs/security.md); none set: unsecured. A missing,
   /// expired or mismatched file is a ConfigError naming it, thrown by the constructor.
   SecurityConfig security = {};
+  /// Discovery servers, e.g. ParseDiscoveryServers("10.0.0.1:11811", "discovery")
+  /// (discovery_server.h); none: multicast discovery.
+  DiscoveryConfig discovery = {};
 };
 
 /// The DDS type name of protobuf message `M`: "vtp::" + its message name.
@@ -76,7 +79,8 @@ class Subscriber {
         participant_(SharedParticipant({.domain_id = options.domain_id,
                                         .transport = options.transport,
                                         .name = "vtpipe_subscriber",
-                                        .security = options.security})) {
+                                        .security = options.security,
+                                        .discovery = options.discovery})) {
     reader_ = std::make_unique<BytesReader>(
         *participant_, topic, DdsTypeNameOf<M>(), QosProfileByName(options.qos, options.depth),
         [this](std::span<const std::uint8_t> bytes, const SampleMeta& meta) {

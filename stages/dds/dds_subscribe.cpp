@@ -12,6 +12,7 @@ namespace vtp::io {
 void DdsSubscribeParams::Check(ParamCheck& c) const {
   c.Parses([this] { ResolveDdsEndpoint(topic, type, qos, depth, domain_id, transport); });
   c.Parses([this] { dds::CheckSecurityFiles(security, dds::StageFieldName); });
+  c.Parses([this] { dds::ParseDiscoveryServers(discovery_server, "discovery_server"); });
 }
 
 DdsSubscribe::DdsSubscribe(const Params& p)
@@ -32,6 +33,8 @@ void DdsSubscribe::Start() {
   DdsEndpoint endpoint =
       ResolveDdsEndpoint(p_.topic, p_.type, p_.qos, p_.depth, p_.domain_id, p_.transport);
   endpoint.participant.security = p_.security;
+  endpoint.participant.discovery =
+      dds::ParseDiscoveryServers(p_.discovery_server, "discovery_server");
   {
     std::lock_guard lock(mutex_);
     spare_.reserve(static_cast<std::size_t>(p_.backlog));
