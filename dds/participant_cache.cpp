@@ -5,6 +5,11 @@
 #include <tuple>
 #include <utility>
 
+namespace vtp::dds {
+namespace {
+
+using Key = std::tuple<int, Transport, SecurityConfig, DiscoveryConfig>;
+
 struct Cache {
   std::mutex mutex;
   std::map<Key, std::weak_ptr<Participant>> entries;  // guarded by mutex
@@ -22,7 +27,7 @@ Cache& TheCache() {
 std::shared_ptr<Participant> SharedParticipant(const ParticipantOptions& options) {
   ParticipantOptions resolved = options;
   resolved.domain_id = ResolveDomainId(options.domain_id);
-using Key = std::tuple<int, Transport, SecurityConfig, DiscoveryConfig>;
+  const Key key{resolved.domain_id, resolved.transport, resolved.security, resolved.discovery};
   Cache& cache = TheCache();
   // Creation happens under the lock, so two threads asking at once share one participant.
   std::lock_guard lock(cache.mutex);
