@@ -27,6 +27,11 @@ void ExperimentProbe::Process() {
   }
   Message<Twist> w;
   while (twist.Read(w)) twists.push_back(w.payload);
+  Message<ServoStatus> s;
+  while (servo.Read(s)) {
+    servo_statuses.push_back(s.payload);
+    servo_times_s.push_back(1e-9 * static_cast<double>(s.origin_ns));
+  }
   Message<PointCloud> m;
   while (cloud.Read(m)) {
     last_cloud = m.payload;

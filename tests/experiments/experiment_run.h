@@ -19,6 +19,7 @@
 #include "stages/plant/plant_types.h"
 #include "stages/supervisor/grasp_types.h"
 #include "stages/tactile/tactile_frame.h"
+#include "stages/vision/servo_types.h"
 
 namespace vtp::testing {
 
@@ -43,6 +44,7 @@ class ExperimentProbe final : public StageOf<ExperimentProbe> {
   InputPort<TactileEvent> events_right{*this, "events_right", InputMode::kQueue, true};
   InputPort<Twist> twist{*this, "twist", InputMode::kQueue, true};
   InputPort<PointCloud> cloud{*this, "cloud", InputMode::kQueue, true};
+  InputPort<ServoStatus> servo{*this, "servo", InputMode::kQueue, true};
 
   std::vector<PlantTruth> truths;
   std::vector<PhaseEvent> phase_events;
@@ -50,6 +52,8 @@ class ExperimentProbe final : public StageOf<ExperimentProbe> {
   std::vector<TactileEvent> tactile_events;
   std::vector<double> tactile_event_times_s;  ///< origin time of each tactile event
   std::vector<Twist> twists;
+  std::vector<ServoStatus> servo_statuses;
+  std::vector<double> servo_times_s;  ///< origin time of each servo status
   PointCloud last_cloud;
   bool has_cloud = false;
 };

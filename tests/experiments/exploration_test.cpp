@@ -1,6 +1,8 @@
 // graphs/seed_exploration.yaml: S-shaped palpation of a cylinder builds a tactile point
-// cloud; the fitted radius is within 3 % of the true 20 mm and the RMS surface error is
-// at most 0.5 mm.
+// cloud. Judged against the TRUE cylinder (the plant's: radius 20 mm, axis z_O through
+// O, the object frame the cloud is in): the fitted radius within 3 %, the points' RMS
+// distance to the true surface at most 0.5 mm, the fitted axis within 1 mm of the true
+// axis and within 2° of its direction. PointCloud's own fit residual is printed beside.
 
 #include <gtest/gtest.h>
 
@@ -13,7 +15,41 @@
 namespace vtp {
 namespace {
 
-constexpr double kRadiusM = 0.02;
+constexpr double kRadiusM = 0.02;  // graphs/seed_exploration.yaml: object_radius_m
+
+struct TrueCylinderError {
+  double rms_m = 0, mean_m = 0, worst_m = 0;  ///< points' signed distance to the true surface
+  double axis_offset_m = 0;   ///< fitted axis line to the true axis, at O's mid-height
+  double axis_angle_deg = 0;  ///< fitted axis direction against z_O
+};
+
+/// The true cylinder in the object frame O (PlantSim: O on the axis at mid-height, the
+/// axis z_O): a point's distance to the surface is hypot(x, y) − r.
+TrueCylinderError AgainstTheTrueCylinder(const PointCloud& c) {
+  TrueCylinderError e;
+  double sum2 = 0, sum = 0;
+  for (int i = 0; i < c.count; ++i) {
+    const Eigen::Vector3d p = c.points_m[i].cast<double>();
+    const double d = std::hypot(p.x(), p.y()) - kRadiusM;
+    sum += d;
+    sum2 += d * d;
+    e.worst_m = std::max(e.worst_m, std::abs(d));
+  }
+  if (c.count > 0) {
+    e.mean_m = sum / c.count;
+    e.rms_m = std::sqrt(sum2 / c.count);
+  }
+  const Eigen::Vector3d a0(c.primitive_parameters[0], c.primitive_parameters[1],
+                           c.primitive_parameters[2]);
+  Eigen::Vector3d dir(c.primitive_parameters[3], c.primitive_parameters[4],
+                      c.primitive_parameters[5]);
+  dir.normalize();
+  e.axis_angle_deg = std::acos(std::min(1.0, std::abs(dir.z()))) * 180 / M_PI;
+  // Where the fitted axis crosses z_O = 0 (it is near z_O: dir.z() is far from 0).
+  const Eigen::Vector3d at_mid = a0 - (a0.z() / dir.z()) * dir;
+  e.axis_offset_m = std::hypot(at_mid.x(), at_mid.y());
+  return e;
+}
 
 TEST(SeedExploration, PalpationFitsTheCylinderWithin3PercentAndHalfAMillimetre) {
   const testing::ExperimentRun run = testing::RunExperiment(
@@ -35,16 +71,26 @@ TEST(SeedExploration, PalpationFitsTheCylinderWithin3PercentAndHalfAMillimetre) 
   ASSERT_TRUE(probe.has_cloud);
   const PointCloud& c = probe.last_cloud;
   const double radius = c.primitive_parameters[6];
+  const TrueCylinderError truth = AgainstTheTrueCylinder(c);
   std::printf(
       "exploration: swept %.1f deg round the cylinder, force %.2f..%.2f N; cloud %d "
-      "points, radius %.3f mm (%+.2f %%), RMS surface error %.3f mm\n",
+      "points, radius %.3f mm (%+.2f %%); against the true cylinder: RMS surface error "
+      "%.3f mm (mean %+.3f mm, outward positive), worst %.3f mm, fitted axis %.3f mm from "
+      "the true axis at mid-height, %.3f deg off its direction; PointCloud's own fit "
+      "residual %.3f mm\n",
       (az_max - az_min) * 180 / M_PI, f_min, f_max, c.count, 1e3 * radius,
-      100 * (radius - kRadiusM) / kRadiusM, 1e3 * c.surface_rms_error_m);
+      100 * (radius - kRadiusM) / kRadiusM, 1e3 * truth.rms_m, 1e3 * truth.mean_m,
+      1e3 * truth.worst_m, 1e3 * truth.axis_offset_m, truth.axis_angle_deg,
+      1e3 * c.surface_rms_error_m);
   EXPECT_EQ(c.primitive, PointCloud::Primitive::kCylinder);
   EXPECT_GE(c.count, 100);
   EXPECT_GE(az_max - az_min, 30 * M_PI / 180);  // a real patch, not a line
-  EXPECT_NEAR(radius, kRadiusM, 0.03 * kRadiusM);
-  EXPECT_LE(c.surface_rms_error_m, 0.5e-3);
+  // The criteria (radius 3 %, RMS 0.5 mm) hold with room; the bounds are 2x the
+  // published figures (docs/experiments.md): -0.58 %, 0.169 mm, 0.174 mm, 0.403 deg.
+  EXPECT_NEAR(radius, kRadiusM, 0.012 * kRadiusM);
+  EXPECT_LE(truth.rms_m, 0.34e-3);
+  EXPECT_LE(truth.axis_offset_m, 0.35e-3);
+  EXPECT_LE(truth.axis_angle_deg, 0.8);
 }
 
 }  // namespace

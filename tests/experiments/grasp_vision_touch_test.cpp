@@ -64,7 +64,47 @@ struct GraspOutcome {
   double peak_disturbance_n = 0;
   double maintain_s = -1;
   double phi_at_two_finger_rad = 0;
+  double converged_s = -1;  ///< image error below 1 px from here to the end of approach
+  double converged_error_px = 0;
+  double converged_miss_m = -1;  ///< truth: tool point to the tube-end patch's centre, then
+  double converged_flag_s = -1;  ///< ServoStatus.converged first set (speed < 0.5 mm/s, 0.1 s)
+  double touch_s = -1;           ///< the supervisor left approach (make contact)
+  double touch_miss_m = -1;      ///< truth: tool point to the patch's centre, then
 };
+
+// The tube-end patch's centre in O (graphs/seed_grasp_vision_touch.yaml patch_1_*); the
+// robot point is the fingertip patches' midpoint, the tool origin (patch_2/3 at ±25 mm y_T).
+const Eigen::Vector3d kTargetPatchInO(0.004, -0.01, 0.05);
+
+/// When the image servo's error went below 1 px for good (until the supervisor left
+/// approach), and how far the tool then was from the target in the plant's truth.
+double MissM(const testing::ExperimentProbe& p, double at_s) {
+  for (const PlantTruth& t : p.truths) {
+    if (t.time_s + 1e-9 < at_s) continue;
+    const Eigen::Vector3d target = t.X_WO.rotation * kTargetPatchInO + t.X_WO.translation_m;
+    return (t.X_WT.translation_m - target).norm();
+  }
+  return -1;
+}
+
+void ImageServoConvergence(const testing::ExperimentProbe& p, GraspOutcome& o) {
+  const double touch_s = PhaseTime(p, FusionPhase::kMakeContact);
+  o.touch_s = touch_s;
+  if (touch_s > 0) o.touch_miss_m = MissM(p, touch_s);
+  for (std::size_t k = 0; k < p.servo_statuses.size(); ++k) {
+    const double t = p.servo_times_s[k];
+    const ServoStatus& s = p.servo_statuses[k];
+    if (s.converged && o.converged_flag_s < 0) o.converged_flag_s = t;
+    if (touch_s > 0 && t >= touch_s) break;
+    const bool below = s.valid && s.error_norm_px < 1.0;
+    if (!below) o.converged_s = -1;
+    if (below && o.converged_s < 0) {
+      o.converged_s = t;
+      o.converged_error_px = s.error_norm_px;
+    }
+  }
+  if (o.converged_s >= 0) o.converged_miss_m = MissM(p, o.converged_s);
+}
 
 /// Runs, keeps the figures, and lets the graph (and its DDS topics) go.
 GraspOutcome Summarize(const ExperimentRun& run) {
@@ -80,16 +120,25 @@ GraspOutcome Summarize(const ExperimentRun& run) {
   o.final_force_n = {end.contacts[0].normal_force_n, end.contacts[1].normal_force_n};
   o.peak_disturbance_n = PeakDisturbanceN(probe, 1e9);
   o.maintain_s = PhaseTime(probe, FusionPhase::kMaintain);
+  ImageServoConvergence(probe, o);
   return o;
 }
 
 TEST(SeedGraspVisionTouch, VisionThenTouchReachesTheGraspForceWithLittleDisturbance) {
   const GraspOutcome tactile =
       Summarize(RunExperiment("graphs/seed_grasp_vision_touch.yaml", 20, {},
-                              {{"plant.truth", "truth"}, {"supervisor.phase_events", "phases"}}));
+                              {{"plant.truth", "truth"},
+                               {"supervisor.phase_events", "phases"},
+                               {"servo.status", "servo"}}));
   ASSERT_TRUE(tactile.failure.empty()) << tactile.failure;
   const GraspOutcome baseline = Summarize(RunBaseline());
   ASSERT_TRUE(baseline.failure.empty()) << baseline.failure;
+  std::printf(
+      "image servo: error below 1 px from %.2f s (%.3f px), tool %.2f mm from the target "
+      "patch (truth); converged (speed < 0.5 mm/s for 0.1 s) at %.2f s; touch phase from "
+      "%.2f s, tool %.2f mm from the target patch (truth)\n",
+      tactile.converged_s, tactile.converged_error_px, 1e3 * tactile.converged_miss_m,
+      tactile.converged_flag_s, tactile.touch_s, 1e3 * tactile.touch_miss_m);
   std::printf(
       "tactile: maintain at %.2f s, forces %.3f / %.3f N, peak disturbance %.3f N; "
       "servo float: forces %.3f / %.3f N, peak disturbance %.3f N; ratio %.2f\n",
@@ -105,6 +154,17 @@ TEST(SeedGraspVisionTouch, VisionThenTouchReachesTheGraspForceWithLittleDisturba
   for (const double f : baseline.final_force_n)
     EXPECT_NEAR(f, kDesiredForceN, 0.1 * kDesiredForceN);
   EXPECT_LE(tactile.peak_disturbance_n, 0.5 * baseline.peak_disturbance_n);
+  // The approach (docs/experiments.md: error < 1 px from 4.54 s, touch from 5.12 s with
+  // the tool 0.99 mm from the target in the plant's truth). Bounds: +1 s on the times,
+  // 2x on the miss.
+  EXPECT_GT(tactile.converged_s, 0);
+  EXPECT_LE(tactile.converged_s, 5.5);
+  EXPECT_GT(tactile.converged_flag_s, 0);
+  EXPECT_LE(tactile.touch_s, 6.1);
+  EXPECT_GE(tactile.touch_s, tactile.converged_s);
+  EXPECT_GT(tactile.touch_miss_m, 0);
+  EXPECT_LE(tactile.touch_miss_m, 2e-3);
+  EXPECT_NEAR(tactile.maintain_s, 16.55, 1.0);  // published: maintain at 16.55 s
 }
 
 }  // namespace

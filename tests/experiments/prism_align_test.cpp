@@ -59,12 +59,15 @@ TEST(PrismAlign, RollingRowsTurnThePadOntoTheTaperedFace) {
   const Alignment a = RunAlign({});
   ASSERT_TRUE(a.failure.empty()) << a.failure;
   std::printf(
-      "prism align: touch at %.2f s, within 1 deg from %.2f s; after 8 s pad vs face %.3f deg, "
-      "force %.3f N\n",
-      a.touch_s, a.aligned_s, a.angle_deg, a.force_n);
+      "prism align: touch at %.2f s, within 1 deg from %.2f s (%.2f s after touch); after 8 s "
+      "pad vs face %.3f deg, force %.3f N\n",
+      a.touch_s, a.aligned_s, a.aligned_s - a.touch_s, a.angle_deg, a.force_n);
   EXPECT_GT(a.touch_s, 0);
   EXPECT_GT(a.aligned_s, a.touch_s);
-  EXPECT_LT(a.angle_deg, 1.0);
+  // Bounds 2x the published figures (docs/experiments.md): within 1 deg 0.20 s after
+  // touch, 0.223 deg after 8 s, force 1.025 N (set 1 N).
+  EXPECT_LE(a.aligned_s - a.touch_s, 0.40);
+  EXPECT_LT(a.angle_deg, 0.45);
   EXPECT_NEAR(a.force_n, 1.0, 0.05);
 }
 
