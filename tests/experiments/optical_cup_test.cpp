@@ -2,13 +2,17 @@
 // lifted, and filled with 60, 80 and 20 mL of water at 40, 55 and 70 s. Acceptance: the
 // cup is lifted and never dropped, never crushed, slips after the pours are detected and
 // corrected by re-push, and the grasp force stays below F_H unless a slip needs more.
+// Slip detection is scored against the plant's true slip intervals (the cup's speed
+// relative to the tool): precision, recall and latency from the true onset.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "tests/experiments/experiment_run.h"
 
@@ -19,11 +23,100 @@ using testing::ExperimentRun;
 using testing::RunExperiment;
 
 constexpr double kOverForceN = 1.8;  // F_H of the graph
+/// The cup slips in the grasp while its speed relative to the tool (the fingers) is above
+/// this (PlantTruth: X_TO's translation, differenced over the 4 ms steps). The plant's
+/// slides are smooth (the speed ramps up from 0 as the pour outgrows the friction cone),
+/// so the onset is where the speed crosses it.
+constexpr double kTrueSlipSpeedMS = 1e-3;
+/// A SlipStarted counts as detecting a true slip interval if it falls in the interval
+/// widened by this on both sides (the arrays see the rim move, the re-push stops it).
+constexpr double kMatchSlackS = 0.05;
+
+struct Interval {
+  double from_s = 0, to_s = 0;
+};
+
+/// The plant's true slip intervals after `after_s`: |d p_TO / dt| > kTrueSlipSpeedMS.
+std::vector<Interval> TrueSlipIntervals(const std::vector<PlantTruth>& truths, double after_s) {
+  std::vector<Interval> out;
+  bool slipping = false;
+  for (std::size_t i = 1; i < truths.size(); ++i) {
+    const PlantTruth &a = truths[i - 1], &b = truths[i];
+    if (b.time_s <= after_s) continue;
+    const Eigen::Vector3d pa =
+        a.X_WT.rotation.inverse() * (a.X_WO.translation_m - a.X_WT.translation_m);
+    const Eigen::Vector3d pb =
+        b.X_WT.rotation.inverse() * (b.X_WO.translation_m - b.X_WT.translation_m);
+    const double v = (pb - pa).norm() / (b.time_s - a.time_s);
+    if (v > kTrueSlipSpeedMS && !slipping) out.push_back({b.time_s, b.time_s});
+    if (v > kTrueSlipSpeedMS) out.back().to_s = b.time_s;
+    slipping = v > kTrueSlipSpeedMS;
+  }
+  return out;
+}
+
+/// SlipStarted events against the true intervals: precision over events (either
+/// finger), recall over intervals (and over interval × finger), latency of each
+/// interval's first detection (either finger) from its true onset.
+struct SlipScore {
+  int intervals = 0, events = 0, true_events = 0, detected = 0, detected_per_finger = 0;
+  double worst_latency_s = 0;
+  std::vector<double> latencies_s;
+  std::vector<double> false_times_s;
+  double Precision() const { return events > 0 ? static_cast<double>(true_events) / events : 1; }
+  double Recall() const { return intervals > 0 ? static_cast<double>(detected) / intervals : 1; }
+};
+
+SlipScore ScoreSlips(const testing::ExperimentProbe& probe, double after_s) {
+  SlipScore s;
+  const std::vector<Interval> truth = TrueSlipIntervals(probe.truths, after_s);
+  s.intervals = static_cast<int>(truth.size());
+  std::vector<std::array<double, 2>> first(truth.size(), {-1.0, -1.0});  // per finger
+  for (std::size_t k = 0; k < probe.tactile_events.size(); ++k) {
+    const TactileEvent& e = probe.tactile_events[k];
+    const double t = probe.tactile_event_times_s[k];
+    if (e.kind != TactileEvent::Kind::kSlipStarted || t <= after_s) continue;
+    ++s.events;
+    bool matched = false;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      if (t < truth[i].from_s - kMatchSlackS || t > truth[i].to_s + kMatchSlackS) continue;
+      matched = true;
+      double& f = first[i][std::min<std::uint32_t>(e.sensor_id, 1)];
+      if (f < 0 || t < f) f = t;
+    }
+    s.true_events += matched;
+    if (!matched) s.false_times_s.push_back(t);
+  }
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    s.detected_per_finger += (first[i][0] >= 0) + (first[i][1] >= 0);
+    double t = -1;
+    for (const double f : first[i])
+      if (f >= 0 && (t < 0 || f < t)) t = f;
+    if (t < 0) continue;
+    ++s.detected;
+    s.latencies_s.push_back(t - truth[i].from_s);
+    s.worst_latency_s = std::max(s.worst_latency_s, t - truth[i].from_s);
+  }
+  std::printf("  true slip intervals (|v_TO| > %.1f mm/s):", 1e3 * kTrueSlipSpeedMS);
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    std::printf(" %.3f..%.3f s", truth[i].from_s, truth[i].to_s);
+  std::printf(
+      "\n  SLIP starts %d, on a true slip %d (precision %.3f); intervals detected %d/%d "
+      "(recall %.3f), per finger %d/%d; latency from the true onset:",
+      s.events, s.true_events, s.Precision(), s.detected, s.intervals, s.Recall(),
+      s.detected_per_finger, 2 * s.intervals);
+  for (const double l : s.latencies_s) std::printf(" %.0f ms", 1e3 * l);
+  std::printf("; false SLIP starts at");
+  for (const double f : s.false_times_s) std::printf(" %.3f s", f);
+  std::printf("\n");
+  return s;
+}
 
 struct CupOutcome {
   bool dropped = false, crushed = false;
   double slide_mm = 0, peak_force_n = 0, final_sum_n = 0, needed_sum_n = 0;
   int slips_holding = 0, slips_80 = 0, slips_20 = 0, repushes = 0;
+  SlipScore slips;  ///< against the plant's true slip intervals, after the lift
 };
 
 /// `events`: the stage whose `events` port carries each finger's SLIP (ShearSlip on the
@@ -87,6 +180,7 @@ CupOutcome RunCup(const std::map<std::string, std::string>& overrides,
     std::printf("  %.3f s: %s (%s)\n", e.time_ns * 1e-9, FusionPhaseName(e.to).data(),
                 e.reason.c_str());
   EXPECT_NEAR(lifted_at, 4.0, 0.05);
+  o.slips = ScoreSlips(probe, 6.5);
   o.dropped = dropped;
   o.crushed = end.crushed;
   o.slide_mm = 1e3 * (lifted_z - lowest_z);
@@ -100,10 +194,22 @@ CupOutcome RunCup(const std::map<std::string, std::string>& overrides,
   return o;
 }
 
-void ExpectTheCupHeld(const CupOutcome& o) {
+/// Every true slip interval detected on both fingers, at most `false_slips` SLIP starts
+/// with the cup not moving in the grasp, the first detection within `latency_s` of the
+/// true onset.
+void ExpectSlipsMatchTheTruth(const SlipScore& s, int false_slips, double latency_s) {
+  EXPECT_GE(s.intervals, 2);  // the 80 and 20 mL pours outgrow the grip
+  EXPECT_EQ(s.detected, s.intervals);
+  EXPECT_EQ(s.detected_per_finger, 2 * s.intervals);
+  EXPECT_LE(s.events - s.true_events, false_slips);
+  EXPECT_LE(s.worst_latency_s, latency_s);
+}
+
+/// `slide_mm`: the bound on the slide in the grasp (2x the measured, at most 20 mm).
+void ExpectTheCupHeld(const CupOutcome& o, double slide_mm) {
   EXPECT_FALSE(o.dropped);
   EXPECT_FALSE(o.crushed);
-  EXPECT_LT(o.slide_mm, 20.0);
+  EXPECT_LT(o.slide_mm, slide_mm);
   // 80 and 20 mL exceed what the grip carries: slips, each answered by a re-push.
   EXPECT_GE(o.slips_80, 1);
   EXPECT_GE(o.slips_20, 1);
@@ -115,17 +221,25 @@ void ExpectTheCupHeld(const CupOutcome& o) {
 // With exact pressure arrays (plant `ideal: true`).
 TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithExactArrays) {
   const CupOutcome o = RunCup({{"plant.ideal", "true"}});
-  ExpectTheCupHeld(o);
+  ExpectTheCupHeld(o, 20.0);      // slid 11.9 mm
   EXPECT_EQ(o.slips_holding, 0);  // 4 g and 64 g are carried by the TOUCH grip
+  // Measured: 4 true slips, 8 SLIP starts all on them (precision 1, recall 1), latency
+  // 68..104 ms from the 1 mm/s onset; the latency bound is 2x the worst.
+  ExpectSlipsMatchTheTruth(o.slips, 0, 0.21);
 }
 
 // The graph as it is, with the arrays' noise, spread, crosstalk, drift and dead taxel.
 TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithRealisticArrays) {
   const CupOutcome o = RunCup({});
-  ExpectTheCupHeld(o);
-  // Measured 2 false SLIPs in the 33 s hold before the pours (each a short re-push of
-  // ~0.1 s); the bound leaves one spare.
-  EXPECT_LE(o.slips_holding, 3);
+  ExpectTheCupHeld(o, 10.5);  // slid 5.2 mm
+  // Measured against the truth: 3 true slips, each detected on both fingers (recall 1),
+  // latency 60..108 ms from the 1 mm/s onset; 3 false SLIP starts (precision 6/9 =
+  // 0.667) while the cup did not move in the grasp: 2 in the 33 s hold before the pours
+  // (34.44, 35.02 s) and 1 during the 60 mL pour (49.36 s), each answered by a 0.1 s
+  // re-push. With exact arrays there are none: the arrays' noise and drift move the
+  // rim's pressure centroid. Bounds: the measured false count, 2x the worst latency.
+  EXPECT_EQ(o.slips_holding, 2);
+  ExpectSlipsMatchTheTruth(o.slips, 3, 0.22);
 }
 
 // graphs/seed_optical_cup_sensor.yaml: the optical three-axis sensor itself on each
@@ -134,8 +248,11 @@ TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithRealisticArrays) 
 TEST(SeedOpticalCup, SlipsAreCorrectedByRepushWithTheOpticalSensorInTheLoop) {
   const CupOutcome o =
       RunCup({}, "graphs/seed_optical_cup_sensor.yaml", "left_contacts", "right_contacts");
-  ExpectTheCupHeld(o);
-  EXPECT_LE(o.slips_holding, 3);
+  ExpectTheCupHeld(o, 9.5);  // slid 4.7 mm
+  EXPECT_EQ(o.slips_holding, 0);
+  // Measured: 7 true slips, 16 SLIP starts all on them (precision 1, recall 1), latency
+  // 20..44 ms from the 1 mm/s onset; the latency bound is 2x the worst.
+  ExpectSlipsMatchTheTruth(o.slips, 0, 0.09);
 }
 
 }  // namespace
