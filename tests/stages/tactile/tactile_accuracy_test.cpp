@@ -164,6 +164,7 @@ struct Errors {
   double sum_sq_orientation = 0;
   double max_orientation = 0;
   int frames = 0;
+  int skipped = 0;  ///< frames whose contact covered fewer than min_taxels taxels
   int min_taxels = 1 << 30;
 
   double rms_centroid_m() const { return std::sqrt(sum_sq_centroid_m2 / std::max(frames, 1)); }
@@ -186,7 +187,10 @@ void MeasureHold(const TactileSimParams& p, const std::optional<CalibrationData>
     ASSERT_EQ(truth.count, 1);
     const ContactSet::Contact* c = Nearest(set, truth.contacts[0]);
     ASSERT_NE(c, nullptr) << "no contact at t = " << 0.05 + k / p.rate_hz;
-    if (c->taxels < min_taxels) continue;
+    if (c->taxels < min_taxels) {
+      ++e.skipped;
+      continue;
+    }
     e.min_taxels = std::min(e.min_taxels, c->taxels);
     const auto& t = truth.contacts[0];
     const double dc = std::hypot(c->x_m - t.x_m, c->y_m - t.y_m);
@@ -228,23 +232,27 @@ TEST(TactileAccuracy, CentroidAndForceWithTrueCalibration) {
   for (int trial = 0; trial < kSphereTrials; ++trial) {
     MeasureHold(SphereTrial(trial), std::nullopt, -1, kHoldFrames, e);
   }
-  ASSERT_GT(e.frames, kSphereTrials * kHoldFrames / 2);
+  // Every frame found its contact (MeasureHold asserts it), and none was skipped as
+  // smaller than 3×3 taxels: the 8 mm spheres at 1-3 N cover 12 or more.
+  ASSERT_EQ(e.frames + e.skipped, kSphereTrials * kHoldFrames);
+  EXPECT_EQ(e.skipped, 0);
   Report("a_centroid_rms_pitch", e.rms_centroid_m() / kPitch);
   Report("a_centroid_max_pitch", e.max_centroid_m / kPitch);
   Report("b_force_rms_percent", 100 * e.rms_force());
   Report("b_force_max_percent", 100 * e.max_force);
   Report("ab_frames", e.frames);
   Report("ab_min_taxels", e.min_taxels);
+  Report("ab_skipped_frames", e.skipped);
   Report("ab_seconds", Seconds(t0));
-  EXPECT_GE(e.min_taxels, 9);
-  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);  // (a): measured 0.0078 pitch
-  EXPECT_LE(e.rms_force(), 0.02);                // (b) as an RMS: measured 0.15 %
+  // The issue's bounds are 0.05 pitch and 2 %; the test holds 2x the published figures.
+  EXPECT_LE(e.rms_centroid_m(), 0.016 * kPitch);  // (a): measured 0.0078 pitch
+  EXPECT_LE(e.rms_force(), 0.003);                // (b) as an RMS: measured 0.15 %
   // (b) per frame: measured 0.60 % (0.91 % with a 41-point saturation curve, whose linear
   // interpolation was up to 16 Pa off; 0.83 % when dead taxels kept their fill from the coupled
   // field). It was 2.76 % (RMS 0.84 %, centroid 0.015 pitch) when dead taxels were filled with
   // their neighbours' mean: trial 0's dead taxel sits on the contact's shoulder, where the mean
   // missed 30 % of its load.
-  EXPECT_LE(e.max_force, 0.02);
+  EXPECT_LE(e.max_force, 0.012);
 }
 
 // ---- (c): orientation of line contacts -----------------------------------------------------
@@ -337,6 +345,14 @@ TEST(TactileAccuracy, OrientationOfLineContacts) {
   for (std::size_t c = 1; c < std::size(cases); ++c) {
     EXPECT_LE(rms[2][c], 2) << cases[c].name;
     EXPECT_LE(rms[0][c], 2) << cases[c].name;
+  }
+  // ... and each case within 2x of its published RMS (docs/tactile.md), fit / moments:
+  // 30x4 1.50 / 1.82, 40x4 0.93 / 1.21, 60x4 0.50 / 0.64, 30x8 0.25 / 0.54, 40x8 0.13 / 0.30.
+  const double published_fit[] = {2.91, 1.50, 0.93, 0.50, 0.25, 0.13};
+  const double published_moments[] = {3.33, 1.82, 1.21, 0.64, 0.54, 0.30};
+  for (std::size_t c = 0; c < std::size(cases); ++c) {
+    EXPECT_LE(rms[2][c], 2 * published_fit[c]) << cases[c].name;
+    EXPECT_LE(rms[0][c], 2 * published_moments[c]) << cases[c].name;
   }
   //  - for every frame, lines at least 6 taxels long and 1.6 taxels wide (measured with
   //    the fit 1.95° and 0.95°; moments 1.61° and 0.95°).
@@ -583,7 +599,7 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsCouplingError) {
          alive.same_taxels_with_m / kPitch);
   Report("d_coupling_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_seconds", Seconds(t0));
-  EXPECT_GE(e.force_without, 5 * e.force_with);  // measured 322×
+  EXPECT_GE(e.force_without, 160 * e.force_with);  // measured 322× (the issue: 5×)
   // GAP: a symmetric blur barely moves a centroid (measured 0.0033 pitch without
   // deconvolution, 0.00068 with: 4.8×), so the 5× cut is not met for the centroid here;
   // both are under 1 % of the 0.05-pitch budget. The residual is not the solver's noise
@@ -609,7 +625,7 @@ TEST(TactileAccuracy, CrosstalkCutAgainstTheCouplingsStrength) {
   // the issue's 5× holds at 2 % only. The force cut grows with the coupling (219× to 579×).
   for (const double ratio : {0.02, 0.03, 0.05, 0.08}) {
     const CouplingErrors e = MeasureCouplingError(0, true, true, ratio);
-    EXPECT_GE(e.force_without, 100 * e.force_with) << ratio;
+    EXPECT_GE(e.force_without, 110 * e.force_with) << ratio;  // measured 219× .. 579×
     EXPECT_GE(e.centroid_without_m, 4 * e.centroid_with_m) << ratio;
     const std::string key = "d_sweep_" + std::to_string(static_cast<int>(std::lround(ratio * 100)));
     Report((key + "pct_centroid_err_deconv_pitch").c_str(), e.centroid_with_m / kPitch);
@@ -632,8 +648,8 @@ TEST(TactileAccuracy, CrosstalkDeconvolutionCutsScanGhostError) {
   Report("d_ghost_no_dead_centroid_err_deconv_pitch", alive.centroid_with_m / kPitch);
   Report("d_ghost_no_dead_centroid_err_none_pitch", alive.centroid_without_m / kPitch);
   Report("d_ghost_seconds", Seconds(t0));
-  EXPECT_GE(e.force_without, 5 * e.force_with);
-  EXPECT_GE(e.centroid_without_m, 5 * e.centroid_with_m);  // measured 36×
+  EXPECT_GE(e.force_without, 180 * e.force_with);           // measured 374× (the issue: 5×)
+  EXPECT_GE(e.centroid_without_m, 18 * e.centroid_with_m);  // measured 36× (the issue: 5×)
   EXPECT_LE(e.centroid_with_m, 0.005 * kPitch);
   EXPECT_GE(alive.centroid_without_m, 5 * alive.centroid_with_m);
 }
@@ -775,15 +791,17 @@ TEST(TactileAccuracy, CentroidAndForceWithFittedCalibration) {
     ASSERT_TRUE(fit.converged);
     MeasureHold(p, ToCalibrationData(fit), -1, kHoldFrames, e);
   }
-  ASSERT_GT(e.frames, kHoldFrames);
+  ASSERT_EQ(e.frames + e.skipped, 2 * kHoldFrames);
+  EXPECT_EQ(e.skipped, 0);
   Report("f_centroid_rms_pitch", e.rms_centroid_m() / kPitch);
   Report("f_force_rms_percent", 100 * e.rms_force());
   Report("f_force_max_percent", 100 * e.max_force);
   Report("f_fit_seconds", fit_s);
   Report("f_seconds", Seconds(t0));
-  EXPECT_LE(e.rms_centroid_m(), 0.05 * kPitch);
-  EXPECT_LE(e.rms_force(), 0.02);
-  EXPECT_LE(e.max_force, 0.02);  // measured 0.59 % (2.84 % with the mean fill, as in (b))
+  // 2x the published figures (the issue's bounds: 0.05 pitch, 2 %).
+  EXPECT_LE(e.rms_centroid_m(), 0.019 * kPitch);  // measured 0.0095 pitch
+  EXPECT_LE(e.rms_force(), 0.004);                // measured 0.19 %
+  EXPECT_LE(e.max_force, 0.012);  // measured 0.59 % (2.84 % with the mean fill, as in (b))
 }
 
 }  // namespace
