@@ -5,6 +5,9 @@ vtp_add_bench(NAME tactile_bench SOURCES tactile_bench.cpp LIBS vtp::stages ${Op
 find_library(VTP_APRILTAG_BENCH apriltag REQUIRED)
 vtp_add_bench(NAME vision_bench
   SOURCES vision_bench.cpp vision_bench_recall.cpp ../tests/testing/marker_conditions.cpp LIBS vtp::stages ${VTP_APRILTAG_BENCH})
+# The vision accuracy sweep (errors against CameraSim's truth, not timings).
+vtp_add_bench(NAME accuracy_sweep_vision
+  SOURCES accuracy_sweep_vision.cpp ../tests/testing/vision_accuracy_sweep.cpp LIBS vtp::stages)
 vtp_add_bench(NAME dds_bench SOURCES dds_bench.cpp dds_bench_codec.cpp allocation_count.cpp LIBS vtp::dds_stages vtp::dds vtp::schemas)
 vtp_add_bench(NAME record_bench SOURCES record_bench.cpp LIBS vtp::stages)
 vtp_add_bench(NAME serial_decode_bench SOURCES serial_decode_bench.cpp allocation_count.cpp

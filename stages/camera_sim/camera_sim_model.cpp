@@ -58,6 +58,16 @@ bool SquareCorners(const CameraModel& camera, const Eigen::Isometry3d& X_CP, dou
 
 }  // namespace
 
+CameraModel MismatchedCamera(const CameraModel& calibrated, const CameraMismatch& mismatch) {
+  CameraModel c = calibrated;
+  c.fx *= 1 + mismatch.focal_error;
+  c.fy *= 1 + mismatch.focal_error;
+  c.cx += mismatch.cx_error_px;
+  c.cy += mismatch.cy_error_px;
+  c.distortion[0] += mismatch.k1_error;
+  return c;
+}
+
 CameraSimModel::CameraSimModel(const CameraSimParams& params) : params_(params) {
   CameraModel left;
   if (!params.camera_file.empty()) {
@@ -84,7 +94,8 @@ CameraSimModel::CameraSimModel(const CameraSimParams& params) : params_(params) 
     X_WC_.push_back(X_WR);
   }
   for (const CameraModel& camera : cameras_) {
-    renderers_.emplace_back(camera, params.supersample,
+    true_cameras_.push_back(MismatchedCamera(camera, params.mismatch));
+    renderers_.emplace_back(true_cameras_.back(), params.supersample,
                             static_cast<float>(params.background_level));
   }
 
@@ -139,7 +150,7 @@ CameraSimModel::CameraSimModel(const CameraSimParams& params) : params_(params) 
     std::vector<Eigen::Matrix3d> maps;
     const Eigen::Isometry3d X_CW = X_WC_[c].inverse();
     for (std::size_t slot : patch_slots_) {
-      maps.push_back(PlaneToPixel(cameras_[c], X_CW * first.X_WP[slot]));
+      maps.push_back(PlaneToPixel(true_cameras_[c], X_CW * first.X_WP[slot]));
     }
     first_plane_to_pixel_.push_back(std::move(maps));
   }
@@ -198,7 +209,7 @@ CameraSimModel::ScenePoses CameraSimModel::PosesWith(const Eigen::Isometry3d& X_
 void CameraSimModel::Truth(int k, const ScenePoses& poses, double t_s, std::int64_t index,
                            CameraTruth& truth) const {
   const std::size_t c = static_cast<std::size_t>(k);
-  const CameraModel& camera = cameras_[c];
+  const CameraModel& camera = true_cameras_[c];  // where things appear in the image
   const Eigen::Isometry3d X_CW = X_WC_[c].inverse();
   truth.camera_id = camera_id(k);
   truth.index = index;

@@ -24,6 +24,11 @@
 #include "stages/vision/camera_model.h"
 
 namespace vtp {
+/// `calibrated` as the mismatch says the real camera is (CameraSimParams::mismatch).
+CameraModel MismatchedCamera(const CameraModel& calibrated, const CameraMismatch& mismatch);
+}  // namespace vtp
+
+namespace vtp {
 
 class CameraSimModel {
  public:
@@ -38,7 +43,11 @@ class CameraSimModel {
   explicit CameraSimModel(const CameraSimParams& params);
 
   int camera_count() const { return static_cast<int>(cameras_.size()); }
+  /// The intrinsics camera k's frames carry: its calibration.
   const CameraModel& camera(int k) const { return cameras_[static_cast<std::size_t>(k)]; }
+  /// The camera that renders camera k's images: camera(k) but for params().mismatch.
+  /// CameraTruth's pixel positions (corners, centres, homographies) are through it.
+  const CameraModel& true_camera(int k) const { return true_cameras_[static_cast<std::size_t>(k)]; }
   const Eigen::Isometry3d& X_WC(int k) const { return X_WC_[static_cast<std::size_t>(k)]; }
   std::uint32_t camera_id(int k) const;
   int patch_count() const { return static_cast<int>(patch_slots_.size()); }
@@ -69,6 +78,7 @@ class CameraSimModel {
 
   CameraSimParams params_;
   std::vector<CameraModel> cameras_;
+  std::vector<CameraModel> true_cameras_;
   std::vector<Eigen::Isometry3d> X_WC_;
   std::vector<SceneRenderer> renderers_;
   /// Planes: markers first, then patches, in the order of their parameter slots.

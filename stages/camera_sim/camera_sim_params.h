@@ -39,6 +39,18 @@ struct PatchParams {
   TrajectoryParams trajectory;
 };
 
+/// How the camera that renders differs from its calibration (CameraSimParams::mismatch).
+struct CameraMismatch {
+  double focal_error = 0;  ///< relative, e.g. 0.01: the true focal length 1 % longer
+  double cx_error_px = 0;
+  double cy_error_px = 0;
+  double k1_error = 0;  ///< the true k1 minus the calibration's
+
+  bool any() const {
+    return focal_error != 0 || cx_error_px != 0 || cy_error_px != 0 || k1_error != 0;
+  }
+};
+
 struct CameraSimParams {
   // ---- camera ----
   std::string camera_file;  ///< OpenCV calibration YAML; empty: the intrinsics below
@@ -50,6 +62,11 @@ struct CameraSimParams {
   double cx_px = -1;  ///< −1: (width − 1) / 2
   double cy_px = -1;
   double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
+  /// Model mismatch: the images are rendered through a camera that differs from the
+  /// intrinsics the frames carry (the calibration the pipeline is given, above or in
+  /// camera_file): fx, fy × (1 + focal_error), the principal point moved by
+  /// (cx_error_px, cy_error_px), k1 + k1_error. All 0 by default: no mismatch.
+  CameraMismatch mismatch;
   bool stereo = false;
   double stereo_baseline_m = 0.1;
   double stereo_vergence_rad = 0;
@@ -118,6 +135,22 @@ struct CameraSimParams {
     v("p1", p1, "tangential distortion").Above(-10).Below(10);
     v("p2", p2, "tangential distortion").Above(-10).Below(10);
     v("k3", k3, "radial distortion").Above(-10).Below(10);
+    v("mismatch_focal_error", mismatch.focal_error,
+      "render with fx, fy x (1 + this) while the frames carry the calibration; 0: none")
+        .Above(-0.5)
+        .Below(0.5);
+    v("mismatch_cx_error_px", mismatch.cx_error_px,
+      "render with the principal point's x moved by this; 0: none")
+        .Above(-100)
+        .Below(100);
+    v("mismatch_cy_error_px", mismatch.cy_error_px,
+      "render with the principal point's y moved by this; 0: none")
+        .Above(-100)
+        .Below(100);
+    v("mismatch_k1_error", mismatch.k1_error,
+      "render with k1 + this (a residual the calibration missed); 0: none")
+        .Above(-1)
+        .Below(1);
     v("stereo", stereo, "render a second (right) camera on frames_right / truth_right");
     v("stereo_baseline_m", stereo_baseline_m, "right camera's origin along the left camera's +x")
         .Finite()

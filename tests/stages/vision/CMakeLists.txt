@@ -26,3 +26,6 @@ add_dependencies(ssd_track_cli_test vtpipe)
 vtp_add_test(NAME marker_recall_test
              SOURCES marker_recall_test.cpp ../../testing/marker_conditions.cpp LIBS vtp::stages)
 vtp_add_test(NAME camera_effects_test SOURCES camera_effects_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME vision_accuracy_sweep_test
+             SOURCES vision_accuracy_sweep_test.cpp ../../testing/vision_accuracy_sweep.cpp
+             LIBS vtp::stages)

@@ -87,6 +87,57 @@ TEST(CameraSimModel, DetectedMarkerCornersMatchTruthAtHalfMetre) {
   }
 }
 
+// The mismatch (camera_sim_params.h): the frames carry the calibration, the image and the
+// truth's pixels come from the other camera; by default the two are the same.
+TEST(CameraSimModel, MismatchedCameraRendersThroughOtherIntrinsicsThanItsFramesCarry) {
+  CameraSimParams p = MarkerScene();
+  p.object.x_m = 0.05;  // off the axis: the principal point's and k1's shifts show
+  p.object.y_m = 0.04;
+  CameraSimModel exact(p);
+  EXPECT_FALSE(p.mismatch.any());
+  EXPECT_EQ(exact.true_camera(0).fx, exact.camera(0).fx);
+  EXPECT_EQ(exact.true_camera(0).cx, exact.camera(0).cx);
+  p.mismatch.focal_error = 0.01;
+  p.mismatch.cx_error_px = 2;
+  p.mismatch.cy_error_px = -2;
+  p.mismatch.k1_error = 0.05;
+  ValidateParams(p);
+  CameraSimModel model(p);
+  EXPECT_DOUBLE_EQ(model.camera(0).fx, 600);  // what the frames carry
+  EXPECT_DOUBLE_EQ(model.true_camera(0).fx, 606);
+  EXPECT_DOUBLE_EQ(model.true_camera(0).cx, model.camera(0).cx + 2);
+  EXPECT_DOUBLE_EQ(model.true_camera(0).cy, model.camera(0).cy - 2);
+  EXPECT_DOUBLE_EQ(model.true_camera(0).distortion[0], 0.05);
+  cv::Mat image, image_exact;
+  CameraTruth truth, truth_exact;
+  model.Render(0, model.PosesAt(0), 0, 0, image, truth);
+  exact.Render(0, exact.PosesAt(0), 0, 0, image_exact, truth_exact);
+  std::vector<int> ids;
+  std::vector<std::vector<cv::Point2f>> corners;
+  Detect(image, cv::aruco::DICT_APRILTAG_36h11, cv::aruco::CORNER_REFINE_SUBPIX, ids, corners);
+  ASSERT_EQ(ids.size(), 1u);
+  // The image shows the marker where the truth (the true camera) says...
+  EXPECT_LT(CornerRms(corners[0], truth.markers[0]), 0.35);
+  // ...which is not where the calibration would put it: the corners moved by px.
+  double moved = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    moved += (truth.markers[0].corners_px[k] - truth_exact.markers[0].corners_px[k]).norm() / 4;
+    EXPECT_LT((truth.markers[0].corners_px[k] -
+               model.true_camera(0).Project(
+                   truth.markers[0].X_CM.ToIsometry() *
+                   Eigen::Vector3d((i == 1 || i == 2 ? 0.02 : -0.02), (i <= 1 ? 0.02 : -0.02), 0)))
+                  .norm(),
+              1e-6)
+        << i;
+  }
+  EXPECT_GT(moved, 2.0);
+  // The mismatch's rules name the field.
+  CameraSimParams bad = MarkerScene();
+  bad.mismatch.focal_error = 0.7;
+  EXPECT_CONFIG_ERROR(ValidateParams(bad), "mismatch_focal_error", "0.5");
+}
+
 TEST(CameraSimModel, MarkerAboveTheObjectPlaneIsRenderedAndReportedThere) {
   // A tag on a top cap: marker_z_m lifts its plane 50 mm along z_O (toward the camera for
   // this tilted object, so it appears larger and shifted); truth and pixels agree.
