@@ -153,9 +153,11 @@ TEST(MarkerPose, SimulatedSequenceMeetsAccuracyWithoutFlips) {
                 name, a.valid, frames.size(), a.median_t_m * 1e3, a.median_r_rad / kDeg,
                 a.max_r_rad / kDeg, a.flips);
     EXPECT_EQ(a.valid, static_cast<int>(frames.size()));
-    EXPECT_LE(a.median_t_m, 1e-3);
+    // The goals are 1 mm, 0.3° and no frame over 10°; the bounds are 2x the published
+    // figures (docs/vision.md: 0.152 / 0.167 mm, 0.156°, worst 0.64°).
+    EXPECT_LE(a.median_t_m, 0.35e-3);
     EXPECT_LE(a.median_r_rad, 0.3 * kDeg);
-    EXPECT_LE(a.max_r_rad, 10 * kDeg);
+    EXPECT_LE(a.max_r_rad, 1.3 * kDeg);
     EXPECT_EQ(a.flips, 0);
   }
 }
@@ -249,8 +251,8 @@ TEST(MarkerPose, TwoMarkersOnOneObjectCombine) {
   }
   std::printf("two markers: median t %.3f mm, median r %.3f deg\n", Median(t) * 1e3,
               Median(r) / kDeg);
-  EXPECT_LE(Median(t), 1e-3);
-  EXPECT_LE(Median(r), 0.3 * kDeg);
+  EXPECT_LE(Median(t), 0.2e-3);       // measured 0.096 mm (the goal: 1 mm)
+  EXPECT_LE(Median(r), 0.15 * kDeg);  // measured 0.075° (the goal: 0.3°)
 }
 
 TEST(MarkerPose, StageEmitsObjectAndWorldPoses) {

@@ -79,7 +79,7 @@ TEST(SsdCameraSim, TranslationOfASinusoidalPatch) {
   const Outcome out = Track(p, o, 32, 90);
   Report("translation", out);
   EXPECT_GT(out.travel_px, 30);
-  EXPECT_LE(out.rms_px, 0.1);
+  EXPECT_LE(out.rms_px, 0.026);  // measured 0.013 px: 2x (the goal: 0.1 px)
   EXPECT_EQ(out.converged, out.frames);
 }
 
@@ -94,7 +94,7 @@ TEST(SsdCameraSim, SimilarityOfARotatingPatch) {
   const Outcome out = Track(p, o, 32, 90);
   Report("similarity", out);
   EXPECT_GT(out.travel_px, 20);
-  EXPECT_LE(out.rms_px, 0.1);
+  EXPECT_LE(out.rms_px, 0.03);  // measured 0.015 px: 2x (the goal: 0.1 px)
   EXPECT_EQ(out.converged, out.frames);
 }
 
@@ -113,7 +113,7 @@ TEST(SsdCameraSim, AffineUnderIlluminationChangeWithNormalization) {
   o.normalize = true;
   const Outcome out = Track(p, o, 32, 90);
   Report("affine + normalization", out);
-  EXPECT_LE(out.rms_px, 0.1);
+  EXPECT_LE(out.rms_px, 0.07);  // measured 0.035 px: 2x (the goal: 0.1 px)
   EXPECT_EQ(out.converged, out.frames);
 
   // Without normalization the same sequence is tracked worse or lost.
@@ -135,7 +135,7 @@ TEST(SsdCameraSim, HomographyOfATiltingPatch) {
   o.warp = WarpKind::kHomography;
   const Outcome out = Track(p, o, 64, 90);
   Report("homography", out);
-  EXPECT_LE(out.rms_px, 0.1);
+  EXPECT_LE(out.rms_px, 0.024);  // measured 0.012 px: 2x (the goal: 0.1 px)
   EXPECT_EQ(out.converged, out.frames);
 }
 
