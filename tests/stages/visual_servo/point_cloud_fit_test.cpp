@@ -66,8 +66,9 @@ TEST(PointCloudFit, PlaneFitRefusesDegenerateInput) {
 }
 
 struct CylinderCase {
-  double arc_rad;   // angular extent of the explored patch
-  double length_m;  // along the axis
+  double arc_rad;                  // angular extent of the explored patch
+  double length_m;                 // along the axis
+  double max_radius_error = 0.03;  ///< bound on |r̂ − r| / r
 };
 
 /// Points on a known cylinder (radius 20 mm, an oblique axis), with radial noise.
@@ -92,12 +93,15 @@ TEST(PointCloudFit, CylinderFitOnNoisyContactsMeetsTheIssueBar) {
   const Eigen::Isometry3d X_OC = MakePose(
       {0.01, -0.02, 0.03}, Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, -1, 0.5).normalized()));
   // Patches of an S-shaped palpation: short and wide, long and narrow, and a full ring.
-  for (const CylinderCase c : {CylinderCase{kPi / 2, 0.06}, CylinderCase{2 * kPi / 3, 0.01},
-                               CylinderCase{kPi / 3, 0.04}, CylinderCase{2 * kPi, 0.004}}) {
+  // The issue's bar is 3 %; each case holds 2x its published error (docs/fusion.md:
+  // +0.26, +0.15, +0.58, +0.03 %).
+  for (const CylinderCase c :
+       {CylinderCase{kPi / 2, 0.06, 0.0052}, CylinderCase{2 * kPi / 3, 0.01, 0.003},
+        CylinderCase{kPi / 3, 0.04, 0.0116}, CylinderCase{2 * kPi, 0.004, 0.0006}}) {
     const std::vector<Eigen::Vector3d> points = CylinderPoints(X_OC, radius, c, 0.0002, 800, 11);
     const CylinderFit f = FitCylinder(points);
     ASSERT_TRUE(f.ok) << "arc " << c.arc_rad;
-    EXPECT_LT(std::abs(f.radius_m - radius) / radius, 0.03)
+    EXPECT_LT(std::abs(f.radius_m - radius) / radius, c.max_radius_error)
         << "arc " << c.arc_rad << " r " << f.radius_m;
     EXPECT_LE(f.rms_m, 0.0005);
     EXPECT_NEAR(f.rms_m, 0.0002, 0.00005);
