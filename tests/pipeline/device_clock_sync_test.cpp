@@ -113,7 +113,9 @@ Result Simulate(const Scenario& s, DeviceClockSync::Options o = {}) {
   return res;
 }
 
-constexpr double kBoundUs = 50;
+constexpr double kBoundUs = 50;  // the goal
+// The steady-drift scenarios hold 2x the published worst (docs/sensors.md: 1.3-3.3 us).
+constexpr double kPublishedBoundUs = 7;
 
 TEST(DeviceClockSync, DriftRateOffsetJitterBurstsWrap) {
   std::uint64_t seed = 10;
@@ -126,7 +128,7 @@ TEST(DeviceClockSync, DriftRateOffsetJitterBurstsWrap) {
       s.rate_hz = rate;
       s.seed = ++seed;
       const Result r = Simulate(s);
-      EXPECT_LT(r.max_abs_err_us, kBoundUs) << s.name;
+      EXPECT_LT(r.max_abs_err_us, kPublishedBoundUs) << s.name;
       EXPECT_TRUE(r.never_late) << s.name;
       EXPECT_EQ(r.counters.resets, 0u) << s.name;
       EXPECT_EQ(r.counters.wraps, 1u) << s.name;
@@ -143,7 +145,7 @@ TEST(DeviceClockSync, FastWrapEverySecond) {
   s.drift_ppm = 100;
   s.rate_hz = 1900;
   const Result r = Simulate(s);
-  EXPECT_LT(r.max_abs_err_us, kBoundUs);
+  EXPECT_LT(r.max_abs_err_us, kPublishedBoundUs);
   EXPECT_EQ(r.counters.wraps, 9u);
   EXPECT_EQ(r.counters.resets, 0u);
 }
@@ -158,7 +160,7 @@ TEST(DeviceClockSync, LongGapBridgesMissedWraps) {
   s.gap_from_s = 3;
   s.gap_to_s = 9;
   const Result r = Simulate(s);
-  EXPECT_LT(r.max_abs_err_us, kBoundUs);
+  EXPECT_LT(r.max_abs_err_us, kPublishedBoundUs);
   EXPECT_EQ(r.counters.wraps, 3u);
   EXPECT_EQ(r.counters.resets, 0u);
 }
@@ -171,7 +173,7 @@ TEST(DeviceClockSync, DeviceResetBackwardsRestartsTheEstimate) {
   s.reset_at_s = 6;
   s.reset_ticks = 0;
   const Result r = Simulate(s);
-  EXPECT_LT(r.max_abs_err_us, kBoundUs);
+  EXPECT_LT(r.max_abs_err_us, kPublishedBoundUs);
   EXPECT_EQ(r.counters.resets, 1u);
   EXPECT_TRUE(r.never_late);
 }
@@ -187,7 +189,7 @@ TEST(DeviceClockSync, DeviceTimeJumpForwardRestartsTheEstimate) {
   s.reset_at_s = 5;
   s.reset_ticks = s.start_ticks + 1005'000'000;
   const Result r = Simulate(s);
-  EXPECT_LT(r.max_abs_err_us, kBoundUs);
+  EXPECT_LT(r.max_abs_err_us, kPublishedBoundUs);
   EXPECT_EQ(r.counters.resets, 1u);
 }
 
@@ -197,7 +199,7 @@ TEST(DeviceClockSync, OneBadStampIsRejectedNotFitted) {
   s.drift_ppm = 30;
   s.glitch_at_s = 4;
   const Result r = Simulate(s);
-  EXPECT_LT(r.max_abs_err_us, kBoundUs);
+  EXPECT_LT(r.max_abs_err_us, kPublishedBoundUs);
   EXPECT_EQ(r.counters.early_outliers, 1u);
   EXPECT_EQ(r.counters.resets, 0u);
 }
