@@ -318,10 +318,12 @@ TEST(PointCloudStage, CylinderFromNoisyPalpationMeetsTheIssueBar) {
   EXPECT_GE(stage.too_close(), static_cast<std::uint64_t>(n / 10));
   const PointCloud& c = clouds.back().payload;
   ASSERT_EQ(c.primitive, PointCloud::Primitive::kCylinder);
-  EXPECT_GT(c.count, 500);
+  EXPECT_GT(c.count, 500);  // measured 557 of 1500 (the spacing rule drops the rest)
   const double radius = c.primitive_parameters[6];
-  EXPECT_LT(std::abs(radius - 0.02) / 0.02, 0.03) << radius;
-  EXPECT_LE(c.surface_rms_error_m, 0.0005);
+  // The issue's bar is 3 % and 0.5 mm; the test holds 2x the published figures
+  // (docs/fusion.md: -0.33 %, RMS 0.225 mm; 0.2 mm of it is the contacts' noise).
+  EXPECT_LT(std::abs(radius - 0.02) / 0.02, 0.0066) << radius;
+  EXPECT_LE(c.surface_rms_error_m, 0.00045);
   const Eigen::Vector3d axis(c.primitive_parameters[3], c.primitive_parameters[4],
                              c.primitive_parameters[5]);
   EXPECT_GT(std::abs(axis.y()), std::cos(2 * kPi / 180));  // the axis of O's y
