@@ -162,8 +162,9 @@ TEST(TactileClosedLoop, ConvergesToForceCentroidAndOrientationSetPoints) {
   EXPECT_NEAR(r.centroid_m.y(), -0.001, 1e-6);
   EXPECT_NEAR(r.orientation_rad, 0.1, 1e-5);
   EXPECT_GT(r.settle_s, 0.2);
-  EXPECT_LT(r.settle_s, 5.0);
-  EXPECT_LT(r.peak_force_n, 1.5);  // the P force loop on an integrating plant: no big overshoot
+  EXPECT_LT(r.settle_s, 3.5);  // published 1.78 s (docs/fusion.md): 2x
+  // The P force loop on an integrating plant: published peak 1.000 N, no overshoot.
+  EXPECT_LT(r.peak_force_n, 1.02);
   std::printf(
       "closed loop: contact at %.3f s, settled (5 %% force, 0.1 mm) at %.3f s, "
       "peak force %.4f N; final errors: force %.2e N, centroid %.2e m, axis %.2e rad\n",
