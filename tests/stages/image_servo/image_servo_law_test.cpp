@@ -149,10 +149,12 @@ TEST(ImageServoLaw, ClosedLoopPointConvergesAndSignalsConvergence) {
       r.converged_step, r.converged_camera_error_px[0], r.converged_camera_error_px[1],
       r.final_camera_error_px[0], r.final_camera_error_px[1], r.final_distance_m * 1e3);
   ASSERT_GE(r.converged_step, 0) << "never converged";
-  EXPECT_LT(r.converged_camera_error_px[0], 0.5);
-  EXPECT_LT(r.converged_camera_error_px[1], 0.5);
-  EXPECT_LT(r.final_camera_error_px[0], 0.5);
-  EXPECT_LT(r.final_camera_error_px[1], 0.5);
+  // The goal is 0.5 px; the bounds are 2x the published figures (docs/vision.md: at the
+  // event 0.023 / 0.185 px, 30 steps later 0.003 / 0.023 px).
+  EXPECT_LT(r.converged_camera_error_px[0], 0.37);
+  EXPECT_LT(r.converged_camera_error_px[1], 0.37);
+  EXPECT_LT(r.final_camera_error_px[0], 0.05);
+  EXPECT_LT(r.final_camera_error_px[1], 0.05);
   EXPECT_LT(r.speed_at_converged_m_s, 0.0005);
   EXPECT_EQ(r.converged_events, 1);
   EXPECT_EQ(r.resumed_events, 0);
@@ -183,10 +185,12 @@ TEST(ImageServoLaw, ClosedLoopConvergesWithCalibrationErrors) {
         depth_m > 0 ? "fixed" : "triangulated", r.converged_step, r.converged_camera_error_px[0],
         r.converged_camera_error_px[1], r.final_camera_error_px[0], r.final_camera_error_px[1]);
     ASSERT_GE(r.converged_step, 0) << "depth_m " << depth_m;
-    EXPECT_LT(r.converged_camera_error_px[0], 0.5);
-    EXPECT_LT(r.converged_camera_error_px[1], 0.5);
-    EXPECT_LT(r.final_camera_error_px[0], 0.5);
-    EXPECT_LT(r.final_camera_error_px[1], 0.5);
+    // 2x the published (at the event 0.107 / 0.193 and 0.066 / 0.122 px; 30 steps later
+    // at most 0.032 px); the goal is 0.5 px.
+    EXPECT_LT(r.converged_camera_error_px[0], 0.39);
+    EXPECT_LT(r.converged_camera_error_px[1], 0.39);
+    EXPECT_LT(r.final_camera_error_px[0], 0.065);
+    EXPECT_LT(r.final_camera_error_px[1], 0.065);
     EXPECT_LT(r.final_distance_m, 0.001);
   }
 }

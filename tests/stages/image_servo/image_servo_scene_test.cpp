@@ -175,11 +175,12 @@ TEST(ImageServoScene, FingertipsServoedOntoTheObjectThroughRenderedImagesAndSsd)
   EXPECT_GT(r.start_error_px, 50);
   ASSERT_GE(r.converged_step, 0) << "never converged";
   EXPECT_EQ(r.invalid_pairs, 0) << "the tracker lost a patch";
-  EXPECT_LT(r.error_at_converged_px[0], 0.5);
-  EXPECT_LT(r.error_at_converged_px[1], 0.5);
+  // 2x the published 0.157 / 0.162 px and 1.40 mm (docs/vision.md; the goal is 0.5 px).
+  EXPECT_LT(r.error_at_converged_px[0], 0.33);
+  EXPECT_LT(r.error_at_converged_px[1], 0.33);
   // A 0.1 m baseline at 0.5 m (11°) resolves depth to ~6 mm per pixel of disparity
   // (σ_min of J ≈ 170 px/m), so a fraction of a pixel is a millimetre or so in depth.
-  EXPECT_LT(r.distance_at_converged_m, 0.003);
+  EXPECT_LT(r.distance_at_converged_m, 0.0028);
 }
 
 }  // namespace

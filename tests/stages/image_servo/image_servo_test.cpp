@@ -151,8 +151,9 @@ TEST(ImageServo, ClosedLoopOnFingertipPatchesConverges) {
   EXPECT_EQ(r.converged_events, 1);
   EXPECT_EQ(r.resumed_events, 0);
   EXPECT_LT(r.speed_at_converged_m_s, 0.0005);
-  EXPECT_LT(r.error_at_converged_px[0], 0.5);
-  EXPECT_LT(r.error_at_converged_px[1], 0.5);
+  // 2x the published 0.214 / 0.198 px (docs/vision.md; the goal is 0.5 px).
+  EXPECT_LT(r.error_at_converged_px[0], 0.43);
+  EXPECT_LT(r.error_at_converged_px[1], 0.43);
   EXPECT_EQ(servo.unpaired_frames(), 0u);
   EXPECT_EQ(servo.invalid_pairs(), 0u);
 }
@@ -207,8 +208,9 @@ TEST(ImageServo, UndistortsWithTheCameraFilesModel) {
               r.converged_step, r.error_at_converged_px[0], r.error_at_converged_px[1]);
   ASSERT_TRUE(r.frames_ok);
   ASSERT_GE(r.converged_step, 0);
-  EXPECT_LT(r.error_at_converged_px[0], 0.5);
-  EXPECT_LT(r.error_at_converged_px[1], 0.5);
+  // 2x the published 0.070 / 0.215 px (the goal is 0.5 px).
+  EXPECT_LT(r.error_at_converged_px[0], 0.43);
+  EXPECT_LT(r.error_at_converged_px[1], 0.43);
 }
 
 TEST(ImageServo, PairsCamerasByOriginTimeAndDropsTheUnpaired) {
