@@ -63,8 +63,9 @@ struct GraspOutcome {
   std::array<double, 2> final_force_n{};
   double peak_disturbance_n = 0;
   double maintain_s = -1;
-  double phi_at_two_finger_rad = 0;
-  double converged_s = -1;  ///< image error below 1 px from here to the end of approach
+  double phi_at_reorient_rad = 0;    ///< truth: the left contact's φ entering reorient
+  double phi_at_two_finger_rad = 0;  ///< ... and entering two-finger contact
+  double converged_s = -1;           ///< image error below 1 px from here to the end of approach
   double converged_error_px = 0;
   double converged_miss_m = -1;  ///< truth: tool point to the tube-end patch's centre, then
   double converged_flag_s = -1;  ///< ServoStatus.converged first set (speed < 0.5 mm/s, 0.1 s)
@@ -78,6 +79,18 @@ const Eigen::Vector3d kTargetPatchInO(0.004, -0.01, 0.05);
 
 /// When the image servo's error went below 1 px for good (until the supervisor left
 /// approach), and how far the tool then was from the target in the plant's truth.
+/// The left contact's angle φ round the cylindrical fingertip in the plant's truth: its
+/// arc position from the array's centre over ρ (graph: 8 columns of 5 mm, ρ = 20 mm).
+double TrueLeftPhiRad(const testing::ExperimentProbe& p, double at_s) {
+  constexpr double kCentreXM = 0.5 * (8 - 1) * 0.005, kFingertipRadiusM = 0.02;
+  for (const PlantTruth& t : p.truths) {
+    if (at_s < 0 || t.time_s + 1e-9 < at_s) continue;
+    if (!t.contacts[0].in_contact) return std::nan("");
+    return (t.contacts[0].x_m - kCentreXM) / kFingertipRadiusM;
+  }
+  return std::nan("");
+}
+
 double MissM(const testing::ExperimentProbe& p, double at_s) {
   for (const PlantTruth& t : p.truths) {
     if (t.time_s + 1e-9 < at_s) continue;
@@ -120,6 +133,8 @@ GraspOutcome Summarize(const ExperimentRun& run) {
   o.final_force_n = {end.contacts[0].normal_force_n, end.contacts[1].normal_force_n};
   o.peak_disturbance_n = PeakDisturbanceN(probe, 1e9);
   o.maintain_s = PhaseTime(probe, FusionPhase::kMaintain);
+  o.phi_at_reorient_rad = TrueLeftPhiRad(probe, PhaseTime(probe, FusionPhase::kReorient));
+  o.phi_at_two_finger_rad = TrueLeftPhiRad(probe, PhaseTime(probe, FusionPhase::kTwoFingerContact));
   ImageServoConvergence(probe, o);
   return o;
 }
@@ -139,6 +154,10 @@ TEST(SeedGraspVisionTouch, VisionThenTouchReachesTheGraspForceWithLittleDisturba
       "%.2f s, tool %.2f mm from the target patch (truth)\n",
       tactile.converged_s, tactile.converged_error_px, 1e3 * tactile.converged_miss_m,
       tactile.converged_flag_s, tactile.touch_s, 1e3 * tactile.touch_miss_m);
+  std::printf(
+      "reorient (truth): the left contact at phi %.3f deg entering reorient, %.3f deg entering "
+      "two-finger contact\n",
+      tactile.phi_at_reorient_rad * 180 / M_PI, tactile.phi_at_two_finger_rad * 180 / M_PI);
   std::printf(
       "tactile: maintain at %.2f s, forces %.3f / %.3f N, peak disturbance %.3f N; "
       "servo float: forces %.3f / %.3f N, peak disturbance %.3f N; ratio %.2f\n",
@@ -165,6 +184,10 @@ TEST(SeedGraspVisionTouch, VisionThenTouchReachesTheGraspForceWithLittleDisturba
   EXPECT_GT(tactile.touch_miss_m, 0);
   EXPECT_LE(tactile.touch_miss_m, 2e-3);
   EXPECT_NEAR(tactile.maintain_s, 16.55, 1.0);  // published: maintain at 16.55 s
+  // Reorient until |φ| < 1°, judged on the truth: published −7.98° at the start (the
+  // imprecise visual target), −0.164° when it hands over; bound 2x the latter.
+  EXPECT_LT(tactile.phi_at_reorient_rad, -5 * M_PI / 180);
+  EXPECT_LT(std::abs(tactile.phi_at_two_finger_rad), 0.33 * M_PI / 180);
 }
 
 }  // namespace
