@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "tests/experiments/experiment_run.h"
 
@@ -91,6 +92,43 @@ TEST(SeedExploration, PalpationFitsTheCylinderWithin3PercentAndHalfAMillimetre) 
   EXPECT_LE(truth.rms_m, 0.34e-3);
   EXPECT_LE(truth.axis_offset_m, 0.35e-3);
   EXPECT_LE(truth.axis_angle_deg, 0.8);
+}
+
+// The same run with PointCloud registering in the plant's exact object pose
+// (PlantSim.object_pose) instead of MarkerPose's: what is left is the pad's compliance.
+// The contact points lie F/k inside the surface (1 N / 5000 N/m = 0.2 mm), so against
+// the true cylinder the exact pose is NOT closer (measured RMS 0.266 mm, mean −0.245 mm,
+// radius −1.06 %), though PointCloud's own residual is smaller (0.096 mm): with the
+// marker the pose's bias happens to offset part of the compliance (mean −0.081 mm).
+TEST(SeedExploration, WithTheExactObjectPoseThePointsLieTheCompliancesDepthInside) {
+  const testing::ExperimentRun run = testing::RunExperiment(
+      "graphs/seed_exploration.yaml", 40, {}, {{"cloud.cloud", "cloud"}}, [](YAML::Node& root) {
+        YAML::Node kept(YAML::NodeType::Sequence);
+        for (const YAML::Node& c : root["connections"]) {
+          if (c["to"].as<std::string>() != "cloud.object") kept.push_back(c);
+        }
+        root["connections"] = kept;
+        testing::Connect(root, "plant.object_pose", "cloud.object", 8, "drop_oldest");
+      });
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_TRUE(run.probe->has_cloud);
+  const PointCloud& c = run.probe->last_cloud;
+  const TrueCylinderError truth = AgainstTheTrueCylinder(c);
+  std::printf(
+      "exploration, exact pose: cloud %d points, radius %.3f mm; against the true cylinder: "
+      "RMS %.3f mm (mean %+.3f mm), worst %.3f mm, axis %.3f mm / %.3f deg off; PointCloud's "
+      "own residual %.3f mm\n",
+      c.count, 1e3 * c.primitive_parameters[6], 1e3 * truth.rms_m, 1e3 * truth.mean_m,
+      1e3 * truth.worst_m, 1e3 * truth.axis_offset_m, truth.axis_angle_deg,
+      1e3 * c.surface_rms_error_m);
+  EXPECT_EQ(c.primitive, PointCloud::Primitive::kCylinder);
+  EXPECT_GE(c.count, 100);
+  EXPECT_LT(truth.mean_m, -0.15e-3);  // inside, by about F/k
+  EXPECT_GT(truth.mean_m, -0.3e-3);
+  EXPECT_LE(truth.rms_m, 0.5e-3);            // the criterion (2x the measured: 0.53 mm)
+  EXPECT_LE(truth.axis_offset_m, 0.25e-3);   // measured 0.117 mm
+  EXPECT_LE(truth.axis_angle_deg, 0.95);     // measured 0.471 deg
+  EXPECT_LE(c.surface_rms_error_m, 0.2e-3);  // measured 0.096 mm
 }
 
 }  // namespace
