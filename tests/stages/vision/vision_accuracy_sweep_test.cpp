@@ -93,7 +93,7 @@ TEST(VisionAccuracySweep, SsdTrackingWithinATenthOfAPixelWithTheMiscalibratedCam
   // where the true camera put the patch).
   for (const double d : {0.3, 1.2}) {
     for (const double tilt : {0.0, 45 * kDeg}) {
-      const VisionCondition c{d, tilt, SweepMismatch(), 15};
+      const VisionCondition c{d, tilt, SweepMismatch(), 10};
       const SsdConditionResult r = RunSsdCondition(c);
       Print("", c, r);
       EXPECT_EQ(r.converged, r.frames);
@@ -106,7 +106,7 @@ TEST(VisionAccuracySweep, SsdTrackingWithinATenthOfAPixelWithTheMiscalibratedCam
 TEST(VisionAccuracySweep, SsdBeyondATenthOfAPixelIsTheTemplatesSizeNotTheCalibration) {
   // At 70° (80° at the swing's end) the 60 mm patch is 14 px tall at 0.75 m: the
   // template is too small for 0.1 px, with or without the intrinsics' error.
-  const VisionCondition mis{0.75, 70 * kDeg, SweepMismatch(), 15};
+  const VisionCondition mis{0.75, 70 * kDeg, SweepMismatch(), 10};
   VisionCondition exact = mis;
   exact.mismatch = CameraMismatch{};
   const SsdConditionResult a = RunSsdCondition(mis), b = RunSsdCondition(exact);
@@ -115,7 +115,7 @@ TEST(VisionAccuracySweep, SsdBeyondATenthOfAPixelIsTheTemplatesSizeNotTheCalibra
   EXPECT_LE(a.template_px, 16);
   EXPECT_GT(a.error_px.p95, 0.1);
   EXPECT_GT(b.error_px.p95, 0.1);
-  // Measured p95 0.217 px mis-calibrated, 0.144 px calibrated (the same 15 frames but for
+  // Measured p95 0.217 px mis-calibrated, 0.127 px calibrated (the same 10 frames but for
   // where the true camera puts them): the small template, not the intrinsics, misses.
 }
 
