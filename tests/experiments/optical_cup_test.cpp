@@ -32,8 +32,12 @@ constexpr double kTrueSlipSpeedMS = 1e-3;
 /// widened by this on both sides (the arrays see the rim move, the re-push stops it).
 constexpr double kMatchSlackS = 0.05;
 
+/// The latency goal is for slips of at least 5 mm/s: the time the slide passes it.
+constexpr double kFastSlipSpeedMS = 5e-3;
+
 struct Interval {
   double from_s = 0, to_s = 0;
+  double fast_s = -1;  ///< first time above kFastSlipSpeedMS, −1: never
 };
 
 /// The plant's true slip intervals after `after_s`: |d p_TO / dt| > kTrueSlipSpeedMS.
@@ -50,6 +54,7 @@ std::vector<Interval> TrueSlipIntervals(const std::vector<PlantTruth>& truths, d
     const double v = (pb - pa).norm() / (b.time_s - a.time_s);
     if (v > kTrueSlipSpeedMS && !slipping) out.push_back({b.time_s, b.time_s});
     if (v > kTrueSlipSpeedMS) out.back().to_s = b.time_s;
+    if (v > kFastSlipSpeedMS && out.back().fast_s < 0) out.back().fast_s = b.time_s;
     slipping = v > kTrueSlipSpeedMS;
   }
   return out;
@@ -62,6 +67,7 @@ struct SlipScore {
   int intervals = 0, events = 0, true_events = 0, detected = 0, detected_per_finger = 0;
   double worst_latency_s = 0;
   std::vector<double> latencies_s;
+  std::vector<double> fast_latencies_s;  ///< from the 5 mm/s crossing (negative: before it)
   std::vector<double> false_times_s;
   double Precision() const { return events > 0 ? static_cast<double>(true_events) / events : 1; }
   double Recall() const { return intervals > 0 ? static_cast<double>(detected) / intervals : 1; }
@@ -95,6 +101,7 @@ SlipScore ScoreSlips(const testing::ExperimentProbe& probe, double after_s) {
     if (t < 0) continue;
     ++s.detected;
     s.latencies_s.push_back(t - truth[i].from_s);
+    if (truth[i].fast_s >= 0) s.fast_latencies_s.push_back(t - truth[i].fast_s);
     s.worst_latency_s = std::max(s.worst_latency_s, t - truth[i].from_s);
   }
   std::printf("  true slip intervals (|v_TO| > %.1f mm/s):", 1e3 * kTrueSlipSpeedMS);
@@ -106,6 +113,8 @@ SlipScore ScoreSlips(const testing::ExperimentProbe& probe, double after_s) {
       s.events, s.true_events, s.Precision(), s.detected, s.intervals, s.Recall(),
       s.detected_per_finger, 2 * s.intervals);
   for (const double l : s.latencies_s) std::printf(" %.0f ms", 1e3 * l);
+  std::printf("; from the %.0f mm/s crossing:", 1e3 * kFastSlipSpeedMS);
+  for (const double l : s.fast_latencies_s) std::printf(" %.0f ms", 1e3 * l);
   std::printf("; false SLIP starts at");
   for (const double f : s.false_times_s) std::printf(" %.3f s", f);
   std::printf("\n");
@@ -197,12 +206,16 @@ CupOutcome RunCup(const std::map<std::string, std::string>& overrides,
 /// Every true slip interval detected on both fingers, at most `false_slips` SLIP starts
 /// with the cup not moving in the grasp, the first detection within `latency_s` of the
 /// true onset.
-void ExpectSlipsMatchTheTruth(const SlipScore& s, int false_slips, double latency_s) {
+void ExpectSlipsMatchTheTruth(const SlipScore& s, int false_slips, double latency_s,
+                              double fast_latency_s) {
   EXPECT_GE(s.intervals, 2);  // the 80 and 20 mL pours outgrow the grip
   EXPECT_EQ(s.detected, s.intervals);
   EXPECT_EQ(s.detected_per_finger, 2 * s.intervals);
   EXPECT_LE(s.events - s.true_events, false_slips);
   EXPECT_LE(s.worst_latency_s, latency_s);
+  // From the time the slide passes 5 mm/s (the goal: <= 5 ms for such slips).
+  EXPECT_FALSE(s.fast_latencies_s.empty());
+  for (const double l : s.fast_latencies_s) EXPECT_LE(l, fast_latency_s);
 }
 
 /// `slide_mm`: the bound on the slide in the grasp (2x the measured, at most 20 mm).
@@ -225,7 +238,7 @@ TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithExactArrays) {
   EXPECT_EQ(o.slips_holding, 0);  // 4 g and 64 g are carried by the TOUCH grip
   // Measured: 4 true slips, 8 SLIP starts all on them (precision 1, recall 1), latency
   // 68..104 ms from the 1 mm/s onset; the latency bound is 2x the worst.
-  ExpectSlipsMatchTheTruth(o.slips, 0, 0.21);
+  ExpectSlipsMatchTheTruth(o.slips, 0, 0.21, 0.09);  // from 5 mm/s: 36..44 ms
 }
 
 // The graph as it is, with the arrays' noise, spread, crosstalk, drift and dead taxel.
@@ -239,7 +252,7 @@ TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithRealisticArrays) 
   // re-push. With exact arrays there are none: the arrays' noise and drift move the
   // rim's pressure centroid. Bounds: the measured false count, 2x the worst latency.
   EXPECT_EQ(o.slips_holding, 2);
-  ExpectSlipsMatchTheTruth(o.slips, 3, 0.22);
+  ExpectSlipsMatchTheTruth(o.slips, 3, 0.22, 0.08);  // from 5 mm/s: 16..40 ms
 }
 
 // graphs/seed_optical_cup_sensor.yaml: the optical three-axis sensor itself on each
@@ -252,7 +265,9 @@ TEST(SeedOpticalCup, SlipsAreCorrectedByRepushWithTheOpticalSensorInTheLoop) {
   EXPECT_EQ(o.slips_holding, 0);
   // Measured: 7 true slips, 16 SLIP starts all on them (precision 1, recall 1), latency
   // 20..44 ms from the 1 mm/s onset; the latency bound is 2x the worst.
-  ExpectSlipsMatchTheTruth(o.slips, 0, 0.09);
+  // From the 5 mm/s crossing -4..0 ms (2 of the 7 slides never reach it): the goal's
+  // 5 ms holds for the optical sensor.
+  ExpectSlipsMatchTheTruth(o.slips, 0, 0.09, 0.005);
 }
 
 }  // namespace
