@@ -10,12 +10,23 @@ namespace vtp {
 
 double TactileSimCalibration::Response(double pressure_pa) const {
   if (saturation_pressure_pa <= 0) return pressure_pa;
+  if (mismatch.shape != SaturationShape::kExponential) {
+    return mismatch.Response(pressure_pa, saturation_pressure_pa);
+  }
   return saturation_pressure_pa * -std::expm1(-pressure_pa / saturation_pressure_pa);
 }
 
 double TactileSimCalibration::Counts(int taxel, double coupled_pressure_pa, double t_s) const {
   const auto i = static_cast<std::size_t>(taxel);
   const double response = coupled_pressure_pa != 0 ? Response(coupled_pressure_pa) : 0;
+  if (mismatch.on) {
+    const double temperature = mismatch.Temperature(t_s);
+    return offset_counts[i] + drift_counts_per_s[i] * t_s +
+           mismatch.settle_counts[i] * -std::expm1(-t_s / mismatch.settle_tau_s) +
+           mismatch.thermal_offset_counts * temperature +
+           gain[i] * (1 + mismatch.thermal_gain * temperature) * counts_per_n * pitch_m * pitch_m *
+               response;
+  }
   return offset_counts[i] + drift_counts_per_s[i] * t_s +
          gain[i] * counts_per_n * pitch_m * pitch_m * response;
 }
@@ -33,6 +44,28 @@ float TactileSimCalibration::NoiselessRaw(int taxel, double coupled_pressure_pa,
   const auto i = static_cast<std::size_t>(taxel);
   if (fault[i] != TaxelFault::kNone) return fault_counts[i];
   return ToRaw(Counts(taxel, coupled_pressure_pa, t_s), inverted);
+}
+
+double TactileSimCalibration::FarNeighbours(std::span<const double> pressure_pa, int r,
+                                            int c) const {
+  double sum = 0;
+  for (int dr = -3; dr <= 3; ++dr) {
+    for (int dc = -3; dc <= 3; ++dc) {
+      const int d2 = dr * dr + dc * dc;
+      if (d2 < 2 || d2 > 9) continue;  // distance in [√2, 3] pitches
+      const int rr = r + dr;
+      int cc = c + dc;
+      if (rr < 0 || rr >= rows) continue;
+      if (cc < 0 || cc >= cols) {
+        if (!(wraps_columns && cols > 6)) continue;
+        cc = (cc + cols) % cols;
+      }
+      const double d = std::sqrt(static_cast<double>(d2));
+      const double w = 2 * std::sqrt(2.0) / (d * d * d);  // (√2/d)³
+      sum += w * pressure_pa[static_cast<std::size_t>(rr * cols + cc)];
+    }
+  }
+  return sum;
 }
 
 void TactileSimCalibration::Couple(std::span<const double> pressure_pa,
@@ -56,8 +89,15 @@ void TactileSimCalibration::Couple(std::span<const double> pressure_pa,
         neighbours += at(r, 0);
       }
       const double ghost = c > 0 ? scan_ghost_ratio * at(r, c - 1) : 0.0;
-      coupled_pa[static_cast<std::size_t>(r * cols + c)] =
-          at(r, c) + coupling_ratio * neighbours + ghost;
+      double& out = coupled_pa[static_cast<std::size_t>(r * cols + c)];
+      out = at(r, c) + coupling_ratio * neighbours + ghost;
+      if (!mismatch.on) continue;
+      // The ghost's longer reach, one-sided along the row (it does not wrap).
+      double reach = mismatch.ghost_decay;
+      for (int k = 2; k <= 4 && reach > 0 && c - k >= 0; ++k, reach *= mismatch.ghost_decay) {
+        out += scan_ghost_ratio * reach * at(r, c - k);
+      }
+      if (mismatch.far_ratio > 0) out += mismatch.far_ratio * FarNeighbours(pressure_pa, r, c);
     }
   }
 }
@@ -108,12 +148,15 @@ TactileSimCalibration DrawCalibration(const TactileSimParams& p, bool wraps_colu
   }
   std::sort(cal.dead_taxels.begin(), cal.dead_taxels.begin() + cal.dead_count);
   std::sort(cal.stuck_taxels.begin(), cal.stuck_taxels.begin() + cal.stuck_count);
+  cal.mismatch = DrawMismatch(p.mismatch, p.seed, n);
   return cal;
 }
 
-void RenderRawCounts(const TactileSimCalibration& cal, std::span<const double> pressure_pa,
-                     double t_s, Random& noise, std::span<double> coupled_pa,
-                     std::span<float> raw) {
+namespace {
+
+void RenderRaw(const TactileSimCalibration& cal, std::span<const double> pressure_pa, double t_s,
+               Random& noise, const TactileMismatchState* state, std::span<double> coupled_pa,
+               std::span<float> raw) {
   const int n = cal.size();
   VTP_CHECK(raw.size() >= static_cast<std::size_t>(n));
   std::span<const double> field = pressure_pa;
@@ -129,8 +172,26 @@ void RenderRawCounts(const TactileSimCalibration& cal, std::span<const double> p
       raw[k] = cal.fault_counts[k];
       continue;
     }
-    raw[k] = ToRaw(cal.Counts(i, field[k], t_s) + noise_counts, cal.inverted);
+    const double walk = state != nullptr ? state->walk_counts[k] : 0.0;
+    raw[k] = ToRaw(cal.Counts(i, field[k], t_s) + walk + noise_counts, cal.inverted);
   }
+}
+
+}  // namespace
+
+void RenderRawCounts(const TactileSimCalibration& cal, std::span<const double> pressure_pa,
+                     double t_s, Random& noise, std::span<double> coupled_pa,
+                     std::span<float> raw) {
+  RenderRaw(cal, pressure_pa, t_s, noise, nullptr, coupled_pa, raw);
+}
+
+void RenderRawCountsWithState(const TactileSimCalibration& cal, std::span<double> pressure_pa,
+                              double t_s, Random& noise, TactileMismatchState& state,
+                              std::span<double> coupled_pa, std::span<float> raw) {
+  if (cal.mismatch.on) {
+    ApplyMismatchToPressure(cal.mismatch, cal.rows, cal.cols, t_s, state, pressure_pa, coupled_pa);
+  }
+  RenderRaw(cal, pressure_pa, t_s, noise, &state, coupled_pa, raw);
 }
 
 }  // namespace vtp

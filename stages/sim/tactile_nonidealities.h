@@ -19,12 +19,17 @@
 /// each reading carries some of its predecessor along the row. The first column has no
 /// predecessor in its row (the row change settles longer) and the ghost does not wrap. counts_per_n
 /// is counts per newton on one taxel at low load: pitch² · P_i is the taxel's force.
+///
+/// The model-mismatch effects (tactile_mismatch.h: saturation of another shape, hysteresis,
+/// random-walk and settling drift, area spread, common-mode temperature, far and longer
+/// one-sided crosstalk) come on top when their parameters are set; all are off by default.
 
 #include <array>
 #include <cstdint>
 #include <span>
 
 #include "stages/sim/random.h"
+#include "stages/sim/tactile_mismatch.h"
 #include "stages/sim/tactile_sim_params.h"
 
 namespace vtp {
@@ -60,6 +65,7 @@ struct TactileSimCalibration {
   std::array<std::int32_t, kMaxTaxels> dead_taxels{};  ///< first dead_count entries
   int stuck_count = 0;
   std::array<std::int32_t, kMaxTaxels> stuck_taxels{};  ///< first stuck_count entries
+  TactileMismatchCalibration mismatch;  ///< the model-mismatch effects (off by default)
 
   int size() const { return rows * cols; }
   /// R(P): the nonlinearity, in Pa.
@@ -68,9 +74,13 @@ struct TactileSimCalibration {
   double Counts(int taxel, double coupled_pressure_pa, double t_s) const;
   /// The noiseless raw reading for a coupled pressure P'_i, faults included.
   float NoiselessRaw(int taxel, double coupled_pressure_pa, double t_s) const;
-  bool has_coupling() const { return coupling_ratio > 0 || scan_ghost_ratio > 0; }
+  bool has_coupling() const {
+    return coupling_ratio > 0 || scan_ghost_ratio > 0 || mismatch.far_ratio > 0;
+  }
   /// Applies the coupling matrix: coupled[i] = P_i + ratio · Σ neighbours + ghost · P_{i−1}.
   void Couple(std::span<const double> pressure_pa, std::span<double> coupled_pa) const;
+  /// Σ (√2/d)³ · P_j over the taxels j at d ∈ [√2, 3] pitches from (r, c).
+  double FarNeighbours(std::span<const double> pressure_pa, int r, int c) const;
 };
 
 /// Draws a calibration from `p` (its seed; gains, offsets, drift signs and faults),
@@ -82,5 +92,12 @@ TactileSimCalibration DrawCalibration(const TactileSimParams& p, bool wraps_colu
 /// `coupled_pa` is scratch of at least rows × cols. Allocates nothing.
 void RenderRawCounts(const TactileSimCalibration& cal, std::span<const double> pressure_pa,
                      double t_s, Random& noise, std::span<double> coupled_pa, std::span<float> raw);
+
+/// The same with the history-dependent mismatch effects (hysteresis, random walk) kept in
+/// `state`; `pressure_pa` is modified (area, hysteresis). Without mismatch effects it is
+/// RenderRawCounts exactly.
+void RenderRawCountsWithState(const TactileSimCalibration& cal, std::span<double> pressure_pa,
+                              double t_s, Random& noise, TactileMismatchState& state,
+                              std::span<double> coupled_pa, std::span<float> raw);
 
 }  // namespace vtp

@@ -13,6 +13,7 @@ namespace {
 /// Validates first, so that every member below is built from good parameters.
 TactileSimParams Effective(TactileSimParams p) {
   ValidateParams(p);
+  p.ApplyNonidealPreset();
   if (p.ideal) {
     p.SwitchOffNonidealities();
   }
@@ -173,8 +174,8 @@ void TactileSimModel::FinishFrame(double t_s, TactileFrame& frame) {
   frame.unit = TactileUnit::kRawCounts;
   frame.layout = layout_;
   frame.radius_m = radius_m_;
-  RenderRawCounts(calibration_, std::span<const double>(pressure_pa_.data(), n), t_s, noise_,
-                  coupled_pa_, std::span<float>(frame.values.data(), n));
+  RenderRawCountsWithState(calibration_, std::span<double>(pressure_pa_.data(), n), t_s, noise_,
+                           mismatch_state_, coupled_pa_, std::span<float>(frame.values.data(), n));
 }
 
 }  // namespace vtp

@@ -95,6 +95,7 @@ class TactileSimModel {
   TactileMotion motion_;
   TactileSimCalibration calibration_;
   Random noise_;
+  TactileMismatchState mismatch_state_;
   std::array<double, kMaxTaxels> force_n_{};
   std::array<double, kMaxTaxels> pressure_pa_{};
   std::array<double, kMaxTaxels> coupled_pa_{};

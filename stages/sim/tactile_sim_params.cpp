@@ -61,6 +61,27 @@ void TactileSimParams::SwitchOffNonidealities() {
   drift_counts_per_s = 0;
   dead_taxels = 0;
   stuck_taxels = 0;
+  const std::string preset = mismatch.nonideal;
+  mismatch = TactileMismatchParams{};
+  mismatch.nonideal = preset;
+}
+
+void TactileSimParams::Check(ParamCheck& c) const {
+  double ghost = 0, reach = 1;
+  for (int k = 0; k < 4; ++k, reach *= mismatch.scan_ghost_decay) ghost += scan_ghost_ratio * reach;
+  const double total = 4 * coupling_ratio + ghost +
+                       mismatch.coupling_far_ratio * TactileMismatchParams::FarWeightSum();
+  c.Require(total < 1, "coupling_far_ratio", mismatch.coupling_far_ratio,
+            "4 × coupling_ratio + the scan ghost over the columns it reaches + "
+            "coupling_far_ratio × " +
+                std::to_string(TactileMismatchParams::FarWeightSum()) +
+                " must stay below 1: a taxel cannot take more from its neighbours than itself");
+}
+
+void TactileSimParams::ApplyNonidealPreset() {
+  if (mismatch.nonideal != "lab") return;
+  mismatch = TactileMismatchParams::Lab();
+  scan_ghost_ratio = 0.02;
 }
 
 bool TactileSimParams::ArrayFitsCylinder(double radius) const {

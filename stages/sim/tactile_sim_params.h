@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "pipeline/params.h"
+#include "stages/sim/tactile_mismatch_params.h"
 #include "stages/tactile/tactile_frame.h"
 
 namespace vtp {
@@ -106,6 +108,8 @@ struct TactileSimParams {
   int stuck_taxels = 0;
   double stuck_counts = 4095;
   bool ideal = false;
+  /// Non-idealities the pipeline does not model (off by default; tactile_mismatch.h).
+  TactileMismatchParams mismatch;
 
   template <class V>
   void Visit(V& v) {
@@ -229,8 +233,15 @@ struct TactileSimParams {
     v("stuck_counts", stuck_counts, "raw reading of a stuck taxel")
         .Satisfies("in [0, 4095] (12-bit ADC)", [](double c) { return c >= 0 && c <= 4095; });
     v("ideal", ideal,
-      "switch every non-ideality off (spread, nonlinearity, crosstalk, noise, drift, faults)");
+      "switch every non-ideality off (spread, nonlinearity, crosstalk, noise, drift, faults, "
+      "and the model-mismatch ones)");
+    mismatch.Visit(v);
   }
+  /// The crosstalk a taxel receives, over all its neighbours, must stay below its own.
+  void Check(ParamCheck& c) const;
+  /// With `mismatch.nonideal` lab: every mismatch parameter at its lab value, and the scan
+  /// ghost at 2 % (a row-scanned array; `vtpipe calibrate` does not fit a ghost).
+  void ApplyNonidealPreset();
   /// Sets every non-ideality to off (what `ideal: true` means), leaving `ideal` itself.
   void SwitchOffNonidealities();
 
