@@ -88,3 +88,10 @@ list(APPEND vtp_bench_commands COMMAND ${VTP_PYTHON3} bench/view_bench.py
 add_custom_target(run_benchmarks ${vtp_bench_commands}
                   DEPENDS ${vtp_benchmarks} vtpipe ws_drain_client view_server_peer
                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL)
+
+# The tactile accuracy sweep: oracle, fitted and mismatched + fitted calibrations over
+# contact sizes, forces, positions, slip speeds and seeds (docs/accuracy.md).
+vtp_add_bench(NAME accuracy_sweep
+  SOURCES accuracy_sweep.cpp ../tests/testing/tactile_sweep.cpp
+          ../tests/testing/tactile_sweep_measure.cpp
+  LIBS vtp::stages)

@@ -15,10 +15,12 @@
 #include "pipeline/config_error.h"
 #include "pipeline/param_visitors.h"
 #include "stages/sim/calibration_fit_sim.h"
+#include "stages/sim/lab_calibration_session.h"
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/calibration_file.h"
 #include "stages/tactile/calibration_fit.h"
 #include "stages/tactile/calibration_fit_csv.h"
+#include "stages/tactile/calibration_response_table.h"
 
 namespace vtp::cli {
 
@@ -164,7 +166,8 @@ int Calibrate(const CalibrateArgs& args) {
       session.uniform_max_pa = args.max_pa;
       session.frames_per_level = args.frames_per_level;
       session.press_frames = args.press_frames;
-      recording = RecordSimCalibration(model, session);
+      recording =
+          args.lab_session ? RecordLabCalibration(model) : RecordSimCalibration(model, session);
       truth = TrueCalibrationFit(model.TrueCalibration());
       has_truth = true;
       if (!args.write_csv.empty()) {
@@ -205,7 +208,10 @@ int Calibrate(const CalibrateArgs& args) {
   }
   if (!args.out.empty()) {
     try {
-      WriteCalibrationFile(args.out, ToCalibrationData(fit, options));
+      WriteCalibrationFile(args.out,
+                           args.response_table
+                               ? ToCalibrationDataWithTable(fit, FitResponseTable(recording, fit))
+                               : ToCalibrationData(fit, options));
     } catch (const std::exception& e) {
       std::cerr << "vtpipe calibrate: " << args.out << ": " << e.what() << "\n";
       return kExitBadConfig;

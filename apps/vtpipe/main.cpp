@@ -75,6 +75,12 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_flag("--no-drift", calib.no_drift, "do not fit per-taxel drift");
   calibrate_cmd->add_flag("--scan-ghost", calib.scan_ghost,
                           "also fit a row-scanned array's ghost (one-sided, one column back)");
+  calibrate_cmd->add_flag("--lab-session", calib.lab_session,
+                          "--sim: record a lab session through the sensor itself (zero load, "
+                          "bladder steps up and down, flat-punch presses; history kept)");
+  calibrate_cmd->add_flag("--response-table", calib.response_table,
+                          "replace the exponential response curve by a table fitted from the "
+                          "uniform loads (a sensor whose saturation has another shape)");
   calibrate_cmd->add_option("--write-csv", calib.write_csv, "--sim: also save the recording");
   calibrate_cmd->add_option("--write-pressure", calib.write_pressure,
                             "--sim: and its pressure fields");

@@ -11,6 +11,7 @@ vtp_add_library(NAME tactile
     # taxel calibration (add sources here)
     calibration_fit.cpp
     calibration_fit_csv.cpp
+    calibration_response_table.cpp
     piecewise_linear.cpp
     crosstalk.cpp
     crosstalk_lu.cpp

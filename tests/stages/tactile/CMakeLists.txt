@@ -16,3 +16,9 @@ vtp_add_test(NAME calibration_fit_test SOURCES calibration_fit_test.cpp LIBS vtp
 vtp_add_test(NAME contact_sink_test SOURCES contact_sink_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME tactile_accuracy_test SOURCES tactile_accuracy_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME tactile_graph_test SOURCES tactile_graph_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME tactile_sim_mismatch_test SOURCES tactile_sim_mismatch_test.cpp LIBS vtp::stages)
+# The reduced tactile accuracy sweep (bench/accuracy_sweep runs the full one).
+vtp_add_test(NAME accuracy_sweep_test
+  SOURCES accuracy_sweep_test.cpp ../../testing/tactile_sweep.cpp
+          ../../testing/tactile_sweep_measure.cpp
+  LIBS vtp::stages)

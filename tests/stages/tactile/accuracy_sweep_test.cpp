@@ -1,0 +1,147 @@
+// The tactile accuracy sweep (tests/testing/tactile_sweep.h) in a reduced form: one sensor
+// (seed 1); spheres, lines and punches 4 and 15 mm across at 0.3 and 2 N, interior and
+// edge, 5 frames each; slips at 10 and 50 mm/s with step and ramp onsets; a 60 s hold.
+// Conditions: oracle (true calibration), fitted (`vtpipe calibrate`'s fit of a lab session
+// on the default sensor), mismatch (the lab preset's non-idealities, fitted the same way)
+// and mismatch+table (its response curve from the session's uniform loads). The figures
+// are those docs/accuracy.md publishes for this reduced sweep; each bound is within 2× of
+// its figure (bench/accuracy_sweep runs the full sweep). Where a goal is not met, a test
+// shows what bounds it.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <unistd.h>
+
+#include "tests/testing/tactile_sweep.h"
+
+namespace vtp::sweep {
+namespace {
+
+Grid Reduced() {
+  Grid g;
+  g.sizes_m = {0.004, 0.015};
+  g.forces_n = {0.3, 2};
+  g.positions = 2;
+  g.frames = 5;
+  g.slip_speeds_m_s = {0.01, 0.05};
+  g.hold_s = 0;
+  return g;
+}
+
+std::string WorkDir() {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vtp_accuracy_sweep_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+/// The reduced sweep under `c` (memoised: each test reads what it needs).
+const Samples& Sweep(const Condition& c, bool only_static = false) {
+  static std::map<std::string, Samples> cache;
+  const std::string key = c.name + (only_static ? "/static" : "");
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  const CalibrationData cal = Calibrate(c, 1, WorkDir());
+  Samples s = MeasureStatic(c, cal, 1, Reduced());
+  if (!only_static) s.Append(MeasureSlip(c, cal, 1, Reduced()));
+  return cache.emplace(key, std::move(s)).first->second;
+}
+
+double P95(const std::vector<double>& v) { return Quantile(v, 0.95); }
+
+void Print(const std::string& name, const Samples& s) {
+  std::printf(
+      "[ measured ] %-15s centroid p50 %.4f p95 %.4f max %.4f pitch | force p50 %.3f p95 %.3f "
+      "max %.3f %% | orientation p50 %.3f p95 %.3f max %.3f deg | latency p95 %.2f max %.2f "
+      "ms | recall %d/%d precision %d/%d\n",
+      name.c_str(), Quantile(s.centroid_pitch, 0.5), P95(s.centroid_pitch),
+      Quantile(s.centroid_pitch, 1), Quantile(s.force_percent, 0.5), P95(s.force_percent),
+      Quantile(s.force_percent, 1), Quantile(s.orientation_deg, 0.5), P95(s.orientation_deg),
+      Quantile(s.orientation_deg, 1), P95(s.latency_ms), Quantile(s.latency_ms, 1), s.recalled,
+      s.true_slips, s.correct, s.reported);
+}
+
+/// Published figures of the reduced sweep (docs/accuracy.md), p95.
+struct Figures {
+  double centroid_pitch, force_percent, orientation_deg, latency_ms;
+};
+
+// Measured (p95 over the reduced sweep): centroid pitch, force %, orientation deg, latency ms.
+constexpr Figures kOracleFigures{0.1654, 1.593, 1.039, 19.00};
+constexpr Figures kFittedFigures{0.1655, 1.601, 1.033, 19.00};
+constexpr Figures kMismatchFigures{0.1908, 11.00, 0.645, 11.36};
+constexpr Figures kTableFigures{0.1880, 6.285, 0.648, 11.36};
+// The mismatched sensor's force p95 over the oracle's: measured 6.9.
+constexpr double kMismatchForceRatio = 3.45;
+
+void ExpectWithin2x(const Samples& s, const Figures& f, const std::string& name) {
+  EXPECT_LE(P95(s.centroid_pitch), 2 * f.centroid_pitch) << name;
+  EXPECT_LE(P95(s.force_percent), 2 * f.force_percent) << name;
+  EXPECT_LE(P95(s.orientation_deg), 2 * f.orientation_deg) << name;
+  EXPECT_LE(P95(s.latency_ms), 2 * f.latency_ms) << name;
+  // Nothing is lost: every frame of every in-range case reports its contact.
+  EXPECT_EQ(s.missed, 0) << name;
+  EXPECT_EQ(s.frames, s.cases * Reduced().frames) << name;
+}
+
+TEST(AccuracySweep, OracleAndFittedCalibrationOnTheDefaultSensor) {
+  const std::vector<Condition> conditions = StandardConditions();
+  const Samples& oracle = Sweep(conditions[0]);
+  const Samples& fitted = Sweep(conditions[1]);
+  Print("oracle", oracle);
+  Print("fitted", fitted);
+  ExpectWithin2x(oracle, kOracleFigures, "oracle");
+  ExpectWithin2x(fitted, kFittedFigures, "fitted");
+  // Every true slip found, and nothing else reported (measured 4/4, 4/4 for both).
+  EXPECT_EQ(oracle.recalled, oracle.true_slips);
+  EXPECT_EQ(oracle.correct, oracle.reported);
+  EXPECT_EQ(fitted.recalled, fitted.true_slips);
+  EXPECT_EQ(fitted.correct, fitted.reported);
+  EXPECT_EQ(oracle.true_slips, 4);
+  // On a sensor that follows the fit's model, the fit is as good as the truth.
+  EXPECT_LE(P95(fitted.force_percent), 1.1 * P95(oracle.force_percent));
+  EXPECT_LE(P95(fitted.centroid_pitch), 1.1 * P95(oracle.centroid_pitch));
+}
+
+TEST(AccuracySweep, MismatchedSensorWithFittedCalibration) {
+  const std::vector<Condition> conditions = StandardConditions();
+  const Samples& oracle = Sweep(conditions[0]);
+  const Samples& mismatch = Sweep(conditions[2]);
+  const Samples& table = Sweep(conditions[3]);
+  Print("mismatch", mismatch);
+  Print("mismatch+table", table);
+  ExpectWithin2x(mismatch, kMismatchFigures, "mismatch");
+  ExpectWithin2x(table, kTableFigures, "mismatch+table");
+  // Slips: every true one found, but false starts besides (measured precision 8/12 and
+  // 10/19: the goal 0.99 is not met with the mismatched sensor).
+  EXPECT_EQ(mismatch.recalled, mismatch.true_slips);
+  EXPECT_GE(mismatch.correct, 0.5 * (8.0 / 12) * mismatch.reported);
+  EXPECT_GE(table.correct, 0.5 * (10.0 / 19) * table.reported);
+  // The mismatch is there: the force error of the fitted calibration grows.
+  EXPECT_GE(P95(mismatch.force_percent), kMismatchForceRatio * P95(oracle.force_percent));
+}
+
+TEST(AccuracySweep, ForceErrorIsBoundByTheSaturationShape) {
+  // The force goal (2 %) is not met with the mismatched sensor. The lab preset with all
+  // effects but the tanh saturation switched off keeps most of the error; with only it
+  // switched off most is gone: the fit's exponential cannot follow a tanh curve (the
+  // fit's residual rises from 2.0 to 15 counts RMS). The response table fitted from the
+  // session's uniform loads removes part of it.
+  const Samples& mismatch = Sweep(StandardConditions()[2]);
+  const Samples& table = Sweep(StandardConditions()[3]);
+  const Samples& only = Sweep(LabWithOnly("saturation_shape", Calibration::kFitted), true);
+  const Samples& without = Sweep(LabWithout("saturation_shape", Calibration::kFitted), true);
+  Print("only tanh", only);
+  Print("without tanh", without);
+  EXPECT_GE(P95(only.force_percent), 0.7 * P95(mismatch.force_percent));
+  EXPECT_LE(P95(without.force_percent), 0.6 * P95(mismatch.force_percent));
+  EXPECT_LE(P95(table.force_percent), 0.7 * P95(mismatch.force_percent));
+  EXPECT_GT(P95(mismatch.force_percent), 2);  // the goal, not met: this test shows why
+}
+
+}  // namespace
+}  // namespace vtp::sweep

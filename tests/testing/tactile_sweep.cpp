@@ -1,0 +1,157 @@
+#include "tests/testing/tactile_sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "stages/sim/calibration_fit_sim.h"
+#include "stages/sim/lab_calibration_session.h"
+#include "stages/sim/tactile_sim_model.h"
+#include "stages/tactile/calibration_fit.h"
+#include "stages/tactile/calibration_fit_csv.h"
+#include "stages/tactile/calibration_response_table.h"
+
+namespace vtp::sweep {
+namespace {
+
+constexpr double kPitch = 0.005;
+constexpr double kRateHz = 1900;
+
+void SetMismatch(Condition& c, const std::string& name, const TactileMismatchParams& lab, bool on) {
+  TactileMismatchParams& m = c.mismatch;
+  if (name == "saturation_shape") m.saturation_shape = on ? lab.saturation_shape : "exponential";
+  if (name == "hysteresis") m.hysteresis_ratio = on ? lab.hysteresis_ratio : 0;
+  if (name == "drift_walk")
+    m.drift_walk_counts_per_sqrt_s = on ? lab.drift_walk_counts_per_sqrt_s : 0;
+  if (name == "drift_settle") m.drift_settle_counts = on ? lab.drift_settle_counts : 0;
+  if (name == "area_spread") m.area_spread = on ? lab.area_spread : 0;
+  if (name == "thermal") {
+    m.thermal_offset_counts = on ? lab.thermal_offset_counts : 0;
+    m.thermal_gain = on ? lab.thermal_gain : 0;
+  }
+  if (name == "far_coupling") m.coupling_far_ratio = on ? lab.coupling_far_ratio : 0;
+  if (name == "scan_ghost") {
+    m.scan_ghost_decay = on ? lab.scan_ghost_decay : 0;
+    c.scan_ghost_ratio = on ? 0.02 : 0;
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> EffectNames() {
+  return {"saturation_shape", "hysteresis", "drift_walk",   "drift_settle",
+          "area_spread",      "thermal",    "far_coupling", "scan_ghost"};
+}
+
+std::vector<Condition> StandardConditions() {
+  Condition lab{"mismatch", TactileMismatchParams::Lab(), 0.02, Calibration::kFitted};
+  lab.mismatch.nonideal = "none";  // the values themselves, so a caller can change one
+  Condition table = lab;
+  table.name = "mismatch+table";
+  table.calibration = Calibration::kFittedTable;
+  return {
+      {"oracle", {}, 0, Calibration::kOracle}, {"fitted", {}, 0, Calibration::kFitted}, lab, table};
+}
+
+Condition LabWithOnly(const std::string& keep, Calibration calibration) {
+  Condition c{"only " + keep, {}, 0, calibration};
+  SetMismatch(c, keep, TactileMismatchParams::Lab(), true);
+  return c;
+}
+
+Condition LabWithout(const std::string& drop, Calibration calibration) {
+  Condition c = StandardConditions()[2];
+  c.name = "without " + drop;
+  c.calibration = calibration;
+  SetMismatch(c, drop, TactileMismatchParams::Lab(), false);
+  return c;
+}
+
+TactileSimParams SensorParams(const Condition& c, std::int64_t seed) {
+  TactileSimParams p;  // the default non-idealities
+  p.rows = 16;
+  p.cols = 16;
+  p.pitch_m = kPitch;
+  p.rate_hz = kRateHz;
+  p.seed = seed;
+  p.mismatch = c.mismatch;
+  p.scan_ghost_ratio = c.scan_ghost_ratio;
+  return p;
+}
+
+CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::string& work_dir,
+                          bool verbose) {
+  const TactileSimParams p = SensorParams(c, seed);
+  TactileSimModel model(p);
+  if (c.calibration == Calibration::kOracle) {
+    CalibrationFit fit = TrueCalibrationFit(model.TrueCalibration());
+    fit.max_coupled_pressure_pa = 50e3;
+    return ToCalibrationData(fit);
+  }
+  const CalibrationRecording session = RecordLabCalibration(model);
+  const std::string stem = work_dir + "/sensor" + std::to_string(seed) + "_" +
+                           (c.mismatch.AllOff() && c.scan_ghost_ratio == 0 ? "ideal" : "mismatch");
+  WriteCalibrationCsv(stem + "_session.csv", stem + "_pressure.csv", session);
+  CalibrationRecording read =
+      ReadCalibrationCsv(stem + "_session.csv", stem + "_pressure.csv", p.rows, p.cols);
+  read.sensor_id = session.sensor_id;
+  read.inverted = session.inverted;
+  read.wraps_columns = session.wraps_columns;
+  const CalibrationFitOptions options;  // `vtpipe calibrate`'s defaults
+  const CalibrationFit fit = FitCalibration(read, options);
+  if (verbose) {
+    std::printf(
+        "  sensor %lld %s: fit rms %.2f counts, ratio %.4f (true %.4f), p_sat %.0f Pa, "
+        "%zu dead, %s\n",
+        static_cast<long long>(seed), c.name.c_str(), fit.rms_counts_all, fit.coupling_ratio,
+        p.coupling_ratio, fit.saturation_pressure_pa, fit.dead.size(),
+        fit.converged ? "converged" : "NOT converged");
+  }
+  const CalibrationData data = c.calibration == Calibration::kFittedTable
+                                   ? ToCalibrationDataWithTable(fit, FitResponseTable(read, fit))
+                                   : ToCalibrationData(fit, options);
+  const std::string file =
+      stem + (c.calibration == Calibration::kFittedTable ? "_table" : "") + "_calibration.yaml";
+  WriteCalibrationFile(file, data);
+  return ReadCalibrationFile(file);
+}
+
+void Samples::Append(const Samples& o) {
+  auto cat = [](std::vector<double>& a, const std::vector<double>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+  };
+  cat(centroid_pitch, o.centroid_pitch);
+  cat(force_percent, o.force_percent);
+  cat(orientation_deg, o.orientation_deg);
+  cat(latency_ms, o.latency_ms);
+  cat(slip_latency_ms, o.slip_latency_ms);
+  static_tag.insert(static_tag.end(), o.static_tag.begin(), o.static_tag.end());
+  orientation_tag.insert(orientation_tag.end(), o.orientation_tag.begin(), o.orientation_tag.end());
+  slip_tag.insert(slip_tag.end(), o.slip_tag.begin(), o.slip_tag.end());
+  slip_false.insert(slip_false.end(), o.slip_false.begin(), o.slip_false.end());
+  cat(latency_slow_ms, o.latency_slow_ms);
+  frames += o.frames;
+  missed += o.missed;
+  cases += o.cases;
+  out_of_range += o.out_of_range;
+  true_slips += o.true_slips;
+  recalled += o.recalled;
+  slow_true_slips += o.slow_true_slips;
+  slow_recalled += o.slow_recalled;
+  reported += o.reported;
+  correct += o.correct;
+  hold_false_slips += o.hold_false_slips;
+  hold_s += o.hold_s;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace vtp::sweep

@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// The tactile accuracy sweep (bench/accuracy_sweep, tests/stages/tactile/accuracy_sweep_*):
+/// static contacts (spheres, lines, flat punches of several sizes, forces and positions)
+/// and slips (speeds, step and ramp onsets) through the chain the accuracy tests use —
+/// TactileSimModel → TaxelCalibrator → ContactFeatureExtractor (→ ShearSlipTracker) —
+/// each compared with the simulator's truth, under one of these calibrations:
+///   oracle          the default sensor, calibrated with its TRUE calibration
+///                   (TrueCalibrationFit): the best case
+///   fitted          the default sensor (it follows the fit's model), calibrated by
+///                   `vtpipe calibrate`'s code on a lab session through it
+///   mismatch        the sensor with model-mismatch non-idealities (nonideal: lab unless
+///                   given), calibrated the same way
+///   mismatch+table  as mismatch, the fit's exponential response replaced by the table
+///                   fitted from the session's uniform loads (calibration_response_table.h)
+/// A fitted calibration goes the way a lab's does: the session (lab_calibration_session.h)
+/// is written as the CSV `vtpipe calibrate --csv` reads, read back with its reader, fitted
+/// with FitCalibration at the CLI's default options, written as the calibration file and
+/// read back with ReadCalibrationFile: the file the pipeline loads.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "stages/sim/tactile_sim_params.h"
+#include "stages/tactile/calibration_file.h"
+
+namespace vtp::sweep {
+
+enum class Calibration { kOracle, kFitted, kFittedTable };
+
+/// One sensor condition: which non-idealities, which calibration.
+struct Condition {
+  std::string name;
+  TactileMismatchParams mismatch;  ///< all off: the default sensor
+  double scan_ghost_ratio = 0;     ///< the lab preset adds a 2 % ghost
+  Calibration calibration = Calibration::kOracle;
+};
+
+/// oracle, fitted, mismatch, mismatch+table, as above (the lab preset for mismatch).
+std::vector<Condition> StandardConditions();
+/// The lab preset's mismatch with every effect but `keep` switched off ("" : none kept);
+/// `keep` one of the names EffectNames() lists.
+Condition LabWithOnly(const std::string& keep, Calibration calibration);
+/// The lab preset with only `drop` switched off.
+Condition LabWithout(const std::string& drop, Calibration calibration);
+std::vector<std::string> EffectNames();
+
+/// The simulator's parameters of sensor `seed` under `c` (16 × 16, 5 mm, 1.9 kHz).
+TactileSimParams SensorParams(const Condition& c, std::int64_t seed);
+
+/// The calibration file for sensor `seed` under `c` (see the file comment); `work_dir`
+/// holds the CSV and calibration files (a lab's paths). The fit's report on stdout when
+/// `verbose`.
+CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::string& work_dir,
+                          bool verbose = false);
+
+/// Errors against truth, one entry per measured frame (or trial).
+struct Samples {
+  std::vector<double> centroid_pitch, force_percent, orientation_deg;
+  /// Per centroid/force entry: shape (0 sphere, 1 line, 2 punch) · 1000 + size index · 100
+  /// + force index · 10 + position; per orientation entry the same.
+  std::vector<int> static_tag, orientation_tag;
+  int frames = 0;
+  int missed = 0;        ///< frames with no contact reported
+  int cases = 0;         ///< static cases measured
+  int out_of_range = 0;  ///< static cases beyond the calibrated range (not in the above)
+  /// Per slip trial: speed index · 10 + ramp (1) / step (0); its latency (NaN: missed)
+  /// and the false SlipStarted events it reported (outside its true interval).
+  std::vector<int> slip_tag;
+  std::vector<double> slip_latency_ms;
+  std::vector<int> slip_false;
+  std::vector<double> latency_ms;              ///< slip trials at >= 5 mm/s
+  std::vector<double> latency_slow_ms;         ///< slip trials below 5 mm/s
+  int true_slips = 0, recalled = 0;            ///< true slip intervals; those detected
+  int slow_true_slips = 0, slow_recalled = 0;  ///< of them, below 5 mm/s
+  int reported = 0, correct = 0;               ///< SlipStarted events; those inside a true interval
+  int hold_false_slips = 0;                    ///< over the 60 s holds
+  double hold_s = 0;
+  void Append(const Samples& o);
+};
+
+struct Grid {
+  std::vector<double> sizes_m = {0.002, 0.004, 0.008, 0.015};
+  std::vector<double> forces_n = {0.1, 0.3, 1, 2, 5};
+  int positions = 3;  ///< interior, edge, corner (the first `positions` of them)
+  int frames = 10;    ///< measured frames per static case
+  std::vector<double> slip_speeds_m_s = {0.002, 0.005, 0.01, 0.02, 0.05};
+  bool ramp_onsets = true;  ///< step and ramp onsets (else step only)
+  double hold_s = 60;       ///< static hold for false slips (0: none)
+  /// The largest true taxel pressure of an in-range case: the session's highest load.
+  double calibrated_max_pa = 40e3;
+};
+
+/// Static cases (every shape × size × force × position) on sensor `seed`.
+Samples MeasureStatic(const Condition& c, const CalibrationData& cal, std::int64_t seed,
+                      const Grid& grid);
+/// Slip trials (every speed × onset kind) on sensor `seed`, and the static hold.
+Samples MeasureSlip(const Condition& c, const CalibrationData& cal, std::int64_t seed,
+                    const Grid& grid);
+
+/// The q-quantile (0..1) of `v` by linear interpolation; NaN when empty.
+double Quantile(std::vector<double> v, double q);
+
+}  // namespace vtp::sweep
