@@ -10,7 +10,10 @@
 /// square; the frame's raw counts then carry the non-idealities of a real array: gain
 /// and offset spread, saturating response, crosstalk, noise, drift, a 12-bit ADC
 /// (optionally inverted, as on the Myrmex) and dead or stuck taxels. Each is a parameter
-/// and `ideal: true` turns them all off.
+/// and `ideal: true` turns them all off. Effects the pipeline does not model (saturation of
+/// another shape, hysteresis, random-walk and settling drift, area spread, a common-mode
+/// temperature, far and longer one-sided crosstalk: tactile_mismatch.h) are off unless set;
+/// `nonideal: lab` sets them all to the lab preset (docs/accuracy.md).
 ///
 /// The truth port carries, per contact, the exact pressure-weighted centroid and normal
 /// force of the part of the distribution on the sensor, its area, orientation, slip

@@ -32,11 +32,21 @@ Grid Reduced() {
   return g;
 }
 
-std::string WorkDir() {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("vtp_accuracy_sweep_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir.string();
+/// The session CSVs and calibration files, removed when the test program ends.
+struct WorkDirectory {
+  std::string path = (std::filesystem::temp_directory_path() /
+                      ("vtp_accuracy_sweep_test_" + std::to_string(::getpid())))
+                         .string();
+  WorkDirectory() { std::filesystem::create_directories(path); }
+  ~WorkDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+
+const std::string& WorkDir() {
+  static const WorkDirectory dir;
+  return dir.path;
 }
 
 /// The reduced sweep under `c` (memoised: each test reads what it needs).
@@ -141,6 +151,35 @@ TEST(AccuracySweep, ForceErrorIsBoundByTheSaturationShape) {
   EXPECT_LE(P95(without.force_percent), 0.6 * P95(mismatch.force_percent));
   EXPECT_LE(P95(table.force_percent), 0.7 * P95(mismatch.force_percent));
   EXPECT_GT(P95(mismatch.force_percent), 2);  // the goal, not met: this test shows why
+}
+
+constexpr const char* kHoldCulprit = "far_coupling";
+
+/// False SlipStarted events over a static hold of `hold_s` on sensor 1 under `c`.
+int HoldFalseSlips(const Condition& c, double hold_s) {
+  Grid g = Reduced();
+  g.slip_speeds_m_s.clear();
+  g.hold_s = hold_s;
+  return MeasureSlip(c, Calibrate(c, 1, WorkDir()), 1, g).hold_false_slips;
+}
+
+TEST(AccuracySweep, FalseSlipsInAHoldAreBoundByTheFarCrosstalk) {
+  // The 60 s hold goal (0 false slips) holds on the default sensor (bench: 0 in 10 × 60 s)
+  // and not on the mismatched one (9034 in 10 × 60 s). A 10 s hold here (measured: oracle
+  // 0, lab preset 39, only the far crosstalk 48, the lab preset without it 0; bench by
+  // effect: every other effect alone gives 0). The fit models crosstalk as 4-neighbour
+  // coupling only: its ratio absorbs the far part (0.046 against 0.03), the deconvolution
+  // then rings around the contact and its rim taxels flicker across the threshold.
+  const int oracle = HoldFalseSlips(StandardConditions()[0], 10);
+  const int mismatch = HoldFalseSlips(StandardConditions()[2], 10);
+  const int only = HoldFalseSlips(LabWithOnly(kHoldCulprit, Calibration::kFitted), 10);
+  const int without = HoldFalseSlips(LabWithout(kHoldCulprit, Calibration::kFitted), 10);
+  std::printf("[ measured ] false slips in 10 s: oracle %d, mismatch %d, only %s %d, without %d\n",
+              oracle, mismatch, kHoldCulprit, only, without);
+  EXPECT_EQ(oracle, 0);
+  EXPECT_GT(mismatch, 0);
+  EXPECT_GT(only, 0);
+  EXPECT_EQ(without, 0);
 }
 
 }  // namespace
