@@ -30,3 +30,7 @@ add_test(NAME graphs_run_self_test
 # priority (SCHED_FIFO) and lock_memory per group; the refusals run in death-test children.
 vtp_add_test(NAME realtime_test SOURCES realtime_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME device_clock_sync_test SOURCES device_clock_sync_test.cpp LIBS vtp::pipeline)
+# `vtpipe calibrate --lab-session [--response-table]` against the library's fit.
+vtp_add_test(NAME cli_calibrate_lab_test SOURCES cli_calibrate_lab_test.cpp LIBS vtp::stages)
+target_compile_definitions(cli_calibrate_lab_test PRIVATE VTPIPE_BINARY="$<TARGET_FILE:vtpipe>")
+add_dependencies(cli_calibrate_lab_test vtpipe)
