@@ -112,6 +112,17 @@ TEST(AccuracySweep, OracleAndFittedCalibrationOnTheDefaultSensor) {
   EXPECT_EQ(fitted.recalled, fitted.true_slips);
   EXPECT_EQ(fitted.correct, fitted.reported);
   EXPECT_EQ(oracle.true_slips, 4);
+  // The centroid goal (0.05 pitch) is bound by the contact's size against the pitch, not
+  // by calibration: contacts 4 mm across (under a taxel) miss it with the true
+  // calibration, 15 mm ones come far closer (measured p95 0.170 and 0.057 pitch).
+  std::vector<double> small, large;
+  for (std::size_t i = 0; i < oracle.static_tag.size(); ++i) {
+    ((oracle.static_tag[i] / 100) % 10 == 0 ? small : large).push_back(oracle.centroid_pitch[i]);
+  }
+  std::printf("[ measured ] oracle centroid p95: 4 mm %.4f, 15 mm %.4f pitch\n", P95(small),
+              P95(large));
+  EXPECT_GT(P95(small), 0.05);
+  EXPECT_LT(P95(large), 0.5 * P95(small));
   // On a sensor that follows the fit's model, the fit is as good as the truth.
   EXPECT_LE(P95(fitted.force_percent), 1.1 * P95(oracle.force_percent));
   EXPECT_LE(P95(fitted.centroid_pitch), 1.1 * P95(oracle.centroid_pitch));
