@@ -1,6 +1,6 @@
 /// @file
 /// accuracy_sweep_vision: the vision part of the accuracy sweep
-/// (docs/accuracy_vision_experiments.md), against CameraSim's truth, with the camera
+/// (docs/accuracy.md), against CameraSim's truth, with the camera
 /// rendering through other intrinsics than the calibration the pipeline is given
 /// (tests/testing/vision_accuracy_sweep.h: focal +1 %, principal point (+2, −2) px,
 /// k1 + 0.01). Prints, per distance (0.2–1.5 m) and tilt (0–70°):

@@ -9,7 +9,8 @@
 #   - TwistFusion adds them (priority none) and PlantSim moves the tool.
 # The object pose comes from a simulated camera 0.5 m above the mount (PlantCamera, 31 Hz,
 # 640×480, f 600 px, noise σ 2) reading a 30 mm AprilTag 36h11 on the cylinder's top cap
-# with MarkerPose (aruco, edge-refined corners, tracking). The pad is
+# with MarkerPose (aruco, edge-refined corners, tracking; not the default path: this loop's
+# outcome follows its path, and its test holds one path, docs/experiments.md). The pad is
 # stiff (5000 N/m): the registered points lie F/k = 0.2 mm inside the surface.
 name: seed_exploration
 clock: simulated

@@ -11,7 +11,7 @@
 # The twist (left sensor's, in W) reaches the plant and DDS (geometry_msgs/TwistStamped
 # on rt/vtp/twist). The object pose comes from a simulated camera 0.5 m above the mount
 # (PlantCamera, 31 Hz, 640×480, f 600 px, noise σ 2, area-sampled 2×2) reading a 30 mm
-# AprilTag 36h11 on the cylinder's top cap (z = 50 mm in O) with MarkerPose (aruco,
+# AprilTag 36h11 on the cylinder's top cap (z = 50 mm in O) with MarkerPose (the default path,
 # edge-refined corners, tracking); X_WC here and in PlantCamera are the same pose
 # (looking straight down: camera x = world x, z = −world z).
 name: seed_visuotactile_manipulation

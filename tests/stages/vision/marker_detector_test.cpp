@@ -166,13 +166,19 @@ TEST(MarkerDetector, RegionOfInterestGivesFullImageCoordinates) {
   EXPECT_TRUE(found.empty());
 }
 
-TEST(MarkerDetector, ArucoFirstRunsLibapriltagOnlyWhenAMarkerMayBeMissing) {
+/// The apriltag backend as MarkerPose acquires with it: aruco first, one expected marker.
+MarkerDetectorOptions ArucoFirstOptions() {
   MarkerDetectorOptions options;
   options.backend = MarkerBackend::kAprilTag;
   options.aruco_first = true;
   options.expected_markers = 1;
   options.small_side_px = 32;
   options.apriltag_retry_full_resolution = true;
+  return options;
+}
+
+TEST(MarkerDetector, ArucoFirstRunsLibapriltagOnlyWhenAMarkerMayBeMissing) {
+  MarkerDetectorOptions options = ArucoFirstOptions();
   std::array<cv::Point2f, 4> want;
   {  // a 48 px tag: aruco finds it, libapriltag never runs
     MarkerDetector detector(options);
@@ -212,12 +218,7 @@ TEST(MarkerDetector, ArucoFirstRunsLibapriltagOnlyWhenAMarkerMayBeMissing) {
 // full-frame search in apriltag_backoff_searches; aruco still runs on every one, so a
 // marker it can see is found at once, and one only libapriltag sees within N searches.
 TEST(MarkerDetector, FruitlessLibapriltagSearchesBackOff) {
-  MarkerDetectorOptions options;
-  options.backend = MarkerBackend::kAprilTag;
-  options.aruco_first = true;
-  options.expected_markers = 1;
-  options.small_side_px = 32;
-  options.apriltag_retry_full_resolution = true;
+  MarkerDetectorOptions options = ArucoFirstOptions();
   options.apriltag_backoff_searches = 5;
   const cv::Mat empty(480, 640, CV_8UC1, cv::Scalar(230));
   std::array<cv::Point2f, 4> want;

@@ -41,7 +41,7 @@ TEST(VisionAccuracySweep, MarkerWithTheMiscalibratedCameraIsBoundByItsFocalError
       const MarkerConditionResult r = RunMarkerCondition(c);
       Print("mis-calibrated", c, r);
       EXPECT_EQ(r.detected, r.frames);
-      // Measured (docs/accuracy_vision_experiments.md): median 1.02..1.07 %, worst 1.21 %.
+      // Measured (docs/accuracy.md): median 1.02..1.07 %, worst 1.21 %.
       EXPECT_LE(r.translation_percent.median, 1.3);
       EXPECT_LE(r.translation_percent.worst, 2.0);
       // The tag looks 1 % larger: it is placed about 1 % of d too close.
