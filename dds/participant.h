@@ -35,8 +35,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
-#include "dds/security.h"
 #include "dds/discovery_server.h"
+#include "dds/security.h"
 
 namespace vtp::dds {
 

@@ -78,7 +78,7 @@ const Catalog& BuiltinCatalog() {
     c.AddSection(io::PublishSection());
     c.AddSection(RecordSection());
     c.AddSection(ViewSection());
-    c.AddSection(io::SecuritySection());  // after every section that makes DDS stages
+    c.AddSection(io::SecuritySection());   // after every section that makes DDS stages
     c.AddSection(io::DiscoverySection());  // last: it sets every DDS stage made before
     return c;
   }();
