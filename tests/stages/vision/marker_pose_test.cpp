@@ -154,10 +154,10 @@ TEST(MarkerPose, SimulatedSequenceMeetsAccuracyWithoutFlips) {
                 a.max_r_rad / kDeg, a.flips);
     EXPECT_EQ(a.valid, static_cast<int>(frames.size()));
     // The goals are 1 mm, 0.3° and no frame over 10°; the bounds are 2x the published
-    // figures (docs/vision.md: 0.152 / 0.167 mm, 0.156°, worst 0.64°).
-    EXPECT_LE(a.median_t_m, 0.35e-3);
-    EXPECT_LE(a.median_r_rad, 0.3 * kDeg);
-    EXPECT_LE(a.max_r_rad, 1.3 * kDeg);
+    // figures (docs/vision.md: 0.086 / 0.100 mm, 0.084 / 0.080°, worst 0.30 / 0.30°).
+    EXPECT_LE(a.median_t_m, 0.2e-3);
+    EXPECT_LE(a.median_r_rad, 0.17 * kDeg);
+    EXPECT_LE(a.max_r_rad, 0.6 * kDeg);
     EXPECT_EQ(a.flips, 0);
   }
 }
@@ -251,8 +251,8 @@ TEST(MarkerPose, TwoMarkersOnOneObjectCombine) {
   }
   std::printf("two markers: median t %.3f mm, median r %.3f deg\n", Median(t) * 1e3,
               Median(r) / kDeg);
-  EXPECT_LE(Median(t), 0.2e-3);       // measured 0.096 mm (the goal: 1 mm)
-  EXPECT_LE(Median(r), 0.15 * kDeg);  // measured 0.075° (the goal: 0.3°)
+  EXPECT_LE(Median(t), 0.14e-3);      // measured 0.069 mm (the goal: 1 mm)
+  EXPECT_LE(Median(r), 0.11 * kDeg);  // measured 0.053° (the goal: 0.3°)
 }
 
 TEST(MarkerPose, StageEmitsObjectAndWorldPoses) {
