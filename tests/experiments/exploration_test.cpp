@@ -87,11 +87,11 @@ TEST(SeedExploration, PalpationFitsTheCylinderWithin3PercentAndHalfAMillimetre) 
   EXPECT_GE(c.count, 100);
   EXPECT_GE(az_max - az_min, 30 * M_PI / 180);  // a real patch, not a line
   // The criteria (radius 3 %, RMS 0.5 mm) hold with room; the bounds are 2x the
-  // published figures (docs/experiments.md): -0.58 %, 0.169 mm, 0.174 mm, 0.403 deg.
-  EXPECT_NEAR(radius, kRadiusM, 0.012 * kRadiusM);
-  EXPECT_LE(truth.rms_m, 0.34e-3);
-  EXPECT_LE(truth.axis_offset_m, 0.35e-3);
-  EXPECT_LE(truth.axis_angle_deg, 0.8);
+  // published figures (docs/experiments.md): -0.83 %, 0.187 mm, 0.118 mm, 0.364 deg.
+  EXPECT_NEAR(radius, kRadiusM, 0.0166 * kRadiusM);
+  EXPECT_LE(truth.rms_m, 0.37e-3);
+  EXPECT_LE(truth.axis_offset_m, 0.24e-3);
+  EXPECT_LE(truth.axis_angle_deg, 0.73);
 }
 
 // The same run with PointCloud registering in the plant's exact object pose
@@ -125,10 +125,10 @@ TEST(SeedExploration, WithTheExactObjectPoseThePointsLieTheCompliancesDepthInsid
   EXPECT_GE(c.count, 100);
   EXPECT_LT(truth.mean_m, -0.15e-3);  // inside, by about F/k
   EXPECT_GT(truth.mean_m, -0.3e-3);
-  EXPECT_LE(truth.rms_m, 0.5e-3);            // the criterion (2x the measured: 0.53 mm)
-  EXPECT_LE(truth.axis_offset_m, 0.25e-3);   // measured 0.117 mm
-  EXPECT_LE(truth.axis_angle_deg, 0.95);     // measured 0.471 deg
-  EXPECT_LE(c.surface_rms_error_m, 0.2e-3);  // measured 0.096 mm
+  EXPECT_LE(truth.rms_m, 0.42e-3);             // measured 0.210 mm
+  EXPECT_LE(truth.axis_offset_m, 0.1e-3);      // measured 0.049 mm
+  EXPECT_LE(truth.axis_angle_deg, 0.32);       // measured 0.158 deg
+  EXPECT_LE(c.surface_rms_error_m, 0.072e-3);  // measured 0.036 mm
 }
 
 }  // namespace

@@ -121,13 +121,13 @@ TEST(SeedVisuotactileManipulation, EachTargetWithin1mmIn2sWithTheForceHeld) {
   ASSERT_TRUE(o.reached_manipulate);
   Print("calibrated", o);
   // The criteria (contact < 1 mm, settle <= 2 s, force +-30 %, drift < 2 mm) with bounds
-  // 2x the published figures (docs/experiments.md): contact 0.245 mm; settle 1.00..1.91 s;
-  // force 0.986..1.051 N; drift 0.187 mm.
-  EXPECT_LT(o.contact_error_mm, 0.5);
+  // 2x the published figures (docs/experiments.md): contact 0.235 mm; settle 0.95..1.82 s;
+  // force 0.989..1.049 N; drift 0.082 mm.
+  EXPECT_LT(o.contact_error_mm, 0.47);
   for (std::size_t k = 0; k < o.settle_s.size(); ++k) EXPECT_LE(o.settle_s[k], 2.0) << k;
-  EXPECT_GE(o.min_force_n, 0.97 * kForceN);
-  EXPECT_LE(o.max_force_n, 1.1 * kForceN);
-  EXPECT_LT(o.drift_mm, 0.4);
+  EXPECT_GE(o.min_force_n, 0.978 * kForceN);
+  EXPECT_LE(o.max_force_n, 1.098 * kForceN);
+  EXPECT_LT(o.drift_mm, 0.17);
 }
 
 TEST(SeedVisuotactileManipulation, NoDriftWithForceGainsMiscalibratedByMinusAndPlus30Percent) {
@@ -136,10 +136,10 @@ TEST(SeedVisuotactileManipulation, NoDriftWithForceGainsMiscalibratedByMinusAndP
   ASSERT_TRUE(o.failure.empty()) << o.failure;
   ASSERT_TRUE(o.reached_manipulate);
   Print("mis-calibrated -30 % / +30 %", o);
-  // Published: drift 0.048 mm, targets in <= 1.84 s, force 0.918..1.201 N (bounds 2x of
+  // Published: drift 0.054 mm, targets in <= 1.85 s, force 0.920..1.178 N (bounds 2x of
   // the drift and of the force's deviation from 1 N, within the +-30 % criterion).
   for (std::size_t k = 0; k < o.settle_s.size(); ++k) EXPECT_LE(o.settle_s[k], 2.0) << k;
-  EXPECT_GE(o.min_force_n, 0.83 * kForceN);
+  EXPECT_GE(o.min_force_n, 0.84 * kForceN);
   EXPECT_LE(o.max_force_n, 1.3 * kForceN);
   EXPECT_LT(o.drift_mm, 0.1);
 }
