@@ -9,9 +9,9 @@
 #   - TwistFusion adds them (priority none) and PlantSim moves the tool.
 # The object pose comes from a simulated camera 0.5 m above the mount (PlantCamera, 31 Hz,
 # 640×480, f 600 px, noise σ 2) reading a 30 mm AprilTag 36h11 on the cylinder's top cap
-# with MarkerPose (aruco, edge-refined corners, tracking; not the default path: this loop's
-# outcome follows its path, and its test holds one path, docs/experiments.md). The pad is
-# stiff (5000 N/m): the registered points lie F/k = 0.2 mm inside the surface.
+# with MarkerPose (the default path: libapriltag to acquire, edge-refined corners,
+# tracking). The pad is stiff (5000 N/m): the registered points lie F/k = 0.2 mm inside
+# the surface.
 name: seed_exploration
 clock: simulated
 groups:
@@ -33,7 +33,7 @@ stages:
   marker:
     kind: MarkerPose
     group: vision
-    params: {dictionary: DICT_APRILTAG_36h11, detector: aruco, marker_size_m: 0.03,
+    params: {dictionary: DICT_APRILTAG_36h11, marker_size_m: 0.03,
              marker_ids: "7", marker_offsets: "0,0,0.05,0,0,0",
              X_WC: "0.05,0.05,0.55,3.141592653589793,0,0", tracking: true}
   left_calib:

@@ -194,11 +194,33 @@ void PlantModel::UpdateContact(int finger) {
     c.orientation_rad = face.orientation_rad;
     c.line_length_m = face.length_m;
   } else if (fingertip_ == FingertipShape::kFlat) {
-    overlap = overlap && ClipAxis(axis_c.x(), a.x(), half_x_m, s0, s1) &&
-              std::hypot(a.x(), a.y()) > 1e-9;  // an end face on the pad is not modelled
+    // The cylinder's line nearest the pad: at axis parameter s its lowest point lies
+    // depth(s) = r·cos − (axis_c.z + s·a.z) below the pad's plane, and over the pad at the
+    // axis's trace shifted by r·a.z/cos along it. A pad pitched against the axis
+    // (a.z() ≠ 0) is pressed deeper at one end: the contact is the part of that line over
+    // the pad where depth(s) > 0, centred at its midpoint, where the depth is its mean.
+    if (std::hypot(a.x(), a.y()) <= 1e-9) return;  // an end face on the pad is not modelled
+    const double cos_m = std::sqrt(std::max(0.0, 1 - a.z() * a.z()));
+    const double along_m = radius_m * a.z() / cos_m;
+    const Eigen::Vector3d line_c = axis_c + along_m * a;  // xy: the contact line's trace
+    s0 = -0.5 * p_.object_height_m;
+    s1 = 0.5 * p_.object_height_m;
+    overlap = ClipAxis(line_c.y(), a.y(), half_y_m, s0, s1) &&
+              ClipAxis(line_c.x(), a.x(), half_x_m, s0, s1);
     if (!overlap) return;
-    const Eigen::Vector3d q = axis_c + 0.5 * (s0 + s1) * a;
-    penetration_m = radius_m * std::sqrt(std::max(0.0, 1 - a.z() * a.z())) - q.z();
+    const double depth0_m = radius_m * cos_m - axis_c.z();
+    if (std::abs(a.z()) > 1e-12) {
+      const double s_zero = depth0_m / a.z();
+      if (a.z() > 0) {
+        s1 = std::min(s1, s_zero);
+      } else {
+        s0 = std::max(s0, s_zero);
+      }
+      if (!(s0 < s1)) return;
+    }
+    const double s_mid = 0.5 * (s0 + s1);
+    penetration_m = depth0_m - s_mid * a.z();
+    const Eigen::Vector3d q = line_c + s_mid * a;
     point_S = Eigen::Vector3d(q.x(), q.y(), 0);
     normal_S = Eigen::Vector3d::UnitZ();
     tx_S = Eigen::Vector3d::UnitX();

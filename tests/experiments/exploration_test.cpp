@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "tests/experiments/experiment_run.h"
@@ -52,54 +53,101 @@ TrueCylinderError AgainstTheTrueCylinder(const PointCloud& c) {
   return e;
 }
 
-TEST(SeedExploration, PalpationFitsTheCylinderWithin3PercentAndHalfAMillimetre) {
+/// One palpation run of the graph (with `overrides`), judged against the true cylinder.
+struct Palpation {
+  std::string failure;
+  double swept_rad = 0, force_min_n = 0, force_max_n = 0;
+  PointCloud cloud;
+  double radius_error = 0;  ///< (fitted − true) / true
+  TrueCylinderError truth;
+};
+
+Palpation Palpate(const std::map<std::string, std::string>& overrides) {
   const testing::ExperimentRun run = testing::RunExperiment(
-      "graphs/seed_exploration.yaml", 40, {},
+      "graphs/seed_exploration.yaml", 40, overrides,
       {{"plant.truth", "truth"}, {"cloud.cloud", "cloud"}, {"fusion.twist", "twist"}});
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
-  const auto& probe = *run.probe;
+  Palpation r;
+  r.failure = run.failure;
+  if (!r.failure.empty()) return r;
+  if (!run.probe->has_cloud) {
+    r.failure = "no cloud published";
+    return r;
+  }
   // How far round the cylinder the pad went (the contact normal's azimuth), and the force.
-  double az_min = 1e9, az_max = -1e9, f_min = 1e9, f_max = 0;
-  for (const PlantTruth& t : probe.truths) {
+  double az_min = 1e9, az_max = -1e9;
+  r.force_min_n = 1e9;
+  for (const PlantTruth& t : run.probe->truths) {
     if (t.time_s < 3 || !t.contacts[0].in_contact) continue;
     const Eigen::Vector3d n = t.contacts[0].normal_W;
     const double az = std::atan2(-n.x(), -n.y());
     az_min = std::min(az_min, az);
     az_max = std::max(az_max, az);
-    f_min = std::min(f_min, t.contacts[0].normal_force_n);
-    f_max = std::max(f_max, t.contacts[0].normal_force_n);
+    r.force_min_n = std::min(r.force_min_n, t.contacts[0].normal_force_n);
+    r.force_max_n = std::max(r.force_max_n, t.contacts[0].normal_force_n);
   }
-  ASSERT_TRUE(probe.has_cloud);
-  const PointCloud& c = probe.last_cloud;
-  const double radius = c.primitive_parameters[6];
-  const TrueCylinderError truth = AgainstTheTrueCylinder(c);
+  r.swept_rad = az_max - az_min;
+  r.cloud = run.probe->last_cloud;
+  r.radius_error = (r.cloud.primitive_parameters[6] - kRadiusM) / kRadiusM;
+  r.truth = AgainstTheTrueCylinder(r.cloud);
   std::printf(
       "exploration: swept %.1f deg round the cylinder, force %.2f..%.2f N; cloud %d "
       "points, radius %.3f mm (%+.2f %%); against the true cylinder: RMS surface error "
       "%.3f mm (mean %+.3f mm, outward positive), worst %.3f mm, fitted axis %.3f mm from "
       "the true axis at mid-height, %.3f deg off its direction; PointCloud's own fit "
       "residual %.3f mm\n",
-      (az_max - az_min) * 180 / M_PI, f_min, f_max, c.count, 1e3 * radius,
-      100 * (radius - kRadiusM) / kRadiusM, 1e3 * truth.rms_m, 1e3 * truth.mean_m,
-      1e3 * truth.worst_m, 1e3 * truth.axis_offset_m, truth.axis_angle_deg,
-      1e3 * c.surface_rms_error_m);
-  EXPECT_EQ(c.primitive, PointCloud::Primitive::kCylinder);
-  EXPECT_GE(c.count, 100);
-  EXPECT_GE(az_max - az_min, 30 * M_PI / 180);  // a real patch, not a line
+      r.swept_rad * 180 / M_PI, r.force_min_n, r.force_max_n, r.cloud.count,
+      1e3 * r.cloud.primitive_parameters[6], 100 * r.radius_error, 1e3 * r.truth.rms_m,
+      1e3 * r.truth.mean_m, 1e3 * r.truth.worst_m, 1e3 * r.truth.axis_offset_m,
+      r.truth.axis_angle_deg, 1e3 * r.cloud.surface_rms_error_m);
+  return r;
+}
+
+TEST(SeedExploration, PalpationFitsTheCylinderWithin3PercentAndHalfAMillimetre) {
+  const Palpation r = Palpate({});
+  ASSERT_TRUE(r.failure.empty()) << r.failure;
+  EXPECT_EQ(r.cloud.primitive, PointCloud::Primitive::kCylinder);
+  EXPECT_GE(r.cloud.count, 100);
+  EXPECT_GE(r.swept_rad, 30 * M_PI / 180);  // a real patch, not a line
+  // The pad's force stays near its 1 N set point all the way (measured 0.93..1.08 N).
+  EXPECT_GT(r.force_min_n, 0.8);
+  EXPECT_LT(r.force_max_n, 1.2);
   // The criteria (radius 3 %, RMS 0.5 mm) hold with room; the bounds are 2x the
-  // published figures (docs/experiments.md): -0.83 %, 0.187 mm, 0.118 mm, 0.364 deg.
-  EXPECT_NEAR(radius, kRadiusM, 0.0166 * kRadiusM);
-  EXPECT_LE(truth.rms_m, 0.37e-3);
-  EXPECT_LE(truth.axis_offset_m, 0.24e-3);
-  EXPECT_LE(truth.axis_angle_deg, 0.73);
+  // published figures (docs/experiments.md): -0.49 %, 0.173 mm, 0.023 mm, 0.215 deg.
+  EXPECT_LE(std::abs(r.radius_error), 0.0098);
+  EXPECT_LE(r.truth.rms_m, 0.35e-3);
+  EXPECT_LE(r.truth.axis_offset_m, 0.046e-3);
+  EXPECT_LE(r.truth.axis_angle_deg, 0.43);
+}
+
+// One run is one path of the loop: the camera's noise seed sends the palpation along
+// another. Five more seeds, each judged against the true cylinder; the bounds are 2x the
+// worst of seeds 1-11 with either marker backend (docs/experiments.md: radius 1.64 %,
+// RMS 0.183 mm, axis 0.404 mm and 0.484 deg) and the criterion itself for the radius.
+TEST(SeedExploration, EveryCameraSeedFitsTheCylinderWithin3Percent) {
+  double worst_radius = 0, worst_rms_m = 0;
+  for (const int seed : {2, 3, 4, 5, 6}) {
+    SCOPED_TRACE("camera.seed " + std::to_string(seed));
+    const Palpation r = Palpate({{"camera.seed", std::to_string(seed)}});
+    ASSERT_TRUE(r.failure.empty()) << r.failure;
+    EXPECT_GE(r.cloud.count, 100);
+    EXPECT_GT(r.force_min_n, 0.8);
+    EXPECT_LE(std::abs(r.radius_error), 0.03);
+    EXPECT_LE(r.truth.rms_m, 0.37e-3);
+    EXPECT_LE(r.truth.axis_offset_m, 0.81e-3);
+    EXPECT_LE(r.truth.axis_angle_deg, 0.97);
+    worst_radius = std::max(worst_radius, std::abs(r.radius_error));
+    worst_rms_m = std::max(worst_rms_m, r.truth.rms_m);
+  }
+  std::printf("exploration over camera seeds 2-6: worst radius %.2f %%, worst RMS %.3f mm\n",
+              100 * worst_radius, 1e3 * worst_rms_m);
 }
 
 // The same run with PointCloud registering in the plant's exact object pose
 // (PlantSim.object_pose) instead of MarkerPose's: what is left is the pad's compliance.
 // The contact points lie F/k inside the surface (1 N / 5000 N/m = 0.2 mm), so against
-// the true cylinder the exact pose is NOT closer (measured RMS 0.266 mm, mean −0.245 mm,
-// radius −1.06 %), though PointCloud's own residual is smaller (0.096 mm): with the
-// marker the pose's bias happens to offset part of the compliance (mean −0.081 mm).
+// the true cylinder the exact pose is NOT closer (measured RMS 0.185 mm, mean −0.185 mm,
+// radius −0.71 %), though PointCloud's own residual is far smaller (0.012 mm): with the
+// marker the pose's bias happens to offset part of the compliance (mean −0.090 mm).
 TEST(SeedExploration, WithTheExactObjectPoseThePointsLieTheCompliancesDepthInside) {
   const testing::ExperimentRun run = testing::RunExperiment(
       "graphs/seed_exploration.yaml", 40, {}, {{"cloud.cloud", "cloud"}}, [](YAML::Node& root) {
@@ -125,10 +173,11 @@ TEST(SeedExploration, WithTheExactObjectPoseThePointsLieTheCompliancesDepthInsid
   EXPECT_GE(c.count, 100);
   EXPECT_LT(truth.mean_m, -0.15e-3);  // inside, by about F/k
   EXPECT_GT(truth.mean_m, -0.3e-3);
-  EXPECT_LE(truth.rms_m, 0.42e-3);             // measured 0.210 mm
-  EXPECT_LE(truth.axis_offset_m, 0.1e-3);      // measured 0.049 mm
-  EXPECT_LE(truth.axis_angle_deg, 0.32);       // measured 0.158 deg
-  EXPECT_LE(c.surface_rms_error_m, 0.072e-3);  // measured 0.036 mm
+  EXPECT_LE(truth.rms_m, 0.37e-3);             // measured 0.185 mm
+  EXPECT_LE(truth.worst_m, 0.42e-3);           // measured 0.207 mm: no path's outliers
+  EXPECT_LE(truth.axis_offset_m, 0.09e-3);     // measured 0.045 mm
+  EXPECT_LE(truth.axis_angle_deg, 0.15);       // measured 0.076 deg
+  EXPECT_LE(c.surface_rms_error_m, 0.024e-3);  // measured 0.012 mm
 }
 
 }  // namespace

@@ -183,6 +183,38 @@ TEST(PlantModel, TurningTheToolTurnsTheContactLineOnThePad) {
   EXPECT_NEAR(std::abs(left), M_PI / 2 - 0.3, 1e-9);
 }
 
+// A flat pad pitched against the cylinder's axis is pressed deeper at one end: a wedge.
+// The part of the pad's line with positive depth is the contact, its mean depth the
+// penetration (so tan(theta) x length / 2 once the shallow end has lifted off), the
+// centre moves towards the deep end, and the contact point lies on the pad where the pad
+// is penetration x cos(theta) inside the surface. (Before, a pitched pad kept the full
+// line at the centre's depth, and a pitch went unseen by the tactile image.)
+TEST(PlantModel, APitchedFlatPadTouchesTheCylinderInAWedgeAtItsDeepEnd) {
+  for (const double sign : {1.0, -1.0}) {
+    PlantParams p = Defaults();
+    PlantModel m(p);
+    CloseTo(m, 1.0);
+    const double centre_y_m = m.truth().contacts[0].y_m;
+    // 0.05 rad about x of W (the tool's centre is on the axis): the pads' lines pitch.
+    for (int i = 0; i < 25; ++i) m.Step(kZero, Eigen::Vector3d(sign * 0.5, 0, 0), 0);
+    const double theta = 0.05;
+    const double pad_length_m = p.rows * p.pitch_m;
+    const Eigen::Isometry3d X_WO = m.truth().X_WO.ToIsometry();
+    for (const PlantContactTruth& c : m.truth().contacts) {
+      ASSERT_TRUE(c.in_contact);
+      EXPECT_LT(c.line_length_m, 0.9 * pad_length_m);  // the shallow end lifted
+      EXPECT_GT(c.line_length_m, 0.5 * pad_length_m);
+      EXPECT_NEAR(c.penetration_m, std::tan(theta) * c.line_length_m / 2, 1e-9);
+      EXPECT_NEAR(c.normal_force_n, p.contact_stiffness_n_m * c.penetration_m, 1e-9);
+      // The centre is the wedge's midpoint: half its length from the pad's deep end.
+      EXPECT_NEAR(std::abs(c.y_m - centre_y_m), 0.5 * (pad_length_m - c.line_length_m), 1e-6);
+      const Eigen::Vector3d p_O = X_WO.inverse() * c.position_W;
+      EXPECT_NEAR(std::hypot(p_O.x(), p_O.y()),
+                  p.object_radius_m - c.penetration_m * std::cos(theta), 1e-9);
+    }
+  }
+}
+
 TEST(PlantModel, CylindricalFingertipPlacesTheContactAtArcLengthRhoAlpha) {
   PlantParams p = Defaults();
   p.fingertip = "cylinder";  // the grasping paper's 8 × 8 array at 2 mm pitch
