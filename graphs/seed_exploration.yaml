@@ -28,7 +28,7 @@ stages:
     kind: PlantCamera
     group: vision
     params: {every: 8, camera_xyz_m: "0.05 0.05 0.55", camera_quat_wxyz: "0 1 0 0",
-             noise_sigma: 2, supersample: 2, marker_id: 7, marker_size_m: 0.03,
+             noise_sigma: 2, supersample: 4, marker_id: 7, marker_size_m: 0.03,
              marker_z_m: 0.05}
   marker:
     kind: MarkerPose

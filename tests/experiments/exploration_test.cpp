@@ -112,17 +112,18 @@ TEST(SeedExploration, PalpationFitsTheCylinderWithin3PercentAndHalfAMillimetre) 
   EXPECT_GT(r.force_min_n, 0.8);
   EXPECT_LT(r.force_max_n, 1.2);
   // The criteria (radius 3 %, RMS 0.5 mm) hold with room; the bounds are 2x the
-  // published figures (docs/experiments.md): -0.49 %, 0.173 mm, 0.023 mm, 0.215 deg.
-  EXPECT_LE(std::abs(r.radius_error), 0.0098);
-  EXPECT_LE(r.truth.rms_m, 0.35e-3);
-  EXPECT_LE(r.truth.axis_offset_m, 0.046e-3);
-  EXPECT_LE(r.truth.axis_angle_deg, 0.43);
+  // published figures (docs/experiments.md): 0.220 mm, 0.205 mm, 0.146 deg; the radius's
+  // +0.15 % is one draw of seeds 1-11's -1.27 .. +1.39 %, and its bound, 1 %, is published.
+  EXPECT_LE(std::abs(r.radius_error), 0.01);
+  EXPECT_LE(r.truth.rms_m, 0.44e-3);
+  EXPECT_LE(r.truth.axis_offset_m, 0.41e-3);
+  EXPECT_LE(r.truth.axis_angle_deg, 0.29);
 }
 
 // One run is one path of the loop: the camera's noise seed sends the palpation along
 // another. Five more seeds, each judged against the true cylinder; the bounds are 2x the
-// worst of seeds 1-11 with either marker backend (docs/experiments.md: radius 1.64 %,
-// RMS 0.183 mm, axis 0.404 mm and 0.484 deg) and the criterion itself for the radius.
+// worst of seeds 1-11 with either marker backend (docs/experiments.md: radius 1.39 %,
+// RMS 0.220 mm, axis 0.457 mm and 0.308 deg).
 TEST(SeedExploration, EveryCameraSeedFitsTheCylinderWithin3Percent) {
   double worst_radius = 0, worst_rms_m = 0;
   for (const int seed : {2, 3, 4, 5, 6}) {
@@ -131,10 +132,10 @@ TEST(SeedExploration, EveryCameraSeedFitsTheCylinderWithin3Percent) {
     ASSERT_TRUE(r.failure.empty()) << r.failure;
     EXPECT_GE(r.cloud.count, 100);
     EXPECT_GT(r.force_min_n, 0.8);
-    EXPECT_LE(std::abs(r.radius_error), 0.03);
-    EXPECT_LE(r.truth.rms_m, 0.37e-3);
-    EXPECT_LE(r.truth.axis_offset_m, 0.81e-3);
-    EXPECT_LE(r.truth.axis_angle_deg, 0.97);
+    EXPECT_LE(std::abs(r.radius_error), 0.0278);
+    EXPECT_LE(r.truth.rms_m, 0.44e-3);
+    EXPECT_LE(r.truth.axis_offset_m, 0.91e-3);
+    EXPECT_LE(r.truth.axis_angle_deg, 0.62);
     worst_radius = std::max(worst_radius, std::abs(r.radius_error));
     worst_rms_m = std::max(worst_rms_m, r.truth.rms_m);
   }
@@ -145,9 +146,9 @@ TEST(SeedExploration, EveryCameraSeedFitsTheCylinderWithin3Percent) {
 // The same run with PointCloud registering in the plant's exact object pose
 // (PlantSim.object_pose) instead of MarkerPose's: what is left is the pad's compliance.
 // The contact points lie F/k inside the surface (1 N / 5000 N/m = 0.2 mm), so against
-// the true cylinder the exact pose is NOT closer (measured RMS 0.185 mm, mean −0.185 mm,
-// radius −0.71 %), though PointCloud's own residual is far smaller (0.012 mm): with the
-// marker the pose's bias happens to offset part of the compliance (mean −0.090 mm).
+// the true cylinder the exact pose is hardly closer (measured RMS 0.186 mm, mean
+// −0.185 mm, radius −0.70 %, against the marker's 0.220 mm and −0.162 mm), though
+// PointCloud's own residual is far smaller (0.012 mm against 0.147 mm).
 TEST(SeedExploration, WithTheExactObjectPoseThePointsLieTheCompliancesDepthInside) {
   const testing::ExperimentRun run = testing::RunExperiment(
       "graphs/seed_exploration.yaml", 40, {}, {{"cloud.cloud", "cloud"}}, [](YAML::Node& root) {
@@ -173,10 +174,10 @@ TEST(SeedExploration, WithTheExactObjectPoseThePointsLieTheCompliancesDepthInsid
   EXPECT_GE(c.count, 100);
   EXPECT_LT(truth.mean_m, -0.15e-3);  // inside, by about F/k
   EXPECT_GT(truth.mean_m, -0.3e-3);
-  EXPECT_LE(truth.rms_m, 0.37e-3);             // measured 0.185 mm
+  EXPECT_LE(truth.rms_m, 0.37e-3);             // measured 0.186 mm
   EXPECT_LE(truth.worst_m, 0.42e-3);           // measured 0.207 mm: no path's outliers
-  EXPECT_LE(truth.axis_offset_m, 0.09e-3);     // measured 0.045 mm
-  EXPECT_LE(truth.axis_angle_deg, 0.15);       // measured 0.076 deg
+  EXPECT_LE(truth.axis_offset_m, 0.098e-3);    // measured 0.049 mm
+  EXPECT_LE(truth.axis_angle_deg, 0.21);       // measured 0.107 deg
   EXPECT_LE(c.surface_rms_error_m, 0.024e-3);  // measured 0.012 mm
 }
 

@@ -121,13 +121,33 @@ TEST(SeedVisuotactileManipulation, EachTargetWithin1mmIn2sWithTheForceHeld) {
   ASSERT_TRUE(o.reached_manipulate);
   Print("calibrated", o);
   // The criteria (contact < 1 mm, settle <= 2 s, force +-30 %, drift < 2 mm) with bounds
-  // 2x the published figures (docs/experiments.md): contact 0.235 mm; settle 0.95..1.82 s;
-  // force 0.989..1.049 N; drift 0.082 mm.
-  EXPECT_LT(o.contact_error_mm, 0.47);
+  // 2x the published figures (docs/experiments.md): contact 0.220 mm; settle 1.02..1.87 s;
+  // force 0.988..1.050 N; drift 0.089 mm.
+  EXPECT_LT(o.contact_error_mm, 0.44);
   for (std::size_t k = 0; k < o.settle_s.size(); ++k) EXPECT_LE(o.settle_s[k], 2.0) << k;
-  EXPECT_GE(o.min_force_n, 0.978 * kForceN);
-  EXPECT_LE(o.max_force_n, 1.098 * kForceN);
-  EXPECT_LT(o.drift_mm, 0.17);
+  EXPECT_GE(o.min_force_n, 0.976 * kForceN);
+  EXPECT_LE(o.max_force_n, 1.1 * kForceN);
+  EXPECT_LT(o.drift_mm, 0.178);
+}
+
+// One run is one path of the loop. Three camera seeds that failed the criteria while the
+// camera rendered 2 x 2 samples per pixel (3: no target settled; 4: the object drifted
+// 36 mm; 8: the grasp never reached manipulate), each held to the criteria and to 2x
+// the worst of 20 seeds (docs/experiments.md: contact 0.805 mm, force 0.970..1.173 N,
+// drift 0.226 mm).
+TEST(SeedVisuotactileManipulation, CameraSeedsThatOnceFailedMeetTheCriteria) {
+  for (const int seed : {3, 4, 8}) {
+    SCOPED_TRACE("camera.seed " + std::to_string(seed));
+    const ManipulationOutcome o = RunManipulation({{"camera.seed", std::to_string(seed)}});
+    ASSERT_TRUE(o.failure.empty()) << o.failure;
+    ASSERT_TRUE(o.reached_manipulate);
+    Print("camera seed", o);
+    EXPECT_LT(o.contact_error_mm, 1.0);
+    for (std::size_t k = 0; k < o.settle_s.size(); ++k) EXPECT_LE(o.settle_s[k], 2.0) << k;
+    EXPECT_GE(o.min_force_n, 0.94 * kForceN);
+    EXPECT_LE(o.max_force_n, 1.3 * kForceN);
+    EXPECT_LT(o.drift_mm, 0.45);
+  }
 }
 
 TEST(SeedVisuotactileManipulation, NoDriftWithForceGainsMiscalibratedByMinusAndPlus30Percent) {
@@ -136,12 +156,12 @@ TEST(SeedVisuotactileManipulation, NoDriftWithForceGainsMiscalibratedByMinusAndP
   ASSERT_TRUE(o.failure.empty()) << o.failure;
   ASSERT_TRUE(o.reached_manipulate);
   Print("mis-calibrated -30 % / +30 %", o);
-  // Published: drift 0.054 mm, targets in <= 1.85 s, force 0.920..1.178 N (bounds 2x of
+  // Published: drift 0.052 mm, targets in <= 1.85 s, force 0.919..1.180 N (bounds 2x of
   // the drift and of the force's deviation from 1 N, within the +-30 % criterion).
   for (std::size_t k = 0; k < o.settle_s.size(); ++k) EXPECT_LE(o.settle_s[k], 2.0) << k;
-  EXPECT_GE(o.min_force_n, 0.84 * kForceN);
+  EXPECT_GE(o.min_force_n, 0.838 * kForceN);
   EXPECT_LE(o.max_force_n, 1.3 * kForceN);
-  EXPECT_LT(o.drift_mm, 0.1);
+  EXPECT_LT(o.drift_mm, 0.104);
 }
 
 }  // namespace

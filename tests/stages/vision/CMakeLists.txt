@@ -29,3 +29,4 @@ vtp_add_test(NAME camera_effects_test SOURCES camera_effects_test.cpp LIBS vtp::
 vtp_add_test(NAME vision_accuracy_sweep_test
              SOURCES vision_accuracy_sweep_test.cpp ../../testing/vision_accuracy_sweep.cpp
              LIBS vtp::stages)
+vtp_add_test(NAME marker_edge_phase_test SOURCES marker_edge_phase_test.cpp LIBS vtp::stages)
