@@ -7,7 +7,12 @@
 /// and worst per condition, the goal lines (p95, mismatch + fitted), and which single
 /// non-ideality bounds the force figure (`--by-effect`: the lab preset with all effects but
 /// one off, over `--effect-seeds` sensors). docs/accuracy.md holds its output.
+/// The conditions: the four above, then mismatch+kernel and mismatch+table+kernel (the
+/// crosstalk fitted as a kernel, `vtpipe calibrate --crosstalk-kernel 3`); `--only a,b`
+/// runs those named alone (the goal lines need "mismatch"). `--effect-kernel` runs the
+/// by-effect lines calibrated with the kernel too, `--effects a,b` only those effects.
 ///   build/bench/accuracy_sweep [--seeds N] [--hold-seeds N] [--by-effect] [--effect-seeds N]
+///                              [--only names] [--effect-kernel] [--effects names]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -173,6 +178,19 @@ int Arg(int argc, char** argv, const std::string& name, int fallback) {
   return fallback;
 }
 
+std::string Text(int argc, char** argv, const std::string& name) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (argv[i] == name) return argv[i + 1];
+  }
+  return "";
+}
+
+/// `name` is in the comma-separated `list` (an empty list holds every name).
+bool Listed(const std::string& list, const std::string& name) {
+  if (list.empty()) return true;
+  return ("," + list + ",").find("," + name + ",") != std::string::npos;
+}
+
 bool Flag(int argc, char** argv, const std::string& name) {
   for (int i = 1; i < argc; ++i) {
     if (argv[i] == name) return true;
@@ -194,7 +212,12 @@ int main(int argc, char** argv) {
       "accuracy_sweep: %d sensors (seeds 1..%d), 60 s hold on %d; calibration files in %s\n", seeds,
       seeds, hold_seeds, dir.c_str());
   Samples mismatch;
-  for (const Condition& c : StandardConditions()) {
+  std::vector<Condition> conditions = StandardConditions();
+  for (const Condition& c : KernelConditions()) conditions.push_back(c);
+  const std::string only = Text(argc, argv, "--only");
+  const std::string effects = Text(argc, argv, "--effects");
+  for (const Condition& c : conditions) {
+    if (!Listed(only, c.name)) continue;
     Samples all;
     for (int seed = 1; seed <= seeds; ++seed) {
       const vtp::CalibrationData cal = Calibrate(c, seed, dir, seed == 1);
@@ -213,14 +236,27 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     if (c.name == "mismatch") mismatch = all;
   }
-  std::printf("\ngoals (mismatched sensor, fitted calibration, p95 over the sweep):\n");
-  Goals(mismatch);
+  if (Listed(only, "mismatch")) {
+    std::printf("\ngoals (mismatched sensor, fitted calibration, p95 over the sweep):\n");
+    Goals(mismatch);
+  }
   if (Flag(argc, argv, "--by-effect")) {
     std::printf("\nby effect (lab preset, fitted; p95 of static cases, and slips; %d sensors):\n",
                 effect_seeds);
+    std::vector<Calibration> calibrations = {Calibration::kFitted};
+    if (Flag(argc, argv, "--effect-kernel")) calibrations.push_back(Calibration::kFittedKernel);
     for (const std::string& effect : EffectNames()) {
-      for (const Condition& c :
-           {LabWithOnly(effect, Calibration::kFitted), LabWithout(effect, Calibration::kFitted)}) {
+      if (!Listed(effects, effect)) continue;
+      std::vector<Condition> lines;
+      for (const Calibration k : calibrations) {
+        lines.push_back(LabWithOnly(effect, k));
+        lines.push_back(LabWithout(effect, k));
+        if (k == Calibration::kFittedKernel) {
+          lines[lines.size() - 2].name += " +kernel";
+          lines.back().name += " +kernel";
+        }
+      }
+      for (const Condition& c : lines) {
         Samples s;
         for (int seed = 1; seed <= effect_seeds; ++seed) {
           const vtp::CalibrationData cal = Calibrate(c, seed, dir);

@@ -1,6 +1,7 @@
 // `vtpipe calibrate`: fits a taxel calibration from a recording of known loads (see
 // stages/tactile/calibration_fit.h for the model and method, calibration_fit_csv.h for the
 // CSV layout) and writes the calibration file.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -63,6 +64,25 @@ void PrintText(const CalibrationFit& fit, const CalibrationFit* truth) {
       fit.saturation_pressure_pa > 0 ? Num(fit.saturation_pressure_pa, "%.0f Pa").c_str()
                                      : "linear",
       fit.rms_counts_all, fit.max_abs_residual_counts);
+  if (!fit.coupling_kernel.empty()) {
+    std::printf("coupling kernel (row offset, then column offsets -%d .. %d):\n",
+                fit.coupling_kernel.back().drow, fit.coupling_kernel.back().drow);
+    const int reach = fit.coupling_kernel.back().drow;
+    for (int dr = -reach; dr <= reach; ++dr) {
+      std::printf("%+3d:", dr);
+      for (int dc = -reach; dc <= reach; ++dc) {
+        const auto at =
+            std::find_if(fit.coupling_kernel.begin(), fit.coupling_kernel.end(),
+                         [&](const CouplingKernelTap& t) { return t.drow == dr && t.dcol == dc; });
+        if (at == fit.coupling_kernel.end()) {
+          std::printf("%9s", dr == 0 && dc == 0 ? "1" : ".");
+        } else {
+          std::printf("%9.5f", at->value);
+        }
+      }
+      std::printf("\n");
+    }
+  }
   double gain_min = INFINITY, gain_max = 0, gain_sum = 0;
   int live = 0;
   for (double g : fit.gain_counts_per_pa) {
@@ -193,6 +213,7 @@ int Calibrate(const CalibrateArgs& args) {
   options.fit_saturation = !args.no_saturation;
   options.fit_drift = !args.no_drift;
   options.fit_scan_ghost = args.scan_ghost;
+  options.coupling_kernel_radius_pitches = args.crosstalk_kernel_pitches;
   CalibrationFit fit;
   try {
     fit = FitCalibration(recording, options);
@@ -208,10 +229,10 @@ int Calibrate(const CalibrateArgs& args) {
   }
   if (!args.out.empty()) {
     try {
-      WriteCalibrationFile(args.out,
-                           args.response_table
-                               ? ToCalibrationDataWithTable(fit, FitResponseTable(recording, fit))
-                               : ToCalibrationData(fit, options));
+      WriteCalibrationFile(
+          args.out, args.response_table
+                        ? ToCalibrationDataWithTable(fit, FitResponseTable(recording, fit), options)
+                        : ToCalibrationData(fit, options));
     } catch (const std::exception& e) {
       std::cerr << "vtpipe calibrate: " << args.out << ": " << e.what() << "\n";
       return kExitBadConfig;

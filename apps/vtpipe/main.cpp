@@ -83,6 +83,12 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_flag("--response-table", calib.response_table,
                           "replace the exponential response curve by a table fitted from the "
                           "uniform loads (a sensor whose saturation has another shape)");
+  calibrate_cmd
+      ->add_option("--crosstalk-kernel", calib.crosstalk_kernel_pitches,
+                   "fit the crosstalk as a kernel, one coefficient per neighbour offset within "
+                   "this many pitches (distance-dependent and one-sided coupling), instead of "
+                   "the 4-neighbour ratio (the file gets crosstalk: {kernel: ...})")
+      ->check(CLI::Range(0.0, 8.0));
   calibrate_cmd->add_option("--write-csv", calib.write_csv, "--sim: also save the recording");
   calibrate_cmd->add_option("--write-pressure", calib.write_pressure,
                             "--sim: and its pressure fields");

@@ -154,16 +154,67 @@ class Reader {
   std::string field_;
 };
 
+/// The crosstalk matrix the file describes must be one CrosstalkSolver can solve.
+void CheckSolvable(const Reader& reader, const YAML::Node& node, const CalibrationData& data) {
+  try {
+    CrosstalkSolver check(data.Coupling());
+  } catch (const std::invalid_argument& e) {
+    reader.Fail(node, e.what());
+  }
+}
+
+/// `kernel: [[drow, dcol, c], ...]`: offsets within the array, none twice, not (0, 0),
+/// Σ|c| < 1 (each taxel reads more of its own load than of all its neighbours together).
+void ReadCrosstalkKernel(const Reader& reader, const YAML::Node& kernel, CalibrationData& data) {
+  if (!kernel.IsSequence() || kernel.size() == 0) {
+    reader.Fail(kernel, "crosstalk kernel must be a non-empty list of [drow, dcol, value]");
+  }
+  std::set<std::pair<int, int>> seen;
+  double total = 0;
+  for (std::size_t k = 0; k < kernel.size(); ++k) {
+    const YAML::Node t = kernel[k];
+    const std::string what = "crosstalk kernel tap " + std::to_string(k);
+    if (!t.IsSequence() || t.size() != 3) reader.Fail(t, what + " must be [drow, dcol, value]");
+    CouplingKernelTap tap;
+    tap.drow =
+        static_cast<int>(reader.Integer(t[0], what + " drow", -(data.rows - 1), data.rows - 1));
+    tap.dcol =
+        static_cast<int>(reader.Integer(t[1], what + " dcol", -(data.cols - 1), data.cols - 1));
+    tap.value = reader.Number(t[2], what + " value");
+    if (tap.drow == 0 && tap.dcol == 0) {
+      reader.Fail(t, what + " is the offset (0, 0): a taxel's own reading is 1, not a kernel tap");
+    }
+    if (!seen.insert({tap.drow, tap.dcol}).second) {
+      reader.Fail(t, what + " gives the offset (" + std::to_string(tap.drow) + ", " +
+                         std::to_string(tap.dcol) + ") again");
+    }
+    total += std::abs(tap.value);
+    data.crosstalk_kernel.push_back(tap);
+  }
+  if (!(total < 1)) {
+    reader.Fail(kernel, "crosstalk kernel: the taps' magnitudes sum to " + std::to_string(total) +
+                            ": must be below 1 (a taxel reads more of its own load than of "
+                            "its neighbours')");
+  }
+}
+
 void ReadCrosstalk(const Reader& reader, const YAML::Node& node, CalibrationData& data) {
   if (!node.IsMap()) {
-    reader.Fail(node, "crosstalk must be a map with 'ratio' or 'triplets'");
+    reader.Fail(node, "crosstalk must be a map with 'ratio', 'triplets' or 'kernel'");
   }
-  reader.CheckKeys(node, {"ratio", "triplets", "symmetric"}, "crosstalk");
+  reader.CheckKeys(node, {"ratio", "triplets", "symmetric", "kernel"}, "crosstalk");
   const YAML::Node ratio = node["ratio"];
   const YAML::Node triplets = node["triplets"];
   const YAML::Node symmetric = node["symmetric"];
-  if (ratio.IsDefined() == triplets.IsDefined()) {
-    reader.Fail(node, "crosstalk needs exactly one of 'ratio' and 'triplets'");
+  const YAML::Node kernel = node["kernel"];
+  if (ratio.IsDefined() + triplets.IsDefined() + kernel.IsDefined() != 1) {
+    reader.Fail(node, "crosstalk needs exactly one of 'ratio', 'triplets' and 'kernel'");
+  }
+  if (kernel.IsDefined()) {
+    if (symmetric.IsDefined()) reader.Fail(symmetric, "crosstalk symmetric applies to triplets");
+    ReadCrosstalkKernel(reader, kernel, data);
+    CheckSolvable(reader, node, data);
+    return;
   }
   if (symmetric.IsDefined()) {
     if (!triplets.IsDefined()) reader.Fail(symmetric, "crosstalk symmetric applies to triplets");
@@ -201,11 +252,7 @@ void ReadCrosstalk(const Reader& reader, const YAML::Node& node, CalibrationData
     }
     data.crosstalk_triplets.push_back(e);
   }
-  try {
-    CrosstalkSolver check(data.Coupling());
-  } catch (const std::invalid_argument& e) {
-    reader.Fail(node, e.what());
-  }
+  CheckSolvable(reader, node, data);
 }
 
 CalibrationData ReadDocument(const Reader& reader, const YAML::Node& root) {
@@ -322,6 +369,19 @@ bool AllFinite(const std::vector<double>& values) {
 }  // namespace
 
 CouplingMatrix CalibrationData::Coupling() const {
+  if (!crosstalk_kernel.empty()) {
+    std::vector<CouplingEntry> entries;
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        for (const CouplingKernelTap& tap : crosstalk_kernel) {
+          const int rr = r + tap.drow, cc = c + tap.dcol;
+          if (rr < 0 || rr >= rows || cc < 0 || cc >= cols || tap.value == 0) continue;
+          entries.push_back({r * cols + c, rr * cols + cc, tap.value});
+        }
+      }
+    }
+    return CouplingMatrix::FromEntries(taxels(), entries, /*symmetric=*/false);
+  }
   if (!crosstalk_triplets.empty()) {
     return CouplingMatrix::FromEntries(taxels(), crosstalk_triplets, crosstalk_symmetric);
   }
@@ -368,6 +428,17 @@ void WriteCalibrationFile(const std::string& path, const CalibrationData& data) 
   if (!data.crosstalk_symmetric && data.crosstalk_triplets.empty()) {
     fail("a non-symmetric crosstalk needs triplets");
   }
+  if (!data.crosstalk_kernel.empty() &&
+      (data.crosstalk_ratio != 0 || !data.crosstalk_triplets.empty())) {
+    fail("crosstalk has a kernel and a ratio or triplets");
+  }
+  if (std::any_of(data.crosstalk_kernel.begin(), data.crosstalk_kernel.end(),
+                  [&](const CouplingKernelTap& t) {
+                    return !std::isfinite(t.value) || (t.drow == 0 && t.dcol == 0) ||
+                           std::abs(t.drow) >= data.rows || std::abs(t.dcol) >= data.cols;
+                  })) {
+    fail("a crosstalk kernel tap is not finite, is (0, 0) or reaches beyond the array");
+  }
   if (!AllFinite(data.gain_pa_per_count) || !AllFinite(data.offset_counts) ||
       !std::isfinite(data.crosstalk_ratio) ||
       std::any_of(data.crosstalk_triplets.begin(), data.crosstalk_triplets.end(),
@@ -409,7 +480,14 @@ void WriteCalibrationFile(const std::string& path, const CalibrationData& data) 
   }
   if (data.has_crosstalk()) {
     out << YAML::Key << "crosstalk" << YAML::Value << YAML::BeginMap;
-    if (data.crosstalk_triplets.empty()) {
+    if (!data.crosstalk_kernel.empty()) {
+      out << YAML::Key << "kernel" << YAML::Value << YAML::BeginSeq;
+      for (const CouplingKernelTap& t : data.crosstalk_kernel) {
+        out << YAML::Flow << YAML::BeginSeq << t.drow << t.dcol << Shortest(t.value)
+            << YAML::EndSeq;
+      }
+      out << YAML::EndSeq;
+    } else if (data.crosstalk_triplets.empty()) {
       out << YAML::Key << "ratio" << YAML::Value << Shortest(data.crosstalk_ratio);
     } else {
       if (!data.crosstalk_symmetric) out << YAML::Key << "symmetric" << YAML::Value << false;

@@ -19,6 +19,10 @@
 ///   # crosstalk: {triplets: [[0, 1, 0.03], [0, 3, 0.02]]}  # [i, j, c_ij], i = row·cols+col
 ///   # crosstalk: {symmetric: false, triplets: [[1, 0, 0.03], ...]}  # C_ij alone: taxel i
 ///   #   reads c × taxel j (a scanned array's ghosting); C must be nonsingular
+///   # crosstalk: {kernel: [[0, -1, 0.05], [0, 1, 0.03], [1, 1, 0.005], ...]}  # a coupling
+///   #   kernel [drow, dcol, c]: every taxel (r, q) reads c × taxel (r + drow, q + dcol)'s
+///   #   pressure where that taxel is on the array (one coefficient per offset, any sign
+///   #   pattern: distance-dependent and one-sided coupling); Σ|c| < 1, C nonsingular
 ///
 /// A taxel's pressure is pwl(gain·(counts − baseline)) with pwl the identity when absent
 /// (so gain is Pa per count without a curve, and counts-to-curve-input with one); then
@@ -43,6 +47,14 @@ namespace vtp {
 inline constexpr std::string_view kCalibrationFormat = "vtpipe-taxel-calibration";
 inline constexpr int kCalibrationVersion = 1;
 
+/// One offset of a coupling kernel: taxel (r, c) reads `value` × taxel (r + drow, c + dcol).
+struct CouplingKernelTap {
+  int drow = 0;
+  int dcol = 0;
+  double value = 0;
+  bool operator==(const CouplingKernelTap&) const = default;
+};
+
 /// The contents of a calibration file; per-taxel vectors are row-major, rows·cols long.
 struct CalibrationData {
   std::uint32_t sensor_id = 0;
@@ -57,9 +69,14 @@ struct CalibrationData {
   std::vector<CouplingEntry> crosstalk_triplets;  ///< used instead of the ratio if any
   /// Each triplet stands for C_ij and C_ji (the default), else for C_ij alone.
   bool crosstalk_symmetric = true;
+  /// A coupling kernel, used instead of the ratio and triplets if any (a file has one of
+  /// the three): C_ij = value for j = i + (drow, dcol) on the array.
+  std::vector<CouplingKernelTap> crosstalk_kernel;
 
   int taxels() const { return rows * cols; }
-  bool has_crosstalk() const { return crosstalk_ratio != 0 || !crosstalk_triplets.empty(); }
+  bool has_crosstalk() const {
+    return crosstalk_ratio != 0 || !crosstalk_triplets.empty() || !crosstalk_kernel.empty();
+  }
   /// The coupling matrix C this file describes (I when it has no crosstalk).
   CouplingMatrix Coupling() const;
   bool operator==(const CalibrationData&) const = default;

@@ -74,6 +74,7 @@ struct Reading {
   double neighbours = 0;
   double previous = 0;
   double time = 0;
+  const double* kernel = nullptr;  ///< the kernel offsets' pressures / P (kernel fit only)
 };
 
 /// The scaled unknowns: per active taxel (offset, drift·T, gain·P), then ratio, κ·P and
@@ -83,10 +84,13 @@ struct Params {
   double ratio = 0;
   double kappa = 0;
   double ghost = 0;
+  std::vector<double> kernel;  ///< one per kernel offset
 
   /// q: the coupled pressure of a reading.
   double Coupled(const Reading& r) const {
-    return r.pressure + ratio * r.neighbours + ghost * r.previous;
+    double q = r.pressure + ratio * r.neighbours + ghost * r.previous;
+    for (std::size_t k = 0; k < kernel.size(); ++k) q += kernel[k] * r.kernel[k];
+    return q;
   }
 };
 
@@ -147,7 +151,7 @@ class SparseLeastSquares {
 class Fitter {
  public:
   Fitter(std::vector<Reading> readings, std::vector<int> active, int taxels, bool fit_drift,
-         bool fit_ratio, bool fit_kappa, bool fit_ghost)
+         bool fit_ratio, bool fit_kappa, bool fit_ghost, int kernel_taps)
       : readings_(std::move(readings)),
         active_(std::move(active)),
         slot_(static_cast<std::size_t>(taxels), -1),
@@ -160,6 +164,7 @@ class Fitter {
     params_.offset.assign(n, 0);
     params_.drift.assign(n, 0);
     params_.gain.assign(n, 0);
+    params_.kernel.assign(static_cast<std::size_t>(kernel_taps), 0);
   }
 
   /// Runs Gauss–Newton; returns the iterations taken.
@@ -167,7 +172,7 @@ class Fitter {
     converged = false;
     Step(/*linear_only=*/true);
     double cost = Cost(params_);
-    if (!fitted_[kRatio] && !fitted_[kKappa] && !fitted_[kGhost]) {
+    if (!fitted_[kRatio] && !fitted_[kKappa] && !fitted_[kGhost] && params_.kernel.empty()) {
       converged = true;
       return 1;
     }
@@ -213,6 +218,7 @@ class Fitter {
     int n = static_cast<int>(active_.size()) * 3;
     if (!linear_only) {
       for (const bool f : fitted_) n += f ? 1 : 0;
+      n += static_cast<int>(params_.kernel.size());
     }
     return n;
   }
@@ -228,6 +234,8 @@ class Fitter {
     long next = first_global;
     for (int g = 0; g < kGlobals; ++g)
       column[static_cast<std::size_t>(g)] = fitted_[static_cast<std::size_t>(g)] ? next++ : -1;
+    const long first_kernel = next;  // the kernel's taps after the fitted globals
+    const std::size_t taps = params_.kernel.size();
     std::vector<long> ti, tj;
     std::vector<double> tx, b(static_cast<std::size_t>(m));
     ti.reserve(static_cast<std::size_t>(m) * 5);
@@ -253,11 +261,14 @@ class Fitter {
         if (column[kRatio] >= 0) add(k, column[kRatio], slope * r.neighbours);
         if (column[kKappa] >= 0) add(k, column[kKappa], params_.gain[a] * resp.d_kappa);
         if (column[kGhost] >= 0 && r.previous != 0) add(k, column[kGhost], slope * r.previous);
+        for (std::size_t t = 0; t < taps; ++t) {
+          if (r.kernel[t] != 0) add(k, first_kernel + static_cast<long>(t), slope * r.kernel[t]);
+        }
       }
     }
     const std::vector<double> solved = solver_.Solve(m, n_cols, ti, tj, tx, b);
     // Back to the fixed layout: the taxels' 3 each, then every global (0 when not fitted).
-    std::vector<double> delta(static_cast<std::size_t>(first_global) + kGlobals, 0.0);
+    std::vector<double> delta(static_cast<std::size_t>(first_global) + kGlobals + taps, 0.0);
     std::copy_n(solved.begin(), first_global, delta.begin());
     if (!linear_only) {
       for (int g = 0; g < kGlobals; ++g) {
@@ -265,6 +276,10 @@ class Fitter {
         if (c >= 0) {
           delta[static_cast<std::size_t>(first_global + g)] = solved[static_cast<std::size_t>(c)];
         }
+      }
+      for (std::size_t t = 0; t < taps; ++t) {
+        delta[static_cast<std::size_t>(first_global) + kGlobals + t] =
+            solved[static_cast<std::size_t>(first_kernel) + t];
       }
     }
     return delta;
@@ -280,6 +295,9 @@ class Fitter {
     out.ratio += step * delta[3 * active_.size() + kRatio];
     out.kappa += step * delta[3 * active_.size() + kKappa];
     out.ghost += step * delta[3 * active_.size() + kGhost];
+    for (std::size_t t = 0; t < out.kernel.size(); ++t) {
+      out.kernel[t] += step * delta[3 * active_.size() + kGlobals + t];
+    }
     return out;
   }
 
@@ -383,13 +401,20 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
     }
   }
 
+  // The kernel's offsets, and per frame and taxel the pressures at them / P (0 off the
+  // array; columns wrapping on a cylinder).
+  const std::vector<CouplingKernelTap> taps = KernelOffsets(options.coupling_kernel_radius_pitches);
+  const std::size_t n_taps = taps.size();
+  std::vector<double> kernel_values(n_taps * nz * rec.samples.size(), 0.0);
   // Every usable reading, scaled.
   std::vector<Reading> all;
   all.reserve(rec.samples.size() * nz);
   double max_q = 0;
   std::vector<double> sums;
   const auto cols = static_cast<std::size_t>(rec.cols);
-  for (const CalibrationSample& s : rec.samples) {
+  const bool wrap_kernel = rec.wraps_columns && rec.cols > 2;
+  for (std::size_t f = 0; f < rec.samples.size(); ++f) {
+    const CalibrationSample& s = rec.samples[f];
     NeighbourSums(s.pressure_pa, rec.rows, rec.cols, rec.wraps_columns, sums);
     for (std::size_t i = 0; i < nz; ++i) {
       const double raw = s.raw_counts[i];
@@ -401,6 +426,18 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
       r.neighbours = sums[i] / p_scale;
       r.previous = i % cols > 0 ? s.pressure_pa[i - 1] / p_scale : 0.0;
       r.time = s.t_s / t_scale;
+      if (n_taps > 0) {
+        double* values = kernel_values.data() + (f * nz + i) * n_taps;
+        const int row = static_cast<int>(i / cols), col = static_cast<int>(i % cols);
+        for (std::size_t t = 0; t < n_taps; ++t) {
+          const int rr = row + taps[t].drow;
+          int cc = col + taps[t].dcol;
+          if (wrap_kernel) cc = ((cc % rec.cols) + rec.cols) % rec.cols;
+          if (rr < 0 || rr >= rec.rows || cc < 0 || cc >= rec.cols) continue;
+          values[t] = s.pressure_pa[static_cast<std::size_t>(rr * rec.cols + cc)] / p_scale;
+        }
+        r.kernel = values;
+      }
       all.push_back(r);
     }
   }
@@ -435,8 +472,9 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
     }
     if (active.empty()) throw std::invalid_argument("calibration recording: every taxel is dead");
 
-    Fitter fitter(std::move(used), active, n, fit_drift, options.fit_coupling,
-                  options.fit_saturation, options.fit_scan_ghost);
+    Fitter fitter(std::move(used), active, n, fit_drift, options.fit_coupling && n_taps == 0,
+                  options.fit_saturation, options.fit_scan_ghost && n_taps == 0,
+                  static_cast<int>(n_taps));
     fit.iterations = fitter.Run(options.max_iterations, fit.converged);
     const Params& p = fitter.params();
 
@@ -476,6 +514,8 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
     }
     fit.coupling_ratio = p.ratio;
     fit.scan_ghost_ratio = p.ghost;
+    fit.coupling_kernel = taps;
+    for (std::size_t t = 0; t < n_taps; ++t) fit.coupling_kernel[t].value = p.kernel[t];
     const double kappa = p.kappa / p_scale;
     fit.saturation_pressure_pa = kappa > 1e-12 / p_scale ? 1 / kappa : 0;
     double sum_sq = 0, max_abs = 0;
@@ -530,7 +570,36 @@ CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFi
     data.offset_counts[i] = fit.inverted ? options.adc_max_counts - o : o;
   }
   data.dead = fit.dead;
-  if (fit.scan_ghost_ratio != 0) {
+  if (!fit.coupling_kernel.empty()) {
+    if (fit.wraps_columns && fit.cols > 2) {
+      // On a cylinder the kernel's columns wrap: every entry C_ij listed (offsets that land
+      // on one taxel of a narrow cylinder summed).
+      data.crosstalk_symmetric = false;
+      for (int r = 0; r < fit.rows; ++r) {
+        for (int c = 0; c < fit.cols; ++c) {
+          std::vector<std::pair<int, double>> row;
+          for (const CouplingKernelTap& tap : fit.coupling_kernel) {
+            const int rr = r + tap.drow;
+            const int cc = ((c + tap.dcol) % fit.cols + fit.cols) % fit.cols;
+            if (rr < 0 || rr >= fit.rows || tap.value == 0) continue;
+            const int j = rr * fit.cols + cc;
+            if (j == r * fit.cols + c) continue;  // wrapped onto itself: not coupling
+            auto at =
+                std::find_if(row.begin(), row.end(), [&](const auto& e) { return e.first == j; });
+            if (at == row.end()) {
+              row.emplace_back(j, tap.value);
+            } else {
+              at->second += tap.value;
+            }
+          }
+          for (const auto& [j, v] : row)
+            data.crosstalk_triplets.push_back({r * fit.cols + c, j, v});
+        }
+      }
+    } else {
+      data.crosstalk_kernel = fit.coupling_kernel;
+    }
+  } else if (fit.scan_ghost_ratio != 0) {
     // Non-symmetric: every entry C_ij listed, the ghost added to the left neighbour's.
     data.crosstalk_symmetric = false;
     const bool wraps = fit.wraps_columns && fit.cols > 2;
@@ -573,6 +642,36 @@ CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFi
         SaturationInverseCurve(fit.saturation_pressure_pa, q_min, q_max, options.pwl_points));
   }
   return data;
+}
+
+std::vector<CouplingKernelTap> KernelOffsets(double radius_pitches) {
+  std::vector<CouplingKernelTap> taps;
+  if (!(radius_pitches > 0)) return taps;
+  const int reach = static_cast<int>(std::floor(radius_pitches + 1e-9));
+  const double r2 = radius_pitches * radius_pitches + 1e-9;
+  for (int dr = -reach; dr <= reach; ++dr) {
+    for (int dc = -reach; dc <= reach; ++dc) {
+      if ((dr != 0 || dc != 0) && dr * dr + dc * dc <= r2) taps.push_back({dr, dc, 0});
+    }
+  }
+  return taps;
+}
+
+double UniformCouplingGain(const CalibrationFit& fit, int i) {
+  const int r = i / fit.cols, c = i % fit.cols;
+  const bool wraps = fit.wraps_columns && fit.cols > 2;
+  if (fit.coupling_kernel.empty()) {
+    const int neighbours =
+        (r > 0) + (r + 1 < fit.rows) + (c > 0 || wraps) + (c + 1 < fit.cols || wraps);
+    return 1 + fit.coupling_ratio * neighbours;
+  }
+  double gain = 1;
+  for (const CouplingKernelTap& tap : fit.coupling_kernel) {
+    const int rr = r + tap.drow, cc = c + tap.dcol;
+    if (rr < 0 || rr >= fit.rows || ((cc < 0 || cc >= fit.cols) && !wraps)) continue;
+    gain += tap.value;
+  }
+  return gain;
 }
 
 PiecewiseLinear SaturationInverseCurve(double saturation_pressure_pa, double q_min_pa,

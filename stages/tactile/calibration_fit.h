@@ -26,6 +26,14 @@
 /// (0 or 4095) are left out; taxels that never change, or whose gain comes out below
 /// `dead_gain_ratio` of the median, are dead and left out (their known pressure still
 /// couples into their neighbours).
+///
+/// With CalibrationFitOptions::coupling_kernel_radius_pitches > 0 the crosstalk is a
+/// kernel instead of the ratio (and ghost): q_f,i = p_f,i + Σ_k c_k · p_f,i+o_k over every
+/// offset o_k = (drow, dcol) ≠ 0 with drow² + dcol² ≤ radius², one unknown c_k per
+/// offset (global columns like the ratio's), so distance-dependent and one-sided coupling
+/// (a scan ghost) are fitted with no assumption about their form. Uniform loads only
+/// give Σ c_k (and the edges' partial sums); the presses of a small punch tell the
+/// offsets apart.
 
 #include <cstdint>
 #include <vector>
@@ -63,6 +71,9 @@ struct CalibrationFitOptions {
   bool fit_scan_ghost = false;
   bool fit_saturation = true;  ///< fit κ = 1/p_sat (else linear)
   bool fit_drift = true;       ///< fit a per-taxel drift (else 0)
+  /// > 0: fit a coupling kernel (one coefficient per neighbour offset within this many
+  /// pitches) instead of the ratio and ghost; 0: the 4-neighbour ratio (the default).
+  double coupling_kernel_radius_pitches = 0;
   int max_iterations = 30;
   double adc_max_counts = 4095;  ///< readings at 0 or here are clipped: left out
   double dead_gain_ratio = 0.2;  ///< gain below this × the median gain: dead
@@ -85,6 +96,9 @@ struct CalibrationFit {
   /// tactile_nonidealities.h). Fitted only with CalibrationFitOptions::fit_scan_ghost
   /// (`vtpipe calibrate` does not set it); TrueCalibrationFit copies the simulator's.
   double scan_ghost_ratio = 0;
+  /// The fitted coupling kernel (with coupling_kernel_radius_pitches > 0; then the ratio
+  /// and ghost are 0), offsets in row-major order.
+  std::vector<CouplingKernelTap> coupling_kernel;
   /// p_sat = 1/κ; 0 = linear (also when κ ≤ 0, or p_sat > 10⁴ × the largest load, where
   /// the curve bends by under 0.005 %).
   double saturation_pressure_pa = 0;
@@ -108,6 +122,13 @@ CalibrationFit FitCalibration(const CalibrationRecording& recording,
 /// R(q) for a saturation pressure p_sat (0 = linear).
 double SaturationResponse(double pressure_pa, double saturation_pressure_pa);
 
+/// The kernel offsets (drow, dcol) ≠ 0 with drow² + dcol² ≤ radius², row-major.
+std::vector<CouplingKernelTap> KernelOffsets(double radius_pitches);
+
+/// 1 + the coupling taxel i reads from its neighbours under a uniform load (the ratio
+/// times its neighbour count, or its kernel taps that land on the array).
+double UniformCouplingGain(const CalibrationFit& fit, int i);
+
 /// R⁻¹ as a curve: `points` (≥ 2) breakpoints (R(q), q) for q uniform over [q_min, q_max]
 /// (linear interpolation is then off by about ((q_max − q_min)/(points − 1))² / (8·p_sat)
 /// everywhere), dropping any whose R(q) does not exceed the last in float. p_sat > 0 and
@@ -117,7 +138,8 @@ PiecewiseLinear SaturationInverseCurve(double saturation_pressure_pa, double q_m
 
 /// The calibration file for a fit: gain_pa_per_count = ±1/gain (negative when inverted),
 /// offset in raw counts, dead taxels, the crosstalk ratio (triplets on a cylinder;
-/// non-symmetric triplets with a scan ghost) and,
+/// non-symmetric triplets with a scan ghost) or kernel (non-symmetric triplets on a
+/// cylinder, its columns wrapping) and,
 /// when saturating, one shared PWL curve R⁻¹ over [−5 %, pwl_range] × the largest coupled
 /// load in the recording.
 CalibrationData ToCalibrationData(const CalibrationFit& fit,

@@ -16,13 +16,6 @@ bool IsUniform(const CalibrationSample& s) {
                      [&](double p) { return p == s.pressure_pa.front(); });
 }
 
-/// 4-neighbours of taxel i (columns wrapping on a cylinder), as the fit counts them.
-int Neighbours(const CalibrationFit& fit, int i) {
-  const int r = i / fit.cols, c = i % fit.cols;
-  const bool wraps = fit.wraps_columns && fit.cols > 2;
-  return (r > 0) + (r + 1 < fit.rows) + (c > 0 || wraps) + (c + 1 < fit.cols || wraps);
-}
-
 }  // namespace
 
 PiecewiseLinear FitResponseTable(const CalibrationRecording& recording, const CalibrationFit& fit,
@@ -51,7 +44,7 @@ PiecewiseLinear FitResponseTable(const CalibrationRecording& recording, const Ca
       const double counts = recording.inverted ? 4095 - raw : raw;
       sum.x += (counts - fit.offset_counts[k] - fit.drift_counts_per_s[k] * s.t_s) /
                fit.gain_counts_per_pa[k];
-      sum.q += s.pressure_pa.front() * (1 + fit.coupling_ratio * Neighbours(fit, i));
+      sum.q += s.pressure_pa.front() * UniformCouplingGain(fit, i);
       ++sum.count;
     }
   }

@@ -9,10 +9,10 @@
 /// fit's per-taxel gain, offset, drift and crosstalk, and replaces R⁻¹ by a
 /// piecewise-linear curve through one point per distinct uniform pressure p of the
 /// recording: x̄ = mean over live taxels of (c − offset − drift·t)/gain (the fit's
-/// linearised reading, Pa) against q̄ = mean of the coupled load p·(1 + ratio·neighbours),
-/// frames of the same pressure (loading and unloading) pooled. It is extended below 0 and
-/// above the largest load along its end segments (to `extend_ratio` × the largest x̄).
-/// The calibration file holds it as the shared `pwl` curve: no format change.
+/// linearised reading, Pa) against q̄ = mean of the coupled load p·UniformCouplingGain (1 +
+/// ratio·neighbours, or the kernel), frames of the same pressure (loading and unloading) pooled. It
+/// is extended below 0 and above the largest load along its end segments (to `extend_ratio` × the
+/// largest x̄). The calibration file holds it as the shared `pwl` curve: no format change.
 
 #include "stages/tactile/calibration_fit.h"
 

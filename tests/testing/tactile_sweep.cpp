@@ -54,6 +54,16 @@ std::vector<Condition> StandardConditions() {
       {"oracle", {}, 0, Calibration::kOracle}, {"fitted", {}, 0, Calibration::kFitted}, lab, table};
 }
 
+std::vector<Condition> KernelConditions() {
+  Condition kernel = StandardConditions()[2];
+  kernel.name = "mismatch+kernel";
+  kernel.calibration = Calibration::kFittedKernel;
+  Condition both = kernel;
+  both.name = "mismatch+table+kernel";
+  both.calibration = Calibration::kFittedTableKernel;
+  return {kernel, both};
+}
+
 Condition LabWithOnly(const std::string& keep, Calibration calibration) {
   Condition c{"only " + keep, {}, 0, calibration};
   SetMismatch(c, keep, TactileMismatchParams::Lab(), true);
@@ -98,7 +108,12 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
   read.sensor_id = session.sensor_id;
   read.inverted = session.inverted;
   read.wraps_columns = session.wraps_columns;
-  const CalibrationFitOptions options;  // `vtpipe calibrate`'s defaults
+  const bool kernel = c.calibration == Calibration::kFittedKernel ||
+                      c.calibration == Calibration::kFittedTableKernel;
+  const bool table = c.calibration == Calibration::kFittedTable ||
+                     c.calibration == Calibration::kFittedTableKernel;
+  CalibrationFitOptions options;  // `vtpipe calibrate`'s defaults (+ --crosstalk-kernel 3)
+  if (kernel) options.coupling_kernel_radius_pitches = kKernelRadiusPitches;
   const CalibrationFit fit = FitCalibration(read, options);
   if (verbose) {
     std::printf(
@@ -108,11 +123,11 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
         p.coupling_ratio, fit.saturation_pressure_pa, fit.dead.size(),
         fit.converged ? "converged" : "NOT converged");
   }
-  const CalibrationData data = c.calibration == Calibration::kFittedTable
-                                   ? ToCalibrationDataWithTable(fit, FitResponseTable(read, fit))
-                                   : ToCalibrationData(fit, options);
+  const CalibrationData data =
+      table ? ToCalibrationDataWithTable(fit, FitResponseTable(read, fit), options)
+            : ToCalibrationData(fit, options);
   const std::string file =
-      stem + (c.calibration == Calibration::kFittedTable ? "_table" : "") + "_calibration.yaml";
+      stem + (table ? "_table" : "") + (kernel ? "_kernel" : "") + "_calibration.yaml";
   WriteCalibrationFile(file, data);
   return ReadCalibrationFile(file);
 }

@@ -13,6 +13,10 @@
 ///                   given), calibrated the same way
 ///   mismatch+table  as mismatch, the fit's exponential response replaced by the table
 ///                   fitted from the session's uniform loads (calibration_response_table.h)
+///   mismatch+kernel, mismatch+table+kernel
+///                   as mismatch, mismatch+table, the crosstalk fitted as a kernel of
+///                   radius 3 pitches (`vtpipe calibrate --crosstalk-kernel 3`) instead of
+///                   the 4-neighbour ratio (KernelConditions)
 /// A fitted calibration goes the way a lab's does: the session (lab_calibration_session.h)
 /// is written as the CSV `vtpipe calibrate --csv` reads, read back with its reader, fitted
 /// with FitCalibration at the CLI's default options, written as the calibration file and
@@ -27,7 +31,10 @@
 
 namespace vtp::sweep {
 
-enum class Calibration { kOracle, kFitted, kFittedTable };
+enum class Calibration { kOracle, kFitted, kFittedTable, kFittedKernel, kFittedTableKernel };
+
+/// The crosstalk kernel's radius of the kernel calibrations (pitches).
+inline constexpr double kKernelRadiusPitches = 3;
 
 /// One sensor condition: which non-idealities, which calibration.
 struct Condition {
@@ -39,6 +46,8 @@ struct Condition {
 
 /// oracle, fitted, mismatch, mismatch+table, as above (the lab preset for mismatch).
 std::vector<Condition> StandardConditions();
+/// mismatch+kernel, mismatch+table+kernel (the lab preset).
+std::vector<Condition> KernelConditions();
 /// The lab preset's mismatch with every effect but `keep` switched off ("" : none kept);
 /// `keep` one of the names EffectNames() lists.
 Condition LabWithOnly(const std::string& keep, Calibration calibration);

@@ -134,6 +134,47 @@ TEST(CalibrationFile, StructureErrorsNameTheLine) {
   EXPECT_THROW(ReadCalibrationFile(other), ConfigError);
 }
 
+TEST(CalibrationFile, CrosstalkKernelErrorsNameTheFieldAndLine) {
+  ExpectError("crosstalk: {ratio: 0.1, kernel: [[0, 1, 0.1]]}\n", 6, "exactly one of");
+  ExpectError("crosstalk: {kernel: []}\n", 6, "non-empty list");
+  ExpectError("crosstalk: {kernel: 0.1}\n", 6, "non-empty list");
+  ExpectError("crosstalk:\n  kernel:\n    - [0, 1]\n", 8, "must be [drow, dcol, value]");
+  ExpectError("crosstalk:\n  kernel:\n    - [2, 0, 0.1]\n", 8, "drow = 2: must be in -1..1");
+  ExpectError("crosstalk:\n  kernel:\n    - [0, -3, 0.1]\n", 8, "dcol = -3: must be in -2..2");
+  ExpectError("crosstalk:\n  kernel:\n    - [0, 1.5, 0.1]\n", 8, "dcol must be an integer");
+  ExpectError("crosstalk:\n  kernel:\n    - [0, 0, 0.1]\n", 8, "offset (0, 0)");
+  ExpectError("crosstalk:\n  kernel:\n    - [0, 1, 0.1]\n    - [0, 1, 0.2]\n", 9,
+              "offset (0, 1) again");
+  ExpectError("crosstalk:\n  kernel:\n    - [0, 1, .nan]\n", 8, "must be finite");
+  ExpectError("crosstalk:\n  kernel:\n    - [0, 1, 0.6]\n    - [1, 0, -0.5]\n", 8, "sum to 1.1");
+  ExpectError("crosstalk: {symmetric: false, kernel: [[0, 1, 0.1]]}\n", 6, "applies to triplets");
+}
+
+TEST(CalibrationFile, CrosstalkKernelRoundTripsAndExpandsOnTheArray) {
+  CalibrationData d = IdentityCalibration(3, 4, 5);
+  d.crosstalk_kernel = {{0, -1, 0.05}, {0, 1, 0.03}, {1, 1, 0.005}, {-2, 0, 1.0 / 300}};
+  const std::string path = vtp::testing::TempPath("kernel.yaml");
+  WriteCalibrationFile(path, d);
+  const CalibrationData back = ReadCalibrationFile(path);
+  EXPECT_EQ(back, d);
+  ASSERT_TRUE(back.has_crosstalk());
+  // C·e_j: column j of C, each taxel i reading c × taxel i + (drow, dcol) where on the array.
+  const CouplingMatrix c = back.Coupling();
+  EXPECT_FALSE(c.symmetric());
+  std::vector<float> unit(12, 0.0f), out(12, 0.0f);
+  unit[5] = 1;  // row 1, col 1
+  c.Multiply(unit, out);
+  EXPECT_FLOAT_EQ(out[5], 1.0f);
+  EXPECT_FLOAT_EQ(out[6], 0.05f);   // (1, 2) reads (1, 1) one column back
+  EXPECT_FLOAT_EQ(out[4], 0.03f);   // (1, 0) reads (1, 1) one column on
+  EXPECT_FLOAT_EQ(out[0], 0.005f);  // (0, 0) reads (1, 1)
+  EXPECT_FLOAT_EQ(out[9], 0.0f);    // (2, 1) would read (0, 1) with drow −2: not (1, 1)
+  EXPECT_EQ(c.nonzeros(), 12 + 9 + 9 + 6 + 4);  // the diagonal, then each tap on the array
+  CalibrationData both = d;
+  both.crosstalk_ratio = 0.01;
+  EXPECT_THROW(WriteCalibrationFile(path, both), ConfigError);
+}
+
 TEST(CalibrationFile, UnreadableAndSyntaxErrors) {
   try {
     ReadCalibrationFile("/nonexistent/left.yaml");

@@ -10,6 +10,7 @@
 
 #include "pipeline/config_error.h"
 #include "stages/sim/calibration_fit_sim.h"
+#include "stages/sim/lab_calibration_session.h"
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/calibration_fit_csv.h"
@@ -97,6 +98,64 @@ TEST(CalibrationFit, RecoversAScanGhostWhenAsked) {
   const CalibrationFit plain = FitCalibration(rec);
   EXPECT_EQ(plain.scan_ghost_ratio, 0);
   EXPECT_TRUE(ToCalibrationData(plain).crosstalk_symmetric);
+}
+
+/// The simulator's coupling at offset (drow, dcol) with far coupling `far` and a scan ghost
+/// `ghost`, decay `decay` (tactile_mismatch.h's forms); taps beyond the kernel's reach
+/// (the ghost's 4th column back) are added to the nearest tap on its line, which is what a
+/// kernel of radius 3 can take of them.
+double TrueCoupling(int drow, int dcol, double ratio, double far, double ghost, double decay) {
+  const double d = std::hypot(drow, dcol);
+  double c = 0;
+  if (d == 1) c += ratio;
+  if (d >= std::sqrt(2.0) - 1e-9 && d <= 3 + 1e-9) c += far * std::pow(std::sqrt(2.0) / d, 3);
+  if (drow == 0 && dcol < 0 && dcol >= -3) {
+    c += ghost * std::pow(decay, -dcol - 1);
+    if (dcol == -3) c += ghost * std::pow(decay, 3);  // the 4th column back
+  }
+  return c;
+}
+
+TEST(CalibrationFit, FitsADistanceDependentOneSidedCouplingKernel) {
+  // The lab preset's far coupling (up to 3 pitches) and one-sided scan ghost (4 columns
+  // back), on the default sensor otherwise; the lab session (bladder steps and a punch on
+  // a 3 × 3 grid).
+  TactileSimParams params = DefaultSim();
+  params.mismatch.coupling_far_ratio = 0.005;
+  params.mismatch.scan_ghost_decay = 0.4;
+  params.scan_ghost_ratio = 0.02;
+  TactileSimModel model(params);
+  const CalibrationRecording rec = RecordLabCalibration(model);
+  CalibrationFitOptions options;
+  options.coupling_kernel_radius_pitches = 3;
+  const CalibrationFit fit = FitCalibration(rec, options);
+  EXPECT_TRUE(fit.converged);
+  ASSERT_EQ(fit.coupling_kernel.size(), 28u);  // offsets within 3 pitches
+  EXPECT_EQ(fit.coupling_ratio, 0);
+  double worst = 0, sum = 0, true_sum = 0;
+  for (const CouplingKernelTap& tap : fit.coupling_kernel) {
+    const double truth = TrueCoupling(tap.drow, tap.dcol, 0.03, 0.005, 0.02, 0.4);
+    worst = std::max(worst, std::abs(tap.value - truth));
+    sum += tap.value;
+    true_sum += truth;
+  }
+  const CalibrationFit plain = FitCalibration(rec);
+  std::printf(
+      "kernel: worst tap error %.5f, sum %.5f (true %.5f), rms %.3f counts; 4-neighbour fit: "
+      "ratio %.5f, rms %.3f counts\n",
+      worst, sum, true_sum, fit.rms_counts_all, plain.coupling_ratio, plain.rms_counts_all);
+  EXPECT_LT(worst, 0.0012);            // measured 0.0006 (the taps are 0.0005 .. 0.05)
+  EXPECT_NEAR(sum, true_sum, 0.0003);  // measured 0.00014
+  // The kernel leaves the noise (2 counts plus rounding); the ratio alone cannot.
+  EXPECT_NEAR(fit.rms_counts_all, std::sqrt(4 + 1.0 / 12), 0.1);
+  EXPECT_GT(plain.rms_counts_all, fit.rms_counts_all + 0.47);  // measured 2.96 against 2.02
+  EXPECT_TRUE(plain.coupling_kernel.empty());
+  EXPECT_TRUE(ToCalibrationData(plain).crosstalk_kernel.empty());
+  // Its file holds the kernel; the matrix is one-sided.
+  const CalibrationData data = ToCalibrationData(fit, options);
+  EXPECT_EQ(data.crosstalk_kernel, fit.coupling_kernel);
+  EXPECT_TRUE(data.crosstalk_triplets.empty());
+  EXPECT_FALSE(data.Coupling().symmetric());
 }
 
 TEST(CalibrationFit, WrittenFileReproducesTheTruePressureOnNewFrames) {
