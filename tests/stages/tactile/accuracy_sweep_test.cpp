@@ -3,7 +3,8 @@
 // edge, 5 frames each; slips at 10 and 50 mm/s with step and ramp onsets; a 60 s hold.
 // Conditions: oracle (true calibration), fitted (`vtpipe calibrate`'s fit of a lab session
 // on the default sensor), mismatch (the lab preset's non-idealities, fitted the same way)
-// and mismatch+table (its response curve from the session's uniform loads). The figures
+// and mismatch+table (its response curve from the session's uniform loads), each of the
+// last two also with the crosstalk fitted as a kernel (+kernel). The figures
 // are those docs/accuracy.md publishes for this reduced sweep; each bound is within 2× of
 // its figure (bench/accuracy_sweep runs the full sweep). Where a goal is not met, a test
 // shows what bounds it.
@@ -85,6 +86,8 @@ constexpr Figures kOracleFigures{0.1654, 1.593, 1.039, 19.00};
 constexpr Figures kFittedFigures{0.1655, 1.601, 1.033, 19.00};
 constexpr Figures kMismatchFigures{0.1908, 11.00, 0.645, 11.36};
 constexpr Figures kTableFigures{0.1880, 6.285, 0.648, 11.36};
+constexpr Figures kKernelFigures{0.1641, 8.634, 0.709, 18.31};
+constexpr Figures kTableKernelFigures{0.1645, 3.888, 0.711, 18.31};
 // The mismatched sensor's force p95 over the oracle's: measured 6.9.
 constexpr double kMismatchForceRatio = 3.45;
 
@@ -191,6 +194,42 @@ TEST(AccuracySweep, FalseSlipsInAHoldAreBoundByTheFarCrosstalk) {
   EXPECT_GT(mismatch, 0);
   EXPECT_GT(only, 0);
   EXPECT_EQ(without, 0);
+}
+
+TEST(AccuracySweep, CouplingKernelFitRemovesTheFalseSlips) {
+  // The calibration fitted with a coupling kernel (one coefficient per neighbour offset
+  // within 3 pitches, `vtpipe calibrate --crosstalk-kernel 3`) instead of the 4-neighbour
+  // ratio takes the far crosstalk and the scan ghost: no ringing, no false slips in the
+  // hold (the 4-neighbour fit: 39 in 10 s, above), every slip start a true one.
+  const std::vector<Condition> kernel = KernelConditions();
+  const Samples& mismatch = Sweep(StandardConditions()[2]);
+  const Samples& table = Sweep(StandardConditions()[3]);
+  const Samples& with_kernel = Sweep(kernel[0]);
+  const Samples& table_kernel = Sweep(kernel[1]);
+  Print("mismatch+kernel", with_kernel);
+  Print("mm+table+kernel", table_kernel);
+  ExpectWithin2x(with_kernel, kKernelFigures, "mismatch+kernel");
+  ExpectWithin2x(table_kernel, kTableKernelFigures, "mismatch+table+kernel");
+  EXPECT_EQ(with_kernel.recalled, with_kernel.true_slips);
+  EXPECT_EQ(with_kernel.correct, with_kernel.reported);
+  EXPECT_EQ(table_kernel.recalled, table_kernel.true_slips);
+  EXPECT_EQ(table_kernel.correct, table_kernel.reported);
+  const int hold_kernel = HoldFalseSlips(kernel[0], 10);
+  const int hold_only_far =
+      HoldFalseSlips(LabWithOnly(kHoldCulprit, Calibration::kFittedKernel), 10);
+  std::printf("[ measured ] false slips in 10 s with the kernel: mismatch %d, only %s %d\n",
+              hold_kernel, kHoldCulprit, hold_only_far);
+  EXPECT_EQ(hold_kernel, 0);
+  EXPECT_EQ(hold_only_far, 0);
+  // The force error falls with it: the ratio no longer absorbs the far part (0.046
+  // against the true 0.03) to deconvolve too much of every contact (measured p95 11.0 →
+  // 8.63 %, and with the table 6.29 → 3.89 %).
+  std::printf("[ measured ] force p95: mismatch %.3f -> +kernel %.3f, +table %.3f -> %.3f %%\n",
+              P95(mismatch.force_percent), P95(with_kernel.force_percent), P95(table.force_percent),
+              P95(table_kernel.force_percent));
+  EXPECT_LE(P95(with_kernel.force_percent), 0.9 * P95(mismatch.force_percent));
+  EXPECT_LE(P95(table_kernel.force_percent), 0.7 * P95(table.force_percent));
+  EXPECT_GT(P95(table_kernel.force_percent), 2);  // the force goal: still not met
 }
 
 }  // namespace
