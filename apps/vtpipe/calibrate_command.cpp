@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -215,8 +216,13 @@ int Calibrate(const CalibrateArgs& args) {
   options.fit_scan_ghost = args.scan_ghost;
   options.coupling_kernel_radius_pitches = args.crosstalk_kernel_pitches;
   CalibrationFit fit;
+  std::optional<PiecewiseLinear> table;
   try {
     fit = FitCalibration(recording, options);
+    if (args.response_table) {
+      fit = TareOffsets(recording, fit);  // the table is measured from the tare's offsets
+      table = FitResponseTable(recording, fit);
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "vtpipe calibrate: " << (args.sim ? "--sim" : args.csv) << ": " << e.what()
               << "\n";
@@ -229,10 +235,8 @@ int Calibrate(const CalibrateArgs& args) {
   }
   if (!args.out.empty()) {
     try {
-      WriteCalibrationFile(
-          args.out, args.response_table
-                        ? ToCalibrationDataWithTable(fit, FitResponseTable(recording, fit), options)
-                        : ToCalibrationData(fit, options));
+      WriteCalibrationFile(args.out, table ? ToCalibrationDataWithTable(fit, *table, options)
+                                           : ToCalibrationData(fit, options));
     } catch (const std::exception& e) {
       std::cerr << "vtpipe calibrate: " << args.out << ": " << e.what() << "\n";
       return kExitBadConfig;

@@ -18,6 +18,36 @@ bool IsUniform(const CalibrationSample& s) {
 
 }  // namespace
 
+CalibrationFit TareOffsets(const CalibrationRecording& recording, const CalibrationFit& fit) {
+  CalibrationFit out = fit;
+  const auto n = static_cast<std::size_t>(fit.taxels());
+  if (static_cast<std::size_t>(recording.taxels()) != n) {
+    throw std::invalid_argument("tare offsets: the recording has " +
+                                std::to_string(recording.taxels()) + " taxels, the fit " +
+                                std::to_string(n));
+  }
+  std::vector<double> sum(n, 0.0);
+  std::vector<long> count(n, 0);
+  for (const CalibrationSample& s : recording.samples) {
+    const bool zero =
+        std::all_of(s.pressure_pa.begin(), s.pressure_pa.end(), [](double p) { return p == 0; });
+    if (!zero) break;  // the first load: the tare is over
+    for (std::size_t k = 0; k < n; ++k) {
+      const double raw = s.raw_counts[k];
+      if (raw <= 0 || raw >= 4095) continue;  // at an ADC rail: clipped
+      const double counts = recording.inverted ? 4095 - raw : raw;
+      sum[k] += counts - fit.drift_counts_per_s[k] * s.t_s;
+      ++count[k];
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (count[k] > 0 && fit.gain_counts_per_pa[k] > 0) {
+      out.offset_counts[k] = sum[k] / static_cast<double>(count[k]);
+    }
+  }
+  return out;
+}
+
 PiecewiseLinear FitResponseTable(const CalibrationRecording& recording, const CalibrationFit& fit,
                                  double extend_ratio) {
   const int n = fit.taxels();

@@ -18,6 +18,15 @@
 
 namespace vtp {
 
+/// `fit` with each taxel's offset replaced by what a lab's tare gives: the mean of
+/// (counts − drift·t) over the recording's leading zero-load frames (those before the first
+/// load; the fit's offset where there are none, or the taxel is dead). A fit whose
+/// response has the wrong shape biases its offsets (the exponential fit of a tanh sensor:
+/// −11.7 counts on average, about 100 Pa), and a table measured from them is shifted by as
+/// much against the pipeline's readings, which start from its tare. Measure the table
+/// from these: FitResponseTable(recording, TareOffsets(recording, fit)).
+CalibrationFit TareOffsets(const CalibrationRecording& recording, const CalibrationFit& fit);
+
 /// The table for `fit` from `recording`'s uniform frames. Throws std::invalid_argument when
 /// the recording has fewer than 2 distinct uniform pressures above 0 or the points are not
 /// increasing.

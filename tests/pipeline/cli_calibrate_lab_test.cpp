@@ -57,10 +57,31 @@ TEST_F(CalibrateLab, WritesTheLibrarysLabSessionFitWithAndWithoutTheTable) {
   const CalibrationFit fit = FitCalibration(rec);
   EXPECT_EQ(ReadCalibrationFile(fit_path), ToCalibrationData(fit));
   const CalibrationData table = ReadCalibrationFile(table_path);
-  EXPECT_EQ(table, ToCalibrationDataWithTable(fit, FitResponseTable(rec, fit)));
+  const CalibrationFit tared = TareOffsets(rec, fit);  // the table is measured from the tare
+  EXPECT_EQ(table, ToCalibrationDataWithTable(tared, FitResponseTable(rec, tared)));
   // The table is not the exponential curve: the sensor's tanh saturates harder.
   ASSERT_EQ(table.pwl.size(), 1u);
   EXPECT_NE(table.pwl[0]->xs(), ToCalibrationData(fit).pwl[0]->xs());
+}
+
+TEST_F(CalibrateLab, CrosstalkKernelWritesTheLibrarysKernelFit) {
+  const std::string path = (dir_ / "kernel.yaml").string();
+  const auto a = Run({"calibrate", "--sim", "--lab-session", "--set", "nonideal=lab", "--set",
+                      "seed=3", "--crosstalk-kernel", "3", "--out", path});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("coupling kernel"), std::string::npos) << a.out;
+  TactileSimParams p;
+  p.mismatch.nonideal = "lab";
+  p.seed = 3;
+  TactileSimModel model(p);
+  const CalibrationRecording rec = RecordLabCalibration(model);
+  CalibrationFitOptions options;
+  options.coupling_kernel_radius_pitches = 3;
+  const CalibrationData file = ReadCalibrationFile(path);
+  EXPECT_EQ(file, ToCalibrationData(FitCalibration(rec, options), options));
+  EXPECT_EQ(file.crosstalk_kernel.size(), 28u);
+  const auto bad = Run({"calibrate", "--sim", "--crosstalk-kernel", "-1"});
+  EXPECT_NE(bad.exit_code, 0);
 }
 
 TEST_F(CalibrateLab, BadMismatchParametersAreClearErrors) {

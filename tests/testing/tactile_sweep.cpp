@@ -37,6 +37,12 @@ void SetMismatch(Condition& c, const std::string& name, const TactileMismatchPar
   }
 }
 
+/// The table calibration of `fit` (its offsets the tare's).
+CalibrationData TableCalibration(const CalibrationRecording& rec, const CalibrationFit& fit,
+                                 const CalibrationFitOptions& options) {
+  return ToCalibrationDataWithTable(fit, FitResponseTable(rec, fit), options);
+}
+
 }  // namespace
 
 std::vector<std::string> EffectNames() {
@@ -114,7 +120,9 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
                      c.calibration == Calibration::kFittedTableKernel;
   CalibrationFitOptions options;  // `vtpipe calibrate`'s defaults (+ --crosstalk-kernel 3)
   if (kernel) options.coupling_kernel_radius_pitches = kKernelRadiusPitches;
-  const CalibrationFit fit = FitCalibration(read, options);
+  const CalibrationFit fitted = FitCalibration(read, options);
+  // The table is measured from the offsets the pipeline's tare sees.
+  const CalibrationFit fit = table ? TareOffsets(read, fitted) : fitted;
   if (verbose) {
     std::printf(
         "  sensor %lld %s: fit rms %.2f counts, ratio %.4f (true %.4f), p_sat %.0f Pa, "
@@ -124,8 +132,7 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
         fit.converged ? "converged" : "NOT converged");
   }
   const CalibrationData data =
-      table ? ToCalibrationDataWithTable(fit, FitResponseTable(read, fit), options)
-            : ToCalibrationData(fit, options);
+      table ? TableCalibration(read, fit, options) : ToCalibrationData(fit, options);
   const std::string file =
       stem + (table ? "_table" : "") + (kernel ? "_kernel" : "") + "_calibration.yaml";
   WriteCalibrationFile(file, data);

@@ -10,6 +10,7 @@
 // shows what bounds it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -17,6 +18,11 @@
 
 #include <unistd.h>
 
+#include "stages/sim/calibration_fit_sim.h"
+#include "stages/sim/lab_calibration_session.h"
+#include "stages/sim/tactile_sim_model.h"
+#include "stages/tactile/calibration_fit.h"
+#include "stages/tactile/calibration_response_table.h"
 #include "tests/testing/tactile_sweep.h"
 
 namespace vtp::sweep {
@@ -53,7 +59,8 @@ const std::string& WorkDir() {
 /// The reduced sweep under `c` (memoised: each test reads what it needs).
 const Samples& Sweep(const Condition& c, bool only_static = false) {
   static std::map<std::string, Samples> cache;
-  const std::string key = c.name + (only_static ? "/static" : "");
+  const std::string key = c.name + "/" + std::to_string(static_cast<int>(c.calibration)) +
+                          (only_static ? "/static" : "");
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   const CalibrationData cal = Calibrate(c, 1, WorkDir());
@@ -85,9 +92,9 @@ struct Figures {
 constexpr Figures kOracleFigures{0.1654, 1.593, 1.039, 19.00};
 constexpr Figures kFittedFigures{0.1655, 1.601, 1.033, 19.00};
 constexpr Figures kMismatchFigures{0.1908, 11.00, 0.645, 11.36};
-constexpr Figures kTableFigures{0.1880, 6.285, 0.648, 11.36};
+constexpr Figures kTableFigures{0.1888, 2.112, 0.648, 19.41};
 constexpr Figures kKernelFigures{0.1641, 8.634, 0.709, 18.31};
-constexpr Figures kTableKernelFigures{0.1645, 3.888, 0.711, 18.31};
+constexpr Figures kTableKernelFigures{0.1610, 3.923, 0.711, 18.31};
 // The mismatched sensor's force p95 over the oracle's: measured 6.9.
 constexpr double kMismatchForceRatio = 3.45;
 
@@ -141,10 +148,10 @@ TEST(AccuracySweep, MismatchedSensorWithFittedCalibration) {
   ExpectWithin2x(mismatch, kMismatchFigures, "mismatch");
   ExpectWithin2x(table, kTableFigures, "mismatch+table");
   // Slips: every true one found, but false starts besides (measured precision 8/12 and
-  // 10/19: the goal 0.99 is not met with the mismatched sensor).
+  // 11/22: the goal 0.99 is not met with the mismatched sensor).
   EXPECT_EQ(mismatch.recalled, mismatch.true_slips);
   EXPECT_GE(mismatch.correct, 0.5 * (8.0 / 12) * mismatch.reported);
-  EXPECT_GE(table.correct, 0.5 * (10.0 / 19) * table.reported);
+  EXPECT_GE(table.correct, 0.5 * (11.0 / 22) * table.reported);
   // The mismatch is there: the force error of the fitted calibration grows.
   EXPECT_GE(P95(mismatch.force_percent), kMismatchForceRatio * P95(oracle.force_percent));
 }
@@ -165,6 +172,45 @@ TEST(AccuracySweep, ForceErrorIsBoundByTheSaturationShape) {
   EXPECT_LE(P95(without.force_percent), 0.6 * P95(mismatch.force_percent));
   EXPECT_LE(P95(table.force_percent), 0.7 * P95(mismatch.force_percent));
   EXPECT_GT(P95(mismatch.force_percent), 2);  // the goal, not met: this test shows why
+}
+
+TEST(AccuracySweep, ResponseTableMeasuredFromTheTareLosesTheOffsetBias) {
+  // On the tanh alone the exponential fit biases every taxel's offset (it absorbs part of
+  // the shape's misfit: measured −11.7 counts on average, ≈ 100 Pa at 0.11 counts/Pa). A
+  // table measured from those offsets is shifted by as much against the pipeline's
+  // readings, which start from its tare: every loaded taxel reads ≈ 100 Pa low, most of
+  // the table's remaining force bias. TareOffsets measures the table from the session's
+  // leading zero-load frames instead (what `vtpipe calibrate --response-table` and the
+  // sweep's table conditions do).
+  const Condition c = LabWithOnly("saturation_shape", Calibration::kFittedTable);
+  TactileSimModel model(SensorParams(c, 1));
+  const CalibrationRecording rec = RecordLabCalibration(model);
+  const CalibrationFit fit = FitCalibration(rec);
+  const CalibrationFit tared = TareOffsets(rec, fit);
+  const CalibrationFit truth = TrueCalibrationFit(model.TrueCalibration());
+  double fit_bias = 0, tared_bias = 0;
+  int live = 0;
+  for (std::size_t k = 0; k < truth.offset_counts.size(); ++k) {
+    if (!(fit.gain_counts_per_pa[k] > 0)) continue;
+    fit_bias += fit.offset_counts[k] - truth.offset_counts[k];
+    tared_bias += tared.offset_counts[k] - truth.offset_counts[k];
+    ++live;
+  }
+  fit_bias /= live;
+  tared_bias /= live;
+  const CalibrationData from_fit = ToCalibrationDataWithTable(fit, FitResponseTable(rec, fit));
+  const Samples before = MeasureStatic(c, from_fit, 1, Reduced());
+  const Samples& after = Sweep(c, true);
+  std::printf(
+      "[ measured ] only tanh, offset bias: fit %.2f, tared %.2f counts; force with the table "
+      "from the fit's offsets p50 %.3f p95 %.3f %%, from the tare p50 %.3f p95 %.3f %%\n",
+      fit_bias, tared_bias, Quantile(before.force_percent, 0.5), P95(before.force_percent),
+      Quantile(after.force_percent, 0.5), P95(after.force_percent));
+  EXPECT_LT(fit_bias, -5.8);                            // measured −11.7
+  EXPECT_LT(std::abs(tared_bias), 0.4);                 // measured −0.20
+  EXPECT_LE(Quantile(after.force_percent, 0.5), 1.03);  // measured 0.513 %
+  EXPECT_LE(P95(after.force_percent), 3.6);             // measured 1.79 % (from the fit: 4.02)
+  EXPECT_LE(Quantile(after.force_percent, 0.5), 0.5 * Quantile(before.force_percent, 0.5));
 }
 
 constexpr const char* kHoldCulprit = "far_coupling";
@@ -223,12 +269,17 @@ TEST(AccuracySweep, CouplingKernelFitRemovesTheFalseSlips) {
   EXPECT_EQ(hold_only_far, 0);
   // The force error falls with it: the ratio no longer absorbs the far part (0.046
   // against the true 0.03) to deconvolve too much of every contact (measured p95 11.0 →
-  // 8.63 %, and with the table 6.29 → 3.89 %).
+  // 8.63 %). With the table it does not: the kernel is fitted through the exponential
+  // response, and on the tanh its taps absorb part of the misfit (up to 0.005 off, some
+  // negative), which the table does not undo (measured 2.11 % without the kernel, 3.92 %
+  // with it): the slips want the kernel, the force the ratio, until the kernel is fitted
+  // through a response of the right shape.
   std::printf("[ measured ] force p95: mismatch %.3f -> +kernel %.3f, +table %.3f -> %.3f %%\n",
               P95(mismatch.force_percent), P95(with_kernel.force_percent), P95(table.force_percent),
               P95(table_kernel.force_percent));
   EXPECT_LE(P95(with_kernel.force_percent), 0.9 * P95(mismatch.force_percent));
-  EXPECT_LE(P95(table_kernel.force_percent), 0.7 * P95(table.force_percent));
+  EXPECT_LE(P95(table_kernel.force_percent), 0.7 * P95(with_kernel.force_percent));
+  EXPECT_GT(P95(table_kernel.force_percent), P95(table.force_percent));
   EXPECT_GT(P95(table_kernel.force_percent), 2);  // the force goal: still not met
 }
 
