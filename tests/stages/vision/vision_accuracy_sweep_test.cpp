@@ -41,7 +41,7 @@ TEST(VisionAccuracySweep, MarkerWithTheMiscalibratedCameraIsBoundByItsFocalError
       const MarkerConditionResult r = RunMarkerCondition(c);
       Print("mis-calibrated", c, r);
       EXPECT_EQ(r.detected, r.frames);
-      // Measured (docs/accuracy.md): median 1.02..1.07 %, worst 1.21 %.
+      // Measured (docs/accuracy.md): median 0.98..1.07 %, worst 1.20 %; range −1.03..−1.00 %.
       EXPECT_LE(r.translation_percent.median, 1.3);
       EXPECT_LE(r.translation_percent.worst, 2.0);
       // The tag looks 1 % larger: it is placed about 1 % of d too close.
@@ -77,7 +77,7 @@ TEST(VisionAccuracySweep, EachIntrinsicsErrorMovesThePoseByItsOwnFraction) {
   const MarkerConditionResult r = RunMarkerCondition(exact);
   Print("calibrated", exact, r);
   EXPECT_EQ(r.detected, r.frames);
-  EXPECT_LE(r.translation_percent.median, 0.2);
+  EXPECT_LE(r.translation_percent.median, 0.016);  // measured 0.008 % (docs/accuracy.md)
 }
 
 void Print(const char* what, const VisionCondition& c, const SsdConditionResult& r) {
