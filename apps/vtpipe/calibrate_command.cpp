@@ -141,6 +141,13 @@ void PrintJson(const CalibrationFit& fit, const CalibrationFit* truth) {
               {"iterations", fit.iterations},
               {"converged", fit.converged},
               {"dead", fit.dead}};
+  if (!fit.coupling_kernel.empty()) {
+    Json kernel = Json::array();
+    for (const CouplingKernelTap& t : fit.coupling_kernel) {
+      kernel.push_back(Json::array({t.drow, t.dcol, g9(t.value)}));
+    }
+    out["coupling_kernel"] = std::move(kernel);
+  }
   Json taxels = Json::array();
   for (int i = 0; i < fit.taxels(); ++i) {
     const auto k = static_cast<std::size_t>(i);
