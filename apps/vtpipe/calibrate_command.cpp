@@ -1,9 +1,11 @@
 // `vtpipe calibrate`: fits a taxel calibration from a recording of known loads (see
 // stages/tactile/calibration_fit.h for the model and method, calibration_fit_csv.h for the
 // CSV layout) and writes the calibration file.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -63,6 +65,25 @@ void PrintText(const CalibrationFit& fit, const CalibrationFit* truth) {
       fit.saturation_pressure_pa > 0 ? Num(fit.saturation_pressure_pa, "%.0f Pa").c_str()
                                      : "linear",
       fit.rms_counts_all, fit.max_abs_residual_counts);
+  if (!fit.coupling_kernel.empty()) {
+    std::printf("coupling kernel (row offset, then column offsets -%d .. %d):\n",
+                fit.coupling_kernel.back().drow, fit.coupling_kernel.back().drow);
+    const int reach = fit.coupling_kernel.back().drow;
+    for (int dr = -reach; dr <= reach; ++dr) {
+      std::printf("%+3d:", dr);
+      for (int dc = -reach; dc <= reach; ++dc) {
+        const auto at =
+            std::find_if(fit.coupling_kernel.begin(), fit.coupling_kernel.end(),
+                         [&](const CouplingKernelTap& t) { return t.drow == dr && t.dcol == dc; });
+        if (at == fit.coupling_kernel.end()) {
+          std::printf("%9s", dr == 0 && dc == 0 ? "1" : ".");
+        } else {
+          std::printf("%9.5f", at->value);
+        }
+      }
+      std::printf("\n");
+    }
+  }
   double gain_min = INFINITY, gain_max = 0, gain_sum = 0;
   int live = 0;
   for (double g : fit.gain_counts_per_pa) {
@@ -120,6 +141,13 @@ void PrintJson(const CalibrationFit& fit, const CalibrationFit* truth) {
               {"iterations", fit.iterations},
               {"converged", fit.converged},
               {"dead", fit.dead}};
+  if (!fit.coupling_kernel.empty()) {
+    Json kernel = Json::array();
+    for (const CouplingKernelTap& t : fit.coupling_kernel) {
+      kernel.push_back(Json::array({t.drow, t.dcol, g9(t.value)}));
+    }
+    out["coupling_kernel"] = std::move(kernel);
+  }
   Json taxels = Json::array();
   for (int i = 0; i < fit.taxels(); ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -193,9 +221,15 @@ int Calibrate(const CalibrateArgs& args) {
   options.fit_saturation = !args.no_saturation;
   options.fit_drift = !args.no_drift;
   options.fit_scan_ghost = args.scan_ghost;
+  options.coupling_kernel_radius_pitches = args.crosstalk_kernel_pitches;
   CalibrationFit fit;
+  std::optional<PiecewiseLinear> table;
   try {
     fit = FitCalibration(recording, options);
+    if (args.response_table) {
+      fit = TareOffsets(recording, fit);  // the table is measured from the tare's offsets
+      table = FitResponseTable(recording, fit);
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "vtpipe calibrate: " << (args.sim ? "--sim" : args.csv) << ": " << e.what()
               << "\n";
@@ -208,10 +242,8 @@ int Calibrate(const CalibrateArgs& args) {
   }
   if (!args.out.empty()) {
     try {
-      WriteCalibrationFile(args.out,
-                           args.response_table
-                               ? ToCalibrationDataWithTable(fit, FitResponseTable(recording, fit))
-                               : ToCalibrationData(fit, options));
+      WriteCalibrationFile(args.out, table ? ToCalibrationDataWithTable(fit, *table, options)
+                                           : ToCalibrationData(fit, options));
     } catch (const std::exception& e) {
       std::cerr << "vtpipe calibrate: " << args.out << ": " << e.what() << "\n";
       return kExitBadConfig;

@@ -37,6 +37,12 @@ void SetMismatch(Condition& c, const std::string& name, const TactileMismatchPar
   }
 }
 
+/// The table calibration of `fit` (its offsets the tare's).
+CalibrationData TableCalibration(const CalibrationRecording& rec, const CalibrationFit& fit,
+                                 const CalibrationFitOptions& options) {
+  return ToCalibrationDataWithTable(fit, FitResponseTable(rec, fit), options);
+}
+
 }  // namespace
 
 std::vector<std::string> EffectNames() {
@@ -52,6 +58,16 @@ std::vector<Condition> StandardConditions() {
   table.calibration = Calibration::kFittedTable;
   return {
       {"oracle", {}, 0, Calibration::kOracle}, {"fitted", {}, 0, Calibration::kFitted}, lab, table};
+}
+
+std::vector<Condition> KernelConditions() {
+  Condition kernel = StandardConditions()[2];
+  kernel.name = "mismatch+kernel";
+  kernel.calibration = Calibration::kFittedKernel;
+  Condition both = kernel;
+  both.name = "mismatch+table+kernel";
+  both.calibration = Calibration::kFittedTableKernel;
+  return {kernel, both};
 }
 
 Condition LabWithOnly(const std::string& keep, Calibration calibration) {
@@ -98,8 +114,15 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
   read.sensor_id = session.sensor_id;
   read.inverted = session.inverted;
   read.wraps_columns = session.wraps_columns;
-  const CalibrationFitOptions options;  // `vtpipe calibrate`'s defaults
-  const CalibrationFit fit = FitCalibration(read, options);
+  const bool kernel = c.calibration == Calibration::kFittedKernel ||
+                      c.calibration == Calibration::kFittedTableKernel;
+  const bool table = c.calibration == Calibration::kFittedTable ||
+                     c.calibration == Calibration::kFittedTableKernel;
+  CalibrationFitOptions options;  // `vtpipe calibrate`'s defaults (+ --crosstalk-kernel 3)
+  if (kernel) options.coupling_kernel_radius_pitches = kKernelRadiusPitches;
+  const CalibrationFit fitted = FitCalibration(read, options);
+  // The table is measured from the offsets the pipeline's tare sees.
+  const CalibrationFit fit = table ? TareOffsets(read, fitted) : fitted;
   if (verbose) {
     std::printf(
         "  sensor %lld %s: fit rms %.2f counts, ratio %.4f (true %.4f), p_sat %.0f Pa, "
@@ -108,11 +131,10 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
         p.coupling_ratio, fit.saturation_pressure_pa, fit.dead.size(),
         fit.converged ? "converged" : "NOT converged");
   }
-  const CalibrationData data = c.calibration == Calibration::kFittedTable
-                                   ? ToCalibrationDataWithTable(fit, FitResponseTable(read, fit))
-                                   : ToCalibrationData(fit, options);
+  const CalibrationData data =
+      table ? TableCalibration(read, fit, options) : ToCalibrationData(fit, options);
   const std::string file =
-      stem + (c.calibration == Calibration::kFittedTable ? "_table" : "") + "_calibration.yaml";
+      stem + (table ? "_table" : "") + (kernel ? "_kernel" : "") + "_calibration.yaml";
   WriteCalibrationFile(file, data);
   return ReadCalibrationFile(file);
 }
