@@ -277,8 +277,10 @@ int PrintSummary(const Inputs& in) {
     }
     std::printf("  direct %-14s %8.0f  (one core: %.0f frames/s; two: %.0f)\n", "total",
                 g_direct.total_ns, 1e9 / g_direct.total_ns, 2e9 / g_direct.total_ns);
-    std::printf("  direct %-14s %8.0f  (the same loop without the clock reads between steps)\n",
-                "untimed", g_direct.untimed_total_ns);
+    std::printf(
+        "  direct %-14s %8.0f  (the same loop without the clock reads between steps, thread CPU "
+        "time)\n",
+        "untimed", g_direct.untimed_total_ns);
     const RunResult* paced = find("Paced/vtpipe");
     std::printf("  %-33s %8s %8s\n", "vtpipe stage", "free", "paced");
     for (std::size_t i = 0; i < vf->stage_process_ns.size(); ++i) {

@@ -1,10 +1,22 @@
 #include "bench/pipeline_bench_direct.h"
 
+#include <time.h>
+
 #include <optional>
 
 #include "bench/pipeline_bench_finger.h"
 
 namespace vtp::bench {
+
+namespace {
+/// CPU time of the calling thread: unlike wall time, not inflated when the machine's
+/// other processes preempt the loop.
+std::int64_t ThreadCpuNs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return std::int64_t{t.tv_sec} * 1'000'000'000 + t.tv_nsec;
+}
+}  // namespace
 
 StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
   FingerCalibration calibration;
@@ -54,7 +66,7 @@ StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
     }
   }
   StepCosts costs;
-  const std::int64_t untimed_start = SteadyNowNs();
+  const std::int64_t untimed_start = ThreadCpuNs();
   for (std::int64_t k = 0; k < frames; ++k) {
     raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
     raw.seq = static_cast<std::uint64_t>(k);
@@ -68,7 +80,7 @@ StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
     }
   }
   costs.untimed_total_ns =
-      static_cast<double>(SteadyNowNs() - untimed_start) / static_cast<double>(frames);
+      static_cast<double>(ThreadCpuNs() - untimed_start) / static_cast<double>(frames);
   costs.frames = frames;
   for (int s = 0; s < StepCosts::kSteps; ++s) {
     const auto i = static_cast<std::size_t>(s);

@@ -19,7 +19,8 @@ struct StepCosts {
   std::array<double, kSteps> mean_ns{};  ///< per frame that reached the step
   double total_ns = 0;                   ///< sum of the steps: one frame's work
   /// The same loop again without the clock reads between steps (each costs ~40 ns here),
-  /// timed as a whole per frame: the framework-free cost the overheads are taken from.
+  /// timed as a whole per frame in the thread's CPU time (preemptions left out, like the
+  /// CPU per frame it is compared with): the framework-free cost the overheads are taken from.
   double untimed_total_ns = 0;
   std::int64_t frames = 0;
 };

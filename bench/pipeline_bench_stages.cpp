@@ -40,7 +40,33 @@ void TactileReplay::Process() {
     origin = slot0_ns_ + last_slot_ * period_ns_;  // <= now
   }
   frames.Emit(frame, origin);
-  if (next_ >= p_.frames) Finish();
+  if (next_ >= p_.frames) {
+    Finish();
+    TactileSourcesFinished().Add();
+  }
+}
+
+void FinishedSources::Reset() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  finished_ = 0;
+}
+
+void FinishedSources::Add() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++finished_;
+  }
+  changed_.notify_all();
+}
+
+bool FinishedSources::WaitFor(int count, std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] { return finished_ >= count; });
+}
+
+FinishedSources& TactileSourcesFinished() {
+  static FinishedSources finished;
+  return finished;
 }
 
 PoseReplay::PoseReplay(const Params& p) : p_(p), period_ns_(PeriodOf(p.rate_hz)) {}

@@ -4,7 +4,10 @@
 /// (SharedInputs()) and a sink that keeps MarkerPoses (used to pre-render them), and
 /// the catalog of the built-in kinds plus these.
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +19,24 @@
 #include "pipeline/stage.h"
 
 namespace vtp::bench {
+
+/// Counts the TactileReplay sources that finished, so that the run's main thread can
+/// wait for them without polling: on this VM a timer wake-up costs ~16 µs of CPU, so a
+/// 200 µs poll put ~6 % of a core into the CPU per frame measured, which TBB's
+/// wait_for_all does not pay.
+class FinishedSources {
+ public:
+  void Reset();
+  void Add();
+  /// True once `count` sources finished; false after `timeout`.
+  bool WaitFor(int count, std::chrono::milliseconds timeout);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int finished_ = 0;
+};
+FinishedSources& TactileSourcesFinished();
 
 struct TactileReplayParams {
   int finger = 0;

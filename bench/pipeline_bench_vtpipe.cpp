@@ -109,16 +109,17 @@ RunResult RunVtpipe(const RunSpec& spec) {
     Executor executor(*graph, options);
     // Timed from the threads' start: Start() first runs every stage's Start (the DDS
     // writers are made there; the TBB variant makes them before its clock starts too).
+    TactileSourcesFinished().Reset();
     executor.Start();
     const std::int64_t cpu0 = ProcessCpuNs();
     const std::int64_t t0 = SteadyNowNs();
-    // The tactile sources finish by themselves; the pose sources then stop.
-    while (!executor.finished() && !(sources[0]->end_of_stream() && sources[1]->end_of_stream())) {
+    // The tactile sources finish by themselves (and say so); the pose sources then stop.
+    while (!executor.finished() &&
+           !TactileSourcesFinished().WaitFor(kFingers, std::chrono::milliseconds(20))) {
       if (SteadyNowNs() - t0 > kRunTimeoutNs) {
         r.error = "vtpipe run did not end within 60 s";
         break;
       }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     executor.RequestStop();
     executor.Join();

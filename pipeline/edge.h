@@ -3,6 +3,7 @@
 /// An edge of the graph: one SPSC ring between one output port and one input port,
 /// with its overflow policy, wake-ups and counters.
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <stdexcept>
@@ -42,25 +43,38 @@ class EdgeBase {
   EdgeMetrics& metrics() { return metrics_; }
   const EdgeMetrics& metrics() const { return metrics_; }
 
-  virtual bool HasData() = 0;
+  /// Consumer side: a message is waiting. Not virtual: the executor asks it of every
+  /// queue input in every pass.
+  bool HasData() { return indices_->HasData(); }
   /// Whether a push would find room; edges that drop always have room.
-  virtual bool HasRoom() = 0;
-  virtual std::size_t SizeApprox() const = 0;
-  virtual std::size_t capacity() const = 0;
+  bool HasRoom() { return overflow_ != Overflow::kBlock || indices_->HasRoom(); }
+  /// Whether `count` pushes would find room (count at most the capacity).
+  bool HasRoomFor(std::size_t count) {
+    return overflow_ != Overflow::kBlock || indices_->HasRoomFor(count);
+  }
+  std::size_t SizeApprox() const { return indices_->SizeApprox(); }
+  std::size_t capacity() const { return indices_->capacity(); }
 
-  /// Wiring done by the executor before threads start.
+  /// Wiring done by the executor before threads start. A producer in another group that
+  /// found this (blocking) edge full is woken once `resume_room` slots are free again,
+  /// not at every pop (the executor waits for as much room: hysteresis).
   void SetWakeups(EventCount* consumer_group, EventCount* producer_group, bool same_group,
-                  const std::atomic<bool>* aborting) {
+                  const std::atomic<bool>* aborting, std::size_t resume_room = 1) {
     consumer_wake_ = consumer_group;
     producer_wake_ = producer_group;
     same_group_ = same_group;
     aborting_ = aborting;
+    wake_producer_at_size_ =
+        capacity() - std::min(std::max<std::size_t>(resume_room, 1), capacity());
   }
 
   Stage* producer = nullptr;
   Stage* consumer = nullptr;
 
  protected:
+  /// Set by Edge<T>: the ring's indices.
+  SpscRingIndices* indices_ = nullptr;
+
   template <class Ring>
   void AfterPush(Ring& ring) {
     metrics_.pushed.Add();
@@ -70,8 +84,10 @@ class EdgeBase {
   }
   void AfterPop() {
     metrics_.popped.Add();
-    if (overflow_ == Overflow::kBlock && producer_wake_ && !same_group_) {
-      producer_wake_->NotifyIfWaiting();
+    if (overflow_ == Overflow::kBlock && producer_wake_ && !same_group_ &&
+        producer_wake_->HasWaitersAfterStore() &&
+        indices_->SizeAfterPop() <= wake_producer_at_size_) {
+      producer_wake_->NotifyAll();
     }
   }
   /// Waits for room on a full blocking edge; false when the graph is aborting.
@@ -106,6 +122,7 @@ class EdgeBase {
   EventCount* consumer_wake_ = nullptr;
   EventCount* producer_wake_ = nullptr;
   bool same_group_ = true;
+  std::size_t wake_producer_at_size_ = 0;
   const std::atomic<bool>* aborting_ = nullptr;
 };
 
@@ -125,6 +142,7 @@ class Edge final : public EdgeBase {
               overflow == Overflow::kDropOldest ? Eviction::kAllowed : Eviction::kForbidden),
         pool_(std::move(pool)) {
     if constexpr (kPooled) VTP_CHECK(pool_ != nullptr);
+    indices_ = &ring_;
   }
 
   /// Producer side: applies the overflow policy; every loss is counted (and, for a
@@ -161,6 +179,35 @@ class Edge final : public EdgeBase {
     AfterPush(ring_);
   }
 
+  /// Producer side, payloads that travel by value: constructs the message in the ring's
+  /// slot from `args` (a Message's fields), with Push's overflow policy.
+  template <class... Args>
+  void Emplace(Args&&... args) requires(!kPooled) {
+    switch (overflow()) {
+      case Overflow::kBlock:
+        // TryEmplace constructs only when it succeeds, so forwarding again is safe.
+        while (!ring_.TryEmplace(std::forward<Args>(args)...)) {
+          if (!WaitForRoom(ring_)) {
+            metrics().dropped_newest.Add();  // only while aborting
+            return;
+          }
+        }
+        break;
+      case Overflow::kDropNewest:
+        if (!ring_.TryEmplace(std::forward<Args>(args)...)) {
+          metrics().dropped_newest.Add();
+          return;
+        }
+        break;
+      case Overflow::kDropOldest:
+        if (ring_.PushEvictingOldest(Item(std::forward<Args>(args)...))) {
+          metrics().dropped_oldest.Add();
+        }
+        break;
+    }
+    AfterPush(ring_);
+  }
+
   /// Consumer side.
   bool Pop(Item& out) {
     if (!ring_.TryPop(out)) return false;
@@ -170,11 +217,6 @@ class Edge final : public EdgeBase {
 
   /// Pooled edges: the pool the slots come from and return to.
   const std::shared_ptr<MessagePool<T>>& pool() const { return pool_; }
-
-  bool HasData() override { return ring_.HasData(); }
-  bool HasRoom() override { return overflow() != Overflow::kBlock || ring_.HasRoom(); }
-  std::size_t SizeApprox() const override { return ring_.SizeApprox(); }
-  std::size_t capacity() const override { return ring_.capacity(); }
 
  private:
   void Discard(Item& item) {

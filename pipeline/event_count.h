@@ -40,17 +40,22 @@ class EventCount {
   void Wait(Key key, std::int64_t timeout_ns);
 
   void NotifyIfWaiting() {
+    if (HasWaitersAfterStore()) NotifyAll();
+  }
+  /// The notifier's half of the Dekker pattern: after publishing its data, whether a
+  /// waiter has announced itself (then NotifyAll, or decide first whether to).
+  bool HasWaitersAfterStore() {
 #if defined(__SANITIZE_THREAD__)
     // ThreadSanitizer models neither fences nor membarrier; a seq_cst read-modify-write
     // orders the same way and is what it understands.
-    if (waiters_.fetch_add(0, std::memory_order_seq_cst) != 0) NotifyAll();
+    return waiters_.fetch_add(0, std::memory_order_seq_cst) != 0;
 #else
     if (kAsymmetric) {
       std::atomic_signal_fence(std::memory_order_seq_cst);
     } else {
       std::atomic_thread_fence(std::memory_order_seq_cst);
     }
-    if (waiters_.load(std::memory_order_relaxed) != 0) NotifyAll();
+    return waiters_.load(std::memory_order_relaxed) != 0;
 #endif
   }
   void NotifyAll();

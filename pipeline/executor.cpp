@@ -24,11 +24,16 @@ namespace {
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 constexpr const char* kRtHint = "; see docs/runtime.md or run with --no-rt";
 constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
+constexpr std::int64_t kYieldAfterNs = 2'000;       // then yield the core between checks
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
 constexpr std::int64_t kPollPeriodNs = 5'000'000;   // a `poll` group's sleep when idle
 constexpr std::int64_t kMaxWakeMarginNs = 200'000;  // spin_then_park: never ask earlier
 constexpr int kWakeMarginShare = 10;  // nor by more than 1/10 of the fastest paced period
+// A producer that found a cross-group blocking edge full waits until this share of it is
+// free again, then fills it in a burst (hysteresis): pushing one message per pop would
+// keep both threads on the same cache lines for every message.
+constexpr std::size_t kResumeRoomShare = 16;
 
 std::int64_t SteadyNowNs() { return FastSteadyNowNs(); }
 
@@ -42,12 +47,18 @@ std::int64_t ThreadCpuNs() {
 }  // namespace
 
 struct Executor::StageState {
+  /// A `block` edge out of the stage: the room it needs before the stage may run.
+  struct BlockingOutput {
+    EdgeBase* edge = nullptr;
+    std::size_t resume_room = 1;  // after it was found full (cross-group edges: a share)
+    bool full = false;            // found full at the last check
+  };
   Stage* stage = nullptr;
   GroupState* group = nullptr;
   bool is_source = false;
   std::int64_t period_ns = 0;
-  std::vector<InputPortBase*> queue_inputs;
-  std::vector<EdgeBase*> blocking_outputs;
+  std::vector<EdgeBase*> queue_inputs;  // the edges into its queue inputs
+  std::vector<BlockingOutput> blocking_outputs;
   std::vector<const StageState*> upstream;  // producers of queue inputs
   std::vector<GroupState*> downstream_groups;
   std::atomic<bool> done{false};
@@ -114,7 +125,7 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
     s->is_source = stage->is_source();
     s->period_ns = std::max<std::int64_t>(stage->period_ns(), 0);
     for (InputPortBase* in : stage->inputs()) {
-      if (in->connected() && in->mode() == InputMode::kQueue) s->queue_inputs.push_back(in);
+      if (in->connected() && in->mode() == InputMode::kQueue) s->queue_inputs.push_back(in->edge());
     }
     s->group->states.push_back(s.get());
     if (s->is_source && s->period_ns > 0) {
@@ -131,14 +142,17 @@ Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(o
     return static_cast<StageState*>(nullptr);
   };
   for (auto& s : states_) {
-    for (InputPortBase* in : s->queue_inputs) s->upstream.push_back(state_of(in->edge()->producer));
+    for (EdgeBase* in : s->queue_inputs) s->upstream.push_back(state_of(in->producer));
     for (OutputPortBase* out : s->stage->outputs()) {
       for (EdgeBase* e : out->edges()) {
         StageState* consumer = state_of(e->consumer);
         // Under the simulated clock every stage runs on one thread.
         const bool same = sim_clock_ != nullptr || consumer->group == s->group;
-        e->SetWakeups(&consumer->group->wake, &s->group->wake, same, &aborting_);
-        if (e->overflow() == Overflow::kBlock) s->blocking_outputs.push_back(e);
+        // Within one thread the consumer drains the edge in the same pass: no hysteresis.
+        const std::size_t resume =
+            same ? 1 : std::max<std::size_t>(e->capacity() / kResumeRoomShare, 1);
+        e->SetWakeups(&consumer->group->wake, &s->group->wake, same, &aborting_, resume);
+        if (e->overflow() == Overflow::kBlock) s->blocking_outputs.push_back({e, resume, false});
         if (std::find(s->downstream_groups.begin(), s->downstream_groups.end(), consumer->group) ==
             s->downstream_groups.end()) {
           s->downstream_groups.push_back(consumer->group);
@@ -308,9 +322,10 @@ void Executor::MarkDone(StageState& s) {
   for (GroupState* g : s.downstream_groups) g->wake.NotifyIfWaiting();
 }
 
-bool Executor::Ready(const StageState& s) const {
-  for (EdgeBase* e : s.blocking_outputs) {
-    if (!e->HasRoom()) return false;
+bool Executor::Ready(StageState& s) {
+  for (StageState::BlockingOutput& out : s.blocking_outputs) {
+    out.full = !out.edge->HasRoomFor(out.full ? out.resume_room : 1);
+    if (out.full) return false;
   }
   return true;
 }
@@ -321,8 +336,10 @@ bool Executor::SourceShouldEnd(const StageState& s, std::int64_t now) const {
          (duration_ns_ > 0 && now - start_ns_ >= duration_ns_);
 }
 
-bool Executor::StepSource(StageState& s, std::int64_t& next_deadline) {
-  const std::int64_t now = clock_->NowNs();
+bool Executor::StepSource(StageState& s, std::int64_t& next_deadline, std::int64_t& pass_now) {
+  // One clock reading serves every source of a pass until a stage runs.
+  if (pass_now < 0) pass_now = clock_->NowNs();
+  const std::int64_t now = pass_now;
   if (SourceShouldEnd(s, now)) {
     MarkDone(s);
     return true;
@@ -358,7 +375,7 @@ bool Executor::StepSource(StageState& s, std::int64_t& next_deadline) {
 bool Executor::StepStage(StageState& s) {
   int n = 0;
   auto has_data = [&s] {
-    for (InputPortBase* in : s.queue_inputs) {
+    for (EdgeBase* in : s.queue_inputs) {
       if (in->HasData()) return true;
     }
     return false;
@@ -397,7 +414,7 @@ bool Executor::GroupHasWork(GroupState& group) {
       upstream_done = upstream_done && up->done.load(std::memory_order_acquire);
     }
     if (upstream_done) return true;
-    for (InputPortBase* in : s->queue_inputs) {
+    for (EdgeBase* in : s->queue_inputs) {
       if (in->HasData() && Ready(*s)) return true;
     }
   }
@@ -431,7 +448,13 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
     return;
   }
   if (group.wait == WaitStrategy::kSpinThenPark && now - idle_since_ns < kSpinBeforeParkNs) {
-    CpuPause();
+    // Past the first microseconds the spin yields: when the group's peer shares this core
+    // (a loaded machine), spinning would keep from it the very work being waited for.
+    if (now - idle_since_ns < kYieldAfterNs) {
+      CpuPause();
+    } else {
+      sched_yield();
+    }
     return;
   }
   if (until_deadline <= 0) return;
@@ -488,9 +511,13 @@ void Executor::RunGroup(GroupState& group) {
     bool progress = false;
     bool all_done = true;
     std::int64_t next_deadline = kNever;
+    std::int64_t now = -1;  // read by the first source of the pass, kept until a stage runs
     for (StageState* s : group.states) {
       if (s->done.load(std::memory_order_relaxed)) continue;
-      progress |= s->is_source ? StepSource(*s, next_deadline) : StepStage(*s);
+      if (s->is_source ? StepSource(*s, next_deadline, now) : StepStage(*s)) {
+        progress = true;
+        now = -1;
+      }
       all_done = all_done && s->done.load(std::memory_order_relaxed);
     }
     if (all_done) break;

@@ -76,9 +76,10 @@ class Executor {
 
   void RunGroup(GroupState& group);
   void RunSimulated();
-  bool StepSource(StageState& s, std::int64_t& next_deadline);
+  /// `now` is the pass's clock reading, or -1 to read it (and keep it for the pass).
+  bool StepSource(StageState& s, std::int64_t& next_deadline, std::int64_t& now);
   bool StepStage(StageState& s);
-  bool Ready(const StageState& s) const;
+  bool Ready(StageState& s);
   bool GroupHasWork(GroupState& group);
   void Idle(GroupState& group, std::int64_t next_deadline, std::int64_t& idle_since_ns);
   /// The group's source with the earliest deadline, or nullptr.

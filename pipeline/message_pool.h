@@ -12,6 +12,9 @@
 /// allocates. Only the producer's thread takes slots, and releases from any thread go
 /// onto a lock-free stack that the producer takes whole when its own list runs out:
 /// nothing is ever popped from the shared stack one node at a time, so there is no ABA.
+/// The producer takes the slots given back first, newest first, and the never-used
+/// reserve only when none are: a chain on one thread then cycles through two or three
+/// slots that stay in the core's cache, not through every slot its edges reserved.
 
 #include <atomic>
 #include <cstddef>
@@ -24,8 +27,11 @@
 
 namespace vtp {
 
-/// Payloads of at least this many bytes travel by slot (kPooledPayload).
-inline constexpr std::size_t kPooledPayloadBytes = 1024;
+/// Payloads of at least this many bytes travel by slot (kPooledPayload): a ContactSet
+/// (968 bytes) does, so a fan-out of it copies it once instead of once per edge, and the
+/// rings of its edges hold 8-byte pointers, not 64 KiB of messages cycling through the
+/// cache.
+inline constexpr std::size_t kPooledPayloadBytes = 512;
 
 template <class T>
 inline constexpr bool kPooledPayload = sizeof(T) >= kPooledPayloadBytes;
@@ -50,9 +56,9 @@ class MessagePool {
     if (count == 0) return;
     blocks_.push_back(std::make_unique<Slot[]>(count));
     Slot* block = blocks_.back().get();
-    for (std::size_t i = 0; i < count; ++i) {
-      block[i].next = free_;
-      free_ = &block[i];
+    for (std::size_t i = count; i-- > 0;) {  // the reserve is taken in address order
+      block[i].next = reserve_;
+      reserve_ = &block[i];
     }
     capacity_ += count;
   }
@@ -62,13 +68,16 @@ class MessagePool {
   /// @throws std::logic_error when every slot is in use, which the reservations rule out
   /// unless a reader holds messages beyond what its port allows.
   Slot* Acquire() {
-    if (free_ == nullptr) free_ = returned_.exchange(nullptr, std::memory_order_acquire);
-    if (free_ == nullptr) {
+    if (hot_ == nullptr && returned_.load(std::memory_order_relaxed) != nullptr) {
+      hot_ = returned_.exchange(nullptr, std::memory_order_acquire);
+    }
+    Slot*& list = hot_ != nullptr ? hot_ : reserve_;
+    if (list == nullptr) {
       throw std::logic_error("message pool of " + std::to_string(capacity_) +
                              " slots exhausted (a reader holds more than its edge allows)");
     }
-    Slot* slot = free_;
-    free_ = slot->next;
+    Slot* slot = list;
+    list = slot->next;
     return slot;
   }
 
@@ -79,8 +88,8 @@ class MessagePool {
   }
   /// The producer's thread: a slot it took but never handed to an edge.
   void Unuse(Slot* slot) {
-    slot->next = free_;
-    free_ = slot;
+    slot->next = hot_;
+    hot_ = slot;
   }
 
  private:
@@ -93,7 +102,8 @@ class MessagePool {
 
   std::vector<std::unique_ptr<Slot[]>> blocks_;
   std::size_t capacity_ = 0;
-  Slot* free_ = nullptr;                  ///< the producer's own list
+  Slot* hot_ = nullptr;                   ///< the producer's: given back, taken whole
+  Slot* reserve_ = nullptr;               ///< the producer's: never used yet
   std::atomic<Slot*> returned_{nullptr};  ///< released by readers, taken whole
 };
 

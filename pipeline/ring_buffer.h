@@ -40,12 +40,94 @@ constexpr bool IsPowerOfTwo(std::size_t n) { return n != 0 && (n & (n - 1)) == 0
 /// Whether the producer may evict the oldest element of a full ring.
 enum class Eviction { kForbidden, kAllowed };
 
+/// The indices of an SpscRing, apart from its element type: what the readiness checks of
+/// the executor and the edges need, without a virtual call.
+class SpscRingIndices {
+ public:
+  SpscRingIndices(const SpscRingIndices&) = delete;
+  SpscRingIndices& operator=(const SpscRingIndices&) = delete;
+
+  std::size_t capacity() const { return mask_ + 1; }
+
+  /// Elements in the ring as seen from either side; exact only when both are quiet.
+  std::size_t SizeApprox() const {
+    const std::size_t tail = consumer_.tail.load(std::memory_order_acquire);
+    const std::size_t head = producer_.head.load(std::memory_order_acquire);
+    return head - tail;
+  }
+
+  /// True when the consumer would find an element (consumer side).
+  bool HasData() {
+    if (evicting_) {
+      return consumer_.tail.load(std::memory_order_acquire) !=
+             producer_.head.load(std::memory_order_acquire);
+    }
+    return HasDataAt(consumer_.tail.load(std::memory_order_relaxed));
+  }
+
+  /// True when the producer could push now (producer side).
+  bool HasRoom() { return HasRoomAt(producer_.head.load(std::memory_order_relaxed)); }
+
+  /// True when the producer could push `count` (at most the capacity) now (producer side).
+  bool HasRoomFor(std::size_t count) {
+    const std::size_t head = producer_.head.load(std::memory_order_relaxed);
+    if (head - producer_.cached_tail + count <= capacity()) return true;
+    producer_.cached_tail = consumer_.tail.load(std::memory_order_acquire);
+    return head - producer_.cached_tail + count <= capacity();
+  }
+
+  /// Consumer side, after a pop: the exact number of elements left (reads the
+  /// producer's index).
+  std::size_t SizeAfterPop() {
+    consumer_.cached_head = producer_.head.load(std::memory_order_acquire);
+    return consumer_.cached_head - consumer_.tail.load(std::memory_order_relaxed);
+  }
+
+ protected:
+  SpscRingIndices(std::size_t capacity, bool evicting)
+      : mask_(CheckedCapacity(capacity) - 1), evicting_(evicting) {}
+  ~SpscRingIndices() = default;
+
+  static std::size_t CheckedCapacity(std::size_t capacity) {
+    if (!IsPowerOfTwo(capacity)) {
+      throw std::invalid_argument("SpscRing capacity must be a power of two, got " +
+                                  std::to_string(capacity));
+    }
+    return capacity;
+  }
+
+  bool HasRoomAt(std::size_t head) {
+    if (head - producer_.cached_tail <= mask_) return true;
+    producer_.cached_tail = consumer_.tail.load(std::memory_order_acquire);
+    return head - producer_.cached_tail <= mask_;
+  }
+  bool HasDataAt(std::size_t tail) {
+    if (consumer_.cached_head != tail) return true;
+    consumer_.cached_head = producer_.head.load(std::memory_order_acquire);
+    return consumer_.cached_head != tail;
+  }
+
+  struct alignas(kIndexBlockBytes) ProducerBlock {
+    std::atomic<std::size_t> head{0};
+    std::size_t cached_tail = 0;
+  };
+  struct alignas(kIndexBlockBytes) ConsumerBlock {
+    std::atomic<std::size_t> tail{0};
+    std::size_t cached_head = 0;
+  };
+
+  const std::size_t mask_;
+  const bool evicting_;
+  ProducerBlock producer_;
+  ConsumerBlock consumer_;
+};
+
 template <class T>
-class SpscRing {
+class SpscRing : public SpscRingIndices {
  public:
   /// @throws std::invalid_argument unless `capacity` is a power of two >= 1.
   explicit SpscRing(std::size_t capacity, Eviction eviction = Eviction::kForbidden)
-      : mask_(CheckedCapacity(capacity) - 1),
+      : SpscRingIndices(capacity, eviction == Eviction::kAllowed),
         slots_(new Slot[capacity]),
         claims_(eviction == Eviction::kAllowed ? new std::atomic<std::uint8_t>[capacity]
                                                : nullptr) {
@@ -60,15 +142,6 @@ class SpscRing {
     for (std::size_t t = consumer_.tail.load(std::memory_order_acquire); t != head; ++t) {
       Destroy(t);
     }
-  }
-
-  std::size_t capacity() const { return mask_ + 1; }
-
-  /// Elements in the ring as seen from either side; exact only when both are quiet.
-  std::size_t SizeApprox() const {
-    const std::size_t tail = consumer_.tail.load(std::memory_order_acquire);
-    const std::size_t head = producer_.head.load(std::memory_order_acquire);
-    return head - tail;
   }
 
   // ---- producer side -----------------------------------------------------------------
@@ -192,18 +265,6 @@ class SpscRing {
     consumer_.tail.store(tail + 1, std::memory_order_release);
   }
 
-  /// True when the consumer would find an element (consumer side).
-  bool HasData() {
-    if (claims_) {
-      return consumer_.tail.load(std::memory_order_acquire) !=
-             producer_.head.load(std::memory_order_acquire);
-    }
-    return HasDataAt(consumer_.tail.load(std::memory_order_relaxed));
-  }
-
-  /// True when the producer could push now (producer side).
-  bool HasRoom() { return HasRoomAt(producer_.head.load(std::memory_order_relaxed)); }
-
  private:
   /// Items of whole cache lines start on one, so that each covers no extra line.
   static constexpr std::size_t kSlotAlign =
@@ -223,29 +284,10 @@ class SpscRing {
     if (bytes != 0) std::memcpy(to, from, bytes);
   }
 
-  static std::size_t CheckedCapacity(std::size_t capacity) {
-    if (!IsPowerOfTwo(capacity)) {
-      throw std::invalid_argument("SpscRing capacity must be a power of two, got " +
-                                  std::to_string(capacity));
-    }
-    return capacity;
-  }
-
   T* Address(std::size_t index) {
     return std::launder(reinterpret_cast<T*>(slots_[index & mask_].bytes));
   }
   void Destroy(std::size_t index) { Address(index)->~T(); }
-
-  bool HasRoomAt(std::size_t head) {
-    if (head - producer_.cached_tail <= mask_) return true;
-    producer_.cached_tail = consumer_.tail.load(std::memory_order_acquire);
-    return head - producer_.cached_tail <= mask_;
-  }
-  bool HasDataAt(std::size_t tail) {
-    if (consumer_.cached_head != tail) return true;
-    consumer_.cached_head = producer_.head.load(std::memory_order_acquire);
-    return consumer_.cached_head != tail;
-  }
 
   /// Eviction mode: removes the oldest element (moving it to *out when out is set).
   /// Called by the consumer (to pop) or by the producer (to evict). Returns false when
@@ -273,20 +315,8 @@ class SpscRing {
     }
   }
 
-  struct alignas(kIndexBlockBytes) ProducerBlock {
-    std::atomic<std::size_t> head{0};
-    std::size_t cached_tail = 0;
-  };
-  struct alignas(kIndexBlockBytes) ConsumerBlock {
-    std::atomic<std::size_t> tail{0};
-    std::size_t cached_head = 0;
-  };
-
-  const std::size_t mask_;
   const std::unique_ptr<Slot[]> slots_;
   const std::unique_ptr<std::atomic<std::uint8_t>[]> claims_;
-  ProducerBlock producer_;
-  ConsumerBlock consumer_;
 };
 
 }  // namespace vtp

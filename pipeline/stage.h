@@ -16,6 +16,7 @@
 #include <string>
 #include <string_view>
 #include <typeindex>
+#include <utility>
 #include <vector>
 
 #include "pipeline/check.h"
@@ -330,8 +331,7 @@ class OutputPort final : public OutputPortBase {
       slot->message.payload = payload;
       SendSlot(slot, origin_ns);
     } else {
-      Message<T> message{payload, seq_++, owner().NowNs(), origin_ns};
-      Send(std::move(message));
+      Send(payload, origin_ns);
     }
   }
   void Emit(T&& payload, std::int64_t origin_ns) {
@@ -341,8 +341,7 @@ class OutputPort final : public OutputPortBase {
       slot->message.payload = std::move(payload);
       SendSlot(slot, origin_ns);
     } else {
-      Message<T> message{std::move(payload), seq_++, owner().NowNs(), origin_ns};
-      Send(std::move(message));
+      Send(std::move(payload), origin_ns);
     }
   }
 
@@ -366,8 +365,7 @@ class OutputPort final : public OutputPortBase {
       prepared_ = nullptr;
       SendSlot(slot, origin_ns);
     } else {
-      Message<T> message{std::move(unconnected_.payload), seq_++, owner().NowNs(), origin_ns};
-      Send(std::move(message));
+      Send(std::move(unconnected_.payload), origin_ns);
     }
   }
 
@@ -399,13 +397,20 @@ class OutputPort final : public OutputPortBase {
     slot->refs.store(static_cast<int>(n), std::memory_order_relaxed);
     for (std::size_t i = 0; i < n; ++i) static_cast<Edge<T>*>(edges_[i])->Push(slot);
   }
-  void Send(Message<T>&& message) {
-    if (owner().timed()) {
-      owner().metrics().latency_ns.RecordSince(message.stamp_ns, message.origin_ns);
-    }
+  /// Small payloads: each edge's message is built in its ring slot (a copy per edge;
+  /// an rvalue payload moves into the last).
+  template <class P>
+  void Send(P&& payload, std::int64_t origin_ns) {
+    const std::uint64_t seq = seq_++;
+    const std::int64_t stamp_ns = owner().NowNs();
+    if (owner().timed()) owner().metrics().latency_ns.RecordSince(stamp_ns, origin_ns);
     const std::size_t n = edges_.size();
-    for (std::size_t i = 0; i + 1 < n; ++i) static_cast<Edge<T>*>(edges_[i])->Push(message);
-    if (n) static_cast<Edge<T>*>(edges_[n - 1])->Push(std::move(message));
+    if (n == 0) return;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      static_cast<Edge<T>*>(edges_[i])->Emplace(std::as_const(payload), seq, stamp_ns, origin_ns);
+    }
+    static_cast<Edge<T>*>(edges_[n - 1])
+        ->Emplace(std::forward<P>(payload), seq, stamp_ns, origin_ns);
   }
 
   std::uint64_t seq_ = 0;

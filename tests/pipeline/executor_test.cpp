@@ -439,6 +439,20 @@ const Layout kLayouts[] = {
      1,
      1000},
     {"SinkAlone", "{a: {wait: park}, b: {wait: spin_then_park}}", {"a", "a", "a", "b"}, 4, 8, 5000},
+    // Capacity 64: a producer that found a cross-group edge full waits for 4 free slots
+    // (kResumeRoomShare), and the consumer wakes it only then.
+    {"TwoGroupsResumeRoom",
+     "{a: {wait: park}, b: {wait: spin_then_park}}",
+     {"a", "a", "b", "b"},
+     64,
+     32,
+     20000},
+    {"TwoGroupsResumeRoomParkedSink",
+     "{a: {wait: spin_then_park}, b: {wait: park}}",
+     {"a", "a", "a", "b"},
+     64,
+     1,
+     5000},
     // `poll` groups sleep when idle and are never woken: every value still arrives.
     {"PollingGroups", "{a: {wait: poll}, b: {wait: poll}}", {"a", "a", "b", "b"}, 4, 32, 2000},
 };

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,30 @@ TEST(PooledMessages, SlotsComeBackSoThePoolNeverRunsOut) {
     }
   }
   EXPECT_EQ(next_read, 1000);
+}
+
+TEST(PooledMessages, ThePoolHandsOutTheSlotsGivenBackFirst) {
+  // The slots readers gave back are the ones still in the cache: they are reused before
+  // the reserve, newest first, and the reserve only when none is back.
+  MessagePool<Big> pool;
+  pool.Reserve(4);
+  PoolSlot<Big>* first = pool.Acquire();
+  PoolSlot<Big>* second = pool.Acquire();
+  EXPECT_NE(first, second);
+  for (PoolSlot<Big>* slot : {first, second}) {
+    slot->refs.store(1, std::memory_order_relaxed);
+    MessagePool<Big>::Release(&pool, slot);
+  }
+  EXPECT_EQ(pool.Acquire(), second);
+  EXPECT_EQ(pool.Acquire(), first);
+  PoolSlot<Big>* third = pool.Acquire();
+  PoolSlot<Big>* fourth = pool.Acquire();
+  for (PoolSlot<Big>* slot : {third, fourth}) {
+    EXPECT_NE(slot, first);
+    EXPECT_NE(slot, second);
+  }
+  EXPECT_NE(third, fourth);
+  EXPECT_THROW(pool.Acquire(), std::logic_error) << "four slots, four in use";
 }
 
 TEST(PooledMessages, EvictionAndLatestGiveTheirSlotsBack) {

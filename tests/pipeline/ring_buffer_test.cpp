@@ -156,6 +156,19 @@ TEST(SpscRingTest, FullPushFailsAndKeepsOrder) {
   EXPECT_TRUE(ring.HasRoom());
 }
 
+TEST(SpscRingTest, HasRoomForCountsFreeSlots) {
+  SpscRing<int> ring(8);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(ring.TryPush(i));
+  EXPECT_TRUE(ring.HasRoomFor(3));
+  EXPECT_FALSE(ring.HasRoomFor(4));
+  int out = -1;
+  ASSERT_TRUE(ring.TryPop(out));
+  EXPECT_EQ(out, 0);
+  EXPECT_TRUE(ring.HasRoomFor(4)) << "a pop frees a slot";
+  EXPECT_FALSE(ring.HasRoomFor(5));
+  EXPECT_EQ(ring.SizeAfterPop(), 4u);
+}
+
 TEST(SpscRingTest, FullPushDoesNotMoveTheValue) {
   SpscRing<std::string> strings(2);
   ASSERT_TRUE(strings.TryPush(std::string(40, 'a')));
