@@ -24,7 +24,6 @@ namespace {
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 constexpr const char* kRtHint = "; see docs/runtime.md or run with --no-rt";
 constexpr std::int64_t kSpinBeforeParkNs = 20'000;  // spin_then_park: spin this long idle
-constexpr std::int64_t kYieldAfterNs = 2'000;       // then yield the core between checks
 constexpr std::int64_t kSpinWindowNs = 20'000;      // spin, not park, this close to a deadline
 constexpr std::int64_t kMaxParkNs = 50'000'000;     // re-check at least this often
 constexpr std::int64_t kPollPeriodNs = 5'000'000;   // a `poll` group's sleep when idle
@@ -448,13 +447,7 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
     return;
   }
   if (group.wait == WaitStrategy::kSpinThenPark && now - idle_since_ns < kSpinBeforeParkNs) {
-    // Past the first microseconds the spin yields: when the group's peer shares this core
-    // (a loaded machine), spinning would keep from it the very work being waited for.
-    if (now - idle_since_ns < kYieldAfterNs) {
-      CpuPause();
-    } else {
-      sched_yield();
-    }
+    CpuPause();
     return;
   }
   if (until_deadline <= 0) return;
