@@ -28,7 +28,7 @@
 namespace vtp {
 
 /// Payloads of at least this many bytes travel by slot (kPooledPayload): a ContactSet
-/// (968 bytes) does, so a fan-out of it copies it once instead of once per edge, and the
+/// (904 bytes) does, so a fan-out of it copies it once instead of once per edge, and the
 /// rings of its edges hold 8-byte pointers, not 64 KiB of messages cycling through the
 /// cache.
 inline constexpr std::size_t kPooledPayloadBytes = 512;
