@@ -37,18 +37,36 @@ bool HasInvariantTsc() {
   return __get_cpuid(0x80000007u, &a, &b, &c, &d) != 0 && (d & (1u << 8)) != 0;
 }
 
+/// A counter reading and the steady_clock reading taken at the same moment: the
+/// tightest of a few counter-steady-counter triples, so that a preemption between the
+/// two reads (which would misplace the pair by as long as it lasted) is not taken.
+void SimultaneousReadings(std::uint64_t& tsc, std::int64_t& ns) {
+  std::uint64_t width = ~std::uint64_t{0};
+  for (int i = 0; i < 8; ++i) {
+    const std::uint64_t before = __rdtsc();
+    const std::int64_t steady = SteadyNs();
+    const std::uint64_t after = __rdtsc();
+    if (after >= before && after - before < width) {
+      width = after - before;
+      tsc = before + width / 2;
+      ns = steady;
+    }
+  }
+}
+
 TscRate MeasureTscRate() {
   TscRate rate;
   if (!HasInvariantTsc()) return rate;
-  const std::int64_t t0 = SteadyNs();
-  const std::uint64_t c0 = __rdtsc();
-  std::int64_t t1 = t0;
-  std::uint64_t c1 = c0;
-  while (t1 - t0 < kCalibrationNs) {
-    t1 = SteadyNs();
-    c1 = __rdtsc();
+  // Both ends from simultaneous readings: one preemption between a lone pair of reads at
+  // either end misjudged the rate by as much as it lasted over the 200 us (tens of per
+  // cent on a loaded machine, and readings tens of us off until a thread's own rate).
+  std::uint64_t c0 = 0, c1 = 0;
+  std::int64_t t0 = 0, t1 = 0;
+  SimultaneousReadings(c0, t0);
+  while (SteadyNs() - t0 < kCalibrationNs) {
   }
-  if (c1 <= c0) return rate;
+  SimultaneousReadings(c1, t1);
+  if (c1 <= c0 || t1 <= t0) return rate;
   rate.ns_per_tick = static_cast<double>(t1 - t0) / static_cast<double>(c1 - c0);
   rate.usable = rate.ns_per_tick > 0.01 && rate.ns_per_tick < 100.0;
   return rate;
