@@ -177,7 +177,6 @@ void PlantModel::UpdateContact(int finger) {
   const Eigen::Vector2d last_xy = last_xy_m_[finger];
   c = PlantContactTruth{};
 
-  bool overlap = ClipAxis(axis_c.y(), a.y(), half_y_m, s0, s1);
   Eigen::Vector3d point_S, normal_S, tx_S, ty_S = Eigen::Vector3d::UnitY();
   double penetration_m = 0;
   if (object_ == PlantObjectShape::kPrism) {
@@ -203,11 +202,9 @@ void PlantModel::UpdateContact(int finger) {
     const double cos_m = std::sqrt(std::max(0.0, 1 - a.z() * a.z()));
     const double along_m = radius_m * a.z() / cos_m;
     const Eigen::Vector3d line_c = axis_c + along_m * a;  // xy: the contact line's trace
-    s0 = -0.5 * p_.object_height_m;
-    s1 = 0.5 * p_.object_height_m;
-    overlap = ClipAxis(line_c.y(), a.y(), half_y_m, s0, s1) &&
-              ClipAxis(line_c.x(), a.x(), half_x_m, s0, s1);
-    if (!overlap) return;
+    if (!ClipAxis(line_c.y(), a.y(), half_y_m, s0, s1) ||
+        !ClipAxis(line_c.x(), a.x(), half_x_m, s0, s1))
+      return;
     const double depth0_m = radius_m * cos_m - axis_c.z();
     if (std::abs(a.z()) > 1e-12) {
       const double s_zero = depth0_m / a.z();
@@ -229,7 +226,7 @@ void PlantModel::UpdateContact(int finger) {
     c.orientation_rad = FoldAxis(std::atan2(a.y(), a.x()));
     c.line_length_m = std::hypot(a.x(), a.y()) * (s1 - s0);
   } else {
-    if (!overlap || std::abs(a.y()) < 1e-9) return;
+    if (!ClipAxis(axis_c.y(), a.y(), half_y_m, s0, s1) || std::abs(a.y()) < 1e-9) return;
     const double rho_m = fingertip_radius_m_;
     const Eigen::Vector3d q = axis_c + 0.5 * (s0 + s1) * a;
     const double u = q.x(), w = q.z() + rho_m;  // from the fingertip's axis

@@ -368,19 +368,38 @@ bool AllFinite(const std::vector<double>& values) {
 
 }  // namespace
 
-CouplingMatrix CalibrationData::Coupling() const {
-  if (!crosstalk_kernel.empty()) {
-    std::vector<CouplingEntry> entries;
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        for (const CouplingKernelTap& tap : crosstalk_kernel) {
-          const int rr = r + tap.drow, cc = c + tap.dcol;
-          if (rr < 0 || rr >= rows || cc < 0 || cc >= cols || tap.value == 0) continue;
-          entries.push_back({r * cols + c, rr * cols + cc, tap.value});
+std::vector<CouplingEntry> KernelEntries(int rows, int cols, bool wrap_columns,
+                                         const std::vector<CouplingKernelTap>& taps) {
+  std::vector<CouplingEntry> entries;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int i = r * cols + c;
+      const std::size_t row_begin = entries.size();
+      for (const CouplingKernelTap& tap : taps) {
+        const int rr = r + tap.drow;
+        int cc = c + tap.dcol;
+        if (wrap_columns) cc = (cc % cols + cols) % cols;
+        if (rr < 0 || rr >= rows || cc < 0 || cc >= cols || tap.value == 0) continue;
+        const int j = rr * cols + cc;
+        if (j == i) continue;  // wrapped onto itself: not coupling
+        const auto at =
+            std::find_if(entries.begin() + static_cast<std::ptrdiff_t>(row_begin), entries.end(),
+                         [j](const CouplingEntry& e) { return e.j == j; });
+        if (at == entries.end()) {
+          entries.push_back({i, j, tap.value});
+        } else {
+          at->value += tap.value;
         }
       }
     }
-    return CouplingMatrix::FromEntries(taxels(), entries, /*symmetric=*/false);
+  }
+  return entries;
+}
+
+CouplingMatrix CalibrationData::Coupling() const {
+  if (!crosstalk_kernel.empty()) {
+    return CouplingMatrix::FromEntries(taxels(), KernelEntries(rows, cols, false, crosstalk_kernel),
+                                       /*symmetric=*/false);
   }
   if (!crosstalk_triplets.empty()) {
     return CouplingMatrix::FromEntries(taxels(), crosstalk_triplets, crosstalk_symmetric);

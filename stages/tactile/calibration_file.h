@@ -55,6 +55,12 @@ struct CouplingKernelTap {
   bool operator==(const CouplingKernelTap&) const = default;
 };
 
+/// C's entries of a kernel on a rows × cols array: row by row, each tap at (r + drow,
+/// c + dcol); off the array, zero and (wrapped) self taps skipped. With `wrap_columns`
+/// (a cylinder) the columns wrap, and taps that land on one taxel are summed.
+std::vector<CouplingEntry> KernelEntries(int rows, int cols, bool wrap_columns,
+                                         const std::vector<CouplingKernelTap>& taps);
+
 /// The contents of a calibration file; per-taxel vectors are row-major, rows·cols long.
 struct CalibrationData {
   std::uint32_t sensor_id = 0;

@@ -575,27 +575,7 @@ CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFi
       // On a cylinder the kernel's columns wrap: every entry C_ij listed (offsets that land
       // on one taxel of a narrow cylinder summed).
       data.crosstalk_symmetric = false;
-      for (int r = 0; r < fit.rows; ++r) {
-        for (int c = 0; c < fit.cols; ++c) {
-          std::vector<std::pair<int, double>> row;
-          for (const CouplingKernelTap& tap : fit.coupling_kernel) {
-            const int rr = r + tap.drow;
-            const int cc = ((c + tap.dcol) % fit.cols + fit.cols) % fit.cols;
-            if (rr < 0 || rr >= fit.rows || tap.value == 0) continue;
-            const int j = rr * fit.cols + cc;
-            if (j == r * fit.cols + c) continue;  // wrapped onto itself: not coupling
-            auto at =
-                std::find_if(row.begin(), row.end(), [&](const auto& e) { return e.first == j; });
-            if (at == row.end()) {
-              row.emplace_back(j, tap.value);
-            } else {
-              at->second += tap.value;
-            }
-          }
-          for (const auto& [j, v] : row)
-            data.crosstalk_triplets.push_back({r * fit.cols + c, j, v});
-        }
-      }
+      data.crosstalk_triplets = KernelEntries(fit.rows, fit.cols, true, fit.coupling_kernel);
     } else {
       data.crosstalk_kernel = fit.coupling_kernel;
     }
