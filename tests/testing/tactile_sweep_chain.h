@@ -66,6 +66,8 @@ class Chain {
     for (int k = kPrimeFrames; k >= 1; --k) Step(t0_s - k / kRateHz, {}, set);
   }
   const ContactTruth& truth() const { return truth_; }
+  /// The calibrated frame of the last Step (Pa).
+  const TactileFrame& pressure() const { return pressure_; }
   TactileSimModel& model() { return model_; }
 
  private:

@@ -22,3 +22,7 @@ vtp_add_test(NAME accuracy_sweep_test
   SOURCES accuracy_sweep_test.cpp ../../testing/tactile_sweep.cpp
           ../../testing/tactile_sweep_measure.cpp
   LIBS vtp::stages)
+# How slow a slip the frames can show within 5 ms (the sweep's chain and sensors).
+vtp_add_test(NAME slip_detection_limit_test
+  SOURCES slip_detection_limit_test.cpp ../../testing/tactile_sweep.cpp
+  LIBS vtp::stages)
