@@ -88,10 +88,14 @@ stages:
     kind: TwistFusion
     group: loop
     params: {sensor_frame: sensor_left, priority: tactile, visual_timeout_s: 0.1, trigger: visual}
+  # The arrays have no calibration file: their nominal gain (4000 counts/N on 5 mm taxels),
+  # crosstalk and the datasheet's exponential saturation (p_sat 50 kPa), inverted; read as
+  # linear they read 3-6 % low and the grasp force ran 1.03-1.06 N (docs/experiments.md).
   left_calib:
     kind: TaxelCalibration
     group: loop
-    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 5, crosstalk_ratio: 0.03}
+    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 5, crosstalk_ratio: 0.03,
+             saturation_pressure_pa: 50000}
   left_contacts:
     kind: ContactFeatures
     group: loop
@@ -103,7 +107,8 @@ stages:
   right_calib:
     kind: TaxelCalibration
     group: loop
-    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 5, crosstalk_ratio: 0.03}
+    params: {gain_pa_per_count: 10, tare_frames: 10, drift_tau_s: 5, crosstalk_ratio: 0.03,
+             saturation_pressure_pa: 50000}
   right_contacts:
     kind: ContactFeatures
     group: loop

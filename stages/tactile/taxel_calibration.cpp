@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "pipeline/config_error.h"
+#include "stages/tactile/calibration_fit.h"
 
 namespace vtp {
 
@@ -44,6 +45,11 @@ void TaxelCalibration::Start() {
     }
   }
   if (!p_.pwl_file.empty()) shared_pwl_ = ReadTactileFiltersPwl(p_.pwl_file, "pwl_file");
+  if (p_.saturation_pressure_pa > 0) {
+    constexpr int kPoints = 161;  // as `vtpipe calibrate` writes it
+    const double p_sat = p_.saturation_pressure_pa;
+    shared_pwl_ = SaturationInverseCurve(p_sat, -0.05 * p_sat, 2 * p_sat, kPoints);
+  }
   if (file_) {
     Build(file_->rows, file_->cols, file_->sensor_id);
   } else if (p_.rows != 0) {

@@ -8,7 +8,12 @@
 /// neighbours and removes crosstalk (see calibration_core.h for the algorithm and
 /// calibration_file.h for the file). Without a `calibration` file every taxel has gain
 /// `gain_pa_per_count`, offset 0 and no curve; a `pwl_file` (tactile_filters YAML) then
-/// applies to every taxel.
+/// applies to every taxel, or `saturation_pressure_pa` inverts the exponential saturation
+/// R(q) = p_sat (1 − exp(−q / p_sat)) of a sensor family's datasheet on every taxel (the
+/// curve `vtpipe calibrate` writes for a fitted p_sat, over q in [−0.05, 2] p_sat).
+/// That is the nominal calibration of an array that has no calibration file yet: a
+/// linear gain alone reads a saturating sensor low by about q / (2 p_sat) (−4 % at
+/// 4 kPa on TactileSim's default 50 kPa), which the plant graphs' force loops inherit.
 ///
 /// Malformed frames (wrong unit, other dimensions or sensor_id than calibrated, NaN
 /// taxels) are counted in the stage's bad_inputs; those with the wrong shape are dropped,
@@ -49,6 +54,7 @@ struct TaxelCalibrationParams {
   double adc_min_counts = 0;
   double adc_max_counts = 4095;
   double crosstalk_ratio = 0;
+  double saturation_pressure_pa = 0;
   bool detect_stuck = true;
 
   template <class V>
@@ -85,6 +91,13 @@ struct TaxelCalibrationParams {
       "coupling to each 4-neighbour when the calibration file has no crosstalk")
         .Satisfies("in [0, 0.25) (the coupling matrix must stay positive definite)",
                    [](double r) { return r >= 0 && r < 0.25; });
+    v("saturation_pressure_pa", saturation_pressure_pa,
+      "p_sat of an exponential saturation inverted on every taxel without a calibration "
+      "file; 0: linear")
+        .NonNegative()
+        .Satisfies(
+            "0 with a calibration file or a pwl_file (they hold the curves)",
+            [this](double s) { return s == 0 || (calibration.empty() && pwl_file.empty()); });
     v("detect_stuck", detect_stuck, "mark taxels with zero variance during the tare dead");
   }
   TaxelCalibratorOptions Options() const;

@@ -15,6 +15,7 @@
 #include "pipeline/params.h"
 #include "stages/builtin_catalog.h"
 #include "stages/tactile/calibration_core.h"
+#include "stages/tactile/calibration_fit.h"
 #include "stages/tactile/contact_blob.h"
 #include "tests/testing/expect_config_error.h"
 #include "tests/testing/stage_harness.h"
@@ -561,6 +562,37 @@ TEST(TaxelCalibrationStage, RemovesANonSymmetricCrosstalkFromTheFile) {
   EXPECT_NEAR(out[0].payload.values[0], 10, 1e-4);
   EXPECT_NEAR(out[0].payload.values[1], 20, 1e-4);
   EXPECT_NEAR(out[0].payload.values[2], 30, 1e-4);
+}
+
+TEST(TaxelCalibrationStage, InvertsAnExponentialSaturationWithoutAFile) {
+  // Counts = 100 + R(q), R(q) = p_sat (1 − exp(−q / p_sat)) at 1 Pa per count: a linear
+  // gain reads 10 kPa as 9063 Pa (−9.4 %) and 40 kPa as 27 534 Pa (−31 %).
+  constexpr double kSat = 50e3;
+  const double qs[] = {0, 10e3, 40e3};
+  std::vector<float> counts;
+  for (double q : qs) counts.push_back(static_cast<float>(100 + SaturationResponse(q, kSat)));
+  TaxelCalibrationParams p;
+  p.rows = 1;
+  p.cols = 3;
+  p.tare_frames = 1;  // the unloaded frame
+  p.drift_tau_s = 0;
+  p.adc_max_counts = 1e6;
+  p.saturation_pressure_pa = kSat;
+  ASSERT_NO_THROW(ValidateParams(p));
+  TaxelCalibration stage(p);
+  testing::StageHarness h(stage);
+  h.Watch<TactileFrame>("frames");
+  h.Feed("raw", RawFrame({100, 100, 100}, 1, 3), 1'000'000);
+  h.Feed("raw", RawFrame(counts, 1, 3), 2'000'000);
+  h.ProcessAll();
+  const auto out = h.Drain<TactileFrame>("frames");
+  ASSERT_EQ(out.size(), 1u);
+  for (int i = 0; i < 3; ++i) {
+    // The 161-point curve interpolates within about (2.05 p_sat / 160)² / (8 p_sat) = 1 Pa.
+    EXPECT_NEAR(out[0].payload.values[static_cast<std::size_t>(i)], qs[i], 2.0) << "taxel " << i;
+  }
+  p.pwl_file = "curve.yaml";
+  EXPECT_CONFIG_ERROR(ValidateParams(p), "saturation_pressure_pa", "0 with a calibration file");
 }
 
 TEST(TaxelCalibrationStage, ConflictingConfigurationIsAConfigError) {
