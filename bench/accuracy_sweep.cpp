@@ -13,6 +13,11 @@
 /// by-effect lines calibrated with the kernel too, `--effects a,b` only those effects.
 ///   build/bench/accuracy_sweep [--seeds N] [--hold-seeds N] [--by-effect] [--effect-seeds N]
 ///                              [--only names] [--effect-kernel] [--effects names]
+///                              [--slip-noise-k K] [--slip-min-speed M] [--slips-only]
+/// `--slip-noise-k K`: ShearSlip judges slip against the centroid's own noise
+/// (slip_noise_k, SlipSignificance) instead of the paper's dr, no slope below M m/s being
+/// slip (slip_min_speed_m_s); `--slips-only`: no static
+/// cases.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -216,6 +221,9 @@ int main(int argc, char** argv) {
   for (const Condition& c : KernelConditions()) conditions.push_back(c);
   const std::string only = Text(argc, argv, "--only");
   const std::string effects = Text(argc, argv, "--effects");
+  const std::string noise_k = Text(argc, argv, "--slip-noise-k");
+  const std::string min_speed = Text(argc, argv, "--slip-min-speed");
+  const bool slips_only = Flag(argc, argv, "--slips-only");
   for (const Condition& c : conditions) {
     if (!Listed(only, c.name)) continue;
     Samples all;
@@ -223,7 +231,9 @@ int main(int argc, char** argv) {
       const vtp::CalibrationData cal = Calibrate(c, seed, dir, seed == 1);
       Grid grid;
       grid.hold_s = seed <= hold_seeds ? 60 : 0;
-      all.Append(MeasureStatic(c, cal, seed, grid));
+      if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
+      if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
+      if (!slips_only) all.Append(MeasureStatic(c, cal, seed, grid));
       all.Append(MeasureSlip(c, cal, seed, grid));
     }
     std::printf("%s:\n", c.name.c_str());

@@ -29,6 +29,7 @@ vtp_add_library(NAME tactile
     contact_shape_fit.cpp
     contact_features.cpp
     slip_velocity.cpp
+    slip_significance.cpp
     shear_slip.cpp
     # optical three-axis sensor (add sources here)
     optical_sensor.cpp

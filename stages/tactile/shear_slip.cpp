@@ -11,6 +11,7 @@ ShearSlipTracker::ShearSlipTracker(const ShearSlipParams& p) : p_(p) {
   for (Track& t : tracks_) {
     t.velocity = SlipVelocityEstimator(p_.velocity_frames);
     t.load = SlipVelocityEstimator(p_.velocity_frames);
+    t.significance = SlipSignificance(p_.slip_noise_k, p_.slip_noise_tau_s, p_.slip_min_speed_m_s);
   }
 }
 
@@ -82,11 +83,20 @@ void ShearSlipTracker::StartTrack(Track& t, const ContactSet::Contact& c) {
   t.load_rate_per_s = 0;
   t.velocity.Reset();
   t.load.Reset();
+  t.significance.Reset();
+}
+
+bool ShearSlipTracker::Settled(const Track& t) const {
+  return (t.flags & kFlagTouch) != 0 && t.touch_frames >= p_.velocity_frames &&
+         (p_.slip_max_load_rate_per_s == 0 ||
+          std::fabs(t.load_rate_per_s) <= p_.slip_max_load_rate_per_s);
 }
 
 void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, ShearSlipEventBuffer& events) {
   const bool slipping = (t.flags & kFlagSlip) != 0;
-  if ((t.flags & kFlagTouch) == 0 || !t.velocity.full()) {
+  const bool by_noise = p_.slip_noise_k > 0;
+  const bool ready = by_noise ? t.significance.warm() : t.velocity.full();
+  if ((t.flags & kFlagTouch) == 0 || !ready) {
     t.condition_since_ns = -1;
     if (slipping) {
       t.flags &= ~static_cast<std::uint32_t>(kFlagSlip);
@@ -94,13 +104,19 @@ void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, ShearSlipEventBuf
     }
     return;
   }
-  const double step_s = p_.slip_step_s > 0 ? p_.slip_step_s : t.velocity.mean_interval_s();
-  const double step_m = std::hypot(t.vx_m_s, t.vy_m_s) * step_s;
-  const bool settled = t.touch_frames >= p_.velocity_frames &&
-                       (p_.slip_max_load_rate_per_s == 0 ||
-                        std::fabs(t.load_rate_per_s) <= p_.slip_max_load_rate_per_s);
+  const bool settled = Settled(t);
+  // The measure against its limit: the step displacement against dr, or the slope against
+  // its noise-scaled threshold (1).
+  double measure = 0, limit = 1;
+  if (by_noise) {
+    measure = t.significance.Ratio();
+  } else {
+    const double step_s = p_.slip_step_s > 0 ? p_.slip_step_s : t.velocity.mean_interval_s();
+    measure = std::hypot(t.vx_m_s, t.vy_m_s) * step_s;
+    limit = p_.slip_dr_m;
+  }
   const bool condition =
-      slipping ? step_m < p_.slip_end_ratio * p_.slip_dr_m : settled && step_m > p_.slip_dr_m;
+      slipping ? measure < p_.slip_end_ratio * limit : settled && measure > limit;
   if (!condition) {
     t.condition_since_ns = -1;
     return;
@@ -159,6 +175,7 @@ void ShearSlipTracker::Step(Track& t, const ContactSet::Contact& c, std::int64_t
   } else if (f < p_.over_force_n - p_.force_hysteresis_n) {
     t.flags &= ~static_cast<std::uint32_t>(kFlagOver);
   }
+  if (p_.slip_noise_k > 0) t.significance.Add(t_ns, c.x_m, c.y_m, Settled(t));
   UpdateSlip(t, t_ns, events);
 }
 

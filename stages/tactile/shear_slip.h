@@ -32,6 +32,14 @@
 ///    slip_min_duration_s. The window length trades delay for noise: 16 frames is the
 ///    shortest without false slips at TactileSim's noise that still flags a 20 mm/s slip
 ///    within 5 ms (the measurements: docs/tactile.md#why-these-defaults-and-what-was-tried).
+///  - SLIP against the contact's own noise (slip_noise_k > 0; slip_dr_m and slip_step_s
+///    then unused): SlipSignificance's test — the slope over the last 8, 16, 32 and 64
+///    centroids against max(k σ_v(N), slip_min_speed_m_s), σ the centroid's noise from
+///    its second differences (averaged over slip_noise_tau_s) — starts SLIP when any
+///    window exceeds its threshold and ends it when none exceeds slip_end_ratio of it,
+///    with the same confirm, duration, TOUCH and load-rate rules. The noise is averaged
+///    only while a slip may start (touching, load steady) and tested once 64 second
+///    differences are in. The limit it works against: docs/accuracy.md.
 ///  - Stiffness: when TOUCH sets, the force is noted; stiffness_dt_s (Δt) later the
 ///    increment ΔF classifies the object soft (ΔF < soft_df_n) or hard. This assumes the
 ///    approach keeps pushing through Δt, as the paper's velocity generator does.
@@ -60,6 +68,7 @@
 
 #include "pipeline/stage.h"
 #include "stages/tactile/contact_events.h"
+#include "stages/tactile/slip_significance.h"
 #include "stages/tactile/slip_velocity.h"
 #include "stages/tactile/tactile_frame.h"
 
@@ -79,6 +88,9 @@ struct ShearSlipParams {
   double stiffness_dt_s = 0.1;
   double soft_df_n = 0.08;
   double slip_max_load_rate_per_s = 1.0;
+  double slip_noise_k = 0;
+  double slip_noise_tau_s = 0.5;
+  double slip_min_speed_m_s = 0.001;
 
   template <class V>
   void Visit(V& v) {
@@ -107,6 +119,15 @@ struct ShearSlipParams {
     v("slip_max_load_rate_per_s", slip_max_load_rate_per_s,
       "no slip starts while |dF/dt| / F exceeds this (the contact is growing); 0: no limit")
         .NonNegative();
+    v("slip_noise_k", slip_noise_k,
+      "> 0: SLIP when the centroid's slope exceeds this many of its noise's sigmas (over "
+      "8..64 frames; slip_dr_m unused); 0: the paper's dr")
+        .NonNegative();
+    v("slip_noise_tau_s", slip_noise_tau_s, "averaging time of the centroid noise estimate")
+        .Positive();
+    v("slip_min_speed_m_s", slip_min_speed_m_s,
+      "with slip_noise_k: no slower slope is slip, however quiet the contact")
+        .Positive();
   }
 };
 
@@ -160,7 +181,8 @@ class ShearSlipTracker {
     int touch_frames = 0;        // frames since TOUCH set (saturates at velocity_frames)
     double load_rate_per_s = 0;  // least-squares dF/dt / F over the velocity window
     SlipVelocityEstimator velocity;
-    SlipVelocityEstimator load;  // (force, taxels) over the same window
+    SlipVelocityEstimator load;              // (force, taxels) over the same window
+    SlipSignificance significance{0, 1, 1};  // with slip_noise_k > 0
   };
 
   /// Matches input contacts to active tracks; match_[j] is the track slot or -1.
@@ -169,6 +191,8 @@ class ShearSlipTracker {
   void Step(Track& track, const ContactSet::Contact& c, std::int64_t t_ns,
             ShearSlipEventBuffer& events);
   void UpdateSlip(Track& track, std::int64_t t_ns, ShearSlipEventBuffer& events);
+  /// Touching for a full velocity window, the load steady: a slip may start.
+  bool Settled(const Track& track) const;
 
   ShearSlipParams p_;
   std::array<Track, kMax> tracks_;

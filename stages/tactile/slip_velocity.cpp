@@ -20,15 +20,16 @@ void SlipVelocityEstimator::Add(std::int64_t t_ns, double x_m, double y_m) {
   if (size_ < frames_) ++size_;
 }
 
-void SlipVelocityEstimator::Velocity(double& vx_m_s, double& vy_m_s) const {
+void SlipVelocityEstimator::VelocityOver(int frames, double& vx_m_s, double& vy_m_s) const {
   vx_m_s = 0;
   vy_m_s = 0;
-  if (size_ < 2) return;
+  const int count = frames < size_ ? frames : size_;
+  if (count < 2) return;
   // Times relative to the newest sample, positions relative to it too: small numbers,
   // no cancellation.
   const Sample& ref = At(0);
   double st = 0, sx = 0, sy = 0, stt = 0, stx = 0, sty = 0;
-  for (int age = 0; age < size_; ++age) {
+  for (int age = 0; age < count; ++age) {
     const Sample& s = At(age);
     const double t = static_cast<double>(s.t_ns - ref.t_ns) * 1e-9;
     const double x = s.x_m - ref.x_m;
@@ -40,16 +41,17 @@ void SlipVelocityEstimator::Velocity(double& vx_m_s, double& vy_m_s) const {
     stx += t * x;
     sty += t * y;
   }
-  const double n = size_;
+  const double n = count;
   const double denominator = n * stt - st * st;
   if (!(denominator > 0)) return;
   vx_m_s = (n * stx - st * sx) / denominator;
   vy_m_s = (n * sty - st * sy) / denominator;
 }
 
-double SlipVelocityEstimator::mean_interval_s() const {
-  if (size_ < 2) return 0;
-  return static_cast<double>(At(0).t_ns - At(size_ - 1).t_ns) * 1e-9 / (size_ - 1);
+double SlipVelocityEstimator::MeanIntervalOver(int frames) const {
+  const int count = frames < size_ ? frames : size_;
+  if (count < 2) return 0;
+  return static_cast<double>(At(0).t_ns - At(count - 1).t_ns) * 1e-9 / (count - 1);
 }
 
 }  // namespace vtp

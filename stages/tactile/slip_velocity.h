@@ -26,9 +26,13 @@ class SlipVelocityEstimator {
   bool full() const { return size_ == frames_; }
 
   /// Least-squares slope over the samples held (m/s); zero with fewer than two.
-  void Velocity(double& vx_m_s, double& vy_m_s) const;
+  void Velocity(double& vx_m_s, double& vy_m_s) const { VelocityOver(size_, vx_m_s, vy_m_s); }
+  /// The same over the newest min(frames, size()) samples.
+  void VelocityOver(int frames, double& vx_m_s, double& vy_m_s) const;
   /// Mean interval between the samples held, s (0 with fewer than two).
-  double mean_interval_s() const;
+  double mean_interval_s() const { return MeanIntervalOver(size_); }
+  /// The same over the newest min(frames, size()) samples.
+  double MeanIntervalOver(int frames) const;
 
  private:
   struct Sample {

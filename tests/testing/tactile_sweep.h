@@ -28,6 +28,7 @@
 
 #include "stages/sim/tactile_sim_params.h"
 #include "stages/tactile/calibration_file.h"
+#include "stages/tactile/shear_slip.h"
 
 namespace vtp::sweep {
 
@@ -97,6 +98,8 @@ struct Grid {
   std::vector<double> slip_speeds_m_s = {0.002, 0.005, 0.01, 0.02, 0.05};
   bool ramp_onsets = true;  ///< step and ramp onsets (else step only)
   double hold_s = 60;       ///< static hold for false slips (0: none)
+  double slip_noise_k = 0;  ///< ShearSlip's slip_noise_k (0: the paper's dr rule)
+  double slip_min_speed_m_s = ShearSlipParams{}.slip_min_speed_m_s;  ///< with slip_noise_k
   /// The largest true taxel pressure of an in-range case: the session's highest load.
   double calibrated_max_pa = 40e3;
 };

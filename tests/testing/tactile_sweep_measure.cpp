@@ -32,10 +32,12 @@ void Place(int position, Random& r, double& x_m, double& y_m) {
   if (position >= 2) y_m = r.Uniform() * kPitch;
 }
 
-ShearSlipParams SlipParams() {
+ShearSlipParams SlipParams(const Grid& grid) {
   ShearSlipParams s;  // as tactile_accuracy_test.cpp
   s.touch_force_n = 0.5;
   s.over_force_n = 1.8;
+  s.slip_noise_k = grid.slip_noise_k;
+  s.slip_min_speed_m_s = grid.slip_min_speed_m_s;
   return s;
 }
 
@@ -130,7 +132,8 @@ namespace {
 
 /// One slip trial (speed 0: the static hold of `duration_s`); adds to `out`.
 void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed, Random& r,
-               double speed_m_s, bool ramp, double duration_s, int tag, Samples& out) {
+               double speed_m_s, bool ramp, double duration_s, int tag, const Grid& grid,
+               Samples& out) {
   const TactileSimParams p = [&] {
     TactileSimParams q = SensorParams(c, seed);
     q.peak_force_n = kSlipForceN;
@@ -150,7 +153,7 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
   const double until = speed_m_s > 0 ? end + kAfterS : duration_s;
   Chain chain(p, cal, false);
   chain.Prime(t0);
-  ShearSlipTracker tracker(SlipParams());
+  ShearSlipTracker tracker(SlipParams(grid));
   double first = std::nan("");
   int false_starts = 0;
   const auto frames = static_cast<std::int64_t>(until * kRateHz);
@@ -217,10 +220,10 @@ Samples MeasureSlip(const Condition& c, const CalibrationData& cal, std::int64_t
     for (const bool ramp : {false, true}) {
       if (ramp && !grid.ramp_onsets) continue;
       SlipTrial(c, cal, seed, r, grid.slip_speeds_m_s[i], ramp, 0,
-                static_cast<int>(i) * 10 + (ramp ? 1 : 0), out);
+                static_cast<int>(i) * 10 + (ramp ? 1 : 0), grid, out);
     }
   }
-  if (grid.hold_s > 0) SlipTrial(c, cal, seed, r, 0, false, grid.hold_s, -1, out);
+  if (grid.hold_s > 0) SlipTrial(c, cal, seed, r, 0, false, grid.hold_s, -1, grid, out);
   return out;
 }
 

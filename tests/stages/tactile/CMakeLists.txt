@@ -5,6 +5,7 @@ vtp_add_test(NAME optical_sim_test SOURCES optical_sim_test.cpp LIBS vtp::stages
 vtp_add_test(NAME contact_features_test SOURCES contact_features_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME contact_shape_fit_test SOURCES contact_shape_fit_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME shear_slip_test SOURCES shear_slip_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME slip_significance_test SOURCES slip_significance_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME piecewise_linear_test SOURCES piecewise_linear_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME calibration_file_test SOURCES calibration_file_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME crosstalk_test SOURCES crosstalk_test.cpp LIBS vtp::stages)

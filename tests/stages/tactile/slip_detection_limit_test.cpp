@@ -9,14 +9,16 @@
 //    σ_CRB = 1 / sqrt(Σ_i (∂p_i/∂x)² / σ_i²), with ∂p_i/∂x from the noiseless taxel
 //    forces and σ_i each taxel's measured calibrated noise (the neighbours' correlation
 //    after the crosstalk solve is neglected);
-//  - from each, the slowest slip a detector can flag within 5 ms: at most n = 10 frames
-//    of motion at 1.9 kHz (the first at the onset, the last 4.7 ms after it), whose
-//    velocity's noise is the slope σ above with N = n. To raise no false slip over 10
-//    sensors × 60 s (1.14 M frames) its threshold stands k = sqrt(2 ln 1.14e6) = 5.28 σ
-//    above zero (the speed's magnitude is Rayleigh), and to find 99 % of the slips the
-//    slip's speed must stand 2.33 σ above the threshold: v_min = (k + 2.33) σ_slope. A
-//    ramp onset (the sweep's: speed reached in T = 20 ms) has moved only v t² / (2 T)
-//    by then: the slope of those points is v (n − 1) Δt / (2 T), 8.4 times less than v.
+//  - from each, the slowest slip ANY detector can flag within 5 ms: it has at most n = 10
+//    frames of motion at 1.9 kHz (the first at the onset, the last 4.7 ms after it), and
+//    at best knows where the contact stood (averaged over the stick phase) and when and
+//    how the slide began — a matched filter, x_j = v j Δt for a step, v (j Δt)² / (2 T)
+//    for a ramp to speed in T = 20 ms (the sweep's), j = 0..n−1 — whose signal-to-noise
+//    ratio is v Δt sqrt(Σ j²) / σ for a step and v Δt² sqrt(Σ j⁴) / (2 T σ) for a ramp.
+//    To raise no false slip over 10 sensors × 60 s (1.14 M frames) its threshold must
+//    stand sqrt(2 ln 1.14e6) = 5.28 above zero, and to find 99 % of slips the slip must
+//    stand 2.33 more: v_min = 7.61 σ / (Δt sqrt(Σ j²)) and 7.61 σ 2 T / (Δt² sqrt(Σ j⁴)).
+//    Real detectors do worse (the onset is unknown); none can do better.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -156,11 +158,21 @@ double SlopeSdPerPositionSd(int n) {
   return std::sqrt(12.0 / (n * (n * static_cast<double>(n) - 1))) * kRateHz;
 }
 
+/// Σ_{j=0}^{n−1} j^power.
+double PowerSum(int n, int power) {
+  double sum = 0;
+  for (int j = 0; j < n; ++j) sum += std::pow(j, power);
+  return sum;
+}
+
 TEST(SlipDetectionLimit, FiveMillisecondsOfFramesBoundTheSlowestSlipFound) {
   const int n = static_cast<int>(kLatencyS * kRateHz) + 1;  // frames of motion within 5 ms
   ASSERT_EQ(n, 10);
   const double k = std::sqrt(2 * std::log(kHoldFramesOverSweep)) + kRecallZ;
-  const double ramp_factor = 2 * kRampOnsetS * kRateHz / (n - 1);  // 8.4
+  const double dt = 1 / kRateHz;
+  // v_min per unit of the position noise σ (1/s), step and ramp (see the file comment).
+  const double step_per_sigma = k / (dt * std::sqrt(PowerSum(n, 2)));
+  const double ramp_per_sigma = k * 2 * kRampOnsetS / (dt * dt * std::sqrt(PowerSum(n, 4)));
   const double mid = 7.5 * kPitch;
   const struct {
     std::int64_t seed;
@@ -168,36 +180,34 @@ TEST(SlipDetectionLimit, FiveMillisecondsOfFramesBoundTheSlowestSlipFound) {
   } holds[] = {{1, mid + 0.0011, mid - 0.0007},
                {2, mid - 0.0023, mid + 0.0019},
                {3, mid + 0.0004, mid + 0.0026}};
-  double slowest_ramp_crb = 1, slowest_step_centroid = 1;
+  double slowest_ramp = 1, fastest_step = 0;
   for (const auto& h : holds) {
     const HoldNoise noise = MeasureHold(h.seed, h.x_m, h.y_m);
     ASSERT_EQ(noise.frames, kHoldFrames) << "seed " << h.seed;
     // ShearSlip's velocity follows the white-noise model of its 16-frame slope.
     const double model =
         noise.centroid_sd_m * SlopeSdPerPositionSd(ShearSlipParams{}.velocity_frames);
-    const double v_step_centroid = k * noise.centroid_sd_m * SlopeSdPerPositionSd(n);
-    const double v_step_crb = k * noise.crb_sd_m * SlopeSdPerPositionSd(n);
     std::printf(
         "[ measured ] seed %lld: centroid sd %.2f um, CRB %.2f um (%.2fx); velocity sd %.3f "
-        "mm/s (white-noise model %.3f); slowest slip found within 5 ms (recall 0.99, no false "
-        "slip): step %.1f mm/s (centroid) / %.1f (CRB), ramp %.1f / %.1f\n",
+        "mm/s (white-noise model %.3f); slowest slip any detector finds within 5 ms (recall "
+        "0.99, no false slip): step %.2f mm/s (centroid) / %.2f (CRB), ramp %.1f / %.1f\n",
         static_cast<long long>(h.seed), noise.centroid_sd_m * 1e6, noise.crb_sd_m * 1e6,
         noise.centroid_sd_m / noise.crb_sd_m, noise.velocity_sd_m_s * 1e3, model * 1e3,
-        v_step_centroid * 1e3, v_step_crb * 1e3, v_step_centroid * ramp_factor * 1e3,
-        v_step_crb * ramp_factor * 1e3);
+        step_per_sigma * noise.centroid_sd_m * 1e3, step_per_sigma * noise.crb_sd_m * 1e3,
+        ramp_per_sigma * noise.centroid_sd_m * 1e3, ramp_per_sigma * noise.crb_sd_m * 1e3);
     EXPECT_NEAR(noise.velocity_sd_m_s / model, 1.0, 0.3) << "seed " << h.seed;
     EXPECT_LT(noise.crb_sd_m, noise.centroid_sd_m) << "seed " << h.seed;
     // The published figures (docs/accuracy.md: centroid 3.4–5.0 µm, CRB 2.9–3.5 µm), 2×.
     EXPECT_LT(noise.centroid_sd_m, 10e-6) << "seed " << h.seed;
     EXPECT_GT(noise.crb_sd_m, 1.45e-6) << "seed " << h.seed;
-    slowest_ramp_crb = std::min(slowest_ramp_crb, v_step_crb * ramp_factor);
-    slowest_step_centroid = std::min(slowest_step_centroid, v_step_centroid);
+    slowest_ramp = std::min(slowest_ramp, ramp_per_sigma * noise.crb_sd_m);
+    fastest_step = std::max(fastest_step, step_per_sigma * noise.centroid_sd_m);
   }
-  // No unbiased estimate from these frames finds 5 mm/s ramp onsets within 5 ms at recall
-  // 0.99 without false slips in the holds; the pressure centroid cannot find even 5 mm/s
-  // steps so.
-  EXPECT_GT(slowest_ramp_crb, kGoalSpeedMS);
-  EXPECT_GT(slowest_step_centroid, kGoalSpeedMS);
+  // No detector finds 5 mm/s ramp onsets within 5 ms at recall 0.99 without false slips;
+  // 5 mm/s steps are within reach even of the pressure centroid (SlipSignificance's
+  // test and the sweep's noise-scaled column show a detector that does).
+  EXPECT_GT(slowest_ramp, kGoalSpeedMS);
+  EXPECT_LT(fastest_step, kGoalSpeedMS);
 }
 
 }  // namespace
