@@ -14,9 +14,11 @@
 ///   build/bench/accuracy_sweep [--seeds N] [--hold-seeds N] [--by-effect] [--effect-seeds N]
 ///                              [--only names] [--effect-kernel] [--effects names]
 ///                              [--slip-noise-k K] [--slip-min-speed M] [--slips-only]
+///                              [--centroid-above-break]
 /// `--slip-noise-k K`: ShearSlip judges slip against the centroid's own noise
 /// (slip_noise_k, SlipSignificance) instead of the paper's dr, no slope below M m/s being
-/// slip (slip_min_speed_m_s); `--slips-only`: no static
+/// slip (slip_min_speed_m_s); `--centroid-above-break`: the slip trials' centroids
+/// weighted by the pressure above the break threshold; `--slips-only`: no static
 /// cases.
 #include <chrono>
 #include <cmath>
@@ -224,6 +226,7 @@ int main(int argc, char** argv) {
   const std::string noise_k = Text(argc, argv, "--slip-noise-k");
   const std::string min_speed = Text(argc, argv, "--slip-min-speed");
   const bool slips_only = Flag(argc, argv, "--slips-only");
+  const bool above_break = Flag(argc, argv, "--centroid-above-break");
   for (const Condition& c : conditions) {
     if (!Listed(only, c.name)) continue;
     Samples all;
@@ -233,6 +236,7 @@ int main(int argc, char** argv) {
       grid.hold_s = seed <= hold_seeds ? 60 : 0;
       if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
       if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
+      grid.centroid_above_break = above_break;
       if (!slips_only) all.Append(MeasureStatic(c, cal, seed, grid));
       all.Append(MeasureSlip(c, cal, seed, grid));
     }

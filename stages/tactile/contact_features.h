@@ -27,7 +27,11 @@
 /// (0, 0), x along columns, y along rows; p the filtered pressure of a region taxel, A the
 /// taxel area pitch²):
 ///  - force_n = Σ p·A (the paper's P = ∫ p dS, with the pressure calibrated upstream);
-///  - x_m, y_m: pressure-weighted centroid Σ p·x / Σ p (sub-taxel);
+///  - x_m, y_m: pressure-weighted centroid Σ p·x / Σ p (sub-taxel); with
+///    `centroid_above_break`, Σ (p − b)·x / Σ (p − b), b the break threshold: a rim taxel
+///    that crosses b joins or leaves with a weight near 0, where with p it moves the
+///    centroid by b·d / Σ p at once (15–65 µm on the sweep's 8 mm sphere at 1.2 N, the
+///    jumps a noise-scaled slip test reads as slip: docs/accuracy.md);
 ///  - orientation_rad = ½·atan2(2μ11, μ20 − μ02), the major axis from +x toward +y, in
 ///    (−π/2, π/2], with μ the pressure-weighted central second moments of the region;
 ///    with `fit_orientation`, for contacts at least `fit_min_eccentricity` eccentric, the
@@ -91,6 +95,7 @@ struct ContactFeaturesParams {
   bool fit_orientation = false;
   double fit_min_eccentricity = 0.6;
   double fit_max_angle_sigma_rad = 0.0035;
+  bool centroid_above_break = false;
 
   template <class V>
   void Visit(V& v) {
@@ -115,6 +120,9 @@ struct ContactFeaturesParams {
         .InRange(0.0, 1.0);
     v("fit_max_angle_sigma_rad", fit_max_angle_sigma_rad,
       "the fit's angle is used when its noise sigma is at most this; else the moments'");
+    v("centroid_above_break", centroid_above_break,
+      "centroid weighted by the pressure above the break threshold (a rim taxel joins with "
+      "weight ~0: no jump); false: by the pressure");
   }
 };
 
@@ -161,6 +169,9 @@ class ContactFeatureExtractor {
 
   /// Which previous contact each region continues (claim_ per region, -1 for none).
   void MatchPrevious(int regions);
+  /// x_m, y_m (and phi_rad) weighted by the pressure above `break_pa` over segment `s`.
+  void CentroidAboveBreak(int s, const TaxelGrid& grid, float break_pa, double radius_m,
+                          ContactSet::Contact& out) const;
   void FillContact(const ContactSegment& s, const TaxelGrid& grid, double radius_m,
                    ContactSet::Contact& out) const;
   void RememberRuns(int count);

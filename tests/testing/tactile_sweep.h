@@ -100,6 +100,7 @@ struct Grid {
   double hold_s = 60;       ///< static hold for false slips (0: none)
   double slip_noise_k = 0;  ///< ShearSlip's slip_noise_k (0: the paper's dr rule)
   double slip_min_speed_m_s = ShearSlipParams{}.slip_min_speed_m_s;  ///< with slip_noise_k
+  bool centroid_above_break = false;  ///< slip trials: ContactFeatures' centroid_above_break
   /// The largest true taxel pressure of an in-range case: the session's highest load.
   double calibrated_max_pa = 40e3;
 };

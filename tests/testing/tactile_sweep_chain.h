@@ -23,10 +23,11 @@ inline constexpr double kDeg = std::numbers::pi / 180;
 
 class Chain {
  public:
-  Chain(const TactileSimParams& p, const CalibrationData& cal, bool fit_orientation)
+  Chain(const TactileSimParams& p, const CalibrationData& cal, bool fit_orientation,
+        bool centroid_above_break = false)
       : model_(p),
         calibrator_(cal, CalibratorOptions()),
-        features_(Features(fit_orientation), kMaxTaxels) {}
+        features_(Features(fit_orientation, centroid_above_break), kMaxTaxels) {}
 
   static TaxelCalibratorOptions CalibratorOptions() {
     TaxelCalibratorOptions o;
@@ -34,8 +35,9 @@ class Chain {
     o.drift_tau_s = 5;
     return o;
   }
-  static ContactFeaturesParams Features(bool fit_orientation) {
+  static ContactFeaturesParams Features(bool fit_orientation, bool centroid_above_break = false) {
     ContactFeaturesParams f;
+    f.centroid_above_break = centroid_above_break;
     f.threshold_pa = 50;
     f.noise_frames = 100;
     f.noise_k = 6;

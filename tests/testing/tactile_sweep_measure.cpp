@@ -151,7 +151,7 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
   const double t0 = 5 + 55 * r.Uniform();
   const double end = speed_m_s > 0 ? onset + kSlideS : duration_s;
   const double until = speed_m_s > 0 ? end + kAfterS : duration_s;
-  Chain chain(p, cal, false);
+  Chain chain(p, cal, false, grid.centroid_above_break);
   chain.Prime(t0);
   ShearSlipTracker tracker(SlipParams(grid));
   double first = std::nan("");

@@ -27,3 +27,8 @@ vtp_add_test(NAME accuracy_sweep_test
 vtp_add_test(NAME slip_detection_limit_test
   SOURCES slip_detection_limit_test.cpp ../../testing/tactile_sweep.cpp
   LIBS vtp::stages)
+# ShearSlip's noise-scaled slip test against the dr rule on the sweep's slip trials.
+vtp_add_test(NAME slip_noise_sweep_test
+  SOURCES slip_noise_sweep_test.cpp ../../testing/tactile_sweep.cpp
+          ../../testing/tactile_sweep_measure.cpp
+  LIBS vtp::stages)

@@ -114,6 +114,39 @@ TEST(ContactFeatureExtractor, CentroidIsSubTaxelAccurateOnIntegratedBlobs) {
   }
 }
 
+TEST(ContactFeatureExtractor, ARimTaxelCrossingTheBreakThresholdMovesOnlyThePressureCentroid) {
+  // A 3 × 3 contact of 1 kPa taxels (threshold 100 Pa, hysteresis 0.5: break 50 Pa); a
+  // taxel two columns right of the centre reads 49 Pa, then 51 Pa. With pressure weights
+  // it joins with 51 Pa: the centroid jumps 51·2/9051 pitch (56 µm); above the break it
+  // joins with 1 Pa against 9 × 950: 1·2/8551 pitch (1.2 µm).
+  ContactFeaturesParams p;
+  p.threshold_pa = 100;
+  p.noise_frames = 0;
+  for (const bool above : {false, true}) {
+    p.centroid_above_break = above;
+    ContactFeatureExtractor x(p, 256);
+    Frame f;
+    for (int r = 7; r <= 9; ++r) {
+      for (int c = 7; c <= 9; ++c) f.at(r, c) = 1000;
+    }
+    f.at(8, 10) = 49;
+    const double before = Extract(x, f).set.contacts[0].x_m;
+    f.at(8, 10) = 51;
+    const Output run = Extract(x, f);
+    ASSERT_EQ(run.set.count, 1);
+    EXPECT_EQ(run.set.contacts[0].taxels, 10);
+    const double jump_m = run.set.contacts[0].x_m - before;
+    EXPECT_NEAR(before, 8 * kPitch, 1e-12);
+    if (above) {
+      EXPECT_NEAR(jump_m, 1.0 * 2 * kPitch / (9 * 950 + 1), 1e-9);
+    } else {
+      EXPECT_NEAR(jump_m, 51.0 * 2 * kPitch / 9051, 1e-9);
+    }
+    // The force is Σ p·A either way.
+    EXPECT_NEAR(run.set.contacts[0].force_n, 9051 * kPitch * kPitch, 1e-9);
+  }
+}
+
 TEST(ContactFeatureExtractor, ForceIsTheSumOfRegionPressureTimesTaxelArea) {
   ContactFeaturesParams p = Exact();
   p.threshold_pa = 200;  // the blob's rim is below break (100 Pa): excluded from the sum
