@@ -12,6 +12,7 @@ vtp_add_library(NAME tactile
     calibration_fit.cpp
     calibration_fit_csv.cpp
     calibration_response_table.cpp
+    calibration_response_curve.cpp
     piecewise_linear.cpp
     crosstalk.cpp
     crosstalk_lu.cpp

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -85,6 +86,10 @@ struct Params {
   double kappa = 0;
   double ghost = 0;
   std::vector<double> kernel;  ///< one per kernel offset
+  /// The monotone response (empty: the exponential, κ): ln of its slopes, θ_0 = 0 fixed,
+  /// and the curve they give (pressures / P).
+  std::vector<double> theta;
+  MonotoneResponseCurve curve;
 
   /// q: the coupled pressure of a reading.
   double Coupled(const Reading& r) const {
@@ -96,6 +101,21 @@ struct Params {
 
 /// The global unknowns, in their fixed order after the 3 per taxel.
 enum Global { kRatio, kKappa, kGhost, kGlobals };
+
+/// R and its derivatives at q under `p`'s response (the monotone curve's θ: SlopeDerivatives).
+Response Respond(const Params& p, double q) {
+  if (p.curve.empty()) return EvaluateResponse(q, p.kappa);
+  Response r;
+  r.value = p.curve.Value(q);
+  r.d_pressure = p.curve.Slope(q);
+  return r;
+}
+
+MonotoneResponseCurve CurveOf(double spacing, const std::vector<double>& theta) {
+  std::vector<double> slopes(theta.size());
+  for (std::size_t k = 0; k < theta.size(); ++k) slopes[k] = std::exp(theta[k]);
+  return MonotoneResponseCurve(spacing, std::move(slopes));
+}
 
 /// Owns a cholmod_common for the SPQR solves.
 class SparseLeastSquares {
@@ -172,7 +192,8 @@ class Fitter {
     converged = false;
     Step(/*linear_only=*/true);
     double cost = Cost(params_);
-    if (!fitted_[kRatio] && !fitted_[kKappa] && !fitted_[kGhost] && params_.kernel.empty()) {
+    if (!fitted_[kRatio] && !fitted_[kKappa] && !fitted_[kGhost] && params_.kernel.empty() &&
+        params_.theta.empty()) {
       converged = true;
       return 1;
     }
@@ -203,13 +224,25 @@ class Fitter {
     return it;
   }
 
+  /// From here on R is the monotone curve of `segments` segments `spacing` apart (scaled),
+  /// started from the exponential's slopes exp(−κ·q_k); κ is no longer fitted.
+  void UseMonotone(double spacing, int segments) {
+    params_.theta.assign(static_cast<std::size_t>(segments) + 1, 0.0);
+    for (int k = 1; k <= segments; ++k) {
+      params_.theta[static_cast<std::size_t>(k)] = -params_.kappa * spacing * k;
+    }
+    params_.curve = CurveOf(spacing, params_.theta);
+    params_.kappa = 0;
+    fitted_[kKappa] = false;
+  }
+
   const Params& params() const { return params_; }
   const std::vector<Reading>& readings() const { return readings_; }
   int Slot(int taxel) const { return slot_[static_cast<std::size_t>(taxel)]; }
 
   double Predict(const Params& p, const Reading& r) const {
     const auto a = static_cast<std::size_t>(Slot(r.taxel));
-    const Response resp = EvaluateResponse(p.Coupled(r), p.kappa);
+    const Response resp = Respond(p, p.Coupled(r));
     return p.offset[a] + p.drift[a] * r.time + p.gain[a] * resp.value;
   }
 
@@ -219,8 +252,14 @@ class Fitter {
     if (!linear_only) {
       for (const bool f : fitted_) n += f ? 1 : 0;
       n += static_cast<int>(params_.kernel.size());
+      n += Shapes();
     }
     return n;
+  }
+
+  /// The monotone curve's fitted slopes θ_1..θ_K (0 with the exponential).
+  int Shapes() const {
+    return params_.theta.empty() ? 0 : static_cast<int>(params_.theta.size()) - 1;
   }
 
   void Step(bool linear_only) { params_ = Apply(params_, Delta(linear_only), 1); }
@@ -236,6 +275,9 @@ class Fitter {
       column[static_cast<std::size_t>(g)] = fitted_[static_cast<std::size_t>(g)] ? next++ : -1;
     const long first_kernel = next;  // the kernel's taps after the fitted globals
     const std::size_t taps = params_.kernel.size();
+    const long first_shape = first_kernel + static_cast<long>(taps);  // then θ_1..θ_K
+    const auto shapes = static_cast<std::size_t>(Shapes());
+    std::vector<double> d_slopes;
     std::vector<long> ti, tj;
     std::vector<double> tx, b(static_cast<std::size_t>(m));
     ti.reserve(static_cast<std::size_t>(m) * 5);
@@ -250,7 +292,8 @@ class Fitter {
       const Reading& r = readings_[static_cast<std::size_t>(k)];
       const auto a = static_cast<std::size_t>(Slot(r.taxel));
       const long base = static_cast<long>(a) * 3;
-      const Response resp = EvaluateResponse(params_.Coupled(r), params_.kappa);
+      const double q = params_.Coupled(r);
+      const Response resp = Respond(params_, q);
       b[static_cast<std::size_t>(k)] = r.counts - Predict(params_, r);
       add(k, base, 1.0);
       // Without drift the column is kept (zero) so the layout does not change.
@@ -264,11 +307,22 @@ class Fitter {
         for (std::size_t t = 0; t < taps; ++t) {
           if (r.kernel[t] != 0) add(k, first_kernel + static_cast<long>(t), slope * r.kernel[t]);
         }
+        if (shapes > 0) {
+          // dR/dθ_m = s_m · dR/ds_m.
+          params_.curve.SlopeDerivatives(q, d_slopes);
+          const std::vector<double>& s = params_.curve.slopes();
+          for (std::size_t m = 1; m <= shapes; ++m) {
+            if (d_slopes[m] != 0) {
+              add(k, first_shape + static_cast<long>(m) - 1, params_.gain[a] * s[m] * d_slopes[m]);
+            }
+          }
+        }
       }
     }
     const std::vector<double> solved = solver_.Solve(m, n_cols, ti, tj, tx, b);
     // Back to the fixed layout: the taxels' 3 each, then every global (0 when not fitted).
-    std::vector<double> delta(static_cast<std::size_t>(first_global) + kGlobals + taps, 0.0);
+    std::vector<double> delta(static_cast<std::size_t>(first_global) + kGlobals + taps + shapes,
+                              0.0);
     std::copy_n(solved.begin(), first_global, delta.begin());
     if (!linear_only) {
       for (int g = 0; g < kGlobals; ++g) {
@@ -280,6 +334,10 @@ class Fitter {
       for (std::size_t t = 0; t < taps; ++t) {
         delta[static_cast<std::size_t>(first_global) + kGlobals + t] =
             solved[static_cast<std::size_t>(first_kernel) + t];
+      }
+      for (std::size_t m = 0; m < shapes; ++m) {
+        delta[static_cast<std::size_t>(first_global) + kGlobals + taps + m] =
+            solved[static_cast<std::size_t>(first_shape) + m];
       }
     }
     return delta;
@@ -297,6 +355,13 @@ class Fitter {
     out.ghost += step * delta[3 * active_.size() + kGhost];
     for (std::size_t t = 0; t < out.kernel.size(); ++t) {
       out.kernel[t] += step * delta[3 * active_.size() + kGlobals + t];
+    }
+    if (!out.theta.empty()) {
+      const std::size_t first = 3 * active_.size() + kGlobals + out.kernel.size();
+      for (std::size_t m = 1; m < out.theta.size(); ++m) {
+        out.theta[m] += step * delta[first + m - 1];
+      }
+      out.curve = CurveOf(out.curve.knot_spacing(), out.theta);
     }
     return out;
   }
@@ -476,6 +541,16 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
                   options.fit_saturation, options.fit_scan_ghost && n_taps == 0,
                   static_cast<int>(n_taps));
     fit.iterations = fitter.Run(options.max_iterations, fit.converged);
+    if (options.response_shape == ResponseShape::kMonotone) {
+      // The monotone curve's knots up to the largest coupled load the exponential fit sees.
+      const int segments = std::max(options.response_segments, 1);
+      double q_top = 0;
+      for (const Reading& r : fitter.readings()) {
+        q_top = std::max(q_top, fitter.params().Coupled(r));
+      }
+      fitter.UseMonotone(q_top / segments, segments);
+      fit.iterations += fitter.Run(options.max_iterations, fit.converged);
+    }
     const Params& p = fitter.params();
 
     // Taxels with a gain far below the median do not respond: dead; fit again without them.
@@ -518,6 +593,9 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
     for (std::size_t t = 0; t < n_taps; ++t) fit.coupling_kernel[t].value = p.kernel[t];
     const double kappa = p.kappa / p_scale;
     fit.saturation_pressure_pa = kappa > 1e-12 / p_scale ? 1 / kappa : 0;
+    fit.response_curve =
+        p.curve.empty() ? MonotoneResponseCurve()
+                        : MonotoneResponseCurve(p.curve.knot_spacing() * p_scale, p.curve.slopes());
     double sum_sq = 0, max_abs = 0;
     std::vector<double> taxel_sq(nz, 0);
     for (const Reading& r : fitter.readings()) {
@@ -615,9 +693,13 @@ CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFi
       data.crosstalk_ratio = fit.coupling_ratio;
     }
   }
-  if (fit.saturation_pressure_pa > 0) {
-    const double q_max = options.pwl_range * std::max(fit.max_coupled_pressure_pa, 1.0);
-    const double q_min = -0.05 * std::max(fit.max_coupled_pressure_pa, 1.0);
+  const double q_max = options.pwl_range * std::max(fit.max_coupled_pressure_pa, 1.0);
+  const double q_min = -0.05 * std::max(fit.max_coupled_pressure_pa, 1.0);
+  if (!fit.response_curve.empty()) {
+    const MonotoneResponseCurve& curve = fit.response_curve;
+    data.pwl.emplace_back(
+        InverseCurve([&](double q) { return curve.Value(q); }, q_min, q_max, options.pwl_points));
+  } else if (fit.saturation_pressure_pa > 0) {
     data.pwl.emplace_back(
         SaturationInverseCurve(fit.saturation_pressure_pa, q_min, q_max, options.pwl_points));
   }
@@ -654,13 +736,24 @@ double UniformCouplingGain(const CalibrationFit& fit, int i) {
   return gain;
 }
 
+double FittedResponse(const CalibrationFit& fit, double pressure_pa) {
+  if (!fit.response_curve.empty()) return fit.response_curve.Value(pressure_pa);
+  return SaturationResponse(pressure_pa, fit.saturation_pressure_pa);
+}
+
 PiecewiseLinear SaturationInverseCurve(double saturation_pressure_pa, double q_min_pa,
                                        double q_max_pa, int points) {
+  return InverseCurve([&](double q) { return SaturationResponse(q, saturation_pressure_pa); },
+                      q_min_pa, q_max_pa, points);
+}
+
+PiecewiseLinear InverseCurve(const std::function<double(double)>& response, double q_min_pa,
+                             double q_max_pa, int points) {
   points = std::max(points, 2);
   std::vector<float> xs, ys;
   for (int k = 0; k < points; ++k) {
     const double q = q_min_pa + (q_max_pa - q_min_pa) * k / (points - 1);
-    const auto x = static_cast<float>(SaturationResponse(q, saturation_pressure_pa));
+    const auto x = static_cast<float>(response(q));
     if (!xs.empty() && !(x > xs.back())) continue;  // float resolution near saturation
     xs.push_back(x);
     ys.push_back(static_cast<float>(q));

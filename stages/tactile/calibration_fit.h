@@ -34,11 +34,21 @@
 /// (a scan ghost) are fitted with no assumption about their form. Uniform loads only
 /// give Σ c_k (and the edges' partial sums); the presses of a small punch tell the
 /// offsets apart.
+///
+/// With CalibrationFitOptions::response_shape = kMonotone, R is a flexible monotone curve
+/// instead of the exponential (calibration_response_curve.h: piecewise quadratic, its
+/// slope the linear interpolation of exp(θ_k) at K + 1 knots evenly spaced up to the
+/// session's largest coupled load, θ_0 = 0), fitted jointly with the rest: the exponential
+/// fit first (its κ gives the start θ_k = −κ·q_k), then Gauss–Newton on every unknown with
+/// θ_1..θ_K in place of κ. A sensor whose saturation is not exponential (a tanh) then
+/// leaves the crosstalk and offsets unbiased by the shape's misfit.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "stages/tactile/calibration_file.h"
+#include "stages/tactile/calibration_response_curve.h"
 #include "stages/tactile/piecewise_linear.h"
 
 namespace vtp {
@@ -63,6 +73,12 @@ struct CalibrationRecording {
   int taxels() const { return rows * cols; }
 };
 
+/// The response curve's form (the fit's R).
+enum class ResponseShape {
+  kExponential,  ///< R(q) = (1 − exp(−κ·q))/κ, one unknown κ (the default)
+  kMonotone,     ///< a monotone curve of `response_segments` segments (see the file comment)
+};
+
 struct CalibrationFitOptions {
   bool fit_coupling = true;  ///< fit the crosstalk ratio (else 0)
   /// Fit a scan ghost too (else 0): q gains ghost · p of the taxel one column back. Off by
@@ -74,6 +90,9 @@ struct CalibrationFitOptions {
   /// > 0: fit a coupling kernel (one coefficient per neighbour offset within this many
   /// pitches) instead of the ratio and ghost; 0: the 4-neighbour ratio (the default).
   double coupling_kernel_radius_pitches = 0;
+  /// The response's form; kMonotone ignores fit_saturation.
+  ResponseShape response_shape = ResponseShape::kExponential;
+  int response_segments = 8;  ///< kMonotone: segments K (K + 1 knots, K fitted slopes), ≥ 1
   int max_iterations = 30;
   double adc_max_counts = 4095;  ///< readings at 0 or here are clipped: left out
   double dead_gain_ratio = 0.2;  ///< gain below this × the median gain: dead
@@ -102,6 +121,9 @@ struct CalibrationFit {
   /// p_sat = 1/κ; 0 = linear (also when κ ≤ 0, or p_sat > 10⁴ × the largest load, where
   /// the curve bends by under 0.005 %).
   double saturation_pressure_pa = 0;
+  /// With ResponseShape::kMonotone: the fitted curve R (Pa to Pa, slope 1 at 0), knots up
+  /// to the largest coupled load; then saturation_pressure_pa is 0. Empty otherwise.
+  MonotoneResponseCurve response_curve;
   std::vector<int> dead;           ///< taxel indices, ascending
   std::vector<double> rms_counts;  ///< residual RMS per taxel (0 if dead)
   std::vector<int> readings;       ///< readings used per taxel
@@ -122,6 +144,9 @@ CalibrationFit FitCalibration(const CalibrationRecording& recording,
 /// R(q) for a saturation pressure p_sat (0 = linear).
 double SaturationResponse(double pressure_pa, double saturation_pressure_pa);
 
+/// The fit's R(q): its monotone curve if it has one, else SaturationResponse.
+double FittedResponse(const CalibrationFit& fit, double pressure_pa);
+
 /// The kernel offsets (drow, dcol) ≠ 0 with drow² + dcol² ≤ radius², row-major.
 std::vector<CouplingKernelTap> KernelOffsets(double radius_pitches);
 
@@ -136,12 +161,17 @@ double UniformCouplingGain(const CalibrationFit& fit, int i);
 PiecewiseLinear SaturationInverseCurve(double saturation_pressure_pa, double q_min_pa,
                                        double q_max_pa, int points);
 
+/// R⁻¹ of any increasing `response` as SaturationInverseCurve builds it.
+PiecewiseLinear InverseCurve(const std::function<double(double)>& response, double q_min_pa,
+                             double q_max_pa, int points);
+
 /// The calibration file for a fit: gain_pa_per_count = ±1/gain (negative when inverted),
 /// offset in raw counts, dead taxels, the crosstalk ratio (triplets on a cylinder;
 /// non-symmetric triplets with a scan ghost) or kernel (non-symmetric triplets on a
 /// cylinder, its columns wrapping) and,
-/// when saturating, one shared PWL curve R⁻¹ over [−5 %, pwl_range] × the largest coupled
-/// load in the recording.
+/// when saturating (or with a monotone response curve), one shared PWL curve R⁻¹ over
+/// [−5 %, pwl_range] × the largest coupled load in the recording (the monotone curve
+/// extended past its last knot along its last slope).
 CalibrationData ToCalibrationData(const CalibrationFit& fit,
                                   const CalibrationFitOptions& options = {});
 

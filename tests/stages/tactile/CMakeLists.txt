@@ -13,6 +13,8 @@ vtp_add_test(NAME tactile_sim_contact_test SOURCES tactile_sim_contact_test.cpp 
 vtp_add_test(NAME tactile_sim_motion_test SOURCES tactile_sim_motion_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME tactile_sim_nonideal_test SOURCES tactile_sim_nonideal_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME calibration_fit_test SOURCES calibration_fit_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME calibration_fit_monotone_test SOURCES calibration_fit_monotone_test.cpp
+  LIBS vtp::stages)
 vtp_add_test(NAME contact_sink_test SOURCES contact_sink_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME tactile_accuracy_test SOURCES tactile_accuracy_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME tactile_graph_test SOURCES tactile_graph_test.cpp LIBS vtp::stages)
