@@ -214,6 +214,7 @@ int main(int argc, char** argv) {
   Samples mismatch;
   std::vector<Condition> conditions = StandardConditions();
   for (const Condition& c : KernelConditions()) conditions.push_back(c);
+  for (const Condition& c : MonotoneConditions()) conditions.push_back(c);
   const std::string only = Text(argc, argv, "--only");
   const std::string effects = Text(argc, argv, "--effects");
   for (const Condition& c : conditions) {

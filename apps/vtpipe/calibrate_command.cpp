@@ -63,8 +63,19 @@ void PrintText(const CalibrationFit& fit, const CalibrationFit* truth) {
       "%.2f counts\n",
       fit.coupling_ratio, fit.scan_ghost_ratio,
       fit.saturation_pressure_pa > 0 ? Num(fit.saturation_pressure_pa, "%.0f Pa").c_str()
-                                     : "linear",
+      : fit.response_curve.empty()   ? "linear"
+                                     : "- (monotone curve)",
       fit.rms_counts_all, fit.max_abs_residual_counts);
+  if (!fit.response_curve.empty()) {
+    const MonotoneResponseCurve& curve = fit.response_curve;
+    std::printf("monotone response, %d segments to %.0f Pa; R(q)/q at the knots:", curve.segments(),
+                curve.range());
+    for (int k = 1; k <= curve.segments(); ++k) {
+      const double q = curve.knot_spacing() * k;
+      std::printf(" %.4f", curve.Value(q) / q);
+    }
+    std::printf("\n");
+  }
   if (!fit.coupling_kernel.empty()) {
     std::printf("coupling kernel (row offset, then column offsets -%d .. %d):\n",
                 fit.coupling_kernel.back().drow, fit.coupling_kernel.back().drow);
@@ -148,6 +159,12 @@ void PrintJson(const CalibrationFit& fit, const CalibrationFit* truth) {
     }
     out["coupling_kernel"] = std::move(kernel);
   }
+  if (!fit.response_curve.empty()) {
+    Json slopes = Json::array();
+    for (const double s : fit.response_curve.slopes()) slopes.push_back(g9(s));
+    out["response_curve"] = {{"knot_spacing_pa", g9(fit.response_curve.knot_spacing())},
+                             {"slopes", std::move(slopes)}};
+  }
   Json taxels = Json::array();
   for (int i = 0; i < fit.taxels(); ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -216,12 +233,20 @@ int Calibrate(const CalibrateArgs& args) {
     return kExitBadConfig;
   }
 
+  if (args.no_saturation && args.response_shape == "monotone") {
+    std::cerr << "vtpipe calibrate: --no-saturation and --response-shape monotone contradict "
+                 "each other (a linear response or a fitted curve)\n";
+    return kExitBadConfig;
+  }
   CalibrationFitOptions options;
   options.fit_coupling = !args.no_coupling;
   options.fit_saturation = !args.no_saturation;
   options.fit_drift = !args.no_drift;
   options.fit_scan_ghost = args.scan_ghost;
   options.coupling_kernel_radius_pitches = args.crosstalk_kernel_pitches;
+  options.response_shape =
+      args.response_shape == "monotone" ? ResponseShape::kMonotone : ResponseShape::kExponential;
+  options.response_segments = args.response_segments;
   CalibrationFit fit;
   std::optional<PiecewiseLinear> table;
   try {

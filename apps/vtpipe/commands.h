@@ -44,8 +44,10 @@ struct CalibrateArgs {
   bool lab_session = false;             ///< --sim: record a lab session (lab_calibration_session.h)
   bool response_table = false;          ///< the response curve from the uniform loads, not exp
   double crosstalk_kernel_pitches = 0;  ///< > 0: fit a coupling kernel of this radius
-  std::string write_csv;                ///< --sim: also write the recording as CSV here
-  std::string write_pressure;           ///<   and its pressure fields here
+  std::string response_shape = "exponential";  ///< the fit's response: exponential | monotone
+  int response_segments = 8;                   ///< monotone: segments of the curve
+  std::string write_csv;                       ///< --sim: also write the recording as CSV here
+  std::string write_pressure;                  ///<   and its pressure fields here
   int levels = 8;
   double max_pa = 40e3;
   int frames_per_level = 20;

@@ -89,6 +89,17 @@ int main(int argc, char** argv) {
                    "this many pitches (distance-dependent and one-sided coupling), instead of "
                    "the 4-neighbour ratio (the file gets crosstalk: {kernel: ...})")
       ->check(CLI::Range(0.0, 8.0));
+  calibrate_cmd
+      ->add_option("--response-shape", calib.response_shape,
+                   "the fit's pressure-to-counts response: exponential (default: one "
+                   "saturation pressure) or monotone (a flexible increasing curve of "
+                   "--response-segments segments up to the session's largest load, fitted "
+                   "with the gains and crosstalk; a saturation of another shape, e.g. tanh)")
+      ->check(CLI::IsMember({"exponential", "monotone"}));
+  calibrate_cmd
+      ->add_option("--response-segments", calib.response_segments,
+                   "--response-shape monotone: the curve's segments (default 8)")
+      ->check(CLI::Range(1, 64));
   calibrate_cmd->add_option("--write-csv", calib.write_csv, "--sim: also save the recording");
   calibrate_cmd->add_option("--write-pressure", calib.write_pressure,
                             "--sim: and its pressure fields");

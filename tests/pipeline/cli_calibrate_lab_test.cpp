@@ -1,6 +1,6 @@
-// `vtpipe calibrate --sim --lab-session [--response-table]`: the file it writes is the
-// library's lab-session fit (stages/sim/lab_calibration_session.h, calibration_fit.h,
-// calibration_response_table.h), and bad mismatch parameters are clear errors.
+// `vtpipe calibrate --sim --lab-session [--response-table | --response-shape monotone]`: the file
+// it writes is the library's lab-session fit (stages/sim/lab_calibration_session.h,
+// calibration_fit.h, calibration_response_table.h), and bad mismatch parameters are clear errors.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -82,6 +82,40 @@ TEST_F(CalibrateLab, CrosstalkKernelWritesTheLibrarysKernelFit) {
   EXPECT_EQ(file.crosstalk_kernel.size(), 28u);
   const auto bad = Run({"calibrate", "--sim", "--crosstalk-kernel", "-1"});
   EXPECT_NE(bad.exit_code, 0);
+}
+
+TEST_F(CalibrateLab, MonotoneResponseWritesTheLibrarysMonotoneFit) {
+  const std::string path = (dir_ / "monotone.yaml").string();
+  const auto a = Run({"calibrate", "--sim", "--lab-session", "--set", "nonideal=lab", "--set",
+                      "seed=3", "--crosstalk-kernel", "3", "--response-shape", "monotone",
+                      "--response-segments", "6", "--out", path});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("monotone response, 6 segments"), std::string::npos) << a.out;
+  TactileSimParams p;
+  p.mismatch.nonideal = "lab";
+  p.seed = 3;
+  TactileSimModel model(p);
+  const CalibrationRecording rec = RecordLabCalibration(model);
+  CalibrationFitOptions options;
+  options.coupling_kernel_radius_pitches = 3;
+  options.response_shape = ResponseShape::kMonotone;
+  options.response_segments = 6;
+  const CalibrationFit fit = FitCalibration(rec, options);
+  const CalibrationData file = ReadCalibrationFile(path);
+  EXPECT_EQ(file, ToCalibrationData(fit, options));
+  // The curve is the file's shared response table, not the exponential's.
+  ASSERT_EQ(file.pwl.size(), 1u);
+  options.response_shape = ResponseShape::kExponential;
+  EXPECT_NE(file.pwl[0]->xs(),
+            ToCalibrationData(FitCalibration(rec, options), options).pwl[0]->xs());
+  const auto unknown = Run({"calibrate", "--sim", "--response-shape", "spline"});
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.err.find("--response-shape"), std::string::npos) << unknown.err;
+  const auto both = Run({"calibrate", "--sim", "--response-shape", "monotone", "--no-saturation"});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("contradict"), std::string::npos) << both.err;
+  const auto segments = Run({"calibrate", "--sim", "--response-segments", "0"});
+  EXPECT_NE(segments.exit_code, 0);
 }
 
 TEST_F(CalibrateLab, BadMismatchParametersAreClearErrors) {

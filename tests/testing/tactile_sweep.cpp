@@ -70,6 +70,16 @@ std::vector<Condition> KernelConditions() {
   return {kernel, both};
 }
 
+std::vector<Condition> MonotoneConditions() {
+  Condition ratio = StandardConditions()[2];
+  ratio.name = "mismatch+monotone";
+  ratio.calibration = Calibration::kFittedMonotone;
+  Condition kernel = ratio;
+  kernel.name = "mismatch+monotone+kernel";
+  kernel.calibration = Calibration::kFittedMonotoneKernel;
+  return {ratio, kernel};
+}
+
 Condition LabWithOnly(const std::string& keep, Calibration calibration) {
   Condition c{"only " + keep, {}, 0, calibration};
   SetMismatch(c, keep, TactileMismatchParams::Lab(), true);
@@ -115,11 +125,15 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
   read.inverted = session.inverted;
   read.wraps_columns = session.wraps_columns;
   const bool kernel = c.calibration == Calibration::kFittedKernel ||
-                      c.calibration == Calibration::kFittedTableKernel;
+                      c.calibration == Calibration::kFittedTableKernel ||
+                      c.calibration == Calibration::kFittedMonotoneKernel;
+  const bool monotone = c.calibration == Calibration::kFittedMonotone ||
+                        c.calibration == Calibration::kFittedMonotoneKernel;
   const bool table = c.calibration == Calibration::kFittedTable ||
                      c.calibration == Calibration::kFittedTableKernel;
   CalibrationFitOptions options;  // `vtpipe calibrate`'s defaults (+ --crosstalk-kernel 3)
   if (kernel) options.coupling_kernel_radius_pitches = kKernelRadiusPitches;
+  if (monotone) options.response_shape = ResponseShape::kMonotone;  // --response-shape monotone
   const CalibrationFit fitted = FitCalibration(read, options);
   // The table is measured from the offsets the pipeline's tare sees.
   const CalibrationFit fit = table ? TareOffsets(read, fitted) : fitted;
@@ -133,8 +147,8 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
   }
   const CalibrationData data =
       table ? TableCalibration(read, fit, options) : ToCalibrationData(fit, options);
-  const std::string file =
-      stem + (table ? "_table" : "") + (kernel ? "_kernel" : "") + "_calibration.yaml";
+  const std::string file = stem + (table ? "_table" : "") + (monotone ? "_monotone" : "") +
+                           (kernel ? "_kernel" : "") + "_calibration.yaml";
   WriteCalibrationFile(file, data);
   return ReadCalibrationFile(file);
 }

@@ -17,6 +17,10 @@
 ///                   as mismatch, mismatch+table, the crosstalk fitted as a kernel of
 ///                   radius 3 pitches (`vtpipe calibrate --crosstalk-kernel 3`) instead of
 ///                   the 4-neighbour ratio (KernelConditions)
+///   mismatch+monotone, mismatch+monotone+kernel
+///                   as mismatch, mismatch+kernel, the fit's response a flexible monotone
+///                   curve fitted with the rest instead of the exponential
+///                   (`vtpipe calibrate --response-shape monotone`; MonotoneConditions)
 /// A fitted calibration goes the way a lab's does: the session (lab_calibration_session.h)
 /// is written as the CSV `vtpipe calibrate --csv` reads, read back with its reader, fitted
 /// with FitCalibration at the CLI's default options, written as the calibration file and
@@ -31,7 +35,15 @@
 
 namespace vtp::sweep {
 
-enum class Calibration { kOracle, kFitted, kFittedTable, kFittedKernel, kFittedTableKernel };
+enum class Calibration {
+  kOracle,
+  kFitted,
+  kFittedTable,
+  kFittedKernel,
+  kFittedTableKernel,
+  kFittedMonotone,        ///< the fit's response a monotone curve (--response-shape monotone)
+  kFittedMonotoneKernel,  ///< and the crosstalk a kernel
+};
 
 /// The crosstalk kernel's radius of the kernel calibrations (pitches).
 inline constexpr double kKernelRadiusPitches = 3;
@@ -48,6 +60,8 @@ struct Condition {
 std::vector<Condition> StandardConditions();
 /// mismatch+kernel, mismatch+table+kernel (the lab preset).
 std::vector<Condition> KernelConditions();
+/// mismatch+monotone, mismatch+monotone+kernel (the lab preset).
+std::vector<Condition> MonotoneConditions();
 /// The lab preset's mismatch with every effect but `keep` switched off ("" : none kept);
 /// `keep` one of the names EffectNames() lists.
 Condition LabWithOnly(const std::string& keep, Calibration calibration);

@@ -95,6 +95,8 @@ constexpr Figures kMismatchFigures{0.1908, 11.00, 0.645, 11.36};
 constexpr Figures kTableFigures{0.1888, 2.112, 0.648, 19.41};
 constexpr Figures kKernelFigures{0.1641, 8.634, 0.709, 18.31};
 constexpr Figures kTableKernelFigures{0.1610, 3.923, 0.711, 18.31};
+constexpr Figures kMonotoneFigures{0.1884, 3.346, 0.677, 11.81};
+constexpr Figures kMonotoneKernelFigures{0.1715, 2.453, 1.078, 18.27};
 // The mismatched sensor's force p95 over the oracle's: measured 6.9.
 constexpr double kMismatchForceRatio = 3.45;
 
@@ -281,6 +283,41 @@ TEST(AccuracySweep, CouplingKernelFitRemovesTheFalseSlips) {
   EXPECT_LE(P95(table_kernel.force_percent), 0.7 * P95(with_kernel.force_percent));
   EXPECT_GT(P95(table_kernel.force_percent), P95(table.force_percent));
   EXPECT_GT(P95(table_kernel.force_percent), 2);  // the force goal: still not met
+}
+
+TEST(AccuracySweep, MonotoneResponseFitTakesTheSaturationShape) {
+  // The fit's response a flexible monotone curve fitted with the rest
+  // (`vtpipe calibrate --response-shape monotone`) instead of the exponential: the tanh no
+  // longer leaks into the offsets and the crosstalk, and with the kernel the slips keep
+  // what the kernel gave them.
+  const std::vector<Condition> monotone = MonotoneConditions();
+  const Samples& mismatch = Sweep(StandardConditions()[2]);
+  const Samples& table = Sweep(StandardConditions()[3]);
+  const Samples& table_kernel = Sweep(KernelConditions()[1]);
+  const Samples& ratio = Sweep(monotone[0]);
+  const Samples& kernel = Sweep(monotone[1]);
+  Print("mm+monotone", ratio);
+  Print("mm+monot+kernel", kernel);
+  ExpectWithin2x(ratio, kMonotoneFigures, "mismatch+monotone");
+  ExpectWithin2x(kernel, kMonotoneKernelFigures, "mismatch+monotone+kernel");
+  // With the ratio the far crosstalk still rings (measured precision 10/20); with the
+  // kernel every slip start is a true one (5/5), and no false slip in the hold.
+  EXPECT_EQ(ratio.recalled, ratio.true_slips);
+  EXPECT_GE(ratio.correct, 0.5 * (10.0 / 20) * ratio.reported);
+  EXPECT_EQ(kernel.recalled, kernel.true_slips);
+  EXPECT_EQ(kernel.correct, kernel.reported);
+  const int hold = HoldFalseSlips(monotone[1], 10);
+  std::printf(
+      "[ measured ] force p95: mismatch %.3f, +table %.3f, +table+kernel %.3f, +monotone "
+      "%.3f, +monotone+kernel %.3f %%; false slips in 10 s with monotone+kernel %d\n",
+      P95(mismatch.force_percent), P95(table.force_percent), P95(table_kernel.force_percent),
+      P95(ratio.force_percent), P95(kernel.force_percent), hold);
+  EXPECT_EQ(hold, 0);
+  // The force error: the monotone fit takes most of the exponential's (measured 11.0 →
+  // 3.35 %), and with the kernel the kernel is no longer biased by the shape's misfit:
+  // 3.92 % with the table and kernel → 2.45 % (the table alone 2.11 %).
+  EXPECT_LE(P95(ratio.force_percent), 0.4 * P95(mismatch.force_percent));
+  EXPECT_LE(P95(kernel.force_percent), 0.75 * P95(table_kernel.force_percent));
 }
 
 }  // namespace
