@@ -8,11 +8,15 @@
 /// non-ideality bounds the force figure (`--by-effect`: the lab preset with all effects but
 /// one off, over `--effect-seeds` sensors). docs/accuracy.md holds its output.
 /// The conditions: the four above, then mismatch+kernel and mismatch+table+kernel (the
-/// crosstalk fitted as a kernel, `vtpipe calibrate --crosstalk-kernel 3`); `--only a,b`
-/// runs those named alone (the goal lines need "mismatch"). `--effect-kernel` runs the
-/// by-effect lines calibrated with the kernel too, `--effects a,b` only those effects.
+/// crosstalk fitted as a kernel, `vtpipe calibrate --crosstalk-kernel 3`), then
+/// mismatch+monotone and mismatch+monotone+kernel (the fit's response a monotone curve,
+/// `--response-shape monotone`); `--only a,b` runs those named alone (the goal lines need
+/// "mismatch"). `--effect-kernel` runs the by-effect lines calibrated with the kernel too,
+/// `--effect-monotone` with the monotone response and the kernel, `--effects a,b` only
+/// those effects.
 ///   build/bench/accuracy_sweep [--seeds N] [--hold-seeds N] [--by-effect] [--effect-seeds N]
-///                              [--only names] [--effect-kernel] [--effects names]
+///                              [--only names] [--effect-kernel] [--effect-monotone]
+///                              [--effects names]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -246,16 +250,20 @@ int main(int argc, char** argv) {
                 effect_seeds);
     std::vector<Calibration> calibrations = {Calibration::kFitted};
     if (Flag(argc, argv, "--effect-kernel")) calibrations.push_back(Calibration::kFittedKernel);
+    if (Flag(argc, argv, "--effect-monotone")) {
+      calibrations.push_back(Calibration::kFittedMonotoneKernel);
+    }
     for (const std::string& effect : EffectNames()) {
       if (!Listed(effects, effect)) continue;
       std::vector<Condition> lines;
       for (const Calibration k : calibrations) {
         lines.push_back(LabWithOnly(effect, k));
         lines.push_back(LabWithout(effect, k));
-        if (k == Calibration::kFittedKernel) {
-          lines[lines.size() - 2].name += " +kernel";
-          lines.back().name += " +kernel";
-        }
+        const char* suffix = k == Calibration::kFittedKernel           ? " +kernel"
+                             : k == Calibration::kFittedMonotoneKernel ? " +monotone+kernel"
+                                                                       : "";
+        lines[lines.size() - 2].name += suffix;
+        lines.back().name += suffix;
       }
       for (const Condition& c : lines) {
         Samples s;
