@@ -12,11 +12,13 @@
 /// mismatch+monotone and mismatch+monotone+kernel (the fit's response a monotone curve,
 /// `--response-shape monotone`); `--only a,b` runs those named alone (the goal lines need
 /// "mismatch"). `--effect-kernel` runs the by-effect lines calibrated with the kernel too,
-/// `--effect-monotone` with the monotone response and the kernel, `--effects a,b` only
-/// those effects.
+/// `--effect-monotone` with the monotone response and the kernel, `--effect-no-ratio`
+/// without the 4-neighbour lines, `--effects a,b` only those effects, `--effect-lines
+/// only|without` only those lines.
 ///   build/bench/accuracy_sweep [--seeds N] [--hold-seeds N] [--by-effect] [--effect-seeds N]
 ///                              [--only names] [--effect-kernel] [--effect-monotone]
-///                              [--effects names]
+///                              [--effect-no-ratio] [--effects names]
+///                              [--effect-lines only|without]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -248,7 +250,8 @@ int main(int argc, char** argv) {
   if (Flag(argc, argv, "--by-effect")) {
     std::printf("\nby effect (lab preset, fitted; p95 of static cases, and slips; %d sensors):\n",
                 effect_seeds);
-    std::vector<Calibration> calibrations = {Calibration::kFitted};
+    std::vector<Calibration> calibrations;
+    if (!Flag(argc, argv, "--effect-no-ratio")) calibrations.push_back(Calibration::kFitted);
     if (Flag(argc, argv, "--effect-kernel")) calibrations.push_back(Calibration::kFittedKernel);
     if (Flag(argc, argv, "--effect-monotone")) {
       calibrations.push_back(Calibration::kFittedMonotoneKernel);
@@ -257,13 +260,14 @@ int main(int argc, char** argv) {
       if (!Listed(effects, effect)) continue;
       std::vector<Condition> lines;
       for (const Calibration k : calibrations) {
-        lines.push_back(LabWithOnly(effect, k));
-        lines.push_back(LabWithout(effect, k));
+        const std::size_t first = lines.size();
+        const std::string kinds = Text(argc, argv, "--effect-lines");  // only,without
+        if (Listed(kinds, "only")) lines.push_back(LabWithOnly(effect, k));
+        if (Listed(kinds, "without")) lines.push_back(LabWithout(effect, k));
         const char* suffix = k == Calibration::kFittedKernel           ? " +kernel"
                              : k == Calibration::kFittedMonotoneKernel ? " +monotone+kernel"
                                                                        : "";
-        lines[lines.size() - 2].name += suffix;
-        lines.back().name += suffix;
+        for (std::size_t i = first; i < lines.size(); ++i) lines[i].name += suffix;
       }
       for (const Condition& c : lines) {
         Samples s;

@@ -10,6 +10,7 @@ vtp_add_library(NAME tactile
     tactile_types.cpp
     # taxel calibration (add sources here)
     calibration_fit.cpp
+    calibration_fit_file.cpp
     calibration_fit_csv.cpp
     calibration_response_table.cpp
     calibration_response_curve.cpp
