@@ -1,6 +1,5 @@
 #include "stages/tactile/calibration_response_curve.h"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -28,11 +27,16 @@ MonotoneResponseCurve::MonotoneResponseCurve(double knot_spacing, std::vector<do
   }
 }
 
+int MonotoneResponseCurve::Segment(double q) const {
+  const double j = std::floor(q / spacing_);
+  // Compared as a double: a huge (or NaN) q must not reach the int conversion.
+  return j < segments() ? static_cast<int>(j) : segments();
+}
+
 double MonotoneResponseCurve::Value(double q) const {
   if (q <= 0) return slopes_.front() * q;
-  const int k_max = segments();
-  const int j = static_cast<int>(q / spacing_);
-  if (j >= k_max) return cumulative_.back() + slopes_.back() * (q - range());
+  const int j = Segment(q);
+  if (j == segments()) return cumulative_.back() + slopes_.back() * (q - range());
   const auto jz = static_cast<std::size_t>(j);
   const double u = q - j * spacing_;
   return cumulative_[jz] + slopes_[jz] * u +
@@ -41,8 +45,8 @@ double MonotoneResponseCurve::Value(double q) const {
 
 double MonotoneResponseCurve::Slope(double q) const {
   if (q <= 0) return slopes_.front();
-  const int j = static_cast<int>(q / spacing_);
-  if (j >= segments()) return slopes_.back();
+  const int j = Segment(q);
+  if (j == segments()) return slopes_.back();
   const auto jz = static_cast<std::size_t>(j);
   const double t = (q - j * spacing_) / spacing_;
   return slopes_[jz] + (slopes_[jz + 1] - slopes_[jz]) * t;
@@ -55,7 +59,7 @@ void MonotoneResponseCurve::SlopeDerivatives(double q, std::vector<double>& d) c
     d[0] = q;
     return;
   }
-  const int j = std::min(static_cast<int>(q / spacing_), k_max);
+  const int j = Segment(q);
   // R(q_j) = Σ_{m<j} h·(s_m + s_{m+1})/2: h/2 for the two ends, h for the knots between.
   for (int m = 0; m <= j; ++m) {
     const bool end = m == 0 || m == j;

@@ -36,6 +36,9 @@ class MonotoneResponseCurve {
   void SlopeDerivatives(double q, std::vector<double>& d) const;
 
  private:
+  /// The segment j of q > 0 (q_j ≤ q < q_j+1), or K past the last knot (and for NaN).
+  int Segment(double q) const;
+
   double spacing_ = 0;
   std::vector<double> slopes_;
   std::vector<double> cumulative_;  ///< R(q_k)

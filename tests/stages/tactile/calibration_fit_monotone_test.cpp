@@ -53,6 +53,8 @@ TEST(MonotoneResponseCurve, IsTheIntegralOfItsInterpolatedSlopes) {
     }
   }
   for (double q = -1; q < 10; q += 0.01) EXPECT_LT(curve.Value(q), curve.Value(q + 0.01));
+  EXPECT_DOUBLE_EQ(curve.Value(1e300), 0.4 * 1e300);  // far past the knots: no int overflow
+  EXPECT_TRUE(std::isnan(curve.Value(NAN)));
   EXPECT_THROW(MonotoneResponseCurve(0.0, {1, 1}), std::invalid_argument);
   EXPECT_THROW(MonotoneResponseCurve(1.0, {1}), std::invalid_argument);
   EXPECT_THROW(MonotoneResponseCurve(1.0, {1, 0}), std::invalid_argument);
