@@ -4,7 +4,8 @@
 // Conditions: oracle (true calibration), fitted (`vtpipe calibrate`'s fit of a lab session
 // on the default sensor), mismatch (the lab preset's non-idealities, fitted the same way)
 // and mismatch+table (its response curve from the session's uniform loads), each of the
-// last two also with the crosstalk fitted as a kernel (+kernel). The figures
+// last two also with the crosstalk fitted as a kernel (+kernel), and mismatch+monotone and
+// mismatch+monotone+kernel (the fit's response a monotone curve). The figures
 // are those docs/accuracy.md publishes for this reduced sweep; each bound is within 2× of
 // its figure (bench/accuracy_sweep runs the full sweep). Where a goal is not met, a test
 // shows what bounds it.
