@@ -321,5 +321,31 @@ TEST(AccuracySweep, MonotoneResponseFitTakesTheSaturationShape) {
   EXPECT_LE(P95(kernel.force_percent), 0.75 * P95(table_kernel.force_percent));
 }
 
+TEST(AccuracySweep, ForceWithTheMonotoneFitIsBoundByTheAreaSpread) {
+  // With the monotone response and the kernel the force goal (2 %) is still not met; of
+  // the lab effects the per-taxel sensing area is what the fit cannot take (a spatial
+  // filter by the contact's curvature, invisible to uniform loads).
+  const Samples& lab = Sweep(MonotoneConditions()[1]);
+  const Samples& without =
+      Sweep(LabWithout("area_spread", Calibration::kFittedMonotoneKernel), true);
+  const Samples& only = Sweep(LabWithOnly("area_spread", Calibration::kFittedMonotoneKernel), true);
+  const Samples& oracle = Sweep(StandardConditions()[0]);
+  Print("mm+mono+k w/o area", without);
+  Print("only area +mono+k", only);
+  std::printf(
+      "[ measured ] force p95: monotone+kernel %.3f, without area spread %.3f, only it %.3f, "
+      "oracle %.3f %%\n",
+      P95(lab.force_percent), P95(without.force_percent), P95(only.force_percent),
+      P95(oracle.force_percent));
+  // Measured 2.45 % (lab preset), 2.18 % without the area spread, 2.45 % with only it
+  // (the oracle 1.59 %).
+  EXPECT_GT(P95(lab.force_percent), 2);  // the goal, not met: this test shows why
+  EXPECT_GE(P95(only.force_percent), 0.9 * P95(lab.force_percent));
+  EXPECT_GE(P95(only.force_percent), 1.3 * P95(oracle.force_percent));
+  EXPECT_LE(P95(without.force_percent), 0.95 * P95(lab.force_percent));
+  EXPECT_LE(P95(only.force_percent), 2 * 2.446);
+  EXPECT_LE(P95(without.force_percent), 2 * 2.184);
+}
+
 }  // namespace
 }  // namespace vtp::sweep
