@@ -8,11 +8,17 @@
 /// non-ideality bounds the force figure (`--by-effect`: the lab preset with all effects but
 /// one off, over `--effect-seeds` sensors). docs/accuracy.md holds its output.
 /// The conditions: the four above, then mismatch+kernel and mismatch+table+kernel (the
-/// crosstalk fitted as a kernel, `vtpipe calibrate --crosstalk-kernel 3`); `--only a,b`
-/// runs those named alone (the goal lines need "mismatch"). `--effect-kernel` runs the
-/// by-effect lines calibrated with the kernel too, `--effects a,b` only those effects.
+/// crosstalk fitted as a kernel, `vtpipe calibrate --crosstalk-kernel 3`), then
+/// mismatch+monotone and mismatch+monotone+kernel (the fit's response a monotone curve,
+/// `--response-shape monotone`); `--only a,b` runs those named alone (the goal lines need
+/// "mismatch"). `--effect-kernel` runs the by-effect lines calibrated with the kernel too,
+/// `--effect-monotone` with the monotone response and the kernel, `--effect-no-ratio`
+/// without the 4-neighbour lines, `--effects a,b` only those effects, `--effect-lines
+/// only|without` only those lines.
 ///   build/bench/accuracy_sweep [--seeds N] [--hold-seeds N] [--by-effect] [--effect-seeds N]
-///                              [--only names] [--effect-kernel] [--effects names]
+///                              [--only names] [--effect-kernel] [--effect-monotone]
+///                              [--effect-no-ratio] [--effects names]
+///                              [--effect-lines only|without]
 ///                              [--slip-noise-k K] [--slip-min-speed M] [--slips-only]
 ///                              [--centroid-above-break]
 /// `--slip-noise-k K`: ShearSlip judges slip against the centroid's own noise
@@ -221,6 +227,7 @@ int main(int argc, char** argv) {
   Samples mismatch;
   std::vector<Condition> conditions = StandardConditions();
   for (const Condition& c : KernelConditions()) conditions.push_back(c);
+  for (const Condition& c : MonotoneConditions()) conditions.push_back(c);
   const std::string only = Text(argc, argv, "--only");
   const std::string effects = Text(argc, argv, "--effects");
   const std::string noise_k = Text(argc, argv, "--slip-noise-k");
@@ -257,18 +264,24 @@ int main(int argc, char** argv) {
   if (Flag(argc, argv, "--by-effect")) {
     std::printf("\nby effect (lab preset, fitted; p95 of static cases, and slips; %d sensors):\n",
                 effect_seeds);
-    std::vector<Calibration> calibrations = {Calibration::kFitted};
+    std::vector<Calibration> calibrations;
+    if (!Flag(argc, argv, "--effect-no-ratio")) calibrations.push_back(Calibration::kFitted);
     if (Flag(argc, argv, "--effect-kernel")) calibrations.push_back(Calibration::kFittedKernel);
+    if (Flag(argc, argv, "--effect-monotone")) {
+      calibrations.push_back(Calibration::kFittedMonotoneKernel);
+    }
     for (const std::string& effect : EffectNames()) {
       if (!Listed(effects, effect)) continue;
       std::vector<Condition> lines;
       for (const Calibration k : calibrations) {
-        lines.push_back(LabWithOnly(effect, k));
-        lines.push_back(LabWithout(effect, k));
-        if (k == Calibration::kFittedKernel) {
-          lines[lines.size() - 2].name += " +kernel";
-          lines.back().name += " +kernel";
-        }
+        const std::size_t first = lines.size();
+        const std::string kinds = Text(argc, argv, "--effect-lines");  // only,without
+        if (Listed(kinds, "only")) lines.push_back(LabWithOnly(effect, k));
+        if (Listed(kinds, "without")) lines.push_back(LabWithout(effect, k));
+        const char* suffix = k == Calibration::kFittedKernel           ? " +kernel"
+                             : k == Calibration::kFittedMonotoneKernel ? " +monotone+kernel"
+                                                                       : "";
+        for (std::size_t i = first; i < lines.size(); ++i) lines[i].name += suffix;
       }
       for (const Condition& c : lines) {
         Samples s;

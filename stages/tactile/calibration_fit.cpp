@@ -85,6 +85,10 @@ struct Params {
   double kappa = 0;
   double ghost = 0;
   std::vector<double> kernel;  ///< one per kernel offset
+  /// The monotone response (empty: the exponential, κ): ln of its slopes, θ_0 = 0 fixed,
+  /// and the curve they give (pressures / P).
+  std::vector<double> theta;
+  MonotoneResponseCurve curve;
 
   /// q: the coupled pressure of a reading.
   double Coupled(const Reading& r) const {
@@ -96,6 +100,21 @@ struct Params {
 
 /// The global unknowns, in their fixed order after the 3 per taxel.
 enum Global { kRatio, kKappa, kGhost, kGlobals };
+
+/// R and its derivatives at q under `p`'s response (the monotone curve's θ: SlopeDerivatives).
+Response Respond(const Params& p, double q) {
+  if (p.curve.empty()) return EvaluateResponse(q, p.kappa);
+  Response r;
+  r.value = p.curve.Value(q);
+  r.d_pressure = p.curve.Slope(q);
+  return r;
+}
+
+MonotoneResponseCurve CurveOf(double spacing, const std::vector<double>& theta) {
+  std::vector<double> slopes(theta.size());
+  for (std::size_t k = 0; k < theta.size(); ++k) slopes[k] = std::exp(theta[k]);
+  return MonotoneResponseCurve(spacing, std::move(slopes));
+}
 
 /// Owns a cholmod_common for the SPQR solves.
 class SparseLeastSquares {
@@ -172,7 +191,8 @@ class Fitter {
     converged = false;
     Step(/*linear_only=*/true);
     double cost = Cost(params_);
-    if (!fitted_[kRatio] && !fitted_[kKappa] && !fitted_[kGhost] && params_.kernel.empty()) {
+    if (!fitted_[kRatio] && !fitted_[kKappa] && !fitted_[kGhost] && params_.kernel.empty() &&
+        params_.theta.empty()) {
       converged = true;
       return 1;
     }
@@ -203,13 +223,25 @@ class Fitter {
     return it;
   }
 
+  /// From here on R is the monotone curve of `segments` segments `spacing` apart (scaled),
+  /// started from the exponential's slopes exp(−κ·q_k); κ is no longer fitted.
+  void UseMonotone(double spacing, int segments) {
+    params_.theta.assign(static_cast<std::size_t>(segments) + 1, 0.0);
+    for (int k = 1; k <= segments; ++k) {
+      params_.theta[static_cast<std::size_t>(k)] = -params_.kappa * spacing * k;
+    }
+    params_.curve = CurveOf(spacing, params_.theta);
+    params_.kappa = 0;
+    fitted_[kKappa] = false;
+  }
+
   const Params& params() const { return params_; }
   const std::vector<Reading>& readings() const { return readings_; }
   int Slot(int taxel) const { return slot_[static_cast<std::size_t>(taxel)]; }
 
   double Predict(const Params& p, const Reading& r) const {
     const auto a = static_cast<std::size_t>(Slot(r.taxel));
-    const Response resp = EvaluateResponse(p.Coupled(r), p.kappa);
+    const Response resp = Respond(p, p.Coupled(r));
     return p.offset[a] + p.drift[a] * r.time + p.gain[a] * resp.value;
   }
 
@@ -219,8 +251,14 @@ class Fitter {
     if (!linear_only) {
       for (const bool f : fitted_) n += f ? 1 : 0;
       n += static_cast<int>(params_.kernel.size());
+      n += Shapes();
     }
     return n;
+  }
+
+  /// The monotone curve's fitted slopes θ_1..θ_K (0 with the exponential).
+  int Shapes() const {
+    return params_.theta.empty() ? 0 : static_cast<int>(params_.theta.size()) - 1;
   }
 
   void Step(bool linear_only) { params_ = Apply(params_, Delta(linear_only), 1); }
@@ -236,6 +274,9 @@ class Fitter {
       column[static_cast<std::size_t>(g)] = fitted_[static_cast<std::size_t>(g)] ? next++ : -1;
     const long first_kernel = next;  // the kernel's taps after the fitted globals
     const std::size_t taps = params_.kernel.size();
+    const long first_shape = first_kernel + static_cast<long>(taps);  // then θ_1..θ_K
+    const auto shapes = static_cast<std::size_t>(Shapes());
+    std::vector<double> d_slopes;
     std::vector<long> ti, tj;
     std::vector<double> tx, b(static_cast<std::size_t>(m));
     ti.reserve(static_cast<std::size_t>(m) * 5);
@@ -250,7 +291,8 @@ class Fitter {
       const Reading& r = readings_[static_cast<std::size_t>(k)];
       const auto a = static_cast<std::size_t>(Slot(r.taxel));
       const long base = static_cast<long>(a) * 3;
-      const Response resp = EvaluateResponse(params_.Coupled(r), params_.kappa);
+      const double q = params_.Coupled(r);
+      const Response resp = Respond(params_, q);
       b[static_cast<std::size_t>(k)] = r.counts - Predict(params_, r);
       add(k, base, 1.0);
       // Without drift the column is kept (zero) so the layout does not change.
@@ -264,11 +306,22 @@ class Fitter {
         for (std::size_t t = 0; t < taps; ++t) {
           if (r.kernel[t] != 0) add(k, first_kernel + static_cast<long>(t), slope * r.kernel[t]);
         }
+        if (shapes > 0) {
+          // dR/dθ_m = s_m · dR/ds_m.
+          params_.curve.SlopeDerivatives(q, d_slopes);
+          const std::vector<double>& s = params_.curve.slopes();
+          for (std::size_t m = 1; m <= shapes; ++m) {
+            if (d_slopes[m] != 0) {
+              add(k, first_shape + static_cast<long>(m) - 1, params_.gain[a] * s[m] * d_slopes[m]);
+            }
+          }
+        }
       }
     }
     const std::vector<double> solved = solver_.Solve(m, n_cols, ti, tj, tx, b);
     // Back to the fixed layout: the taxels' 3 each, then every global (0 when not fitted).
-    std::vector<double> delta(static_cast<std::size_t>(first_global) + kGlobals + taps, 0.0);
+    std::vector<double> delta(static_cast<std::size_t>(first_global) + kGlobals + taps + shapes,
+                              0.0);
     std::copy_n(solved.begin(), first_global, delta.begin());
     if (!linear_only) {
       for (int g = 0; g < kGlobals; ++g) {
@@ -280,6 +333,10 @@ class Fitter {
       for (std::size_t t = 0; t < taps; ++t) {
         delta[static_cast<std::size_t>(first_global) + kGlobals + t] =
             solved[static_cast<std::size_t>(first_kernel) + t];
+      }
+      for (std::size_t m = 0; m < shapes; ++m) {
+        delta[static_cast<std::size_t>(first_global) + kGlobals + taps + m] =
+            solved[static_cast<std::size_t>(first_shape) + m];
       }
     }
     return delta;
@@ -297,6 +354,13 @@ class Fitter {
     out.ghost += step * delta[3 * active_.size() + kGhost];
     for (std::size_t t = 0; t < out.kernel.size(); ++t) {
       out.kernel[t] += step * delta[3 * active_.size() + kGlobals + t];
+    }
+    if (!out.theta.empty()) {
+      const std::size_t first = 3 * active_.size() + kGlobals + out.kernel.size();
+      for (std::size_t m = 1; m < out.theta.size(); ++m) {
+        out.theta[m] += step * delta[first + m - 1];
+      }
+      out.curve = CurveOf(out.curve.knot_spacing(), out.theta);
     }
     return out;
   }
@@ -476,6 +540,16 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
                   options.fit_saturation, options.fit_scan_ghost && n_taps == 0,
                   static_cast<int>(n_taps));
     fit.iterations = fitter.Run(options.max_iterations, fit.converged);
+    if (options.response_shape == ResponseShape::kMonotone) {
+      // The monotone curve's knots up to the largest coupled load the exponential fit sees.
+      const int segments = std::max(options.response_segments, 1);
+      double q_top = 0;
+      for (const Reading& r : fitter.readings()) {
+        q_top = std::max(q_top, fitter.params().Coupled(r));
+      }
+      fitter.UseMonotone(q_top / segments, segments);
+      fit.iterations += fitter.Run(options.max_iterations, fit.converged);
+    }
     const Params& p = fitter.params();
 
     // Taxels with a gain far below the median do not respond: dead; fit again without them.
@@ -518,6 +592,9 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
     for (std::size_t t = 0; t < n_taps; ++t) fit.coupling_kernel[t].value = p.kernel[t];
     const double kappa = p.kappa / p_scale;
     fit.saturation_pressure_pa = kappa > 1e-12 / p_scale ? 1 / kappa : 0;
+    fit.response_curve =
+        p.curve.empty() ? MonotoneResponseCurve()
+                        : MonotoneResponseCurve(p.curve.knot_spacing() * p_scale, p.curve.slopes());
     double sum_sq = 0, max_abs = 0;
     std::vector<double> taxel_sq(nz, 0);
     for (const Reading& r : fitter.readings()) {
@@ -542,130 +619,6 @@ CalibrationFit FitCalibration(const CalibrationRecording& rec,
     break;
   }
   return fit;
-}
-
-CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFitOptions& options) {
-  CalibrationData data;
-  data.sensor_id = fit.sensor_id;
-  data.rows = fit.rows;
-  data.cols = fit.cols;
-  const int n = fit.taxels();
-  const auto nz = static_cast<std::size_t>(n);
-  std::vector<double> live_gain, live_offset;
-  for (std::size_t i = 0; i < nz; ++i) {
-    if (fit.gain_counts_per_pa[i] > 0) {
-      live_gain.push_back(fit.gain_counts_per_pa[i]);
-      live_offset.push_back(fit.offset_counts[i]);
-    }
-  }
-  const double median_gain = Median(live_gain), median_offset = Median(live_offset);
-  const double sign = fit.inverted ? -1 : 1;
-  data.gain_pa_per_count.resize(nz);
-  data.offset_counts.resize(nz);
-  for (std::size_t i = 0; i < nz; ++i) {
-    const bool live = fit.gain_counts_per_pa[i] > 0;
-    const double g = live ? fit.gain_counts_per_pa[i] : median_gain;
-    const double o = live ? fit.offset_counts[i] : median_offset;
-    data.gain_pa_per_count[i] = sign / g;
-    data.offset_counts[i] = fit.inverted ? options.adc_max_counts - o : o;
-  }
-  data.dead = fit.dead;
-  if (!fit.coupling_kernel.empty()) {
-    if (fit.wraps_columns && fit.cols > 2) {
-      // On a cylinder the kernel's columns wrap: every entry C_ij listed (offsets that land
-      // on one taxel of a narrow cylinder summed).
-      data.crosstalk_symmetric = false;
-      data.crosstalk_triplets = KernelEntries(fit.rows, fit.cols, true, fit.coupling_kernel);
-    } else {
-      data.crosstalk_kernel = fit.coupling_kernel;
-    }
-  } else if (fit.scan_ghost_ratio != 0) {
-    // Non-symmetric: every entry C_ij listed, the ghost added to the left neighbour's.
-    data.crosstalk_symmetric = false;
-    const bool wraps = fit.wraps_columns && fit.cols > 2;
-    for (int r = 0; r < fit.rows; ++r) {
-      for (int c = 0; c < fit.cols; ++c) {
-        const int i = r * fit.cols + c;
-        const double left = fit.coupling_ratio + fit.scan_ghost_ratio;
-        if (c > 0) data.crosstalk_triplets.push_back({i, i - 1, left});
-        if (fit.coupling_ratio == 0) continue;
-        if (c == 0 && wraps)
-          data.crosstalk_triplets.push_back({i, i + fit.cols - 1, fit.coupling_ratio});
-        if (c + 1 < fit.cols) data.crosstalk_triplets.push_back({i, i + 1, fit.coupling_ratio});
-        if (c + 1 == fit.cols && wraps)
-          data.crosstalk_triplets.push_back({i, i - c, fit.coupling_ratio});
-        if (r > 0) data.crosstalk_triplets.push_back({i, i - fit.cols, fit.coupling_ratio});
-        if (r + 1 < fit.rows)
-          data.crosstalk_triplets.push_back({i, i + fit.cols, fit.coupling_ratio});
-      }
-    }
-  } else if (fit.coupling_ratio != 0) {
-    if (fit.wraps_columns && fit.cols > 2) {
-      for (int r = 0; r < fit.rows; ++r) {
-        for (int c = 0; c < fit.cols; ++c) {
-          const int i = r * fit.cols + c;
-          const int right = r * fit.cols + (c + 1) % fit.cols;  // wraps at the last column
-          data.crosstalk_triplets.push_back(
-              {std::min(i, right), std::max(i, right), fit.coupling_ratio});
-          if (r + 1 < fit.rows)
-            data.crosstalk_triplets.push_back({i, i + fit.cols, fit.coupling_ratio});
-        }
-      }
-    } else {
-      data.crosstalk_ratio = fit.coupling_ratio;
-    }
-  }
-  if (fit.saturation_pressure_pa > 0) {
-    const double q_max = options.pwl_range * std::max(fit.max_coupled_pressure_pa, 1.0);
-    const double q_min = -0.05 * std::max(fit.max_coupled_pressure_pa, 1.0);
-    data.pwl.emplace_back(
-        SaturationInverseCurve(fit.saturation_pressure_pa, q_min, q_max, options.pwl_points));
-  }
-  return data;
-}
-
-std::vector<CouplingKernelTap> KernelOffsets(double radius_pitches) {
-  std::vector<CouplingKernelTap> taps;
-  if (!(radius_pitches > 0)) return taps;
-  const int reach = static_cast<int>(std::floor(radius_pitches + 1e-9));
-  const double r2 = radius_pitches * radius_pitches + 1e-9;
-  for (int dr = -reach; dr <= reach; ++dr) {
-    for (int dc = -reach; dc <= reach; ++dc) {
-      if ((dr != 0 || dc != 0) && dr * dr + dc * dc <= r2) taps.push_back({dr, dc, 0});
-    }
-  }
-  return taps;
-}
-
-double UniformCouplingGain(const CalibrationFit& fit, int i) {
-  const int r = i / fit.cols, c = i % fit.cols;
-  const bool wraps = fit.wraps_columns && fit.cols > 2;
-  if (fit.coupling_kernel.empty()) {
-    const int neighbours =
-        (r > 0) + (r + 1 < fit.rows) + (c > 0 || wraps) + (c + 1 < fit.cols || wraps);
-    return 1 + fit.coupling_ratio * neighbours;
-  }
-  double gain = 1;
-  for (const CouplingKernelTap& tap : fit.coupling_kernel) {
-    const int rr = r + tap.drow, cc = c + tap.dcol;
-    if (rr < 0 || rr >= fit.rows || ((cc < 0 || cc >= fit.cols) && !wraps)) continue;
-    gain += tap.value;
-  }
-  return gain;
-}
-
-PiecewiseLinear SaturationInverseCurve(double saturation_pressure_pa, double q_min_pa,
-                                       double q_max_pa, int points) {
-  points = std::max(points, 2);
-  std::vector<float> xs, ys;
-  for (int k = 0; k < points; ++k) {
-    const double q = q_min_pa + (q_max_pa - q_min_pa) * k / (points - 1);
-    const auto x = static_cast<float>(SaturationResponse(q, saturation_pressure_pa));
-    if (!xs.empty() && !(x > xs.back())) continue;  // float resolution near saturation
-    xs.push_back(x);
-    ys.push_back(static_cast<float>(q));
-  }
-  return PiecewiseLinear(std::move(xs), std::move(ys));
 }
 
 }  // namespace vtp

@@ -4,7 +4,8 @@
 // Conditions: oracle (true calibration), fitted (`vtpipe calibrate`'s fit of a lab session
 // on the default sensor), mismatch (the lab preset's non-idealities, fitted the same way)
 // and mismatch+table (its response curve from the session's uniform loads), each of the
-// last two also with the crosstalk fitted as a kernel (+kernel). The figures
+// last two also with the crosstalk fitted as a kernel (+kernel), and mismatch+monotone and
+// mismatch+monotone+kernel (the fit's response a monotone curve). The figures
 // are those docs/accuracy.md publishes for this reduced sweep; each bound is within 2× of
 // its figure (bench/accuracy_sweep runs the full sweep). Where a goal is not met, a test
 // shows what bounds it.
@@ -95,6 +96,8 @@ constexpr Figures kMismatchFigures{0.1908, 11.00, 0.645, 11.36};
 constexpr Figures kTableFigures{0.1888, 2.112, 0.648, 19.41};
 constexpr Figures kKernelFigures{0.1641, 8.634, 0.709, 18.31};
 constexpr Figures kTableKernelFigures{0.1610, 3.923, 0.711, 18.31};
+constexpr Figures kMonotoneFigures{0.1884, 3.346, 0.677, 11.81};
+constexpr Figures kMonotoneKernelFigures{0.1715, 2.453, 1.078, 18.27};
 // The mismatched sensor's force p95 over the oracle's: measured 6.9.
 constexpr double kMismatchForceRatio = 3.45;
 
@@ -281,6 +284,67 @@ TEST(AccuracySweep, CouplingKernelFitRemovesTheFalseSlips) {
   EXPECT_LE(P95(table_kernel.force_percent), 0.7 * P95(with_kernel.force_percent));
   EXPECT_GT(P95(table_kernel.force_percent), P95(table.force_percent));
   EXPECT_GT(P95(table_kernel.force_percent), 2);  // the force goal: still not met
+}
+
+TEST(AccuracySweep, MonotoneResponseFitTakesTheSaturationShape) {
+  // The fit's response a flexible monotone curve fitted with the rest
+  // (`vtpipe calibrate --response-shape monotone`) instead of the exponential: the tanh no
+  // longer leaks into the offsets and the crosstalk, and with the kernel the slips keep
+  // what the kernel gave them.
+  const std::vector<Condition> monotone = MonotoneConditions();
+  const Samples& mismatch = Sweep(StandardConditions()[2]);
+  const Samples& table = Sweep(StandardConditions()[3]);
+  const Samples& table_kernel = Sweep(KernelConditions()[1]);
+  const Samples& ratio = Sweep(monotone[0]);
+  const Samples& kernel = Sweep(monotone[1]);
+  Print("mm+monotone", ratio);
+  Print("mm+monot+kernel", kernel);
+  ExpectWithin2x(ratio, kMonotoneFigures, "mismatch+monotone");
+  ExpectWithin2x(kernel, kMonotoneKernelFigures, "mismatch+monotone+kernel");
+  // With the ratio the far crosstalk still rings (measured precision 10/20); with the
+  // kernel every slip start is a true one (5/5), and no false slip in the hold.
+  EXPECT_EQ(ratio.recalled, ratio.true_slips);
+  EXPECT_GE(ratio.correct, 0.5 * (10.0 / 20) * ratio.reported);
+  EXPECT_EQ(kernel.recalled, kernel.true_slips);
+  EXPECT_EQ(kernel.correct, kernel.reported);
+  const int hold = HoldFalseSlips(monotone[1], 10);
+  std::printf(
+      "[ measured ] force p95: mismatch %.3f, +table %.3f, +table+kernel %.3f, +monotone "
+      "%.3f, +monotone+kernel %.3f %%; false slips in 10 s with monotone+kernel %d\n",
+      P95(mismatch.force_percent), P95(table.force_percent), P95(table_kernel.force_percent),
+      P95(ratio.force_percent), P95(kernel.force_percent), hold);
+  EXPECT_EQ(hold, 0);
+  // The force error: the monotone fit takes most of the exponential's (measured 11.0 →
+  // 3.35 %), and with the kernel the kernel is no longer biased by the shape's misfit:
+  // 3.92 % with the table and kernel → 2.45 % (the table alone 2.11 %).
+  EXPECT_LE(P95(ratio.force_percent), 0.4 * P95(mismatch.force_percent));
+  EXPECT_LE(P95(kernel.force_percent), 0.75 * P95(table_kernel.force_percent));
+}
+
+TEST(AccuracySweep, ForceWithTheMonotoneFitIsBoundByTheAreaSpread) {
+  // With the monotone response and the kernel the force goal (2 %) is still not met; of
+  // the lab effects the per-taxel sensing area is what the fit cannot take (a spatial
+  // filter by the contact's curvature, invisible to uniform loads).
+  const Samples& lab = Sweep(MonotoneConditions()[1]);
+  const Samples& without =
+      Sweep(LabWithout("area_spread", Calibration::kFittedMonotoneKernel), true);
+  const Samples& only = Sweep(LabWithOnly("area_spread", Calibration::kFittedMonotoneKernel), true);
+  const Samples& oracle = Sweep(StandardConditions()[0]);
+  Print("mm+mono+k w/o area", without);
+  Print("only area +mono+k", only);
+  std::printf(
+      "[ measured ] force p95: monotone+kernel %.3f, without area spread %.3f, only it %.3f, "
+      "oracle %.3f %%\n",
+      P95(lab.force_percent), P95(without.force_percent), P95(only.force_percent),
+      P95(oracle.force_percent));
+  // Measured 2.45 % (lab preset), 2.18 % without the area spread, 2.45 % with only it
+  // (the oracle 1.59 %).
+  EXPECT_GT(P95(lab.force_percent), 2);  // the goal, not met: this test shows why
+  EXPECT_GE(P95(only.force_percent), 0.9 * P95(lab.force_percent));
+  EXPECT_GE(P95(only.force_percent), 1.3 * P95(oracle.force_percent));
+  EXPECT_LE(P95(without.force_percent), 0.95 * P95(lab.force_percent));
+  EXPECT_LE(P95(only.force_percent), 2 * 2.446);
+  EXPECT_LE(P95(without.force_percent), 2 * 2.184);
 }
 
 }  // namespace
