@@ -665,7 +665,7 @@ void BM_HandWrittenLatency(benchmark::State& state, double rate_hz) {
         }
         const EventCount::Key key = consumer_wake.PrepareWait();
         if (ring.HasData() || producer_done.load(std::memory_order_acquire)) {
-          consumer_wake.CancelWait();
+          consumer_wake.CancelWait(key);
           continue;
         }
         consumer_wake.Wait(key, kMaxParkNs);

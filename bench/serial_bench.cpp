@@ -286,7 +286,7 @@ void RunStage(const std::vector<std::vector<std::uint8_t>>& frames, double rate_
         // The executor's park (Executor::Idle): prepare, look again, wait to the deadline.
         const vtp::EventCount::Key key = group_wake.PrepareWait();
         if (stage.process_requested()) {
-          group_wake.CancelWait();
+          group_wake.CancelWait(key);
         } else {
           group_wake.Wait(key, deadline - now);
         }

@@ -87,7 +87,7 @@ class EdgeBase {
     if (overflow_ == Overflow::kBlock && producer_wake_ && !same_group_ &&
         producer_wake_->HasWaitersAfterStore() &&
         indices_->SizeAfterPop() <= wake_producer_at_size_) {
-      producer_wake_->NotifyAll();
+      producer_wake_->WakeWaiters();
     }
   }
   /// Waits for room on a full blocking edge; false when the graph is aborting.
@@ -107,7 +107,7 @@ class EdgeBase {
       if (producer_wake_ == nullptr) continue;
       const EventCount::Key key = producer_wake_->PrepareWait();
       if (ring.HasRoom()) {
-        producer_wake_->CancelWait();
+        producer_wake_->CancelWait(key);
         break;
       }
       producer_wake_->Wait(key, 1'000'000);
@@ -149,46 +149,21 @@ class Edge final : public EdgeBase {
   /// pooled message, its reference given back).
   template <class M>
   void Push(M&& item) {
-    switch (overflow()) {
-      case Overflow::kBlock:
-        while (!ring_.TryPush(std::forward<M>(item))) {
-          if (!WaitForRoom(ring_)) {
-            metrics().dropped_newest.Add();  // only while aborting
-            Discard(item);
-            return;
-          }
-        }
-        break;
-      case Overflow::kDropNewest:
-        if (!ring_.TryPush(std::forward<M>(item))) {
-          metrics().dropped_newest.Add();
-          Discard(item);
-          return;
-        }
-        break;
-      case Overflow::kDropOldest: {
-        Item copy(std::forward<M>(item));
-        Item evicted{};
-        if (ring_.PushEvictingOldest(std::move(copy), &evicted)) {
-          metrics().dropped_oldest.Add();
-          Discard(evicted);
-        }
-        break;
-      }
-    }
-    AfterPush(ring_);
+    Emplace(std::forward<M>(item));
   }
 
-  /// Producer side, payloads that travel by value: constructs the message in the ring's
-  /// slot from `args` (a Message's fields), with Push's overflow policy.
+  /// Producer side: constructs the ring's item in its slot from `args` (a Message's
+  /// fields, or an Item), with the overflow policy. A pooled slot that is not sent
+  /// (dropped, or evicted later) has its reference given back.
   template <class... Args>
-  void Emplace(Args&&... args) requires(!kPooled) {
+  void Emplace(Args&&... args) {
     switch (overflow()) {
       case Overflow::kBlock:
         // TryEmplace constructs only when it succeeds, so forwarding again is safe.
         while (!ring_.TryEmplace(std::forward<Args>(args)...)) {
           if (!WaitForRoom(ring_)) {
             metrics().dropped_newest.Add();  // only while aborting
+            DiscardUnsent(args...);
             return;
           }
         }
@@ -196,11 +171,19 @@ class Edge final : public EdgeBase {
       case Overflow::kDropNewest:
         if (!ring_.TryEmplace(std::forward<Args>(args)...)) {
           metrics().dropped_newest.Add();
+          DiscardUnsent(args...);
           return;
         }
         break;
       case Overflow::kDropOldest:
-        if (ring_.PushEvictingOldest(Item(std::forward<Args>(args)...))) {
+        // An evicted Message<T> is destroyed in the ring; an evicted slot is handed back.
+        if constexpr (kPooled) {
+          Item evicted = nullptr;
+          if (ring_.PushEvictingOldest(Item(std::forward<Args>(args)...), &evicted)) {
+            metrics().dropped_oldest.Add();
+            Discard(evicted);
+          }
+        } else if (ring_.PushEvictingOldest(Item(std::forward<Args>(args)...))) {
           metrics().dropped_oldest.Add();
         }
         break;
@@ -221,6 +204,15 @@ class Edge final : public EdgeBase {
  private:
   void Discard(Item& item) {
     if constexpr (kPooled) MessagePool<T>::Release(pool_.get(), item);
+  }
+  /// A pooled push's one argument is the slot that was not sent.
+  template <class... Args>
+  void DiscardUnsent(Args&... args) {
+    if constexpr (kPooled) {
+      static_assert(sizeof...(Args) == 1, "a pooled edge pushes one slot pointer");
+      Item item(args...);
+      Discard(item);
+    }
   }
 
   SpscRing<Item> ring_;

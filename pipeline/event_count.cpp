@@ -2,6 +2,8 @@
 
 #include "pipeline/check.h"
 
+#include <bit>
+
 #include <linux/futex.h>
 #include <linux/membarrier.h>
 #include <sys/syscall.h>
@@ -38,8 +40,15 @@ void HeavyBarrier() {
 
 }  // namespace internal
 
+std::uint32_t* EventCount::EpochWord() {
+  static_assert(sizeof(word_) == sizeof(std::uint64_t));
+  // The kernel reads the 32-bit half that holds the epoch.
+  return reinterpret_cast<std::uint32_t*>(&word_) +
+         (std::endian::native == std::endian::little ? 1 : 0);
+}
+
 void EventCount::Wait(Key key, std::int64_t timeout_ns) {
-  if (epoch_.load(std::memory_order_acquire) == key) {
+  if (EpochOf(word_.load(std::memory_order_acquire)) == key) {
     timespec timeout{};
     timespec* timeout_ptr = nullptr;
     if (timeout_ns >= 0) {
@@ -47,16 +56,26 @@ void EventCount::Wait(Key key, std::int64_t timeout_ns) {
       timeout.tv_nsec = static_cast<long>(timeout_ns % 1'000'000'000);
       timeout_ptr = &timeout;
     }
-    syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&epoch_), FUTEX_WAIT_PRIVATE, key,
-            timeout_ptr, nullptr, 0);
+    syscall(SYS_futex, EpochWord(), FUTEX_WAIT_PRIVATE, key, timeout_ptr, nullptr, 0);
   }
-  waiters_.fetch_sub(1, std::memory_order_seq_cst);
+  Withdraw(key);
+}
+
+void EventCount::WakeWaiters() {
+  std::uint64_t word = word_.load(std::memory_order_relaxed);
+  while (WaitersOf(word) != 0) {
+    if (word_.compare_exchange_weak(word, NextEpoch(word), std::memory_order_seq_cst)) {
+      syscall(SYS_futex, EpochWord(), FUTEX_WAKE_PRIVATE, INT32_MAX, nullptr, nullptr, 0);
+      return;
+    }
+  }
 }
 
 void EventCount::NotifyAll() {
-  epoch_.fetch_add(1, std::memory_order_release);
-  syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&epoch_), FUTEX_WAKE_PRIVATE, INT32_MAX,
-          nullptr, nullptr, 0);
+  std::uint64_t word = word_.load(std::memory_order_relaxed);
+  while (!word_.compare_exchange_weak(word, NextEpoch(word), std::memory_order_seq_cst)) {
+  }
+  syscall(SYS_futex, EpochWord(), FUTEX_WAKE_PRIVATE, INT32_MAX, nullptr, nullptr, 0);
 }
 
 }  // namespace vtp

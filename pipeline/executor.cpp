@@ -453,7 +453,7 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
   if (until_deadline <= 0) return;
   const EventCount::Key key = group.wake.PrepareWait();
   if (GroupHasWork(group)) {
-    group.wake.CancelWait();
+    group.wake.CancelWait(key);
     return;
   }
   // spin_then_park asks to be woken the learned margin early; park a little early, then

@@ -1,6 +1,8 @@
 # Concurrency tests carry the label "concurrency": .ci/run runs them again under TSan.
 vtp_add_test(NAME ring_buffer_test SOURCES ring_buffer_test.cpp LIBS vtp::pipeline
              LABELS concurrency)
+vtp_add_test(NAME ring_batch_test SOURCES ring_batch_test.cpp LIBS vtp::pipeline
+             LABELS concurrency)
 vtp_add_test(NAME event_count_test SOURCES event_count_test.cpp LIBS vtp::pipeline
              LABELS concurrency)
 vtp_add_test(NAME graph_loader_test SOURCES graph_loader_test.cpp LIBS vtp::stages)

@@ -63,7 +63,7 @@ bool WaitUntil(EventCount& event_count, Ready ready, WaitStats& stats) {
   while (!ready()) {
     const EventCount::Key key = event_count.PrepareWait();
     if (ready()) {
-      event_count.CancelWait();
+      event_count.CancelWait(key);
       return true;
     }
     ++stats.parks;
@@ -77,35 +77,37 @@ bool WaitUntil(EventCount& event_count, Ready ready, WaitStats& stats) {
   return true;
 }
 
-// Whether NotifyIfWaiting would see a parked thread. Observes the waiter count without
-// private access: the epoch (the key) changes only when a notify found a waiter.
+// Whether NotifyIfWaiting would see a waiter announced since the last notify. Observes
+// the waiter count without private access: the epoch (the key) changes only when a
+// notify found a waiter. (A notify it makes takes the announcements with it.)
 bool HasWaiters(EventCount& event_count) {
   const EventCount::Key before = event_count.PrepareWait();
-  event_count.CancelWait();
+  event_count.CancelWait(before);
   // Our own announcement is withdrawn; any remaining waiter makes this notify real.
   event_count.NotifyIfWaiting();
   const EventCount::Key after = event_count.PrepareWait();
-  event_count.CancelWait();
+  event_count.CancelWait(after);
   return after != before;
 }
 
 TEST(EventCountTest, NotifyWithoutWaitersIsANoOp) {
   EventCount event_count;
   const EventCount::Key key = event_count.PrepareWait();
-  event_count.CancelWait();
+  event_count.CancelWait(key);
   for (int i = 0; i < 10; ++i) event_count.NotifyIfWaiting();
-  EXPECT_EQ(event_count.PrepareWait(), key) << "no waiter: the epoch must not move";
-  event_count.CancelWait();
+  const EventCount::Key again = event_count.PrepareWait();
+  EXPECT_EQ(again, key) << "no waiter: the epoch must not move";
+  event_count.CancelWait(again);
   EXPECT_FALSE(HasWaiters(event_count));
 }
 
 TEST(EventCountTest, NotifyAllAlwaysAdvancesTheEpoch) {
   EventCount event_count;
   const EventCount::Key key = event_count.PrepareWait();
-  event_count.CancelWait();
+  event_count.CancelWait(key);
   event_count.NotifyAll();
   const EventCount::Key next = event_count.PrepareWait();
-  event_count.CancelWait();
+  event_count.CancelWait(next);
   EXPECT_NE(next, key);
 }
 
@@ -124,12 +126,39 @@ TEST(EventCountTest, NotifyBetweenPrepareAndWaitIsNotLost) {
 
 TEST(EventCountTest, CancelWaitWithdrawsTheWaiter) {
   EventCount event_count;
-  event_count.PrepareWait();
-  event_count.PrepareWait();
-  event_count.CancelWait();
-  EXPECT_TRUE(HasWaiters(event_count));
-  event_count.CancelWait();
+  const EventCount::Key first = event_count.PrepareWait();
+  const EventCount::Key second = event_count.PrepareWait();
+  event_count.CancelWait(second);
+  EXPECT_TRUE(HasWaiters(event_count)) << "the first waiter is still announced";
+  event_count.CancelWait(first);  // HasWaiters' notify took its announcement: nothing
   EXPECT_FALSE(HasWaiters(event_count));
+  // Both withdrawn before any notify: nobody is seen.
+  const EventCount::Key third = event_count.PrepareWait();
+  const EventCount::Key fourth = event_count.PrepareWait();
+  event_count.CancelWait(fourth);
+  event_count.CancelWait(third);
+  EXPECT_FALSE(HasWaiters(event_count));
+}
+
+// A notify takes the announcements of its epoch with it: of many notifiers after one
+// PrepareWait only the first wakes (the epoch moves once), while the waiter has not run
+// yet; a waiter withdrawing with the old key after that changes nothing, and a waiter
+// announced in the new epoch is seen again.
+TEST(EventCountTest, ANotifyTakesTheAnnouncementsWithIt) {
+  EventCount event_count;
+  const EventCount::Key key = event_count.PrepareWait();
+  for (int i = 0; i < 10; ++i) event_count.NotifyIfWaiting();
+  const EventCount::Key probe = event_count.PrepareWait();
+  EXPECT_EQ(probe, key + 1) << "ten notifies after one PrepareWait must end one epoch";
+  event_count.CancelWait(probe);
+  const Clock::time_point start = Clock::now();
+  event_count.Wait(key, /*timeout_ns=*/10'000'000'000);  // stale key: returns at once
+  EXPECT_LT(Clock::now() - start, std::chrono::seconds(5));
+  event_count.CancelWait(key);  // a second withdrawal with the old key: nothing
+  EXPECT_FALSE(HasWaiters(event_count));
+  const EventCount::Key next = event_count.PrepareWait();
+  EXPECT_TRUE(HasWaiters(event_count));
+  event_count.CancelWait(next);
 }
 
 TEST(EventCountTest, WaitTimesOutWhenNobodyNotifies) {
