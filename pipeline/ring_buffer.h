@@ -275,9 +275,10 @@ class SpscRing : public SpscRingIndices {
     if (bytes != 0) std::memcpy(to, from, bytes);
   }
   /// Small trivially copyable items are copied inline, a cache line's worth (64 bytes, a
-  /// few vector moves) at a time. Measured against the alternatives in ring_bench's 8-byte
-  /// batches: item by item through the index mask 1.5-1.7x boost, a memcpy call per run
-  /// (what a plain loop over the run compiles to) 1.1x, this 1.8-2.0x.
+  /// few vector moves) at a time. ring_bench's 8-byte batches, variants run alternately
+  /// on a loaded machine (load 2-4, docs/benchmarks.md): item by item through the index
+  /// mask 1.46-1.73x boost, a memcpy call per run (what a plain loop over the run
+  /// compiles to) 1.05-1.16x, this 1.67-1.97x.
   static constexpr std::size_t kLineBytes = 64;
   static constexpr bool kCopiesByLines =
       std::is_trivially_copyable_v<T> && !kCopiesAsBytes && kLineBytes % sizeof(T) == 0;
