@@ -71,6 +71,7 @@ class Chain {
   /// The calibrated frame of the last Step (Pa).
   const TactileFrame& pressure() const { return pressure_; }
   TactileSimModel& model() { return model_; }
+  const ContactFeatureExtractor& features() const { return features_; }
 
  private:
   TactileSimModel model_;

@@ -34,3 +34,7 @@ vtp_add_test(NAME slip_noise_sweep_test
   SOURCES slip_noise_sweep_test.cpp ../../testing/tactile_sweep.cpp
           ../../testing/tactile_sweep_measure.cpp
   LIBS vtp::stages)
+# What bounds the force of small contacts near the array's corner (the sweep's chain).
+vtp_add_test(NAME small_contact_force_test
+  SOURCES small_contact_force_test.cpp ../../testing/tactile_sweep.cpp
+  LIBS vtp::stages)
