@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "stages/tactile/median.h"
+
 namespace vtp {
 
 namespace {
@@ -408,13 +410,6 @@ void CheckRecording(const CalibrationRecording& rec) {
       }
     }
   }
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 }  // namespace

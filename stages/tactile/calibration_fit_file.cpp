@@ -8,18 +8,9 @@
 #include <vector>
 
 #include "stages/tactile/calibration_fit.h"
+#include "stages/tactile/median.h"
 
 namespace vtp {
-namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-}  // namespace
 
 CalibrationData ToCalibrationData(const CalibrationFit& fit, const CalibrationFitOptions& options) {
   CalibrationData data;

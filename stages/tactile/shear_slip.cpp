@@ -92,7 +92,8 @@ bool ShearSlipTracker::Settled(const Track& t) const {
           std::fabs(t.load_rate_per_s) <= p_.slip_max_load_rate_per_s);
 }
 
-void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, ShearSlipEventBuffer& events) {
+void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, bool settled,
+                                  ShearSlipEventBuffer& events) {
   const bool slipping = (t.flags & kFlagSlip) != 0;
   const bool by_noise = p_.slip_noise_k > 0;
   const bool ready = by_noise ? t.significance.warm() : t.velocity.full();
@@ -104,7 +105,6 @@ void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, ShearSlipEventBuf
     }
     return;
   }
-  const bool settled = Settled(t);
   // The measure against its limit: the step displacement against dr, or the slope against
   // its noise-scaled threshold (1).
   double measure = 0, limit = 1;
@@ -175,8 +175,9 @@ void ShearSlipTracker::Step(Track& t, const ContactSet::Contact& c, std::int64_t
   } else if (f < p_.over_force_n - p_.force_hysteresis_n) {
     t.flags &= ~static_cast<std::uint32_t>(kFlagOver);
   }
-  if (p_.slip_noise_k > 0) t.significance.Add(t_ns, c.x_m, c.y_m, Settled(t));
-  UpdateSlip(t, t_ns, events);
+  const bool settled = Settled(t);
+  if (p_.slip_noise_k > 0) t.significance.Add(t_ns, c.x_m, c.y_m, settled);
+  UpdateSlip(t, t_ns, settled, events);
 }
 
 ShearSlipTracker::Result ShearSlipTracker::Update(const ContactSet& in, std::int64_t t_ns,

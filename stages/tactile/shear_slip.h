@@ -190,7 +190,8 @@ class ShearSlipTracker {
   void StartTrack(Track& track, const ContactSet::Contact& c);
   void Step(Track& track, const ContactSet::Contact& c, std::int64_t t_ns,
             ShearSlipEventBuffer& events);
-  void UpdateSlip(Track& track, std::int64_t t_ns, ShearSlipEventBuffer& events);
+  /// `settled`: Settled(track) for this frame.
+  void UpdateSlip(Track& track, std::int64_t t_ns, bool settled, ShearSlipEventBuffer& events);
   /// Touching for a full velocity window, the load steady: a slip may start.
   bool Settled(const Track& track) const;
 

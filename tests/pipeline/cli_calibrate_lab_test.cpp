@@ -35,6 +35,14 @@ class CalibrateLab : public ::testing::Test {
     args.insert(args.begin(), VTPIPE_BINARY);
     return testing::RunChild(args, (dir_ / "child").string());
   }
+  /// The session `--sim --lab-session --set nonideal=lab --set seed=3` records.
+  static CalibrationRecording LabSession() {
+    TactileSimParams p;
+    p.mismatch.nonideal = "lab";
+    p.seed = 3;
+    TactileSimModel model(p);
+    return RecordLabCalibration(model);
+  }
   fs::path dir_ =
       fs::temp_directory_path() / ("vtp_cli_calibrate_lab_" + std::to_string(::getpid()));
 };
@@ -49,11 +57,7 @@ TEST_F(CalibrateLab, WritesTheLibrarysLabSessionFitWithAndWithoutTheTable) {
                       "seed=3", "--response-table", "--out", table_path});
   ASSERT_EQ(b.exit_code, 0) << b.err;
 
-  TactileSimParams p;
-  p.mismatch.nonideal = "lab";
-  p.seed = 3;
-  TactileSimModel model(p);
-  const CalibrationRecording rec = RecordLabCalibration(model);
+  const CalibrationRecording rec = LabSession();
   const CalibrationFit fit = FitCalibration(rec);
   EXPECT_EQ(ReadCalibrationFile(fit_path), ToCalibrationData(fit));
   const CalibrationData table = ReadCalibrationFile(table_path);
@@ -70,11 +74,7 @@ TEST_F(CalibrateLab, CrosstalkKernelWritesTheLibrarysKernelFit) {
                       "seed=3", "--crosstalk-kernel", "3", "--out", path});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_NE(a.out.find("coupling kernel"), std::string::npos) << a.out;
-  TactileSimParams p;
-  p.mismatch.nonideal = "lab";
-  p.seed = 3;
-  TactileSimModel model(p);
-  const CalibrationRecording rec = RecordLabCalibration(model);
+  const CalibrationRecording rec = LabSession();
   CalibrationFitOptions options;
   options.coupling_kernel_radius_pitches = 3;
   const CalibrationData file = ReadCalibrationFile(path);
@@ -91,11 +91,7 @@ TEST_F(CalibrateLab, MonotoneResponseWritesTheLibrarysMonotoneFit) {
                       "--response-segments", "6", "--out", path});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_NE(a.out.find("monotone response, 6 segments"), std::string::npos) << a.out;
-  TactileSimParams p;
-  p.mismatch.nonideal = "lab";
-  p.seed = 3;
-  TactileSimModel model(p);
-  const CalibrationRecording rec = RecordLabCalibration(model);
+  const CalibrationRecording rec = LabSession();
   CalibrationFitOptions options;
   options.coupling_kernel_radius_pitches = 3;
   options.response_shape = ResponseShape::kMonotone;

@@ -60,24 +60,26 @@ std::vector<Condition> StandardConditions() {
       {"oracle", {}, 0, Calibration::kOracle}, {"fitted", {}, 0, Calibration::kFitted}, lab, table};
 }
 
+namespace {
+
+/// The lab preset's mismatched sensor ("mismatch") under another name and calibration.
+Condition Mismatch(const std::string& name, Calibration calibration) {
+  Condition c = StandardConditions()[2];
+  c.name = name;
+  c.calibration = calibration;
+  return c;
+}
+
+}  // namespace
+
 std::vector<Condition> KernelConditions() {
-  Condition kernel = StandardConditions()[2];
-  kernel.name = "mismatch+kernel";
-  kernel.calibration = Calibration::kFittedKernel;
-  Condition both = kernel;
-  both.name = "mismatch+table+kernel";
-  both.calibration = Calibration::kFittedTableKernel;
-  return {kernel, both};
+  return {Mismatch("mismatch+kernel", Calibration::kFittedKernel),
+          Mismatch("mismatch+table+kernel", Calibration::kFittedTableKernel)};
 }
 
 std::vector<Condition> MonotoneConditions() {
-  Condition ratio = StandardConditions()[2];
-  ratio.name = "mismatch+monotone";
-  ratio.calibration = Calibration::kFittedMonotone;
-  Condition kernel = ratio;
-  kernel.name = "mismatch+monotone+kernel";
-  kernel.calibration = Calibration::kFittedMonotoneKernel;
-  return {ratio, kernel};
+  return {Mismatch("mismatch+monotone", Calibration::kFittedMonotone),
+          Mismatch("mismatch+monotone+kernel", Calibration::kFittedMonotoneKernel)};
 }
 
 Condition LabWithOnly(const std::string& keep, Calibration calibration) {
