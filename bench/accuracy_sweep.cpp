@@ -21,11 +21,20 @@
 ///                              [--effect-lines only|without]
 ///                              [--slip-noise-k K] [--slip-min-speed M] [--slips-only]
 ///                              [--centroid-above-break]
+///                              [--hold-placements N] [--hold-from P] [--holds-only]
+///                              [--trace-holds] [--seed-from S] [--centroid-above-make]
 /// `--slip-noise-k K`: ShearSlip judges slip against the centroid's own noise
 /// (slip_noise_k, SlipSignificance) instead of the paper's dr, no slope below M m/s being
 /// slip (slip_min_speed_m_s); `--centroid-above-break`: the slip trials' centroids
-/// weighted by the pressure above the break threshold; `--slips-only`: no static
-/// cases.
+/// weighted by the pressure above the break threshold (`--centroid-above-make`: above the
+/// make threshold, ContactFeatures' centroid_above_make); `--slips-only`: no static
+/// cases (with `--by-effect` too, which then prints each line's slips per speed).
+/// `--hold-placements N`: N holds per sensor, each at another position and start
+/// time (placement 0 the sweep's, after its slip trials; 1 the hold alone; more seeded
+/// apart), from placement `--hold-from P` (default 0); `--holds-only`: no slip trials;
+/// `--trace-holds`: at each false start in a hold, the centroid's path and the taxels
+/// that crossed the break threshold over the last 64 frames.
+/// Defaults: one hold, the sweep's.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -234,18 +243,36 @@ int main(int argc, char** argv) {
   const std::string min_speed = Text(argc, argv, "--slip-min-speed");
   const bool slips_only = Flag(argc, argv, "--slips-only");
   const bool above_break = Flag(argc, argv, "--centroid-above-break");
+  const bool above_make = Flag(argc, argv, "--centroid-above-make");
+  const int hold_placements = Arg(argc, argv, "--hold-placements", 1);
+  const int hold_from = Arg(argc, argv, "--hold-from", 0);
+  const int seed_from = Arg(argc, argv, "--seed-from", 1);  // sensors seed_from..seeds
+  const bool holds_only = Flag(argc, argv, "--holds-only");
   for (const Condition& c : conditions) {
     if (!Listed(only, c.name)) continue;
     Samples all;
-    for (int seed = 1; seed <= seeds; ++seed) {
-      const vtp::CalibrationData cal = Calibrate(c, seed, dir, seed == 1);
+    for (int seed = seed_from; seed <= seeds; ++seed) {
+      const vtp::CalibrationData cal = Calibrate(c, seed, dir, seed == seed_from);
       Grid grid;
       grid.hold_s = seed <= hold_seeds ? 60 : 0;
       if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
       if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
       grid.centroid_above_break = above_break;
-      if (!slips_only) all.Append(MeasureStatic(c, cal, seed, grid));
-      all.Append(MeasureSlip(c, cal, seed, grid));
+      grid.centroid_above_make = above_make;
+      grid.hold_placements = hold_placements;
+      grid.hold_first_placement = hold_from;
+      grid.slip_trials = !holds_only;
+      grid.trace_holds = Flag(argc, argv, "--trace-holds");
+      if (!slips_only && !holds_only) all.Append(MeasureStatic(c, cal, seed, grid));
+      const Samples slip = MeasureSlip(c, cal, seed, grid);
+      if (hold_placements > 1 || hold_from > 0) {
+        std::printf("  %s sensor %d false slips per hold (placements %d..%d):", c.name.c_str(),
+                    seed, hold_from, hold_placements - 1);
+        for (const int n : slip.hold_false_each) std::printf(" %d", n);
+        std::printf("\n");
+        std::fflush(stdout);
+      }
+      all.Append(slip);
     }
     std::printf("%s:\n", c.name.c_str());
     Print(c.name, all);
@@ -289,7 +316,11 @@ int main(int argc, char** argv) {
           const vtp::CalibrationData cal = Calibrate(c, seed, dir);
           Grid grid;
           grid.hold_s = 10;
-          s.Append(MeasureStatic(c, cal, seed, grid));
+          if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
+          if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
+          grid.centroid_above_break = above_break;
+          grid.centroid_above_make = above_make;
+          if (!slips_only) s.Append(MeasureStatic(c, cal, seed, grid));
           s.Append(MeasureSlip(c, cal, seed, grid));
         }
         const Samples r = Subset(s, Resolved);
@@ -302,6 +333,7 @@ int main(int argc, char** argv) {
             Quantile(r.force_percent, 0.95), Quantile(r.orientation_deg, 0.95), s.correct,
             s.reported, s.recalled, s.true_slips, Quantile(s.latency_ms, 0.95), s.hold_false_slips,
             s.hold_s);
+        if (slips_only) Breakdown(s, Grid{});
         std::fflush(stdout);
       }
     }

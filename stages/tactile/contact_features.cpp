@@ -150,16 +150,16 @@ void ContactFeatureExtractor::FillContact(const ContactSegment& s, const TaxelGr
   if (radius_m > 0) out.phi_rad = (out.x_m - 0.5 * (grid.cols - 1) * pitch) / radius_m;
 }
 
-void ContactFeatureExtractor::CentroidAboveBreak(int s, const TaxelGrid& grid, float break_pa,
-                                                 double radius_m, ContactSet::Contact& out) const {
+void ContactFeatureExtractor::CentroidAbove(int s, const TaxelGrid& grid, float floor_pa,
+                                            double radius_m, ContactSet::Contact& out) const {
   const std::int32_t stride = segmenter_.PaddedIndex(1, 0) - segmenter_.PaddedIndex(0, 0);
   double sum = 0, sum_x = 0, sum_y = 0;
   for (const TaxelRun& r : segmenter_.runs()) {
     if (segmenter_.SegmentOf(r) != s) continue;
     const int row = r.padded / stride - 1, col = r.padded % stride - 1;
     for (int j = 0; j < r.length; ++j) {
-      const double w =
-          grid.values[static_cast<std::size_t>(row * grid.cols + col + j)] - double{break_pa};
+      const double w = std::max(
+          0.0, grid.values[static_cast<std::size_t>(row * grid.cols + col + j)] - double{floor_pa});
       sum += w;
       sum_x += w * (col + j);
       sum_y += w * row;
@@ -299,7 +299,11 @@ ContactFeatureExtractor::Result ContactFeatureExtractor::Update(const TaxelGrid&
     const std::int32_t s = order_[static_cast<std::size_t>(i)];
     ContactSet::Contact& c = contacts.contacts[static_cast<std::size_t>(i)];
     FillContact(segments[static_cast<std::size_t>(s)], view, cylinder_radius_m, c);
-    if (p_.centroid_above_break) CentroidAboveBreak(s, view, brk, cylinder_radius_m, c);
+    if (p_.centroid_above_make) {
+      CentroidAbove(s, view, static_cast<float>(make), cylinder_radius_m, c);
+    } else if (p_.centroid_above_break) {
+      CentroidAbove(s, view, brk, cylinder_radius_m, c);
+    }
     if (p_.fit_orientation && c.eccentricity >= p_.fit_min_eccentricity) {
       FitOrientation(s, view, c);
     }

@@ -31,7 +31,11 @@
 ///    `centroid_above_break`, Σ (p − b)·x / Σ (p − b), b the break threshold: a rim taxel
 ///    that crosses b joins or leaves with a weight near 0, where with p it moves the
 ///    centroid by b·d / Σ p at once (15–65 µm on the sweep's 8 mm sphere at 1.2 N, the
-///    jumps a noise-scaled slip test reads as slip: docs/accuracy.md);
+///    jumps a noise-scaled slip test reads as slip: docs/accuracy.md); with
+///    `centroid_above_make`, Σ (p − m)⁺·x / Σ (p − m)⁺, m the make threshold: a faint
+///    blob of taxels above b that a flickering rim taxel connects to the region joins
+///    with weight ~0 too (with b its taxels, each up to m − b above b, jump the centroid
+///    by tens of µm at once on a kernel-calibrated mismatched sensor: docs/accuracy.md);
 ///  - orientation_rad = ½·atan2(2μ11, μ20 − μ02), the major axis from +x toward +y, in
 ///    (−π/2, π/2], with μ the pressure-weighted central second moments of the region;
 ///    with `fit_orientation`, for contacts at least `fit_min_eccentricity` eccentric, the
@@ -96,6 +100,7 @@ struct ContactFeaturesParams {
   double fit_min_eccentricity = 0.6;
   double fit_max_angle_sigma_rad = 0.0035;
   bool centroid_above_break = false;
+  bool centroid_above_make = false;
 
   template <class V>
   void Visit(V& v) {
@@ -123,6 +128,10 @@ struct ContactFeaturesParams {
     v("centroid_above_break", centroid_above_break,
       "centroid weighted by the pressure above the break threshold (a rim taxel joins with "
       "weight ~0: no jump); false: by the pressure");
+    v("centroid_above_make", centroid_above_make,
+      "centroid weighted by the pressure above the make threshold, taxels below it 0 (a "
+      "faint blob the region gains through a rim taxel adds no weight); over "
+      "centroid_above_break");
   }
 };
 
@@ -169,9 +178,10 @@ class ContactFeatureExtractor {
 
   /// Which previous contact each region continues (claim_ per region, -1 for none).
   void MatchPrevious(int regions);
-  /// x_m, y_m (and phi_rad) weighted by the pressure above `break_pa` over segment `s`.
-  void CentroidAboveBreak(int s, const TaxelGrid& grid, float break_pa, double radius_m,
-                          ContactSet::Contact& out) const;
+  /// x_m, y_m (and phi_rad) weighted by the pressure above `floor_pa` (0 below it) over
+  /// segment `s`.
+  void CentroidAbove(int s, const TaxelGrid& grid, float floor_pa, double radius_m,
+                     ContactSet::Contact& out) const;
   void FillContact(const ContactSegment& s, const TaxelGrid& grid, double radius_m,
                    ContactSet::Contact& out) const;
   void RememberRuns(int count);

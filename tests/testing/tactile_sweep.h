@@ -100,6 +100,8 @@ struct Samples {
   int slow_true_slips = 0, slow_recalled = 0;  ///< of them, below 5 mm/s
   int reported = 0, correct = 0;               ///< SlipStarted events; those inside a true interval
   int hold_false_slips = 0;                    ///< over the 60 s holds
+  std::vector<int> hold_false_each;            ///< per hold, in the order run
+  std::vector<double> hold_false_at_s;         ///< each false start's time in its hold
   double hold_s = 0;
   void Append(const Samples& o);
 };
@@ -112,9 +114,17 @@ struct Grid {
   std::vector<double> slip_speeds_m_s = {0.002, 0.005, 0.01, 0.02, 0.05};
   bool ramp_onsets = true;  ///< step and ramp onsets (else step only)
   double hold_s = 60;       ///< static hold for false slips (0: none)
-  double slip_noise_k = 0;  ///< ShearSlip's slip_noise_k (0: the paper's dr rule)
+  /// Holds per sensor at placements [hold_first_placement, hold_placements): each another
+  /// position and start time (placement 0 the sweep's, drawn after the slip trials';
+  /// 1 the same stream from its start; k >= 2 a stream of its own).
+  int hold_placements = 1;
+  int hold_first_placement = 0;
+  bool slip_trials = true;   ///< false: the holds alone
+  bool trace_holds = false;  ///< print the last frames at each false start in a hold
+  double slip_noise_k = 0;   ///< ShearSlip's slip_noise_k (0: the paper's dr rule)
   double slip_min_speed_m_s = ShearSlipParams{}.slip_min_speed_m_s;  ///< with slip_noise_k
   bool centroid_above_break = false;  ///< slip trials: ContactFeatures' centroid_above_break
+  bool centroid_above_make = false;   ///< slip trials: ContactFeatures' centroid_above_make
   /// The largest true taxel pressure of an in-range case: the session's highest load.
   double calibrated_max_pa = 40e3;
 };

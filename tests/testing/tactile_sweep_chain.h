@@ -24,10 +24,11 @@ inline constexpr double kDeg = std::numbers::pi / 180;
 class Chain {
  public:
   Chain(const TactileSimParams& p, const CalibrationData& cal, bool fit_orientation,
-        bool centroid_above_break = false)
+        bool centroid_above_break = false, bool centroid_above_make = false)
       : model_(p),
         calibrator_(cal, CalibratorOptions()),
-        features_(Features(fit_orientation, centroid_above_break), kMaxTaxels) {}
+        features_(Features(fit_orientation, centroid_above_break, centroid_above_make),
+                  kMaxTaxels) {}
 
   static TaxelCalibratorOptions CalibratorOptions() {
     TaxelCalibratorOptions o;
@@ -35,9 +36,11 @@ class Chain {
     o.drift_tau_s = 5;
     return o;
   }
-  static ContactFeaturesParams Features(bool fit_orientation, bool centroid_above_break = false) {
+  static ContactFeaturesParams Features(bool fit_orientation, bool centroid_above_break = false,
+                                        bool centroid_above_make = false) {
     ContactFeaturesParams f;
     f.centroid_above_break = centroid_above_break;
+    f.centroid_above_make = centroid_above_make;
     f.threshold_pa = 50;
     f.noise_frames = 100;
     f.noise_k = 6;

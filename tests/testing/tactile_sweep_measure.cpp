@@ -2,7 +2,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "stages/sim/random.h"
 #include "stages/tactile/axis_angle.h"
@@ -130,30 +132,100 @@ Samples MeasureStatic(const Condition& c, const CalibrationData& cal, std::int64
 
 namespace {
 
-/// One slip trial (speed 0: the static hold of `duration_s`); adds to `out`.
-void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed, Random& r,
-               double speed_m_s, bool ramp, double duration_s, int tag, const Grid& grid,
-               Samples& out) {
+/// The last frames of a hold, printed at a false start (Grid::trace_holds): the
+/// centroid's path and which taxels crossed the break threshold.
+class HoldTrace {
+ public:
+  static constexpr int kFrames = 70;
+  void Add(const Chain& chain, const ContactSet& set) {
+    Entry& e = ring_[static_cast<std::size_t>(n_ % kFrames)];
+    ++n_;
+    e.count = set.count;
+    e.x_m = set.count > 0 ? set.contacts[0].x_m : 0;
+    e.y_m = set.count > 0 ? set.contacts[0].y_m : 0;
+    e.force_n = set.count > 0 ? set.contacts[0].force_n : 0;
+    const double brk = chain.features().break_threshold_pa();
+    const auto& v = chain.pressure().values;
+    for (std::size_t i = 0; i < e.above.size(); ++i) {
+      e.above[i] = i < static_cast<std::size_t>(chain.pressure().size()) && v[i] > brk;
+      e.pa[i] = i < static_cast<std::size_t>(chain.pressure().size()) ? v[i] : 0;
+    }
+  }
+  void Print(std::int64_t seed, double t_s, const Chain& chain) const {
+    if (n_ < kFrames) return;
+    const Entry& now = At(0);
+    std::printf("    trace sensor %lld t %.4f s: contacts %d, force %.3f N, break %.1f Pa\n",
+                static_cast<long long>(seed), t_s, now.count, now.force_n,
+                chain.features().break_threshold_pa());
+    for (const int back : {1, 2, 4, 8, 16, 32, 64}) {
+      const Entry& e = At(back);
+      std::printf("      %2d frames back: centroid moved %+7.2f, %+7.2f um\n", back,
+                  1e6 * (now.x_m - e.x_m), 1e6 * (now.y_m - e.y_m));
+    }
+    for (int back = 0; back < 64; ++back) {  // crossings, newest first
+      const Entry& a = At(back);
+      const Entry& b = At(back + 1);
+      for (std::size_t i = 0; i < a.above.size(); ++i) {
+        if (a.above[i] == b.above[i]) continue;
+        std::printf(
+            "      %2d back: taxel (%zu, %zu) %s (%.1f -> %.1f Pa), centroid step %+.2f, "
+            "%+.2f um\n",
+            back, i / 16, i % 16, a.above[i] ? "joins" : "leaves", b.pa[i], a.pa[i],
+            1e6 * (a.x_m - b.x_m), 1e6 * (a.y_m - b.y_m));
+      }
+    }
+  }
+
+ private:
+  struct Entry {
+    int count = 0;
+    double x_m = 0, y_m = 0, force_n = 0;
+    std::array<bool, 256> above{};
+    std::array<float, 256> pa{};
+  };
+  const Entry& At(int back) const {
+    return ring_[static_cast<std::size_t>((n_ - 1 - back + 10 * kFrames) % kFrames)];
+  }
+  std::vector<Entry> ring_ = std::vector<Entry>(kFrames);
+  long n_ = 0;
+};
+
+/// Where and when a slip trial (or hold) starts: all the random draws of one trial.
+struct TrialPlacement {
+  double x0 = 0, y0 = 0, direction = 0, onset = 0, t0 = 0;
+};
+
+TrialPlacement DrawPlacement(Random& r) {
+  TrialPlacement a;
+  Place(0, r, a.x0, a.y0);
+  a.x0 = 0.5 * kLastCentreM + 0.5 * (a.x0 - 0.5 * kLastCentreM);  // within ±10 mm of the middle
+  a.y0 = 0.5 * kLastCentreM + 0.5 * (a.y0 - 0.5 * kLastCentreM);
+  a.direction = 2 * std::numbers::pi * r.Uniform();
+  a.onset = kOnsetS + 0.001 * r.Uniform();  // at any phase of the frame clock
+  // Not later: the default drift (0.5 counts/s, random sign) takes a taxel from its
+  // offset (100 ± 10 counts) to the ADC's 0 rail in about 200 s.
+  a.t0 = 5 + 55 * r.Uniform();
+  return a;
+}
+
+/// One slip trial (speed 0: the static hold of `duration_s`) at `at`; adds to `out`.
+void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed,
+               const TrialPlacement& at, double speed_m_s, bool ramp, double duration_s, int tag,
+               const Grid& grid, Samples& out) {
   const TactileSimParams p = [&] {
     TactileSimParams q = SensorParams(c, seed);
     q.peak_force_n = kSlipForceN;
     q.contact_radius_m = kSlipRadiusM;
     return q;
   }();
-  double x0 = 0, y0 = 0;
-  Place(0, r, x0, y0);
-  x0 = 0.5 * kLastCentreM + 0.5 * (x0 - 0.5 * kLastCentreM);  // within ±10 mm of the middle
-  y0 = 0.5 * kLastCentreM + 0.5 * (y0 - 0.5 * kLastCentreM);
-  const double direction = 2 * std::numbers::pi * r.Uniform();
-  const double onset = kOnsetS + 0.001 * r.Uniform();  // at any phase of the frame clock
-  // Not later: the default drift (0.5 counts/s, random sign) takes a taxel from its
-  // offset (100 ± 10 counts) to the ADC's 0 rail in about 200 s.
-  const double t0 = 5 + 55 * r.Uniform();
+  const double x0 = at.x0, y0 = at.y0, direction = at.direction, onset = at.onset, t0 = at.t0;
   const double end = speed_m_s > 0 ? onset + kSlideS : duration_s;
   const double until = speed_m_s > 0 ? end + kAfterS : duration_s;
-  Chain chain(p, cal, false, grid.centroid_above_break);
+  Chain chain(p, cal, false, grid.centroid_above_break, grid.centroid_above_make);
   chain.Prime(t0);
+  if (speed_m_s == 0) out.hold_false_each.push_back(0);
   ShearSlipTracker tracker(SlipParams(grid));
+  HoldTrace trace;
   double first = std::nan("");
   int false_starts = 0;
   const auto frames = static_cast<std::int64_t>(until * kRateHz);
@@ -178,10 +250,14 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
     }
     ShearSlipEventBuffer events;
     tracker.Update(set, Ns(t0 + t), tracked, events);
+    if (grid.trace_holds && speed_m_s == 0) trace.Add(chain, set);
     for (const TactileEvent& e : events.view()) {
       if (e.kind != TactileEvent::Kind::kSlipStarted) continue;
       if (speed_m_s == 0) {
+        if (grid.trace_holds) trace.Print(seed, t, chain);
         ++out.hold_false_slips;
+        ++out.hold_false_each.back();
+        out.hold_false_at_s.push_back(t);
         continue;
       }
       ++out.reported;
@@ -219,11 +295,22 @@ Samples MeasureSlip(const Condition& c, const CalibrationData& cal, std::int64_t
   for (std::size_t i = 0; i < grid.slip_speeds_m_s.size(); ++i) {
     for (const bool ramp : {false, true}) {
       if (ramp && !grid.ramp_onsets) continue;
-      SlipTrial(c, cal, seed, r, grid.slip_speeds_m_s[i], ramp, 0,
-                static_cast<int>(i) * 10 + (ramp ? 1 : 0), grid, out);
+      const TrialPlacement at = DrawPlacement(r);  // drawn even if skipped: the hold's stays
+      if (grid.slip_trials) {
+        SlipTrial(c, cal, seed, at, grid.slip_speeds_m_s[i], ramp, 0,
+                  static_cast<int>(i) * 10 + (ramp ? 1 : 0), grid, out);
+      }
     }
   }
-  if (grid.hold_s > 0) SlipTrial(c, cal, seed, r, 0, false, grid.hold_s, -1, grid, out);
+  if (!(grid.hold_s > 0)) return out;
+  for (int placement = grid.hold_first_placement; placement < grid.hold_placements; ++placement) {
+    // Placement 0: after the slip trials' draws (the sweep's hold); 1: the same stream
+    // from its start (the hold run alone: the earlier probe's); k >= 2: a stream of its own.
+    Random alone(static_cast<std::uint64_t>(seed) * 104729 + 3 +
+                 (placement >= 2 ? 1000003ULL * static_cast<std::uint64_t>(placement) : 0));
+    const TrialPlacement at = DrawPlacement(placement == 0 ? r : alone);
+    SlipTrial(c, cal, seed, at, 0, false, grid.hold_s, -1, grid, out);
+  }
   return out;
 }
 
