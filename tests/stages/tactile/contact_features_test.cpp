@@ -147,6 +147,43 @@ TEST(ContactFeatureExtractor, ARimTaxelCrossingTheBreakThresholdMovesOnlyThePres
   }
 }
 
+TEST(ContactFeatureExtractor, AFaintBlobARimTaxelConnectsMovesNoCentroidAboveTheMake) {
+  // The 3 × 3 contact of 1 kPa (make 100 Pa, break 50 Pa) and, beyond a 49 Pa taxel at
+  // column 10, a blob of three 90 Pa taxels (above break, below make: no contact of its
+  // own). The 49 Pa taxel reads 51: the blob joins the region. Above the break its
+  // weights 1 + 3 · 40 move the centroid by (1·2 + 40·(3 + 4 + 4)) / (9·950 + 121) pitch
+  // (255 µm); above the make every new taxel weighs 0: it stays.
+  ContactFeaturesParams p;
+  p.threshold_pa = 100;
+  p.noise_frames = 0;
+  for (const bool make : {false, true}) {
+    p.centroid_above_break = true;
+    p.centroid_above_make = make;
+    ContactFeatureExtractor x(p, 256);
+    Frame f;
+    for (int r = 7; r <= 9; ++r) {
+      for (int c = 7; c <= 9; ++c) f.at(r, c) = 1000;
+    }
+    f.at(8, 10) = 49;
+    f.at(8, 11) = f.at(8, 12) = f.at(7, 12) = 90;
+    const Output first = Extract(x, f);
+    ASSERT_EQ(first.set.count, 1);
+    EXPECT_EQ(first.set.contacts[0].taxels, 9);
+    const double before = first.set.contacts[0].x_m;
+    EXPECT_NEAR(before, 8 * kPitch, 1e-12);
+    f.at(8, 10) = 51;
+    const Output run = Extract(x, f);
+    ASSERT_EQ(run.set.count, 1);
+    EXPECT_EQ(run.set.contacts[0].taxels, 13);
+    const double jump_m = run.set.contacts[0].x_m - before;
+    if (make) {
+      EXPECT_NEAR(jump_m, 0, 1e-12);
+    } else {
+      EXPECT_NEAR(jump_m, (1.0 * 2 + 40.0 * 11) * kPitch / (9 * 950 + 121), 1e-9);
+    }
+  }
+}
+
 TEST(ContactFeatureExtractor, ForceIsTheSumOfRegionPressureTimesTaxelArea) {
   ContactFeaturesParams p = Exact();
   p.threshold_pa = 200;  // the blob's rim is below break (100 Pa): excluded from the sum
