@@ -34,6 +34,11 @@ vtp_add_test(NAME slip_noise_sweep_test
   SOURCES slip_noise_sweep_test.cpp ../../testing/tactile_sweep.cpp
           ../../testing/tactile_sweep_measure.cpp
   LIBS vtp::stages)
+# False slips in the sweep's 60 s hold at other positions and start times.
+vtp_add_test(NAME slip_hold_placements_test
+  SOURCES slip_hold_placements_test.cpp ../../testing/tactile_sweep.cpp
+          ../../testing/tactile_sweep_measure.cpp
+  LIBS vtp::stages)
 # What bounds the force of small contacts near the array's corner (the sweep's chain).
 vtp_add_test(NAME small_contact_force_test
   SOURCES small_contact_force_test.cpp ../../testing/tactile_sweep.cpp

@@ -24,8 +24,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/shear_slip.h"
@@ -45,9 +49,11 @@ constexpr double kHoldFramesOverSweep = 10 * 60 * kRateHz;
 constexpr double kRecallZ = 2.33;  // one-sided normal quantile of 0.99
 
 struct HoldNoise {
-  double centroid_sd_m = 0;    ///< per axis, about the hold's mean
-  double velocity_sd_m_s = 0;  ///< ShearSlip's 16-frame velocity, per axis
-  double crb_sd_m = 0;         ///< Cramér–Rao bound of a position from the taxels, per axis
+  double centroid_sd_m = 0;     ///< per axis, about the hold's mean
+  double centroid_d2_sd_m = 0;  ///< per axis, from second differences (blind to drift)
+  double crb_d2_sd_m = 0;       ///< the CRB with each taxel's noise from second differences
+  double velocity_sd_m_s = 0;   ///< ShearSlip's 16-frame velocity, per axis
+  double crb_sd_m = 0;          ///< Cramér–Rao bound of a position from the taxels, per axis
   int frames = 0;
 };
 
@@ -76,12 +82,24 @@ std::vector<double> TaxelForces(TactileSimModel& model, double t_s, double x_m, 
   return {f.begin(), f.end()};
 }
 
-HoldNoise MeasureHold(std::int64_t seed, double x0_m, double y0_m) {
-  const Condition oracle{"oracle", {}, 0, Calibration::kOracle};
-  TactileSimParams p = SensorParams(oracle, seed);
+/// Σ (x_k − 2 x_(k−1) + x_(k−2))² / (6 (n − 2)): white noise's variance, blind to drift.
+double SecondDifferenceVariance(const std::vector<double>& v) {
+  double ss = 0;
+  for (std::size_t k = 2; k < v.size(); ++k) {
+    const double d = v[k] - 2 * v[k - 1] + v[k - 2];
+    ss += d * d;
+  }
+  return ss / (6 * static_cast<double>(v.size() - 2));
+}
+
+/// The sweep's slip contact held still on sensor `seed` under `c` (calibrated in
+/// `work_dir`), its centroid above the make threshold when `above_make`.
+HoldNoise MeasureHold(const Condition& c, const std::string& work_dir, bool above_make,
+                      std::int64_t seed, double x0_m, double y0_m) {
+  TactileSimParams p = SensorParams(c, seed);
   p.peak_force_n = kForceN;
   p.contact_radius_m = kRadiusM;
-  Chain chain(p, Calibrate(oracle, seed, ""), false);
+  Chain chain(p, Calibrate(c, seed, work_dir), false, false, above_make);
   const double t0 = 5;
   chain.Prime(t0);
   ShearSlipParams sp;
@@ -90,7 +108,8 @@ HoldNoise MeasureHold(std::int64_t seed, double x0_m, double y0_m) {
   ShearSlipTracker tracker(sp);
 
   const int taxels = p.rows * p.cols;
-  std::vector<double> xs, ys, vxs, vys, sum(taxels), sum_sq(taxels);
+  std::vector<double> xs, ys, vxs, vys, sum(taxels), sum_sq(taxels), d2_sq(taxels);
+  std::vector<double> last1(taxels), last2(taxels);
   const int settle = static_cast<int>(kSettleS * kRateHz);
   for (int k = 0; k < settle + kHoldFrames; ++k) {
     const double t = k / kRateHz;
@@ -114,6 +133,10 @@ HoldNoise MeasureHold(std::int64_t seed, double x0_m, double y0_m) {
       const double v = chain.pressure().values[static_cast<std::size_t>(i)];
       sum[static_cast<std::size_t>(i)] += v;
       sum_sq[static_cast<std::size_t>(i)] += v * v;
+      const auto u = static_cast<std::size_t>(i);
+      if (xs.size() >= 3) d2_sq[u] += (v - 2 * last1[u] + last2[u]) * (v - 2 * last1[u] + last2[u]);
+      last2[u] = last1[u];
+      last1[u] = v;
     }
   }
   HoldNoise out;
@@ -121,6 +144,8 @@ HoldNoise MeasureHold(std::int64_t seed, double x0_m, double y0_m) {
   if (out.frames < 2) return out;
   out.centroid_sd_m = std::sqrt(0.5 * (Variance(xs) + Variance(ys)));
   out.velocity_sd_m_s = std::sqrt(0.5 * (Variance(vxs) + Variance(vys)));
+  out.centroid_d2_sd_m =
+      std::sqrt(0.5 * (SecondDifferenceVariance(xs) + SecondDifferenceVariance(ys)));
 
   // Fisher information of the position, from the noiseless forces' slope on a second
   // model (the chain's own keeps its noise stream), in the chain's calibrated units.
@@ -138,18 +163,22 @@ HoldNoise MeasureHold(std::int64_t seed, double x0_m, double y0_m) {
     force += f0[static_cast<std::size_t>(i)];
   }
   const double pa_per_n = mean_pressure / force;  // the calibration's taxel area, measured
-  double fisher_x = 0, fisher_y = 0;
+  double fisher_x = 0, fisher_y = 0, fisher_d2_x = 0, fisher_d2_y = 0;
   for (int i = 0; i < taxels; ++i) {
     const auto u = static_cast<std::size_t>(i);
     const double mean = sum[u] / out.frames;
     const double var = (sum_sq[u] - out.frames * mean * mean) / (out.frames - 1);
-    if (!(var > 0)) continue;  // a dead taxel reads a constant: no information
+    const double var_d2 = d2_sq[u] / (6.0 * (out.frames - 2));
+    if (!(var > 0) || !(var_d2 > 0)) continue;  // a dead taxel reads a constant
     const double dx = pa_per_n * (fx_plus[u] - fx_minus[u]) / (2 * kStepM);
     const double dy = pa_per_n * (fy_plus[u] - fy_minus[u]) / (2 * kStepM);
     fisher_x += dx * dx / var;
     fisher_y += dy * dy / var;
+    fisher_d2_x += dx * dx / var_d2;
+    fisher_d2_y += dy * dy / var_d2;
   }
   out.crb_sd_m = std::sqrt(0.5 * (1 / fisher_x + 1 / fisher_y));
+  out.crb_d2_sd_m = std::sqrt(0.5 * (1 / fisher_d2_x + 1 / fisher_d2_y));
   return out;
 }
 
@@ -165,6 +194,18 @@ double PowerSum(int n, int power) {
   return sum;
 }
 
+const Condition kOracle{"oracle", {}, 0, Calibration::kOracle};
+
+/// The three holds' sensors and positions.
+struct HoldAt {
+  std::int64_t seed;
+  double x_m, y_m;
+};
+constexpr double kMid = 7.5 * kPitch;
+constexpr HoldAt kHolds[] = {{1, kMid + 0.0011, kMid - 0.0007},
+                             {2, kMid - 0.0023, kMid + 0.0019},
+                             {3, kMid + 0.0004, kMid + 0.0026}};
+
 TEST(SlipDetectionLimit, FiveMillisecondsOfFramesBoundTheSlowestSlipFound) {
   const int n = static_cast<int>(kLatencyS * kRateHz) + 1;  // frames of motion within 5 ms
   ASSERT_EQ(n, 10);
@@ -173,16 +214,9 @@ TEST(SlipDetectionLimit, FiveMillisecondsOfFramesBoundTheSlowestSlipFound) {
   // v_min per unit of the position noise σ (1/s), step and ramp (see the file comment).
   const double step_per_sigma = k / (dt * std::sqrt(PowerSum(n, 2)));
   const double ramp_per_sigma = k * 2 * kRampOnsetS / (dt * dt * std::sqrt(PowerSum(n, 4)));
-  const double mid = 7.5 * kPitch;
-  const struct {
-    std::int64_t seed;
-    double x_m, y_m;
-  } holds[] = {{1, mid + 0.0011, mid - 0.0007},
-               {2, mid - 0.0023, mid + 0.0019},
-               {3, mid + 0.0004, mid + 0.0026}};
   double slowest_ramp = 1, fastest_step = 0;
-  for (const auto& h : holds) {
-    const HoldNoise noise = MeasureHold(h.seed, h.x_m, h.y_m);
+  for (const HoldAt& h : kHolds) {
+    const HoldNoise noise = MeasureHold(kOracle, "", false, h.seed, h.x_m, h.y_m);
     ASSERT_EQ(noise.frames, kHoldFrames) << "seed " << h.seed;
     // ShearSlip's velocity follows the white-noise model of its 16-frame slope.
     const double model =
@@ -208,6 +242,45 @@ TEST(SlipDetectionLimit, FiveMillisecondsOfFramesBoundTheSlowestSlipFound) {
   // test and the sweep's noise-scaled column show a detector that does).
   EXPECT_GT(slowest_ramp, kGoalSpeedMS);
   EXPECT_LT(fastest_step, kGoalSpeedMS);
+}
+
+// The same on the lab preset's mismatched sensor calibrated with the crosstalk kernel, the
+// centroid above the make threshold (the noise-scaled slip test's pair), against the
+// oracle at the same holds: the noise per frame the detector scales by (second
+// differences, blind to the drift) and the slowest 5 ms step any detector finds.
+TEST(SlipDetectionLimit, OnTheMismatchedSensorTheNoiseRaisesTheSlowestStepFound) {
+  const int n = static_cast<int>(kLatencyS * kRateHz) + 1;
+  const double k = std::sqrt(2 * std::log(kHoldFramesOverSweep)) + kRecallZ;
+  const double step_per_sigma = k / ((1 / kRateHz) * std::sqrt(PowerSum(n, 2)));
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("vtp_slip_detection_limit_" + std::to_string(::getpid())))
+                              .string();
+  std::filesystem::create_directories(dir);
+  const Condition lab = KernelConditions()[0];
+  for (const HoldAt& h : {kHolds[0], kHolds[1]}) {  // two: each kernel fit takes seconds
+    const HoldNoise oracle = MeasureHold(kOracle, "", true, h.seed, h.x_m, h.y_m);
+    const HoldNoise mismatch = MeasureHold(lab, dir, true, h.seed, h.x_m, h.y_m);
+    ASSERT_EQ(mismatch.frames, kHoldFrames) << "seed " << h.seed;
+    std::printf(
+        "[ measured ] seed %lld, centroid above the make: noise per frame (second differences) "
+        "oracle %.2f um, mismatch+kernel %.2f um (about the mean %.2f um); CRB oracle %.2f, "
+        "mismatch+kernel %.2f um; slowest step found within 5 ms: oracle %.2f / %.2f (CRB) "
+        "mm/s, mismatch+kernel %.2f / %.2f mm/s\n",
+        static_cast<long long>(h.seed), oracle.centroid_d2_sd_m * 1e6,
+        mismatch.centroid_d2_sd_m * 1e6, mismatch.centroid_sd_m * 1e6, oracle.crb_d2_sd_m * 1e6,
+        mismatch.crb_d2_sd_m * 1e6, step_per_sigma * oracle.centroid_d2_sd_m * 1e3,
+        step_per_sigma * oracle.crb_d2_sd_m * 1e3, step_per_sigma * mismatch.centroid_d2_sd_m * 1e3,
+        step_per_sigma * mismatch.crb_d2_sd_m * 1e3);
+    // The mismatched sensor's centroid is noisier per frame (measured 1.13–1.56× the
+    // oracle's at these holds: 4.40, 4.98 against 2.82, 4.41 µm), yet 5 mm/s steps stay
+    // within what 5 ms of its frames can show (3.77, 4.26 mm/s from the centroid).
+    EXPECT_GT(mismatch.centroid_d2_sd_m, oracle.centroid_d2_sd_m) << "seed " << h.seed;
+    EXPECT_LT(mismatch.centroid_d2_sd_m, 10e-6) << "seed " << h.seed;
+    EXPECT_LT(step_per_sigma * mismatch.centroid_d2_sd_m, kGoalSpeedMS) << "seed " << h.seed;
+    EXPECT_LT(step_per_sigma * mismatch.crb_d2_sd_m, step_per_sigma * mismatch.centroid_d2_sd_m);
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(dir, ignored);
 }
 
 }  // namespace
