@@ -14,6 +14,12 @@
 /// core per side). Every wait has a deadline, so a broken queue fails the benchmark
 /// with an error instead of hanging it; after long unsuccessful spins the waiter also
 /// yields, so an oversubscribed machine still makes progress.
+///
+/// Unless the command line sets --benchmark_repetitions, each benchmark runs
+/// kDefaultRepetitions times in random interleaved order (vtp, boost and mutex rounds
+/// mixed) and the table uses the medians: on a shared VM the two spinning threads' speed
+/// drifts by ±40 % within seconds, and a peer measured right after vtp saw another
+/// machine than vtp did.
 
 #include <algorithm>
 #include <array>
@@ -790,11 +796,34 @@ void WarnIfBusy() {
   }
 }
 
+constexpr int kDefaultRepetitions = 7;
+
+/// argv (null-terminated) with interleaved repetitions added unless the caller set
+/// --benchmark_repetitions; the table then reads the medians.
+std::vector<char*> WithDefaultRepetitions(int argc, char** argv) {
+  static std::string repetitions = "--benchmark_repetitions=" + std::to_string(kDefaultRepetitions);
+  static std::string interleaving = "--benchmark_enable_random_interleaving=true";
+  static std::string aggregates = "--benchmark_display_aggregates_only=true";
+  std::vector<char*> args(argv, argv + argc);
+  const bool set = std::any_of(args.begin(), args.end(), [](const char* a) {
+    return std::string_view(a).starts_with("--benchmark_repetitions");
+  });
+  if (!set) {
+    for (std::string* flag : {&repetitions, &interleaving, &aggregates})
+      args.push_back(flag->data());
+  }
+  args.push_back(nullptr);
+  return args;
+}
+
 }  // namespace
 }  // namespace vtp
 
 int main(int argc, char** argv) {
   vtp::RegisterAll();
+  std::vector<char*> args = vtp::WithDefaultRepetitions(argc, argv);
+  argc = static_cast<int>(args.size()) - 1;
+  argv = args.data();
   // Before Initialize, which removes the flags it recognizes from argv.
   vtp::CapturingReporter reporter(vtp::ConsoleOptions(argc, argv));
   benchmark::Initialize(&argc, argv);

@@ -33,6 +33,11 @@ constexpr int kWakeMarginShare = 10;  // nor by more than 1/10 of the fastest pa
 // free again, then fills it in a burst (hysteresis): pushing one message per pop would
 // keep both threads on the same cache lines for every message.
 constexpr std::size_t kResumeRoomShare = 16;
+// spin_then_park's idle spin doubles its pauses between polls up to this many (a few
+// hundred ns): a consumer that polls an empty cross-group edge at every pause holds the
+// producer's index line and slows the very pushes it waits for, so the ring stays empty
+// and every message crosses the cores alone (runtime_bench's two groups, docs/runtime.md).
+constexpr int kMaxIdlePauses = 16;
 
 std::int64_t SteadyNowNs() { return FastSteadyNowNs(); }
 
@@ -45,37 +50,49 @@ std::int64_t ThreadCpuNs() {
 
 }  // namespace
 
-struct Executor::StageState {
+// Other groups' threads read a stage's `done` and its group's event count; the owning
+// thread writes the per-call fields at every Process call. Each kind has cache lines of its
+// own (and the structs a multiple of 128 bytes, against the adjacent-line prefetch), so
+// that a consumer polling its producer's `done` does not take the line the producer
+// writes at every message: runtime_bench's two groups measured 400-550 ns per message
+// with the two on one line, 110 ns apart (docs/benchmarks.md).
+struct alignas(128) Executor::StageState {
   /// A `block` edge out of the stage: the room it needs before the stage may run.
   struct BlockingOutput {
     EdgeBase* edge = nullptr;
     std::size_t resume_room = 1;  // after it was found full (cross-group edges: a share)
     bool full = false;            // found full at the last check
   };
+  // Set before the threads start, read-only after.
   Stage* stage = nullptr;
   GroupState* group = nullptr;
   bool is_source = false;
+  bool data_paced = false;  // NextDeadlineNs() >= 0 after Start (Replay)
   std::int64_t period_ns = 0;
   std::vector<EdgeBase*> queue_inputs;  // the edges into its queue inputs
   std::vector<BlockingOutput> blocking_outputs;
   std::vector<const StageState*> upstream;  // producers of queue inputs
   std::vector<GroupState*> downstream_groups;
-  std::atomic<bool> done{false};
-  std::int64_t next_deadline_ns = 0;
+  // Written once, at the end; read by the consumers' threads.
+  alignas(64) std::atomic<bool> done{false};
+  // Written by the owning thread at every call.
+  alignas(64) std::int64_t next_deadline_ns = 0;
   std::int64_t emitted = 0;
-  bool data_paced = false;  // NextDeadlineNs() >= 0 after Start (Replay)
-  int until_timed = 1;      // Process calls until the next timed one (the first is)
+  int until_timed = 1;  // Process calls until the next timed one (the first is)
 };
 
-struct Executor::GroupState {
+struct alignas(128) Executor::GroupState {
   StageGroup* group = nullptr;
   WaitStrategy wait = WaitStrategy::kSpinThenPark;
   int priority = 0;                 // SCHED_FIFO priority of the thread; 0: the default policy
   std::vector<StageState*> states;  // topological order
-  EventCount wake;
-  WakeMargin wake_margin{kSpinWindowNs / 2, kMaxWakeMarginNs};
+  // Read by other groups' producers and consumers at every push and pop.
+  alignas(64) EventCount wake;
+  // Written by the group's own thread.
+  alignas(64) WakeMargin wake_margin{kSpinWindowNs / 2, kMaxWakeMarginNs};
   std::int64_t spin_since_ns = -1;    // spinning toward a deadline since then
   StageState* spin_source = nullptr;  // whose deadline
+  int idle_pauses = 1;                // pauses per poll in the idle spin (backs off)
 };
 
 Executor::Executor(Graph& graph, RunOptions options) : graph_(graph), options_(options) {
@@ -323,8 +340,11 @@ void Executor::MarkDone(StageState& s) {
 
 bool Executor::Ready(StageState& s) {
   for (StageState::BlockingOutput& out : s.blocking_outputs) {
-    out.full = !out.edge->HasRoomFor(out.full ? out.resume_room : 1);
-    if (out.full) return false;
+    const bool full = !out.edge->HasRoomFor(out.full ? out.resume_room : 1);
+    if (full != out.full)
+      out.full = full;  // written only when it changes: the vector's
+                        // heap block may share a line with others
+    if (full) return false;
   }
   return true;
 }
@@ -447,7 +467,8 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
     return;
   }
   if (group.wait == WaitStrategy::kSpinThenPark && now - idle_since_ns < kSpinBeforeParkNs) {
-    CpuPause();
+    for (int i = 0; i < group.idle_pauses; ++i) CpuPause();
+    group.idle_pauses = std::min(group.idle_pauses * 2, kMaxIdlePauses);
     return;
   }
   if (until_deadline <= 0) return;
@@ -517,6 +538,7 @@ void Executor::RunGroup(GroupState& group) {
     if (progress) {
       EndSpin(group);
       idle_since_ns = -1;
+      if (group.idle_pauses != 1) group.idle_pauses = 1;
       continue;
     }
     Idle(group, next_deadline, idle_since_ns);

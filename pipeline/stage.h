@@ -107,7 +107,7 @@ class OutputPortBase : public PortBase {
 };
 
 /// Base of every stage. Not copyable; constructed by the catalog from its parameters.
-class Stage {
+class alignas(128) Stage {
  public:
   Stage() = default;
   virtual ~Stage() = default;
@@ -147,8 +147,11 @@ class Stage {
   void RequestProcess();
   /// The executor: a request is pending; and taking it.
   bool process_requested() const { return process_requested_.load(std::memory_order_acquire); }
+  /// Reads before it exchanges: a locked exchange at every source step waited for the
+  /// step's pushes to reach the other cores (a full fence per message).
   bool TakeProcessRequest() {
-    return process_requested_.exchange(false, std::memory_order_acq_rel);
+    return process_requested_.load(std::memory_order_acquire) &&
+           process_requested_.exchange(false, std::memory_order_acq_rel);
   }
   /// Set by the executor before Start: the event count the source's group parks on.
   void set_wake(EventCount* wake) { wake_.store(wake, std::memory_order_release); }
