@@ -54,8 +54,8 @@ std::int64_t ThreadCpuNs() {
 // thread writes the per-call fields at every Process call. Each kind has cache lines of its
 // own (and the structs a multiple of 128 bytes, against the adjacent-line prefetch), so
 // that a consumer polling its producer's `done` does not take the line the producer
-// writes at every message: runtime_bench's two groups measured 400-550 ns per message
-// with the two on one line, 110 ns apart (docs/benchmarks.md).
+// writes at every message: runtime_bench's two groups, 547-562 ns per message with the
+// two on one line, 238-243 ns apart (docs/benchmarks.md, fourth pass).
 struct alignas(128) Executor::StageState {
   /// A `block` edge out of the stage: the room it needs before the stage may run.
   struct BlockingOutput {
