@@ -114,6 +114,15 @@ TEST(ContactFeatureExtractor, CentroidIsSubTaxelAccurateOnIntegratedBlobs) {
   }
 }
 
+/// A 3 × 3 contact of 1 kPa taxels centred on row 8, column 8 of the 16 × 16 array.
+Frame ThreeByThreeContactOf1kPa() {
+  Frame f;
+  for (int r = 7; r <= 9; ++r) {
+    for (int c = 7; c <= 9; ++c) f.at(r, c) = 1000;
+  }
+  return f;
+}
+
 TEST(ContactFeatureExtractor, ARimTaxelCrossingTheBreakThresholdMovesOnlyThePressureCentroid) {
   // A 3 × 3 contact of 1 kPa taxels (threshold 100 Pa, hysteresis 0.5: break 50 Pa); a
   // taxel two columns right of the centre reads 49 Pa, then 51 Pa. With pressure weights
@@ -125,10 +134,7 @@ TEST(ContactFeatureExtractor, ARimTaxelCrossingTheBreakThresholdMovesOnlyThePres
   for (const bool above : {false, true}) {
     p.centroid_above_break = above;
     ContactFeatureExtractor x(p, 256);
-    Frame f;
-    for (int r = 7; r <= 9; ++r) {
-      for (int c = 7; c <= 9; ++c) f.at(r, c) = 1000;
-    }
+    Frame f = ThreeByThreeContactOf1kPa();
     f.at(8, 10) = 49;
     const double before = Extract(x, f).set.contacts[0].x_m;
     f.at(8, 10) = 51;
@@ -160,10 +166,7 @@ TEST(ContactFeatureExtractor, AFaintBlobARimTaxelConnectsMovesNoCentroidAboveThe
     p.centroid_above_break = true;
     p.centroid_above_make = make;
     ContactFeatureExtractor x(p, 256);
-    Frame f;
-    for (int r = 7; r <= 9; ++r) {
-      for (int c = 7; c <= 9; ++c) f.at(r, c) = 1000;
-    }
+    Frame f = ThreeByThreeContactOf1kPa();
     f.at(8, 10) = 49;
     f.at(8, 11) = f.at(8, 12) = f.at(7, 12) = 90;
     const Output first = Extract(x, f);
