@@ -33,11 +33,14 @@ constexpr int kWakeMarginShare = 10;  // nor by more than 1/10 of the fastest pa
 // free again, then fills it in a burst (hysteresis): pushing one message per pop would
 // keep both threads on the same cache lines for every message.
 constexpr std::size_t kResumeRoomShare = 16;
-// spin_then_park's idle spin doubles its pauses between polls up to this many (a few
-// hundred ns): a consumer that polls an empty cross-group edge at every pause holds the
+// spin_then_park's idle spin doubles its pauses between polls up to this many (2.3 µs
+// at this machine's 17.8 ns per pause), and keeps the level after progress until the
+// group parks: a consumer that polls an empty cross-group edge at every pause holds the
 // producer's index line and slows the very pushes it waits for, so the ring stays empty
-// and every message crosses the cores alone (runtime_bench's two groups, docs/runtime.md).
-constexpr int kMaxIdlePauses = 16;
+// and every message crosses the cores alone. runtime_bench's two groups, quiet machine:
+// 16 pauses, back to 1 at each progress, 234-239 ns per message; 64 kept, 195-201; 128
+// kept, 186-187 (1.89-1.96x the hand-written pair); 256, 175-178 (docs/benchmarks.md).
+constexpr int kMaxIdlePauses = 128;
 
 std::int64_t SteadyNowNs() { return FastSteadyNowNs(); }
 
@@ -483,6 +486,7 @@ void Executor::Idle(GroupState& group, std::int64_t next_deadline, std::int64_t&
   const std::int64_t timeout = std::max<std::int64_t>(
       std::min(kMaxParkNs, until_deadline == kNever ? kMaxParkNs : until_deadline - early), 1000);
   group.wake.Wait(key, timeout);
+  group.idle_pauses = 1;  // after a park a message is rare: poll at once again
   if (learns && timeout < kMaxParkNs) {
     const std::int64_t overshoot = clock_->NowNs() - (now + timeout);
     if (overshoot >= 0) group.wake_margin.Observe(overshoot);  // else woken by a producer
@@ -538,7 +542,6 @@ void Executor::RunGroup(GroupState& group) {
     if (progress) {
       EndSpin(group);
       idle_since_ns = -1;
-      if (group.idle_pauses != 1) group.idle_pauses = 1;
       continue;
     }
     Idle(group, next_deadline, idle_since_ns);
