@@ -344,9 +344,9 @@ void Executor::MarkDone(StageState& s) {
 bool Executor::Ready(StageState& s) {
   for (StageState::BlockingOutput& out : s.blocking_outputs) {
     const bool full = !out.edge->HasRoomFor(out.full ? out.resume_room : 1);
-    if (full != out.full)
-      out.full = full;  // written only when it changes: the vector's
-                        // heap block may share a line with others
+    // Written only when it changes: the vector's heap block may share a cache line with
+    // what another thread reads.
+    if (full != out.full) out.full = full;
     if (full) return false;
   }
   return true;
