@@ -17,14 +17,19 @@
 ///   Origins are virtual (k / 1.9 kHz) so that both variants compute the same twists:
 ///   the run fails unless both publish the same number of twists per finger and the
 ///   same last twist.
-/// - Direct: one finger's algorithms in a plain loop, each step timed: the work per frame.
+/// - Direct: one finger's algorithms in a plain loop, each step timed: the work per frame;
+///   then the same loop untimed, from a fresh start as the variants run (the calibrator is
+///   built on the first frame, in their timed span too), one finger in one thread and both
+///   fingers at once in two threads (the overhead goal's baseline: the cores' contention
+///   is the algorithms' cost, not the framework's).
 ///
 /// - Scaling: the tactile chain of 1–8 arrays of 8×8–32×32 taxels (--fingers, --taxels;
 ///   pipeline_bench_scaling.cpp), throughput per core and CPU per frame.
 ///
 /// After the runs, a table with the ratios and the goals (p99 ≤ 50 µs paced; p50 ≤ 20 µs
-/// from the sampling slot; the framework's overhead per frame, CPU per frame − Direct, at
-/// most 1/4 of TBB's; 8 arrays' CPU per frame within 15 % of one array's). The machine has 2 shared
+/// from the sampling slot; the framework's overhead per frame, CPU per frame − Direct of
+/// both fingers at once (two threads, from a fresh start, as the variants run), at most 1/4
+/// of TBB's; 8 arrays' CPU per frame within 15 % of one array's). The machine has 2 shared
 /// cores: absolute numbers move between runs, the side-by-side ratios much less.
 
 #include <unistd.h>
@@ -129,7 +134,12 @@ StepCosts g_direct;
 
 void BM_Direct(benchmark::State& state) {
   for (auto _ : state) {
-    const StepCosts c = MeasureStepCosts(g_options.free_frames, g_dds_domain);
+    StepCosts c = MeasureStepCosts(g_options.free_frames, g_dds_domain);
+    // Best of the rounds, as the variants' (their fastest round is kept).
+    for (int round = 0; round < g_options.free_rounds; ++round) {
+      const double ns = MeasureBothFingersUntimed(g_options.free_frames, g_dds_domain);
+      if (round == 0 || ns < c.both_fingers_untimed_ns) c.both_fingers_untimed_ns = ns;
+    }
     g_direct = c;
     state.SetIterationTime(c.total_ns * static_cast<double>(c.frames) * 1e-9);
     for (int s = 0; s < StepCosts::kSteps; ++s) {
@@ -250,13 +260,21 @@ int PrintSummary(const Inputs& in) {
         vf->cpu_ns_per_frame(), tf->cpu_ns_per_frame(),
         Ratio(tf->cpu_ns_per_frame(), vf->cpu_ns_per_frame()));
     if (g_direct.frames > 0) {
-      // The framework's cost: CPU per frame beyond the algorithms' own work (Direct).
-      const double v_over = vf->cpu_ns_per_frame() - g_direct.untimed_total_ns;
-      const double t_over = tf->cpu_ns_per_frame() - g_direct.untimed_total_ns;
+      // The framework's cost: CPU per frame beyond the algorithms' own work (Direct) done the
+      // way the variants do it, both fingers at once on the two cores, from a fresh start.
+      const double both = g_direct.both_fingers_untimed_ns;
+      const double v_over = vf->cpu_ns_per_frame() - both;
+      const double t_over = tf->cpu_ns_per_frame() - both;
       std::printf(
-          "  framework overhead per frame (CPU per frame - Direct untimed %.0f ns): vtpipe %.0f "
-          "ns, tbb %.0f ns, ratio vtpipe/tbb %.2f\n",
-          g_direct.untimed_total_ns, v_over, t_over, Ratio(v_over, t_over));
+          "  framework overhead per frame (CPU per frame - Direct of both fingers at once, one "
+          "thread each, %.0f ns): vtpipe %.0f ns, tbb %.0f ns, ratio vtpipe/tbb %.2f\n",
+          both, v_over, t_over, Ratio(v_over, t_over));
+      const double one = g_direct.untimed_total_ns;
+      std::printf(
+          "  (against Direct of one finger in one thread, %.0f ns: vtpipe %.0f ns, tbb %.0f ns, "
+          "ratio %.2f)\n",
+          one, vf->cpu_ns_per_frame() - one, tf->cpu_ns_per_frame() - one,
+          Ratio(vf->cpu_ns_per_frame() - one, tf->cpu_ns_per_frame() - one));
       std::printf("goal overhead <= 1/4 of tbb's: %.2f -> %s\n", Ratio(v_over, t_over),
                   v_over <= 0.25 * t_over ? "met" : "NOT met");
     }
@@ -281,6 +299,14 @@ int PrintSummary(const Inputs& in) {
         "  direct %-14s %8.0f  (the same loop without the clock reads between steps, thread CPU "
         "time)\n",
         "untimed", g_direct.untimed_total_ns);
+    std::printf(
+        "  direct %-14s %8.0f  (of the untimed loop: the calibrator is built at the first "
+        "frame, in the variants' timed span too)\n",
+        "first frame", g_direct.first_frame_ns);
+    std::printf(
+        "  direct %-14s %8.0f  (both fingers' untimed loops at once, one thread each, best of "
+        "%d)\n",
+        "both fingers", g_direct.both_fingers_untimed_ns, g_options.free_rounds);
     const RunResult* paced = find("Paced/vtpipe");
     std::printf("  %-33s %8s %8s\n", "vtpipe stage", "free", "paced");
     for (std::size_t i = 0; i < vf->stage_process_ns.size(); ++i) {

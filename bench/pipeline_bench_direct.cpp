@@ -2,7 +2,9 @@
 
 #include <time.h>
 
+#include <barrier>
 #include <optional>
+#include <thread>
 
 #include "bench/pipeline_bench_finger.h"
 
@@ -15,6 +17,51 @@ std::int64_t ThreadCpuNs() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return std::int64_t{t.tv_sec} * 1'000'000'000 + t.tv_nsec;
+}
+
+struct UntimedCpu {
+  std::int64_t total_ns = 0;
+  std::int64_t first_frame_ns = 0;  ///< of total_ns: the calibrator is built at the first frame
+};
+
+/// `frames` frames of `finger`'s chain as plain calls, no clock read but the stamp's;
+/// returns the calling thread's CPU time for them (the DDS writer made before it).
+UntimedCpu RunUntimed(int finger, std::int64_t frames, int dds_domain,
+                      std::barrier<>* start = nullptr) {
+  FingerCalibration calibration;
+  FingerFeatures features;
+  FingerTactileServo tactile_servo(finger);
+  FingerVisualServo visual_servo(finger);
+  FingerFusion fusion(finger);
+  TwistWriter writer(finger, dds_domain);
+  const std::optional<MarkerPose> object = SharedInputs().poses.front();
+  const std::optional<SensorPose> sensor = FingerSensorPose(finger);
+  const std::vector<TactileFrame>& rendered =
+      SharedInputs().frames[static_cast<std::size_t>(finger)];
+  Message<TactileFrame> raw;
+  Message<TactileFrame> calibrated;
+  Message<ContactSet> contacts;
+  Message<Twist> tactile;
+  Message<Twist> visual;
+  Message<Twist> fused;
+  if (start != nullptr) start->arrive_and_wait();
+  UntimedCpu cpu;
+  const std::int64_t cpu0 = ThreadCpuNs();
+  for (std::int64_t k = 0; k < frames; ++k) {
+    if (k == 1) cpu.first_frame_ns = ThreadCpuNs() - cpu0;
+    raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
+    raw.seq = static_cast<std::uint64_t>(k);
+    raw.origin_ns = (k + 1) * kTactilePeriodNs;
+    if (calibration.Run(raw, calibrated) && features.Run(calibrated, contacts)) {
+      tactile_servo.Run(contacts, tactile);
+      visual_servo.Run(contacts, object, sensor, visual);
+      fusion.Run(tactile, visual, fused);
+      fused.stamp_ns = SteadyNowNs();  // the one clock read the chain needs: the stamp
+      writer.Publish(fused);
+    }
+  }
+  cpu.total_ns = ThreadCpuNs() - cpu0;
+  return cpu;
 }
 }  // namespace
 
@@ -66,21 +113,9 @@ StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
     }
   }
   StepCosts costs;
-  const std::int64_t untimed_start = ThreadCpuNs();
-  for (std::int64_t k = 0; k < frames; ++k) {
-    raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
-    raw.seq = static_cast<std::uint64_t>(k);
-    raw.origin_ns = (k + 1) * kTactilePeriodNs;
-    if (calibration.Run(raw, calibrated) && features.Run(calibrated, contacts)) {
-      tactile_servo.Run(contacts, tactile);
-      visual_servo.Run(contacts, object, sensor, visual);
-      fusion.Run(tactile, visual, fused);
-      fused.stamp_ns = SteadyNowNs();  // the one clock read the chain needs: the stamp
-      writer.Publish(fused);
-    }
-  }
-  costs.untimed_total_ns =
-      static_cast<double>(ThreadCpuNs() - untimed_start) / static_cast<double>(frames);
+  const UntimedCpu untimed = RunUntimed(0, frames, dds_domain);
+  costs.untimed_total_ns = static_cast<double>(untimed.total_ns) / static_cast<double>(frames);
+  costs.first_frame_ns = static_cast<double>(untimed.first_frame_ns);
   costs.frames = frames;
   for (int s = 0; s < StepCosts::kSteps; ++s) {
     const auto i = static_cast<std::size_t>(s);
@@ -89,6 +124,26 @@ StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
     costs.total_ns += costs.mean_ns[i];
   }
   return costs;
+}
+
+}  // namespace vtp::bench
+
+namespace vtp::bench {
+
+double MeasureBothFingersUntimed(std::int64_t frames, int dds_domain) {
+  std::barrier<> start(kFingers);
+  std::array<std::int64_t, kFingers> cpu_ns{};
+  {
+    std::vector<std::jthread> threads;
+    for (int f = 0; f < kFingers; ++f) {
+      threads.emplace_back([&, f] {
+        cpu_ns[static_cast<std::size_t>(f)] = RunUntimed(f, frames, dds_domain, &start).total_ns;
+      });
+    }
+  }
+  std::int64_t total = 0;
+  for (const std::int64_t ns : cpu_ns) total += ns;
+  return static_cast<double>(total) / static_cast<double>(kFingers * frames);
 }
 
 }  // namespace vtp::bench
