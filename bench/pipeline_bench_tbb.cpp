@@ -71,33 +71,35 @@ class FingerGraph {
                          }
                        }),
         tactile_node_(g, flow::serial,
-                      [this](const ContactsMsg& in) {
-                        TwistMsg out;
-                        if (!tactile_servo_.Run(in, out)) {
+                      [this](const ContactsMsg& in, TwistPorts::output_ports_type& out) {
+                        TwistMsg twist;
+                        if (!tactile_servo_.Run(in, twist)) {
                           bad_.fetch_add(1, std::memory_order_relaxed);  // stale: never here
-                          out.origin_ns = in.origin_ns;
+                          twist.origin_ns = in.origin_ns;
                         }
-                        return out;
+                        std::get<0>(out).try_put(twist);
                       }),
-        visual_node_(g, flow::serial,
-                     [this, finger, &sampled](const ContactsMsg& in) {
-                       MarkerPose object;
-                       SensorPose sensor;
-                       std::optional<MarkerPose> o;
-                       std::optional<SensorPose> s;
-                       if (sampled.object.try_get(object)) o = object;
-                       if (sampled.sensor(finger).try_get(sensor)) s = sensor;
-                       TwistMsg out;
-                       visual_servo_.Run(in, o, s, out);
-                       return out;
-                     }),
+        visual_node_(
+            g, flow::serial,
+            [this, finger, &sampled](const ContactsMsg& in, TwistPorts::output_ports_type& out) {
+              MarkerPose object;
+              SensorPose sensor;
+              std::optional<MarkerPose> o;
+              std::optional<SensorPose> s;
+              if (sampled.object.try_get(object)) o = object;
+              if (sampled.sensor(finger).try_get(sensor)) s = sensor;
+              TwistMsg twist;
+              visual_servo_.Run(in, o, s, twist);
+              std::get<0>(out).try_put(twist);
+            }),
         join_(g),
         fusion_node_(g, flow::serial,
-                     [this](const TwistPair& in) {
-                       TwistMsg out;
-                       fusion_.Run(std::get<0>(in), std::get<1>(in), out);
-                       out.stamp_ns = SteadyNowNs();
-                       return out;
+                     [this](const TwistPair& in, FusionPorts::output_ports_type& out) {
+                       if (std::get<0>(in).seq != std::get<1>(in).seq) ++mispaired_;
+                       TwistMsg twist;
+                       fusion_.Run(std::get<0>(in), std::get<1>(in), twist);
+                       twist.stamp_ns = SteadyNowNs();
+                       std::get<0>(out).try_put(twist);
                      }),
         publish_node_(g, flow::serial, [this](const TwistMsg& m) {
           if (!writer_.Publish(m)) bad_.fetch_add(1, std::memory_order_relaxed);
@@ -112,10 +114,10 @@ class FingerGraph {
     flow::make_edge(flow::output_port<0>(features_node_), tactile_node_);
     flow::make_edge(flow::output_port<0>(features_node_), visual_node_);
     flow::make_edge(flow::output_port<1>(features_node_), limiter.decrementer());
-    flow::make_edge(tactile_node_, flow::input_port<0>(join_));
-    flow::make_edge(visual_node_, flow::input_port<1>(join_));
+    flow::make_edge(flow::output_port<0>(tactile_node_), flow::input_port<0>(join_));
+    flow::make_edge(flow::output_port<0>(visual_node_), flow::input_port<1>(join_));
     flow::make_edge(join_, fusion_node_);
-    flow::make_edge(fusion_node_, publish_node_);
+    flow::make_edge(flow::output_port<0>(fusion_node_), publish_node_);
     flow::make_edge(publish_node_, limiter.decrementer());
   }
 
@@ -124,12 +126,21 @@ class FingerGraph {
   std::uint64_t bad() const { return bad_.load(); }
   /// Frames that reached the calibration in another order than the source's.
   std::uint64_t out_of_order() const { return out_of_order_.load(); }
+  /// Fusion inputs whose tactile and visual twists came from different frames.
+  std::uint64_t mispaired() const { return mispaired_; }
   const Twist& last() const { return last_; }
   LatencySummary latency() const { return latency_.Summarize(); }
 
  private:
   using CalibPorts = flow::multifunction_node<FrameMsg, std::tuple<FrameMsg, Release>>;
   using FeaturePorts = flow::multifunction_node<FrameMsg, std::tuple<ContactsMsg, Release>>;
+  // Every node whose outputs' order matters puts them from its body: a serial
+  // function_node does not keep its outputs in order (oneTBB 2021.8 spawns the next
+  // input's task before it hands the current output to the successors, so another worker
+  // can overtake it), and the queueing join then paired frame k's tactile twist with frame
+  // k − 1's visual one (docs/benchmarks.md, fifth pass).
+  using TwistPorts = flow::multifunction_node<ContactsMsg, std::tuple<TwistMsg>>;
+  using FusionPorts = flow::multifunction_node<TwistPair, std::tuple<TwistMsg>>;
 
   FingerCalibration calibration_;
   FingerFeatures features_;
@@ -144,6 +155,7 @@ class FingerGraph {
   std::atomic<std::uint64_t> bad_{0};
   std::uint64_t next_seq_ = 0;
   std::atomic<std::uint64_t> out_of_order_{0};
+  std::uint64_t mispaired_ = 0;  // written by the serial fusion node only
   Twist last_;
 
  public:
@@ -152,10 +164,10 @@ class FingerGraph {
  private:
   CalibPorts calib_node_;
   FeaturePorts features_node_;
-  flow::function_node<ContactsMsg, TwistMsg> tactile_node_;
-  flow::function_node<ContactsMsg, TwistMsg> visual_node_;
+  TwistPorts tactile_node_;
+  TwistPorts visual_node_;
   flow::join_node<TwistPair, flow::queueing> join_;
-  flow::function_node<TwistPair, TwistMsg> fusion_node_;
+  FusionPorts fusion_node_;
   flow::function_node<TwistMsg, Release> publish_node_;
 };
 
@@ -290,6 +302,10 @@ RunResult RunTbb(const RunSpec& spec) {
       if (fg.out_of_order() != 0) {
         r.error =
             std::to_string(fg.out_of_order()) + " frames reached the calibration out of order";
+      }
+      if (fg.mispaired() != 0) {
+        r.error = std::to_string(fg.mispaired()) +
+                  " fusion inputs paired a tactile and a visual twist of different frames";
       }
     }
     arena.execute([&] {
