@@ -5,6 +5,7 @@
 #include <barrier>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "bench/pipeline_bench_finger.h"
 
@@ -19,6 +20,42 @@ std::int64_t ThreadCpuNs() {
   return std::int64_t{t.tv_sec} * 1'000'000'000 + t.tv_nsec;
 }
 
+/// One finger's algorithms, fresh, with their inputs (virtual origins, the first camera
+/// pose) and the messages between them.
+struct DirectChain {
+  DirectChain(int finger, int dds_domain)
+      : tactile_servo(finger),
+        visual_servo(finger),
+        fusion(finger),
+        writer(finger, dds_domain),
+        object(SharedInputs().poses.front()),
+        sensor(FingerSensorPose(finger)),
+        rendered(SharedInputs().frames[static_cast<std::size_t>(finger)]) {}
+
+  /// Frame k of the replay into `raw`.
+  void Load(std::int64_t k) {
+    raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
+    raw.seq = static_cast<std::uint64_t>(k);
+    raw.origin_ns = (k + 1) * kTactilePeriodNs;
+  }
+
+  FingerCalibration calibration;
+  FingerFeatures features;
+  FingerTactileServo tactile_servo;
+  FingerVisualServo visual_servo;
+  FingerFusion fusion;
+  TwistWriter writer;
+  const std::optional<MarkerPose> object;
+  const std::optional<SensorPose> sensor;
+  const std::vector<TactileFrame>& rendered;
+  Message<TactileFrame> raw;
+  Message<TactileFrame> calibrated;
+  Message<ContactSet> contacts;
+  Message<Twist> tactile;
+  Message<Twist> visual;
+  Message<Twist> fused;
+};
+
 struct UntimedCpu {
   std::int64_t total_ns = 0;
   std::int64_t first_frame_ns = 0;  ///< of total_ns: the calibrator is built at the first frame
@@ -28,36 +65,19 @@ struct UntimedCpu {
 /// returns the calling thread's CPU time for them (the DDS writer made before it).
 UntimedCpu RunUntimed(int finger, std::int64_t frames, int dds_domain,
                       std::barrier<>* start = nullptr) {
-  FingerCalibration calibration;
-  FingerFeatures features;
-  FingerTactileServo tactile_servo(finger);
-  FingerVisualServo visual_servo(finger);
-  FingerFusion fusion(finger);
-  TwistWriter writer(finger, dds_domain);
-  const std::optional<MarkerPose> object = SharedInputs().poses.front();
-  const std::optional<SensorPose> sensor = FingerSensorPose(finger);
-  const std::vector<TactileFrame>& rendered =
-      SharedInputs().frames[static_cast<std::size_t>(finger)];
-  Message<TactileFrame> raw;
-  Message<TactileFrame> calibrated;
-  Message<ContactSet> contacts;
-  Message<Twist> tactile;
-  Message<Twist> visual;
-  Message<Twist> fused;
+  DirectChain c(finger, dds_domain);
   if (start != nullptr) start->arrive_and_wait();
   UntimedCpu cpu;
   const std::int64_t cpu0 = ThreadCpuNs();
   for (std::int64_t k = 0; k < frames; ++k) {
     if (k == 1) cpu.first_frame_ns = ThreadCpuNs() - cpu0;
-    raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
-    raw.seq = static_cast<std::uint64_t>(k);
-    raw.origin_ns = (k + 1) * kTactilePeriodNs;
-    if (calibration.Run(raw, calibrated) && features.Run(calibrated, contacts)) {
-      tactile_servo.Run(contacts, tactile);
-      visual_servo.Run(contacts, object, sensor, visual);
-      fusion.Run(tactile, visual, fused);
-      fused.stamp_ns = SteadyNowNs();  // the one clock read the chain needs: the stamp
-      writer.Publish(fused);
+    c.Load(k);
+    if (c.calibration.Run(c.raw, c.calibrated) && c.features.Run(c.calibrated, c.contacts)) {
+      c.tactile_servo.Run(c.contacts, c.tactile);
+      c.visual_servo.Run(c.contacts, c.object, c.sensor, c.visual);
+      c.fusion.Run(c.tactile, c.visual, c.fused);
+      c.fused.stamp_ns = SteadyNowNs();  // the one clock read the chain needs: the stamp
+      c.writer.Publish(c.fused);
     }
   }
   cpu.total_ns = ThreadCpuNs() - cpu0;
@@ -66,50 +86,35 @@ UntimedCpu RunUntimed(int finger, std::int64_t frames, int dds_domain,
 }  // namespace
 
 StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
-  FingerCalibration calibration;
-  FingerFeatures features;
-  FingerTactileServo tactile_servo(0);
-  FingerVisualServo visual_servo(0);
-  FingerFusion fusion(0);
-  TwistWriter writer(0, dds_domain);
-  const std::optional<MarkerPose> object = SharedInputs().poses.front();
-  const std::optional<SensorPose> sensor = FingerSensorPose(0);
-  const std::vector<TactileFrame>& rendered = SharedInputs().frames[0];
-
-  Message<TactileFrame> raw;
-  Message<TactileFrame> calibrated;
-  Message<ContactSet> contacts;
-  Message<Twist> tactile;
-  Message<Twist> visual;
-  Message<Twist> fused;
   std::array<std::int64_t, StepCosts::kSteps> sum_ns{};
   std::array<std::int64_t, StepCosts::kSteps> count{};
-  for (std::int64_t k = 0; k < frames; ++k) {
-    raw.payload = rendered[static_cast<std::size_t>(k) % rendered.size()];
-    raw.seq = static_cast<std::uint64_t>(k);
-    raw.origin_ns = (k + 1) * kTactilePeriodNs;
-    std::array<std::int64_t, StepCosts::kSteps + 1> t{};
-    int steps = 0;
-    t[0] = SteadyNowNs();
-    if (calibration.Run(raw, calibrated)) {
-      t[++steps] = SteadyNowNs();
-      if (features.Run(calibrated, contacts)) {
+  {
+    DirectChain c(0, dds_domain);
+    for (std::int64_t k = 0; k < frames; ++k) {
+      c.Load(k);
+      std::array<std::int64_t, StepCosts::kSteps + 1> t{};
+      int steps = 0;
+      t[0] = SteadyNowNs();
+      if (c.calibration.Run(c.raw, c.calibrated)) {
         t[++steps] = SteadyNowNs();
-        tactile_servo.Run(contacts, tactile);
-        t[++steps] = SteadyNowNs();
-        visual_servo.Run(contacts, object, sensor, visual);
-        t[++steps] = SteadyNowNs();
-        fusion.Run(tactile, visual, fused);
-        fused.stamp_ns = SteadyNowNs();
-        t[++steps] = fused.stamp_ns;
-        writer.Publish(fused);
-        t[++steps] = SteadyNowNs();
+        if (c.features.Run(c.calibrated, c.contacts)) {
+          t[++steps] = SteadyNowNs();
+          c.tactile_servo.Run(c.contacts, c.tactile);
+          t[++steps] = SteadyNowNs();
+          c.visual_servo.Run(c.contacts, c.object, c.sensor, c.visual);
+          t[++steps] = SteadyNowNs();
+          c.fusion.Run(c.tactile, c.visual, c.fused);
+          c.fused.stamp_ns = SteadyNowNs();
+          t[++steps] = c.fused.stamp_ns;
+          c.writer.Publish(c.fused);
+          t[++steps] = SteadyNowNs();
+        }
       }
-    }
-    for (int s = 0; s < steps; ++s) {
-      sum_ns[static_cast<std::size_t>(s)] +=
-          t[static_cast<std::size_t>(s) + 1] - t[static_cast<std::size_t>(s)];
-      ++count[static_cast<std::size_t>(s)];
+      for (int s = 0; s < steps; ++s) {
+        sum_ns[static_cast<std::size_t>(s)] +=
+            t[static_cast<std::size_t>(s) + 1] - t[static_cast<std::size_t>(s)];
+        ++count[static_cast<std::size_t>(s)];
+      }
     }
   }
   StepCosts costs;
@@ -125,10 +130,6 @@ StepCosts MeasureStepCosts(std::int64_t frames, int dds_domain) {
   }
   return costs;
 }
-
-}  // namespace vtp::bench
-
-namespace vtp::bench {
 
 double MeasureBothFingersUntimed(std::int64_t frames, int dds_domain) {
   std::barrier<> start(kFingers);
