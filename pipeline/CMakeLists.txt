@@ -11,6 +11,7 @@ vtp_add_library(NAME pipeline
     realtime.cpp
     graph.cpp
     graph_config.cpp
+    message_pool.cpp
     metrics.cpp
     number_list.cpp
     params.cpp

@@ -53,19 +53,19 @@ TactileServo::TactileServo(const Params& p) : p_((ValidateParams(p), p)), law_(p
 }
 
 void TactileServo::Process() {
-  while (contacts.Read(in_)) {
-    if (!ContactsFinite(in_.payload)) {
+  while (const Message<ContactSet>* in = contacts.ReadInPlace()) {
+    if (!ContactsFinite(in->payload)) {
       CountBadInput();
       continue;
     }
-    const TactileServoStep step = law_.Update(in_.payload, in_.origin_ns);
+    const TactileServoStep step = law_.Update(in->payload, in->origin_ns);
     if (step.stale) {
       CountBadInput();
       continue;
     }
     twist_.linear_m_s = step.twist.head<3>();
     twist_.angular_rad_s = step.twist.tail<3>();
-    twist.Emit(twist_, in_.origin_ns);
+    twist.Emit(twist_, in->origin_ns);
 
     TactileServoStatus s;
     s.in_contact = step.in_contact;
@@ -75,7 +75,7 @@ void TactileServo::Process() {
     s.error = step.error;
     s.command = step.command;
     s.error_norm = step.error.norm();
-    status.Emit(s, in_.origin_ns);
+    status.Emit(s, in->origin_ns);
   }
 }
 

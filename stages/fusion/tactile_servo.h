@@ -117,7 +117,6 @@ class TactileServo final : public StageOf<TactileServo> {
  private:
   Params p_;
   TactileServoLaw law_;
-  Message<ContactSet> in_;
   Twist twist_;
 };
 

@@ -171,7 +171,8 @@ void VisualServo::Tick(const Message<ContactSet>& m) {
 }
 
 void VisualServo::Process() {
-  while (contacts.Read(scratch_)) Tick(scratch_);
+  // In place: Tick reads no other message of this port.
+  while (const Message<ContactSet>* m = contacts.ReadInPlace()) Tick(*m);
 }
 
 }  // namespace vtp

@@ -193,7 +193,6 @@ class VisualServo final : public StageOf<VisualServo> {
   std::optional<Eigen::Isometry3d> X_WO_in_hand_start_;
   std::int64_t in_hand_start_ns_ = -1;
   VisualServoCommand last_;
-  Message<ContactSet> scratch_;
   Twist twist_;
   std::uint64_t invalid_ticks_ = 0;
   std::int64_t slow_since_ns_ = -1;  ///< origin time since |v| is below the threshold
