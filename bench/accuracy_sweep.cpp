@@ -23,10 +23,12 @@
 ///                              [--centroid-above-break]
 ///                              [--hold-placements N] [--hold-from P] [--holds-only]
 ///                              [--trace-holds] [--seed-from S] [--centroid-above-make]
+///                              [--slip-noise-test windows|onset]
 /// `--slip-noise-k K`: ShearSlip judges slip against the centroid's own noise
 /// (slip_noise_k, SlipSignificance) instead of the paper's dr, no slope below M m/s being
-/// slip (slip_min_speed_m_s); `--centroid-above-break`: the slip trials' centroids
-/// weighted by the pressure above the break threshold (`--centroid-above-make`: above the
+/// slip (slip_min_speed_m_s), with `--slip-noise-test onset` the onset-aware fit
+/// (slip_noise_test) instead of the 8..64-frame windows; `--centroid-above-break`: the slip trials'
+/// centroids weighted by the pressure above the break threshold (`--centroid-above-make`: above the
 /// make threshold, ContactFeatures' centroid_above_make); `--slips-only`: no static
 /// cases (with `--by-effect` too, which then prints each line's slips per speed).
 /// `--hold-placements N`: N holds per sensor, each at another position and start
@@ -71,9 +73,9 @@ void Print(const std::string& name, const Samples& s) {
   const int fast_recalled = s.recalled - s.slow_recalled;
   std::printf(
       "  %-15s slip: recall %d/%d (>=5mm/s %d/%d, <5mm/s %d/%d), precision %d/%d, false "
-      "slips %d in %.0f s of hold\n",
+      "slips %d in %.0f s of hold (peak measure / limit %.3f)\n",
       c, s.recalled, s.true_slips, fast_recalled, fast_true, s.slow_recalled, s.slow_true_slips,
-      s.correct, s.reported, s.hold_false_slips, s.hold_s);
+      s.correct, s.reported, s.hold_false_slips, s.hold_s, s.hold_peak_measure);
 }
 
 /// p95 of centroid and force per shape × size, and per force, from the tags.
@@ -241,6 +243,11 @@ int main(int argc, char** argv) {
   const std::string effects = Text(argc, argv, "--effects");
   const std::string noise_k = Text(argc, argv, "--slip-noise-k");
   const std::string min_speed = Text(argc, argv, "--slip-min-speed");
+  const std::string noise_test = Text(argc, argv, "--slip-noise-test");
+  if (!noise_test.empty() && noise_test != "windows" && noise_test != "onset") {
+    std::fprintf(stderr, "--slip-noise-test: windows or onset, not \"%s\"\n", noise_test.c_str());
+    return 2;
+  }
   const bool slips_only = Flag(argc, argv, "--slips-only");
   const bool above_break = Flag(argc, argv, "--centroid-above-break");
   const bool above_make = Flag(argc, argv, "--centroid-above-make");
@@ -257,6 +264,7 @@ int main(int argc, char** argv) {
       grid.hold_s = seed <= hold_seeds ? 60 : 0;
       if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
       if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
+      if (!noise_test.empty()) grid.slip_noise_test = noise_test;
       grid.centroid_above_break = above_break;
       grid.centroid_above_make = above_make;
       grid.hold_placements = hold_placements;
@@ -269,6 +277,8 @@ int main(int argc, char** argv) {
         std::printf("  %s sensor %d false slips per hold (placements %d..%d):", c.name.c_str(),
                     seed, hold_from, hold_placements - 1);
         for (const int n : slip.hold_false_each) std::printf(" %d", n);
+        std::printf("; peak measure / limit:");
+        for (const double m : slip.hold_peak_each) std::printf(" %.3f", m);
         std::printf("\n");
         std::fflush(stdout);
       }
@@ -318,6 +328,7 @@ int main(int argc, char** argv) {
           grid.hold_s = 10;
           if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
           if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
+          if (!noise_test.empty()) grid.slip_noise_test = noise_test;
           grid.centroid_above_break = above_break;
           grid.centroid_above_make = above_make;
           if (!slips_only) s.Append(MeasureStatic(c, cal, seed, grid));

@@ -32,6 +32,7 @@ vtp_add_library(NAME tactile
     contact_features.cpp
     slip_velocity.cpp
     slip_significance.cpp
+    slip_onset.cpp
     shear_slip.cpp
     # optical three-axis sensor (add sources here)
     optical_sensor.cpp

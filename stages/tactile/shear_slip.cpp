@@ -11,7 +11,10 @@ ShearSlipTracker::ShearSlipTracker(const ShearSlipParams& p) : p_(p) {
   for (Track& t : tracks_) {
     t.velocity = SlipVelocityEstimator(p_.velocity_frames);
     t.load = SlipVelocityEstimator(p_.velocity_frames);
-    t.significance = SlipSignificance(p_.slip_noise_k, p_.slip_noise_tau_s, p_.slip_min_speed_m_s);
+    t.significance =
+        SlipSignificance(p_.slip_noise_k, p_.slip_noise_tau_s, p_.slip_min_speed_m_s,
+                         p_.slip_noise_test == "onset" ? SlipSignificance::Test::kOnset
+                                                       : SlipSignificance::Test::kWindows);
   }
 }
 
@@ -26,6 +29,13 @@ StiffnessClass ShearSlipTracker::stiffness(std::int32_t id) const {
     if (t.active && t.id == id) return t.stiffness;
   }
   return StiffnessClass::kUnknown;
+}
+
+double ShearSlipTracker::start_measure(std::int32_t id) const {
+  for (const Track& t : tracks_) {
+    if (t.active && t.id == id) return t.start_measure;
+  }
+  return 0;
 }
 
 void ShearSlipTracker::Associate(const ContactSet& in, std::int64_t t_ns) {
@@ -97,6 +107,7 @@ void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, bool settled,
   const bool slipping = (t.flags & kFlagSlip) != 0;
   const bool by_noise = p_.slip_noise_k > 0;
   const bool ready = by_noise ? t.significance.warm() : t.velocity.full();
+  t.start_measure = 0;
   if ((t.flags & kFlagTouch) == 0 || !ready) {
     t.condition_since_ns = -1;
     if (slipping) {
@@ -115,6 +126,7 @@ void ShearSlipTracker::UpdateSlip(Track& t, std::int64_t t_ns, bool settled,
     measure = std::hypot(t.vx_m_s, t.vy_m_s) * step_s;
     limit = p_.slip_dr_m;
   }
+  if (settled && !slipping) t.start_measure = measure / limit;
   const bool condition =
       slipping ? measure < p_.slip_end_ratio * limit : settled && measure > limit;
   if (!condition) {

@@ -40,6 +40,11 @@
 ///    with the same confirm, duration, TOUCH and load-rate rules. The noise is averaged
 ///    only while a slip may start (touching, load steady) and tested once 64 second
 ///    differences are in. The limit it works against: docs/accuracy.md.
+///    slip_noise_test: onset replaces the windows by the onset-aware fit (slip_onset.h):
+///    for each candidate onset τ in the last 64 frames, the centroid still before τ and
+///    moving linearly after it, the slope's intercept anchored at the stick level; the
+///    largest |v̂_τ| / max(k σ_v(τ), slip_min_speed_m_s) over τ is the measure (its k: larger
+///    than the windows', the maximum is over more tests; docs/accuracy.md).
 ///  - Stiffness: when TOUCH sets, the force is noted; stiffness_dt_s (Δt) later the
 ///    increment ΔF classifies the object soft (ΔF < soft_df_n) or hard. This assumes the
 ///    approach keeps pushing through Δt, as the paper's velocity generator does.
@@ -64,6 +69,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "pipeline/stage.h"
@@ -91,6 +97,7 @@ struct ShearSlipParams {
   double slip_noise_k = 0;
   double slip_noise_tau_s = 0.5;
   double slip_min_speed_m_s = 0.001;
+  std::string slip_noise_test = "windows";
 
   template <class V>
   void Visit(V& v) {
@@ -128,6 +135,10 @@ struct ShearSlipParams {
     v("slip_min_speed_m_s", slip_min_speed_m_s,
       "with slip_noise_k: no slower slope is slip, however quiet the contact")
         .Positive();
+    v("slip_noise_test", slip_noise_test,
+      "with slip_noise_k: windows (free slopes over 8..64 frames) or onset (the slope "
+      "after each candidate onset in the last 64 frames, anchored at the stick level)")
+        .OneOf({"windows", "onset"});
   }
 };
 
@@ -157,6 +168,10 @@ class ShearSlipTracker {
   std::uint32_t flags() const { return flags_; }
   /// The stiffness class of track `id`, kUnknown if not (yet) known or not tracked.
   StiffnessClass stiffness(std::int32_t id) const;
+  /// Track `id`'s slip measure against its limit in the last frame while a slip could
+  /// start (settled, not slipping; a SLIP starts above 1), else 0; 0 if not tracked. For
+  /// the margin a hold keeps (bench/accuracy_sweep).
+  double start_measure(std::int32_t id) const;
 
  private:
   static constexpr int kMax = ContactSet::kMaxContacts;
@@ -180,6 +195,7 @@ class ShearSlipTracker {
     StiffnessClass stiffness = StiffnessClass::kUnknown;
     int touch_frames = 0;        // frames since TOUCH set (saturates at velocity_frames)
     double load_rate_per_s = 0;  // least-squares dF/dt / F over the velocity window
+    double start_measure = 0;    // measure / limit while a slip could start, else 0
     SlipVelocityEstimator velocity;
     SlipVelocityEstimator load;              // (force, taxels) over the same window
     SlipSignificance significance{0, 1, 1};  // with slip_noise_k > 0

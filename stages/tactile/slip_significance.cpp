@@ -4,11 +4,12 @@
 #include <cmath>
 
 #include "pipeline/check.h"
+#include "stages/tactile/slip_onset.h"
 
 namespace vtp {
 
-SlipSignificance::SlipSignificance(double k, double noise_tau_s, double min_speed_m_s)
-    : k_(k), noise_tau_s_(noise_tau_s), min_speed_m_s_(min_speed_m_s) {
+SlipSignificance::SlipSignificance(double k, double noise_tau_s, double min_speed_m_s, Test test)
+    : k_(k), noise_tau_s_(noise_tau_s), min_speed_m_s_(min_speed_m_s), test_(test) {
   VTP_CHECK(k >= 0 && noise_tau_s > 0 && min_speed_m_s >= 0);
 }
 
@@ -43,6 +44,13 @@ double SlipSignificance::noise_m() const { return std::sqrt(second_difference_sq
 
 double SlipSignificance::Ratio() const {
   if (!warm()) return 0;
+  if (test_ == Test::kOnset) {
+    return FitOnset(positions_, noise_m(), k_, min_speed_m_s_, kOnsetMinMovingFrames).ratio;
+  }
+  return WindowsRatio();
+}
+
+double SlipSignificance::WindowsRatio() const {
   const double sigma_m = noise_m();
   double ratio = 0;
   for (const int n : kWindows) {

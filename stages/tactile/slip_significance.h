@@ -16,6 +16,11 @@
 /// window's noise hides. For no false start over M frames of white noise k ≈
 /// sqrt(2 ln (M · windows)) (the speed's magnitude is Rayleigh): 5.5 for 10 sensors ×
 /// 60 s at 1.9 kHz. Fixed capacity; never allocates.
+///
+/// Test::kOnset replaces the windows by the onset-aware fit (slip_onset.h): the slope
+/// after a kink at each candidate onset in the last 64 frames, its intercept anchored at
+/// the stick level before it, against max(k σ_v(τ), min_speed); Ratio() the largest over
+/// the onsets. Same noise estimate, same warm-up.
 
 #include <array>
 #include <cstdint>
@@ -27,8 +32,12 @@ namespace vtp {
 class SlipSignificance {
  public:
   static constexpr std::array<int, 4> kWindows = {8, 16, 32, 64};
+  /// kWindows: free-intercept slopes over kWindows; kOnset: the onset-aware hinge fit.
+  enum class Test : std::uint8_t { kWindows, kOnset };
+  /// kOnset: the fewest frames after a candidate onset that are tested.
+  static constexpr int kOnsetMinMovingFrames = 1;
 
-  SlipSignificance(double k, double noise_tau_s, double min_speed_m_s);
+  SlipSignificance(double k, double noise_tau_s, double min_speed_m_s, Test test = Test::kWindows);
 
   void Reset();
   /// Adds a centroid; stamps must increase (the caller checks). Its second difference
@@ -45,9 +54,12 @@ class SlipSignificance {
   static constexpr int kWarmFrames = 64;
 
  private:
+  double WindowsRatio() const;
+
   double k_;
   double noise_tau_s_;
   double min_speed_m_s_;
+  Test test_;
   SlipVelocityEstimator positions_{SlipVelocityEstimator::kMaxFrames};
   double second_difference_sq_ = 0;  // mean of (d²x² + d²y²) / 2, m²
   int differences_ = 0;

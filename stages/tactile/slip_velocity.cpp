@@ -48,6 +48,14 @@ void SlipVelocityEstimator::VelocityOver(int frames, double& vx_m_s, double& vy_
   vy_m_s = (n * sty - st * sy) / denominator;
 }
 
+void SlipVelocityEstimator::SampleAt(int age, std::int64_t& t_ns, double& x_m, double& y_m) const {
+  VTP_CHECK(age >= 0 && age < size_);
+  const Sample& s = At(age);
+  t_ns = s.t_ns;
+  x_m = s.x_m;
+  y_m = s.y_m;
+}
+
 double SlipVelocityEstimator::MeanIntervalOver(int frames) const {
   const int count = frames < size_ ? frames : size_;
   if (count < 2) return 0;

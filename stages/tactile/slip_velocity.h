@@ -33,6 +33,8 @@ class SlipVelocityEstimator {
   double mean_interval_s() const { return MeanIntervalOver(size_); }
   /// The same over the newest min(frames, size()) samples.
   double MeanIntervalOver(int frames) const;
+  /// The sample `age` frames back (0: the newest; 0 <= age < size()).
+  void SampleAt(int age, std::int64_t& t_ns, double& x_m, double& y_m) const;
 
  private:
   struct Sample {

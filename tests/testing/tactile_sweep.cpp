@@ -180,6 +180,8 @@ void Samples::Append(const Samples& o) {
   reported += o.reported;
   correct += o.correct;
   hold_false_slips += o.hold_false_slips;
+  hold_peak_measure = std::max(hold_peak_measure, o.hold_peak_measure);
+  cat(hold_peak_each, o.hold_peak_each);
   hold_false_each.insert(hold_false_each.end(), o.hold_false_each.begin(), o.hold_false_each.end());
   cat(hold_false_at_s, o.hold_false_at_s);
   hold_s += o.hold_s;

@@ -102,6 +102,10 @@ struct Samples {
   int hold_false_slips = 0;                    ///< over the 60 s holds
   std::vector<int> hold_false_each;            ///< per hold, in the order run
   std::vector<double> hold_false_at_s;         ///< each false start's time in its hold
+  /// The largest slip measure against its limit (ShearSlipTracker::start_measure) over the
+  /// holds' frames: a SLIP starts above 1, so the margin the holds keep.
+  double hold_peak_measure = 0;
+  std::vector<double> hold_peak_each;  ///< the same per hold, in the order run
   double hold_s = 0;
   void Append(const Samples& o);
 };
@@ -123,6 +127,7 @@ struct Grid {
   bool trace_holds = false;  ///< print the last frames at each false start in a hold
   double slip_noise_k = 0;   ///< ShearSlip's slip_noise_k (0: the paper's dr rule)
   double slip_min_speed_m_s = ShearSlipParams{}.slip_min_speed_m_s;  ///< with slip_noise_k
+  std::string slip_noise_test = ShearSlipParams{}.slip_noise_test;   ///< windows or onset
   bool centroid_above_break = false;  ///< slip trials: ContactFeatures' centroid_above_break
   bool centroid_above_make = false;   ///< slip trials: ContactFeatures' centroid_above_make
   /// The largest true taxel pressure of an in-range case: the session's highest load.

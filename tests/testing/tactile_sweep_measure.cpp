@@ -40,6 +40,7 @@ ShearSlipParams SlipParams(const Grid& grid) {
   s.over_force_n = 1.8;
   s.slip_noise_k = grid.slip_noise_k;
   s.slip_min_speed_m_s = grid.slip_min_speed_m_s;
+  s.slip_noise_test = grid.slip_noise_test;
   return s;
 }
 
@@ -223,7 +224,10 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
   const double until = speed_m_s > 0 ? end + kAfterS : duration_s;
   Chain chain(p, cal, false, grid.centroid_above_break, grid.centroid_above_make);
   chain.Prime(t0);
-  if (speed_m_s == 0) out.hold_false_each.push_back(0);
+  if (speed_m_s == 0) {
+    out.hold_false_each.push_back(0);
+    out.hold_peak_each.push_back(0);
+  }
   ShearSlipTracker tracker(SlipParams(grid));
   HoldTrace trace;
   double first = std::nan("");
@@ -250,6 +254,13 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
     }
     ShearSlipEventBuffer events;
     tracker.Update(set, Ns(t0 + t), tracked, events);
+    if (speed_m_s == 0) {
+      for (int j = 0; j < tracked.count; ++j) {
+        const double m = tracker.start_measure(tracked.contacts[static_cast<std::size_t>(j)].id);
+        out.hold_peak_measure = std::max(out.hold_peak_measure, m);
+        out.hold_peak_each.back() = std::max(out.hold_peak_each.back(), m);
+      }
+    }
     if (grid.trace_holds && speed_m_s == 0) trace.Add(chain, set);
     for (const TactileEvent& e : events.view()) {
       if (e.kind != TactileEvent::Kind::kSlipStarted) continue;

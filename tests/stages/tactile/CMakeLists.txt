@@ -6,6 +6,7 @@ vtp_add_test(NAME contact_features_test SOURCES contact_features_test.cpp LIBS v
 vtp_add_test(NAME contact_shape_fit_test SOURCES contact_shape_fit_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME shear_slip_test SOURCES shear_slip_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME slip_significance_test SOURCES slip_significance_test.cpp LIBS vtp::stages)
+vtp_add_test(NAME slip_onset_test SOURCES slip_onset_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME piecewise_linear_test SOURCES piecewise_linear_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME calibration_file_test SOURCES calibration_file_test.cpp LIBS vtp::stages)
 vtp_add_test(NAME crosstalk_test SOURCES crosstalk_test.cpp LIBS vtp::stages)
@@ -37,6 +38,11 @@ vtp_add_test(NAME slip_noise_sweep_test
 # False slips in the sweep's 60 s hold at other positions and start times.
 vtp_add_test(NAME slip_hold_placements_test
   SOURCES slip_hold_placements_test.cpp ../../testing/tactile_sweep.cpp
+          ../../testing/tactile_sweep_measure.cpp
+  LIBS vtp::stages)
+# The onset-aware slip test against the windows on the sweep's slip trials.
+vtp_add_test(NAME slip_onset_sweep_test
+  SOURCES slip_onset_sweep_test.cpp ../../testing/tactile_sweep.cpp
           ../../testing/tactile_sweep_measure.cpp
   LIBS vtp::stages)
 # What bounds the force of small contacts near the array's corner (the sweep's chain).

@@ -1,0 +1,104 @@
+// ShearSlip's onset-aware slip test (slip_noise_test onset, FitOnset) against the
+// free-intercept windows (slip_noise_test windows) on the sweep's slip trials
+// (tests/testing/tactile_sweep.h), both with ContactFeatures' centroid_above_make, on one
+// lab-preset mismatched sensor calibrated with the crosstalk kernel (mismatch+kernel):
+// slides at 2, 5, 10 and 50 mm/s with step and ramp onsets and a 10 s hold, and the 60 s
+// hold at the placement that raised false slips before centroid_above_make (sensor 7,
+// placement 2). The figures are docs/accuracy.md's; bounds within 2×.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
+#include "tests/testing/tactile_sweep.h"
+
+namespace vtp::sweep {
+namespace {
+
+constexpr double kWindowsK = 7;  // docs/accuracy.md's windows setting
+constexpr double kOnsetK = 7.5;  // the onset test's (its holds' margin: docs/accuracy.md)
+constexpr std::int64_t kSensor = 1;
+
+Grid SlipGrid(const std::string& test) {
+  Grid g;
+  g.slip_speeds_m_s = {0.002, 0.005, 0.01, 0.05};
+  g.hold_s = 10;
+  g.slip_noise_k = test == "onset" ? kOnsetK : kWindowsK;
+  g.slip_noise_test = test;
+  g.centroid_above_make = true;
+  return g;
+}
+
+/// Latency (ms) of the trial with `tag` (speed index · 10 + ramp), NaN if missed.
+double Latency(const Samples& s, int tag) {
+  for (std::size_t i = 0; i < s.slip_tag.size(); ++i) {
+    if (s.slip_tag[i] == tag) return s.slip_latency_ms[i];
+  }
+  return std::nan("");
+}
+
+void Print(const char* name, const Samples& s) {
+  std::printf(
+      "[ measured ] %-9s recall %d/%d, precision %d/%d, hold false slips %d in %.0f s (peak "
+      "measure %.3f); 5 mm/s step %.2f ms, 10 mm/s step %.2f ms, 50 mm/s step %.2f ms, 2 mm/s "
+      "step %.2f ms\n",
+      name, s.recalled, s.true_slips, s.correct, s.reported, s.hold_false_slips, s.hold_s,
+      s.hold_peak_measure, Latency(s, 10), Latency(s, 20), Latency(s, 30), Latency(s, 0));
+}
+
+class SlipOnsetSweep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = (std::filesystem::temp_directory_path() /
+            ("vtp_slip_onset_sweep_" + std::to_string(::getpid())))
+               .string();
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  std::string dir_;
+};
+
+TEST_F(SlipOnsetSweep, OnTheMismatchedSensorTheOnsetTestFindsTheStepSooner) {
+  const Condition c = KernelConditions()[0];  // mismatch+kernel
+  const CalibrationData cal = Calibrate(c, kSensor, dir_);
+  const Samples windows = MeasureSlip(c, cal, kSensor, SlipGrid("windows"));
+  const Samples onset = MeasureSlip(c, cal, kSensor, SlipGrid("onset"));
+  Print("windows", windows);
+  Print("onset", onset);
+  EXPECT_EQ(onset.recalled, onset.true_slips);
+  EXPECT_EQ(onset.correct, onset.reported);
+  EXPECT_EQ(onset.hold_false_slips, 0);
+  // The 5 mm/s step (measured: onset 0 ms, windows 0 ms).
+  EXPECT_LE(Latency(onset, 10), 2 * 5.0);
+  EXPECT_LT(Latency(onset, 10), Latency(windows, 10));
+  EXPECT_LE(Latency(onset, 20), Latency(windows, 20));
+}
+
+TEST_F(SlipOnsetSweep, TheHoldThatOnceRaisedFalseSlipsRaisesNone) {
+  const Condition c = KernelConditions()[0];
+  const CalibrationData cal = Calibrate(c, 7, dir_);
+  Grid g = SlipGrid("onset");
+  g.slip_trials = false;
+  g.hold_s = 60;
+  g.hold_first_placement = 2;
+  g.hold_placements = 3;
+  const Samples s = MeasureSlip(c, cal, 7, g);
+  std::printf(
+      "[ measured ] sensor 7 placement 2, onset k %.1f: %d false slips in %.0f s, peak "
+      "measure %.3f\n",
+      kOnsetK, s.hold_false_slips, s.hold_s, s.hold_peak_measure);
+  EXPECT_EQ(s.hold_s, 60);
+  EXPECT_EQ(s.hold_false_slips, 0);
+  EXPECT_LT(s.hold_peak_measure, 1);
+  EXPECT_GT(s.hold_peak_measure, 0.3);  // the statistic ran: not a hold it never judged
+}
+
+}  // namespace
+}  // namespace vtp::sweep
