@@ -16,7 +16,9 @@
 /// known). The maximum over ~63 correlated onsets needs a larger k than one window's:
 /// docs/accuracy.md has the holds' measurement. With the oldest frame alone before the
 /// kink the fit is the free line over the whole window: a slide older than the window is
-/// still seen. O(frames) per call from running sums; never allocates.
+/// still seen. A kink with few frames after it answers fast slides soonest but also reads
+/// a one-frame centroid jump as motion: SlipSignificance tests from 5 on. O(frames) per
+/// call from running sums; never allocates.
 
 #include "stages/tactile/slip_velocity.h"
 

@@ -34,8 +34,11 @@ class SlipSignificance {
   static constexpr std::array<int, 4> kWindows = {8, 16, 32, 64};
   /// kWindows: free-intercept slopes over kWindows; kOnset: the onset-aware hinge fit.
   enum class Test : std::uint8_t { kWindows, kOnset };
-  /// kOnset: the fewest frames after a candidate onset that are tested.
-  static constexpr int kOnsetMinMovingFrames = 1;
+  /// kOnset: the fewest frames after a candidate onset that are tested. A one-frame
+  /// centroid jump d (a rim taxel's) scores d / σ with one moving frame, 0.67 d / σ with
+  /// five; the mismatched sensor's holds peaked at such jumps (docs/accuracy.md). A slide
+  /// at 5 mm/s is found after ~9 frames; faster ones wait for the fifth (2.6 ms).
+  static constexpr int kOnsetMinMovingFrames = 5;
 
   SlipSignificance(double k, double noise_tau_s, double min_speed_m_s, Test test = Test::kWindows);
 

@@ -67,32 +67,61 @@ TEST(SlipOnset, FewerSamplesThanTheKinkNeedsGiveNothing) {
   EXPECT_EQ(FitOnset(track, 1e-6, 7, 0.001, 2).ratio, 0);
 }
 
-/// The largest Ratio() over `frames` of white noise σ per axis about a still point (k = 1
-/// and no minimum speed: the statistic itself, |v̂| / σ_v maximised over the test's slopes).
-double PeakOverNoise(SlipSignificance::Test test, double sigma_m, int frames, std::uint64_t seed) {
+TEST(SlipOnset, AOneFrameJumpScoresLessWhenTheFewestMovingFramesAreFive) {
+  // Still, then the newest centroid 8 σ off (a rim taxel joining for a frame): with one
+  // moving frame the hinge reads it as a slide of 8 σ, with five as 8 · 5 / sqrt(Σ h²)
+  // ≈ 5.4 σ (SlipSignificance's kOnsetMinMovingFrames).
+  const double sigma_m = 5e-6;
+  SlipVelocityEstimator track(SlipVelocityEstimator::kMaxFrames);
+  for (int k = 0; k < SlipVelocityEstimator::kMaxFrames; ++k) {
+    const double jump = k + 1 == SlipVelocityEstimator::kMaxFrames ? 8 * sigma_m : 0;
+    track.Add((k + 1) * kFrameNs, 0.02 + jump, 0.03);
+  }
+  const double one = FitOnset(track, sigma_m, 1, 1e-12, 1).ratio;
+  const double five =
+      FitOnset(track, sigma_m, 1, 1e-12, SlipSignificance::kOnsetMinMovingFrames).ratio;
+  std::printf(
+      "[ measured ] an 8 sigma one-frame jump: %.2f sigma from 1 moving frame, %.2f from %d\n", one,
+      five, SlipSignificance::kOnsetMinMovingFrames);
+  EXPECT_NEAR(one, 8, 0.1);
+  EXPECT_LT(five, 0.7 * one);
+  EXPECT_GT(five, 0.5 * one);
+}
+
+/// Over `frames` of white noise σ per axis about a still point: the largest Ratio() at
+/// k = 1 and no minimum speed (the statistic itself, |v̂| / σ_v maximised over the test's
+/// slopes), and the frames at which it exceeds 4.
+struct NoisePeak {
+  double peak = 0;
+  int above_4 = 0;
+};
+NoisePeak OverNoise(SlipSignificance::Test test, double sigma_m, int frames, std::uint64_t seed) {
   SlipSignificance s(1, 0.5, 1e-12, test);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0, sigma_m);
-  double peak = 0;
+  NoisePeak out;
   for (int k = 0; k < frames; ++k) {
     s.Add((k + 1) * kFrameNs, 0.02 + noise(rng), 0.03 + noise(rng), true);
-    peak = std::max(peak, s.Ratio());
+    const double r = s.Ratio();
+    out.peak = std::max(out.peak, r);
+    if (r > 4) ++out.above_4;
   }
-  return peak;
+  return out;
 }
 
-TEST(SlipOnset, OnTwoMinutesOfWhiteNoiseItStaysBelowItsKAndAboveTheWindowsPeak) {
-  // 228 000 frames (2 min at 1.9 kHz) of 5 µm noise: the peak of the onset statistic
-  // stays below k = 7.5 (no false start), and lies above the windows' peak on the same
-  // noise — the maximum over ~63 onsets is over more tests than 4 windows' (measured:
-  // 5.81 against 5.38 over 10^6 frames).
-  const double onset = PeakOverNoise(SlipSignificance::Test::kOnset, 5e-6, 228'000, 7);
-  const double windows = PeakOverNoise(SlipSignificance::Test::kWindows, 5e-6, 228'000, 7);
-  std::printf("[ measured ] peak over 228000 noise frames: onset %.3f, windows %.3f\n", onset,
-              windows);
-  EXPECT_LT(onset, kOnsetK);
-  EXPECT_GT(onset, windows);
-  EXPECT_GT(onset, 4);  // not a statistic that never moves: a 2-dof peak over 10^5 frames
+TEST(SlipOnset, OnTwoMinutesOfWhiteNoiseItStaysBelowItsKAndCrossesMoreOftenThanTheWindows) {
+  // 228 000 frames (2 min at 1.9 kHz) of 5 µm noise: the onset statistic's peak stays
+  // below k (no false start), and it exceeds 4 on more frames than the windows' — the
+  // maximum over ~59 onsets is over more tests than 4 windows'.
+  const NoisePeak onset = OverNoise(SlipSignificance::Test::kOnset, 5e-6, 228'000, 7);
+  const NoisePeak windows = OverNoise(SlipSignificance::Test::kWindows, 5e-6, 228'000, 7);
+  std::printf(
+      "[ measured ] 228000 noise frames: peak onset %.3f, windows %.3f; frames above 4: "
+      "onset %d, windows %d\n",
+      onset.peak, windows.peak, onset.above_4, windows.above_4);
+  EXPECT_LT(onset.peak, kOnsetK);
+  EXPECT_GT(onset.above_4, windows.above_4);
+  EXPECT_GT(onset.above_4, 0);  // not a statistic that never moves
 }
 
 /// 5 mm/s steps after 1 s of stillness, the onset at a random phase of the frame clock;
