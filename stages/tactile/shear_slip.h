@@ -43,8 +43,9 @@
 ///    slip_noise_test: onset replaces the windows by the onset-aware fit (slip_onset.h):
 ///    for each candidate onset τ in the last 64 frames, the centroid still before τ and
 ///    moving linearly after it, the slope's intercept anchored at the stick level; the
-///    largest |v̂_τ| / max(k σ_v(τ), slip_min_speed_m_s) over τ is the measure (its k: larger
-///    than the windows', the maximum is over more tests; docs/accuracy.md).
+///    largest |v̂_τ| / max(k σ_v(τ), slip_min_speed_m_s) over τ is the measure. The maximum is
+///    over more tests than the windows'; on the accuracy sweep's holds it peaked at 6.63 σ,
+///    so k 7 serves both (docs/accuracy.md).
 ///  - Stiffness: when TOUCH sets, the force is noted; stiffness_dt_s (Δt) later the
 ///    increment ΔF classifies the object soft (ΔF < soft_df_n) or hard. This assumes the
 ///    approach keeps pushing through Δt, as the paper's velocity generator does.

@@ -37,7 +37,8 @@ class SlipSignificance {
   /// kOnset: the fewest frames after a candidate onset that are tested. A one-frame
   /// centroid jump d (a rim taxel's) scores d / σ with one moving frame, 0.67 d / σ with
   /// five; the mismatched sensor's holds peaked at such jumps (docs/accuracy.md). A slide
-  /// at 5 mm/s is found after ~9 frames; faster ones wait for the fifth (2.6 ms).
+  /// at 5 mm/s is found after ~9 frames, and a fast one fits a kink before its onset
+  /// too (50 mm/s steps on the sweep: within 1.3 ms).
   static constexpr int kOnsetMinMovingFrames = 5;
 
   SlipSignificance(double k, double noise_tau_s, double min_speed_m_s, Test test = Test::kWindows);

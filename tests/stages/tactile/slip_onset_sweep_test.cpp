@@ -20,7 +20,7 @@ namespace vtp::sweep {
 namespace {
 
 constexpr double kWindowsK = 7;  // docs/accuracy.md's windows setting
-constexpr double kOnsetK = 7.5;  // the onset test's (its holds' margin: docs/accuracy.md)
+constexpr double kOnsetK = 7;    // the onset test's: the holds need 6.63 (docs/accuracy.md)
 constexpr std::int64_t kSensor = 1;
 
 Grid SlipGrid(const std::string& test) {
@@ -75,8 +75,9 @@ TEST_F(SlipOnsetSweep, OnTheMismatchedSensorTheOnsetTestFindsTheStepSooner) {
   EXPECT_EQ(onset.recalled, onset.true_slips);
   EXPECT_EQ(onset.correct, onset.reported);
   EXPECT_EQ(onset.hold_false_slips, 0);
-  // The 5 mm/s step (measured: onset 0 ms, windows 0 ms).
-  EXPECT_LE(Latency(onset, 10), 2 * 5.0);
+  // The 5 mm/s step (measured: onset 5.35 ms, windows 5.88 ms: sensor 1 is the sweep's
+  // worst for both).
+  EXPECT_LE(Latency(onset, 10), 2 * 5.35);
   EXPECT_LT(Latency(onset, 10), Latency(windows, 10));
   EXPECT_LE(Latency(onset, 20), Latency(windows, 20));
 }
@@ -96,7 +97,7 @@ TEST_F(SlipOnsetSweep, TheHoldThatOnceRaisedFalseSlipsRaisesNone) {
       kOnsetK, s.hold_false_slips, s.hold_s, s.hold_peak_measure);
   EXPECT_EQ(s.hold_s, 60);
   EXPECT_EQ(s.hold_false_slips, 0);
-  EXPECT_LT(s.hold_peak_measure, 1);
+  EXPECT_LT(s.hold_peak_measure, 1);  // measured 0.948 (with one moving frame: 3 false slips)
   EXPECT_GT(s.hold_peak_measure, 0.3);  // the statistic ran: not a hold it never judged
 }
 

@@ -25,7 +25,7 @@ namespace {
 constexpr double kRateHz = 1900;
 constexpr std::int64_t kFrameNs = 526'316;  // 1 / 1.9 kHz
 constexpr double kFrameS = kFrameNs * 1e-9;
-constexpr double kOnsetK = 7.5;  // ShearSlip slip_noise_k with slip_noise_test onset
+constexpr double kOnsetK = 7;  // the sweep's slip_noise_k for both tests (docs/accuracy.md)
 
 TEST(SlipOnset, TheHingeFitRecoversTheOnsetAndTheSpeedOfANoiselessTrack) {
   // Still at (20, 30) mm, then from the sample at `still` frames on at 5 mm/s along 30°.
@@ -156,17 +156,18 @@ std::vector<double> StepDelays(SlipSignificance::Test test, double k, double sig
 
 TEST(SlipOnset, FindsA5MmPerSecondStepSoonerThanTheWindows) {
   // σ 3.4 µm (the sweep's slip contact on the default sensor) and 5 µm (the mismatched
-  // sensor's, docs/accuracy.md): every step found within 10 frames (5.26 ms) of its onset
-  // by the onset test at k 7.5; the windows at k 7 (their false-alarm level on noise is
-  // lower: the test above) later, by ~0.8 ms at the median.
+  // sensor's, docs/accuracy.md), both tests at k 7 (the sweep's): 100 steps at random
+  // phases each, every one found within 5 ms at 3.4 µm, the median within 5 ms at 5 µm,
+  // the onset test's median ahead of the windows' by more than 0.4 ms.
   for (const double sigma_m : {3.4e-6, 5e-6}) {
     int onset_false = 0, windows_false = 0;
     const auto onset = StepDelays(SlipSignificance::Test::kOnset, kOnsetK, sigma_m, onset_false);
-    const auto windows = StepDelays(SlipSignificance::Test::kWindows, 7, sigma_m, windows_false);
+    const auto windows =
+        StepDelays(SlipSignificance::Test::kWindows, kOnsetK, sigma_m, windows_false);
     std::printf(
-        "[ measured ] 5 mm/s steps at %.1f um: onset k 7.5 median %.2f worst %.2f ms, windows k "
-        "7 median %.2f worst %.2f ms\n",
-        sigma_m * 1e6, onset[50], onset.back(), windows[50], windows.back());
+        "[ measured ] 5 mm/s steps at %.1f um, k %.1f: onset median %.2f worst %.2f ms, windows "
+        "median %.2f worst %.2f ms\n",
+        sigma_m * 1e6, kOnsetK, onset[50], onset.back(), windows[50], windows.back());
     EXPECT_EQ(onset_false, 0);
     EXPECT_EQ(windows_false, 0);
     EXPECT_FALSE(std::isnan(onset.back()));  // NaN sorts last: none missed
