@@ -27,15 +27,18 @@
 /// `--slip-noise-k K`: ShearSlip judges slip against the centroid's own noise
 /// (slip_noise_k, SlipSignificance) instead of the paper's dr, no slope below M m/s being
 /// slip (slip_min_speed_m_s), with `--slip-noise-test onset` the onset-aware fit
-/// (slip_noise_test) instead of the 8..64-frame windows; `--centroid-above-break`: the slip trials'
-/// centroids weighted by the pressure above the break threshold (`--centroid-above-make`: above the
-/// make threshold, ContactFeatures' centroid_above_make); `--slips-only`: no static
+/// (slip_noise_test) instead of the 8..64-frame windows; `--centroid-above-break`: the
+/// slip trials' centroids weighted by the pressure above the break threshold
+/// (`--centroid-above-make`: above the make threshold, ContactFeatures'
+/// centroid_above_make); `--slips-only`: no static
 /// cases (with `--by-effect` too, which then prints each line's slips per speed).
 /// `--hold-placements N`: N holds per sensor, each at another position and start
 /// time (placement 0 the sweep's, after its slip trials; 1 the hold alone; more seeded
 /// apart), from placement `--hold-from P` (default 0); `--holds-only`: no slip trials;
 /// `--trace-holds`: at each false start in a hold, the centroid's path and the taxels
 /// that crossed the break threshold over the last 64 frames.
+/// Each hold's peak slip measure against its limit is printed with its false slips (a
+/// SLIP starts above 1; at k' < k the measure is at most k / k' of it).
 /// Defaults: one hold, the sweep's.
 #include <chrono>
 #include <cmath>

@@ -15,11 +15,11 @@
 /// (the generalized likelihood ratio of "still, then moving from τ" against "still", σ
 /// known). The maximum over ~60 correlated onsets crosses a level more often than the
 /// windows' on white noise; on the accuracy sweep's holds it peaked at 6.63 σ
-/// (docs/accuracy.md). With the oldest frame alone before the
-/// kink the fit is the free line over the whole window: a slide older than the window is
-/// still seen. A kink with few frames after it answers fast slides soonest but also reads
-/// a one-frame centroid jump as motion: SlipSignificance tests from 5 on. O(frames) per
-/// call from running sums; never allocates.
+/// (docs/accuracy.md). With the oldest frame alone before the kink the fit is the free
+/// line over the whole window: a slide older than the window is still seen. A kink with
+/// few frames after it answers fast slides soonest but also reads a one-frame centroid
+/// jump as motion: SlipSignificance tests from 5 on. O(frames) per call from running
+/// sums; never allocates.
 
 #include "stages/tactile/slip_velocity.h"
 
