@@ -97,7 +97,8 @@ TEST_F(SlipOnsetSweep, TheHoldThatOnceRaisedFalseSlipsRaisesNone) {
       kOnsetK, s.hold_false_slips, s.hold_s, s.hold_peak_measure);
   EXPECT_EQ(s.hold_s, 60);
   EXPECT_EQ(s.hold_false_slips, 0);
-  EXPECT_LT(s.hold_peak_measure, 1);  // measured 0.948 (with one moving frame: 3 false slips)
+  // Measured 0.948 (kinks from 1 moving frame: 3 false slips there even at k 9).
+  EXPECT_LT(s.hold_peak_measure, 1);
   EXPECT_GT(s.hold_peak_measure, 0.3);  // the statistic ran: not a hold it never judged
 }
 
