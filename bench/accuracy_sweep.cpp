@@ -232,6 +232,11 @@ int main(int argc, char** argv) {
   const int seeds = Arg(argc, argv, "--seeds", 10);
   const int hold_seeds = Arg(argc, argv, "--hold-seeds", seeds);
   const int effect_seeds = Arg(argc, argv, "--effect-seeds", 3);
+  const std::string noise_test = Text(argc, argv, "--slip-noise-test");
+  if (!noise_test.empty() && noise_test != "windows" && noise_test != "onset") {
+    std::fprintf(stderr, "--slip-noise-test: windows or onset, not \"%s\"\n", noise_test.c_str());
+    return 2;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const std::string dir = (std::filesystem::temp_directory_path() / "vtp_accuracy_sweep").string();
   std::filesystem::create_directories(dir);
@@ -246,11 +251,6 @@ int main(int argc, char** argv) {
   const std::string effects = Text(argc, argv, "--effects");
   const std::string noise_k = Text(argc, argv, "--slip-noise-k");
   const std::string min_speed = Text(argc, argv, "--slip-min-speed");
-  const std::string noise_test = Text(argc, argv, "--slip-noise-test");
-  if (!noise_test.empty() && noise_test != "windows" && noise_test != "onset") {
-    std::fprintf(stderr, "--slip-noise-test: windows or onset, not \"%s\"\n", noise_test.c_str());
-    return 2;
-  }
   const bool slips_only = Flag(argc, argv, "--slips-only");
   const bool above_break = Flag(argc, argv, "--centroid-above-break");
   const bool above_make = Flag(argc, argv, "--centroid-above-make");
