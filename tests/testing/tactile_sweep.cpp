@@ -155,6 +155,13 @@ CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::stri
   return ReadCalibrationFile(file);
 }
 
+double Samples::LatencyMs(int tag) const {
+  for (std::size_t i = 0; i < slip_tag.size(); ++i) {
+    if (slip_tag[i] == tag) return slip_latency_ms[i];
+  }
+  return std::nan("");
+}
+
 void Samples::Append(const Samples& o) {
   auto cat = [](std::vector<double>& a, const std::vector<double>& b) {
     a.insert(a.end(), b.begin(), b.end());

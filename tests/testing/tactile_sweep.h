@@ -108,6 +108,8 @@ struct Samples {
   std::vector<double> hold_peak_each;  ///< the same per hold, in the order run
   double hold_s = 0;
   void Append(const Samples& o);
+  /// Latency (ms) of the slip trial with `tag` (speed index · 10 + ramp), NaN if missed.
+  double LatencyMs(int tag) const;
 };
 
 struct Grid {

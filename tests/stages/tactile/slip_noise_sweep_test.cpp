@@ -31,20 +31,12 @@ Grid SlipGrid(double noise_k) {
   return g;
 }
 
-/// Latency (ms) of the trial with `tag` (speed index · 10 + ramp), NaN if missed.
-double Latency(const Samples& s, int tag) {
-  for (std::size_t i = 0; i < s.slip_tag.size(); ++i) {
-    if (s.slip_tag[i] == tag) return s.slip_latency_ms[i];
-  }
-  return std::nan("");
-}
-
 void Print(const char* name, const Samples& s) {
   std::printf(
       "[ measured ] %-22s recall %d/%d (below 5 mm/s %d/%d), precision %d/%d, hold false "
       "slips %d in %.0f s; 5 mm/s step %.2f ms, 10 mm/s step %.2f ms, 50 mm/s ramp %.2f ms\n",
       name, s.recalled, s.true_slips, s.slow_recalled, s.slow_true_slips, s.correct, s.reported,
-      s.hold_false_slips, s.hold_s, Latency(s, 10), Latency(s, 20), Latency(s, 31));
+      s.hold_false_slips, s.hold_s, s.LatencyMs(10), s.LatencyMs(20), s.LatencyMs(31));
 }
 
 struct DrAndNoise {
@@ -74,8 +66,8 @@ TEST(SlipNoiseSweep, TheNoiseScaledTestFindsTheSlowSlipsTheDrRuleMisses) {
   EXPECT_EQ(oracle.noise.correct, oracle.noise.reported);
   EXPECT_EQ(oracle.noise.hold_false_slips, 0);
   // 5 mm/s steps within 5 ms (docs/accuracy.md: 4.83–4.95 ms over 3 sensors).
-  EXPECT_LE(Latency(oracle.noise, 10), 5.0);
-  EXPECT_LT(Latency(oracle.noise, 20), Latency(oracle.dr, 20));
+  EXPECT_LE(oracle.noise.LatencyMs(10), 5.0);
+  EXPECT_LT(oracle.noise.LatencyMs(20), oracle.dr.LatencyMs(20));
 }
 
 TEST(SlipNoiseSweep, OnTheMismatchedSensorCalibratedWithTheKernel) {
@@ -87,7 +79,7 @@ TEST(SlipNoiseSweep, OnTheMismatchedSensorCalibratedWithTheKernel) {
   EXPECT_EQ(lab.noise.correct, lab.noise.reported);
   EXPECT_EQ(lab.noise.hold_false_slips, 0);
   // The drift and hysteresis slow the 5 mm/s step (measured 6.93 ms; the dr rule 71 ms).
-  EXPECT_LE(Latency(lab.noise, 10), 2 * 6.93);
+  EXPECT_LE(lab.noise.LatencyMs(10), 2 * 6.93);
 }
 
 }  // namespace

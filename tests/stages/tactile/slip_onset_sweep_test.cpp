@@ -33,21 +33,13 @@ Grid SlipGrid(const std::string& test) {
   return g;
 }
 
-/// Latency (ms) of the trial with `tag` (speed index · 10 + ramp), NaN if missed.
-double Latency(const Samples& s, int tag) {
-  for (std::size_t i = 0; i < s.slip_tag.size(); ++i) {
-    if (s.slip_tag[i] == tag) return s.slip_latency_ms[i];
-  }
-  return std::nan("");
-}
-
 void Print(const char* name, const Samples& s) {
   std::printf(
       "[ measured ] %-9s recall %d/%d, precision %d/%d, hold false slips %d in %.0f s (peak "
       "measure %.3f); 5 mm/s step %.2f ms, 10 mm/s step %.2f ms, 50 mm/s step %.2f ms, 2 mm/s "
       "step %.2f ms\n",
       name, s.recalled, s.true_slips, s.correct, s.reported, s.hold_false_slips, s.hold_s,
-      s.hold_peak_measure, Latency(s, 10), Latency(s, 20), Latency(s, 30), Latency(s, 0));
+      s.hold_peak_measure, s.LatencyMs(10), s.LatencyMs(20), s.LatencyMs(30), s.LatencyMs(0));
 }
 
 class SlipOnsetSweep : public ::testing::Test {
@@ -77,9 +69,9 @@ TEST_F(SlipOnsetSweep, OnTheMismatchedSensorTheOnsetTestFindsTheStepSooner) {
   EXPECT_EQ(onset.hold_false_slips, 0);
   // The 5 mm/s step (measured: onset 5.35 ms, windows 5.88 ms: sensor 1 is the sweep's
   // worst for both).
-  EXPECT_LE(Latency(onset, 10), 2 * 5.35);
-  EXPECT_LT(Latency(onset, 10), Latency(windows, 10));
-  EXPECT_LE(Latency(onset, 20), Latency(windows, 20));
+  EXPECT_LE(onset.LatencyMs(10), 2 * 5.35);
+  EXPECT_LT(onset.LatencyMs(10), windows.LatencyMs(10));
+  EXPECT_LE(onset.LatencyMs(20), windows.LatencyMs(20));
 }
 
 TEST_F(SlipOnsetSweep, TheHoldThatOnceRaisedFalseSlipsRaisesNone) {
