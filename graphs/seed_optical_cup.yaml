@@ -10,6 +10,10 @@
 # Substitution (docs/experiments.md): the plant renders its fingertips as 16×16
 # pressure arrays (TactileSimModel); the optical three-axis sensor's camera image is not
 # rendered from plant contacts, so slip comes from the arrays' centroid motion.
+# Slip is judged against the contact's own centroid noise (ShearSlip slip_noise_k 7, the
+# onset test) on a centroid weighted above the make threshold (ContactFeatures
+# centroid_above_make): over plant seeds 11-21, 4 false SLIP starts against the dr rule's
+# 34 (docs/experiments.md).
 name: seed_optical_cup
 clock: simulated
 groups:
@@ -34,11 +38,12 @@ stages:
   left_contacts:
     kind: ContactFeatures
     group: loop
-    params: {threshold_pa: 150, noise_frames: 10, noise_k: 6}
+    params: {threshold_pa: 150, noise_frames: 10, noise_k: 6, centroid_above_make: true}
   left_slip:
     kind: ShearSlip
     group: loop
-    params: {slip_dr_m: 8.0e-6, slip_confirm_s: 0.02, touch_force_n: 0.5, over_force_n: 1.8}
+    params: {slip_noise_k: 7, slip_noise_test: onset, slip_confirm_s: 0.02, touch_force_n: 0.5,
+             over_force_n: 1.8}
   right_calib:
     kind: TaxelCalibration
     group: loop
@@ -46,11 +51,12 @@ stages:
   right_contacts:
     kind: ContactFeatures
     group: loop
-    params: {threshold_pa: 150, noise_frames: 10, noise_k: 6}
+    params: {threshold_pa: 150, noise_frames: 10, noise_k: 6, centroid_above_make: true}
   right_slip:
     kind: ShearSlip
     group: loop
-    params: {slip_dr_m: 8.0e-6, slip_confirm_s: 0.02, touch_force_n: 0.5, over_force_n: 1.8}
+    params: {slip_noise_k: 7, slip_noise_test: onset, slip_confirm_s: 0.02, touch_force_n: 0.5,
+             over_force_n: 1.8}
   supervisor:
     kind: GraspSupervisor
     group: loop

@@ -40,6 +40,25 @@ struct Interval {
   double fast_s = -1;  ///< first time above kFastSlipSpeedMS, −1: never
 };
 
+/// The cup's speed relative to the tool between two truths (m/s).
+double SpeedInTheGraspMS(const PlantTruth& a, const PlantTruth& b) {
+  const Eigen::Vector3d pa =
+      a.X_WT.rotation.inverse() * (a.X_WO.translation_m - a.X_WT.translation_m);
+  const Eigen::Vector3d pb =
+      b.X_WT.rotation.inverse() * (b.X_WO.translation_m - b.X_WT.translation_m);
+  return (pb - pa).norm() / (b.time_s - a.time_s);
+}
+
+/// The cup's largest speed in the grasp over [t_s − window_s, t_s] (m/s).
+double PeakSpeedInTheGraspMS(const std::vector<PlantTruth>& truths, double t_s, double window_s) {
+  double peak = 0;
+  for (std::size_t i = 1; i < truths.size(); ++i) {
+    if (truths[i].time_s < t_s - window_s || truths[i].time_s > t_s) continue;
+    peak = std::max(peak, SpeedInTheGraspMS(truths[i - 1], truths[i]));
+  }
+  return peak;
+}
+
 /// The plant's true slip intervals after `after_s`: |d p_TO / dt| > kTrueSlipSpeedMS.
 std::vector<Interval> TrueSlipIntervals(const std::vector<PlantTruth>& truths, double after_s) {
   std::vector<Interval> out;
@@ -47,11 +66,7 @@ std::vector<Interval> TrueSlipIntervals(const std::vector<PlantTruth>& truths, d
   for (std::size_t i = 1; i < truths.size(); ++i) {
     const PlantTruth &a = truths[i - 1], &b = truths[i];
     if (b.time_s <= after_s) continue;
-    const Eigen::Vector3d pa =
-        a.X_WT.rotation.inverse() * (a.X_WO.translation_m - a.X_WT.translation_m);
-    const Eigen::Vector3d pb =
-        b.X_WT.rotation.inverse() * (b.X_WO.translation_m - b.X_WT.translation_m);
-    const double v = (pb - pa).norm() / (b.time_s - a.time_s);
+    const double v = SpeedInTheGraspMS(a, b);
     if (v > kTrueSlipSpeedMS && !slipping) out.push_back({b.time_s, b.time_s});
     if (v > kTrueSlipSpeedMS) out.back().to_s = b.time_s;
     if (v > kFastSlipSpeedMS && out.back().fast_s < 0) out.back().fast_s = b.time_s;
@@ -115,8 +130,9 @@ SlipScore ScoreSlips(const testing::ExperimentProbe& probe, double after_s) {
   for (const double l : s.latencies_s) std::printf(" %.0f ms", 1e3 * l);
   std::printf("; from the %.0f mm/s crossing:", 1e3 * kFastSlipSpeedMS);
   for (const double l : s.fast_latencies_s) std::printf(" %.0f ms", 1e3 * l);
-  std::printf("; false SLIP starts at");
-  for (const double f : s.false_times_s) std::printf(" %.3f s", f);
+  std::printf("; false SLIP starts at (the cup's peak speed in the grasp over the 0.1 s before)");
+  for (const double f : s.false_times_s)
+    std::printf(" %.3f s (%.2f mm/s)", f, 1e3 * PeakSpeedInTheGraspMS(probe.truths, f, 0.1));
   std::printf("\n");
   return s;
 }
@@ -124,6 +140,7 @@ SlipScore ScoreSlips(const testing::ExperimentProbe& probe, double after_s) {
 struct CupOutcome {
   bool dropped = false, crushed = false;
   double slide_mm = 0, peak_force_n = 0, final_sum_n = 0, needed_sum_n = 0;
+  double grip_before_20_n = 0;  ///< both fingers' normal force (truth) as the 20 mL pour starts
   int slips_holding = 0, slips_80 = 0, slips_20 = 0, repushes = 0;
   SlipScore slips;  ///< against the plant's true slip intervals, after the lift
 };
@@ -196,6 +213,12 @@ CupOutcome RunCup(const std::map<std::string, std::string>& overrides,
   o.peak_force_n = peak_force;
   o.final_sum_n = end.contacts[0].normal_force_n + end.contacts[1].normal_force_n;
   o.needed_sum_n = end.object_mass_kg * 9.81 / 0.8;  // μ = 0.8
+  for (const PlantTruth& t : probe.truths) {
+    if (t.time_s > 70) break;
+    o.grip_before_20_n = t.contacts[0].normal_force_n + t.contacts[1].normal_force_n;
+  }
+  std::printf("  grip as the 20 mL pour starts %.3f N (truth), 164 g needs %.3f N\n",
+              o.grip_before_20_n, o.needed_sum_n);
   o.slips_holding = slips_before;
   o.slips_80 = slips_80;
   o.slips_20 = slips_20;
@@ -208,7 +231,7 @@ CupOutcome RunCup(const std::map<std::string, std::string>& overrides,
 /// true onset.
 void ExpectSlipsMatchTheTruth(const SlipScore& s, int false_slips, double latency_s,
                               double fast_latency_s) {
-  EXPECT_GE(s.intervals, 2);  // the 80 and 20 mL pours outgrow the grip
+  EXPECT_GE(s.intervals, 1);  // the 80 mL pour outgrows the TOUCH grip
   EXPECT_EQ(s.detected, s.intervals);
   EXPECT_EQ(s.detected_per_finger, 2 * s.intervals);
   EXPECT_LE(s.events - s.true_events, false_slips);
@@ -223,10 +246,14 @@ void ExpectTheCupHeld(const CupOutcome& o, double slide_mm) {
   EXPECT_FALSE(o.dropped);
   EXPECT_FALSE(o.crushed);
   EXPECT_LT(o.slide_mm, slide_mm);
-  // 80 and 20 mL exceed what the grip carries: slips, each answered by a re-push.
+  // 80 mL (144 g) exceeds what the TOUCH grip carries (2 × 0.5 N × μ: 82 g): a slip,
+  // answered by re-pushes. 20 mL more (164 g) slips again when those left the grip below
+  // what 164 g needs (the exact arrays' answers stop at the 80 mL slide sooner).
   EXPECT_GE(o.slips_80, 1);
-  EXPECT_GE(o.slips_20, 1);
-  EXPECT_GE(o.repushes, 2);
+  if (o.grip_before_20_n < o.needed_sum_n) {
+    EXPECT_GE(o.slips_20, 1);
+  }
+  EXPECT_GE(o.repushes, 1);
   EXPECT_GE(o.final_sum_n, o.needed_sum_n);  // the grip ends able to carry 164 g...
   EXPECT_LT(o.peak_force_n, kOverForceN);    // ...and never went above F_H
 }
@@ -234,25 +261,28 @@ void ExpectTheCupHeld(const CupOutcome& o, double slide_mm) {
 // With exact pressure arrays (plant `ideal: true`).
 TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithExactArrays) {
   const CupOutcome o = RunCup({{"plant.ideal", "true"}});
-  ExpectTheCupHeld(o, 20.0);      // slid 11.9 mm
+  ExpectTheCupHeld(o, 4.5);       // slid 2.1 mm
   EXPECT_EQ(o.slips_holding, 0);  // 4 g and 64 g are carried by the TOUCH grip
-  // Measured: 4 true slips, 8 SLIP starts all on them (precision 1, recall 1), latency
-  // 68..104 ms from the 1 mm/s onset; the latency bound is 2x the worst.
-  ExpectSlipsMatchTheTruth(o.slips, 0, 0.21, 0.09);  // from 5 mm/s: 36..44 ms
+  // Measured: 2 true slips (80 and 20 mL), 4 SLIP starts all on them (precision 1, recall
+  // 1), latency 24..48 ms from the 1 mm/s onset (the dr rule's, before the graph took the
+  // onset test: 68..104 ms, slide 11.9 mm); the latency bounds are 2x the worst.
+  ExpectSlipsMatchTheTruth(o.slips, 0, 0.10, 0.035);  // from 5 mm/s: 16 ms (one reaches it)
 }
 
 // The graph as it is, with the arrays' noise, spread, crosstalk, drift and dead taxel.
 TEST(SeedOpticalCup, SlipsAfterThePoursAreCorrectedByRepushWithRealisticArrays) {
   const CupOutcome o = RunCup({});
-  ExpectTheCupHeld(o, 10.5);  // slid 5.2 mm
-  // Measured against the truth: 3 true slips, each detected on both fingers (recall 1),
-  // latency 60..108 ms from the 1 mm/s onset; 3 false SLIP starts (precision 6/9 =
-  // 0.667) while the cup did not move in the grasp: 2 in the 33 s hold before the pours
-  // (34.44, 35.02 s) and 1 during the 60 mL pour (49.36 s), each answered by a 0.1 s
-  // re-push. With exact arrays there are none: the arrays' noise and drift move the
-  // rim's pressure centroid. Bounds: the measured false count, 2x the worst latency.
-  EXPECT_EQ(o.slips_holding, 2);
-  ExpectSlipsMatchTheTruth(o.slips, 3, 0.22, 0.08);  // from 5 mm/s: 16..40 ms
+  ExpectTheCupHeld(o, 11.0);  // slid 5.5 mm
+  // Measured against the truth: 1 true slip (the 80 mL pour; its re-pushes leave 2.7 N,
+  // above the 2.0 N 164 g needs, so the 20 mL pour does not slip), detected on both
+  // fingers (recall 1), 72 ms from the 1 mm/s onset, 44 ms from the 5 mm/s crossing;
+  // 3 false SLIP starts (precision 2/5) during and after the 80 mL pour (56.50, 57.14,
+  // 58.52 s) while the cup stood still in the grasp (0.00 mm/s), each answered by a
+  // re-push; none in the 33 s hold (the dr rule's graph: 2 there, 3 false in all). Plant
+  // seeds 11-21: 4 false starts in all (this seed's 3), docs/experiments.md. Bounds: the
+  // measured false count, 2x the latencies.
+  EXPECT_EQ(o.slips_holding, 0);
+  ExpectSlipsMatchTheTruth(o.slips, 3, 0.15, 0.09);
 }
 
 // graphs/seed_optical_cup_sensor.yaml: the optical three-axis sensor itself on each
