@@ -49,3 +49,7 @@ vtp_add_test(NAME slip_onset_sweep_test
 vtp_add_test(NAME small_contact_force_test
   SOURCES small_contact_force_test.cpp ../../testing/tactile_sweep.cpp
   LIBS vtp::stages)
+# What bounds the centroid of the sweep's largest contacts (the sweep's chain).
+vtp_add_test(NAME large_contact_centroid_test
+  SOURCES large_contact_centroid_test.cpp ../../testing/tactile_sweep.cpp
+  LIBS vtp::stages)
