@@ -25,10 +25,11 @@ class Chain {
  public:
   Chain(const TactileSimParams& p, const CalibrationData& cal, bool fit_orientation,
         bool centroid_above_break = false, bool centroid_above_make = false)
-      : model_(p),
-        calibrator_(cal, CalibratorOptions()),
-        features_(Features(fit_orientation, centroid_above_break, centroid_above_make),
-                  kMaxTaxels) {}
+      : Chain(p, cal, Features(fit_orientation, centroid_above_break, centroid_above_make)) {}
+  /// ContactFeatures with `features` (Features() gives the sweep's).
+  Chain(const TactileSimParams& p, const CalibrationData& cal,
+        const ContactFeaturesParams& features)
+      : model_(p), calibrator_(cal, CalibratorOptions()), features_(features, kMaxTaxels) {}
 
   static TaxelCalibratorOptions CalibratorOptions() {
     TaxelCalibratorOptions o;

@@ -53,3 +53,7 @@ vtp_add_test(NAME small_contact_force_test
 vtp_add_test(NAME large_contact_centroid_test
   SOURCES large_contact_centroid_test.cpp ../../testing/tactile_sweep.cpp
   LIBS vtp::stages)
+# What bounds the orientation of the sweep's widest lines (the sweep's chain).
+vtp_add_test(NAME wide_line_orientation_test
+  SOURCES wide_line_orientation_test.cpp ../../testing/tactile_sweep.cpp
+  LIBS vtp::stages)
