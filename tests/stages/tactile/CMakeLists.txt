@@ -49,9 +49,9 @@ vtp_add_test(NAME slip_onset_sweep_test
 vtp_add_test(NAME small_contact_force_test
   SOURCES small_contact_force_test.cpp ../../testing/tactile_sweep.cpp
   LIBS vtp::stages)
-# What bounds the centroid of the sweep's largest contacts (the sweep's chain).
-vtp_add_test(NAME large_contact_centroid_test
-  SOURCES large_contact_centroid_test.cpp ../../testing/tactile_sweep.cpp
+# What bounds the centroid and force of the sweep's largest contacts (the sweep's chain).
+vtp_add_test(NAME large_contact_test
+  SOURCES large_contact_test.cpp ../../testing/tactile_sweep.cpp
   LIBS vtp::stages)
 # What bounds the orientation of the sweep's widest lines (the sweep's chain).
 vtp_add_test(NAME wide_line_orientation_test

@@ -1,10 +1,10 @@
-// What bounds the centroid error of the sweep's largest contacts on the oracle-calibrated
-// default sensor (docs/accuracy.md: 15 mm interior contacts, centroid p95 0.057 pitch over
-// 0.1–5 N, against the goal's 0.05). The sweep's 15 mm cases — spheres (contact diameter),
-// lines (15 mm wide, 30 mm long) and flat punches — at interior positions (random within
-// ±20 mm of the middle, random sub-taxel offsets and line angles, a random start 5–60 s
-// into the sensor's life) and at each of the sweep's forces, on sensor 1. Per frame, from
-// the simulator's noiseless taxel forces:
+// What bounds the centroid and force errors of the sweep's largest contacts on the
+// oracle-calibrated default sensor (docs/accuracy.md: 15 mm interior contacts, centroid
+// p95 0.057 pitch and force p95 3.5 % over 0.1–5 N, against the goals' 0.05 pitch and 2 %). The
+// sweep's 15 mm cases — spheres (contact diameter), lines (15 mm wide, 30 mm long) and flat punches
+// — at interior positions (random within ±20 mm of the middle, random sub-taxel offsets and line
+// angles, a random start 5–60 s into the sensor's life) and at each of the sweep's forces, on
+// sensor 1. Per frame, from the simulator's noiseless taxel forces:
 //   noiseless = |centroid of the noiseless pressures above the break threshold − truth|
 //               (what the pressure-weighted centroid gives without noise: the sampling of
 //               the contact by the taxels and the threshold's cut)
@@ -13,6 +13,9 @@
 //               RMS, from the chain's own σ estimate)
 //   grown     = the measured pressures' centroid over the region grown by one taxel (what
 //               taking in the taxels below the cut would give)
+// and for the force: the load on the taxels below the break threshold (truncation), the
+// region's summed noise σ·A·sqrt(taxels)/F, and the measured pressures' sum over the
+// grown region.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,6 +41,9 @@ struct Figures {
   int frames = 0;
   double error_p95 = 0, noiseless_p95 = 0, sampled_p95 = 0, noise_median = 0;  // pitch
   double grown_p95 = 0;                                                        // pitch
+  // The force: |error| p95, the load below the break threshold p95, the region's noise
+  // (1 σ) median, fractions of the true force.
+  double force_p95 = 0, truncation_p95 = 0, force_noise_median = 0, grown_force_p95 = 0;
 };
 
 Figures MeasureLargeContacts(std::int64_t seed, double force_n) {
@@ -48,6 +54,7 @@ Figures MeasureLargeContacts(std::int64_t seed, double force_n) {
   const CalibrationData cal = ToCalibrationData(fit);
   Random r(static_cast<std::uint64_t>(seed) * 53 + static_cast<std::uint64_t>(force_n * 100));
   std::vector<double> error, noiseless, sampled, noise, grown;
+  std::vector<double> force_error, truncation, force_noise, grown_force;
   const double middle = 0.5 * 15 * kPitch;
   const double area = kPitch * kPitch;
   for (const IndenterShape shape :
@@ -121,16 +128,23 @@ Figures MeasureLargeContacts(std::int64_t seed, double force_n) {
         sampled.push_back(std::hypot(ax / all - t.x_m, ay / all - t.y_m) / kPitch);
         grown.push_back(std::hypot(rx / grown_sum - t.x_m, ry / grown_sum - t.y_m) / kPitch);
         error.push_back(std::hypot(d->x_m - t.x_m, d->y_m - t.y_m) / kPitch);
+        force_error.push_back(std::fabs(d->force_n - t.force_n) / t.force_n);
+        truncation.push_back((all - sum) / t.force_n);
+        grown_force.push_back(std::fabs(grown_sum * area - t.force_n) / t.force_n);
+        force_noise.push_back(chain.features().noise_std_pa() * area * std::sqrt(d->taxels) /
+                              t.force_n);
         noiseless.push_back(std::hypot(x0 - t.x_m, y0 - t.y_m) / kPitch);
         noise.push_back(chain.features().noise_std_pa() * area * std::sqrt(spread) / sum / kPitch);
       }
     }
   }
-  return {static_cast<int>(error.size()), Quantile(error, 0.95), Quantile(noiseless, 0.95),
-          Quantile(sampled, 0.95),        Quantile(noise, 0.5),  Quantile(grown, 0.95)};
+  return {static_cast<int>(error.size()), Quantile(error, 0.95),      Quantile(noiseless, 0.95),
+          Quantile(sampled, 0.95),        Quantile(noise, 0.5),       Quantile(grown, 0.95),
+          Quantile(force_error, 0.95),    Quantile(truncation, 0.95), Quantile(force_noise, 0.5),
+          Quantile(grown_force, 0.95)};
 }
 
-TEST(LargeContactCentroid, AtLowForceTheThresholdsCutAndTheNoiseBoundIt) {
+TEST(LargeContact, AtLowForceTheThresholdsCutAndTheNoiseBoundCentroidAndForce) {
   std::vector<Figures> by_force;
   for (const double force_n : {0.1, 0.3, 1.0, 2.0, 5.0}) {
     by_force.push_back(MeasureLargeContacts(1, force_n));
@@ -141,6 +155,12 @@ TEST(LargeContactCentroid, AtLowForceTheThresholdsCutAndTheNoiseBoundIt) {
         "grown by one taxel p95 %.4f (%d frames)\n",
         force_n, f.error_p95, f.noiseless_p95, f.sampled_p95, f.noise_median, f.grown_p95,
         f.frames);
+    std::printf(
+        "[ measured ] 15 mm interior, %.1f N: force error p95 %.2f %%, load below the break "
+        "threshold p95 %.2f %%, region noise 1 sigma median %.2f %%, grown by one taxel p95 "
+        "%.2f %%\n",
+        force_n, 100 * f.force_p95, 100 * f.truncation_p95, 100 * f.force_noise_median,
+        100 * f.grown_force_p95);
   }
   // 3 shapes × 8 placements × 10 frames per force, none lost.
   for (const Figures& f : by_force) EXPECT_EQ(f.frames, 3 * kPlacements * 10);
@@ -162,6 +182,18 @@ TEST(LargeContactCentroid, AtLowForceTheThresholdsCutAndTheNoiseBoundIt) {
   // (measured 0.112 against 0.081 at 0.1 N, 0.043 against 0.031 at 0.3 N).
   EXPECT_GT(light.grown_p95, light.error_p95);
   EXPECT_GT(f03.grown_p95, f03.error_p95);
+  // The force goal (p95 ≤ 2 %) is met from 0.3 N too (measured 1.35, 0.43, 0.27, 0.12 %).
+  for (const Figures* f : {&f03, &f1, &f2, &f5}) EXPECT_LE(f->force_p95, 0.02);
+  EXPECT_LE(f1.force_p95, 2 * 0.0043);
+  // At 0.1 N it is not (6.50 %): the load below the break threshold is most of it
+  // (5.95 %), the region's noise 1.77 % (1 σ); the grown region takes the load in and its
+  // noise with it (5.37 %), still above the goal, and is worse from 0.3 N (1.69 %).
+  EXPECT_GT(light.force_p95, 0.02);
+  EXPECT_LE(light.force_p95, 2 * 0.0650);
+  EXPECT_GT(light.truncation_p95, 0.5 * light.force_p95);
+  EXPECT_LE(light.truncation_p95, 2 * 0.0595);
+  EXPECT_GT(light.grown_force_p95, 0.02);
+  EXPECT_GT(f03.grown_force_p95, f03.force_p95);
 }
 
 }  // namespace
