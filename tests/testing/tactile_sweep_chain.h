@@ -9,6 +9,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "stages/sim/random.h"
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/calibration_core.h"
 #include "stages/tactile/calibration_file.h"
@@ -71,6 +72,19 @@ class Chain {
     ContactSet set;
     for (int k = kPrimeFrames; k >= 1; --k) Step(t0_s - k / kRateHz, {}, set);
   }
+  /// The sweep's step load: primed up to `t0_s`, `contact` pressed from t0_s, 10 settling
+  /// frames (the features' window) and `measured` more; `on_frame(set, truth)` for each
+  /// measured frame with exactly one true contact.
+  template <class OnFrame>
+  void StepLoad(double t0_s, const IndenterContact& contact, int measured, OnFrame on_frame) {
+    Prime(t0_s);
+    for (int k = 0; k < 10 + measured; ++k) {
+      ContactSet set;
+      Step(t0_s + k / kRateHz, std::span<const IndenterContact>(&contact, 1), set);
+      if (k < 10 || truth_.count != 1) continue;
+      on_frame(set, truth_.contacts[0]);
+    }
+  }
   const ContactTruth& truth() const { return truth_; }
   /// The calibrated frame of the last Step (Pa).
   const TactileFrame& pressure() const { return pressure_; }
@@ -84,6 +98,28 @@ class Chain {
   TactileFrame raw_, pressure_;
   ContactTruth truth_;
 };
+
+/// `sensor` holding a contact `size_m` across at `force_n`: the sphere's contact diameter,
+/// the line's width (30 mm long: 6 taxels), the punch's diameter.
+inline TactileSimParams SizedFor(TactileSimParams sensor, double size_m, double force_n) {
+  sensor.peak_force_n = force_n;  // sizes hold at the case's force
+  sensor.contact_radius_m = sensor.line_half_width_m = sensor.punch_radius_m = 0.5 * size_m;
+  sensor.line_length_m = 0.03;
+  return sensor;
+}
+
+/// A `shape` pressed with `force_n` within ±20 mm of the array's middle, at a random angle
+/// (drawn from `r` in that order: x, y, angle).
+inline IndenterContact InteriorContact(IndenterShape shape, double force_n, Random& r) {
+  const double middle = 0.5 * 15 * kPitch;
+  IndenterContact c;
+  c.shape = shape;
+  c.force_n = force_n;
+  c.x_m = middle + (r.Uniform() - 0.5) * 0.04;
+  c.y_m = middle + (r.Uniform() - 0.5) * 0.04;
+  c.orientation_rad = (r.Uniform() - 0.5) * std::numbers::pi;
+  return c;
+}
 
 inline const ContactSet::Contact* Nearest(const ContactSet& set, double x_m, double y_m) {
   const ContactSet::Contact* best = nullptr;

@@ -17,7 +17,6 @@ namespace {
 
 constexpr int kSide = 16;
 constexpr double kLastCentreM = (kSide - 1) * kPitch;  // taxel centres from 0 to this
-constexpr double kLineLengthM = 0.030;                 // 6 taxels: orientation is measured
 constexpr double kRampOnsetS = 0.020;                  // a ramp onset reaches speed in this
 constexpr double kSlideS = 0.3, kAfterS = 0.2, kOnsetS = 0.3, kPressRampS = 0.1;
 constexpr double kSlipForceN = 1.2, kSlipRadiusM = 0.004;
@@ -61,12 +60,7 @@ Samples MeasureStatic(const Condition& c, const CalibrationData& cal, std::int64
         for (int position = 0; position < grid.positions; ++position) {
           const int tag = shape_index * 1000 + static_cast<int>(size_index) * 100 +
                           static_cast<int>(force_index) * 10 + position;
-          TactileSimParams p = SensorParams(c, seed);
-          p.peak_force_n = force_n;  // sizes hold at the case's force
-          p.contact_radius_m = 0.5 * size_m;
-          p.line_half_width_m = 0.5 * size_m;
-          p.line_length_m = kLineLengthM;
-          p.punch_radius_m = 0.5 * size_m;
+          const TactileSimParams p = SizedFor(SensorParams(c, seed), size_m, force_n);
           IndenterContact contact;
           contact.shape = shape;
           contact.force_n = force_n;

@@ -55,32 +55,16 @@ Figures MeasureLargeContacts(std::int64_t seed, double force_n) {
   Random r(static_cast<std::uint64_t>(seed) * 53 + static_cast<std::uint64_t>(force_n * 100));
   std::vector<double> error, noiseless, sampled, noise, grown;
   std::vector<double> force_error, truncation, force_noise, grown_force;
-  const double middle = 0.5 * 15 * kPitch;
   const double area = kPitch * kPitch;
   for (const IndenterShape shape :
        {IndenterShape::kSphere, IndenterShape::kLine, IndenterShape::kPunch}) {
     for (int placement = 0; placement < kPlacements; ++placement) {
-      TactileSimParams p = sensor;
-      p.peak_force_n = force_n;
-      p.contact_radius_m = p.line_half_width_m = p.punch_radius_m = 0.5 * kSizeM;
-      p.line_length_m = 0.03;
-      IndenterContact c;
-      c.shape = shape;
-      c.force_n = force_n;
-      c.x_m = middle + (r.Uniform() - 0.5) * 0.04;
-      c.y_m = middle + (r.Uniform() - 0.5) * 0.04;
-      c.orientation_rad = (r.Uniform() - 0.5) * std::numbers::pi;
+      const IndenterContact c = InteriorContact(shape, force_n, r);
       const double t0 = 5 + 55 * r.Uniform();
-      Chain chain(p, cal, false);
-      chain.Prime(t0);
-      for (int k = 0; k < 20; ++k) {
-        ContactSet set;
-        chain.Step(t0 + k / kRateHz, std::span<const IndenterContact>(&c, 1), set);
-        const ContactTruth& truth = chain.truth();
-        if (k < 10 || truth.count != 1) continue;
-        const auto& t = truth.contacts[0];
+      Chain chain(SizedFor(sensor, kSizeM, force_n), cal, false);
+      chain.StepLoad(t0, c, 10, [&](const ContactSet& set, const ContactTruth::Contact& t) {
         const ContactSet::Contact* d = Nearest(set, t.x_m, t.y_m);
-        if (d == nullptr || !(t.force_n > 0)) continue;
+        if (d == nullptr || !(t.force_n > 0)) return;
         const double b = chain.features().break_threshold_pa();
         const std::span<const double> forces = chain.model().TaxelForces();
         const int cols = chain.pressure().cols;
@@ -93,7 +77,7 @@ Figures MeasureLargeContacts(std::int64_t seed, double force_n) {
           sx += forces[i] * x;
           sy += forces[i] * y;
         }
-        if (!(sum > 0)) continue;
+        if (!(sum > 0)) return;
         const double x0 = sx / sum, y0 = sy / sum;
         double spread = 0;  // Σ |x_i − x̄|² over the region's taxels (m²)
         for (std::size_t i = 0; i < forces.size(); ++i) {
@@ -135,7 +119,7 @@ Figures MeasureLargeContacts(std::int64_t seed, double force_n) {
                               t.force_n);
         noiseless.push_back(std::hypot(x0 - t.x_m, y0 - t.y_m) / kPitch);
         noise.push_back(chain.features().noise_std_pa() * area * std::sqrt(spread) / sum / kPitch);
-      }
+      });
     }
   }
   return {static_cast<int>(error.size()), Quantile(error, 0.95),      Quantile(noiseless, 0.95),

@@ -46,10 +46,6 @@ Figures MeasureSmallContacts(std::int64_t seed, bool dead_taxel) {
     for (const double size_m : {0.002, 0.004}) {
       for (const double force_n : {0.1, 0.3}) {
         for (int position = 0; position < 3; ++position) {
-          TactileSimParams p = sensor;
-          p.peak_force_n = force_n;
-          p.contact_radius_m = p.line_half_width_m = p.punch_radius_m = 0.5 * size_m;
-          p.line_length_m = 0.03;
           IndenterContact c;
           c.shape = shape;
           c.force_n = force_n;
@@ -59,17 +55,11 @@ Figures MeasureSmallContacts(std::int64_t seed, bool dead_taxel) {
           if (position >= 2) c.y_m = r.Uniform() * kPitch;
           c.orientation_rad = (r.Uniform() - 0.5) * std::numbers::pi;
           const double t0 = 5 + 55 * r.Uniform();
-          Chain chain(p, cal, false);
-          chain.Prime(t0);
-          for (int k = 0; k < 20; ++k) {
-            ContactSet set;
-            chain.Step(t0 + k / kRateHz, std::span<const IndenterContact>(&c, 1), set);
-            const ContactTruth& truth = chain.truth();
-            if (k < 10 || truth.count != 1) continue;
-            const double f = truth.contacts[0].force_n;
-            const ContactSet::Contact* d =
-                Nearest(set, truth.contacts[0].x_m, truth.contacts[0].y_m);
-            if (d == nullptr || !(f > 0)) continue;
+          Chain chain(SizedFor(sensor, size_m, force_n), cal, false);
+          chain.StepLoad(t0, c, 10, [&](const ContactSet& set, const ContactTruth::Contact& t) {
+            const double f = t.force_n;
+            const ContactSet::Contact* d = Nearest(set, t.x_m, t.y_m);
+            if (d == nullptr || !(f > 0)) return;
             const double b = chain.features().break_threshold_pa();
             double below = 0;
             for (const double taxel_n : chain.model().TaxelForces()) {
@@ -79,7 +69,7 @@ Figures MeasureSmallContacts(std::int64_t seed, bool dead_taxel) {
             truncation.push_back(below / f);
             noise.push_back(chain.features().noise_std_pa() * kPitch * kPitch *
                             std::sqrt(d->taxels) / f);
-          }
+          });
         }
       }
     }

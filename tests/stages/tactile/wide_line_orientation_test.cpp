@@ -29,7 +29,6 @@ namespace vtp::sweep {
 namespace {
 
 constexpr int kPlacements = 12;  // per width and force
-constexpr double kLineLengthM = 0.03;
 
 constexpr double kWideGateRad = 0.035;
 
@@ -52,32 +51,17 @@ std::vector<double> Errors(double width_m, double force_n, bool noiseless,
   Random r(static_cast<std::uint64_t>(width_m * 1e4) * 131 +
            static_cast<std::uint64_t>(force_n * 100));
   std::vector<double> errors;
-  const double middle = 0.5 * 15 * kPitch;
   for (int placement = 0; placement < kPlacements; ++placement) {
-    TactileSimParams p = sensor;
-    p.peak_force_n = force_n;
-    p.line_half_width_m = 0.5 * width_m;
-    p.line_length_m = kLineLengthM;
-    IndenterContact c;
-    c.shape = IndenterShape::kLine;
-    c.force_n = force_n;
-    c.x_m = middle + (r.Uniform() - 0.5) * 0.04;
-    c.y_m = middle + (r.Uniform() - 0.5) * 0.04;
-    c.orientation_rad = (r.Uniform() - 0.5) * std::numbers::pi;
+    const IndenterContact c = InteriorContact(IndenterShape::kLine, force_n, r);
     const double t0 = 5 + 55 * r.Uniform();
-    Chain chain(p, cal, features);
-    chain.Prime(t0);
-    for (int k = 0; k < 20; ++k) {
-      ContactSet set;
-      chain.Step(t0 + k / kRateHz, std::span<const IndenterContact>(&c, 1), set);
-      const ContactTruth& truth = chain.truth();
+    Chain chain(SizedFor(sensor, width_m, force_n), cal, features);
+    chain.StepLoad(t0, c, 10, [&](const ContactSet& set, const ContactTruth::Contact& t) {
       // Lines wholly on the array, as the sweep's orientation figures.
-      if (k < 10 || truth.count != 1 || truth.contacts[0].force_n < 0.999 * force_n) continue;
-      const auto& t = truth.contacts[0];
+      if (t.force_n < 0.999 * force_n) return;
       const ContactSet::Contact* d = Nearest(set, t.x_m, t.y_m);
-      if (d == nullptr) continue;
+      if (d == nullptr) return;
       errors.push_back(AxisDistance(d->orientation_rad, t.orientation_rad) / kDeg);
-    }
+    });
     if (make_pa != nullptr) *make_pa = chain.features().make_threshold_pa();
   }
   return errors;
