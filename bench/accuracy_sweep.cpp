@@ -14,11 +14,15 @@
 /// "mismatch"). `--effect-kernel` runs the by-effect lines calibrated with the kernel too,
 /// `--effect-monotone` with the monotone response and the kernel, `--effect-no-ratio`
 /// without the 4-neighbour lines, `--effects a,b` only those effects, `--effect-lines
-/// only|without` only those lines.
+/// only|without` only those lines, `--effect-groups` also the whole lab preset, and it
+/// without the history effects and without the memoryless ones (MemorylessEffectNames,
+/// HistoryEffectNames; LabWithoutThese; `--effects none` for these alone). With `--slips-only` each
+/// line also prints its 5 mm/s step per sensor: latency, the centroid's noise and its gain over the
+/// first 10 and 64 frames (SlipFollow).
 ///   build/bench/accuracy_sweep [--seeds N] [--hold-seeds N] [--by-effect] [--effect-seeds N]
 ///                              [--only names] [--effect-kernel] [--effect-monotone]
 ///                              [--effect-no-ratio] [--effects names]
-///                              [--effect-lines only|without]
+///                              [--effect-lines only|without] [--effect-groups]
 ///                              [--slip-noise-k K] [--slip-min-speed M] [--slips-only]
 ///                              [--centroid-above-break]
 ///                              [--hold-placements N] [--hold-from P] [--holds-only]
@@ -147,6 +151,13 @@ void Breakdown(const Samples& s, const vtp::sweep::Grid& grid) {
     }
     std::printf("\n");
   }
+}
+
+/// One figure per sensor (seeds 1..), with its median and worst (largest).
+void PerSensor(const char* what, const std::vector<double>& v) {
+  std::printf("    %-26s", what);
+  for (const double x : v) std::printf(" %.2f", x);
+  std::printf(" | median %.3f, largest %.3f\n", Quantile(v, 0.5), Quantile(v, 1.0));
 }
 
 const char* Met(bool ok) { return ok ? "met" : "NOT met"; }
@@ -310,6 +321,50 @@ int main(int argc, char** argv) {
     if (Flag(argc, argv, "--effect-monotone")) {
       calibrations.push_back(Calibration::kFittedMonotoneKernel);
     }
+    const auto run_line = [&](const Condition& c) {
+      Samples s;
+      std::vector<double> step_ms, noise_um, gain_first, gain_long;
+      for (int seed = 1; seed <= effect_seeds; ++seed) {
+        const vtp::CalibrationData cal = Calibrate(c, seed, dir);
+        Grid grid;
+        grid.hold_s = 10;
+        if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
+        if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
+        if (!noise_test.empty()) grid.slip_noise_test = noise_test;
+        grid.centroid_above_break = above_break;
+        grid.centroid_above_make = above_make;
+        if (!slips_only) s.Append(MeasureStatic(c, cal, seed, grid));
+        const Samples slip = MeasureSlip(c, cal, seed, grid);
+        step_ms.push_back(slip.LatencyMs(10));
+        const SlipFollow& f = slip.Follow(10);
+        noise_um.push_back(1e6 * f.noise_m);
+        gain_first.push_back(f.gain_first);
+        gain_long.push_back(f.gain_long);
+        s.Append(slip);
+      }
+      const Samples r = Subset(s, Resolved);
+      std::printf(
+          "  %-24s all: centroid %.4f pitch, force %.3f %%, orientation %.3f deg | 15 mm "
+          "interior: %.4f, %.3f %%, %.3f deg | slip precision %d/%d, recall %d/%d, latency "
+          "p95 %.2f ms, false slips %d in %.0f s of hold\n",
+          c.name.c_str(), Quantile(s.centroid_pitch, 0.95), Quantile(s.force_percent, 0.95),
+          Quantile(s.orientation_deg, 0.95), Quantile(r.centroid_pitch, 0.95),
+          Quantile(r.force_percent, 0.95), Quantile(r.orientation_deg, 0.95), s.correct, s.reported,
+          s.recalled, s.true_slips, Quantile(s.latency_ms, 0.95), s.hold_false_slips, s.hold_s);
+      if (slips_only) {
+        Breakdown(s, Grid{});
+        PerSensor("5 mm/s step latency (ms)", step_ms);
+        PerSensor("its centroid noise (um)", noise_um);
+        PerSensor("its gain, 10 frames", gain_first);
+        PerSensor("its gain, 64 frames", gain_long);
+      }
+      std::fflush(stdout);
+    };
+    const auto suffix_of = [](Calibration k) {
+      return k == Calibration::kFittedKernel           ? " +kernel"
+             : k == Calibration::kFittedMonotoneKernel ? " +monotone+kernel"
+                                                       : "";
+    };
     for (const std::string& effect : EffectNames()) {
       if (!Listed(effects, effect)) continue;
       std::vector<Condition> lines;
@@ -318,37 +373,21 @@ int main(int argc, char** argv) {
         const std::string kinds = Text(argc, argv, "--effect-lines");  // only,without
         if (Listed(kinds, "only")) lines.push_back(LabWithOnly(effect, k));
         if (Listed(kinds, "without")) lines.push_back(LabWithout(effect, k));
-        const char* suffix = k == Calibration::kFittedKernel           ? " +kernel"
-                             : k == Calibration::kFittedMonotoneKernel ? " +monotone+kernel"
-                                                                       : "";
-        for (std::size_t i = first; i < lines.size(); ++i) lines[i].name += suffix;
+        for (std::size_t i = first; i < lines.size(); ++i) lines[i].name += suffix_of(k);
       }
-      for (const Condition& c : lines) {
-        Samples s;
-        for (int seed = 1; seed <= effect_seeds; ++seed) {
-          const vtp::CalibrationData cal = Calibrate(c, seed, dir);
-          Grid grid;
-          grid.hold_s = 10;
-          if (!noise_k.empty()) grid.slip_noise_k = std::atof(noise_k.c_str());
-          if (!min_speed.empty()) grid.slip_min_speed_m_s = std::atof(min_speed.c_str());
-          if (!noise_test.empty()) grid.slip_noise_test = noise_test;
-          grid.centroid_above_break = above_break;
-          grid.centroid_above_make = above_make;
-          if (!slips_only) s.Append(MeasureStatic(c, cal, seed, grid));
-          s.Append(MeasureSlip(c, cal, seed, grid));
-        }
-        const Samples r = Subset(s, Resolved);
-        std::printf(
-            "  %-24s all: centroid %.4f pitch, force %.3f %%, orientation %.3f deg | 15 mm "
-            "interior: %.4f, %.3f %%, %.3f deg | slip precision %d/%d, recall %d/%d, latency "
-            "p95 %.2f ms, false slips %d in %.0f s of hold\n",
-            c.name.c_str(), Quantile(s.centroid_pitch, 0.95), Quantile(s.force_percent, 0.95),
-            Quantile(s.orientation_deg, 0.95), Quantile(r.centroid_pitch, 0.95),
-            Quantile(r.force_percent, 0.95), Quantile(r.orientation_deg, 0.95), s.correct,
-            s.reported, s.recalled, s.true_slips, Quantile(s.latency_ms, 0.95), s.hold_false_slips,
-            s.hold_s);
-        if (slips_only) Breakdown(s, Grid{});
-        std::fflush(stdout);
+      for (const Condition& c : lines) run_line(c);
+    }
+    if (Flag(argc, argv, "--effect-groups")) {
+      for (const Calibration k : calibrations) {
+        Condition whole = LabWithoutThese({}, k);
+        whole.name = std::string("the whole preset") + suffix_of(k);
+        run_line(whole);
+        Condition memoryless = LabWithoutThese(HistoryEffectNames(), k);
+        memoryless.name = std::string("only the memoryless") + suffix_of(k);
+        run_line(memoryless);
+        Condition history = LabWithoutThese(MemorylessEffectNames(), k);
+        history.name = std::string("only the history") + suffix_of(k);
+        run_line(history);
       }
     }
   }

@@ -50,6 +50,14 @@ std::vector<std::string> EffectNames() {
           "area_spread",      "thermal",    "far_coupling", "scan_ghost"};
 }
 
+std::vector<std::string> MemorylessEffectNames() {
+  return {"saturation_shape", "area_spread", "far_coupling", "scan_ghost"};
+}
+
+std::vector<std::string> HistoryEffectNames() {
+  return {"hysteresis", "drift_walk", "drift_settle", "thermal"};
+}
+
 std::vector<Condition> StandardConditions() {
   Condition lab{"mismatch", TactileMismatchParams::Lab(), 0.02, Calibration::kFitted};
   lab.mismatch.nonideal = "none";  // the values themselves, so a caller can change one
@@ -93,6 +101,21 @@ Condition LabWithout(const std::string& drop, Calibration calibration) {
   c.name = "without " + drop;
   c.calibration = calibration;
   SetMismatch(c, drop, TactileMismatchParams::Lab(), false);
+  return c;
+}
+
+Condition LabWithoutThese(const std::vector<std::string>& drop, Calibration calibration) {
+  const std::vector<std::string> names = EffectNames();
+  Condition c = StandardConditions()[2];
+  c.name = "without";
+  c.calibration = calibration;
+  for (const std::string& d : drop) {
+    if (std::find(names.begin(), names.end(), d) == names.end()) {
+      throw std::invalid_argument("no effect named " + d);
+    }
+    c.name += (c.name == "without" ? " " : "+") + d;
+    SetMismatch(c, d, TactileMismatchParams::Lab(), false);
+  }
   return c;
 }
 
@@ -175,6 +198,7 @@ void Samples::Append(const Samples& o) {
   orientation_tag.insert(orientation_tag.end(), o.orientation_tag.begin(), o.orientation_tag.end());
   slip_tag.insert(slip_tag.end(), o.slip_tag.begin(), o.slip_tag.end());
   slip_false.insert(slip_false.end(), o.slip_false.begin(), o.slip_false.end());
+  slip_follow.insert(slip_follow.end(), o.slip_follow.begin(), o.slip_follow.end());
   cat(latency_slow_ms, o.latency_slow_ms);
   frames += o.frames;
   missed += o.missed;
@@ -192,6 +216,13 @@ void Samples::Append(const Samples& o) {
   hold_false_each.insert(hold_false_each.end(), o.hold_false_each.begin(), o.hold_false_each.end());
   cat(hold_false_at_s, o.hold_false_at_s);
   hold_s += o.hold_s;
+}
+
+const SlipFollow& Samples::Follow(int tag) const {
+  for (std::size_t i = 0; i < slip_tag.size() && i < slip_follow.size(); ++i) {
+    if (slip_tag[i] == tag) return slip_follow[i];
+  }
+  throw std::out_of_range("no slip trial with tag " + std::to_string(tag));
 }
 
 double Quantile(std::vector<double> v, double q) {

@@ -26,6 +26,8 @@
 /// with FitCalibration at the CLI's default options, written as the calibration file and
 /// read back with ReadCalibrationFile: the file the pipeline loads.
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -68,7 +70,16 @@ std::vector<Condition> MonotoneConditions();
 Condition LabWithOnly(const std::string& keep, Calibration calibration);
 /// The lab preset with only `drop` switched off.
 Condition LabWithout(const std::string& drop, Calibration calibration);
+/// The lab preset with the effects `drop` (names of EffectNames()) switched off, the rest
+/// at the preset's values (LabWithOnly starts from the default parameters instead: its
+/// hysteresis has the default τ 1 s, not the preset's 0.5 s).
+Condition LabWithoutThese(const std::vector<std::string>& drop, Calibration calibration);
 std::vector<std::string> EffectNames();
+/// EffectNames() in two groups: those that keep no state between frames (saturation
+/// shape, area spread, far coupling, scan ghost) and those that do (hysteresis, drift
+/// walk, drift settle, thermal).
+std::vector<std::string> MemorylessEffectNames();
+std::vector<std::string> HistoryEffectNames();
 
 /// The simulator's parameters of sensor `seed` under `c` (16 × 16, 5 mm, 1.9 kHz).
 TactileSimParams SensorParams(const Condition& c, std::int64_t seed);
@@ -78,6 +89,25 @@ TactileSimParams SensorParams(const Condition& c, std::int64_t seed);
 /// `verbose`.
 CalibrationData Calibrate(const Condition& c, std::int64_t seed, const std::string& work_dir,
                           bool verbose = false);
+
+/// How a slip trial's reported centroid followed the slide from its true onset (frame 0:
+/// the first frame at or after it), the figures its detection rests on.
+struct SlipFollow {
+  static constexpr int kFirstFrames = 10;    ///< the frames a 5 mm/s step has for 5 ms
+  static constexpr int kLongFrames = 64;     ///< the long run: the steady gain
+  static constexpr int kMeasureFrames = 16;  ///< frames with the tracker's measure kept
+  /// The slope of the centroid's displacement along the true direction over the first
+  /// kFirstFrames (kLongFrames) frames, anchored at its mean over the 64 frames before the
+  /// onset (the onset test's broken line at the true onset), over the true speed.
+  double gain_first = std::nan("");
+  double gain_long = std::nan("");
+  /// The centroid's noise per frame over the 64 frames before the onset, from second
+  /// differences (as SlipSignificance's σ), the mean of both axes' (m).
+  double noise_m = std::nan("");
+  /// ShearSlipTracker::start_measure at frames 0..kMeasureFrames-1 (a SLIP starts above
+  /// 1; 0 once it has started).
+  std::array<double, kMeasureFrames> measure{};
+};
 
 /// Errors against truth, one entry per measured frame (or trial).
 struct Samples {
@@ -94,6 +124,7 @@ struct Samples {
   std::vector<int> slip_tag;
   std::vector<double> slip_latency_ms;
   std::vector<int> slip_false;
+  std::vector<SlipFollow> slip_follow;         ///< per slip trial
   std::vector<double> latency_ms;              ///< slip trials at >= 5 mm/s
   std::vector<double> latency_slow_ms;         ///< slip trials below 5 mm/s
   int true_slips = 0, recalled = 0;            ///< true slip intervals; those detected
@@ -108,8 +139,11 @@ struct Samples {
   std::vector<double> hold_peak_each;  ///< the same per hold, in the order run
   double hold_s = 0;
   void Append(const Samples& o);
-  /// Latency (ms) of the slip trial with `tag` (speed index · 10 + ramp), NaN if missed.
+  /// Latency (ms) of the slip trial with `tag` (speed index · 10 + ramp), NaN if missed
+  /// or not run.
   double LatencyMs(int tag) const;
+  /// The SlipFollow of the slip trial with `tag`; throws std::out_of_range if not run.
+  const SlipFollow& Follow(int tag) const;
 };
 
 struct Grid {
@@ -125,7 +159,10 @@ struct Grid {
   /// 1 the same stream from its start; k >= 2 a stream of its own).
   int hold_placements = 1;
   int hold_first_placement = 0;
-  bool slip_trials = true;   ///< false: the holds alone
+  bool slip_trials = true;  ///< false: the holds alone
+  /// >= 0: the slip trial with this tag alone (Samples::slip_tag; the others' placements
+  /// still drawn, so it is the same trial as in the whole grid).
+  int only_slip_tag = -1;
   bool trace_holds = false;  ///< print the last frames at each false start in a hold
   double slip_noise_k = 0;   ///< ShearSlip's slip_noise_k (0: the paper's dr rule)
   double slip_min_speed_m_s = ShearSlipParams{}.slip_min_speed_m_s;  ///< with slip_noise_k

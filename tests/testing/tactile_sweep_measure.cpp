@@ -203,6 +203,58 @@ TrialPlacement DrawPlacement(Random& r) {
   return a;
 }
 
+/// One frame of a slip trial as SlipFollow needs it.
+struct FollowFrame {
+  double t_s = 0;
+  bool contact = false;
+  double x_m = 0, y_m = 0, measure = 0;
+};
+
+/// The SlipFollow of a slide at `speed_m_s` along `direction` from `onset_s` (see its
+/// comment), from the trial's frames.
+SlipFollow FollowOf(const std::vector<FollowFrame>& frames, double onset_s, double direction,
+                    double speed_m_s) {
+  SlipFollow f;
+  std::size_t first = 0;
+  while (first < frames.size() && frames[first].t_s < onset_s) ++first;
+  if (first < static_cast<std::size_t>(SlipFollow::kLongFrames)) return f;
+  const auto along = [&](const FollowFrame& e) {
+    return e.x_m * std::cos(direction) + e.y_m * std::sin(direction);
+  };
+  double stick = 0, dd_x = 0, dd_y = 0;
+  int n_stick = 0, n_dd = 0;
+  for (std::size_t i = first - SlipFollow::kLongFrames; i < first; ++i) {
+    if (!frames[i].contact) return f;
+    stick += along(frames[i]);
+    ++n_stick;
+    if (i < first - SlipFollow::kLongFrames + 2) continue;
+    const double ddx = frames[i].x_m - 2 * frames[i - 1].x_m + frames[i - 2].x_m;
+    const double ddy = frames[i].y_m - 2 * frames[i - 1].y_m + frames[i - 2].y_m;
+    dd_x += ddx * ddx;
+    dd_y += ddy * ddy;
+    ++n_dd;
+  }
+  stick /= n_stick;
+  f.noise_m = 0.5 * (std::sqrt(dd_x / (6 * n_dd)) + std::sqrt(dd_y / (6 * n_dd)));
+  const auto gain = [&](int n) {
+    double num = 0, den = 0;
+    for (std::size_t i = first; i < first + static_cast<std::size_t>(n); ++i) {
+      if (i >= frames.size() || !frames[i].contact) return std::nan("");
+      const double h = frames[i].t_s - onset_s;
+      num += (along(frames[i]) - stick) * h;
+      den += h * h;
+    }
+    return num / den / speed_m_s;
+  };
+  f.gain_first = gain(SlipFollow::kFirstFrames);
+  f.gain_long = gain(SlipFollow::kLongFrames);
+  for (int k = 0; k < SlipFollow::kMeasureFrames; ++k) {
+    const std::size_t i = first + static_cast<std::size_t>(k);
+    if (i < frames.size()) f.measure[static_cast<std::size_t>(k)] = frames[i].measure;
+  }
+  return f;
+}
+
 /// One slip trial (speed 0: the static hold of `duration_s`) at `at`; adds to `out`.
 void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed,
                const TrialPlacement& at, double speed_m_s, bool ramp, double duration_s, int tag,
@@ -227,6 +279,8 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
   double first = std::nan("");
   int false_starts = 0;
   const auto frames = static_cast<std::int64_t>(until * kRateHz);
+  std::vector<FollowFrame> follow;
+  if (speed_m_s > 0) follow.reserve(static_cast<std::size_t>(frames));
   for (std::int64_t k = 0; k < frames; ++k) {
     const double t = static_cast<double>(k) / kRateHz;
     // Distance travelled since the onset: a step to speed, or a ramp over kRampOnsetS.
@@ -255,6 +309,18 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
         out.hold_peak_each.back() = std::max(out.hold_peak_each.back(), m);
       }
     }
+    if (speed_m_s > 0) {
+      FollowFrame e;
+      e.t_s = t;
+      e.contact = tracked.count > 0;
+      if (e.contact) {
+        const auto& c0 = tracked.contacts[0];
+        e.x_m = c0.x_m;
+        e.y_m = c0.y_m;
+        e.measure = tracker.start_measure(c0.id);
+      }
+      follow.push_back(e);
+    }
     if (grid.trace_holds && speed_m_s == 0) trace.Add(chain, set);
     for (const TactileEvent& e : events.view()) {
       if (e.kind != TactileEvent::Kind::kSlipStarted) continue;
@@ -282,6 +348,7 @@ void SlipTrial(const Condition& c, const CalibrationData& cal, std::int64_t seed
   out.slip_tag.push_back(tag);
   out.slip_latency_ms.push_back(1e3 * (first - onset));
   out.slip_false.push_back(false_starts);
+  out.slip_follow.push_back(FollowOf(follow, onset, direction, speed_m_s));
   ++out.true_slips;
   if (slow) ++out.slow_true_slips;
   if (!std::isnan(first)) {
@@ -301,9 +368,9 @@ Samples MeasureSlip(const Condition& c, const CalibrationData& cal, std::int64_t
     for (const bool ramp : {false, true}) {
       if (ramp && !grid.ramp_onsets) continue;
       const TrialPlacement at = DrawPlacement(r);  // drawn even if skipped: the hold's stays
-      if (grid.slip_trials) {
-        SlipTrial(c, cal, seed, at, grid.slip_speeds_m_s[i], ramp, 0,
-                  static_cast<int>(i) * 10 + (ramp ? 1 : 0), grid, out);
+      const int tag = static_cast<int>(i) * 10 + (ramp ? 1 : 0);
+      if (grid.slip_trials && (grid.only_slip_tag < 0 || grid.only_slip_tag == tag)) {
+        SlipTrial(c, cal, seed, at, grid.slip_speeds_m_s[i], ramp, 0, tag, grid, out);
       }
     }
   }

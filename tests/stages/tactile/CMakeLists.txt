@@ -57,3 +57,8 @@ vtp_add_test(NAME large_contact_test
 vtp_add_test(NAME wide_line_orientation_test
   SOURCES wide_line_orientation_test.cpp ../../testing/tactile_sweep.cpp
   LIBS vtp::stages)
+# Which of the lab preset's non-idealities bounds the onset test's worst 5 mm/s step.
+vtp_add_test(NAME slip_onset_effect_test
+  SOURCES slip_onset_effect_test.cpp ../../testing/tactile_sweep.cpp
+          ../../testing/tactile_sweep_measure.cpp
+  LIBS vtp::stages)
