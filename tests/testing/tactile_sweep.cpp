@@ -21,7 +21,10 @@ constexpr double kRateHz = 1900;
 void SetMismatch(Condition& c, const std::string& name, const TactileMismatchParams& lab, bool on) {
   TactileMismatchParams& m = c.mismatch;
   if (name == "saturation_shape") m.saturation_shape = on ? lab.saturation_shape : "exponential";
-  if (name == "hysteresis") m.hysteresis_ratio = on ? lab.hysteresis_ratio : 0;
+  if (name == "hysteresis") {
+    m.hysteresis_ratio = on ? lab.hysteresis_ratio : 0;
+    m.hysteresis_tau_s = lab.hysteresis_tau_s;  // unused at ratio 0; an "only" line's the preset's
+  }
   if (name == "drift_walk")
     m.drift_walk_counts_per_sqrt_s = on ? lab.drift_walk_counts_per_sqrt_s : 0;
   if (name == "drift_settle") m.drift_settle_counts = on ? lab.drift_settle_counts : 0;
