@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
+
+#include <unistd.h>
 
 #include "stages/sim/calibration_fit_sim.h"
 #include "stages/sim/lab_calibration_session.h"
@@ -100,11 +103,7 @@ Condition LabWithOnly(const std::string& keep, Calibration calibration) {
 }
 
 Condition LabWithout(const std::string& drop, Calibration calibration) {
-  Condition c = StandardConditions()[2];
-  c.name = "without " + drop;
-  c.calibration = calibration;
-  SetMismatch(c, drop, TactileMismatchParams::Lab(), false);
-  return c;
+  return LabWithoutThese({drop}, calibration);
 }
 
 Condition LabWithoutThese(const std::vector<std::string>& drop, Calibration calibration) {
@@ -120,6 +119,17 @@ Condition LabWithoutThese(const std::vector<std::string>& drop, Calibration cali
     SetMismatch(c, d, TactileMismatchParams::Lab(), false);
   }
   return c;
+}
+
+WorkDirectory::WorkDirectory(const std::string& name)
+    : path_((std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid())))
+                .string()) {
+  std::filesystem::create_directories(path_);
+}
+
+WorkDirectory::~WorkDirectory() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
 }
 
 TactileSimParams SensorParams(const Condition& c, std::int64_t seed) {

@@ -71,8 +71,7 @@ Condition LabWithOnly(const std::string& keep, Calibration calibration);
 /// The lab preset with only `drop` switched off.
 Condition LabWithout(const std::string& drop, Calibration calibration);
 /// The lab preset with the effects `drop` (names of EffectNames()) switched off, the rest
-/// at the preset's values (LabWithOnly starts from the default parameters instead: its
-/// hysteresis has the default τ 1 s, not the preset's 0.5 s).
+/// at the preset's values; throws std::invalid_argument naming an unknown effect.
 Condition LabWithoutThese(const std::vector<std::string>& drop, Calibration calibration);
 std::vector<std::string> EffectNames();
 /// EffectNames() in two groups: those that keep no state between frames (saturation
@@ -80,6 +79,21 @@ std::vector<std::string> EffectNames();
 /// walk, drift settle, thermal).
 std::vector<std::string> MemorylessEffectNames();
 std::vector<std::string> HistoryEffectNames();
+
+/// A directory for a test's session CSVs and calibration files: `name` and the process
+/// id under the temporary directory, created at once, removed with its files on
+/// destruction.
+class WorkDirectory {
+ public:
+  explicit WorkDirectory(const std::string& name);
+  ~WorkDirectory();
+  WorkDirectory(const WorkDirectory&) = delete;
+  WorkDirectory& operator=(const WorkDirectory&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 /// The simulator's parameters of sensor `seed` under `c` (16 × 16, 5 mm, 1.9 kHz).
 TactileSimParams SensorParams(const Condition& c, std::int64_t seed);

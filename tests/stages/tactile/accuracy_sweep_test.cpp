@@ -13,11 +13,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <string>
-
-#include <unistd.h>
 
 #include "stages/sim/calibration_fit_sim.h"
 #include "stages/sim/lab_calibration_session.h"
@@ -41,20 +38,9 @@ Grid Reduced() {
 }
 
 /// The session CSVs and calibration files, removed when the test program ends.
-struct WorkDirectory {
-  std::string path = (std::filesystem::temp_directory_path() /
-                      ("vtp_accuracy_sweep_test_" + std::to_string(::getpid())))
-                         .string();
-  WorkDirectory() { std::filesystem::create_directories(path); }
-  ~WorkDirectory() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path, ignored);
-  }
-};
-
 const std::string& WorkDir() {
-  static const WorkDirectory dir;
-  return dir.path;
+  static const WorkDirectory dir("vtp_accuracy_sweep_test");
+  return dir.path();
 }
 
 /// The reduced sweep under `c` (memoised: each test reads what it needs).

@@ -24,12 +24,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include "stages/sim/tactile_sim_model.h"
 #include "stages/tactile/shear_slip.h"
@@ -252,14 +249,11 @@ TEST(SlipDetectionLimit, OnTheMismatchedSensorTheNoiseRaisesTheSlowestStepFound)
   const int n = static_cast<int>(kLatencyS * kRateHz) + 1;
   const double k = std::sqrt(2 * std::log(kHoldFramesOverSweep)) + kRecallZ;
   const double step_per_sigma = k / ((1 / kRateHz) * std::sqrt(PowerSum(n, 2)));
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("vtp_slip_detection_limit_" + std::to_string(::getpid())))
-                              .string();
-  std::filesystem::create_directories(dir);
+  const WorkDirectory dir("vtp_slip_detection_limit");
   const Condition lab = KernelConditions()[0];
   for (const HoldAt& h : {kHolds[0], kHolds[1]}) {  // two: each kernel fit takes seconds
     const HoldNoise oracle = MeasureHold(kOracle, "", true, h.seed, h.x_m, h.y_m);
-    const HoldNoise mismatch = MeasureHold(lab, dir, true, h.seed, h.x_m, h.y_m);
+    const HoldNoise mismatch = MeasureHold(lab, dir.path(), true, h.seed, h.x_m, h.y_m);
     ASSERT_EQ(mismatch.frames, kHoldFrames) << "seed " << h.seed;
     std::printf(
         "[ measured ] seed %lld, centroid above the make: noise per frame (second differences) "
@@ -279,8 +273,6 @@ TEST(SlipDetectionLimit, OnTheMismatchedSensorTheNoiseRaisesTheSlowestStepFound)
     EXPECT_LT(step_per_sigma * mismatch.centroid_d2_sd_m, kGoalSpeedMS) << "seed " << h.seed;
     EXPECT_LT(step_per_sigma * mismatch.crb_d2_sd_m, step_per_sigma * mismatch.centroid_d2_sd_m);
   }
-  std::error_code ignored;
-  std::filesystem::remove_all(dir, ignored);
 }
 
 }  // namespace

@@ -10,10 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <string>
-
-#include <unistd.h>
 
 #include "tests/testing/tactile_sweep.h"
 
@@ -43,16 +40,13 @@ int FalseSlips(const Hold& h, const CalibrationData& cal, bool above_make) {
 }
 
 TEST(SlipHoldPlacements, AboveTheMakeThresholdTheHoldsRaiseNoFalseSlip) {
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("vtp_slip_hold_placements_" + std::to_string(::getpid())))
-                              .string();
-  std::filesystem::create_directories(dir);
+  const WorkDirectory dir("vtp_slip_hold_placements");
   const Hold holds[] = {
       {KernelConditions()[0], 7, 2},    // mismatch+kernel: 7 false slips above the break
       {MonotoneConditions()[1], 3, 3},  // mismatch+monotone+kernel: 33
   };
   for (const Hold& h : holds) {
-    const CalibrationData cal = Calibrate(h.condition, h.seed, dir);
+    const CalibrationData cal = Calibrate(h.condition, h.seed, dir.path());
     const int above_break = FalseSlips(h, cal, false);
     const int above_make = FalseSlips(h, cal, true);
     std::printf(
@@ -63,8 +57,6 @@ TEST(SlipHoldPlacements, AboveTheMakeThresholdTheHoldsRaiseNoFalseSlip) {
     EXPECT_GT(above_break, 0) << h.condition.name << " sensor " << h.seed;
     EXPECT_EQ(above_make, 0) << h.condition.name << " sensor " << h.seed;
   }
-  std::error_code ignored;
-  std::filesystem::remove_all(dir, ignored);
 }
 
 }  // namespace

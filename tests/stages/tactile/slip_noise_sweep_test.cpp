@@ -8,10 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
-
-#include <unistd.h>
 
 #include "tests/testing/tactile_sweep.h"
 
@@ -44,15 +41,9 @@ struct DrAndNoise {
 };
 
 DrAndNoise Measure(const Condition& c) {
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("vtp_slip_noise_sweep_" + std::to_string(::getpid())))
-                              .string();
-  std::filesystem::create_directories(dir);
-  const CalibrationData cal = Calibrate(c, 1, dir);
-  DrAndNoise r{MeasureSlip(c, cal, 1, SlipGrid(0)), MeasureSlip(c, cal, 1, SlipGrid(kNoiseK))};
-  std::error_code ignored;
-  std::filesystem::remove_all(dir, ignored);
-  return r;
+  const WorkDirectory dir("vtp_slip_noise_sweep");
+  const CalibrationData cal = Calibrate(c, 1, dir.path());
+  return {MeasureSlip(c, cal, 1, SlipGrid(0)), MeasureSlip(c, cal, 1, SlipGrid(kNoiseK))};
 }
 
 TEST(SlipNoiseSweep, TheNoiseScaledTestFindsTheSlowSlipsTheDrRuleMisses) {

@@ -34,10 +34,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <string>
-
-#include <unistd.h>
 
 #include "tests/testing/tactile_sweep.h"
 
@@ -52,17 +49,6 @@ constexpr double kOnsetK = 7;
 
 class SlipOnsetEffect : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = (std::filesystem::temp_directory_path() /
-            ("vtp_slip_onset_effect_" + std::to_string(::getpid())))
-               .string();
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
-
   /// The 5 mm/s step on sensor 1 under `c` with the onset test (k 7, centroid above the
   /// make), its figures printed.
   Samples Step(const Condition& c) const {
@@ -73,7 +59,7 @@ class SlipOnsetEffect : public ::testing::Test {
     g.slip_noise_k = kOnsetK;
     g.slip_noise_test = "onset";
     g.centroid_above_make = true;
-    const Samples s = MeasureSlip(c, Calibrate(c, kSensor, dir_), kSensor, g);
+    const Samples s = MeasureSlip(c, Calibrate(c, kSensor, dir_.path()), kSensor, g);
     const SlipFollow& f = s.Follow(kStep5MmS);
     std::printf(
         "[ measured ] %-60s 5 mm/s step %.2f ms; statistic at 8, 9, 10 frames %.2f %.2f "
@@ -83,7 +69,7 @@ class SlipOnsetEffect : public ::testing::Test {
     return s;
   }
 
-  std::string dir_;
+  WorkDirectory dir_{"vtp_slip_onset_effect"};
 };
 
 TEST_F(SlipOnsetEffect, TheMismatchedStepsWorstLatencyIsBoundByTheFourMemorylessEffectsTogether) {

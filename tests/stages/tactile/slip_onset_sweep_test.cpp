@@ -9,10 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
-
-#include <unistd.h>
 
 #include "tests/testing/tactile_sweep.h"
 
@@ -44,22 +41,12 @@ void Print(const char* name, const Samples& s) {
 
 class SlipOnsetSweep : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = (std::filesystem::temp_directory_path() /
-            ("vtp_slip_onset_sweep_" + std::to_string(::getpid())))
-               .string();
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
-  std::string dir_;
+  WorkDirectory dir_{"vtp_slip_onset_sweep"};
 };
 
 TEST_F(SlipOnsetSweep, OnTheMismatchedSensorTheOnsetTestFindsTheStepSooner) {
   const Condition c = KernelConditions()[0];  // mismatch+kernel
-  const CalibrationData cal = Calibrate(c, kSensor, dir_);
+  const CalibrationData cal = Calibrate(c, kSensor, dir_.path());
   const Samples windows = MeasureSlip(c, cal, kSensor, SlipGrid("windows"));
   const Samples onset = MeasureSlip(c, cal, kSensor, SlipGrid("onset"));
   Print("windows", windows);
@@ -76,7 +63,7 @@ TEST_F(SlipOnsetSweep, OnTheMismatchedSensorTheOnsetTestFindsTheStepSooner) {
 
 TEST_F(SlipOnsetSweep, TheHoldThatOnceRaisedFalseSlipsRaisesNone) {
   const Condition c = KernelConditions()[0];
-  const CalibrationData cal = Calibrate(c, 7, dir_);
+  const CalibrationData cal = Calibrate(c, 7, dir_.path());
   Grid g = SlipGrid("onset");
   g.slip_trials = false;
   g.hold_s = 60;
